@@ -1,0 +1,20 @@
+// The CLI's subcommand table: each cmd_*.cpp fills in its flags and returns what runs it.
+#pragma once
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace carom::cli {
+
+// Adds the command's flags to `sub`; the returned function runs it (exit code).
+using SetupFn = std::function<int()> (*)(CLI::App& sub);
+
+struct Command {
+  const char* name;
+  const char* summary;
+  SetupFn setup;
+};
+
+std::function<int()> setupSimulate(CLI::App& sub);
+
+}  // namespace carom::cli

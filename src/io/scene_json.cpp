@@ -1,0 +1,246 @@
+// Scene reader (DESIGN §6). Every error names the file and the JSON path of the key; unknown
+// keys are rejected with the closest valid key.
+#include "carom/io/scene_json.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "carom/core/error.h"
+#include "carom/physics/evolve.h"
+
+namespace carom {
+namespace {
+using nlohmann::json;
+
+struct Reader {
+  std::string file;
+
+  [[noreturn]] void fail(const std::string& path, const std::string& msg) const {
+    throw InputError(file + (path.empty() ? "" : ": " + path), msg);
+  }
+
+  void checkKeys(const json& obj, const std::string& path, const std::vector<std::string>& allowed) const {
+    if (!obj.is_object()) fail(path, "expected an object");
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      bool ok = false;
+      for (const auto& a : allowed) ok = ok || a == it.key();
+      if (!ok)
+        fail(join(path, it.key()), "unknown key \"" + it.key() + "\" (did you mean \"" +
+                                       closestName(it.key(), allowed) + "\"?)");
+    }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  double number(const json& v, const std::string& path) const {
+    if (!v.is_number()) fail(path, "expected a number");
+    double x = v.get<double>();
+    if (!std::isfinite(x)) fail(path, "expected a finite number");
+    return x;
+  }
+
+  double positive(const json& v, const std::string& path) const {
+    double x = number(v, path);
+    if (!(x > 0.0)) fail(path, "must be > 0 (got " + std::to_string(x) + ")");
+    return x;
+  }
+
+  std::string string(const json& v, const std::string& path) const {
+    if (!v.is_string()) fail(path, "expected a string");
+    return v.get<std::string>();
+  }
+
+  template <int N>
+  Eigen::Matrix<double, N, 1> vec(const json& v, const std::string& path) const {
+    if (!v.is_array() || v.size() != N) fail(path, "expected an array of " + std::to_string(N) + " numbers");
+    Eigen::Matrix<double, N, 1> out;
+    for (int k = 0; k < N; ++k) out[k] = number(v[size_t(k)], path + "[" + std::to_string(k) + "]");
+    return out;
+  }
+};
+
+void readTable(const Reader& rd, const json& j, Scene& sc, std::string& preset) {
+  rd.checkKeys(j, "table", {"preset", "length", "width", "ball_radius", "ball_mass"});
+  preset = j.contains("preset") ? rd.string(j["preset"], "table.preset") : "han2005";
+  sc.model.table = tablePreset(preset, rd.file + ": table.preset");
+  sc.model.ball = ballPreset(preset, rd.file + ": table.preset");
+  if (j.contains("length")) sc.model.table.length = rd.positive(j["length"], "table.length"), sc.model.table.preset = "custom";
+  if (j.contains("width")) sc.model.table.width = rd.positive(j["width"], "table.width"), sc.model.table.preset = "custom";
+  if (j.contains("ball_radius")) sc.model.ball.R = rd.positive(j["ball_radius"], "table.ball_radius");
+  if (j.contains("ball_mass")) sc.model.ball.m = rd.positive(j["ball_mass"], "table.ball_mass");
+}
+
+void readPhysics(const Reader& rd, const json& j, Scene& sc, const std::string& tablePresetName) {
+  rd.checkKeys(j, "physics", {"preset", "params", "effects"});
+  std::string preset = j.contains("preset") ? rd.string(j["preset"], "physics.preset") : tablePresetName;
+  sc.model.params = physicsPreset(preset, rd.file + ": physics.preset");
+  sc.model.physicsPreset = preset;
+  if (j.contains("params")) {
+    const json& p = j["params"];
+    if (!p.is_object()) rd.fail("physics.params", "expected an object");
+    std::vector<std::string> names;
+    for (const ParamSpec& s : baselineParamSpecs()) names.push_back(s.name);
+    for (auto it = p.begin(); it != p.end(); ++it) {
+      const std::string path = "physics.params." + it.key();
+      double* dst = paramByName(sc.model.params, it.key());
+      if (!dst)
+        rd.fail(path, "unknown parameter \"" + it.key() + "\" (did you mean \"" +
+                          closestName(it.key(), names) + "\"?)");
+      double x = rd.number(it.value(), path);
+      for (const ParamSpec& s : baselineParamSpecs())
+        if (it.key() == s.name && (x < s.lo || x > s.hi))
+          rd.fail(path, std::to_string(x) + " " + s.unit + " is outside [" + std::to_string(s.lo) +
+                            ", " + std::to_string(s.hi) + "]");
+      *dst = x;
+    }
+  }
+  if (sc.model.params.eps >= sc.model.ball.R)
+    rd.fail("physics.params.eps", "cushion contact height must be below the ball radius");
+  if (j.contains("effects")) {
+    const json& e = j["effects"];
+    if (!e.is_array()) rd.fail("physics.effects", "expected an array");
+    if (!e.empty()) rd.fail("physics.effects[0]", "unknown effect (this build registers no extra effects)");
+  }
+}
+
+void readBalls(const Reader& rd, const json& j, Scene& sc) {
+  if (!j.is_array() || j.empty()) rd.fail("balls", "expected a non-empty array of balls");
+  std::set<std::string> seen;
+  for (size_t i = 0; i < j.size(); ++i) {
+    const std::string path = "balls[" + std::to_string(i) + "]";
+    const json& b = j[i];
+    rd.checkKeys(b, path, {"id", "pos", "vel", "spin"});
+    if (!b.contains("id")) rd.fail(path, "missing required key \"id\"");
+    if (!b.contains("pos")) rd.fail(path, "missing required key \"pos\"");
+    std::string id = rd.string(b["id"], path + ".id");
+    if (id.empty()) rd.fail(path + ".id", "ball id must not be empty");
+    if (!seen.insert(id).second) rd.fail(path + ".id", "duplicate ball id \"" + id + "\"");
+    BallState s;
+    s.p = rd.vec<2>(b["pos"], path + ".pos");
+    if (b.contains("vel")) s.v = rd.vec<2>(b["vel"], path + ".vel");
+    if (b.contains("spin")) s.w = rd.vec<3>(b["spin"], path + ".spin");
+    sc.initial.ids.push_back(id);
+    sc.initial.balls.push_back(s);
+  }
+}
+
+void readShot(const Reader& rd, const json& j, Scene& sc) {
+  rd.checkKeys(j, "shot", {"ball", "speed", "cue_speed", "impulse", "stroke_force", "aim_deg",
+                           "cue_point", "stroke", "side", "height", "elevation_deg"});
+  Strike st;
+  if (!j.contains("ball")) rd.fail("shot", "missing required key \"ball\"");
+  std::string id = rd.string(j["ball"], "shot.ball");
+  st.ball = sc.initial.indexOf(id);
+  if (st.ball < 0) rd.fail("shot.ball", "no ball with id \"" + id + "\"");
+  int given = 0;
+  if (j.contains("speed")) st.speed = rd.number(j["speed"], "shot.speed"), ++given;
+  if (j.contains("cue_speed")) st.cueSpeed = rd.number(j["cue_speed"], "shot.cue_speed"), ++given;
+  if (j.contains("impulse")) st.impulse = rd.number(j["impulse"], "shot.impulse"), ++given;
+  if (j.contains("stroke_force"))
+    st.impulse = rd.number(j["stroke_force"], "shot.stroke_force") * kTipContactTime, ++given;
+  if (given != 1) rd.fail("shot", "give exactly one of \"speed\", \"cue_speed\", \"impulse\", \"stroke_force\"");
+  for (const char* k : {"speed", "cue_speed", "impulse", "stroke_force"})
+    if (j.contains(k) && rd.number(j[k], std::string("shot.") + k) < 0.0)
+      rd.fail(std::string("shot.") + k, "must be >= 0");
+  if (j.contains("aim_deg")) st.aimDeg = rd.number(j["aim_deg"], "shot.aim_deg");
+  if (j.contains("elevation_deg")) st.elevationDeg = rd.number(j["elevation_deg"], "shot.elevation_deg");
+  if (j.contains("cue_point")) {
+    if (j.contains("side") || j.contains("height"))
+      rd.fail("shot.cue_point", "give either \"cue_point\" or \"side\"/\"height\", not both");
+    std::string cp = rd.string(j["cue_point"], "shot.cue_point");
+    if (!cuePointOffset(cp, st.side, st.height))
+      rd.fail("shot.cue_point", "unknown cue point \"" + cp + "\" (known: C L R F D LF LD RF RD; did you mean \"" +
+                                    closestName(cp, {"C", "L", "R", "F", "D", "LF", "LD", "RF", "RD"}) + "\"?)");
+  }
+  if (j.contains("side")) st.side = rd.number(j["side"], "shot.side");
+  if (j.contains("height")) st.height = rd.number(j["height"], "shot.height");
+  if (j.contains("stroke")) {
+    std::string m = rd.string(j["stroke"], "shot.stroke");
+    if (m == "follow") st.height += 0.25;
+    else if (m == "draw") st.height -= 0.25;
+    else if (m != "normal")
+      rd.fail("shot.stroke", "unknown stroke method \"" + m + "\" (known: normal, draw, follow)");
+  }
+  if (!(st.side * st.side + st.height * st.height < 1.0))
+    rd.fail("shot", "tip offset (side, height) lies outside the ball");
+  if (st.elevationDeg < 0.0 || st.elevationDeg >= 90.0)
+    rd.fail("shot.elevation_deg", "cue elevation must be in [0, 90) degrees");
+  sc.strike = st;
+  sc.cueBall = st.ball;
+}
+
+void readFrames(const Reader& rd, const json& j, Scene& sc) {
+  rd.checkKeys(j, "frames", {"fps", "until"});
+  if (j.contains("fps")) sc.frames.fps = rd.positive(j["fps"], "frames.fps");
+  if (j.contains("until")) {
+    const json& u = j["until"];
+    if (u.is_string()) {
+      if (u.get<std::string>() != "rest") rd.fail("frames.until", "expected \"rest\" or a time in seconds");
+      sc.frames.until = -1.0;
+    } else {
+      sc.frames.until = rd.positive(u, "frames.until");
+    }
+  }
+}
+
+}  // namespace
+
+State Scene::struck() const {
+  State s = initial;
+  if (strike) applyStrike(model, *strike, s, source + ": shot");
+  return s;
+}
+
+Scene parseScene(const std::string& text, const std::string& source) {
+  Reader rd{source};
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // locate the byte offset as line:column
+    size_t pos = std::min<size_t>(e.byte, text.size());
+    int line = 1, col = 1;
+    for (size_t k = 0; k + 1 < pos; ++k) {
+      if (text[k] == '\n') ++line, col = 1;
+      else ++col;
+    }
+    std::string what = e.what();
+    auto cut = what.find("syntax error");
+    throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col),
+                     "malformed JSON: " + (cut != std::string::npos ? what.substr(cut) : what));
+  }
+  rd.checkKeys(j, "", {"table", "balls", "shot", "physics", "frames", "description"});
+  Scene sc;
+  sc.source = source;
+  std::string preset = "han2005";
+  readTable(rd, j.contains("table") ? j["table"] : json::object(), sc, preset);
+  if (!j.contains("balls")) rd.fail("", "missing required key \"balls\"");
+  readBalls(rd, j["balls"], sc);
+  readPhysics(rd, j.contains("physics") ? j["physics"] : json::object(), sc, preset);
+  if (j.contains("shot")) readShot(rd, j["shot"], sc);
+  else {
+    sc.cueBall = 0;
+    for (size_t i = 0; i < sc.initial.balls.size(); ++i)
+      if (sc.initial.balls[i].v.norm() > 0.0 || sc.initial.balls[i].w.norm() > 0.0) { sc.cueBall = int(i); break; }
+  }
+  if (j.contains("frames")) readFrames(rd, j["frames"], sc);
+  if (j.contains("description") && !j["description"].is_string()) rd.fail("description", "expected a string");
+  validatePlacement(sc.model, sc.initial, source);
+  return sc;
+}
+
+Scene loadScene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseScene(ss.str(), path);
+}
+
+}  // namespace carom

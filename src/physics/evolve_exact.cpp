@@ -1,0 +1,314 @@
+// The exact event-driven evolver (DESIGN §4, STYLE §1).
+//
+// Every ball moves in closed form between events with constant centre acceleration (motion.h),
+// so each kind of next event has a closed-form or polynomial time:
+//   transition   — phaseDuration (closed form);
+//   ball-cushion — the first time the gap to a nose line, a quadratic, goes to zero while
+//                  closing;
+//   ball-ball    — the first time |d(t)|^2 - (2R)^2, a quartic, goes to zero while closing.
+// Roots are isolated on the window in which both segments are valid (roots.h), so equal
+// accelerations, parallel rolling and grazing passes need no special cases. The loop takes the
+// earliest predicted event, advances only the balls it involves, resolves it, and re-predicts
+// only for those balls; every other prediction stays valid because its segments did not change.
+// Simultaneous events are resolved one after the other at the same time (a corner double hit,
+// a row of touching balls): a contact found already closing at the start of a window is taken
+// at once, so no ball ever passes through another or through a cushion.
+//
+// Failure modes, all counted in State::warnings: the event cap (a chattering contact), the
+// time cap (a parameter that stops nothing from moving), non-finite numbers.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "carom/core/error.h"
+#include "carom/physics/evolve.h"
+#include "carom/physics/impact.h"
+#include "carom/physics/motion.h"
+#include "carom/physics/roots.h"
+
+namespace carom {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// the current segment of one ball and its cached predictions
+struct Track {
+  double t0 = 0.0;
+  BallState s;
+  Vec2 a = Vec2::Zero();
+  double tEnd = kInf;           // end of the phase (transition time)
+  double tCushion = kInf;       // next cushion contact
+  Cushion cushion = Cushion::Bottom;
+};
+
+struct Evolver {
+  const Model& model;
+  const EvolveOptions& opt;
+  Shot& shot;
+  std::vector<Track> tracks;
+  std::vector<double> pairTime;  // n x n, upper triangle used
+  int n = 0;
+  double now = 0.0;
+
+  double& pair(int i, int j) { return pairTime[size_t(std::min(i, j) * n + std::max(i, j))]; }
+
+  // state of ball i at time t within its current segment
+  BallState at(int i, double t) const {
+    return advance(model, tracks[i].s, t - tracks[i].t0);
+  }
+
+  // --- predictions -------------------------------------------------------------------------
+
+  void predictCushion(int i) {
+    Track& tr = tracks[i];
+    tr.tCushion = kInf;
+    if (tr.s.phase == Phase::Spinning || tr.s.phase == Phase::Stationary) return;
+    const double R = model.ball.R;
+    const double window = std::min(tr.tEnd - now, opt.maxTime);
+    const BallState b = at(i, now);
+    for (Cushion c : kCushions) {
+      // gap to the nose line: g(t) = D - p.n - (v.n) t - (a.n) t^2 / 2
+      const Vec2 nrm = cushionNormal(c);
+      double D = (c == Cushion::Right) ? model.table.length - R
+               : (c == Cushion::Top)   ? model.table.width - R
+                                       : -R;
+      double coef[3] = {D - b.p.dot(nrm), -b.v.dot(nrm), -0.5 * tr.a.dot(nrm)};
+      if (coef[1] >= 0.0 && coef[2] >= 0.0) continue;  // never closing
+      double t = firstDownCrossing(coef, 2, 0.0, std::min(window, tr.tCushion - now));
+      if (now + t < tr.tCushion && t <= window) {
+        if (coef[0] < -1e-9) ++shot.final.warnings.overlapFixed;
+        tr.tCushion = now + t;
+        tr.cushion = c;
+      }
+    }
+  }
+
+  void predictPair(int i, int j) {
+    double& out = pair(i, j);
+    out = kInf;
+    const Track &ti = tracks[i], &tj = tracks[j];
+    const bool iStill = ti.s.phase == Phase::Spinning || ti.s.phase == Phase::Stationary;
+    const bool jStill = tj.s.phase == Phase::Spinning || tj.s.phase == Phase::Stationary;
+    if (iStill && jStill) return;
+    const double window = std::min(ti.tEnd, tj.tEnd) - now;
+    const BallState bi = at(i, now), bj = at(j, now);
+    const Vec2 d = bj.p - bi.p, dv = bj.v - bi.v, da = tj.a - ti.a;
+    const double twoR = 2.0 * model.ball.R;
+    // cheap rejection: the balls cannot close the gap within the window
+    const double dist = d.norm();
+    if (std::isfinite(window)) {
+      double reach = dv.norm() * window + 0.5 * da.norm() * window * window;
+      if (dist - twoR > reach * (1.0 + 1e-12) + 1e-12) return;
+    }
+    // |d + dv t + da t^2/2|^2 - (2R)^2, a quartic in t
+    double c[5] = {d.squaredNorm() - twoR * twoR, 2.0 * d.dot(dv), dv.squaredNorm() + d.dot(da),
+                   dv.dot(da), 0.25 * da.squaredNorm()};
+    double horizon = std::isfinite(window) ? window : opt.maxTime;
+    double t = firstDownCrossing(c, 4, 0.0, horizon);
+    if (t <= horizon) {
+      if (dist < twoR - 1e-9) ++shot.final.warnings.overlapFixed;
+      out = now + t;
+    }
+  }
+
+  void repredict(int i) {
+    predictCushion(i);
+    for (int j = 0; j < n; ++j)
+      if (j != i) predictPair(i, j);
+  }
+
+  // --- segments and events -----------------------------------------------------------------
+
+  void startSegment(int i, const BallState& b) {
+    Track& tr = tracks[i];
+    tr.t0 = now;
+    tr.s = b;
+    tr.a = centreAcceleration(model, b);
+    double dur = phaseDuration(model, b);
+    tr.tEnd = now + dur;
+    if (opt.recordSegments) {
+      auto& path = shot.paths[i];
+      if (!path.empty() && path.back().t0 == now) path.back().s = b;
+      else path.push_back({now, b});
+    }
+  }
+
+  void log(EventType type, int ball, int other, const Vec2& p, double speed = 0.0,
+           Cushion c = Cushion::Bottom) {
+    Event e;
+    e.t = now;
+    e.type = type;
+    e.ball = ball;
+    e.other = other;
+    e.p = p;
+    e.speed = speed;
+    e.cushion = c;
+    if (type == EventType::BallCushion) e.diamond = model.table.diamond(c, p);
+    shot.events.push_back(e);
+  }
+
+  void resolveTransition(int i) {
+    BallState b = at(i, now);
+    auto type = static_cast<EventType>(endPhase(model, b));
+    startSegment(i, b);
+    log(type, i, -1, b.p);
+  }
+
+  void resolveCushion(int i) {
+    const Cushion c = tracks[i].cushion;
+    BallState b = at(i, now);
+    const Vec2 nrm = cushionNormal(c);
+    const double vn = b.v.dot(nrm);
+    hanCushionImpact(model, b, nrm);
+    // a ball left on the nose line with its cloth slip pushing into the cushion would press
+    // into it without end: the rail takes the spin that drives it there (docs/conventions.md)
+    if (std::abs(b.v.dot(nrm)) < 1e-12 && slip(b, model.ball.R).dot(nrm) < 0.0) {
+      const Vec3 tAxis = Vec3::UnitZ().cross(lift(nrm));
+      b.w -= b.w.dot(tAxis) * tAxis;
+    }
+    classify(model, b);
+    startSegment(i, b);
+    log(EventType::BallCushion, i, -1, b.p, vn, c);
+  }
+
+  // apply the whole remaining cloth impulse of a sliding ball at once: v -> v - (2/7) u
+  void rollNow(BallState& b) const {
+    if (b.phase != Phase::Sliding) return;
+    b.v -= 2.0 / 7.0 * slip(b, model.ball.R);
+    b.w.x() = -b.v.y() / model.ball.R;
+    b.w.y() = b.v.x() / model.ball.R;
+    classify(model, b);
+  }
+
+  void resolvePair(int i, int j) {
+    BallState bi = at(i, now), bj = at(j, now);
+    const Vec2 nrm = (bj.p - bi.p).normalized();
+    // striker: the larger approach speed along the line of centres
+    const bool iStrikes = bi.v.dot(nrm) >= -bj.v.dot(nrm);
+    // a contact closing at under 1 mm/s is a push: the cloth would drive the balls together
+    // again and again in ever shorter bounces (inelastic collapse); the ball whose slip drives
+    // it into the other is brought to rolling at once instead (docs/conventions.md)
+    if ((bi.v - bj.v).dot(nrm) < 1e-3) {
+      if (tracks[size_t(i)].a.dot(nrm) > 0.0) rollNow(bi);
+      if (tracks[size_t(j)].a.dot(nrm) < 0.0) rollNow(bj);
+    }
+    double approach = hanBallBallImpact(model.params.e_ball, bi.p, bi.v, bj.p, bj.v);
+    classify(model, bi);
+    classify(model, bj);
+    startSegment(i, bi);
+    startSegment(j, bj);
+    if (iStrikes) log(EventType::BallBall, i, j, bi.p, approach);
+    else log(EventType::BallBall, j, i, bj.p, approach);
+  }
+
+  bool allAtRest() const {
+    for (const Track& tr : tracks)
+      if (tr.s.phase != Phase::Stationary) return false;
+    return true;
+  }
+
+  bool finiteState(const BallState& b) const {
+    return b.p.allFinite() && b.v.allFinite() && b.w.allFinite();
+  }
+
+  void run(const State& initial) {
+    n = int(initial.balls.size());
+    now = initial.t;
+    tracks.assign(size_t(n), Track{});
+    pairTime.assign(size_t(n * n), kInf);
+    shot.ids = initial.ids;
+    shot.paths.assign(size_t(n), {});
+    shot.final = initial;
+    for (int i = 0; i < n; ++i) {
+      BallState b = initial.balls[size_t(i)];
+      classify(model, b);
+      startSegment(i, b);
+    }
+    if (opt.strikeBall >= 0 && opt.strikeBall < n)
+      log(EventType::Strike, opt.strikeBall, -1, tracks[size_t(opt.strikeBall)].s.p);
+    for (int i = 0; i < n; ++i) predictCushion(i);
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) predictPair(i, j);
+
+    int events = 0;
+    while (!allAtRest()) {
+      // the earliest predicted event; transitions before impacts at equal times
+      enum Kind { None, Transition, CushionHit, PairHit } kind = None;
+      double tMin = kInf;
+      int bi = -1, bj = -1;
+      for (int i = 0; i < n; ++i) {
+        if (tracks[i].tEnd < tMin) { tMin = tracks[i].tEnd; kind = Transition; bi = i; }
+      }
+      for (int i = 0; i < n; ++i) {
+        if (tracks[i].tCushion < tMin) { tMin = tracks[i].tCushion; kind = CushionHit; bi = i; }
+      }
+      for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j)
+          if (pair(i, j) < tMin) { tMin = pair(i, j); kind = PairHit; bi = i; bj = j; }
+
+      if (kind == None || tMin > initial.t + opt.maxTime) {
+        ++shot.final.warnings.timeCap;
+        now = initial.t + opt.maxTime;
+        break;
+      }
+      if (++events > opt.maxEvents) {
+        ++shot.final.warnings.eventCap;
+        break;
+      }
+      now = std::max(now, tMin);
+      switch (kind) {
+        case Transition: resolveTransition(bi); repredict(bi); break;
+        case CushionHit: resolveCushion(bi); repredict(bi); break;
+        case PairHit: resolvePair(bi, bj); repredict(bi); repredict(bj); break;
+        case None: break;
+      }
+      if (!finiteState(tracks[size_t(bi)].s) || (bj >= 0 && !finiteState(tracks[size_t(bj)].s))) {
+        ++shot.final.warnings.nonFinite;
+        break;
+      }
+    }
+
+    // final state: every ball at the stop time
+    shot.restTime = now;
+    shot.final.t = now;
+    for (int i = 0; i < n; ++i) shot.final.balls[size_t(i)] = at(i, std::min(now, tracks[i].tEnd));
+  }
+};
+
+}  // namespace
+
+Shot evolveExact(const Model& model, const State& initial, const EvolveOptions& opt) {
+  validatePlacement(model, initial, "");
+  Shot shot;
+  Evolver ev{model, opt, shot, {}, {}, 0, 0.0};
+  ev.run(initial);
+  return shot;
+}
+
+BallState Shot::stateAt(const Model& model, int i, double t) const {
+  const auto& path = paths[size_t(i)];
+  CAROM_DEMAND(!path.empty());
+  auto it = std::upper_bound(path.begin(), path.end(), t,
+                             [](double x, const Segment& s) { return x < s.t0; });
+  if (it != path.begin()) --it;
+  return advance(model, it->s, std::max(0.0, t - it->t0));
+}
+
+void validatePlacement(const Model& model, const State& s, const std::string& where) {
+  const double R = model.ball.R, L = model.table.length, W = model.table.width;
+  const double tol = 1e-9;
+  auto fail = [&](const std::string& msg) { throw InputError(where, msg); };
+  for (size_t i = 0; i < s.balls.size(); ++i) {
+    const BallState& b = s.balls[i];
+    if (!b.p.allFinite() || !b.v.allFinite() || !b.w.allFinite())
+      fail("ball \"" + s.ids[i] + "\" has a non-finite position, velocity or spin");
+    if (b.p.x() < R - tol || b.p.x() > L - R + tol || b.p.y() < R - tol || b.p.y() > W - R + tol)
+      fail("ball \"" + s.ids[i] + "\" at (" + std::to_string(b.p.x()) + ", " +
+           std::to_string(b.p.y()) + ") is off the table (centre must lie in [R, L-R] x [R, W-R])");
+    for (size_t j = 0; j < i; ++j)
+      if ((b.p - s.balls[j].p).norm() < 2.0 * R - tol)
+        fail("balls \"" + s.ids[j] + "\" and \"" + s.ids[i] + "\" overlap (centres " +
+             std::to_string((b.p - s.balls[j].p).norm()) + " m apart, less than 2R)");
+  }
+}
+
+}  // namespace carom

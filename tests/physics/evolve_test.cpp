@@ -1,0 +1,221 @@
+// The exact evolver: invariants, symmetry, determinism, and agreement of samples and events.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "carom/io/trajectory_csv.h"
+#include "carom/physics/invariants.h"
+#include "carom/physics/sample.h"
+#include "fixtures.h"
+
+using namespace carom;
+
+namespace {
+const char* kThree = R"({
+  "table": {"preset": "han2005"},
+  "balls": [{"id": "white", "pos": [0.60, 0.40]}, {"id": "yellow", "pos": [1.90, 0.95]},
+            {"id": "red", "pos": [0.95, 0.32]}],
+  "shot": {"ball": "white", "speed": 2.5, "aim_deg": 30, "cue_point": "RF"}
+})";
+
+void requireClean(const Model& m, const Shot& shot) {
+  InvariantReport r = checkInvariants(m, shot, 2e-3);
+  CHECK(r.maxOverlap < 1e-9);
+  CHECK(r.maxOffTable < 1e-9);
+  CHECK(r.maxEnergyGain < 1e-12);
+  CHECK(r.nonFinite == 0);
+  CHECK(shot.final.warnings.total() == 0);
+}
+
+// mirror a state: across x = L/2 (mirrorX) and/or y = W/2 (mirrorY); w is a pseudovector
+State mirrored(const Model& m, State s, bool mx, bool my) {
+  for (BallState& b : s.balls) {
+    if (mx) b.p.x() = m.table.length - b.p.x(), b.v.x() = -b.v.x(), b.w = Vec3(b.w.x(), -b.w.y(), -b.w.z());
+    if (my) b.p.y() = m.table.width - b.p.y(), b.v.y() = -b.v.y(), b.w = Vec3(-b.w.x(), b.w.y(), -b.w.z());
+  }
+  return s;
+}
+
+Cushion mirrorCushion(Cushion c, bool mx, bool my) {
+  if (mx && c == Cushion::Left) return Cushion::Right;
+  if (mx && c == Cushion::Right) return Cushion::Left;
+  if (my && c == Cushion::Top) return Cushion::Bottom;
+  if (my && c == Cushion::Bottom) return Cushion::Top;
+  return c;
+}
+}  // namespace
+
+TEST_CASE("a three-cushion shot keeps every invariant and ends", "[physics]") {
+  Scene sc = test::scene(kThree);
+  Shot shot = test::run(sc);
+  REQUIRE(shot.events.size() > 5);
+  CHECK(shot.events.front().type == EventType::Strike);
+  requireClean(sc.model, shot);
+  for (const auto& b : shot.final.balls) CHECK(b.phase == Phase::Stationary);
+}
+
+TEST_CASE("mirror images across both axes give mirrored shots", "[physics]") {
+  Scene sc = test::scene(kThree);
+  State s0 = sc.struck();
+  Shot base = evolveExact(sc.model, s0);
+  for (auto [mx, my] : {std::pair{true, false}, {false, true}, {true, true}}) {
+    Shot m = evolveExact(sc.model, mirrored(sc.model, s0, mx, my));
+    REQUIRE(m.events.size() == base.events.size());
+    for (size_t k = 0; k < base.events.size(); ++k) {
+      const Event &a = base.events[k], &b = m.events[k];
+      CHECK(a.type == b.type);
+      CHECK(a.t == Approx(b.t).margin(1e-9));
+      CHECK(a.ball == b.ball);
+      if (a.type == EventType::BallCushion) CHECK(b.cushion == mirrorCushion(a.cushion, mx, my));
+      double ex = mx ? sc.model.table.length - a.p.x() : a.p.x();
+      double ey = my ? sc.model.table.width - a.p.y() : a.p.y();
+      CHECK(b.p.x() == Approx(ex).margin(1e-9));
+      CHECK(b.p.y() == Approx(ey).margin(1e-9));
+    }
+  }
+}
+
+TEST_CASE("same input gives the same output, bit for bit", "[physics]") {
+  Scene sc = test::scene(kThree);
+  auto csv = [&] {
+    Shot s = test::run(sc);
+    std::ostringstream o;
+    writeEventsCsv(o, s);
+    writeTrajectoryCsv(o, s.ids, sampleFrames(sc.model, s, 100.0));
+    return o.str();
+  };
+  std::string a = csv();
+  CHECK(a == csv());
+  CHECK(a.size() > 1000);
+}
+
+TEST_CASE("fixed-rate samples equal the evolver's state stopped at the same instant", "[physics]") {
+  Scene sc = test::scene(kThree);
+  State s0 = sc.struck();
+  Shot shot = evolveExact(sc.model, s0);
+  auto frames = sampleFrames(sc.model, shot, 7.0);  // an odd rate: frames fall between events
+  REQUIRE(frames.size() > 10);
+  for (size_t k = 1; k < frames.size(); k += 3) {
+    EvolveOptions o;
+    o.maxTime = frames[k].t;
+    Shot cut = evolveExact(sc.model, s0, o);
+    if (cut.final.warnings.timeCap == 0) continue;  // already at rest
+    for (size_t i = 0; i < frames[k].balls.size(); ++i) {
+      CHECK((cut.final.balls[i].p - frames[k].balls[i].p).norm() < 1e-9);
+      CHECK((cut.final.balls[i].v - frames[k].balls[i].v).norm() < 1e-9);
+    }
+  }
+  // the last frame is at or after rest, one frame interval at most
+  CHECK(frames.back().t >= shot.restTime - 1e-12);
+  CHECK(frames.back().t < shot.restTime + 1.0 / 7.0);
+}
+
+TEST_CASE("a rolling ball turns its markings by distance / R", "[physics]") {
+  Scene sc = test::scene(R"({"balls":[{"id":"white","pos":[0.5,0.6],"vel":[1.0,0],"spin":[0,30.534351145038165,0]}]})");
+  Shot shot = test::run(sc);
+  auto frames = sampleFrames(sc.model, shot, 100.0, 0.3);
+  const BallState& b = frames.back().balls[0];
+  double dist = b.p.x() - 0.5;
+  Eigen::AngleAxisd aa(b.q);
+  double angle = aa.angle();
+  CHECK(std::fmod(dist / sc.model.ball.R, 2 * M_PI) == Approx(angle).margin(2e-3));
+  CHECK(std::abs(aa.axis().y()) == Approx(1.0).margin(1e-6));
+}
+
+TEST_CASE("degenerate contacts: cradle, corner, parallel rolling, touching at rest", "[physics]") {
+  SECTION("a row of touching balls passes the motion along") {
+    Scene sc = test::scene(R"({"balls":[{"id":"a","pos":[0.5,0.6],"vel":[1.5,0]},
+      {"id":"b","pos":[1.0,0.6]},{"id":"c","pos":[1.0655,0.6]},{"id":"d","pos":[1.131,0.6]}]})");
+    Shot shot = test::run(sc);
+    requireClean(sc.model, shot);
+    int bb = 0;
+    for (const Event& e : shot.events) bb += e.type == EventType::BallBall;
+    CHECK(bb >= 3);
+    // the last ball of the row leaves with most of the striker's speed (e = 0.98 per contact)
+    const double vStrike = shot.stateAt(sc.model, 0, shot.events.front().t - 1e-9).v.x();
+    CHECK(shot.stateAt(sc.model, 3, shot.events.front().t + 1e-6).v.x() > 0.9 * vStrike);
+    CHECK(shot.stateAt(sc.model, 1, shot.events.front().t + 1e-6).v.norm() < 0.1 * vStrike);
+  }
+  SECTION("a ball driven exactly into a corner hits both cushions and stays on the table") {
+    Scene sc = test::scene(R"({"balls":[{"id":"a","pos":[2.0,0.8],"vel":[2.0,1.8]}]})");
+    // aim at the corner (L-R, W-R) exactly
+    sc.initial.balls[0].v = 2.0 * (Vec2(2.54 - 0.03275, 1.27 - 0.03275) - Vec2(2.0, 0.8)).normalized();
+    Shot shot = test::run(sc);
+    requireClean(sc.model, shot);
+    int cushions = 0;
+    for (const Event& e : shot.events) cushions += e.type == EventType::BallCushion;
+    CHECK(cushions >= 2);
+  }
+  SECTION("two balls rolling side by side at the same speed never touch") {
+    Scene sc = test::scene(R"({"balls":[{"id":"a","pos":[0.3,0.5],"vel":[1.0,0],"spin":[0,30.534351145038165,0]},
+      {"id":"b","pos":[0.3,0.5655],"vel":[1.0,0],"spin":[0,30.534351145038165,0]}]})");
+    Shot shot = test::run(sc);
+    requireClean(sc.model, shot);
+    for (const Event& e : shot.events) CHECK(e.type != EventType::BallBall);
+  }
+  SECTION("balls touching at rest stay at rest") {
+    Scene sc = test::scene(R"({"balls":[{"id":"a","pos":[0.5,0.5]},{"id":"b","pos":[0.5655,0.5]}]})");
+    Shot shot = test::run(sc);
+    CHECK(shot.events.empty());
+    CHECK(shot.restTime == 0.0);
+  }
+  SECTION("a ball grazing a cushion at a tiny angle runs along it") {
+    Scene sc = test::scene(R"({"balls":[{"id":"a","pos":[0.3,0.0335],"vel":[2.0,-0.0005]}]})");
+    Shot shot = test::run(sc);
+    requireClean(sc.model, shot);
+  }
+}
+
+TEST_CASE("randomized sweep: thousands of shots keep every invariant", "[physics][sweep]") {
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  Scene base = test::scene(kThree);
+  int shots = 0, events = 0;
+  double worstOverlap = 0, worstOff = 0, worstGain = 0;
+  int warnings = 0, nonFinite = 0;
+  for (int k = 0; k < 2500; ++k) {
+    Scene sc = base;
+    const bool match = k % 2;
+    if (match) {
+      sc.model.table = tablePreset("match");
+      sc.model.ball = ballPreset("match");
+      sc.model.params = physicsPreset("match");
+    }
+    const double R = sc.model.ball.R, L = sc.model.table.length, W = sc.model.table.width;
+    // random non-overlapping placement
+    for (size_t i = 0; i < 3; ++i) {
+      for (;;) {
+        Vec2 p(R + U(rng) * (L - 2 * R), R + U(rng) * (W - 2 * R));
+        bool ok = true;
+        for (size_t j = 0; j < i; ++j) ok = ok && (p - sc.initial.balls[j].p).norm() >= 2 * R;
+        if (ok) { sc.initial.balls[i].p = p; break; }
+      }
+    }
+    Strike st;
+    st.ball = 0;
+    st.speed = 0.2 + 7.8 * U(rng);
+    st.aimDeg = 360.0 * U(rng);
+    double r = 0.7 * std::sqrt(U(rng)), a = 2 * M_PI * U(rng);
+    st.side = r * std::cos(a);
+    st.height = r * std::sin(a);
+    st.elevationDeg = U(rng) < 0.2 ? 30.0 * U(rng) : 0.0;
+    sc.strike = st;
+    Shot shot = test::run(sc);
+    InvariantReport rep = checkInvariants(sc.model, shot, 5e-3);
+    worstOverlap = std::max(worstOverlap, rep.maxOverlap);
+    worstOff = std::max(worstOff, rep.maxOffTable);
+    worstGain = std::max(worstGain, rep.maxEnergyGain);
+    nonFinite += rep.nonFinite;
+    warnings += shot.final.warnings.total();
+    events += int(shot.events.size());
+    ++shots;
+  }
+  INFO("shots " << shots << ", events " << events);
+  CHECK(worstOverlap < 1e-9);
+  CHECK(worstOff < 1e-9);
+  CHECK(worstGain < 1e-12);
+  CHECK(nonFinite == 0);
+  CHECK(warnings == 0);
+}
