@@ -284,6 +284,10 @@ Shot evolveExact(const Model& model, const State& initial, const EvolveOptions& 
   return shot;
 }
 
+Shot simulate(const Model& model, const State& initial, const EvolveOptions& opt) {
+  return evolveExact(model, initial, opt);
+}
+
 BallState Shot::stateAt(const Model& model, int i, double t) const {
   const auto& path = paths[size_t(i)];
   CAROM_DEMAND(!path.empty());

@@ -39,6 +39,10 @@ struct Shot {
 // (a ball off the table or overlapping another).
 Shot evolveExact(const Model& model, const State& initial, const EvolveOptions& opt = {});
 
+// Runs the shot with the evolver the model needs: the exact one when every active law has a
+// closed form (the baseline), the general one otherwise. Use this unless you need a specific one.
+Shot simulate(const Model& model, const State& initial, const EvolveOptions& opt = {});
+
 // Checks that every ball lies on the table and no two overlap; throws InputError naming the
 // ball(s). `where` prefixes the message (the scene file).
 void validatePlacement(const Model& model, const State& s, const std::string& where);
