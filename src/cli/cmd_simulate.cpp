@@ -49,8 +49,11 @@ int runSimulate(const SimulateOptions& o) {
   std::string hit;
   for (int b : r.ballsHit) hit += (hit.empty() ? "" : ",") + shot.ids[size_t(b)];
   std::printf("balls hit: %s\n", hit.empty() ? "none" : hit.c_str());
-  std::printf("point:     %s (%d cushions before the second ball)\n", r.scored ? "yes" : "no",
-              r.cushionsBeforeSecond);
+  if (shot.ids.size() >= 3)
+    std::printf("point:     %s (%d cushions before the second ball)\n", r.scored ? "yes" : "no",
+                r.cushionsBeforeSecond);
+  else if (!r.ballsHit.empty())
+    std::printf("first hit: after %d cushions\n", r.cushionsBeforeSecond);
   const Warnings& w = shot.final.warnings;
   if (w.total() > 0)
     std::fprintf(stderr, "carom: warning: %d event cap, %d time cap, %d non-finite, %d overlaps fixed\n",

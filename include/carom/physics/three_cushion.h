@@ -20,7 +20,8 @@ struct ThreeCushionReading {
   std::vector<CushionContact> cushions;  // every cushion contact of the cue ball, in order
   std::vector<int> ballsHit;             // object balls the cue ball touched, in order (first touch)
   std::vector<double> ballsHitTimes;
-  int cushionsBeforeSecond = 0;  // cushion contacts before the second object ball (or all)
+  int cushionsBeforeSecond = 0;  // cushion contacts before the second object ball (with one
+                                 // object ball: before the first)
   bool scored = false;           // both object balls, >= 3 cushions before the second
 
   std::string cushionSequence() const;  // e.g. "right,top,left"
