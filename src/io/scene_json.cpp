@@ -11,6 +11,7 @@
 
 #include "carom/core/error.h"
 #include "carom/physics/evolve.h"
+#include "carom/physics/formula.h"
 
 namespace carom {
 namespace {
@@ -76,6 +77,65 @@ void readTable(const Reader& rd, const json& j, Scene& sc, std::string& preset) 
   if (j.contains("ball_mass")) sc.model.ball.m = rd.positive(j["ball_mass"], "table.ball_mass");
 }
 
+ActiveLaw readLaw(const Reader& rd, const json& e, const std::string& path) {
+  if (!e.is_object() || !e.contains("name")) rd.fail(path, "expected an object with a \"name\"");
+  const std::string name = rd.string(e["name"], path + ".name");
+  if (name == "formula") {
+    rd.checkKeys(e, path, {"name", "params", "bounds", "force", "torque"});
+    FormulaSpec spec;
+    auto exprs = [&](const char* key, std::vector<std::string>& out) {
+      if (!e.contains(key)) return;
+      const json& a = e[key];
+      if (!a.is_array()) rd.fail(path + "." + key, "expected an array of expressions");
+      for (size_t k = 0; k < a.size(); ++k) out.push_back(rd.string(a[k], path + "." + key + "[" + std::to_string(k) + "]"));
+    };
+    exprs("force", spec.force);
+    exprs("torque", spec.torque);
+    if (e.contains("params")) {
+      if (!e["params"].is_object()) rd.fail(path + ".params", "expected an object");
+      for (auto it = e["params"].begin(); it != e["params"].end(); ++it) {
+        spec.paramNames.push_back(it.key());
+        spec.paramValues.push_back(rd.number(it.value(), path + ".params." + it.key()));
+        spec.bounds.push_back({-1e6, 1e6});
+      }
+    }
+    if (e.contains("bounds")) {
+      if (!e["bounds"].is_object()) rd.fail(path + ".bounds", "expected an object");
+      for (auto it = e["bounds"].begin(); it != e["bounds"].end(); ++it) {
+        auto b = rd.vec<2>(it.value(), path + ".bounds." + it.key());
+        bool found = false;
+        for (size_t k = 0; k < spec.paramNames.size(); ++k)
+          if (spec.paramNames[k] == it.key()) spec.bounds[k] = {b[0], b[1]}, found = true;
+        if (!found) rd.fail(path + ".bounds." + it.key(), "no parameter \"" + it.key() + "\" in params");
+      }
+    }
+    return makeFormulaLaw(spec, rd.file + ": " + path);
+  }
+  rd.checkKeys(e, path, {"name", "params"});
+  ActiveLaw a = activate(name, rd.file + ": " + path + ".name");
+  if (e.contains("params")) {
+    const json& p = e["params"];
+    if (!p.is_object()) rd.fail(path + ".params", "expected an object");
+    std::vector<std::string> names;
+    for (const auto& inf : a.info) names.push_back(inf.name);
+    for (auto it = p.begin(); it != p.end(); ++it) {
+      const std::string kp = path + ".params." + it.key();
+      size_t k = 0;
+      while (k < names.size() && names[k] != it.key()) ++k;
+      if (k == names.size())
+        rd.fail(kp, names.empty() ? "\"" + name + "\" takes no parameters"
+                                  : "unknown parameter \"" + it.key() + "\" of \"" + name + "\" (did you mean \"" +
+                                        closestName(it.key(), names) + "\"?)");
+      double x = rd.number(it.value(), kp);
+      if (x < a.info[k].lo || x > a.info[k].hi)
+        rd.fail(kp, std::to_string(x) + " " + a.info[k].unit + " is outside [" + std::to_string(a.info[k].lo) + ", " +
+                        std::to_string(a.info[k].hi) + "]");
+      a.params[k] = x;
+    }
+  }
+  return a;
+}
+
 void readPhysics(const Reader& rd, const json& j, Scene& sc, const std::string& tablePresetName) {
   rd.checkKeys(j, "physics", {"preset", "params", "effects"});
   std::string preset = j.contains("preset") ? rd.string(j["preset"], "physics.preset") : tablePresetName;
@@ -105,7 +165,11 @@ void readPhysics(const Reader& rd, const json& j, Scene& sc, const std::string& 
   if (j.contains("effects")) {
     const json& e = j["effects"];
     if (!e.is_array()) rd.fail("physics.effects", "expected an array");
-    if (!e.empty()) rd.fail("physics.effects[0]", "unknown effect (this build registers no extra effects)");
+    for (size_t i = 0; i < e.size(); ++i) sc.model.laws.push_back(readLaw(rd, e[i], "physics.effects[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < sc.model.laws.size(); ++i)
+      for (size_t k = 0; k < i; ++k)
+        if (sc.model.laws[i].law == sc.model.laws[k].law && sc.model.laws[i].law->kind != LawKind::Motion)
+          rd.fail("physics.effects[" + std::to_string(i) + "]", "\"" + std::string(sc.model.laws[i].law->name) + "\" is given twice");
   }
 }
 

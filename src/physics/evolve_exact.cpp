@@ -158,9 +158,14 @@ struct Evolver {
     BallState b = at(i, now);
     const Vec2 nrm = cushionNormal(c);
     const double vn = b.v.dot(nrm);
-    hanCushionImpact(model, b, nrm);
+    if (const ActiveLaw* law = model.activeImpact(LawKind::CushionImpact))
+      law->law->cushion(model.ball, model.params, law->params.data(), nrm, b);
+    else
+      hanCushionImpact(model, b, nrm);
+    // DESIGN §3: a centre still moving into the cushion keeps no normal speed
+    if (b.v.dot(nrm) > 0.0) b.v -= b.v.dot(nrm) * nrm;
     // a ball left on the nose line with its cloth slip pushing into the cushion would press
-    // into it without end: the rail takes the spin that drives it there (docs/conventions.md)
+    // into it without end: the rail takes the spin that drives it there (docs/physics.md)
     if (std::abs(b.v.dot(nrm)) < 1e-12 && slip(b, model.ball.R).dot(nrm) < 0.0) {
       const Vec3 tAxis = Vec3::UnitZ().cross(lift(nrm));
       b.w -= b.w.dot(tAxis) * tAxis;
@@ -186,12 +191,16 @@ struct Evolver {
     const bool iStrikes = bi.v.dot(nrm) >= -bj.v.dot(nrm);
     // a contact closing at under 1 mm/s is a push: the cloth would drive the balls together
     // again and again in ever shorter bounces (inelastic collapse); the ball whose slip drives
-    // it into the other is brought to rolling at once instead (docs/conventions.md)
+    // it into the other is brought to rolling at once instead (docs/physics.md)
     if ((bi.v - bj.v).dot(nrm) < 1e-3) {
       if (tracks[size_t(i)].a.dot(nrm) > 0.0) rollNow(bi);
       if (tracks[size_t(j)].a.dot(nrm) < 0.0) rollNow(bj);
     }
-    double approach = hanBallBallImpact(model.params.e_ball, bi.p, bi.v, bj.p, bj.v);
+    const double approach = (bi.v - bj.v).dot(nrm);
+    if (const ActiveLaw* law = model.activeImpact(LawKind::BallImpact))
+      law->law->ballBall(model.ball, model.params, law->params.data(), bi, bj);
+    else
+      hanBallBallImpact(model.params.e_ball, bi.p, bi.v, bj.p, bj.v);
     classify(model, bi);
     classify(model, bj);
     startSegment(i, bi);

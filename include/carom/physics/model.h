@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "carom/core/params.h"
+#include "carom/physics/law.h"
 #include "carom/table/table.h"
 
 namespace carom {
@@ -38,19 +39,30 @@ std::span<const ParamSpec> baselineParamSpecs();
 double* paramByName(PhysicsParams& p, std::string_view name);
 double paramByName(const PhysicsParams& p, std::string_view name);
 
-// An enabled law (motion effect, impact law or shot effect) and its parameter values, in the
-// order of the law's ParamSpec table.
-struct EnabledLaw {
-  std::string name;
-  std::vector<double> params;
-};
-
 struct Model {
   Table table;
   BallSpec ball;
   PhysicsParams params;
   std::string physicsPreset = "han2005";
-  std::vector<EnabledLaw> effects;  // laws beyond the baseline (DESIGN §5)
+  std::vector<ActiveLaw> laws;  // laws beyond the baseline, in scene order (DESIGN §5)
+
+  // the active law of a kind replacing a baseline rule (the last one given wins), or nullptr
+  const ActiveLaw* activeImpact(LawKind kind) const {
+    const ActiveLaw* out = nullptr;
+    for (const ActiveLaw& l : laws)
+      if (l.law->kind == kind) out = &l;
+    return out;
+  }
+  bool hasMotionEffects() const {
+    for (const ActiveLaw& l : laws)
+      if (l.law->kind == LawKind::Motion) return true;
+    return false;
+  }
+  const ActiveLaw* find(const std::string& name) const {
+    for (const ActiveLaw& l : laws)
+      if (l.label == name) return &l;
+    return nullptr;
+  }
 
   // derived constants of the baseline motion (Han Eq. 6-8)
   double slideDecel() const { return params.mu_cloth * params.g; }            // |dv/dt| sliding

@@ -1,0 +1,91 @@
+// The seam for new physics (DESIGN §5, STYLE §3): a law is a plain struct — name, parameter
+// table, function pointers — defined in one .cpp under src/physics/laws/ and listed once in
+// src/physics/laws/law_list.inc. A scene turns a law on by name; fitting sees its parameters.
+#pragma once
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "carom/core/params.h"
+#include "carom/core/vec.h"
+#include "carom/physics/state.h"
+
+namespace carom {
+
+struct BallSpec;
+struct PhysicsParams;
+struct Model;
+struct Strike;
+
+enum class LawKind {
+  Motion,         // force and torque at the ball centre, added to the cloth's
+  CushionImpact,  // replaces the ball-cushion impact rule (Han Eq. 12-27 by default)
+  BallImpact,     // replaces the ball-ball impact rule (Han Eq. 9-11 by default)
+  Shot,           // changes how the cue strike becomes v and w
+};
+const char* lawKindName(LawKind k);  // "motion", "cushion_impact", "ball_impact", "shot"
+
+// Force F (N) and torque T (N m) at the ball centre, table frame.
+struct Wrench {
+  Vec3 F = Vec3::Zero();
+  Vec3 T = Vec3::Zero();
+};
+
+// What a motion effect sees of one ball.
+struct BallView {
+  const BallState& s;
+  double m;  // mass, kg
+  double R;  // radius, m
+  double g;  // gravity, m/s^2
+  double t;  // time, s
+};
+
+struct Law {
+  const char* name;
+  const char* summary;
+  LawKind kind;
+  std::span<const ParamSpec> params;
+  const char* source = "";  // where the formula comes from
+  // Motion: the wrench on one ball. `data` is the law's per-scene data (formula effects).
+  Wrench (*motion)(const BallView& ball, const double* p, const void* data) = nullptr;
+  // CushionImpact: replace v, w of `b` hitting the cushion whose outward normal is n.
+  void (*cushion)(const BallSpec& ball, const PhysicsParams& base, const double* p, const Vec2& n,
+                  BallState& b) = nullptr;
+  // BallImpact: replace v, w of both balls at contact (b1 at p1 touching b2 at p2).
+  void (*ballBall)(const BallSpec& ball, const PhysicsParams& base, const double* p, BallState& b1,
+                   BallState& b2) = nullptr;
+  // Shot: adjust the just-struck ball (squirt, swerve) given the strike.
+  void (*shot)(const Model& model, const Strike& strike, const double* p, BallState& b) = nullptr;
+  bool dissipative = true;  // Motion: never adds kinetic energy (checked over the registry)
+};
+
+// A parameter of an enabled law: its name, unit and bounds (from the law's ParamSpec table, or
+// from the scene for a formula effect).
+struct ParamInfo {
+  std::string name;
+  std::string unit;
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+// An enabled law with its parameter values (in the order of `info`).
+struct ActiveLaw {
+  const Law* law = nullptr;
+  std::vector<double> params;
+  std::vector<ParamInfo> info;
+  std::shared_ptr<const void> data;  // per-scene data (a compiled formula), may be empty
+  std::string label;                  // name as written in the scene
+};
+
+// The registry, in list order (fixed, so output is reproducible).
+std::span<const Law* const> registeredLaws();
+// The law called `name`, or nullptr.
+const Law* findLaw(const std::string& name);
+// Names of every registered law (for "did you mean" and listings).
+std::vector<std::string> lawNames();
+
+// An ActiveLaw with default parameters. Throws InputError for an unknown name.
+ActiveLaw activate(const std::string& name, const std::string& where = "");
+
+}  // namespace carom

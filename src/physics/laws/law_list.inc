@@ -1,0 +1,9 @@
+// Every registered law, in a fixed order. Adding a law: one .cpp in this folder defining
+// `extern const Law <id>` inside namespace carom::laws, plus one line here.
+CAROM_LAW(table_slope)
+CAROM_LAW(air_drag)
+CAROM_LAW(rolling_resistance_speed)
+CAROM_LAW(spin_decay_linear)
+CAROM_LAW(rail_constant)
+CAROM_LAW(cue_squirt)
+CAROM_LAW(formula)
