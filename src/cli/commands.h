@@ -16,5 +16,6 @@ struct Command {
 };
 
 std::function<int()> setupSimulate(CLI::App& sub);
+std::function<int()> setupStress(CLI::App& sub);
 
 }  // namespace carom::cli

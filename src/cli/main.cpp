@@ -8,6 +8,7 @@ namespace carom::cli {
 namespace {
 const Command kCommands[] = {
     {"simulate", "simulate a scene and write its trajectory and events as CSV", setupSimulate},
+    {"stress", "run random and adversarial shots and count broken invariants", setupStress},
 };
 }  // namespace
 }  // namespace carom::cli

@@ -46,6 +46,8 @@ struct StressOutcome {
   bool nonFinite = false;      // a NaN or infinity in any state
   Warnings warnings;           // the evolver's counters
   bool ended = true;           // every ball at rest, no cap hit
+  bool rejected = false;       // simulate() threw (a bug: every case is a valid placement)
+  std::string error;           // its message
   int events = 0;
 
   bool overlap() const { return maxOverlap > kStressOverlap; }
@@ -53,7 +55,7 @@ struct StressOutcome {
   bool energyGained(double e0) const { return maxEnergyGain > kStressEnergy * std::max(1.0, e0); }
   bool clean(double e0) const {
     return !overlap() && !offTable() && !energyGained(e0) && !nonFinite && ended &&
-           warnings.total() == 0;
+           warnings.total() == 0 && !rejected;
   }
 };
 
@@ -67,11 +69,14 @@ struct StressCounts {
   long notEnded = 0;     // event cap or time cap hit
   long nonFinite = 0;    // NaN or infinity
   long warnings = 0;     // any State::warnings counter non-zero
+  long rejected = 0;     // simulate() threw
   double worstOverlap = 0.0, worstOffTable = 0.0, worstEnergyGain = 0.0;
 
   void add(const StressCase& c, const StressOutcome& o);
   void add(const StressCounts& other);
-  long failures() const { return overlaps + offTable + energyGain + notEnded + nonFinite + warnings; }
+  long failures() const {
+    return overlaps + offTable + energyGain + notEnded + nonFinite + warnings + rejected;
+  }
 };
 
 struct StressFamilyCounts {
