@@ -24,7 +24,9 @@ add_library(carom_warnings INTERFACE)
 target_compile_options(carom_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wimplicit-fallthrough -ffp-contract=off)
 if(CAROM_WERROR)
-  target_compile_options(carom_warnings INTERFACE -Werror)
+  # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string
+  target_compile_options(carom_warnings INTERFACE -Werror
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 endif()
 if(CAROM_SANITIZE)
   target_compile_options(carom_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer

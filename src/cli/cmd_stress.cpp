@@ -45,15 +45,15 @@ int runStressCmd(const StressCliOptions& o) {
   for (size_t k = 0; k < rep.failures.size(); ++k) {
     const StressCase& c = rep.failures[k];
     const StressOutcome& r = rep.failureOutcomes[k];
-    std::printf("FAIL %s #%d: %s: overlap %.3g m, off %.3g m, gain %.3g J, %s%s, warnings %d/%d/%d/%d%s%s\n",
-                c.family.c_str(), c.index, c.label.c_str(), r.maxOverlap, r.maxOffTable,
+    std::printf("FAIL %s %d/%d: %s: overlap %.3g m, off %.3g m, gain %.3g J, %s%s, warnings %d/%d/%d/%d%s%s\n",
+                c.family.c_str(), c.copy, c.index, c.label.c_str(), r.maxOverlap, r.maxOffTable,
                 r.maxEnergyGain, r.ended ? "ended" : "did not end", r.nonFinite ? ", NaN" : "",
                 r.warnings.eventCap, r.warnings.timeCap, r.warnings.nonFinite, r.warnings.overlapFixed,
                 r.rejected ? ", rejected: " : "", r.error.c_str());
     if (!o.saveFailures.empty()) {
       std::filesystem::create_directories(o.saveFailures);
       const std::string path =
-          o.saveFailures + "/" + c.family + "_" + std::to_string(c.index) + ".json";
+          o.saveFailures + "/" + c.family + "_" + std::to_string(c.copy) + "_" + std::to_string(c.index) + ".json";
       writeFileAtomic(path, [&](std::ostream& s) { s << stressCaseJson(c); });
     }
   }

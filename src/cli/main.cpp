@@ -8,7 +8,14 @@ namespace carom::cli {
 namespace {
 const Command kCommands[] = {
     {"simulate", "simulate a scene and write its trajectory and events as CSV", setupSimulate},
+    {"compare", "compare a scene with measured tracks and write a report", setupCompare},
+    {"law", "apply an impact law to pre-impact states, or tabulate and plot it", setupLaw},
     {"stress", "run random and adversarial shots and count broken invariants", setupStress},
+#ifdef CAROM_HAVE_RENDER
+    {"render", "render a shot as PNG frames (and camera.json) for video", setupRender},
+    {"diagram", "draw the whole shot in one image: paths, contacts, rest positions", setupDiagram},
+    {"sheet", "draw a contact sheet: a grid of frames with time stamps", setupSheet},
+#endif
 };
 }  // namespace
 }  // namespace carom::cli

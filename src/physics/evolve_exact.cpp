@@ -22,9 +22,9 @@
 
 #include "carom/core/error.h"
 #include "carom/physics/evolve.h"
-#include "carom/physics/impact.h"
 #include "carom/physics/motion.h"
 #include "carom/physics/roots.h"
+#include "physics/contact.h"
 
 namespace carom {
 namespace {
@@ -156,57 +156,18 @@ struct Evolver {
   void resolveCushion(int i) {
     const Cushion c = tracks[i].cushion;
     BallState b = at(i, now);
-    const Vec2 nrm = cushionNormal(c);
-    const double vn = b.v.dot(nrm);
-    if (const ActiveLaw* law = model.activeImpact(LawKind::CushionImpact))
-      law->law->cushion(model.ball, model.params, law->params.data(), nrm, b);
-    else
-      hanCushionImpact(model, b, nrm);
-    // DESIGN §3: a centre still moving into the cushion keeps no normal speed
-    if (b.v.dot(nrm) > 0.0) b.v -= b.v.dot(nrm) * nrm;
-    // a ball left on the nose line with its cloth slip pushing into the cushion would press
-    // into it without end: the rail takes the spin that drives it there (docs/physics.md)
-    if (std::abs(b.v.dot(nrm)) < 1e-12 && slip(b, model.ball.R).dot(nrm) < 0.0) {
-      const Vec3 tAxis = Vec3::UnitZ().cross(lift(nrm));
-      b.w -= b.w.dot(tAxis) * tAxis;
-    }
-    classify(model, b);
+    const double vn = resolveCushionContact(model, b, c);
     startSegment(i, b);
     log(EventType::BallCushion, i, -1, b.p, vn, c);
   }
 
-  // apply the whole remaining cloth impulse of a sliding ball at once: v -> v - (2/7) u
-  void rollNow(BallState& b) const {
-    if (b.phase != Phase::Sliding) return;
-    b.v -= 2.0 / 7.0 * slip(b, model.ball.R);
-    b.w.x() = -b.v.y() / model.ball.R;
-    b.w.y() = b.v.x() / model.ball.R;
-    classify(model, b);
-  }
-
   void resolvePair(int i, int j) {
     BallState bi = at(i, now), bj = at(j, now);
-    const Vec2 nrm = (bj.p - bi.p).normalized();
-    // striker: the larger approach speed along the line of centres
-    const bool iStrikes = bi.v.dot(nrm) >= -bj.v.dot(nrm);
-    // a contact closing at under 1 mm/s is a push: the cloth would drive the balls together
-    // again and again in ever shorter bounces (inelastic collapse); the ball whose slip drives
-    // it into the other is brought to rolling at once instead (docs/physics.md)
-    if ((bi.v - bj.v).dot(nrm) < 1e-3) {
-      if (tracks[size_t(i)].a.dot(nrm) > 0.0) rollNow(bi);
-      if (tracks[size_t(j)].a.dot(nrm) < 0.0) rollNow(bj);
-    }
-    const double approach = (bi.v - bj.v).dot(nrm);
-    if (const ActiveLaw* law = model.activeImpact(LawKind::BallImpact))
-      law->law->ballBall(model.ball, model.params, law->params.data(), bi, bj);
-    else
-      hanBallBallImpact(model.params.e_ball, bi.p, bi.v, bj.p, bj.v);
-    classify(model, bi);
-    classify(model, bj);
+    BallContactOutcome o = resolveBallContact(model, bi, bj, tracks[size_t(i)].a, tracks[size_t(j)].a);
     startSegment(i, bi);
     startSegment(j, bj);
-    if (iStrikes) log(EventType::BallBall, i, j, bi.p, approach);
-    else log(EventType::BallBall, j, i, bj.p, approach);
+    if (o.firstStrikes) log(EventType::BallBall, i, j, bi.p, o.approach);
+    else log(EventType::BallBall, j, i, bj.p, o.approach);
   }
 
   bool allAtRest() const {
@@ -294,14 +255,49 @@ Shot evolveExact(const Model& model, const State& initial, const EvolveOptions& 
 }
 
 Shot simulate(const Model& model, const State& initial, const EvolveOptions& opt) {
+  if (model.hasMotionEffects()) return evolveGeneral(model, initial, opt);
   return evolveExact(model, initial, opt);
 }
 
+namespace {
+// cubic Hermite between two knots
+BallState hermite(const Knot& k0, const Knot& k1, double t) {
+  const double h = k1.t - k0.t;
+  if (!(h > 0.0)) return k1.s;
+  const double s = (t - k0.t) / h, s2 = s * s, s3 = s2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+  BallState b = k0.s;
+  b.p = h00 * k0.s.p + h10 * h * k0.s.v + h01 * k1.s.p + h11 * h * k1.s.v;
+  b.v = h00 * k0.s.v + h10 * h * k0.a + h01 * k1.s.v + h11 * h * k1.a;
+  b.w = h00 * k0.s.w + h10 * h * k0.alpha + h01 * k1.s.w + h11 * h * k1.alpha;
+  return b;
+}
+
+BallState fromKnots(const std::vector<Knot>& ks, double t, bool before) {
+  auto it = before ? std::lower_bound(ks.begin(), ks.end(), t, [](const Knot& k, double x) { return k.t < x; })
+                   : std::upper_bound(ks.begin(), ks.end(), t, [](double x, const Knot& k) { return x < k.t; });
+  if (it == ks.begin()) return ks.front().s;
+  if (it == ks.end()) return ks.back().s;
+  return hermite(*(it - 1), *it, t);
+}
+}  // namespace
+
 BallState Shot::stateAt(const Model& model, int i, double t) const {
+  if (!knots.empty()) return fromKnots(knots[size_t(i)], t, false);
   const auto& path = paths[size_t(i)];
   CAROM_DEMAND(!path.empty());
   auto it = std::upper_bound(path.begin(), path.end(), t,
                              [](double x, const Segment& s) { return x < s.t0; });
+  if (it != path.begin()) --it;
+  return advance(model, it->s, std::max(0.0, t - it->t0));
+}
+
+BallState Shot::stateBefore(const Model& model, int i, double t) const {
+  if (!knots.empty()) return fromKnots(knots[size_t(i)], t, true);
+  const auto& path = paths[size_t(i)];
+  CAROM_DEMAND(!path.empty());
+  auto it = std::lower_bound(path.begin(), path.end(), t,
+                             [](const Segment& s, double x) { return s.t0 < x; });
   if (it != path.begin()) --it;
   return advance(model, it->s, std::max(0.0, t - it->t0));
 }

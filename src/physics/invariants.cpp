@@ -13,14 +13,7 @@ struct Sampler {
   InvariantReport& rep;
   double lastEnergy = INFINITY;
 
-  // state of ball i at t using the segment that is valid just before t (left limit)
-  BallState before(int i, double t) const {
-    const auto& path = shot.paths[size_t(i)];
-    auto it = std::lower_bound(path.begin(), path.end(), t,
-                               [](const Segment& s, double x) { return s.t0 < x; });
-    if (it != path.begin()) --it;
-    return advance(model, it->s, std::max(0.0, t - it->t0));
-  }
+  BallState before(int i, double t) const { return shot.stateBefore(model, i, t); }
 
   void check(const std::vector<BallState>& balls) {
     const double R = model.ball.R, L = model.table.length, W = model.table.width;
@@ -46,7 +39,7 @@ InvariantReport checkInvariants(const Model& model, const Shot& shot, double dt)
   if (shot.paths.empty()) return rep;
   Sampler s{model, shot, rep};
   const int n = int(shot.paths.size());
-  const double t0 = shot.paths.front().front().t0;
+  const double t0 = shot.startTime();
   // all times to look at: regular samples, and every event's left and right limits
   std::vector<std::pair<double, bool>> times;  // (t, left limit?)
   for (double t = t0; t < shot.restTime; t += dt) times.push_back({t, false});

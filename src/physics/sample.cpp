@@ -16,7 +16,7 @@ Quat rotate(const Quat& q, const Vec3& w, double dt) {
 std::vector<Frame> sampleFrames(const Model& model, const Shot& shot, double fps, double until) {
   std::vector<Frame> frames;
   if (!(fps > 0.0) || shot.paths.empty()) return frames;
-  const double t0 = shot.paths.front().front().t0;
+  const double t0 = shot.startTime();
   const double tEnd = until >= 0.0 ? t0 + until : shot.restTime;
   const long count = long(std::ceil((tEnd - t0) * fps - 1e-9)) + 1;
   frames.reserve(size_t(std::max(count, 1L)));

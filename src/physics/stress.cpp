@@ -78,11 +78,13 @@ Vec2 dir(double deg) { return {std::cos(deg * kPi / 180.0), std::sin(deg * kPi /
 struct Family {
   std::string name;
   std::vector<StressCase>& out;
+  int copy = 0;
   int next = 0;
 
   void add(const Model& m, std::vector<BallState> balls, const std::string& label, int strike = 0) {
     StressCase c;
     c.family = name;
+    c.copy = copy;
     c.index = next++;
     c.label = label;
     c.model = m;
@@ -592,7 +594,7 @@ std::vector<StressCase> adversarialStressCases(uint64_t seed, int copy) {
   std::vector<StressCase> out;
   for (size_t k = 0; k < std::size(kFamilies); ++k) {
     Rng rng(mix(seed ^ mix(0xadd0 + 131 * uint64_t(copy) + k)));
-    Family fam{kFamilies[k].name, out};
+    Family fam{kFamilies[k].name, out, copy};
     kFamilies[k].make(fam, rng, copy > 0);
   }
   return out;
@@ -772,8 +774,8 @@ StressReport runStress(const StressOptions& opt) {
 }
 
 std::string stressCaseJson(const StressCase& c) {
-  std::string s = "{\n  \"description\": \"stress case " + c.family + " #" + std::to_string(c.index) +
-                  ": " + c.label + "\",\n";
+  std::string s = "{\n  \"description\": \"stress case " + c.family + " " + std::to_string(c.copy) +
+                  "/" + std::to_string(c.index) + ": " + c.label + "\",\n";
   s += "  \"table\": {\"preset\": \"" + c.model.table.preset + "\"},\n";
   s += "  \"physics\": {\"preset\": \"" + c.model.physicsPreset + "\"},\n  \"balls\": [\n";
   char buf[512];

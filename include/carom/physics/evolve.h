@@ -22,22 +22,45 @@ struct EvolveOptions {
   int strikeBall = -1;         // ball to log a `strike` event for at the start, or -1
 };
 
+// A knot of the general evolver's dense output: state and its time derivative at t.
+struct Knot {
+  double t = 0.0;
+  BallState s;
+  Vec2 a = Vec2::Zero();      // dv/dt, m/s^2
+  Vec3 alpha = Vec3::Zero();  // dw/dt, rad/s^2
+};
+
 // A simulated shot: every event, every ball's path as segments, and the final state.
 struct Shot {
   std::vector<std::string> ids;
   std::vector<Event> events;                 // in time order, starting with the strike
-  std::vector<std::vector<Segment>> paths;   // per ball, in time order
+  std::vector<std::vector<Segment>> paths;   // per ball, in time order (phase pieces)
+  std::vector<std::vector<Knot>> knots;      // general evolver only: per ball, dense output
   State final;                               // state at rest (or at the cap)
   double restTime = 0.0;                     // time the last ball came to rest, s
 
-  // Exact state of ball i at time t, from its segments (orientation not integrated).
+  double startTime() const { return paths.empty() || paths[0].empty() ? 0.0 : paths[0].front().t0; }
+  // State of ball i at time t (after any event at t); exact for the exact evolver, cubic
+  // Hermite between steps for the general one. Orientation is not integrated.
   BallState stateAt(const Model& model, int i, double t) const;
+  // The same just before t (before any event at t).
+  BallState stateBefore(const Model& model, int i, double t) const;
 };
 
 // Runs the shot from `initial` (time initial.t; the caller applies any cue strike first) until
 // every ball rests or a cap is hit. Throws InputError when the initial state is invalid
 // (a ball off the table or overlapping another).
 Shot evolveExact(const Model& model, const State& initial, const EvolveOptions& opt = {});
+
+// The general evolver (DESIGN §4): adaptive Dormand-Prince 5(4) integration of the equations
+// of DESIGN §2 with every active motion effect, events located on the dense output by
+// bisection, the same impact laws and conventions as the exact evolver.
+struct GeneralOptions {
+  double tol = 1e-10;   // local error tolerance (absolute, m, m/s, rad/s)
+  double maxStep = 0.05;  // s
+};
+Shot evolveGeneral(const Model& model, const State& initial, const EvolveOptions& opt = {},
+                   const GeneralOptions& gopt = {});
 
 // Runs the shot with the evolver the model needs: the exact one when every active law has a
 // closed form (the baseline), the general one otherwise. Use this unless you need a specific one.

@@ -26,7 +26,8 @@ namespace carom {
 // One shot of the suite: a model and the state right after the strike.
 struct StressCase {
   std::string family;  // "random" or an adversarial family name
-  int index = 0;       // position in its family (with the seed, this reproduces the case)
+  int copy = 0;        // adversarial copy (0 = exact values, > 0 jittered)
+  int index = 0;       // position in its family and copy (with the seed: reproduces the case)
   std::string label;   // what the case tries, e.g. "corner top-right, 3.2 m/s"
   Model model;
   State initial;       // t = 0, after the strike

@@ -1,0 +1,54 @@
+// Initial-state estimation: the cue strike that best explains the measured tracks.
+//
+// The speed, direction and spin of the struck ball right after the strike are not measured;
+// they are fitted as a Strike (speed, aim, side and height tip offsets, optionally elevation)
+// together with the clock offset, so that the comparison afterwards is about the physics, not
+// the cue. The objective is the sum of squared centre errors of every ball at the measured times
+// (Shot::stateAt via positionResiduals, no frame sampling).
+//  1. a first guess from the data: strike time, direction and speed of the first moving samples
+//     (align.h);
+//  2. multi-start Nelder-Mead over a short window (up to the cue ball's 2nd detected event, at
+//     least 0.4 s), simulating only that long: the first segment and the first events fix the
+//     strike without being swamped by what the physics does later;
+//  3. Nelder-Mead over the whole measurement from the best few, then a Levenberg-Marquardt
+//     refinement.
+// The side spin sign is free (DESIGN: the y axis of a recording may be mirrored).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "carom/measure/track.h"
+#include "carom/physics/model.h"
+#include "carom/physics/state.h"
+#include "carom/shot/cue.h"
+
+namespace carom {
+
+struct InitialFitOptions {
+  int ball = -1;              // struck ball (scene index), -1: the first ball that moves in the data
+  bool fitTimeOffset = true;  // fit the clock offset as well (else keep the estimate)
+  bool fitElevation = false;  // free the cue elevation (masse, swerve)
+  double maxOffset = 0.8;     // largest |side|, |height| tip offset, ball radii (radius <= this)
+  double maxSpeed = 10.0;     // m/s
+  double fullWindow = -1.0;   // seconds of data after the strike in the final fit (-1: all)
+  int maxEvals = 3000;        // simulations over all stages
+};
+
+struct InitialFit {
+  bool ok = false;            // false when no ball moves in the data
+  int ball = -1;
+  Strike strike;              // the fitted strike (speed set)
+  double timeOffset = 0.0;    // measurement time of the strike, s
+  State state;                // the state right after the strike, t = 0
+  double rmseGuess = 0.0;     // RMSE of the first guess, m
+  double rmse = 0.0;          // RMSE of the fit over the fitted window, m
+  int evals = 0;              // simulations run
+  double seconds = 0.0;       // wall time of the fit, s
+  std::string message;        // why ok is false
+};
+
+// `before` = the scene's state before any strike (balls at rest where the data starts).
+InitialFit fitInitialState(const Model& model, const State& before, const Measurement& m,
+                           const InitialFitOptions& opt = {});
+
+}  // namespace carom

@@ -1,0 +1,24 @@
+// The noise floor of a measurement, estimated from the data alone.
+//
+// Between events a ball's centre moves with constant acceleration (Han Eq. 6-8), so a quadratic
+// in t through five consecutive samples fits the true path exactly and its residual at the
+// centre sample is pure measurement noise: Var(r) = sigma^2 (1 - h), h the hat value of that
+// sample. Windows that straddle an impact have large residuals; the median (read through the
+// median of chi^2(1), 0.455) ignores them as long as fewer than half the windows do. Windows
+// longer than maxWindow seconds (sparse or dropped samples) are skipped.
+#pragma once
+#include "carom/measure/track.h"
+
+namespace carom {
+
+struct NoiseEstimate {
+  double sigma = 0.0;  // per-axis standard deviation of the position noise, m
+  double rms = 0.0;    // RMS of the 2-D position error that noise alone gives: sqrt(2) sigma, m
+  int windows = 0;     // residuals it rests on (0: not enough data, sigma = 0)
+};
+
+NoiseEstimate estimateNoise(const Track& track, double maxWindow = 0.25);
+// pooled over every track
+NoiseEstimate estimateNoise(const Measurement& m, double maxWindow = 0.25);
+
+}  // namespace carom

@@ -1,0 +1,77 @@
+// Measured ball tracks: what a tracker saw, in the table frame (DESIGN §6).
+//
+// A Measurement holds one Track per ball: time-sorted samples (t, x, y) plus the times at which
+// the tracker reported a gap (an empty or NaN cell, a sample dropped as off the table). Readers
+// of every supported format (formats.h) build it through buildMeasurement(), which sorts the
+// rows, rejects contradictory duplicates and writes a note for everything it had to repair, so
+// a comparison report can say what was done to the data.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "carom/core/vec.h"
+#include "carom/physics/model.h"
+
+namespace carom {
+
+// One measured position of a ball centre.
+struct TrackSample {
+  double t = 0.0;          // s, in the measurement's own clock
+  Vec2 p = Vec2::Zero();   // ball centre in the table frame, m
+};
+
+// All samples of one ball, sorted by time, no two at the same time.
+struct Track {
+  std::string ball;                  // ball id (matches a scene ball after checkAgainstScene)
+  std::vector<TrackSample> samples;  // time-sorted
+  std::vector<double> gapTimes;      // times of rows that had no usable position, s
+
+  bool empty() const { return samples.empty(); }
+  double t0() const { return samples.front().t; }
+  double t1() const { return samples.back().t; }
+  // linear interpolation of the measured centre at t (clamped to the first/last sample)
+  Vec2 positionAt(double t) const;
+};
+
+struct Measurement {
+  std::string source;               // file name (or "<string>") for messages
+  std::string format;               // reader that produced it: "carom", "pixel", "tracker", ...
+  std::vector<Track> tracks;        // one per ball, in order of first appearance
+  std::vector<std::string> notes;   // repairs and assumptions, one sentence each
+
+  const Track* find(const std::string& ball) const;  // nullptr when absent
+  Track* find(const std::string& ball);
+  double t0() const;  // earliest sample over all tracks, s (0 when empty)
+  double t1() const;  // latest sample, s
+  size_t sampleCount() const;
+};
+
+// One row as a reader found it; x or y NaN marks a gap. `line` is the 1-based line (or record
+// number) in the source, for messages.
+struct RawSample {
+  double t = 0.0;
+  std::string ball;
+  double x = 0.0, y = 0.0;
+  int line = 0;
+};
+
+// Sorts rows per ball by time, turns NaN positions into gaps, drops exact duplicates (noted)
+// and throws InputError for two different positions of one ball at the same time, or a
+// non-finite time.
+Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& source,
+                             const std::string& format);
+
+// Checks a measurement against the balls of a scene: every track must name a known ball
+// (InputError listing the known ids otherwise). Samples whose centre lies more than `tolerance`
+// (m) outside the playing surface become gaps (noted); a track with more than half its samples
+// outside is an InputError (wrong units, wrong table or a mirrored axis).
+void checkAgainstScene(Measurement& m, const Model& model, const std::vector<std::string>& ids,
+                       double tolerance = 0.02);
+
+// Renames tracks: `map` from the name in the file to the scene's ball id.
+void renameBalls(Measurement& m, const std::map<std::string, std::string>& map);
+// Mirrors y -> W - y (for trackers whose y axis points the other way).
+void mirrorY(Measurement& m, double W);
+
+}  // namespace carom

@@ -1,0 +1,181 @@
+// carom compare SCENE.json MEASURED --report DIR [--fit-initial] [--format F] [--corners ...]
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "carom/core/error.h"
+#include "carom/diagnose/align.h"
+#include "carom/diagnose/compare.h"
+#include "carom/diagnose/fit_initial.h"
+#include "carom/diagnose/noise.h"
+#include "carom/diagnose/report.h"
+#include "carom/io/scene_json.h"
+#include "carom/measure/formats.h"
+#include "cli/commands.h"
+
+namespace carom::cli {
+namespace {
+struct CompareCliOptions {
+  std::string scene;
+  std::string measured;
+  std::string report;
+  std::string format = "auto";
+  std::string corners;
+  std::string rename;
+  std::string shotId;
+  std::string ball;
+  bool fitInitial = false;
+  bool fitElevation = false;
+  bool mirror = false;
+  double timeOffset = NAN;
+};
+
+std::array<Vec2, 4> parseCorners(const std::string& s) {
+  std::string t = s;
+  for (char& c : t) if (c == ',' || c == ';') c = ' ';
+  std::istringstream in(t);
+  std::array<Vec2, 4> c;
+  for (auto& p : c)
+    if (!(in >> p.x() >> p.y())) throw InputError("--corners", "expected 8 numbers u0,v0,u1,v1,u2,v2,u3,v3 (pixels of the "
+                                                               "lower-left, lower-right, upper-right, upper-left nose corners)");
+  std::string extra;
+  if (in >> extra) throw InputError("--corners", "expected exactly 8 numbers");
+  return c;
+}
+
+std::map<std::string, std::string> parseRename(const std::string& s) {
+  std::map<std::string, std::string> m;
+  std::istringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+      throw InputError("--rename", "expected NAME=BALL pairs separated by commas (got \"" + item + "\")");
+    m[item.substr(0, eq)] = item.substr(eq + 1);
+  }
+  return m;
+}
+
+int runCompare(const CompareCliOptions& o) {
+  Scene sc = loadScene(o.scene);
+  ReadOptions ro;
+  ro.format = measureFormatFromName(o.format);
+  if (!o.corners.empty()) ro.cornersPx = parseCorners(o.corners);
+  ro.tableLength = sc.model.table.length;
+  ro.tableWidth = sc.model.table.width;
+  ro.shotId = o.shotId;
+  Measurement m = readMeasurement(o.measured, ro);
+  if (!o.rename.empty()) renameBalls(m, parseRename(o.rename));
+  if (o.mirror) mirrorY(m, sc.model.table.width);
+  checkAgainstScene(m, sc.model, sc.initial.ids);
+  if (m.sampleCount() == 0) throw InputError(o.measured, "no usable samples");
+  int ball = -1;
+  if (!o.ball.empty()) {
+    ball = sc.initial.indexOf(o.ball);
+    if (ball < 0) throw InputError("--ball", "no ball \"" + o.ball + "\" in the scene");
+  }
+
+  const NoiseEstimate noise = estimateNoise(m);
+  const StrikeEstimate strike = estimateStrike(m, sc.initial.ids, noise.sigma);
+  std::optional<double> rmseBefore;
+  std::optional<InitialFit> fit;
+  State initial;
+  double offset = 0.0;
+  int struck = sc.strike ? sc.strike->ball : -1;
+
+  // the scene's own initial state, aligned in time
+  auto sceneRun = [&](double& off) {
+    State s = sc.struck();
+    EvolveOptions eo;
+    eo.strikeBall = struck;
+    Shot shot = simulate(sc.model, s, eo);
+    off = std::isfinite(o.timeOffset) ? o.timeOffset : (strike.found ? strike.t : m.t0());
+    const int moving = struck >= 0 ? struck : (strike.found ? strike.ball : -1);
+    bool anyMotion = false;
+    for (const BallState& b : s.balls) anyMotion = anyMotion || b.v.norm() > 0.0;
+    if (!std::isfinite(o.timeOffset) && anyMotion && moving >= 0) off = alignTime(sc.model, shot, m, moving, off);
+    return std::make_pair(s, shot);
+  };
+  if (o.fitInitial) {
+    double off0;
+    auto [s0, shot0] = sceneRun(off0);
+    CompareOptions co0;
+    co0.timeOffset = off0;
+    rmseBefore = compareShot(sc.model, shot0, m, co0).rmse;
+    InitialFitOptions fo;
+    fo.ball = ball;
+    fo.fitElevation = o.fitElevation;
+    fo.fitTimeOffset = !std::isfinite(o.timeOffset);
+    fit = fitInitialState(sc.model, sc.initial, m, fo);
+    if (fit->ok) {
+      initial = fit->state;
+      offset = std::isfinite(o.timeOffset) ? o.timeOffset : fit->timeOffset;
+      struck = fit->ball;
+    } else {
+      initial = s0;
+      offset = off0;
+    }
+  } else {
+    auto run = sceneRun(offset);
+    initial = run.first;
+  }
+  EvolveOptions eo;
+  eo.strikeBall = struck;
+  const Shot shot = simulate(sc.model, initial, eo);
+  CompareOptions co;
+  co.timeOffset = offset;
+  co.cueBall = ball >= 0 ? ball : struck;
+  const Comparison c = compareShot(sc.model, shot, m, co);
+
+  ReportInput in;
+  in.sceneFile = o.scene;
+  in.measuredFile = o.measured;
+  in.model = &sc.model;
+  in.shot = &shot;
+  in.measurement = &m;
+  in.comparison = &c;
+  in.initial = &initial;
+  in.fit = fit;
+  in.rmseBeforeFit = rmseBefore;
+  writeReport(o.report, in);
+
+  std::printf("measured:  %s (%s, %zu samples, %zu balls)\n", o.measured.c_str(), m.format.c_str(), m.sampleCount(),
+              m.tracks.size());
+  if (fit && fit->ok)
+    std::printf("fit:       %s speed %.3f m/s, aim %.2f deg, side %.3f R, height %.3f R, strike at %.3f s "
+                "(%d simulations, %.3f s)\n",
+                sc.initial.ids[size_t(fit->ball)].c_str(), *fit->strike.speed, fit->strike.aimDeg, fit->strike.side,
+                fit->strike.height, fit->timeOffset, fit->evals, fit->seconds);
+  else if (fit)
+    std::printf("fit:       %s\n", fit->message.c_str());
+  std::printf("rmse:      %.1f mm (noise floor %.2f mm)\n", c.rmse * 1e3, c.noiseFloor * 1e3);
+  for (const BallErrors& b : c.balls) std::printf("           %-8s %.1f mm (max %.1f mm)\n", b.ball.c_str(), b.rmse * 1e3, b.max * 1e3);
+  std::printf("diverges:  %s\n", c.firstDivergence ? c.firstDivergence->sentence.c_str() : "no (within the noise floor)");
+  std::printf("report:    %s/report.md\n", o.report.c_str());
+  for (const auto& n : m.notes) std::fprintf(stderr, "carom: note: %s\n", n.c_str());
+  return 0;
+}
+}  // namespace
+
+std::function<int()> setupCompare(CLI::App& sub) {
+  auto o = std::make_shared<CompareCliOptions>();
+  sub.add_option("scene", o->scene, "scene file (JSON): table, balls, physics, optional strike")->required();
+  sub.add_option("measured", o->measured, "measured tracks (docs/measurements.md)")->required();
+  sub.add_option("--report", o->report, "folder for report.md, report.json, paths.svg, error.svg")->required();
+  sub.add_flag("--fit-initial", o->fitInitial, "estimate the struck ball's speed, direction, spin and the strike time "
+                                               "from the data");
+  sub.add_flag("--fit-elevation", o->fitElevation, "with --fit-initial: free the cue elevation too");
+  sub.add_option("--format", o->format, "auto, carom, pixel, tracker, kinovea, mywebsport (default auto)");
+  sub.add_option("--corners", o->corners, "pixel tracks: u0,v0,u1,v1,u2,v2,u3,v3 of the lower-left, lower-right, "
+                                          "upper-right, upper-left cushion-nose corners");
+  sub.add_option("--rename", o->rename, "NAME=BALL,... maps track names in the file to scene ball ids");
+  sub.add_flag("--mirror-y", o->mirror, "mirror the measurement: y -> W - y");
+  sub.add_option("--shot", o->shotId, "mywebsport: PathTrackingId of the shot in a match file");
+  sub.add_option("--ball", o->ball, "the struck ball (default: the scene's, else the first ball that moves)");
+  sub.add_option("--time-offset", o->timeOffset, "measurement time of the strike, s (default: estimated)");
+  sub.footer("Exit code 0 whenever the comparison ran, however large the error; 1 on bad input.\n"
+             "Every output file is written under a temporary name and renamed when complete.");
+  return [o] { return runCompare(*o); };
+}
+
+}  // namespace carom::cli

@@ -1,0 +1,246 @@
+// carom render SCENE.json --out DIR [--fps N] [--size WxH] [--camera top|persp|CAMERA.json]
+//   [--background IMG]
+// carom diagram SCENE.json -o shot.png [--width PX]
+// carom sheet SCENE.json -o sheet.png [--grid 4x3] [--tile-width PX] [--events]
+// (compiled only when the renderer is built)
+#ifdef CAROM_HAVE_RENDER
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "carom/core/atomic_file.h"
+#include "carom/core/error.h"
+#include "carom/io/scene_json.h"
+#include "carom/physics/sample.h"
+#include "carom/physics/three_cushion.h"
+#include "carom/render/camera.h"
+#include "carom/render/contact_sheet.h"
+#include "carom/render/png.h"
+#include "carom/render/renderer.h"
+#include "carom/render/shot_drawing.h"
+#include "cli/commands.h"
+
+namespace carom::cli {
+namespace {
+using namespace carom::render;
+
+// "1280x640" -> (1280, 640); throws InputError naming the flag
+std::pair<int, int> parsePair(const std::string& s, const char* flag) {
+  int a = 0, b = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X') ||
+      a <= 0 || b <= 0 || a > 16384 || b > 16384)
+    throw InputError(flag, "expected WxH with positive integers (e.g. 1280x640), got \"" + s + "\"");
+  return {a, b};
+}
+
+Shot simulateScene(const Scene& sc) {
+  EvolveOptions eo;
+  eo.strikeBall = sc.strike ? sc.strike->ball : -1;
+  return simulate(sc.model, sc.struck(), eo);
+}
+
+// the stderr progress line: overwritten in place on a terminal, every 10 % otherwise
+class Progress {
+ public:
+  explicit Progress(size_t total) : total_(total), tty_(isatty(2)), start_(clock::now()) {}
+  void update(size_t done) {
+    const double el = std::chrono::duration<double>(clock::now() - start_).count();
+    const bool last = done == total_;
+    if (tty_) {
+      if (!last && el - lastShown_ < 0.25) return;
+    } else {
+      if (!last && done * 10 / total_ == lastDecile_) return;
+      lastDecile_ = done * 10 / total_;
+    }
+    lastShown_ = el;
+    std::fprintf(stderr, "%scarom render: %zu/%zu frames, %.1f frames/s%s", tty_ ? "\r" : "",
+                 done, total_, el > 0 ? double(done) / el : 0.0, tty_ && !last ? "" : "\n");
+    std::fflush(stderr);
+  }
+  double seconds() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  size_t total_;
+  bool tty_;
+  clock::time_point start_;
+  double lastShown_ = -1;
+  size_t lastDecile_ = 0;
+};
+
+std::string caption(const std::string& scene, const Scene& sc, const Shot& shot) {
+  ThreeCushionReading r = readThreeCushion(sc.model, shot, sc.cueBall);
+  std::string hit;
+  for (int b : r.ballsHit) hit += (hit.empty() ? "" : ", ") + shot.ids[size_t(b)];
+  std::string s = std::filesystem::path(scene).filename().string() + "  ·  cue ball " +
+                  shot.ids[size_t(sc.cueBall)] + "  ·  cushions: " +
+                  (r.cushions.empty() ? "none" : r.cushionSequence()) + "  ·  hit: " +
+                  (hit.empty() ? "none" : hit) + "  ·  " + (r.scored ? "point" : "no point");
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "  ·  rest at %.2f s", shot.restTime - shot.events.front().t);
+  return s + buf;
+}
+
+// ---- render ---------------------------------------------------------------------------------
+struct RenderOptions {
+  std::string scene, out, size, camera = "top", background;
+  double fps = 30.0;
+  int threads = 2;
+};
+
+int runRender(const RenderOptions& o) {
+  Scene sc = loadScene(o.scene);
+  const double zBall = sc.model.ball.R;
+  const TableStyle style;
+
+  // the camera
+  Camera cam;
+  const bool sizeGiven = !o.size.empty();
+  auto [w, h] = sizeGiven ? parsePair(o.size, "--size") : std::pair<int, int>{1280, 640};
+  if (o.camera == "top") {
+    cam = topDownCamera(sc.model.table, style.border(), w, h);
+  } else if (o.camera == "persp") {
+    cam = perspectiveCamera(sc.model.table, w, h);
+  } else {
+    cam = loadCamera(o.camera, sc.model.table, zBall);
+    if (sizeGiven && (cam.width != w || cam.height != h))
+      throw InputError("--size", "conflicts with image_size in " + o.camera +
+                                     " (the corner pixels belong to that size)");
+  }
+  std::shared_ptr<const Image> bg;
+  const std::string bgPath = !o.background.empty() ? o.background : cam.background;
+  if (!bgPath.empty()) bg = std::make_shared<const Image>(readImage(bgPath));
+
+  // the shot
+  Shot shot = simulateScene(sc);
+  std::vector<Frame> frames = sampleFrames(sc.model, shot, o.fps, sc.frames.until);
+  if (frames.empty()) throw InputError(o.scene, "the shot produced no frames");
+
+  std::filesystem::create_directories(o.out);
+  writeFileAtomic(o.out + "/camera.json", [&](std::ostream& s) { writeCameraJson(s, cam, zBall); });
+
+  Renderer r;
+  PngWriterPool pool(o.threads, size_t(2 * o.threads + 2));
+  Progress progress(frames.size());
+  ShotStyle st;
+  st.labelSize = std::max(12.0f, float(cam.height) / 42.0f);
+  st.markerSize = std::max(9.0f, float(cam.height) / 52.0f);
+  st.pathWidth = std::max(2.0f, float(cam.height) / 250.0f);
+  for (size_t k = 0; k < frames.size(); ++k) {
+    DrawList dl = frameDrawList(sc.model, shot, frames[k], sc.cueBall, st);
+    if (bg) {
+      dl.background = bg;
+      dl.table->visible = false;
+      dl.table->noseOnly = true;
+    }
+    Image img;
+    r.render(dl, cam, img);
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%06zu.png", k + 1);
+    pool.submit(o.out + name, std::move(img));
+    progress.update(k + 1 > 0 ? pool.written() : 0);
+  }
+  pool.finish();
+  progress.update(frames.size());
+  std::printf("wrote %zu frames (%dx%d, %g fps, %s camera) and camera.json to %s in %.2f s\n",
+              frames.size(), cam.width, cam.height, o.fps, cam.kind.c_str(), o.out.c_str(),
+              progress.seconds());
+  return 0;
+}
+
+// ---- diagram --------------------------------------------------------------------------------
+struct DiagramOptions {
+  std::string scene, out;
+  int width = 1600;
+  bool noCaption = false;
+};
+
+int runDiagram(const DiagramOptions& o) {
+  Scene sc = loadScene(o.scene);
+  Shot shot = simulateScene(sc);
+  Renderer r;
+  Image img = shotDiagram(r, sc.model, shot, sc.cueBall, o.width,
+                          o.noCaption ? "" : caption(o.scene, sc, shot));
+  writePng(o.out, img);
+  std::printf("wrote %s (%dx%d)\n", o.out.c_str(), img.width, img.height);
+  return 0;
+}
+
+// ---- sheet ----------------------------------------------------------------------------------
+struct SheetCliOptions {
+  std::string scene, out, grid = "4x3";
+  int tileWidth = 480;
+  bool events = false;
+};
+
+int runSheet(const SheetCliOptions& o) {
+  Scene sc = loadScene(o.scene);
+  auto [cols, rows] = parsePair(o.grid, "--grid");
+  if (cols * rows > 400) throw InputError("--grid", "at most 400 tiles");
+  Shot shot = simulateScene(sc);
+  SheetOptions so;
+  so.cols = cols;
+  so.rows = rows;
+  so.tileWidth = o.tileWidth;
+  so.eventTimed = o.events;
+  Renderer r;
+  Image img = contactSheet(r, sc.model, shot, sc.cueBall, so);
+  writePng(o.out, img);
+  std::printf("wrote %s (%dx%d, %d tiles)\n", o.out.c_str(), img.width, img.height, cols * rows);
+  return 0;
+}
+}  // namespace
+
+std::function<int()> setupRender(CLI::App& sub) {
+  auto o = std::make_shared<RenderOptions>();
+  sub.add_option("scene", o->scene, "scene file (JSON, DESIGN.md section 6)")->required();
+  sub.add_option("--out", o->out, "output folder for frame_000001.png ... and camera.json")
+      ->required();
+  sub.add_option("--fps", o->fps, "frames per second of the sequence (default 30)")
+      ->check(CLI::Range(0.1, 10000.0));
+  sub.add_option("--size", o->size, "image size WxH in pixels (default 1280x640)");
+  sub.add_option("--camera", o->camera,
+                 "top (orthographic, default), persp, or a camera file with the four "
+                 "cushion-nose corners in pixels (docs/rendering.md)");
+  sub.add_option("--background", o->background,
+                 "image (e.g. a video frame) to draw onto instead of the table");
+  sub.add_option("--threads", o->threads, "PNG encoder threads (default 2)")
+      ->check(CLI::Range(1, 16));
+  sub.footer("One frame per sample, paths growing as the shot goes. camera.json gives the image "
+             "size and table_to_pixel, the 3x3 matrix from (x, y, 1) in table metres at "
+             "ball-centre height to pixels (u right, v down). Files are written under a "
+             "temporary name and renamed when complete.");
+  return [o] { return runRender(*o); };
+}
+
+std::function<int()> setupDiagram(CLI::App& sub) {
+  auto o = std::make_shared<DiagramOptions>();
+  sub.add_option("scene", o->scene, "scene file (JSON)")->required();
+  sub.add_option("-o,--out", o->out, "output PNG")->required();
+  sub.add_option("--width", o->width, "image width in pixels (default 1600)")
+      ->check(CLI::Range(400, 8000));
+  sub.add_flag("--no-caption", o->noCaption, "leave out the caption line");
+  sub.footer("Start positions as ghosts, rest positions, full paths (dashed while sliding, "
+             "solid while rolling), ball-cushion contacts as rings with the cue ball's diamond "
+             "readings, ball-ball contacts as diamonds.");
+  return [o] { return runDiagram(*o); };
+}
+
+std::function<int()> setupSheet(CLI::App& sub) {
+  auto o = std::make_shared<SheetCliOptions>();
+  sub.add_option("scene", o->scene, "scene file (JSON)")->required();
+  sub.add_option("-o,--out", o->out, "output PNG")->required();
+  sub.add_option("--grid", o->grid, "columns x rows (default 4x3)");
+  sub.add_option("--tile-width", o->tileWidth, "width of one tile in pixels (default 480)")
+      ->check(CLI::Range(120, 4000));
+  sub.add_flag("--events", o->events, "tiles at the impacts instead of evenly spaced in time");
+  return [o] { return runSheet(*o); };
+}
+
+}  // namespace carom::cli
+#endif  // CAROM_HAVE_RENDER

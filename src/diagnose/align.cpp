@@ -1,0 +1,78 @@
+#include "carom/diagnose/align.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "carom/diagnose/detect_events.h"
+#include "carom/diagnose/optimize.h"
+
+namespace carom {
+
+StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::string>& ids, double sigma) {
+  StrikeEstimate best;
+  const double threshold = std::max(5.0 * sigma, 0.003);
+  double bestMove = INFINITY;
+  for (const Track& tr : m.tracks) {
+    auto it = std::find(ids.begin(), ids.end(), tr.ball);
+    if (it == ids.end() || tr.samples.size() < 3) continue;
+    const auto& s = tr.samples;
+    // first sample clearly away from the first position
+    size_t k = 1;
+    while (k < s.size() && (s[k].p - s[0].p).norm() < threshold) ++k;
+    if (k >= s.size() - 1) continue;
+    // a real start: the ball keeps moving away over the next samples
+    if ((s[std::min(k + 2, s.size() - 1)].p - s[0].p).norm() < (s[k].p - s[0].p).norm()) continue;
+    if (s[k].t >= bestMove) continue;
+    // rest position: mean of the samples before k (within the threshold of the first)
+    Vec2 p0 = Vec2::Zero();
+    for (size_t j = 0; j < k; ++j) p0 += s[j].p / double(k);
+    // velocity from the first moving samples (up to 0.06 s or 4 samples)
+    size_t e = k;
+    while (e + 1 < s.size() && (e - k < 3 || s[e + 1].t - s[k].t <= 0.06) && s[e + 1].t - s[k].t <= 0.12) ++e;
+    Vec2 v, pk;
+    if (!trackVelocity(tr, s[k].t, s[e].t, v, &pk) || v.norm() < 1e-6) {
+      if (s[k].t - s[k - 1].t <= 0.0) continue;
+      v = (s[k].p - p0) / (s[k].t - s[k - 1].t);
+      pk = s[k].p;
+    }
+    // run the line back to the rest position
+    const double back = (pk - p0).dot(v.normalized()) / v.norm();
+    double ts = s[k].t - back;
+    ts = std::clamp(ts, s[k - 1].t, s[k].t);
+    bestMove = s[k].t;
+    best.found = true;
+    best.ball = int(it - ids.begin());
+    best.t = ts;
+    best.p = p0;
+    best.v = v;
+    best.aimDeg = std::atan2(v.y(), v.x()) * 180.0 / std::numbers::pi;
+  }
+  return best;
+}
+
+double alignTime(const Model& model, const Shot& shot, const Measurement& m, int ball, double guess, double window,
+                 double range) {
+  const Track* tr = m.find(shot.ids[size_t(ball)]);
+  if (!tr || tr->samples.size() < 2) return guess;
+  std::vector<TrackSample> win;
+  for (const TrackSample& s : tr->samples)
+    if (s.t >= guess - range && s.t <= guess + window) win.push_back(s);
+  if (win.size() < 2) return guess;
+  auto f = [&](const VecX& x) {
+    double e = 0.0;
+    for (const TrackSample& s : win) e += (shot.stateAt(model, ball, s.t - x[0]).p - s.p).squaredNorm();
+    return e;
+  };
+  Box box{VecX::Constant(1, guess - range), VecX::Constant(1, guess + range)};
+  NelderMeadOptions o;
+  o.maxEvals = 200;
+  o.initialStep = 0.05;
+  o.xTol = 1e-5;
+  // start from a few points: the objective has flat parts when the window is short
+  std::vector<VecX> starts = {VecX::Constant(1, guess), VecX::Constant(1, guess - 0.5 * range),
+                              VecX::Constant(1, guess + 0.5 * range)};
+  return nelderMeadMultiStart(f, starts, box, o).x[0];
+}
+
+}  // namespace carom

@@ -1,0 +1,413 @@
+// The general evolver (DESIGN §2, §4): any set of motion effects.
+//
+// All moving balls are integrated together with the Dormand-Prince 5(4) pair and a shared,
+// error-controlled step. The equations are those of DESIGN §2: while sliding the cloth adds
+// -mu m g u/|u|; while rolling the cloth force is whatever keeps du/dt = 0 (for a sphere the
+// 2x2 system is diagonal); spin friction M_z acts on wz, statically once wz is zero; a ball at
+// rest stays at rest while the effects' horizontal force is below M_R / R.
+//
+// Events are located on the step's dense output (cubic Hermite through both ends, exact for the
+// baseline's quadratic paths) by sampling and bisection; the step is then redone to the event
+// time so the state there comes from the integrator itself. Impacts go through the same
+// contact resolution as the exact evolver, so on the baseline both agree to round-off.
+// Failure modes: a chattering contact (event cap) and a ball that never rests (time cap),
+// both counted in the shot's warnings.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "carom/core/error.h"
+#include "carom/physics/evolve.h"
+#include "carom/physics/motion.h"
+#include "physics/contact.h"
+
+namespace carom {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Deriv {
+  Vec2 a = Vec2::Zero();
+  Vec3 alpha = Vec3::Zero();
+};
+
+struct General {
+  const Model& model;
+  const EvolveOptions& opt;
+  const GeneralOptions& gopt;
+  Shot& shot;
+  std::vector<BallState> balls;
+  int n = 0;
+  double now = 0.0;
+  double h = 1e-3;
+
+  // --- equations of motion (DESIGN §2) ---------------------------------------------------------
+
+  Wrench effects(const BallState& b, double t) const {
+    Wrench sum;
+    const BallView view{b, model.ball.m, model.ball.R, model.params.g, t};
+    for (const ActiveLaw& l : model.laws)
+      if (l.law->kind == LawKind::Motion) {
+        Wrench w = l.law->motion(view, l.params.data(), l.data.get());
+        sum.F += w.F;
+        sum.T += w.T;
+      }
+    sum.F.z() = 0.0;  // the cloth carries any vertical force
+    return sum;
+  }
+
+  // the cloth holds a resting ball while the effects push less than M_R / R
+  bool held(const BallState& b, double t) const {
+    return xy(effects(b, t).F).norm() <= model.params.M_R / model.ball.R;
+  }
+
+  Deriv deriv(const BallState& b, double t) const {
+    const double R = model.ball.R, m = model.ball.m, I = model.ball.inertia();
+    const double fmax = model.params.mu_cloth * m * model.params.g;
+    const Vec3 rc(0.0, 0.0, -R);  // centre -> cloth contact
+    Wrench e = effects(b, t);
+    Deriv d;
+    switch (b.phase) {
+      case Phase::Sliding: {
+        Vec2 u = slip(b, R);
+        double un = u.norm();
+        Vec3 f = un > 0.0 ? lift(-fmax * u / un) : Vec3::Zero();
+        d.a = xy(e.F + f) / m;
+        d.alpha = (e.T + rc.cross(f)) / I;
+        break;
+      }
+      case Phase::Rolling: {
+        double s = b.v.norm();
+        Vec2 dir = s > 0.0 ? Vec2(b.v / s) : xy(e.F).normalized();
+        if (!dir.allFinite()) dir.setZero();
+        Vec3 T = e.T - model.params.M_R * Vec3(-dir.y(), dir.x(), 0.0);  // Han Eq. 7/8
+        // cloth force keeping du/dt = 0: (1/m + R^2/I) f = ..., diagonal for a sphere
+        const double k = 1.0 / m + R * R / I;
+        Vec3 f(( R * T.y() / I - e.F.x() / m) / k, -(e.F.y() / m + R * T.x() / I) / k, 0.0);
+        d.a = xy(e.F + f) / m;
+        d.alpha = (T + rc.cross(f)) / I;
+        break;
+      }
+      case Phase::Spinning:
+      case Phase::Stationary:
+        d.alpha.z() = e.T.z() / I;
+        break;
+    }
+    // spin friction M_z (Han Eq. 1, 5); static once wz is zero
+    const double Tz = e.T.z();
+    d.alpha.z() = (b.phase == Phase::Sliding || b.phase == Phase::Rolling) ? d.alpha.z() : Tz / I;
+    if (b.w.z() != 0.0) d.alpha.z() -= std::copysign(model.params.M_z, b.w.z()) / I;
+    else d.alpha.z() = std::abs(Tz) <= model.params.M_z ? 0.0 : (Tz - std::copysign(model.params.M_z, Tz)) / I;
+    return d;
+  }
+
+  static bool moving(const BallState& b) { return b.phase != Phase::Stationary; }
+
+  // --- one Dormand-Prince step of every moving ball ------------------------------------------
+
+  struct Stage {
+    Vec2 dp, dv;
+    Vec3 dw;
+  };
+
+  Stage f(const BallState& b, double t) const {
+    Deriv d = deriv(b, t);
+    Stage s{b.v, d.a, d.alpha};
+    if (b.phase == Phase::Spinning || b.phase == Phase::Stationary) s.dp.setZero(), s.dv.setZero();
+    return s;
+  }
+
+  static BallState add(const BallState& b, double h, std::initializer_list<std::pair<double, const Stage*>> ks) {
+    BallState o = b;
+    for (auto [c, k] : ks) {
+      o.p += h * c * k->dp;
+      o.v += h * c * k->dv;
+      o.w += h * c * k->dw;
+    }
+    return o;
+  }
+
+  // advances ball b by step h from time t; returns the error estimate
+  double rkStep(const BallState& b, double t, double hh, BallState& out) const {
+    const Stage k1 = f(b, t);
+    const Stage k2 = f(add(b, hh, {{1.0 / 5, &k1}}), t + hh / 5);
+    const Stage k3 = f(add(b, hh, {{3.0 / 40, &k1}, {9.0 / 40, &k2}}), t + 3 * hh / 10);
+    const Stage k4 = f(add(b, hh, {{44.0 / 45, &k1}, {-56.0 / 15, &k2}, {32.0 / 9, &k3}}), t + 4 * hh / 5);
+    const Stage k5 = f(add(b, hh, {{19372.0 / 6561, &k1}, {-25360.0 / 2187, &k2}, {64448.0 / 6561, &k3},
+                                   {-212.0 / 729, &k4}}), t + 8 * hh / 9);
+    const Stage k6 = f(add(b, hh, {{9017.0 / 3168, &k1}, {-355.0 / 33, &k2}, {46732.0 / 5247, &k3},
+                                   {49.0 / 176, &k4}, {-5103.0 / 18656, &k5}}), t + hh);
+    out = add(b, hh, {{35.0 / 384, &k1}, {500.0 / 1113, &k3}, {125.0 / 192, &k4}, {-2187.0 / 6784, &k5},
+                      {11.0 / 84, &k6}});
+    const Stage k7 = f(out, t + hh);
+    // difference of the 5th- and 4th-order solutions
+    const double e[7] = {71.0 / 57600, 0.0, -71.0 / 16695, 71.0 / 1920, -17253.0 / 339200, 22.0 / 525, -1.0 / 40};
+    const Stage* ks[7] = {&k1, &k2, &k3, &k4, &k5, &k6, &k7};
+    Vec2 ep = Vec2::Zero(), ev = Vec2::Zero();
+    Vec3 ew = Vec3::Zero();
+    for (int i = 0; i < 7; ++i) ep += e[i] * ks[i]->dp, ev += e[i] * ks[i]->dv, ew += e[i] * ks[i]->dw;
+    return hh * std::max({ep.cwiseAbs().maxCoeff(), ev.cwiseAbs().maxCoeff(),
+                          model.ball.R * ew.cwiseAbs().maxCoeff()});
+  }
+
+  // after a step: keep a rolling ball exactly on the no-slip manifold
+  void project(BallState& b) const {
+    if (b.phase == Phase::Rolling) {
+      b.w.x() = -b.v.y() / model.ball.R;
+      b.w.y() = b.v.x() / model.ball.R;
+    }
+  }
+
+  // --- events on the dense output ------------------------------------------------------------
+
+  enum class Kind { None, PhaseEnd, SpinZero, CushionHit, PairHit };
+  struct Found {
+    double t = kInf;
+    Kind kind = Kind::None;
+    int i = -1, j = -1;
+    Cushion c = Cushion::Bottom;
+  };
+
+  static BallState interp(const Knot& k0, const Knot& k1, double t) {
+    const double hh = k1.t - k0.t;
+    const double s = (t - k0.t) / hh, s2 = s * s, s3 = s2 * s;
+    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+    BallState b = k0.s;
+    b.p = h00 * k0.s.p + h10 * hh * k0.s.v + h01 * k1.s.p + h11 * hh * k1.s.v;
+    b.v = h00 * k0.s.v + h10 * hh * k0.a + h01 * k1.s.v + h11 * hh * k1.a;
+    b.w = h00 * k0.s.w + h10 * hh * k0.alpha + h01 * k1.s.w + h11 * hh * k1.alpha;
+    return b;
+  }
+
+  // first t in (t0, t1] where g goes from > 0 to <= 0, sampled at `samples` points, bisected
+  template <class G>
+  double firstCrossing(G&& g, double t0, double t1, int samples) const {
+    double prevT = t0, prevG = g(t0);
+    for (int k = 1; k <= samples; ++k) {
+      double t = t0 + (t1 - t0) * k / samples;
+      double gv = g(t);
+      if (prevG > 0.0 && gv <= 0.0) {
+        double lo = prevT, hi = t;
+        for (int it = 0; it < 200 && hi - lo > 1e-14 * std::max(1.0, hi); ++it) {
+          double mid = 0.5 * (lo + hi);
+          (g(mid) > 0.0 ? lo : hi) = mid;
+        }
+        return hi;
+      }
+      prevT = t, prevG = gv;
+    }
+    return kInf;
+  }
+
+  Found findEvent(const std::vector<Knot>& k0, const std::vector<Knot>& k1) const {
+    Found best;
+    const double t0 = k0[0].t, t1 = k1[0].t;
+    const double R = model.ball.R;
+    auto consider = [&](double t, Kind kind, int i, int j, Cushion c = Cushion::Bottom) {
+      if (t < best.t) best = {t, kind, i, j, c};
+    };
+    for (int i = 0; i < n; ++i) {
+      const BallState& b0 = k0[size_t(i)].s;
+      if (!moving(b0)) continue;
+      auto at = [&](double t) { return interp(k0[size_t(i)], k1[size_t(i)], t); };
+      // phase ends: slip, speed or spin through zero along their direction at the step start
+      if (b0.phase == Phase::Sliding) {
+        Vec2 u0 = slip(b0, R).normalized();
+        consider(firstCrossing([&](double t) { return slip(at(t), R).dot(u0); }, t0, t1, 4), Kind::PhaseEnd, i, -1);
+      } else if (b0.phase == Phase::Rolling && b0.v.norm() > 0.0) {
+        Vec2 v0 = b0.v.normalized();
+        consider(firstCrossing([&](double t) { return at(t).v.dot(v0); }, t0, t1, 4), Kind::PhaseEnd, i, -1);
+      }
+      if (b0.w.z() != 0.0) {
+        const double sg = b0.w.z() > 0 ? 1.0 : -1.0;
+        consider(firstCrossing([&](double t) { return sg * at(t).w.z(); }, t0, t1, 2),
+                 b0.phase == Phase::Spinning ? Kind::PhaseEnd : Kind::SpinZero, i, -1);
+      }
+      if (b0.phase == Phase::Spinning) continue;
+      // cushions: the gap to each nose line
+      for (Cushion c : kCushions) {
+        const Vec2 nrm = cushionNormal(c);
+        const double D = (c == Cushion::Right) ? model.table.length - R
+                       : (c == Cushion::Top)   ? model.table.width - R : -R;
+        auto gap = [&](double t) { return D - at(t).p.dot(nrm); };
+        if (gap(t0) <= 0.0 && b0.v.dot(nrm) > 0.0) { consider(t0, Kind::CushionHit, i, -1, c); continue; }
+        if (std::min(gap(t0), gap(t1)) > 0.05 && gap(0.5 * (t0 + t1)) > 0.05) continue;
+        consider(firstCrossing(gap, t0, t1, 8), Kind::CushionHit, i, -1, c);
+      }
+    }
+    // pairs
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const BallState &a0 = k0[size_t(i)].s, &b0 = k0[size_t(j)].s;
+        if (!moving(a0) && !moving(b0)) continue;
+        const double twoR = 2.0 * R;
+        auto dist2 = [&](double t) {
+          Vec2 d = interp(k0[size_t(j)], k1[size_t(j)], t).p - interp(k0[size_t(i)], k1[size_t(i)], t).p;
+          return d.squaredNorm() - twoR * twoR;
+        };
+        Vec2 d0 = b0.p - a0.p;
+        const double reach = (k1[size_t(i)].s.p - a0.p).norm() + (k1[size_t(j)].s.p - b0.p).norm() + 1e-3;
+        if (d0.norm() - twoR > 2.0 * reach) continue;
+        if (dist2(t0) <= 0.0 && (a0.v - b0.v).dot(d0) > 0.0) { consider(t0, Kind::PairHit, i, j); continue; }
+        consider(firstCrossing(dist2, t0, t1, 16), Kind::PairHit, i, j);
+      }
+    return best;
+  }
+
+  // --- the loop ------------------------------------------------------------------------------
+
+  void log(EventType type, int ball, int other, const Vec2& p, double speed = 0.0, Cushion c = Cushion::Bottom) {
+    Event e;
+    e.t = now; e.type = type; e.ball = ball; e.other = other; e.p = p; e.speed = speed; e.cushion = c;
+    if (type == EventType::BallCushion) e.diamond = model.table.diamond(c, p);
+    shot.events.push_back(e);
+  }
+
+  Knot knot(int i) const {
+    Deriv d = deriv(balls[size_t(i)], now);
+    Knot k{now, balls[size_t(i)], d.a, d.alpha};
+    if (!moving(k.s) || k.s.phase == Phase::Spinning) k.a.setZero();
+    return k;
+  }
+
+  void record(int i) {
+    shot.knots[size_t(i)].push_back(knot(i));
+    auto& path = shot.paths[size_t(i)];
+    if (!path.empty() && path.back().t0 == now) path.back().s = balls[size_t(i)];
+    else path.push_back({now, balls[size_t(i)]});
+  }
+
+  void release(int i) {
+    // a resting ball pushed harder than the cloth holds it starts to roll
+    BallState& b = balls[size_t(i)];
+    if ((b.phase == Phase::Stationary || b.phase == Phase::Spinning) && !held(b, now)) b.phase = Phase::Rolling;
+    if (b.phase == Phase::Stationary && b.w.z() != 0.0) b.phase = Phase::Spinning;
+  }
+
+  void run(const State& initial) {
+    n = int(initial.balls.size());
+    now = initial.t;
+    balls = initial.balls;
+    shot.ids = initial.ids;
+    shot.paths.assign(size_t(n), {});
+    shot.knots.assign(size_t(n), {});
+    shot.final = initial;
+    for (int i = 0; i < n; ++i) {
+      classify(model, balls[size_t(i)]);
+      release(i);
+      record(i);
+    }
+    if (opt.strikeBall >= 0 && opt.strikeBall < n) log(EventType::Strike, opt.strikeBall, -1, balls[size_t(opt.strikeBall)].p);
+
+    int events = 0;
+    const double tEnd = initial.t + opt.maxTime;
+    while (std::any_of(balls.begin(), balls.end(), moving)) {
+      if (now >= tEnd) { ++shot.final.warnings.timeCap; break; }
+      if (events > opt.maxEvents) { ++shot.final.warnings.eventCap; break; }
+      // one error-controlled step of all balls
+      double hh = std::min({h, gopt.maxStep, tEnd - now});
+      std::vector<BallState> next(static_cast<size_t>(n));
+      for (int tries = 0;; ++tries) {
+        double err = 0.0;
+        for (int i = 0; i < n; ++i) {
+          if (!moving(balls[size_t(i)])) { next[size_t(i)] = balls[size_t(i)]; continue; }
+          err = std::max(err, rkStep(balls[size_t(i)], now, hh, next[size_t(i)]));
+        }
+        if (err <= gopt.tol || hh < 1e-9) {
+          h = hh * std::min(5.0, 0.9 * std::pow(gopt.tol / std::max(err, 1e-300), 0.2));
+          break;
+        }
+        hh *= std::max(0.1, 0.9 * std::pow(gopt.tol / err, 0.2));
+      }
+      std::vector<Knot> k0(static_cast<size_t>(n)), k1(static_cast<size_t>(n));
+      for (int i = 0; i < n; ++i) k0[size_t(i)] = knot(i);
+      const double t1 = now + hh;
+      for (int i = 0; i < n; ++i) {
+        Deriv d = deriv(next[size_t(i)], t1);
+        k1[size_t(i)] = {t1, next[size_t(i)], d.a, d.alpha};
+        if (!moving(next[size_t(i)]) || next[size_t(i)].phase == Phase::Spinning) k1[size_t(i)].a.setZero();
+      }
+      Found ev = findEvent(k0, k1);
+      if (ev.kind != Kind::None && ev.t < t1) {
+        // redo the step to the event time
+        const double he = ev.t - now;
+        for (int i = 0; i < n; ++i)
+          if (moving(balls[size_t(i)]) && he > 0.0) rkStep(balls[size_t(i)], now, he, next[size_t(i)]);
+          else next[size_t(i)] = balls[size_t(i)];
+        now = ev.t;
+      } else {
+        ev.kind = Kind::None;
+        now = t1;
+      }
+      for (int i = 0; i < n; ++i) {
+        if (moving(balls[size_t(i)])) project(next[size_t(i)]);
+        balls[size_t(i)] = next[size_t(i)];
+      }
+      for (int i = 0; i < n; ++i)
+        if (moving(balls[size_t(i)]) && ev.kind == Kind::None) shot.knots[size_t(i)].push_back(knot(i));
+      if (ev.kind == Kind::None) continue;
+      // resolve the event
+      ++events;
+      for (int i = 0; i < n; ++i)
+        if (moving(balls[size_t(i)])) shot.knots[size_t(i)].push_back(knot(i));  // left limit
+      switch (ev.kind) {
+        case Kind::PhaseEnd: {
+          BallState& b = balls[size_t(ev.i)];
+          auto type = static_cast<EventType>(endPhase(model, b));
+          release(ev.i);
+          record(ev.i);
+          log(type, ev.i, -1, b.p);
+          break;
+        }
+        case Kind::SpinZero:
+          balls[size_t(ev.i)].w.z() = 0.0;
+          record(ev.i);
+          break;
+        case Kind::CushionHit: {
+          BallState& b = balls[size_t(ev.i)];
+          const double vn = resolveCushionContact(model, b, ev.c);
+          release(ev.i);
+          record(ev.i);
+          log(EventType::BallCushion, ev.i, -1, b.p, vn, ev.c);
+          break;
+        }
+        case Kind::PairHit: {
+          BallState &a = balls[size_t(ev.i)], &b = balls[size_t(ev.j)];
+          const Vec2 aa = deriv(a, now).a, ab = deriv(b, now).a;
+          BallContactOutcome o = resolveBallContact(model, a, b, moving(a) ? aa : Vec2::Zero(),
+                                                    moving(b) ? ab : Vec2::Zero());
+          release(ev.i);
+          release(ev.j);
+          record(ev.i);
+          record(ev.j);
+          if (o.firstStrikes) log(EventType::BallBall, ev.i, ev.j, a.p, o.approach);
+          else log(EventType::BallBall, ev.j, ev.i, b.p, o.approach);
+          break;
+        }
+        case Kind::None: break;
+      }
+      h = std::max(h, 1e-6);
+      bool finite = true;
+      for (const BallState& b : balls) finite = finite && b.p.allFinite() && b.v.allFinite() && b.w.allFinite();
+      if (!finite) { ++shot.final.warnings.nonFinite; break; }
+    }
+    shot.restTime = now;
+    shot.final.t = now;
+    for (int i = 0; i < n; ++i) {
+      shot.final.balls[size_t(i)] = balls[size_t(i)];
+      if (shot.knots[size_t(i)].back().t < now) record(i);
+    }
+  }
+};
+
+}  // namespace
+
+Shot evolveGeneral(const Model& model, const State& initial, const EvolveOptions& opt,
+                   const GeneralOptions& gopt) {
+  validatePlacement(model, initial, "");
+  Shot shot;
+  General g{model, opt, gopt, shot, {}, 0, 0.0, 1e-3};
+  g.run(initial);
+  return shot;
+}
+
+}  // namespace carom
