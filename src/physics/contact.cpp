@@ -42,20 +42,47 @@ BallContactOutcome resolveBallContact(const Model& model, BallState& b1, BallSta
   BallContactOutcome out;
   // striker: the larger approach speed along the line of centres
   out.firstStrikes = b1.v.dot(nrm) >= -b2.v.dot(nrm);
-  // a contact closing at under 1 mm/s is a push: the cloth would drive the balls together
-  // again and again in ever shorter bounces (inelastic collapse); the ball whose slip drives
-  // it into the other is brought to rolling at once instead (docs/physics.md)
-  if ((b1.v - b2.v).dot(nrm) < 1e-3) {
-    if (a1.dot(nrm) > 0.0) rollNow(model, b1);
-    if (a2.dot(nrm) < 0.0) rollNow(model, b2);
-  }
   out.approach = (b1.v - b2.v).dot(nrm);
+  // the part of each acceleration that is not the cloth's (motion effects of the general
+  // evolver); it stays the same through the impact
+  const Vec2 extra1 = a1 - centreAcceleration(model, b1), extra2 = a2 - centreAcceleration(model, b2);
   if (const ActiveLaw* law = model.activeImpact(LawKind::BallImpact))
     law->law->ballBall(model.ball, model.params, law->params.data(), b1, b2);
   else
     hanBallBallImpact(model.params.e_ball, b1.p, b1.v, b2.p, b2.v);
   classify(model, b1);
   classify(model, b2);
+  // relative normal acceleration after the impact, > 0 when it drives the balls together
+  auto closing = [&] {
+    return (centreAcceleration(model, b1) + extra1 - centreAcceleration(model, b2) - extra2).dot(nrm);
+  };
+  // a push (docs/physics.md): a contact closing at under 1 mm/s whose cloth forces drive the
+  // balls together again would repeat in ever shorter bounces (inelastic collapse). Its limit is
+  // taken at once: both balls rolling, with the normal parts of their rolling velocities
+  // averaged (the cloth leaves each ball's rolling velocity v - (2/7) u unchanged, an impulse
+  // along n changes it by 5/7 of dv, so the bounces only share out its normal parts)
+  if (out.approach < kPushSpeed && closing() > 0.0) {
+    rollNow(model, b1);
+    rollNow(model, b2);
+    const double mean = 0.5 * (b1.v + b2.v).dot(nrm);
+    b1.v += (mean - b1.v.dot(nrm)) * nrm;
+    b2.v += (mean - b2.v.dot(nrm)) * nrm;
+    classify(model, b1);
+    classify(model, b2);
+    // rolling resistance along two different directions can still press the pair together:
+    // when the relative motion cannot open the gap (|dv|^2 < 2R x closing acceleration, the
+    // second derivative of the squared distance), the pair rolls on as one body
+    const Vec2 dv = b2.v - b1.v;
+    if (closing() > 0.0 && dv.squaredNorm() < 2.0 * model.ball.R * closing()) {
+      const Vec2 v = 0.5 * (b1.v + b2.v);
+      b1.v = b2.v = v;
+      for (BallState* b : {&b1, &b2}) {
+        b->w.x() = -v.y() / model.ball.R;
+        b->w.y() = v.x() / model.ball.R;
+        classify(model, *b);
+      }
+    }
+  }
   return out;
 }
 

@@ -29,6 +29,8 @@
 namespace carom {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTouch = 1e-12;     // centres this close to 2R count as touching, m
+constexpr double kZeroSpeed = 1e-12;  // a normal speed this small between touching balls is zero, m/s
 
 // the current segment of one ball and its cached predictions
 struct Track {
@@ -102,6 +104,10 @@ struct Evolver {
     // |d + dv t + da t^2/2|^2 - (2R)^2, a quartic in t
     double c[5] = {d.squaredNorm() - twoR * twoR, 2.0 * d.dot(dv), dv.squaredNorm() + d.dot(da),
                    dv.dot(da), 0.25 * da.squaredNorm()};
+    // touching with a normal speed at rounding level (after a push the normal speeds are equal):
+    // the speed is zero, so that the curvature decides whether the contact goes on (a closing
+    // pair is a contact now, an opening one is not) instead of the sign of a rounding error
+    if (dist <= twoR + kTouch && std::abs(c[1]) <= 2.0 * dist * kZeroSpeed) c[1] = 0.0;
     double horizon = std::isfinite(window) ? window : opt.maxTime;
     double t = firstDownCrossing(c, 4, 0.0, horizon);
     if (t <= horizon) {

@@ -100,8 +100,11 @@ BallState advance(const Model& model, const BallState& b, double dt) {
 
 Phase classify(const Model& model, BallState& b) {
   const double R = model.ball.R;
-  if (slip(b, R).norm() > kTol) return b.phase = Phase::Sliding;
-  // no slip: snap w_xy to exact rolling
+  const Vec2 u = slip(b, R);
+  if (u.norm() > kTol) return b.phase = Phase::Sliding;
+  // no slip: snap to exact rolling the way the cloth would, with the remaining friction impulse
+  // (v -= (2/7) u, then w_xy from v); setting w_xy from v alone could add energy
+  b.v -= 2.0 / 7.0 * u;
   b.w.x() = -b.v.y() / R;
   b.w.y() = b.v.x() / R;
   if (b.v.norm() > kTol) return b.phase = Phase::Rolling;

@@ -116,7 +116,13 @@ double firstDownCrossing(const double* c, int deg, double a, double b) {
   for (int i = 0; i + 1 < n; ++i) {
     double phi = polyEval(c, deg, xs[i + 1]);
     if (outside && phi <= 0.0) return solveBracketed(c, d, deg, xs[i], xs[i + 1], plo);
-    if (!outside && phi > 0.0) outside = true;  // left the contact: watch for the next one
+    if (!outside && phi > 0.0) {
+      outside = true;  // left the contact: watch for the next one
+    } else if (!outside && i + 2 < n && polyEval(c, deg, xs[i + 2]) < phi) {
+      // still in contact at a maximum of p: the gap never opened and closes from here on, so
+      // the contact is now (without this the two would pass into each other unseen)
+      return xs[i + 1];
+    }
     plo = phi;
   }
   return kNone;

@@ -22,8 +22,8 @@ double phaseDuration(const Model& model, const BallState& b);
 // left as it was: the sampler integrates it (it is only needed for drawing).
 BallState advance(const Model& model, const BallState& b, double dt);
 
-// The phase a ball with this v, w is in (tolerance 1e-9 m/s, 1e-9 rad/s); snaps w_xy to exact
-// rolling when the slip is below the tolerance.
+// The phase a ball with this v, w is in (tolerance 1e-9 m/s, 1e-9 rad/s); snaps to exact
+// rolling when the slip is below the tolerance (v -= (2/7) u, w_xy from v: never adds energy).
 Phase classify(const Model& model, BallState& b);
 
 // Ends the current phase of a ball that has just reached phaseDuration: sets the exact end

@@ -14,7 +14,10 @@ namespace carom {
 double polyEval(const double* c, int deg, double t);
 
 // The smallest t in [a, b] at which p(t) <= 0 begins, for a p with p(a) > 0: the first root
-// where p crosses (or touches) zero going down. Returns a value > b when there is none.
+// where p crosses (or touches) zero going down. For p(a) <= 0 (in contact at a): a when p is
+// falling at a (or flat and curving down); otherwise the first maximum of p at which p is still
+// <= 0 (the contact never opened), or the first down-crossing after p has become positive.
+// Returns a value > b when there is none.
 double firstDownCrossing(const double* c, int deg, double a, double b);
 
 // All distinct real roots of p in [a, b], ascending; returns the count (<= deg).
