@@ -1,11 +1,12 @@
 // carom render SCENE.json --out DIR [--fps N] [--size WxH] [--camera top|persp|CAMERA.json]
-//   [--background IMG]
-// carom diagram SCENE.json -o shot.png [--width PX]
-// carom sheet SCENE.json -o sheet.png [--grid 4x3] [--tile-width PX] [--events]
+//   [--background IMG] [--side-by-side] [--labels ...]
+// carom diagram SCENE.json -o shot.png [--width PX] [--labels ...]
+// carom sheet SCENE.json -o sheet.png [--grid 4x3] [--tile-width PX] [--events] [--labels ...]
 // (compiled only when the renderer is built)
 #ifdef CAROM_HAVE_RENDER
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -36,6 +37,32 @@ std::pair<int, int> parsePair(const std::string& s, const char* flag) {
       a <= 0 || b <= 0 || a > 16384 || b > 16384)
     throw InputError(flag, "expected WxH with positive integers (e.g. 1280x640), got \"" + s + "\"");
   return {a, b};
+}
+
+// --labels: which event markers carry text
+void applyLabels(const std::string& v, ShotStyle& st) {
+  if (v == "none") st.cushionLabels = false, st.timeLabels = false;
+  else if (v == "diamonds") st.cushionLabels = true, st.timeLabels = false;
+  else if (v == "time") st.cushionLabels = false, st.timeLabels = true;
+  else if (v == "both") st.cushionLabels = true, st.timeLabels = true;
+  else throw InputError("--labels", "expected none, diamonds, time or both, got \"" + v + "\"");
+}
+const char* kLabelsHelp =
+    "text at the event markers: diamonds (the cue ball's cushion contacts in diamonds, "
+    "default), time (s after the strike, at every impact), both, or none";
+
+// a background file name with a printf field (frame_%06d.png) names one image per frame
+bool isPattern(const std::string& path) { return path.find('%') != std::string::npos; }
+bool validPattern(const std::string& p) {
+  const size_t a = p.find('%');
+  size_t b = a + 1;
+  while (b < p.size() && std::isdigit(static_cast<unsigned char>(p[b]))) ++b;
+  return b < p.size() && p[b] == 'd' && p.find('%', b) == std::string::npos;
+}
+std::string patternName(const std::string& pattern, size_t frame) {
+  char buf[4096];
+  std::snprintf(buf, sizeof buf, pattern.c_str(), int(frame));
+  return buf;
 }
 
 Shot simulateScene(const Scene& sc) {
@@ -88,9 +115,10 @@ std::string caption(const std::string& scene, const Scene& sc, const Shot& shot)
 
 // ---- render ---------------------------------------------------------------------------------
 struct RenderOptions {
-  std::string scene, out, size, camera = "top", background;
+  std::string scene, out, size, camera = "top", background, labels = "diamonds";
   double fps = 30.0;
   int threads = 2;
+  bool sideBySide = false;
 };
 
 int runRender(const RenderOptions& o) {
@@ -98,23 +126,32 @@ int runRender(const RenderOptions& o) {
   const double zBall = sc.model.ball.R;
   const TableStyle style;
 
-  // the camera
+  // the camera; a camera file may name the background, and a background fixes the image
+  // size of the top and perspective cameras unless --size is given
   Camera cam;
   const bool sizeGiven = !o.size.empty();
   auto [w, h] = sizeGiven ? parsePair(o.size, "--size") : std::pair<int, int>{1280, 640};
-  if (o.camera == "top") {
-    cam = topDownCamera(sc.model.table, style.border(), w, h);
-  } else if (o.camera == "persp") {
-    cam = perspectiveCamera(sc.model.table, w, h);
-  } else {
+  const bool fileCamera = o.camera != "top" && o.camera != "persp";
+  if (fileCamera) {
     cam = loadCamera(o.camera, sc.model.table, zBall);
     if (sizeGiven && (cam.width != w || cam.height != h))
       throw InputError("--size", "conflicts with image_size in " + o.camera +
                                      " (the corner pixels belong to that size)");
   }
-  std::shared_ptr<const Image> bg;
   const std::string bgPath = !o.background.empty() ? o.background : cam.background;
-  if (!bgPath.empty()) bg = std::make_shared<const Image>(readImage(bgPath));
+  if (isPattern(bgPath) && !validPattern(bgPath))
+    throw InputError("--background", "a numbered name takes one %d field (e.g. frame_%06d.png)");
+  if (o.sideBySide && bgPath.empty())
+    throw InputError("--side-by-side", "needs a background image (--background or the camera file)");
+  // one background for every frame, or one per frame from a numbered pattern
+  std::shared_ptr<const Image> bg;
+  auto loadBackground = [&](size_t frame) {
+    bg = std::make_shared<const Image>(readImage(isPattern(bgPath) ? patternName(bgPath, frame) : bgPath));
+  };
+  if (!bgPath.empty()) loadBackground(1);
+  if (bg && !sizeGiven && !fileCamera) w = bg->width, h = bg->height;
+  if (o.camera == "top") cam = topDownCamera(sc.model.table, style.border(), w, h);
+  if (o.camera == "persp") cam = perspectiveCamera(sc.model.table, w, h);
 
   // the shot
   Shot shot = simulateScene(sc);
@@ -131,31 +168,49 @@ int runRender(const RenderOptions& o) {
   st.labelSize = std::max(12.0f, float(cam.height) / 42.0f);
   st.markerSize = std::max(9.0f, float(cam.height) / 52.0f);
   st.pathWidth = std::max(2.0f, float(cam.height) / 250.0f);
+  applyLabels(o.labels, st);
+  Image sim;
   for (size_t k = 0; k < frames.size(); ++k) {
+    if (isPattern(bgPath) && k > 0) loadBackground(k + 1);
     DrawList dl = frameDrawList(sc.model, shot, frames[k], sc.cueBall, st);
-    if (bg) {
-      dl.background = bg;
-      dl.table->visible = false;
-      dl.table->noseOnly = true;
-    }
     Image img;
-    r.render(dl, cam, img);
+    if (bg) {
+      if (bg->width != cam.width || bg->height != cam.height)
+        throw InputError(bgPath, "the background is " + std::to_string(bg->width) + "x" +
+                                     std::to_string(bg->height) + ", the camera's image " +
+                                     std::to_string(cam.width) + "x" + std::to_string(cam.height));
+      if (o.sideBySide) {
+        // left: the video frame as it is; right: the simulation seen by the same camera
+        r.render(dl, cam, sim);
+        img = Image(2 * cam.width, cam.height);
+        blit(*bg, img, 0, 0);
+        blit(sim, img, cam.width, 0);
+      } else {
+        // the simulated balls, paths and nose line drawn onto the video frame
+        dl.background = bg;
+        dl.table->visible = false;
+        dl.table->noseOnly = true;
+        r.render(dl, cam, img);
+      }
+    } else {
+      r.render(dl, cam, img);
+    }
     char name[32];
     std::snprintf(name, sizeof name, "/frame_%06zu.png", k + 1);
     pool.submit(o.out + name, std::move(img));
-    progress.update(k + 1 > 0 ? pool.written() : 0);
+    progress.update(pool.written());
   }
   pool.finish();
   progress.update(frames.size());
   std::printf("wrote %zu frames (%dx%d, %g fps, %s camera) and camera.json to %s in %.2f s\n",
-              frames.size(), cam.width, cam.height, o.fps, cam.kind.c_str(), o.out.c_str(),
-              progress.seconds());
+              frames.size(), o.sideBySide ? 2 * cam.width : cam.width, cam.height, o.fps,
+              cam.kind.c_str(), o.out.c_str(), progress.seconds());
   return 0;
 }
 
 // ---- diagram --------------------------------------------------------------------------------
 struct DiagramOptions {
-  std::string scene, out;
+  std::string scene, out, labels = "diamonds";
   int width = 1600;
   bool noCaption = false;
 };
@@ -163,9 +218,11 @@ struct DiagramOptions {
 int runDiagram(const DiagramOptions& o) {
   Scene sc = loadScene(o.scene);
   Shot shot = simulateScene(sc);
+  ShotStyle st;
+  applyLabels(o.labels, st);
   Renderer r;
   Image img = shotDiagram(r, sc.model, shot, sc.cueBall, o.width,
-                          o.noCaption ? "" : caption(o.scene, sc, shot));
+                          o.noCaption ? "" : caption(o.scene, sc, shot), st);
   writePng(o.out, img);
   std::printf("wrote %s (%dx%d)\n", o.out.c_str(), img.width, img.height);
   return 0;
@@ -173,7 +230,7 @@ int runDiagram(const DiagramOptions& o) {
 
 // ---- sheet ----------------------------------------------------------------------------------
 struct SheetCliOptions {
-  std::string scene, out, grid = "4x3";
+  std::string scene, out, grid = "4x3", labels = "none";
   int tileWidth = 480;
   bool events = false;
 };
@@ -188,6 +245,7 @@ int runSheet(const SheetCliOptions& o) {
   so.rows = rows;
   so.tileWidth = o.tileWidth;
   so.eventTimed = o.events;
+  applyLabels(o.labels, so.style);
   Renderer r;
   Image img = contactSheet(r, sc.model, shot, sc.cueBall, so);
   writePng(o.out, img);
@@ -211,6 +269,10 @@ std::function<int()> setupRender(CLI::App& sub) {
                  "image (e.g. a video frame) to draw onto instead of the table");
   sub.add_option("--threads", o->threads, "PNG encoder threads (default 2)")
       ->check(CLI::Range(1, 16));
+  sub.add_flag("--side-by-side", o->sideBySide,
+               "with a background: the video frame on the left, the simulation from the same "
+               "camera on the right (default: the simulation drawn onto the frame)");
+  sub.add_option("--labels", o->labels, kLabelsHelp);
   sub.footer("One frame per sample, paths growing as the shot goes. camera.json gives the image "
              "size and table_to_pixel, the 3x3 matrix from (x, y, 1) in table metres at "
              "ball-centre height to pixels (u right, v down). Files are written under a "
@@ -225,6 +287,7 @@ std::function<int()> setupDiagram(CLI::App& sub) {
   sub.add_option("--width", o->width, "image width in pixels (default 1600)")
       ->check(CLI::Range(400, 8000));
   sub.add_flag("--no-caption", o->noCaption, "leave out the caption line");
+  sub.add_option("--labels", o->labels, kLabelsHelp);
   sub.footer("Start positions as ghosts, rest positions, full paths (dashed while sliding, "
              "solid while rolling), ball-cushion contacts as rings with the cue ball's diamond "
              "readings, ball-ball contacts as diamonds.");
@@ -239,6 +302,8 @@ std::function<int()> setupSheet(CLI::App& sub) {
   sub.add_option("--tile-width", o->tileWidth, "width of one tile in pixels (default 480)")
       ->check(CLI::Range(120, 4000));
   sub.add_flag("--events", o->events, "tiles at the impacts instead of evenly spaced in time");
+  sub.add_option("--labels", o->labels, "text at the event markers: none (default), diamonds, "
+                                        "time or both");
   return [o] { return runSheet(*o); };
 }
 

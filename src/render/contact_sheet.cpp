@@ -104,6 +104,7 @@ Image shotDiagram(Renderer& r, const Model& model, const Shot& shot, int cueBall
   st.labelSize = float(std::max(12.0, 19.0 * scale));
   st.dash = float(11.0 * scale), st.gap = float(7.0 * scale);
   st.timestamp = false;
+  st.legendRest = true;
   const double border = st.table.border();
   const int margin = int(std::lround(16 * scale));
   const int tableH = int(std::lround((width - 2 * margin) * (model.table.width + 2 * border) /

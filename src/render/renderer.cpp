@@ -283,7 +283,6 @@ struct Renderer::Impl {
     Rgba bounce = dl.table ? dl.table->style.cloth : Rgba{0.5f, 0.5f, 0.5f, 1};
     glUniform3f(loc("uBounce"), 0.6f * toLinear(bounce.r), 0.6f * toLinear(bounce.g),
                 0.6f * toLinear(bounce.b));
-    glUniform1f(loc("uDotCos"), std::cos(0.26f));
     glBindBuffer(GL_ARRAY_BUFFER, sphereVbo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, sphereIbo);
     glEnableVertexAttribArray(0);

@@ -32,11 +32,6 @@ Stroke pathStroke(const ShotStyle& st, const Rgba& col, bool dashed) {
   s.haloWidth = st.pathHaloWidth;
   return s;
 }
-
-int indexOf(const std::vector<std::string>& ids, const std::string& id) {
-  auto it = std::find(ids.begin(), ids.end(), id);
-  return it == ids.end() ? -1 : int(it - ids.begin());
-}
 }  // namespace
 
 Rgba ballColour(const std::string& id) {
@@ -151,7 +146,6 @@ void addEventMarkers(DrawList& dl, const Model& model, const Shot& shot, double 
                      const ShotStyle& st) {
   if (!st.events) return;
   const Rgba dark = Rgba::hex(0x0b1a2a, 0.9f);
-  int cushionCount = 0;
   for (const Event& e : shot.events) {
     if (e.t > t1) break;
     if (e.type != EventType::BallCushion && e.type != EventType::BallBall) continue;
@@ -173,10 +167,7 @@ void addEventMarkers(DrawList& dl, const Model& model, const Shot& shot, double 
       m.shape = MarkerShape::Ring;
       // the label sits inside the table, away from the cushion
       l.p = e.p - 0.075 * cushionNormal(e.cushion);
-      if (e.ball == cueBall) {
-        ++cushionCount;
-        if (st.cushionLabels) text = fmt("%.1f", e.diamond);
-      }
+      if (e.ball == cueBall && st.cushionLabels) text = fmt("%.1f", e.diamond);
     } else {
       m.shape = MarkerShape::Diamond;
       m.size = st.markerSize * 1.15f;
@@ -188,27 +179,30 @@ void addEventMarkers(DrawList& dl, const Model& model, const Shot& shot, double 
       }
       l.p = e.p + 0.07 * away;
     }
-    if (st.timeLabels) text += (text.empty() ? "" : "  ") + fmt("%.2f s", e.t - shot.events.front().t);
+    if (st.timeLabels) text += (text.empty() ? "" : "  ") + fmt("%.2f s", e.t - shot.startTime());
     dl.add(m);
     if (!text.empty()) {
       l.text = text;
       dl.add(l);
     }
   }
-  (void)cushionCount;
 }
 
 namespace {
-void addTimestamp(DrawList& dl, const Model& model, double t, const ShotStyle& st) {
+// the time since the strike in the image's top-left corner (pixel space, so it sits in the same
+// place whatever the camera)
+void addTimestamp(DrawList& dl, double t, const ShotStyle& st) {
   if (!st.timestamp) return;
   Label l;
   l.text = fmt("t = %.3f s", t);
-  l.p = Vec2(-0.5 * st.table.border() + 0.02, model.table.width + 0.5 * st.table.border());
+  l.space = Space::Pixel;
+  const float size = st.labelSize * 1.15f;
+  l.p = Vec2(0.7 * size, 0.6 * size);
   l.hAlign = Align::Start;
-  l.vAlign = Align::Centre;
-  l.size = st.labelSize * 1.15f;
+  l.vAlign = Align::Start;
+  l.size = size;
   l.colour = Rgba::hex(0xffffff);
-  l.halo = Rgba::hex(0x000000, 0.6f);
+  l.halo = Rgba::hex(0x000000, 0.7f);
   dl.add(l);
 }
 }  // namespace
@@ -219,29 +213,32 @@ DrawList frameDrawList(const Model& model, const Shot& shot, const Frame& frame,
   addShotPaths(dl, model, shot, frame.t, st);
   addEventMarkers(dl, model, shot, frame.t, cueBall, st);
   addBalls(dl, model, shot.ids, frame.balls);
-  const double t0 = shot.events.empty() ? 0.0 : shot.events.front().t;
-  addTimestamp(dl, model, frame.t - t0, st);
+  addTimestamp(dl, frame.t - shot.startTime(), st);
   return dl;
 }
 
 DrawList diagramDrawList(const Model& model, const Shot& shot, int cueBall, const ShotStyle& st) {
   DrawList dl = tableDrawList(model, st.table);
   dl.clear = Rgba::hex(0xffffff);
-  std::vector<BallState> start, rest;
+  // rest positions faded beneath, start positions solid on top (where the reader begins)
+  std::vector<BallState> start;
   for (const auto& segs : shot.paths) start.push_back(segs.front().s);
-  addBalls(dl, model, shot.ids, start, 0.5f);
+  addBalls(dl, model, shot.ids, shot.final.balls, 0.4f);
   addShotPaths(dl, model, shot, shot.restTime, st);
   addEventMarkers(dl, model, shot, shot.restTime, cueBall, st);
-  addBalls(dl, model, shot.ids, shot.final.balls);
+  addBalls(dl, model, shot.ids, start);
   return dl;
 }
 
 double addLegend(DrawList& dl, const Vec2& topLeft, const std::vector<std::string>& ids,
                  const ShotStyle& st, float size, bool darkBg, double maxWidth) {
   const Rgba text = darkBg ? Rgba::hex(0xffffff) : Rgba::hex(0x1a1a1a);
-  const Rgba swatchBg = Rgba::hex(0x2a6cb0);
-  (void)swatchBg;
-  const double sw = 2.4 * size, gapItem = 1.4 * size, lineH = 1.6 * size;
+  const Rgba neutral = Rgba::hex(0xffffff);
+  // every symbol sits on a small piece of cloth (light paths vanish on a white page)
+  const double pad = 0.35 * size;              // cloth around a symbol, px
+  const double swH = 1.25 * size;              // height of the cloth piece, px
+  const double lineLen = 2.6 * size;           // length of a line sample, px
+  const double gapText = 0.45 * size, gapItem = 1.3 * size, lineH = 1.75 * size;
   double x = topLeft.x(), y = topLeft.y() + 0.5 * lineH;
   auto place = [&](double w) {
     if (x > topLeft.x() && x + w > topLeft.x() + maxWidth) x = topLeft.x(), y += lineH;
@@ -257,47 +254,61 @@ double addLegend(DrawList& dl, const Vec2& topLeft, const std::vector<std::strin
     dl.add(l);
     x += textWidth(s, size) + gapItem;
   };
-  // path colours need a dark ground to show: the swatch is a small piece of cloth
+  // a rounded piece of cloth from x to x + w
   auto swatch = [&](double w) {
     Polyline bg;
     bg.space = Space::Pixel;
-    bg.points = {Vec2(x - 3, y), Vec2(x + w + 3, y)};
+    const double r = 0.5 * swH;
+    bg.points = {Vec2(x + r, y), Vec2(x + std::max(w - r, r + 0.01), y)};
     bg.stroke.colour = st.table.cloth;
-    bg.stroke.width = float(1.1 * size);
+    bg.stroke.width = float(swH);
     dl.overlayLines.push_back(bg);
   };
   auto lineEntry = [&](const Rgba& col, bool dashed, const std::string& s) {
-    place(sw + 0.4 * size + textWidth(s, size));
-    swatch(sw);
+    const double w = lineLen + 2 * pad;
+    place(w + gapText + textWidth(s, size));
+    swatch(w);
     Polyline p;
     p.space = Space::Pixel;
-    p.points = {Vec2(x, y), Vec2(x + sw, y)};
+    p.points = {Vec2(x + pad, y), Vec2(x + pad + lineLen, y)};
     p.stroke = pathStroke(st, col, dashed);
+    if (dashed) {
+      // two whole dashes and a gap, whatever the style's dash length
+      p.stroke.dash = float(0.4 * lineLen);
+      p.stroke.gap = float(0.2 * lineLen);
+    }
     dl.overlayLines.push_back(p);
-    x += sw + 0.5 * size;
+    x += w + gapText;
     label(s);
   };
-  auto markerEntry = [&](MarkerShape shape, const std::string& s) {
-    place(1.6 * size + textWidth(s, size));
-    swatch(1.1 * size);
+  auto markerEntry = [&](MarkerShape shape, float msize, const Rgba& fill, const std::string& s) {
+    const double w = std::max(double(swH), msize + 2 * pad);
+    place(w + gapText + textWidth(s, size));
+    swatch(w);
     Marker m;
     m.space = Space::Pixel;
-    m.p = Vec2(x + 0.55 * size, y);
+    m.p = Vec2(x + 0.5 * w, y);
     m.shape = shape;
-    m.size = st.markerSize * (shape == MarkerShape::Diamond ? 1.15f : 1.0f);
-    m.fill = Rgba::hex(0xffffff);
+    m.size = msize;
+    m.fill = fill;
     m.outline = Rgba::hex(0x0b1a2a, 0.9f);
     m.outlineWidth = 1.2f;
     dl.overlayMarkers.push_back(m);
-    x += 1.1 * size + 0.5 * size;
+    x += w + gapText;
     label(s);
   };
   for (size_t i = 0; i < ids.size(); ++i) lineEntry(pathColour(ids[i], int(i)), false, ids[i]);
-  lineEntry(Rgba::hex(0xffffff), false, "rolling");
-  lineEntry(Rgba::hex(0xffffff), true, "sliding");
-  markerEntry(MarkerShape::Ring, "cushion contact");
-  markerEntry(MarkerShape::Diamond, "ball-ball contact");
-  (void)indexOf;
+  lineEntry(neutral, false, "rolling");
+  lineEntry(neutral, true, "sliding");
+  markerEntry(MarkerShape::Ring, st.markerSize, neutral, "cushion contact");
+  markerEntry(MarkerShape::Diamond, st.markerSize * 1.15f, neutral, "ball-ball contact");
+  if (st.legendRest) markerEntry(MarkerShape::Ring, float(swH * 0.95), Rgba::hex(0x8c8c8c, 0.9f),
+                                 "rest position (faded)");
+  if (st.cushionLabels)
+    label(st.timeLabels ? "numbers: diamonds, s after the strike"
+                                  : "numbers: cue-ball contacts in diamonds");
+  else if (st.timeLabels)
+    label("numbers: s after the strike");
   return y + 0.5 * lineH - topLeft.y();
 }
 

@@ -96,7 +96,7 @@ std::vector<MeshVertex> tableMesh(const TableDraw& t) {
   }
 
   // diamonds: rhombi along the rail
-  const double a = 0.5 * s.diamondSize, c = 0.28 * s.diamondSize;
+  const double a = 0.5 * s.diamondSize, c = 0.22 * s.diamondSize;
   for (const Vec3& d : diamondCentres(t)) {
     const bool longRail = d.y() < 0 || d.y() > t.table.width;
     Vec3 along = longRail ? Vec3(a, 0, 0) : Vec3(0, a, 0);

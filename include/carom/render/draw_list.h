@@ -78,23 +78,24 @@ struct BallDraw {
   Vec2 p = Vec2::Zero();         // centre, m (drawn at height R)
   Quat q = Quat::Identity();     // orientation body -> table
   double R = 0.03275;            // radius, m
-  Rgba colour;                   // base colour (alpha < 1: a ghost, e.g. a start position)
-  Rgba markColour;               // colour of the six dots on the body axes
+  Rgba colour;                   // base colour (alpha < 1: see-through)
+  Rgba markColour;               // colour of the markings on the body axes (a = 0: none)
   bool shadow = true;
-  bool outline = false;          // a thin dark rim (for ghosts on light cloth)
+  bool outline = false;          // a ghost (e.g. a rest position): a flat see-through disc of
+                                 // opacity colour.a inside a solid rim of the ball's colour
 };
 
 // Colours and proportions of the table (m beyond the nose line, heights above the cloth).
 struct TableStyle {
   Rgba cloth = Rgba::hex(0x2a6cb0);      // bed
-  Rgba cushion = Rgba::hex(0x245f9c);    // cushion top (cloth-covered)
+  Rgba cushion = Rgba::hex(0x22609f);    // cushion top (cloth-covered)
   Rgba noseLine = Rgba::hex(0xdce8f5, 0.85f);
   Rgba rail = Rgba::hex(0x6b3f22);       // wood
   Rgba railEdge = Rgba::hex(0x3e2312);
   Rgba diamond = Rgba::hex(0xf2efe6);
   double cushionWidth = 0.050;  // nose to rail, m
   double railWidth = 0.110;     // wooden rail, m
-  double diamondSize = 0.016;   // diamond inlay, tip to tip along the rail, m
+  double diamondSize = 0.026;   // diamond inlay, tip to tip along the rail, m
   float noseLineWidth = 1.25f;  // px
   double border() const { return cushionWidth + railWidth; }
   // distance of the diamonds from the nose line (middle of the wooden rail), m

@@ -30,7 +30,8 @@ struct ShotStyle {
   bool events = true;               // markers at ball-cushion and ball-ball contacts
   bool cushionLabels = true;        // diamond readings at the cue ball's cushion contacts
   bool timeLabels = false;          // event times next to the markers
-  bool timestamp = true;            // "t = 1.234 s" on the rail (frames)
+  bool timestamp = true;            // "t = 1.234 s" in the top-left corner (frames)
+  bool legendRest = false;          // legend entry for the faded rest positions (diagrams)
   double pathStep = 0.003;          // m between points inside a segment
 };
 
@@ -60,7 +61,7 @@ void addEventMarkers(DrawList& dl, const Model& model, const Shot& shot, double 
 DrawList frameDrawList(const Model& model, const Shot& shot, const Frame& frame, int cueBall,
                        const ShotStyle& style = {});
 
-// The classic diagram: ghost balls at the start, balls at rest, full paths, every impact.
+// The classic diagram: balls at the start, faded balls at rest, full paths, every impact.
 DrawList diagramDrawList(const Model& model, const Shot& shot, int cueBall,
                          const ShotStyle& style = {});
 
