@@ -1,13 +1,10 @@
 #version 330 core
-// a ball: the unit sphere scaled to radius R at the ball centre
-layout(location = 0) in vec3 aPos;
-uniform mat4 uClip;
-uniform vec3 uCentre;   // m
-uniform float uRadius;  // m
-out vec3 vNormal;
-out vec3 vWorld;
+// a ball: a pixel-space quad that bounds its outline; the fragment shader casts the rays
+layout(location = 0) in vec2 aPos;  // px, u right, v down, top-left pixel centre at (0, 0)
+uniform vec2 uSize;                 // image size, px
+out vec2 vPix;
 void main() {
-  vWorld = uCentre + uRadius * aPos;
-  vNormal = aPos;
-  gl_Position = uClip * vec4(vWorld, 1.0);
+  gl_Position = vec4((2.0 * aPos.x + 1.0) / uSize.x - 1.0, 1.0 - (2.0 * aPos.y + 1.0) / uSize.y,
+                     0.0, 1.0);
+  vPix = aPos;
 }

@@ -12,57 +12,88 @@ constexpr double kPi = 3.14159265358979323846;
 Vec2 perp(const Vec2& d) { return {-d.y(), d.x()}; }
 }  // namespace
 
+void OverlayBuilder::reset(const Camera& cam) {
+  cam_ = &cam;
+  for (OverlayBatch& b : batches_) b.verts.clear(), b.atlas = nullptr;
+  cur_ = 0;
+}
+
 Vec2 OverlayBuilder::toPixel(const Vec2& p, Space space, double z) const {
-  return space == Space::Pixel ? p : cam_.project(lift(p, z));
+  return space == Space::Pixel ? p : cam_->project(lift(p, z));
 }
 
-std::vector<OverlayVertex>& OverlayBuilder::plain() {
-  if (batches_.back().atlas != nullptr) batches_.emplace_back();
-  return batches_.back().verts;
+std::vector<OverlayVertex>& OverlayBuilder::textured(const FontAtlas* atlas) {
+  OverlayBatch* b = &batches_[cur_];
+  if (b->atlas != atlas) {
+    if (!b->verts.empty()) {
+      if (++cur_ == batches_.size()) batches_.emplace_back();
+      b = &batches_[cur_];
+    }
+    b->atlas = atlas;
+  }
+  return b->verts;
 }
 
-void OverlayBuilder::tri(const Vec2& a, const Vec2& b, const Vec2& c, const Rgba& col, float da,
-                         float db, float dc, float dash, float gap) {
+std::vector<OverlayVertex>& OverlayBuilder::plain() { return textured(nullptr); }
+
+void OverlayBuilder::tri(const Vec2& a, const Vec2& b, const Vec2& c, const Rgba& col, float ea,
+                         float eb, float ec, float half, float da, float db, float dc, float dash,
+                         float gap) {
   auto& v = plain();
-  auto put = [&](const Vec2& p, float d) {
-    v.push_back({float(p.x()), float(p.y()), 0, 0, {col.r, col.g, col.b, col.a}, d, dash, gap});
+  auto put = [&](const Vec2& p, float e, float d) {
+    v.push_back({float(p.x()), float(p.y()), 0, 0, {col.r, col.g, col.b, col.a}, d, dash, gap, e,
+                 half});
   };
-  put(a, da), put(b, db), put(c, dc);
+  put(a, ea, da), put(b, eb, db), put(c, ec, dc);
 }
 
 void OverlayBuilder::disc(const Vec2& c, float r, const Rgba& col, float dist, float dash,
                           float gap) {
-  const int n = std::clamp(int(2 * kPi * r / 1.5), 10, 64);
-  for (int k = 0; k < n; ++k) {
-    double a0 = 2 * kPi * k / n, a1 = 2 * kPi * (k + 1) / n;
-    tri(c, c + r * Vec2(std::cos(a0), std::sin(a0)), c + r * Vec2(std::cos(a1), std::sin(a1)), col,
-        dist, dist, dist, dash, gap);
+  if (r <= 0) return;
+  const float R = r + 1.0f;  // one pixel more, faded by the shader
+  const int n = std::clamp(int(2 * kPi * R / 1.5), 12, 96);
+  Vec2 prev = c + R * Vec2(1, 0);
+  for (int k = 1; k <= n; ++k) {
+    const double a = 2 * kPi * k / n;
+    const Vec2 next = c + R * Vec2(std::cos(a), std::sin(a));
+    tri(c, prev, next, col, 0, R, R, r, dist, dist, dist, dash, gap);
+    prev = next;
   }
 }
 
 void OverlayBuilder::ring(const Vec2& c, float r0, float r1, const Rgba& col) {
-  const int n = std::clamp(int(2 * kPi * r1 / 1.5), 12, 64);
+  const float mid = 0.5f * (r0 + r1), h = 0.5f * (r1 - r0);
+  if (h <= 0) return;
+  const float a0 = std::max(0.0f, r0 - 1.0f), a1 = r1 + 1.0f;
+  const float e0 = a0 - mid, e1 = a1 - mid;
+  const int n = std::clamp(int(2 * kPi * a1 / 1.5), 12, 96);
   for (int k = 0; k < n; ++k) {
-    double a0 = 2 * kPi * k / n, a1 = 2 * kPi * (k + 1) / n;
-    Vec2 u0(std::cos(a0), std::sin(a0)), u1(std::cos(a1), std::sin(a1));
-    tri(c + r0 * u0, c + r1 * u0, c + r1 * u1, col);
-    tri(c + r0 * u0, c + r1 * u1, c + r0 * u1, col);
+    double t0 = 2 * kPi * k / n, t1 = 2 * kPi * (k + 1) / n;
+    Vec2 u0(std::cos(t0), std::sin(t0)), u1(std::cos(t1), std::sin(t1));
+    tri(c + a0 * u0, c + a1 * u0, c + a1 * u1, col, e0, e1, e1, h);
+    tri(c + a0 * u0, c + a1 * u1, c + a0 * u1, col, e0, e1, e0, h);
   }
 }
 
 void OverlayBuilder::polygon(const Vec2& c, const std::vector<Vec2>& unit, float r,
                              const Rgba& col) {
-  for (size_t k = 0; k < unit.size(); ++k)
-    tri(c, c + r * unit[k], c + r * unit[(k + 1) % unit.size()], col);
+  // a regular polygon of circumradius r: fade over the pixel outside its sides
+  const size_t n = unit.size();
+  const float ap = r * float(std::cos(kPi / double(n)));
+  const float R = (ap + 1.0f) / float(std::cos(kPi / double(n)));
+  for (size_t k = 0; k < n; ++k)
+    tri(c, c + R * unit[k], c + R * unit[(k + 1) % n], col, 0, ap + 1.0f, ap + 1.0f, ap);
 }
 
 void OverlayBuilder::stroke(const std::vector<Vec2>& in, const Stroke& st, float extra,
                             const Rgba* colour) {
   const Rgba col = colour ? *colour : st.colour;
-  const float hw = 0.5f * st.width + extra;
+  const float hw = 0.5f * st.width + extra;  // half width, px
+  const float hx = hw + 1.0f;                // half width of the geometry, px
   if (hw <= 0 || col.a <= 0) return;
   // drop points closer than a quarter pixel to the previous one
-  std::vector<Vec2> p;
+  std::vector<Vec2>& p = pts_;
+  p.clear();
   for (const Vec2& q : in)
     if (std::isfinite(q.x()) && std::isfinite(q.y()) && (p.empty() || (q - p.back()).norm() > 0.25))
       p.push_back(q);
@@ -71,41 +102,40 @@ void OverlayBuilder::stroke(const std::vector<Vec2>& in, const Stroke& st, float
     if (p.size() == 1) disc(p[0], hw, col);
     return;
   }
-  std::vector<float> d(p.size(), 0.0f);
+  std::vector<float>& d = dist_;
+  d.assign(p.size(), 0.0f);
   for (size_t i = 1; i < p.size(); ++i) d[i] = d[i - 1] + float((p[i] - p[i - 1]).norm());
   const float dash = st.dash, gap = st.gap;
 
   // the strip: left/right offsets per point, restarted at sharp turns
   Vec2 prevL, prevR;
-  float prevD = 0;
   bool open = false;
   for (size_t i = 0; i + 1 < p.size(); ++i) {
     const Vec2 t = (p[i + 1] - p[i]).normalized();
     const Vec2 n = perp(t);
-    Vec2 L0 = p[i] + hw * n, R0 = p[i] - hw * n;
+    Vec2 L0 = p[i] + hx * n, R0 = p[i] - hx * n;
     if (open) {
       L0 = prevL, R0 = prevR;
     } else {
       disc(p[i], hw, col, d[i], dash, gap);  // cap or round join
     }
     // end of this segment: mitre with the next one, or a break
-    Vec2 L1 = p[i + 1] + hw * n, R1 = p[i + 1] - hw * n;
+    Vec2 L1 = p[i + 1] + hx * n, R1 = p[i + 1] - hx * n;
     open = false;
     if (i + 2 < p.size()) {
       const Vec2 t2 = (p[i + 2] - p[i + 1]).normalized();
       if (t.dot(t2) > 0.2) {
         Vec2 m = (n + perp(t2)).normalized();
-        double len = std::min(double(hw) / m.dot(n), 2.0 * hw);
+        double len = std::min(double(hx) / m.dot(n), 2.0 * hx);
         L1 = p[i + 1] + len * m, R1 = p[i + 1] - len * m;
         open = true;
       }
     }
-    tri(L0, R0, R1, col, d[i], d[i], d[i + 1], dash, gap);
-    tri(L0, R1, L1, col, d[i], d[i + 1], d[i + 1], dash, gap);
-    prevL = L1, prevR = R1, prevD = d[i + 1];
+    tri(L0, R0, R1, col, hx, -hx, -hx, hw, d[i], d[i], d[i + 1], dash, gap);
+    tri(L0, R1, L1, col, hx, -hx, hx, hw, d[i], d[i + 1], d[i + 1], dash, gap);
+    prevL = L1, prevR = R1;
   }
   disc(p.back(), hw, col, d.back(), dash, gap);
-  (void)prevD;
 }
 
 void OverlayBuilder::polyline(const Polyline& l, bool halo) {
@@ -168,9 +198,10 @@ void OverlayBuilder::marker(const Marker& mk) {
         const Rgba& col = pass == 0 ? mk.outline : mk.fill;
         for (double a : {kPi / 4, -kPi / 4}) {
           Vec2 d(std::cos(a), std::sin(a)), n = perp(d);
-          Vec2 A = c - (r + e) * d + (0.5 * th + e) * n, B = c + (r + e) * d + (0.5 * th + e) * n;
-          Vec2 C = c + (r + e) * d - (0.5 * th + e) * n, D = c - (r + e) * d - (0.5 * th + e) * n;
-          tri(A, B, C, col), tri(A, C, D, col);
+          const float h = 0.5f * th + e, hx = h + 1.0f;
+          Vec2 A = c - (r + e) * d + hx * n, B = c + (r + e) * d + hx * n;
+          Vec2 C = c + (r + e) * d - hx * n, D = c - (r + e) * d - hx * n;
+          tri(A, B, C, col, hx, hx, -hx, h), tri(A, C, D, col, hx, -hx, -hx, h);
         }
       }
       break;
@@ -185,7 +216,7 @@ void OverlayBuilder::shadow(const Vec2& c, double z, double r, float alpha) {
   const int n = 40;
   auto pt = [&](int ring, int k) {
     double a = 2 * kPi * k / n;
-    return cam_.project(lift(c + radii[ring] * r * Vec2(std::cos(a), std::sin(a)), z));
+    return cam_->project(lift(c + radii[ring] * r * Vec2(std::cos(a), std::sin(a)), z));
   };
   for (int ringI = 0; ringI < 4; ++ringI) {
     Rgba c0{0.0f, 0.02f, 0.06f, alpha * alphas[ringI]}, c1{0.0f, 0.02f, 0.06f, alpha * alphas[ringI + 1]};
@@ -193,7 +224,7 @@ void OverlayBuilder::shadow(const Vec2& c, double z, double r, float alpha) {
       Vec2 a0 = pt(ringI, k), a1 = pt(ringI, k + 1), b0 = pt(ringI + 1, k), b1 = pt(ringI + 1, k + 1);
       auto& v = plain();
       auto put = [&](const Vec2& p, const Rgba& col) {
-        v.push_back({float(p.x()), float(p.y()), 0, 0, {col.r, col.g, col.b, col.a}, 0, 0, 0});
+        v.push_back({float(p.x()), float(p.y()), 0, 0, {col.r, col.g, col.b, col.a}, 0, 0, 0, 0, 0});
       };
       put(a0, c0), put(b0, c1), put(b1, c1);
       if (ringI > 0) put(a0, c0), put(b1, c1), put(a1, c0);
@@ -213,16 +244,12 @@ void OverlayBuilder::label(const Label& l) {
   x = std::round(x);
   y = std::round(y);
   auto quads = atlas.layout(l.text, float(x), float(y));
-  if (batches_.back().atlas != &atlas) {
-    batches_.emplace_back();
-    batches_.back().atlas = &atlas;
-  }
-  auto& v = batches_.back().verts;
+  auto& v = textured(&atlas);
   auto emit = [&](float dx, float dy, const Rgba& col) {
     for (const GlyphQuad& q : quads) {
       float x0 = q.x0 - 0.5f + dx, x1 = q.x1 - 0.5f + dx, y0 = q.y0 - 0.5f + dy, y1 = q.y1 - 0.5f + dy;
       auto put = [&](float px, float py, float s, float t) {
-        v.push_back({px, py, s, t, {col.r, col.g, col.b, col.a}, 0, 0, 0});
+        v.push_back({px, py, s, t, {col.r, col.g, col.b, col.a}, 0, 0, 0, 0, 0});
       };
       put(x0, y0, q.s0, q.t0), put(x1, y0, q.s1, q.t0), put(x1, y1, q.s1, q.t1);
       put(x0, y0, q.s0, q.t0), put(x1, y1, q.s1, q.t1), put(x0, y1, q.s0, q.t1);

@@ -249,12 +249,13 @@ TEST_CASE("frame and diagram draw lists hold the balls where the shot has them",
   CHECK(stamp);
 
   DrawList d = diagramDrawList(sc.model, shot, sc.cueBall);
-  REQUIRE(d.balls.size() == 6);  // start ghosts, then rest positions
+  REQUIRE(d.balls.size() == 6);  // faded rest positions beneath, then the start positions
   for (size_t i = 0; i < 3; ++i) {
     CHECK(d.balls[i].colour.a < 1);
-    CHECK((d.balls[i].p - sc.initial.balls[i].p).norm() < 1e-12);
+    CHECK(d.balls[i].outline);
+    CHECK((d.balls[i].p - shot.final.balls[i].p).norm() < 1e-12);
     CHECK(d.balls[3 + i].colour.a == 1);
-    CHECK((d.balls[3 + i].p - shot.final.balls[i].p).norm() < 1e-12);
+    CHECK((d.balls[3 + i].p - sc.initial.balls[i].p).norm() < 1e-12);
   }
 }
 
@@ -385,13 +386,13 @@ TEST_CASE("contact sheet times: evenly from strike to rest, or at impacts", "[re
   const std::vector<double> ev = sheetTimes(shot, 12, true);
   REQUIRE(ev.size() == 12);
   CHECK(std::is_sorted(ev.begin(), ev.end()));
-  // all but the first and last are impact times
+  CHECK(ev.front() == Approx(shot.startTime()));
+  CHECK(ev.back() == Approx(shot.restTime));
+  // the tiles between hold as many distinct impact times as there are, up to ten
+  std::set<double> impacts;
+  for (const Event& e : shot.events)
+    if (e.type == EventType::BallBall || e.type == EventType::BallCushion) impacts.insert(e.t);
   size_t atImpact = 0;
-  for (double tk : ev)
-    for (const Event& e : shot.events)
-      if ((e.type == EventType::BallBall || e.type == EventType::BallCushion) && e.t == tk) {
-        ++atImpact;
-        break;
-      }
-  CHECK(atImpact >= 10);
+  for (double tk : ev) atImpact += impacts.count(tk);
+  CHECK(atImpact == std::min<size_t>(impacts.size(), 10));
 }

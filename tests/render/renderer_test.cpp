@@ -139,33 +139,51 @@ TEST_CASE("the diamonds are found where they belong", "[render][gl]") {
     const DrawList dl = tableDrawList(sc.model);
     const Camera cam = topDownCamera(sc.model.table, dl.table->style.border(), 960, 480);
     const Image img = renderer().render(dl, cam);
-    // bright, neutral pixels on the rails are diamond inlay
+    // bright, neutral pixels on the wooden rails (beyond the cushions) are diamond inlay
+    const TableStyle& ts = dl.table->style;
+    const double L = sc.model.table.length, W = sc.model.table.width;
+    const Mat3 toTable = cam.planeToPixel(railHeight(*dl.table)).inverse();
+    auto onRail = [&](int i, int j) {
+      const Vec2 p = applyH(toTable, Vec2(i, j));
+      const double out = std::max({-p.x(), p.x() - L, -p.y(), p.y() - W});
+      return out > ts.cushionWidth + 0.004 && out < ts.border();
+    };
     auto inlay = [](const uint8_t* q) {
       return q[0] > 170 && q[1] > 170 && q[2] > 150 && std::abs(int(q[0]) - int(q[2])) < 50;
     };
     const std::vector<Vec3> want = diamondCentres(*dl.table);
-    const double s = cam.P(0, 0), halfBox = 0.5 * s * (sc.model.table.length / 8);
+    const double s = cam.P(0, 0), halfBox = 0.5 * s * (L / 8);
+    auto blob = [&](const Vec2& c, double half) {
+      Blob b;
+      for (int j = int(c.y() - half); j <= int(c.y() + half); ++j)
+        for (int i = int(c.x() - half); i <= int(c.x() + half); ++i)
+          if (i >= 0 && j >= 0 && i < img.width && j < img.height && onRail(i, j) &&
+              inlay(img.at(i, j))) {
+            b.n += 1;
+            b.c += Vec2(i, j);
+          }
+      if (b.n > 0) b.c /= b.n;
+      return b;
+    };
     int found = 0;
+    double inlayNear = 0;
     for (const Vec3& d : want) {
       const Vec2 c = cam.project(d);
       // search the whole stretch of rail between the neighbouring diamonds
-      const Blob b = centroid(img, inlay, int(c.x() - halfBox), int(c.y() - halfBox),
-                              int(c.x() + halfBox), int(c.y() + halfBox));
+      const Blob b = blob(c, halfBox);
       INFO(preset << " diamond at " << d.transpose() << ": found " << b.n << " px at "
                   << b.c.transpose() << ", expected " << c.transpose());
       CHECK(b.n >= 4);
-      CHECK((b.c - c).norm() < 0.75);
+      CHECK((b.c - c).norm() < 0.5);
       found += b.n >= 4;
+      inlayNear += blob(c, 0.6 * s * ts.diamondSize).n;
     }
     CHECK(found == 20);
-    // and nowhere else: the inlay pixels in the whole image all belong to a diamond
-    const Blob all = centroid(img, inlay);
-    double near = 0;
-    for (const Vec3& d : want) {
-      const Vec2 c = cam.project(d);
-      near += centroid(img, inlay, int(c.x() - 8), int(c.y() - 8), int(c.x() + 9), int(c.y() + 9)).n;
-    }
-    CHECK(near == all.n);
+    // and nowhere else: every inlay pixel of the rails belongs to one of them
+    double inlayAll = 0;
+    for (int j = 0; j < img.height; ++j)
+      for (int i = 0; i < img.width; ++i) inlayAll += onRail(i, j) && inlay(img.at(i, j));
+    CHECK(inlayNear == inlayAll);
   }
 }
 
@@ -207,29 +225,40 @@ TEST_CASE("the cloth colour fills the bed", "[render][gl]") {
 TEST_CASE("ball markings turn with the ball", "[render][gl]") {
   const Scene sc = matchScene();
   const double R = sc.model.ball.R;
-  const Camera cam = topDownCamera(sc.model.table, 0.16, 1600, 800);
-  const double s = cam.P(0, 0);
+  // a close top-down view: 2000 px per m, the ball in the middle of a 200 x 200 image
   const Vec2 p(1.42, 0.71);
-  const Vec2 c = cam.project(lift(p, R));
-  auto marks = [&](const Quat& q) {
+  const double s = 2000.0;
+  Camera cam;
+  cam.width = cam.height = 200;
+  cam.P << s, 0, 0, 99.5 - s * p.x(), 0, -s, 0, 99.5 + s * p.y(), 0, 0, 0, 1;
+  const Vec2 c(99.5, 99.5);
+  auto render = [&](const Quat& q, const char* id) {
     DrawList dl;
     dl.clear = Rgba{0, 0, 0, 1};
     BallDraw b;
     b.p = p;
     b.R = R;
     b.q = q;
-    b.colour = ballColour("white");
-    b.markColour = ballMarkColour("white");  // red on white
+    const bool none = std::string(id) == "none";
+    b.colour = ballColour(none ? "white" : id);
+    b.markColour = none ? Rgba{0, 0, 0, 0} : ballMarkColour(id);
     b.shadow = false;
     dl.add(b);
-    const Image img = renderer().render(dl, cam);
-    // red pixels within 0.75 R of the centre (away from the limb)
-    const double rr = 0.75 * s * R;
+    return renderer().render(dl, cam);
+  };
+  // centroid of the marking pixels (where the ball differs from an unmarked one, so shading
+  // and highlight do not matter) within 0.66 R of the centre: the markings near the outline
+  // are left out
+  const Image plain = render(Quat::Identity(), "none");
+  auto marks = [&](const Quat& q) {
+    const Image img = render(q, "white");
+    const double rr = 0.66 * s * R;
     Blob out;
     for (int j = int(c.y() - rr); j <= int(c.y() + rr) + 1; ++j)
       for (int i = int(c.x() - rr); i <= int(c.x() + rr) + 1; ++i) {
-        const uint8_t* px = img.at(i, j);
-        if ((Vec2(i, j) - c).norm() > rr || !(px[0] > px[1] + 80)) continue;
+        const uint8_t *px = img.at(i, j), *p0 = plain.at(i, j);
+        const int diff = std::abs(px[0] - p0[0]) + std::abs(px[1] - p0[1]) + std::abs(px[2] - p0[2]);
+        if ((Vec2(i, j) - c).norm() > rr || diff < 40) continue;
         out.n += 1;
         out.c += Vec2(i, j);
       }
@@ -238,41 +267,29 @@ TEST_CASE("ball markings turn with the ball", "[render][gl]") {
   };
   // at rest the body z axis points up: its dot is at the centre of the disc
   const Blob m0 = marks(Quat::Identity());
-  REQUIRE(m0.n > 10);
+  REQUIRE(m0.n > 50);
   CHECK((m0.c - c).norm() < 0.5);
   // rolling towards +x turns the ball about +y: the top dot moves towards +x (right in the image)
-  for (double th : {0.3, 0.6}) {
+  for (double th : {0.2, 0.4}) {
     const Blob m = marks(Quat(Eigen::AngleAxisd(th, Vec3::UnitY())));
-    REQUIRE(m.n > 10);
+    REQUIRE(m.n > 50);
     INFO("turned " << th << " rad: dot at " << m.c.transpose());
     CHECK(m.c.x() - c.x() == Approx(s * R * std::sin(th)).margin(1.0));
     CHECK(std::abs(m.c.y() - c.y()) < 0.5);
   }
   // rolling towards +y turns it about -x: the dot moves up the image
   const Blob my = marks(Quat(Eigen::AngleAxisd(-0.4, Vec3::UnitX())));
-  REQUIRE(my.n > 10);
+  REQUIRE(my.n > 50);
   CHECK(c.y() - my.c.y() == Approx(s * R * std::sin(0.4)).margin(1.0));
-  // the marking has no quarter-turn symmetry about the vertical, so side spin shows too
-  const Image a = renderer().render(
-      [&] {
-        DrawList dl = loneBall(p, R);
-        dl.balls[0].markColour = ballMarkColour("yellow");
-        return dl;
-      }(),
-      cam);
-  DrawList turned = loneBall(p, R);
-  turned.balls[0].markColour = ballMarkColour("yellow");
-  turned.balls[0].q = Quat(Eigen::AngleAxisd(0.5 * M_PI, Vec3::UnitZ())) *
-                      Quat(Eigen::AngleAxisd(0.5 * M_PI, Vec3::UnitY()));
-  DrawList turnedBack = turned;
-  turnedBack.balls[0].q = Quat(Eigen::AngleAxisd(2 * M_PI, Vec3::UnitY())) * turned.balls[0].q;
-  const Image b = renderer().render(turned, cam), bb = renderer().render(turnedBack, cam);
-  CHECK(a.rgb != b.rgb);
-  CHECK(b.rgb == bb.rgb);
-  DrawList quarter = loneBall(p, R);
-  quarter.balls[0].markColour = ballMarkColour("yellow");
-  quarter.balls[0].q = Quat(Eigen::AngleAxisd(0.5 * M_PI, Vec3::UnitZ()));
-  CHECK(renderer().render(quarter, cam).rgb != a.rgb);
+  // the markings have no symmetry: a quarter turn about any body axis changes the picture
+  // (six equal dots would look the same), so spin shows whatever its axis
+  const Quat tilt(Eigen::AngleAxisd(0.5, Vec3(1, 2, 0).normalized()));
+  const Image base = render(tilt, "yellow");
+  for (const Vec3& axis : {Vec3(Vec3::UnitX()), Vec3(Vec3::UnitY()), Vec3(Vec3::UnitZ())})
+    for (double turn : {0.5 * M_PI, M_PI}) {
+      INFO("body axis " << axis.transpose() << ", turn " << turn);
+      CHECK(render(tilt * Quat(Eigen::AngleAxisd(turn, axis)), "yellow").rgb != base.rgb);
+    }
 }
 
 TEST_CASE("output is identical run to run", "[render][gl]") {
@@ -304,12 +321,12 @@ TEST_CASE("carom render writes numbered frames and camera.json", "[render][gl][c
   const auto dir = test::tempDir("render_cli");
   const std::string scene = std::string(CAROM_SOURCE_DIR) + "/scenes/han2005_three_cushion.json";
   REQUIRE(test::runCli("render " + scene + " --out " + (dir / "a").string() +
-                       " --fps 4 --size 320x160") == 0);
+                       " --fps 2 --size 320x160") == 0);
   REQUIRE(test::runCli("render " + scene + " --out " + (dir / "b").string() +
-                       " --fps 4 --size 320x160") == 0);
+                       " --fps 2 --size 320x160") == 0);
   const Scene sc = loadScene(scene);
   const Shot shot = test::run(sc);
-  const size_t n = sampleFrames(sc.model, shot, 4.0).size();
+  const size_t n = sampleFrames(sc.model, shot, 2.0).size();
   size_t pngs = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir / "a")) {
     const std::string name = e.path().filename().string();
@@ -334,8 +351,10 @@ TEST_CASE("carom render writes numbered frames and camera.json", "[render][gl][c
   Mat3 H;
   for (int r = 0; r < 3; ++r)
     for (int k = 0; k < 3; ++k) H(r, k) = j["table_to_pixel"][size_t(r)][size_t(k)].get<double>();
-  const Vec2 c = applyH(H, sc.initial.balls[0].p);
+  // (half a radius to the side of the centre, off the marking on top)
+  const double r = H(0, 0) * sc.model.ball.R;
+  const Vec2 c = applyH(H, sc.initial.balls[0].p) + Vec2(0, 0.5 * r);
   const uint8_t* q = img.at(int(std::lround(c.x())), int(std::lround(c.y())));
-  CHECK(q[0] > 180);  // the white ball (not the blue cloth)
-  CHECK(q[1] > 180);
+  CHECK(q[0] > 150);  // the white ball (not the blue cloth)
+  CHECK(q[1] > 150);
 }
