@@ -1,4 +1,5 @@
 // carom compare SCENE.json MEASURED --report DIR [--fit-initial] [--format F] [--corners ...]
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "carom/io/scene_json.h"
 #include "carom/measure/formats.h"
 #include "cli/commands.h"
+#include "cli/compare_figures.h"
 
 namespace carom::cli {
 namespace {
@@ -28,6 +30,7 @@ struct CompareCliOptions {
   bool fitElevation = false;
   bool mirror = false;
   double timeOffset = NAN;
+  double fitWindow = 0.0;
 };
 
 std::array<Vec2, 4> parseCorners(const std::string& s) {
@@ -75,69 +78,33 @@ int runCompare(const CompareCliOptions& o) {
     if (ball < 0) throw InputError("--ball", "no ball \"" + o.ball + "\" in the scene");
   }
 
-  const NoiseEstimate noise = estimateNoise(m);
-  const StrikeEstimate strike = estimateStrike(m, sc.initial.ids, noise.sigma);
-  std::optional<double> rmseBefore;
-  std::optional<InitialFit> fit;
-  State initial;
-  double offset = 0.0;
-  int struck = sc.strike ? sc.strike->ball : -1;
-
-  // the scene's own initial state, aligned in time
-  auto sceneRun = [&](double& off) {
-    State s = sc.struck();
-    EvolveOptions eo;
-    eo.strikeBall = struck;
-    Shot shot = simulate(sc.model, s, eo);
-    off = std::isfinite(o.timeOffset) ? o.timeOffset : (strike.found ? strike.t : m.t0());
-    const int moving = struck >= 0 ? struck : (strike.found ? strike.ball : -1);
-    bool anyMotion = false;
-    for (const BallState& b : s.balls) anyMotion = anyMotion || b.v.norm() > 0.0;
-    if (!std::isfinite(o.timeOffset) && anyMotion && moving >= 0) off = alignTime(sc.model, shot, m, moving, off);
-    return std::make_pair(s, shot);
-  };
-  if (o.fitInitial) {
-    double off0;
-    auto [s0, shot0] = sceneRun(off0);
-    CompareOptions co0;
-    co0.timeOffset = off0;
-    rmseBefore = compareShot(sc.model, shot0, m, co0).rmse;
-    InitialFitOptions fo;
-    fo.ball = ball;
-    fo.fitElevation = o.fitElevation;
-    fo.fitTimeOffset = !std::isfinite(o.timeOffset);
-    fit = fitInitialState(sc.model, sc.initial, m, fo);
-    if (fit->ok) {
-      initial = fit->state;
-      offset = std::isfinite(o.timeOffset) ? o.timeOffset : fit->timeOffset;
-      struck = fit->ball;
-    } else {
-      initial = s0;
-      offset = off0;
-    }
-  } else {
-    auto run = sceneRun(offset);
-    initial = run.first;
-  }
-  EvolveOptions eo;
-  eo.strikeBall = struck;
-  const Shot shot = simulate(sc.model, initial, eo);
-  CompareOptions co;
-  co.timeOffset = offset;
-  co.cueBall = ball >= 0 ? ball : struck;
-  const Comparison c = compareShot(sc.model, shot, m, co);
+  CompareRunOptions ro2;
+  ro2.fitInitial = o.fitInitial;
+  ro2.fit.ball = ball;
+  ro2.fit.fitElevation = o.fitElevation;
+  ro2.fit.window = o.fitWindow;
+  if (std::isfinite(o.timeOffset)) ro2.timeOffset = o.timeOffset;
+  ro2.compare.cueBall = ball;
+  const CompareRun run = compareScene(sc, m, ro2);
+  const Comparison& c = run.comparison;
+  const std::optional<InitialFit>& fit = run.fit;
 
   ReportInput in;
   in.sceneFile = o.scene;
   in.measuredFile = o.measured;
   in.model = &sc.model;
-  in.shot = &shot;
+  in.shot = &run.shot;
   in.measurement = &m;
   in.comparison = &c;
-  in.initial = &initial;
+  in.initial = &run.initial;
   in.fit = fit;
-  in.rmseBeforeFit = rmseBefore;
+  in.usedFit = run.usedFit;
+  if (fit) in.rmseBeforeFit = run.rmseScene;
+#ifdef CAROM_HAVE_RENDER
+  writeReport(o.report, in, drawCompareFigures);
+#else
   writeReport(o.report, in);
+#endif
 
   std::printf("measured:  %s (%s, %zu samples, %zu balls)\n", o.measured.c_str(), m.format.c_str(), m.sampleCount(),
               m.tracks.size());
@@ -161,10 +128,12 @@ std::function<int()> setupCompare(CLI::App& sub) {
   auto o = std::make_shared<CompareCliOptions>();
   sub.add_option("scene", o->scene, "scene file (JSON): table, balls, physics, optional strike")->required();
   sub.add_option("measured", o->measured, "measured tracks (docs/measurements.md)")->required();
-  sub.add_option("--report", o->report, "folder for report.md, report.json, paths.svg, error.svg")->required();
+  sub.add_option("--report", o->report, "folder for report.md, report.json and the figures paths.png, error.png")->required();
   sub.add_flag("--fit-initial", o->fitInitial, "estimate the struck ball's speed, direction, spin and the strike time "
                                                "from the data");
   sub.add_flag("--fit-elevation", o->fitElevation, "with --fit-initial: free the cue elevation too");
+  sub.add_option("--fit-window", o->fitWindow, "with --fit-initial: seconds of data after the strike to fit; 0 "
+                                              "(default): through the struck ball's 3rd event; -1: the whole measurement");
   sub.add_option("--format", o->format, "auto, carom, pixel, tracker, kinovea, mywebsport (default auto)");
   sub.add_option("--corners", o->corners, "pixel tracks: u0,v0,u1,v1,u2,v2,u3,v3 of the lower-left, lower-right, "
                                           "upper-right, upper-left cushion-nose corners");

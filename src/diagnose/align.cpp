@@ -17,12 +17,14 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     auto it = std::find(ids.begin(), ids.end(), tr.ball);
     if (it == ids.end() || tr.samples.size() < 3) continue;
     const auto& s = tr.samples;
-    // first sample clearly away from the first position
+    // first sample clearly away from the first position, and the ball keeps going: the next
+    // two samples are away too and the distance grows (a single noisy sample is no start)
+    auto dist = [&](size_t j) { return (s[j].p - s[0].p).norm(); };
     size_t k = 1;
-    while (k < s.size() && (s[k].p - s[0].p).norm() < threshold) ++k;
-    if (k >= s.size() - 1) continue;
-    // a real start: the ball keeps moving away over the next samples
-    if ((s[std::min(k + 2, s.size() - 1)].p - s[0].p).norm() < (s[k].p - s[0].p).norm()) continue;
+    while (k + 2 < s.size() &&
+           !(dist(k) >= threshold && dist(k + 1) >= threshold && dist(k + 2) > dist(k)))
+      ++k;
+    if (k + 2 >= s.size()) continue;
     if (s[k].t >= bestMove) continue;
     // rest position: mean of the samples before k (within the threshold of the first)
     Vec2 p0 = Vec2::Zero();
@@ -44,6 +46,8 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     best.found = true;
     best.ball = int(it - ids.begin());
     best.t = ts;
+    best.tRest = s[k - 1].t;
+    best.tMove = s[k].t;
     best.p = p0;
     best.v = v;
     best.aimDeg = std::atan2(v.y(), v.x()) * 180.0 / std::numbers::pi;

@@ -382,3 +382,53 @@ Comparison compareShot(const Model& model, const Shot& shot, const Measurement& 
 }
 
 }  // namespace carom
+
+namespace carom {
+
+CompareRun compareScene(const Scene& sc, const Measurement& m, const CompareRunOptions& opt) {
+  CompareRun run;
+  const NoiseEstimate noise = estimateNoise(m);
+  const StrikeEstimate strike = estimateStrike(m, sc.initial.ids, noise.sigma);
+
+  // the scene's own state after its strike (or as given), aligned in time
+  State s0 = sc.struck();
+  bool anyMotion = false;
+  for (const BallState& b : s0.balls) anyMotion = anyMotion || b.v.norm() > 0.0 || b.w.norm() > 0.0;
+  int struck = sc.strike ? sc.strike->ball : (anyMotion ? sc.cueBall : -1);
+  EvolveOptions eo;
+  eo.strikeBall = struck;
+  Shot shot0 = simulate(sc.model, s0, eo);
+  double off0 = opt.timeOffset ? *opt.timeOffset : (strike.found ? strike.t : m.t0());
+  const int moving = struck >= 0 ? struck : (strike.found ? strike.ball : -1);
+  if (!opt.timeOffset && anyMotion && moving >= 0) off0 = alignTime(sc.model, shot0, m, moving, off0);
+  CompareOptions co = opt.compare;
+  co.timeOffset = off0;
+  if (co.cueBall < 0) co.cueBall = struck >= 0 ? struck : (strike.found ? strike.ball : -1);
+  run.initial = s0;
+  run.shot = std::move(shot0);
+  run.comparison = compareShot(sc.model, run.shot, m, co);
+  run.rmseScene = run.comparison.rmse;
+  if (!opt.fitInitial) return run;
+
+  // the strike that best explains the data
+  InitialFitOptions fo = opt.fit;
+  if (opt.timeOffset) fo.timeOffset = *opt.timeOffset;
+  run.fit = fitInitialState(sc.model, sc.initial, m, fo);
+  if (!run.fit->ok) return run;
+  EvolveOptions fe;
+  fe.strikeBall = run.fit->ball;
+  Shot shot = simulate(sc.model, run.fit->state, fe);
+  CompareOptions cf = opt.compare;
+  cf.timeOffset = run.fit->timeOffset;
+  if (cf.cueBall < 0) cf.cueBall = run.fit->ball;
+  Comparison c = compareShot(sc.model, shot, m, cf);
+  // a scene that already explains the data better keeps its own state
+  if (anyMotion && run.comparison.rmse <= c.rmse) return run;
+  run.initial = run.fit->state;
+  run.shot = std::move(shot);
+  run.comparison = std::move(c);
+  run.usedFit = true;
+  return run;
+}
+
+}  // namespace carom

@@ -42,6 +42,45 @@ bool lineFit(const Track& tr, double t0, double t1, Vec2& v, Vec2& pRef, double 
   return true;
 }
 
+// median time between samples of a track, s (0.02 when too few)
+double medianSpacing(const Track& tr) {
+  std::vector<double> d;
+  for (size_t i = 1; i < tr.samples.size(); ++i) d.push_back(tr.samples[i].t - tr.samples[i - 1].t);
+  if (d.empty()) return 0.02;
+  std::nth_element(d.begin(), d.begin() + long(d.size() / 2), d.end());
+  return std::max(d[d.size() / 2], 1e-4);
+}
+
+// the centre at t, reading a long gap as rest: trackers that keep a point only when the ball has
+// moved leave a ball at rest without samples, so across a gap longer than two spacings the ball
+// stays where it was until one spacing before the next sample
+Vec2 heldPosition(const Track& tr, double t, double spacing) {
+  const auto& s = tr.samples;
+  if (t <= s.front().t) return s.front().p;
+  if (t >= s.back().t) return s.back().p;
+  auto it = std::upper_bound(s.begin(), s.end(), t, [](double x, const TrackSample& a) { return x < a.t; });
+  const TrackSample& b = *it;
+  const TrackSample& a = *(it - 1);
+  double ta = a.t;
+  if (b.t - a.t > 2.0 * spacing) {
+    ta = b.t - spacing;
+    if (t <= ta) return a.p;
+  }
+  return a.p + (t - ta) / (b.t - ta) * (b.p - a.p);
+}
+
+// the line fit before a contact, or rest at the last sample when the ball had none for a while
+bool incomingLine(const Track& tr, double t, double W, double spacing, Vec2& v, Vec2& p) {
+  const auto& s = tr.samples;
+  auto it = std::lower_bound(s.begin(), s.end(), t, [](const TrackSample& a, double x) { return a.t < x; });
+  if (it != s.begin() && t - (it - 1)->t > 2.0 * spacing) {
+    v = Vec2::Zero();
+    p = (it - 1)->p;
+    return true;
+  }
+  return lineFit(tr, t - W, t - 1e-9, v, p, t, true);
+}
+
 double sampleSpacing(const Track& tr, size_t i) {
   const auto& s = tr.samples;
   double dt = 1e9;
@@ -66,7 +105,6 @@ std::vector<Event> detectEvents(const Measurement& m, const Model& model, const 
                                 double sigma, const DetectOptions& opt) {
   std::vector<Event> out;
   const double R = model.ball.R, W = opt.window;
-  const double vmin = opt.minSpeed + 3.0 * sigma / W;
   auto ballIndex = [&](const std::string& id) {
     for (size_t i = 0; i < ids.size(); ++i)
       if (ids[i] == id) return int(i);
@@ -89,8 +127,17 @@ std::vector<Event> detectEvents(const Measurement& m, const Model& model, const 
         const double dt = sampleSpacing(tr, i);
         // incoming and outgoing lines; the minimum sample may lie on either side of the contact
         Vec2 vin, pin, vout, pout;
-        if (!lineFit(tr, s[i].t - W, s[i].t - 1e-9, vin, pin, s[i].t, true)) continue;
-        if (!lineFit(tr, s[i].t + 1e-9, s[i].t + W, vout, pout, s[i].t, false)) continue;
+        // a slow ball gets a longer window (up to 0.3 s): it covers a few centimetres either way
+        double Wc = W;
+        if (i > 0 && i + 1 < s.size()) {
+          const double vEst = (s[i + 1].p - s[i - 1].p).norm() / std::max(s[i + 1].t - s[i - 1].t, 1e-6);
+          Wc = std::clamp(0.03 / std::max(vEst, 0.01), W, 0.3);
+        }
+        if (!lineFit(tr, s[i].t - Wc, s[i].t - 1e-9, vin, pin, s[i].t, true)) continue;
+        if (!lineFit(tr, s[i].t + 1e-9, s[i].t + Wc, vout, pout, s[i].t, false)) continue;
+        // speeds must stand out of the noise of those fits: sigma_v ~ sigma sqrt(12 / (n Wc^2))
+        const double nFit = std::max(2.0, Wc / std::max(dt, 1e-4));
+        const double vmin = opt.minSpeed + 4.0 * sigma * std::sqrt(12.0 / nFit) / Wc;
         const double vnIn = vin.dot(n), vnOut = vout.dot(n);
         const double margin = opt.margin + 3.0 * sigma + 0.5 * std::max(vin.norm(), vout.norm()) * dt;
         if (d > margin || vnIn < vmin || vnOut > -vmin) continue;
@@ -131,15 +178,17 @@ std::vector<Event> detectEvents(const Measurement& m, const Model& model, const 
       std::sort(ts.begin(), ts.end());
       ts.erase(std::unique(ts.begin(), ts.end()), ts.end());
       std::vector<double> D(ts.size());
-      for (size_t k = 0; k < ts.size(); ++k) D[k] = (A.positionAt(ts[k]) - B.positionAt(ts[k])).norm();
+      const double hA = medianSpacing(A), hB = medianSpacing(B);
+      for (size_t k = 0; k < ts.size(); ++k)
+        D[k] = (heldPosition(A, ts[k], hA) - heldPosition(B, ts[k], hB)).norm();
       double lastT = -1e9;
       for (size_t k = 0; k < ts.size(); ++k) {
         const double dPrev = k > 0 ? D[k - 1] : 1e9, dNext = k + 1 < ts.size() ? D[k + 1] : 1e9;
         if (!(D[k] <= dPrev && D[k] < dNext)) continue;
         const double t = ts[k];
         Vec2 vaIn, paIn, vaOut, paOut, vbIn, pbIn, vbOut, pbOut;
-        if (!lineFit(A, t - W, t - 1e-9, vaIn, paIn, t, true) || !lineFit(A, t + 1e-9, t + W, vaOut, paOut, t, false) ||
-            !lineFit(B, t - W, t - 1e-9, vbIn, pbIn, t, true) || !lineFit(B, t + 1e-9, t + W, vbOut, pbOut, t, false))
+        if (!incomingLine(A, t, W, hA, vaIn, paIn) || !lineFit(A, t + 1e-9, t + W, vaOut, paOut, t, false) ||
+            !incomingLine(B, t, W, hB, vbIn, pbIn) || !lineFit(B, t + 1e-9, t + W, vbOut, pbOut, t, false))
           continue;
         const double dt = std::max(k > 0 ? t - ts[k - 1] : 0.0, k + 1 < ts.size() ? ts[k + 1] - t : 0.0);
         const double vrel = (vaIn - vbIn).norm();

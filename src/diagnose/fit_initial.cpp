@@ -69,36 +69,45 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
   }
   // first guess: strike time, direction and speed from the first moving samples; the speed
   // right after the strike is a little above what the first samples show (sliding friction)
-  double t0 = st.t, aim0 = st.aimDeg, v0 = std::max(st.v.norm() + model.slideDecel() * 0.03, 0.05);
+  const bool fitOffset = opt.fitTimeOffset && !opt.timeOffset;
+  double t0 = opt.timeOffset ? *opt.timeOffset : st.t, aim0 = st.aimDeg, v0 = std::max(st.v.norm() + model.slideDecel() * 0.03, 0.05);
   if (opt.ball >= 0 && opt.ball != st.ball) {
     // a ball other than the first mover: use its own first motion
     const Track* tr = m.find(before.ids[size_t(opt.ball)]);
     Vec2 v;
     if (tr && trackVelocity(*tr, tr->t0(), tr->t0() + 0.1, v)) aim0 = std::atan2(v.y(), v.x()) * 57.29577951308232, v0 = v.norm();
   }
-  Problem pb{model, before, out.ball, opt.fitElevation, opt.maxOffset, t0, opt.fitTimeOffset};
+  Problem pb{model, before, out.ball, opt.fitElevation, opt.maxOffset, t0, fitOffset};
   const int n = opt.fitElevation ? 6 : 5;
   Box box{VecX(n), VecX(n)};
-  box.lo << std::max(0.02, 0.5 * v0), aim0 - 25.0, -opt.maxOffset, -opt.maxOffset, t0 - 0.06;
-  box.hi << std::min(opt.maxSpeed, 2.0 * v0 + 0.5), aim0 + 25.0, opt.maxOffset, opt.maxOffset, t0 + 0.04;
+    // the strike lies between the last sample at rest and the first moving one (a little slack
+  // for noise; more before when the tracking starts with the ball already moving)
+  const double tLo = std::min(st.tRest, t0 - 0.02) - 0.01, tHi = std::max(st.tMove, t0) + 0.002;
+  box.lo << std::max(0.02, 0.5 * v0), aim0 - 25.0, -opt.maxOffset, -opt.maxOffset, tLo;
+  box.hi << std::min(opt.maxSpeed, 2.0 * v0 + 0.5), aim0 + 25.0, opt.maxOffset, opt.maxOffset, tHi;
   if (opt.fitElevation) box.lo[5] = 0.0, box.hi[5] = 60.0;
-  if (!opt.fitTimeOffset) box.lo[4] = t0 - 1e-6, box.hi[4] = t0 + 1e-6;
+  if (!fitOffset) box.lo[4] = t0 - 1e-6, box.hi[4] = t0 + 1e-6;
   VecX x0(n);
   x0 << v0, aim0, 0.0, 0.0, t0;
   if (opt.fitElevation) x0[5] = 5.0;
 
   // stage 2: a short window around the first segment and the first events
   const std::vector<Event> evs = detectEvents(m, model, before.ids, noise.sigma);
-  double tShort = t0 + 0.4;
-  int seen = 0;
-  for (const Event& e : evs)
-    if (e.t > t0 && (e.ball == out.ball || (e.type == EventType::BallBall && e.other == out.ball)) && ++seen == 2) {
-      tShort = std::max(tShort, e.t + 0.25);
-      break;
-    }
-  tShort = std::min(tShort, t0 + 2.5);
+  // the window through the cue ball's n-th measured event (+0.25 s), within [0.4, cap] s
+  auto through = [&](int nth, double cap) {
+    double t = t0 + 0.4;
+    int seen = 0;
+    for (const Event& e : evs)
+      if (e.t > t0 && (e.ball == out.ball || (e.type == EventType::BallBall && e.other == out.ball)) && ++seen == nth) {
+        t = std::max(t, e.t + 0.25);
+        break;
+      }
+    if (seen < nth) t = t0 + cap;  // fewer events than that: as far as allowed
+    return std::min({t, t0 + cap, m.t1()});
+  };
+  const double tShort = through(2, 2.5);
   const SampleSet shortSet = flattenSamples(m, before.ids, tShort);
-  const double tEnd = opt.fullWindow > 0.0 ? t0 + opt.fullWindow : m.t1();
+  const double tEnd = opt.window < 0.0 ? m.t1() : opt.window > 0.0 ? t0 + opt.window : through(opt.events, 5.0);
   const SampleSet fullSet = flattenSamples(m, before.ids, tEnd);
   VecX r;
   auto objective = [&](const SampleSet& set, double until) {
@@ -111,43 +120,69 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     Objective f = objective(fullSet, tEnd);
     out.rmseGuess = std::sqrt(f(x0) / std::max<size_t>(1, fullSet.t.size()));
   }
-  const int budget = std::max(opt.maxEvals, 200);
-  NelderMeadOptions nm;
-  nm.initialStep = 0.08;
-  nm.xTol = 1e-4;
-  nm.maxRestarts = 1;
-  nm.maxEvals = std::max(40, budget / 25);
+  // the budget is shared out: a third for the short window, the rest for the whole shot
+  const int budget = std::max(opt.maxEvals, 300);
+  auto residualsFor = [&](const SampleSet& set, double until) {
+    return Residuals([&, until](const VecX& x, VecX& rr) { pb.residuals(x, set, until - pb.offsetOf(x) + 0.05, rr); });
+  };
+
+  // stage 2: short window, nine starts over the tip offset; Nelder-Mead finds the basin,
+  // Levenberg-Marquardt walks the curved valley of speed against follow (Nelder-Mead alone
+  // stalls there)
   std::vector<std::pair<double, VecX>> results;
   {
     Objective f = objective(shortSet, tShort);
+    const Residuals rs = residualsFor(shortSet, tShort);
+    NelderMeadOptions nm;
+    nm.initialStep = 0.08;
+    nm.xTol = 1e-3;
+    nm.maxRestarts = 0;
+    nm.maxEvals = std::max(30, budget / 60);
+    LevenbergMarquardtOptions lm;
+    lm.maxIterations = 10;
+    lm.maxEvals = std::max(30, budget / 40);
     for (double side : {-0.4, 0.0, 0.4})
       for (double height : {-0.4, 0.0, 0.4}) {
-        VecX s = x0;
-        s[2] = side, s[3] = height;
-        OptimizeResult res = nelderMead(f, s, box, nm);
+        VecX s0 = x0;
+        s0[2] = side, s0[3] = height;
+        OptimizeResult res = nelderMead(f, s0, box, nm);
+        OptimizeResult ref = levenbergMarquardt(rs, res.x, box, lm);
+        if (ref.f < res.f) res = ref;
         results.push_back({res.f, res.x});
       }
   }
   std::sort(results.begin(), results.end(), [](auto& a, auto& b) { return a.first < b.first; });
 
-  // stage 3: the whole measurement from the best few, then Levenberg-Marquardt
+  // stage 3: the whole measurement from the best distinct candidates (Levenberg-Marquardt),
+  // then Nelder-Mead to step over event jumps, then Levenberg-Marquardt again
+  const Residuals rFull = residualsFor(fullSet, tEnd);
   Objective full = objective(fullSet, tEnd);
-  nm.maxEvals = std::max(60, (budget - pb.evals) / 4);
-  nm.initialStep = 0.03;
-  nm.xTol = 1e-6;
-  nm.maxRestarts = 2;
+  LevenbergMarquardtOptions lm;
+  lm.maxIterations = 20;
+  lm.maxEvals = std::max(40, budget / 12);
   OptimizeResult best;
   best.f = INFINITY;
-  for (size_t k = 0; k < std::min<size_t>(3, results.size()); ++k) {
-    OptimizeResult res = nelderMead(full, results[k].second, box, nm);
+  std::vector<VecX> tried;
+  for (const auto& [fv, x] : results) {
+    if (tried.size() == 3) break;
+    bool same = false;
+    for (const VecX& y : tried) same = same || ((x - y).cwiseAbs().cwiseQuotient(box.range())).maxCoeff() < 0.02;
+    if (same) continue;
+    tried.push_back(x);
+    OptimizeResult res = levenbergMarquardt(rFull, x, box, lm);
     if (res.f < best.f) best = res;
   }
-  LevenbergMarquardtOptions lm;
-  lm.maxEvals = std::max(20, budget - pb.evals);
-  lm.maxIterations = 15;
-  Residuals resid = [&](const VecX& x, VecX& rr) { pb.residuals(x, fullSet, tEnd - pb.offsetOf(x) + 0.05, rr); };
-  OptimizeResult ref = levenbergMarquardt(resid, best.x, box, lm);
-  if (ref.f < best.f) best = ref;
+  NelderMeadOptions nm;
+  nm.initialStep = 0.02;
+  nm.xTol = 1e-6;
+  nm.maxRestarts = 2;
+  nm.maxEvals = std::max(60, budget / 8);
+  OptimizeResult res = nelderMead(full, best.x, box, nm);
+  if (res.f < best.f) {
+    best = res;
+    OptimizeResult ref = levenbergMarquardt(rFull, best.x, box, lm);
+    if (ref.f < best.f) best = ref;
+  }
 
   out.ok = true;
   out.strike = pb.strikeOf(best.x);
@@ -155,6 +190,7 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
   out.state = before;
   applyStrike(model, out.strike, out.state, "fit");
   out.rmse = std::sqrt(best.f / std::max<size_t>(1, fullSet.t.size()));
+  out.window = tEnd;
   out.evals = pb.evals;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -54,7 +54,10 @@ Measurement parseMyWebSportJson(const std::string& text, const std::string& sour
       entries.push_back({e.contains("PathTrackingId") ? idString(e["PathTrackingId"]) : "", ds});
   };
   if (root.is_object() && root.contains("Match")) {
-    const json& sets = root["Match"].value("Sets", json::array());
+    // entries point into root: iterate the original, not a copy
+    const json& match = root["Match"];
+    static const json kNone = json::array();
+    const json& sets = match.is_object() && match.contains("Sets") ? match["Sets"] : kNone;
     for (const json& s : sets)
       if (s.contains("Entries") && s["Entries"].is_array())
         for (const json& e : s["Entries"]) addEntry(e);

@@ -80,7 +80,8 @@ Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& sou
     }
     per[size_t(tr - m.tracks.data())].push_back(r);
   }
-  int unsorted = 0, duplicates = 0, gaps = 0;
+  int unsorted = 0, duplicates = 0, gaps = 0, averaged = 0;
+  double maxApart = 0.0;
   for (size_t k = 0; k < m.tracks.size(); ++k) {
     auto& rs = per[k];
     for (size_t i = 1; i < rs.size(); ++i) unsorted += rs[i].t < rs[i - 1].t;
@@ -102,9 +103,20 @@ Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& sou
           }
           continue;
         }
-        throw InputError(source + ":" + std::to_string(r.line),
-                         "ball \"" + r.ball + "\" has two different positions at t = " + num(r.t, 6) +
-                             " s (lines " + std::to_string(q.line) + " and " + std::to_string(r.line) + ")");
+        // two positions of one ball at one time: a clock snapped to a coarse grid puts two
+        // consecutive frames on one time; close positions are averaged (noted), positions
+        // too far apart for one ball within a frame are an error (two balls under one id?)
+        const double d = std::hypot(r.x - q.x, r.y - q.y);
+        if (d > kMaxSameTimeDistance)
+          throw InputError(source + ":" + std::to_string(r.line),
+                           "ball \"" + r.ball + "\" has two different positions at t = " + num(r.t, 6) + " s, " +
+                               num(d, 3) + " m apart (lines " + std::to_string(q.line) + " and " +
+                               std::to_string(r.line) + ")");
+        ++averaged;
+        maxApart = std::max(maxApart, d);
+        TrackSample& last = tr.samples.back();
+        last.p = 0.5 * (last.p + Vec2(r.x, r.y));
+        continue;
       }
       if (gap) {
         tr.gapTimes.push_back(r.t);
@@ -116,6 +128,9 @@ Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& sou
   }
   if (unsorted > 0) m.notes.push_back("rows were not in time order (" + std::to_string(unsorted) + " out of order); sorted per ball");
   if (duplicates > 0) m.notes.push_back(std::to_string(duplicates) + " duplicated rows dropped");
+  if (averaged > 0)
+    m.notes.push_back(std::to_string(averaged) + " times with two different positions of one ball (up to " +
+                      num(maxApart * 1e3, 1) + " mm apart, a coarse clock?): averaged");
   if (gaps > 0) m.notes.push_back(std::to_string(gaps) + " rows with an empty or NaN position treated as gaps");
   for (const Track& t : m.tracks)
     if (t.samples.empty()) m.notes.push_back("ball \"" + t.ball + "\" has no usable sample");
@@ -132,6 +147,11 @@ void checkAgainstScene(Measurement& m, const Model& model, const std::vector<std
     throw InputError(m.source, "unknown ball id \"" + t.ball + "\" (the scene has " + known +
                                    "; did you mean \"" + closestName(t.ball, ids) +
                                    "\"? --rename maps names)");
+  }
+  // scene balls the tracker never saw are not compared: say so
+  for (const auto& id : ids) {
+    const Track* t = m.find(id);
+    if (!t) m.notes.push_back("ball \"" + id + "\" of the scene has no track in the measurement: not compared");
   }
   // samples off the table become gaps
   const double L = model.table.length, W = model.table.width;

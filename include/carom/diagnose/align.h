@@ -18,6 +18,8 @@ struct StrikeEstimate {
   bool found = false;
   int ball = -1;             // index into the scene ids
   double t = 0.0;            // strike time on the measurement clock, s
+  double tRest = 0.0;        // time of the last sample at rest before it, s
+  double tMove = 0.0;        // time of the first moving sample, s
   Vec2 p = Vec2::Zero();     // rest position before the strike, m
   Vec2 v = Vec2::Zero();     // velocity right after the strike, m/s
   double aimDeg = 0.0;       // direction of v, deg from +x

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "carom/diagnose/fit_initial.h"
+#include "carom/io/scene_json.h"
 #include "carom/measure/track.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/three_cushion.h"
@@ -96,6 +98,31 @@ struct Comparison {
 // (checkAgainstScene). Never throws on a poor match.
 Comparison compareShot(const Model& model, const Shot& shot, const Measurement& m,
                        const CompareOptions& opt = {});
+
+// The whole comparison of a scene with a measurement, as `carom compare` runs it:
+//  1. the scene's own state after its strike is simulated and aligned in time (alignTime());
+//  2. with fitInitial, fitInitialState() replaces the struck ball's velocity and spin (and the
+//     clock offset) by the strike that best explains the data; the scene's own state is kept
+//     when the fit fails (no ball moves) or explains the data worse;
+//  3. the chosen initial state is simulated and compared (compareShot()).
+// `m` must have passed checkAgainstScene(). Never throws on a poor match.
+struct CompareRunOptions {
+  bool fitInitial = false;
+  InitialFitOptions fit;              // used when fitInitial (fit.ball: -1 = first mover)
+  std::optional<double> timeOffset;   // measurement time of the strike, s (else estimated)
+  CompareOptions compare;             // timeOffset and cueBall are filled in by the run
+};
+
+struct CompareRun {
+  State initial;                      // state right after the strike, what was simulated
+  Shot shot;                          // that simulation (times from the strike, t = 0)
+  Comparison comparison;
+  std::optional<InitialFit> fit;      // when fitInitial
+  double rmseScene = NAN;             // RMSE with the scene's own initial state, m
+  bool usedFit = false;               // the fitted state was the one compared
+};
+
+CompareRun compareScene(const Scene& scene, const Measurement& m, const CompareRunOptions& opt = {});
 
 // The measured samples flattened for fast repeated error evaluation (fits).
 struct SampleSet {

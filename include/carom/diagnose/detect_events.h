@@ -24,7 +24,7 @@ namespace carom {
 struct DetectOptions {
   double window = 0.08;     // line-fit window on each side of a contact, s
   double margin = 0.015;    // distance margin beyond the contact, m (plus noise and motion terms)
-  double minSpeed = 0.05;   // least normal speed before and after a cushion contact, m/s
+  double minSpeed = 0.01;   // least normal speed before and after a cushion contact, m/s (plus 4 sigma of the fitted speed)
   double minChange = 0.10;  // least velocity change of a ball-ball contact, m/s
 };
 

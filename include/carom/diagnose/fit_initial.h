@@ -7,13 +7,18 @@
 // (Shot::stateAt via positionResiduals, no frame sampling).
 //  1. a first guess from the data: strike time, direction and speed of the first moving samples
 //     (align.h);
-//  2. multi-start Nelder-Mead over a short window (up to the cue ball's 2nd detected event, at
-//     least 0.4 s), simulating only that long: the first segment and the first events fix the
-//     strike without being swamped by what the physics does later;
-//  3. Nelder-Mead over the whole measurement from the best few, then a Levenberg-Marquardt
-//     refinement.
+//  2. a short window (up to the cue ball's 2nd detected event, at least 0.4 s, at most 2.5 s
+//     after the strike), simulated only that long: from nine starts over the tip offset,
+//     Nelder-Mead finds the basin and Levenberg-Marquardt walks the narrow curved valley of
+//     speed against follow; the first segment and the first events fix the strike without being
+//     swamped by what the physics does later;
+//  3. the fit window (`window`, by default through the third event): Levenberg-Marquardt from the best three distinct candidates,
+//     Nelder-Mead to step over the jumps an appearing or vanishing event makes, and
+//     Levenberg-Marquardt again.
+// Cost: about maxEvals simulations, most of them short; 0.1 to 0.3 s for a 13 s real shot.
 // The side spin sign is free (DESIGN: the y axis of a recording may be mirrored).
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,12 +31,18 @@ namespace carom {
 
 struct InitialFitOptions {
   int ball = -1;              // struck ball (scene index), -1: the first ball that moves in the data
-  bool fitTimeOffset = true;  // fit the clock offset as well (else keep the estimate)
+  bool fitTimeOffset = true;  // fit the clock offset as well (else keep timeOffset or the estimate)
+  std::optional<double> timeOffset;  // known measurement time of the strike, s (else estimated)
   bool fitElevation = false;  // free the cue elevation (masse, swerve)
   double maxOffset = 0.8;     // largest |side|, |height| tip offset, ball radii (radius <= this)
   double maxSpeed = 10.0;     // m/s
-  double fullWindow = -1.0;   // seconds of data after the strike in the final fit (-1: all)
-  int maxEvals = 3000;        // simulations over all stages
+  // data the final stage fits: > 0: that many seconds after the strike; 0: through the struck
+  // ball's `events`-th measured impact (+0.25 s, at most 5 s), so the initial state comes from
+  // the first segment and the first events and the rest of the shot tests the physics;
+  // < 0: the whole measurement (the strike then also absorbs what the model gets wrong later)
+  double window = 0.0;
+  int events = 3;
+  int maxEvals = 3000;        // simulation budget (the stages share it out; a guide, not a cap)
 };
 
 struct InitialFit {
@@ -42,6 +53,7 @@ struct InitialFit {
   State state;                // the state right after the strike, t = 0
   double rmseGuess = 0.0;     // RMSE of the first guess, m
   double rmse = 0.0;          // RMSE of the fit over the fitted window, m
+  double window = 0.0;        // end of the fitted window, measurement time, s
   int evals = 0;              // simulations run
   double seconds = 0.0;       // wall time of the fit, s
   std::string message;        // why ok is false

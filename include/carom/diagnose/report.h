@@ -1,9 +1,13 @@
 // The comparison report: report.md (tables and figures, readable by itself), report.json (every
-// number) and two SVG figures (paths.svg: measured vs simulated paths on the table with the
-// divergence marked; error.svg: error versus time per ball with event lines and the noise floor).
+// number) and two figures: paths (measured vs simulated paths on the table, the divergence
+// marked) and error (error versus time per ball with event lines and the noise floor).
+// The figures are drawn by a FigureWriter (the CLI passes the renderer's, which writes PNGs
+// through the draw list); without one the report says it has no figures and why.
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -24,17 +28,23 @@ struct ReportInput {
   const State* initial = nullptr;        // state right after the strike (what was simulated)
   std::optional<InitialFit> fit;         // when --fit-initial ran
   std::optional<double> rmseBeforeFit;   // RMSE with the scene's own initial state, m
+  bool usedFit = false;                  // the fitted state is the one compared
 };
+
+// A figure written next to report.md.
+struct Figure {
+  std::string file;     // name inside the report folder ("paths.png")
+  std::string caption;  // one line
+};
+// Draws the figures into `dir`; may throw (the report then says why it has none).
+using FigureWriter = std::function<std::vector<Figure>(const std::string& dir, const ReportInput& in)>;
 
 // Every number of the comparison as JSON (the keys of docs/measurements.md).
 nlohmann::json reportJson(const ReportInput& in);
 
-// Writes DIR/report.md, DIR/report.json, DIR/paths.svg, DIR/error.svg (each to a temporary name,
-// then renamed). Creates DIR when missing.
-void writeReport(const std::string& dir, const ReportInput& in);
-
-// The figures on their own (SVG text).
-std::string pathsSvg(const ReportInput& in);
-std::string errorSvg(const ReportInput& in);
+// Writes DIR/report.md and DIR/report.json (each to a temporary name, then renamed) and the
+// figures of `figures`; `noFigures` says why there are none when figures is empty. Creates DIR.
+void writeReport(const std::string& dir, const ReportInput& in, const FigureWriter& figures = nullptr,
+                 const std::string& noFigures = "carom was built without the renderer");
 
 }  // namespace carom

@@ -49,6 +49,8 @@ struct Measurement {
 
 // One row as a reader found it; x or y NaN marks a gap. `line` is the 1-based line (or record
 // number) in the source, for messages.
+inline constexpr double kMaxSameTimeDistance = 0.25;  // m: a fast ball within one 50 Hz frame
+
 struct RawSample {
   double t = 0.0;
   std::string ball;
@@ -56,9 +58,10 @@ struct RawSample {
   int line = 0;
 };
 
-// Sorts rows per ball by time, turns NaN positions into gaps, drops exact duplicates (noted)
-// and throws InputError for two different positions of one ball at the same time, or a
-// non-finite time.
+// Sorts rows per ball by time, turns NaN positions into gaps, drops exact duplicates (noted),
+// averages two different positions of one ball at one time when they are at most
+// kMaxSameTimeDistance apart (noted: a clock snapped to a coarse grid does that) and throws
+// InputError when they are further apart, or for a non-finite time.
 Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& source,
                              const std::string& format);
 
