@@ -100,13 +100,20 @@ class Progress {
   size_t lastDecile_ = 0;
 };
 
+// "bottom,right,top" -> "bottom, right, top"
+std::string spaced(const std::string& list) {
+  std::string out;
+  for (char c : list) out += c == ',' ? std::string(", ") : std::string(1, c);
+  return out;
+}
+
 std::string caption(const std::string& scene, const Scene& sc, const Shot& shot) {
   ThreeCushionReading r = readThreeCushion(sc.model, shot, sc.cueBall);
   std::string hit;
   for (int b : r.ballsHit) hit += (hit.empty() ? "" : ", ") + shot.ids[size_t(b)];
   std::string s = std::filesystem::path(scene).filename().string() + "  ·  cue ball " +
                   shot.ids[size_t(sc.cueBall)] + "  ·  cushions: " +
-                  (r.cushions.empty() ? "none" : r.cushionSequence()) + "  ·  hit: " +
+                  (r.cushions.empty() ? "none" : spaced(r.cushionSequence())) + "  ·  hit: " +
                   (hit.empty() ? "none" : hit) + "  ·  " + (r.scored ? "point" : "no point");
   char buf[64];
   std::snprintf(buf, sizeof buf, "  ·  rest at %.2f s", shot.restTime - shot.events.front().t);

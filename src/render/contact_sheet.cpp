@@ -46,7 +46,7 @@ Image contactSheet(Renderer& r, const Model& model, const Shot& shot, int cueBal
   const int tw = opt.tileWidth;
   const int th = int(std::lround(tw * (model.table.width + 2 * border) /
                                  (model.table.length + 2 * border)));
-  const float lsize = std::max(11.0f, float(tw) / 42.0f);
+  const float lsize = std::max(12.0f, float(tw) / 36.0f);
   ShotStyle st = opt.style;
   st.labelSize = lsize;
   st.pathWidth = std::max(1.6f, float(tw) / 300.0f);
