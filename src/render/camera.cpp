@@ -85,7 +85,7 @@ Mat34 lookAt(const Vec3& eye, const Vec3& target, double f, double cx, double cy
 
 Camera perspectiveCamera(const Table& table, int width, int height) {
   const double L = table.length, W = table.width, b = 0.17;
-  const Vec3 eye(0.5 * L, -0.95 * W, 1.05 * W);
+  const Vec3 eye(0.5 * L, -0.80 * W, 1.45 * W);
   const Vec3 target(0.5 * L, 0.42 * W, 0.0);
   // focal length and vertical principal point that fit the table and rails with a margin
   Vec3 pts[8];

@@ -165,8 +165,14 @@ void addEventMarkers(DrawList& dl, const Model& model, const Shot& shot, double 
     std::string text;
     if (e.type == EventType::BallCushion) {
       m.shape = MarkerShape::Ring;
-      // the label sits inside the table, away from the cushion
-      l.p = e.p - 0.075 * cushionNormal(e.cushion);
+      // the label sits inside the table, away from the cushion, growing away from it
+      l.p = e.p - 0.05 * cushionNormal(e.cushion);
+      switch (e.cushion) {
+        case Cushion::Bottom: l.vAlign = Align::End; break;
+        case Cushion::Top: l.vAlign = Align::Start; break;
+        case Cushion::Left: l.hAlign = Align::Start; break;
+        case Cushion::Right: l.hAlign = Align::End; break;
+      }
       if (e.ball == cueBall && st.cushionLabels) text = fmt("%.1f", e.diamond);
     } else {
       m.shape = MarkerShape::Diamond;
