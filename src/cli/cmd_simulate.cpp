@@ -22,7 +22,7 @@ int runSimulate(const SimulateOptions& o) {
   Scene sc = loadScene(o.scene);
   EvolveOptions eo;
   eo.strikeBall = sc.strike ? sc.strike->ball : -1;
-  Shot shot = evolveExact(sc.model, sc.struck(), eo);
+  Shot shot = simulate(sc.model, sc.struck(), eo);  // the general evolver when effects need it
   const double fps = o.fps > 0.0 ? o.fps : sc.frames.fps;
 
   if (!o.out.empty()) {

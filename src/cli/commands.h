@@ -19,6 +19,9 @@ std::function<int()> setupSimulate(CLI::App& sub);
 std::function<int()> setupCompare(CLI::App& sub);
 std::function<int()> setupLaw(CLI::App& sub);
 std::function<int()> setupStress(CLI::App& sub);
+std::function<int()> setupSynth(CLI::App& sub);
+std::function<int()> setupFit(CLI::App& sub);
+std::function<int()> setupDiagnose(CLI::App& sub);
 std::function<int()> setupRender(CLI::App& sub);   // cmd_render.cpp (with CAROM_HAVE_RENDER)
 std::function<int()> setupDiagram(CLI::App& sub);
 std::function<int()> setupSheet(CLI::App& sub);

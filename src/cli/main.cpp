@@ -1,5 +1,6 @@
 // carom: the command line. Parses flags, calls the library, prints one line on error.
 #include <iostream>
+#include <string>
 
 #include "carom/core/error.h"
 #include "cli/commands.h"
@@ -10,6 +11,9 @@ const Command kCommands[] = {
     {"simulate", "simulate a scene and write its trajectory and events as CSV", setupSimulate},
     {"compare", "compare a scene with measured tracks and write a report", setupCompare},
     {"law", "apply an impact law to pre-impact states, or tabulate and plot it", setupLaw},
+    {"fit", "fit physics parameters (and initial states) to one shot or a dataset of shots", setupFit},
+    {"diagnose", "find which physical effect the model is missing, with the error ladder", setupDiagnose},
+    {"synth", "make a synthetic measurement with hidden effects, noise and dropped frames", setupSynth},
     {"stress", "run random and adversarial shots and count broken invariants", setupStress},
 #ifdef CAROM_HAVE_RENDER
     {"render", "render a shot as PNG frames (and camera.json) for video", setupRender},
@@ -34,7 +38,13 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    // a usage error: one line, and no DBL_MAX written out in full by CLI11's range checks
+    std::string msg = e.what();
+    const auto huge = msg.find(" to 179769313486231570");
+    if (huge != std::string::npos) msg = msg.substr(0, huge) + " to infinity";
+    std::cerr << "carom: error: " << msg << " (see --help)\n";
+    return 2;
   }
   try {
     return run ? run() : 2;

@@ -95,7 +95,10 @@ void positionResiduals(const Model& model, const Shot& shot, const SampleSet& s,
       const double tau = s.t[i] - timeOffset;
       while (k + 1 < path.size() && path[k + 1].t0 <= tau) ++k;
       const Segment& seg = path[k];
-      const Vec2 p = tau <= seg.t0 ? seg.s.p : advance(model, seg.s, tau - seg.t0).p;
+      // the general evolver's shots carry dense output: its segments are not closed-form pieces
+      const Vec2 p = !shot.knots.empty() ? shot.stateAt(model, int(b), tau).p
+                     : tau <= seg.t0     ? seg.s.p
+                                         : advance(model, seg.s, tau - seg.t0).p;
       r[Eigen::Index(2 * i)] = w * (p.x() - s.p[i].x());
       r[Eigen::Index(2 * i + 1)] = w * (p.y() - s.p[i].y());
     }

@@ -60,7 +60,22 @@ struct General {
     return xy(effects(b, t).F).norm() <= model.params.M_R / model.ball.R;
   }
 
-  Deriv deriv(const BallState& b, double t) const {
+  // Directions at the start of a step. Within a step the rolling resistance and the spin
+  // friction keep these once the speed or wz has passed through zero, so the right-hand side
+  // stays smooth over the step and the event finder (not the error control) finds the stop.
+  struct StepRef {
+    Vec2 dir = Vec2::Zero();  // direction of motion of a rolling ball
+    double wzSign = 0.0;      // sign of wz
+  };
+  static StepRef stepRef(const BallState& b) {
+    StepRef r;
+    const double s = b.v.norm();
+    if (s > 0.0) r.dir = b.v / s;
+    r.wzSign = b.w.z() > 0.0 ? 1.0 : b.w.z() < 0.0 ? -1.0 : 0.0;
+    return r;
+  }
+
+  Deriv deriv(const BallState& b, double t, const StepRef* ref = nullptr) const {
     const double R = model.ball.R, m = model.ball.m, I = model.ball.inertia();
     const double fmax = model.params.mu_cloth * m * model.params.g;
     const Vec3 rc(0.0, 0.0, -R);  // centre -> cloth contact
@@ -78,6 +93,7 @@ struct General {
       case Phase::Rolling: {
         double s = b.v.norm();
         Vec2 dir = s > 0.0 ? Vec2(b.v / s) : xy(e.F).normalized();
+        if (ref && ref->dir.squaredNorm() > 0.0 && !(b.v.dot(ref->dir) > 0.0)) dir = ref->dir;
         if (!dir.allFinite()) dir.setZero();
         Vec3 T = e.T - model.params.M_R * Vec3(-dir.y(), dir.x(), 0.0);  // Han Eq. 7/8
         // cloth force keeping du/dt = 0: (1/m + R^2/I) f = ..., diagonal for a sphere
@@ -95,7 +111,9 @@ struct General {
     // spin friction M_z (Han Eq. 1, 5); static once wz is zero
     const double Tz = e.T.z();
     d.alpha.z() = (b.phase == Phase::Sliding || b.phase == Phase::Rolling) ? d.alpha.z() : Tz / I;
-    if (b.w.z() != 0.0) d.alpha.z() -= std::copysign(model.params.M_z, b.w.z()) / I;
+    if (ref && ref->wzSign != 0.0 && (b.phase == Phase::Sliding || b.phase == Phase::Rolling || b.phase == Phase::Spinning))
+      d.alpha.z() -= ref->wzSign * model.params.M_z / I;  // past zero: continued, the event stops it
+    else if (b.w.z() != 0.0) d.alpha.z() -= std::copysign(model.params.M_z, b.w.z()) / I;
     else d.alpha.z() = std::abs(Tz) <= model.params.M_z ? 0.0 : (Tz - std::copysign(model.params.M_z, Tz)) / I;
     return d;
   }
@@ -109,8 +127,8 @@ struct General {
     Vec3 dw;
   };
 
-  Stage f(const BallState& b, double t) const {
-    Deriv d = deriv(b, t);
+  Stage f(const BallState& b, double t, const StepRef* ref = nullptr) const {
+    Deriv d = deriv(b, t, ref);
     Stage s{b.v, d.a, d.alpha};
     if (b.phase == Phase::Spinning || b.phase == Phase::Stationary) s.dp.setZero(), s.dv.setZero();
     return s;
@@ -128,6 +146,8 @@ struct General {
 
   // advances ball b by step h from time t; returns the error estimate
   double rkStep(const BallState& b, double t, double hh, BallState& out) const {
+    const StepRef ref = stepRef(b);
+    auto f = [&](const BallState& x, double tt) { return this->f(x, tt, &ref); };
     const Stage k1 = f(b, t);
     const Stage k2 = f(add(b, hh, {{1.0 / 5, &k1}}), t + hh / 5);
     const Stage k3 = f(add(b, hh, {{3.0 / 40, &k1}, {9.0 / 40, &k2}}), t + 3 * hh / 10);
@@ -231,7 +251,10 @@ struct General {
         auto gap = [&](double t) { return D - at(t).p.dot(nrm); };
         if (gap(t0) <= 0.0 && b0.v.dot(nrm) > 0.0) { consider(t0, Kind::CushionHit, i, -1, c); continue; }
         if (std::min(gap(t0), gap(t1)) > 0.05 && gap(0.5 * (t0 + t1)) > 0.05) continue;
-        consider(firstCrossing(gap, t0, t1, 8), Kind::CushionHit, i, -1, c);
+        // a crossing counts only while the ball approaches the cushion: a ball that slides
+        // along the nose after a plastic contact (normal speed exactly zero) has no new hit
+        const double tc = firstCrossing(gap, t0, t1, 8);
+        if (tc < kInf && at(tc).v.dot(nrm) > 0.0) consider(tc, Kind::CushionHit, i, -1, c);
       }
     }
     // pairs
@@ -248,7 +271,11 @@ struct General {
         const double reach = (k1[size_t(i)].s.p - a0.p).norm() + (k1[size_t(j)].s.p - b0.p).norm() + 1e-3;
         if (d0.norm() - twoR > 2.0 * reach) continue;
         if (dist2(t0) <= 0.0 && (a0.v - b0.v).dot(d0) > 0.0) { consider(t0, Kind::PairHit, i, j); continue; }
-        consider(firstCrossing(dist2, t0, t1, 16), Kind::PairHit, i, j);
+        const double tc = firstCrossing(dist2, t0, t1, 16);
+        if (tc < kInf) {  // only an approach is a contact (as at a cushion)
+          const BallState a = interp(k0[size_t(i)], k1[size_t(i)], tc), b = interp(k0[size_t(j)], k1[size_t(j)], tc);
+          if ((a.v - b.v).dot(b.p - a.p) > 0.0) consider(tc, Kind::PairHit, i, j);
+        }
       }
     return best;
   }
@@ -322,7 +349,8 @@ struct General {
       for (int i = 0; i < n; ++i) k0[size_t(i)] = knot(i);
       const double t1 = now + hh;
       for (int i = 0; i < n; ++i) {
-        Deriv d = deriv(next[size_t(i)], t1);
+        const StepRef ref = stepRef(balls[size_t(i)]);  // the same continuation as the step
+        Deriv d = deriv(next[size_t(i)], t1, &ref);
         k1[size_t(i)] = {t1, next[size_t(i)], d.a, d.alpha};
         if (!moving(next[size_t(i)]) || next[size_t(i)].phase == Phase::Spinning) k1[size_t(i)].a.setZero();
       }
@@ -347,8 +375,11 @@ struct General {
       if (ev.kind == Kind::None) continue;
       // resolve the event
       ++events;
+      // left limits; a resting ball gets one too, so that its dense output stays at rest up to
+      // the instant it is hit
       for (int i = 0; i < n; ++i)
-        if (moving(balls[size_t(i)])) shot.knots[size_t(i)].push_back(knot(i));  // left limit
+        if (moving(balls[size_t(i)]) || shot.knots[size_t(i)].back().t < now)
+          shot.knots[size_t(i)].push_back(knot(i));
       switch (ev.kind) {
         case Kind::PhaseEnd: {
           BallState& b = balls[size_t(ev.i)];

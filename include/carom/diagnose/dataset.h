@@ -1,0 +1,30 @@
+// Shots to fit, read from disk: one scene with its measurement, or a dataset folder laid out as
+// DIR/shots/NNN/{scene.json,measured.csv}; and the fit's result as JSON (fit.json) and back.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "carom/diagnose/fit.h"
+
+namespace carom {
+
+// Reads the scene and the measurement (any format readMeasurement detects), checks the tracks
+// against the scene's balls. The case is named `name` (default: the scene's folder name).
+FitCase loadFitCase(const std::string& scenePath, const std::string& measuredPath, std::string name = "");
+
+// Every DIR/shots/NNN that holds both files, in name order; `limit` > 0 keeps the first ones,
+// `only` (if not empty) keeps the named shots. Throws InputError when none is found.
+std::vector<FitCase> loadDataset(const std::string& dir, int limit = 0,
+                                 const std::vector<std::string>& only = {});
+
+// fit.json: params (value, stderr, unit, bounds), correlations, rmse_m, and per shot rmse_m,
+// balls.<id>.rmse_m and the fitted initial state.
+nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases);
+
+// Sets the parameter values of an earlier fit.json on a model (turning on the laws they belong
+// to). Returns the names set. Throws InputError naming the file for a bad or unknown entry.
+std::vector<std::string> applyFitPhysics(Model& model, const std::string& fitJsonPath);
+
+}  // namespace carom

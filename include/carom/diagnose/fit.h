@@ -1,0 +1,97 @@
+// Fitting physics to measurements: shared physics parameters (baseline and of the laws that are
+// on) over one or many shots, each shot with its own initial state (the strike and the clock
+// offset, fitInitialState).
+//
+// Method. Every shot first gets its initial state under the starting physics. Then:
+//  - global search: Nelder-Mead over the physics parameters from several starts (the current
+//    values and points spread over the box), with the initial states held; it is derivative-free
+//    and steps over the jumps that events create (a grazing contact appearing or not);
+//  - local refinement: Levenberg-Marquardt over physics and every shot's initial state jointly
+//    (one shot) or alternately (several shots: physics with the initial states held, then each
+//    shot's initial state with the physics held, twice);
+//  - uncertainty: the Gauss-Newton covariance s^2 (J^T J)^-1 of the joint problem, with
+//    s^2 = RSS / (N - p); standard errors and correlations come from it. It assumes independent
+//    noise and a smooth objective near the optimum, so treat it as a local estimate.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "carom/diagnose/fit_initial.h"
+#include "carom/measure/track.h"
+#include "carom/physics/model.h"
+#include "carom/physics/state.h"
+
+namespace carom {
+
+// A free physics parameter: a baseline one (law empty) or one of an enabled law's.
+struct FreeParam {
+  std::string name;   // as reported: "mu_cloth", "slope_y", or "law.param" when ambiguous
+  std::string law;    // label of the enabled law, "" for a baseline parameter
+  int index = -1;     // parameter index in the law
+  std::string unit;
+  double lo = 0.0, hi = 0.0;
+};
+
+// Resolves names ("mu_cloth", "slope_y", "table_slope.slope_y", or a law name meaning all its
+// parameters) against a model. A parameter of a registered law that is not on turns that law on
+// with its defaults. Throws InputError (with `what`) for an unknown name.
+std::vector<FreeParam> resolveFreeParams(Model& model, const std::vector<std::string>& names,
+                                         const std::string& what = "--params");
+
+// The documented default set: mu_cloth, M_R, M_z, e_ball, plus every parameter of every law the
+// scene turns on (docs/fitting.md).
+std::vector<std::string> defaultFreeParams(const Model& model);
+
+double getParam(const Model& model, const FreeParam& p);
+void setParam(Model& model, const FreeParam& p, double value);
+
+// One shot to fit: its model (the physics is shared: every case gets the same parameter values),
+// the state before the strike and what was measured.
+struct FitCase {
+  std::string name;
+  Model model;
+  State before;
+  Measurement measured;
+  int ball = -1;  // struck ball, -1: the first that moves in the data
+};
+
+struct FitOptions {
+  int starts = 3;          // starts of the global search
+  int globalEvals = 120;   // Nelder-Mead evaluations per start
+  int rounds = 2;          // alternations (several shots)
+  bool progress = false;   // one line per stage on stderr
+  bool holdStrike = false; // keep each shot's strike as given (only the clock offset is free)
+  InitialFitOptions initial;
+};
+
+struct CaseFit {
+  std::string name;
+  InitialFit initial;                                    // final strike, offset, state
+  double rmse = 0.0;                                     // all balls, m
+  std::vector<std::pair<std::string, double>> ballRmse;  // per measured ball, m
+  int samples = 0;
+};
+
+struct FitResult {
+  std::vector<FreeParam> params;
+  Eigen::VectorXd value, stdErr;  // per parameter
+  Eigen::MatrixXd corr;           // correlations of the parameters
+  double rmse = 0.0;              // all shots, balls and samples, m
+  double rss = 0.0;               // sum of squared residuals (x and y), m^2
+  int residuals = 0;              // number of residuals (2 per sample)
+  int dof = 0;                    // free numbers in the fit (physics + 5 per shot)
+  std::vector<CaseFit> cases;
+  int evals = 0;                  // simulations run
+  double seconds = 0.0;
+  // BIC of the fit: N ln(RSS / N) + k ln N with N residuals and k free numbers
+  double bic() const;
+};
+
+// Fits `params` (which may be empty: initial states only). The cases' models get the fitted
+// values. Initial states are fitted from scratch unless `initial` gives them (one per case).
+FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& params,
+                     const FitOptions& opt = {}, const std::vector<InitialFit>* initial = nullptr);
+
+}  // namespace carom

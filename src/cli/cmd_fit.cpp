@@ -1,0 +1,144 @@
+// carom fit SCENE.json MEASURED [--params a,b] [--initial] [--out DIR]
+// carom fit --dataset DIR [--params a,b] [--physics fit.json] [--out DIR]
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "carom/core/atomic_file.h"
+#include "carom/core/error.h"
+#include "carom/diagnose/align.h"
+#include "carom/diagnose/dataset.h"
+#include "carom/diagnose/noise.h"
+#include "carom/io/scene_json.h"
+#include "cli/commands.h"
+
+namespace carom::cli {
+namespace {
+struct FitCliOptions {
+  std::string scene, measured, dataset, physics, out, params;
+  bool initial = false;
+  int limit = 0;
+  std::string shots;
+  int starts = 3;
+  bool quiet = false;
+};
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start <= s.size()) {
+    size_t c = s.find(',', start);
+    if (c == std::string::npos) c = s.size();
+    if (c > start) out.push_back(s.substr(start, c - start));
+    start = c + 1;
+  }
+  return out;
+}
+
+// the scene's own strike as the starting (or held) initial state
+InitialFit sceneStrike(const std::string& scenePath, const FitCase& c) {
+  const Scene sc = loadScene(scenePath);
+  if (!sc.strike) throw InputError(scenePath, "no \"shot\" to hold: use --initial to fit the initial state");
+  InitialFit f;
+  f.ok = true;
+  f.ball = sc.strike->ball;
+  f.strike = *sc.strike;
+  f.state = sc.struck();
+  f.strike.speed = f.state.balls[size_t(f.ball)].v.norm();
+  f.strike.cueSpeed.reset();
+  f.strike.impulse.reset();
+  const NoiseEstimate ne = estimateNoise(c.measured);
+  const StrikeEstimate st = estimateStrike(c.measured, c.before.ids, ne.sigma);
+  f.timeOffset = st.found ? st.t : 0.0;
+  return f;
+}
+
+int runFit(const FitCliOptions& o) {
+  std::vector<FitCase> cases;
+  if (!o.dataset.empty()) {
+    if (!o.scene.empty()) throw InputError("--dataset", "give either SCENE MEASURED or --dataset DIR, not both");
+    cases = loadDataset(o.dataset, o.limit, splitList(o.shots));
+  } else {
+    if (o.scene.empty() || o.measured.empty()) throw InputError("fit", "needs SCENE.json MEASURED, or --dataset DIR");
+    cases.push_back(loadFitCase(o.scene, o.measured));
+  }
+  // fixed physics of an earlier fit
+  std::vector<std::string> fixed;
+  if (!o.physics.empty())
+    for (FitCase& c : cases) fixed = applyFitPhysics(c.model, o.physics);
+  // the free parameters: named, or the default set (none when the physics is fixed)
+  std::vector<std::string> names = splitList(o.params);
+  if (names.empty() && o.physics.empty()) names = defaultFreeParams(cases[0].model);
+  std::vector<FreeParam> params;
+  for (FitCase& c : cases) params = resolveFreeParams(c.model, names);  // same laws on every case
+
+  FitOptions fo;
+  fo.progress = !o.quiet;
+  fo.starts = o.starts;
+  std::vector<InitialFit> held;
+  const bool hold = o.dataset.empty() && !o.initial;
+  if (hold) {
+    held.push_back(sceneStrike(o.scene, cases[0]));
+    fo.holdStrike = true;
+  }
+  if (!o.quiet)
+    std::fprintf(stderr, "fit: %zu shot(s), %zu free parameter(s)%s%s\n", cases.size(), params.size(),
+                 hold ? ", strike held at the scene's" : ", initial states fitted",
+                 fixed.empty() ? "" : ", physics fixed from --physics");
+  const FitResult r = fitPhysics(cases, params, fo, hold ? &held : nullptr);
+
+  std::printf("fitted %zu parameter(s) over %zu shot(s), %d samples: RMSE %.2f mm (%d simulations, %.2f s)\n",
+              r.params.size(), r.cases.size(), r.residuals / 2, r.rmse * 1e3, r.evals, r.seconds);
+  for (size_t k = 0; k < r.params.size(); ++k)
+    std::printf("  %-22s = %-12.6g +- %-10.3g %s\n", r.params[k].name.c_str(), r.value[Eigen::Index(k)],
+                r.stdErr[Eigen::Index(k)], r.params[k].unit.c_str());
+  for (Eigen::Index a = 0; a < r.corr.rows(); ++a)
+    for (Eigen::Index b = a + 1; b < r.corr.cols(); ++b)
+      if (std::abs(r.corr(a, b)) > 0.8)
+        std::printf("  strongly correlated: %s and %s (%.2f)\n", r.params[size_t(a)].name.c_str(),
+                    r.params[size_t(b)].name.c_str(), r.corr(a, b));
+  if (r.cases.size() > 1) {
+    std::vector<double> v;
+    for (const CaseFit& c : r.cases) v.push_back(c.rmse);
+    std::sort(v.begin(), v.end());
+    std::printf("  per-shot RMSE: median %.1f mm, worst %.1f mm\n", v[v.size() / 2] * 1e3, v.back() * 1e3);
+  } else {
+    for (const auto& [id, e] : r.cases[0].ballRmse) std::printf("  %-8s RMSE %.2f mm\n", id.c_str(), e * 1e3);
+  }
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    const std::string path = (std::filesystem::path(o.out) / "fit.json").string();
+    writeFileAtomic(path, [&](std::ostream& s) { s << fitJson(r, cases).dump(2) << "\n"; });
+    std::printf("wrote %s\n", path.c_str());
+  }
+  return 0;
+}
+}  // namespace
+
+std::function<int()> setupFit(CLI::App& sub) {
+  auto o = std::make_shared<FitCliOptions>();
+  sub.add_option("scene", o->scene, "scene file (JSON)");
+  sub.add_option("measured", o->measured, "measurement file (any format compare reads)");
+  sub.add_option("--dataset", o->dataset, "folder of shots laid out as DIR/shots/NNN/{scene.json,measured.csv}: "
+                                          "shared physics, per-shot initial states");
+  sub.add_option("--params", o->params,
+                 "free parameters, comma separated: baseline (mu_cloth, M_R, M_z, e_ball, eps, ...), "
+                 "a law's (slope_y or table_slope.slope_y; a law not on is turned on) or a law name "
+                 "(all its parameters). Default: mu_cloth,M_R,M_z,e_ball and every parameter of the "
+                 "laws the scene turns on");
+  sub.add_flag("--initial", o->initial, "fit the initial state (strike and clock offset) as well; without it a "
+                                        "single shot keeps the scene's strike (always on with --dataset)");
+  sub.add_option("--physics", o->physics, "fit.json of an earlier fit: its parameters are set and held "
+                                          "(only initial states, and any --params, are fitted)");
+  sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);
+  sub.add_option("--shots", o->shots, "with --dataset: these shots only (comma separated)");
+  sub.add_option("--starts", o->starts, "starts of the global search (default 3)")->check(CLI::PositiveNumber);
+  sub.add_option("--out", o->out, "folder for fit.json");
+  sub.add_flag("-q,--quiet", o->quiet, "no progress on stderr");
+  sub.footer("Bounded Nelder-Mead from several starts, then Levenberg-Marquardt over physics and initial "
+             "states; standard errors and correlations from the Gauss-Newton covariance "
+             "(docs/fitting.md).");
+  return [o] { return runFit(*o); };
+}
+
+}  // namespace carom::cli

@@ -1,0 +1,61 @@
+// carom synth SCENE.json --effect NAME:p=v ... --noise 0.001 --fps 120 --drop 0.02 --seed N
+//                        -o measured.csv
+#include <cstdio>
+#include <iostream>
+
+#include "carom/core/atomic_file.h"
+#include "carom/diagnose/synth.h"
+#include "carom/io/scene_json.h"
+#include "carom/measure/formats.h"
+#include "cli/commands.h"
+
+namespace carom::cli {
+namespace {
+struct SynthCliOptions {
+  std::string scene;
+  std::vector<std::string> effects;
+  SynthOptions synth;
+  std::string out;
+};
+
+int runSynth(const SynthCliOptions& o) {
+  Scene sc = loadScene(o.scene);
+  std::vector<HiddenEffect> hidden;
+  for (const std::string& spec : o.effects) hidden.push_back(parseHiddenEffect(spec));
+  applyHiddenEffects(sc.model, hidden);
+  EvolveOptions eo;
+  eo.strikeBall = sc.strike ? sc.strike->ball : -1;
+  const Shot shot = simulate(sc.model, sc.struck(), eo);
+  const Measurement m = synthesize(sc.model, shot, o.synth);
+  writeFileAtomic(o.out, [&](std::ostream& s) { writeCaromCsv(s, m); });
+  std::fprintf(stderr, "carom synth: %zu samples of %zu balls over %.2f s (rest at %.2f s), %zu hidden effect(s)\n",
+               m.sampleCount(), m.tracks.size(), m.t1() - m.t0(), shot.restTime, hidden.size());
+  return 0;
+}
+}  // namespace
+
+std::function<int()> setupSynth(CLI::App& sub) {
+  auto o = std::make_shared<SynthCliOptions>();
+  sub.add_option("scene", o->scene, "scene file (JSON, DESIGN.md section 6)")->required();
+  sub.add_option("--effect", o->effects,
+                 "hidden effect, repeatable: NAME[:p=v[,q=w]] turns law NAME on with those "
+                 "parameters; PARAM=value sets a baseline parameter (e.g. e_ball=0.85)");
+  sub.add_option("--noise", o->synth.noise, "RMS of the 2-D position noise, m (each axis gets noise/sqrt(2))")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--fps", o->synth.fps, "frame rate of the measurement, 1/s (default 120)")
+      ->check(CLI::PositiveNumber);
+  sub.add_option("--drop", o->synth.drop, "probability that a ball is missing from a frame (0..1)")
+      ->check(CLI::Range(0.0, 0.99));
+  sub.add_option("--seed", o->synth.seed, "seed of the noise and the drops (default 1)");
+  sub.add_option("--t0", o->synth.strikeTime, "measurement time of the strike, s (default 0)");
+  sub.add_option("--before", o->synth.before, "seconds of frames before the strike (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("-o,--out", o->out, "measurement CSV to write: t,ball,x,y")->required();
+  sub.footer("Simulates the scene with the hidden effects switched on (the scene file itself is not "
+             "changed), samples every ball at the frame rate from the strike until 0.3 s after rest, "
+             "adds Gaussian noise and drops frames. The analysis is not told what was hidden.\n"
+             "Laws: carom law --list. The file is written under a temporary name and renamed.");
+  return [o] { return runSynth(*o); };
+}
+
+}  // namespace carom::cli

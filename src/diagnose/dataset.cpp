@@ -1,0 +1,146 @@
+#include "carom/diagnose/dataset.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "carom/core/error.h"
+#include "carom/io/scene_json.h"
+#include "carom/measure/formats.h"
+
+namespace fs = std::filesystem;
+
+namespace carom {
+
+FitCase loadFitCase(const std::string& scenePath, const std::string& measuredPath, std::string name) {
+  const Scene sc = loadScene(scenePath);
+  ReadOptions ro;
+  ro.tableLength = sc.model.table.length;
+  ro.tableWidth = sc.model.table.width;
+  Measurement m = readMeasurement(measuredPath, ro);
+  checkAgainstScene(m, sc.model, sc.initial.ids);
+  if (m.sampleCount() == 0) throw InputError(measuredPath, "no usable samples");
+  FitCase c;
+  if (name.empty()) {
+    name = fs::path(scenePath).parent_path().filename().string();
+    if (name.empty() || name == ".") name = fs::path(scenePath).stem().string();
+  }
+  c.name = name;
+  c.model = sc.model;
+  c.before = sc.initial;
+  c.measured = std::move(m);
+  return c;
+}
+
+std::vector<FitCase> loadDataset(const std::string& dir, int limit, const std::vector<std::string>& only) {
+  const fs::path shots = fs::path(dir) / "shots";
+  if (!fs::is_directory(shots)) throw InputError(dir, "no shots/ folder (expected DIR/shots/NNN/{scene.json,measured.csv})");
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(shots))
+    if (e.is_directory() && fs::exists(e.path() / "scene.json") && fs::exists(e.path() / "measured.csv"))
+      names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  if (!only.empty()) {
+    std::vector<std::string> keep;
+    for (const std::string& n : only) {
+      if (std::find(names.begin(), names.end(), n) == names.end())
+        throw InputError(dir, "no shot \"" + n + "\" under shots/");
+      keep.push_back(n);
+    }
+    names = keep;
+  }
+  if (limit > 0 && int(names.size()) > limit) names.resize(size_t(limit));
+  if (names.empty()) throw InputError(dir, "no shots found under shots/");
+  std::vector<FitCase> out;
+  for (const std::string& n : names)
+    out.push_back(loadFitCase((shots / n / "scene.json").string(), (shots / n / "measured.csv").string(), n));
+  return out;
+}
+
+nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases) {
+  using nlohmann::json;
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json j;
+  j["params"] = json::object();
+  std::vector<std::string> names;
+  for (size_t k = 0; k < r.params.size(); ++k) {
+    const FreeParam& p = r.params[k];
+    json e;
+    e["value"] = num(r.value[Eigen::Index(k)]);
+    e["stderr"] = num(r.stdErr[Eigen::Index(k)]);
+    e["unit"] = p.unit;
+    e["bounds"] = {p.lo, p.hi};
+    e["law"] = p.law.empty() ? json(nullptr) : json(p.law);
+    j["params"][p.name] = e;
+    names.push_back(p.name);
+  }
+  json corr = json::array();
+  for (Eigen::Index a = 0; a < r.corr.rows(); ++a) {
+    json row = json::array();
+    for (Eigen::Index b = 0; b < r.corr.cols(); ++b) row.push_back(num(r.corr(a, b)));
+    corr.push_back(row);
+  }
+  j["correlations"] = {{"names", names}, {"matrix", corr}};
+  j["rmse_m"] = r.rmse;
+  j["residuals"] = r.residuals;
+  j["bic"] = r.bic();
+  j["simulations"] = r.evals;
+  j["seconds"] = r.seconds;
+  j["shots"] = json::object();
+  for (size_t i = 0; i < r.cases.size(); ++i) {
+    const CaseFit& c = r.cases[i];
+    json s;
+    s["rmse_m"] = c.rmse;
+    s["samples"] = c.samples;
+    s["balls"] = json::object();
+    for (const auto& [id, v] : c.ballRmse) s["balls"][id]["rmse_m"] = v;
+    const InitialFit& f = c.initial;
+    json init = json::object();
+    for (size_t b = 0; b < f.state.balls.size(); ++b) {
+      const BallState& st = f.state.balls[b];
+      init[f.state.ids[b]] = {{"pos", {st.p.x(), st.p.y()}},
+                              {"vel", {st.v.x(), st.v.y()}},
+                              {"spin", {st.w.x(), st.w.y(), st.w.z()}}};
+    }
+    s["initial_state"] = init;
+    s["strike"] = {{"ball", i < cases.size() ? cases[i].before.ids[size_t(f.ball)] : std::to_string(f.ball)},
+                   {"speed", f.strike.speed ? *f.strike.speed : 0.0},
+                   {"aim_deg", f.strike.aimDeg},
+                   {"side", f.strike.side},
+                   {"height", f.strike.height},
+                   {"elevation_deg", f.strike.elevationDeg}};
+    s["time_offset_s"] = f.timeOffset;
+    j["shots"][c.name] = s;
+  }
+  return j;
+}
+
+std::vector<std::string> applyFitPhysics(Model& model, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw InputError(path, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("params") || !j["params"].is_object())
+    throw InputError(path, "expected a fit.json with a \"params\" object");
+  std::vector<std::string> names;
+  for (auto it = j["params"].begin(); it != j["params"].end(); ++it) {
+    const auto& e = it.value();
+    if (!e.is_object() || !e.contains("value") || !e["value"].is_number())
+      throw InputError(path, "params." + it.key() + ": expected an object with a numeric \"value\"");
+    std::string name = it.key();
+    if (e.contains("law") && e["law"].is_string() && name.find('.') == std::string::npos)
+      name = e["law"].get<std::string>() + "." + name;
+    const std::vector<FreeParam> ps = resolveFreeParams(model, {name}, path);
+    for (const FreeParam& p : ps) setParam(model, p, e["value"].get<double>());
+    names.push_back(it.key());
+  }
+  return names;
+}
+
+}  // namespace carom

@@ -1,0 +1,305 @@
+#include "carom/diagnose/diagnose.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Dense>
+
+#include "carom/diagnose/noise.h"
+#include "carom/physics/evolve.h"
+#include "carom/physics/law.h"
+
+namespace carom {
+namespace {
+constexpr const char* kParamCandidates[] = {"mu_cloth", "M_R", "M_z", "e_ball", "eps"};
+
+bool lawIsOn(const Model& m, const Law* l) {
+  for (const ActiveLaw& a : m.laws)
+    if (a.law == l) return true;
+  return false;
+}
+bool kindReplaced(const Model& m, LawKind k) {
+  for (const ActiveLaw& a : m.laws)
+    if (a.law && a.law->kind == k) return true;
+  return false;
+}
+
+// the model with the candidate's law taken from `from` (fitted values kept)
+Shot simulateFit(const Model& model, const InitialFit& f) {
+  EvolveOptions eo;
+  eo.strikeBall = f.ball;
+  return simulate(model, f.state, eo);
+}
+
+std::string fmtValue(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+// along/cross split, growth and place of the error in each segment that leaves the floor
+std::vector<Localized> localize(const Model& model, const Shot& shot, const Comparison& c,
+                                const Measurement& m, double threshold) {
+  std::vector<Localized> out;
+  for (const SegmentErrors& sg : c.segments) {
+    if (sg.samples < 4 || sg.rmse <= threshold) continue;
+    const BallErrors* be = nullptr;
+    for (const BallErrors& b : c.balls)
+      if (b.ball == c.ids[size_t(sg.ball)]) be = &b;
+    const Track* tr = be ? m.find(be->ball) : nullptr;
+    if (!be || !tr) continue;
+    Localized L;
+    L.ball = be->ball;
+    L.from = sg.from;
+    L.to = sg.to;
+    L.t0 = sg.t0;
+    L.t1 = sg.t1;
+    L.rmse = sg.rmse;
+    double sa = 0, sc = 0, ss = 0, sAll = 0, wsum = 0;
+    Vec2 cen = Vec2::Zero();
+    std::vector<double> tau, err;
+    for (size_t k = 0; k < be->t.size(); ++k) {
+      const double t = be->t[k];
+      if (t < sg.t0 || t > sg.t1) continue;
+      const BallState s = shot.stateAt(model, sg.ball, t - c.timeOffset);
+      const Vec2 e = be->sim[k] - tr->positionAt(t);  // simulated minus measured
+      const Vec2 dir = s.v.norm() > 1e-6 ? Vec2(s.v.normalized()) : Vec2(1.0, 0.0);
+      const double along = e.dot(dir), cross = dir.x() * e.y() - dir.y() * e.x();
+      sa += along * along;
+      sc += cross * cross;
+      sAll += e.squaredNorm();
+      if (s.phase == Phase::Sliding) ss += e.squaredNorm();
+      cen += e.norm() * be->sim[k];
+      wsum += e.norm();
+      tau.push_back(t - sg.t0);
+      err.push_back(e.norm());
+    }
+    const int n = int(tau.size());
+    if (n < 4) continue;
+    L.alongRms = std::sqrt(sa / n);
+    L.crossRms = std::sqrt(sc / n);
+    L.slidingShare = sAll > 0 ? ss / sAll : 0.0;
+    L.centroid = wsum > 0 ? Vec2(cen / wsum) : Vec2::Zero();
+    // growth: the error at the start against its rise; linear against quadratic least squares
+    Eigen::MatrixXd A1(n, 2), A2(n, 3);
+    Eigen::VectorXd y(n);
+    for (int k = 0; k < n; ++k) {
+      const double tk = tau[size_t(k)];
+      A1(k, 0) = 1, A1(k, 1) = tk;
+      A2(k, 0) = 1, A2(k, 1) = tk, A2(k, 2) = tk * tk;
+      y[k] = err[size_t(k)];
+    }
+    const Eigen::VectorXd c1 = A1.colPivHouseholderQr().solve(y), c2 = A2.colPivHouseholderQr().solve(y);
+    const double r1 = (A1 * c1 - y).squaredNorm(), r2 = (A2 * c2 - y).squaredNorm();
+    const double rise = std::abs(c1[1]) * (tau.back() - tau.front());
+    if (c1[0] > 2.0 * threshold && rise < 0.5 * c1[0]) L.growth = "jump at the impact";
+    else if (rise < threshold) L.growth = "flat";
+    else if (r2 < 0.7 * r1 && c2[2] > 0) L.growth = "quadratic";
+    else L.growth = "linear";
+    char b[500];
+    std::snprintf(b, sizeof b,
+                  "%s, %s -> %s (t = %.2f-%.2f s): RMSE %.1f mm (%s: along %.1f, across %.1f mm), %s%s, "
+                  "centred near (%.2f, %.2f) m",
+                  L.ball.c_str(), L.from.c_str(), L.to.c_str(), L.t0, L.t1, L.rmse * 1e3,
+                  L.alongRms > 2.0 * L.crossRms ? "along-track" : L.crossRms > 2.0 * L.alongRms ? "cross-track" : "mixed",
+                  L.alongRms * 1e3, L.crossRms * 1e3, L.growth.c_str(),
+                  L.slidingShare > 0.8 ? ", only while sliding" : "", L.centroid.x(), L.centroid.y());
+    L.character = b;
+    out.push_back(L);
+  }
+  return out;
+}
+
+CandidateResult runCandidate(const FitCase& base, const std::vector<std::string>& chosen,
+                             const std::string& name, const InitialFit& init, const FitResult& before,
+                             const FitOptions& fo, FitResult* fitOut) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<FitCase> cs = {base};
+  std::vector<std::string> names = chosen;
+  names.push_back(name);
+  const std::vector<FreeParam> all = resolveFreeParams(cs[0].model, names, "diagnose");
+  std::vector<InitialFit> inits = {init};
+  FitResult f = fitPhysics(cs, all, fo, &inits);
+  CandidateResult r;
+  r.name = name;
+  r.isParameter = findLaw(name) == nullptr;
+  // report the candidate's own parameters
+  std::vector<FreeParam> own = resolveFreeParams(cs[0].model, {name}, "diagnose");
+  for (const FreeParam& p : own)
+    for (size_t k = 0; k < f.params.size(); ++k)
+      if (f.params[k].law == p.law && f.params[k].index == p.index && (p.law.empty() ? f.params[k].name == p.name : true)) {
+        r.paramNames.push_back(p.name);
+        r.values.push_back(f.value[Eigen::Index(k)]);
+        r.stdErr.push_back(f.stdErr[Eigen::Index(k)]);
+        r.units.push_back(p.unit);
+      }
+  r.rmseBefore = before.rmse;
+  r.rmseAfter = f.rmse;
+  r.deltaBic = f.bic() - before.bic();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (fitOut) *fitOut = std::move(f);
+  return r;
+}
+}  // namespace
+
+std::vector<std::string> candidateNames(const Model& model, std::vector<std::string>* notTested) {
+  std::vector<std::string> out;
+  for (const Law* l : registeredLaws()) {
+    if (lawIsOn(model, l)) continue;
+    if (l->params.empty()) continue;  // formula effects are the user's own
+    if (l->kind == LawKind::Shot) {
+      if (notTested)
+        notTested->push_back(std::string(l->name) + ": a deflection at the cue is absorbed by the fitted aim");
+      continue;
+    }
+    if ((l->kind == LawKind::CushionImpact || l->kind == LawKind::BallImpact) && kindReplaced(model, l->kind)) {
+      if (notTested) notTested->push_back(std::string(l->name) + ": another law already replaces that impact rule");
+      continue;
+    }
+    out.push_back(l->name);
+  }
+  for (const char* p : kParamCandidates) out.push_back(p);
+  return out;
+}
+
+Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
+  const auto start = std::chrono::steady_clock::now();
+  Diagnosis d;
+  d.noiseFloor = estimateNoise(shot.measured).rms;
+  std::vector<std::string> names = candidateNames(shot.model, &d.notTested);
+  if (!opt.only.empty()) {
+    std::vector<std::string> keep;
+    for (const std::string& n : names)
+      if (std::find(opt.only.begin(), opt.only.end(), n) != opt.only.end()) keep.push_back(n);
+    names = keep;
+  }
+
+  // the baseline: initial state only
+  std::vector<FitCase> base = {shot};
+  FitResult b0 = fitPhysics(base, {}, opt.fit);
+  d.evals += b0.evals;
+  d.baselineRmse = b0.rmse;
+  d.ladder.push_back({{}, b0.rmse, b0.bic(), {}});
+  d.rungFits.push_back(b0);
+  d.finalModel = shot.model;
+  if (opt.progress)
+    std::fprintf(stderr, "diagnose: baseline RMSE %.2f mm, noise floor %.2f mm, %zu candidates\n",
+                 b0.rmse * 1e3, d.noiseFloor * 1e3, names.size());
+
+  // where the baseline leaves the data
+  {
+    const InitialFit& f = b0.cases[0].initial;
+    const Shot s = simulateFit(shot.model, f);
+    CompareOptions co;
+    co.timeOffset = f.timeOffset;
+    const Comparison c = compareShot(shot.model, s, shot.measured, co);
+    d.firstDivergence = c.firstDivergence;
+    d.localization = localize(shot.model, s, c, shot.measured, std::max(c.threshold, opt.floorFactor * d.noiseFloor));
+  }
+
+  // rank every candidate against the baseline
+  const double floor = opt.floorFactor * d.noiseFloor;
+  for (size_t k = 0; k < names.size(); ++k) {
+    CandidateResult r = runCandidate(shot, {}, names[k], b0.cases[0].initial, b0, opt.fit, nullptr);
+    if (opt.progress)
+      std::fprintf(stderr, "diagnose: [%zu/%zu] %-26s RMSE %.2f -> %.2f mm, dBIC %+.1f (%.2f s)\n", k + 1,
+                   names.size(), r.name.c_str(), r.rmseBefore * 1e3, r.rmseAfter * 1e3, r.deltaBic, r.seconds);
+    d.ranking.push_back(r);
+  }
+  std::stable_sort(d.ranking.begin(), d.ranking.end(),
+                   [](const CandidateResult& a, const CandidateResult& b) { return a.deltaBic < b.deltaBic; });
+  auto helps = [&](const CandidateResult& r, double rmseNow) {
+    return r.deltaBic < -opt.minDeltaBic && r.rmseAfter < (1.0 - opt.minGain) * rmseNow;
+  };
+  // confounded with the best
+  if (d.ranking.size() >= 2 && helps(d.ranking[0], b0.rmse))
+    for (size_t k = 1; k < d.ranking.size(); ++k)
+      if (helps(d.ranking[k], b0.rmse) &&
+          std::abs(d.ranking[k].rmseAfter - d.ranking[0].rmseAfter) <
+              opt.confoundedGap * std::min(d.ranking[k].rmseAfter, d.ranking[0].rmseAfter) + 0.1 * d.noiseFloor)
+        d.confounded.push_back({d.ranking[0].name, d.ranking[k].name});
+
+  // the ladder
+  std::vector<std::string> chosen;
+  FitResult current = b0;
+  if (b0.rmse > floor) {
+    std::vector<CandidateResult> round = d.ranking;
+    for (int rung = 0; rung < opt.maxRungs && !round.empty(); ++rung) {
+      const CandidateResult& best = round.front();
+      if (!helps(best, current.rmse)) break;
+      // refit with the chosen set (keeps the fitted result of this rung)
+      FitResult f;
+      runCandidate(shot, chosen, best.name, current.cases[0].initial, current, opt.fit, &f);
+      chosen.push_back(best.name);
+      Rung r;
+      r.laws = chosen;
+      r.rmse = f.rmse;
+      r.bic = f.bic();
+      for (size_t k = 0; k < f.params.size(); ++k) r.params.push_back({f.params[k].name, f.value[Eigen::Index(k)]});
+      d.ladder.push_back(r);
+      current = f;
+      d.rungFits.push_back(f);
+      if (opt.progress) std::fprintf(stderr, "diagnose: rung %d: + %s, RMSE %.2f mm\n", rung + 1, best.name.c_str(), f.rmse * 1e3);
+      if (f.rmse <= floor) break;
+      // the next rung: the next best few of the first ranking, each with the chosen set
+      std::vector<CandidateResult> next;
+      int tried = 0;
+      for (const CandidateResult& c : d.ranking) {
+        if (std::find(chosen.begin(), chosen.end(), c.name) != chosen.end()) continue;
+        // one rule per impact kind
+        const Law* l = findLaw(c.name);
+        bool clash = false;
+        for (const std::string& ch : chosen) {
+          const Law* lc = findLaw(ch);
+          if (l && lc && l->kind == lc->kind && l->kind != LawKind::Motion) clash = true;
+        }
+        if (clash || tried >= 4) continue;
+        ++tried;
+        next.push_back(runCandidate(shot, chosen, c.name, current.cases[0].initial, current, opt.fit, nullptr));
+      }
+      std::stable_sort(next.begin(), next.end(),
+                       [](const CandidateResult& a, const CandidateResult& b) { return a.deltaBic < b.deltaBic; });
+      round = next;
+    }
+  }
+  // the final model: the shot's model with the chosen candidates at their fitted values
+  {
+    std::vector<FitCase> cs = {shot};
+    const std::vector<FreeParam> ps = resolveFreeParams(cs[0].model, chosen, "diagnose");
+    for (size_t k = 0; k < ps.size() && k < size_t(current.value.size()); ++k)
+      setParam(cs[0].model, ps[k], current.value[Eigen::Index(k)]);
+    d.finalModel = cs[0].model;
+  }
+  if (chosen.empty()) {
+    d.verdict = "no missing effect";
+    char b[300];
+    if (b0.rmse <= floor)
+      std::snprintf(b, sizeof b, "no missing effect: the error is at the noise floor (RMSE %.1f mm, floor %.1f mm)",
+                    b0.rmse * 1e3, d.noiseFloor * 1e3);
+    else
+      std::snprintf(b, sizeof b, "no missing effect among the candidates: none lowers the error enough "
+                    "(RMSE %.1f mm, floor %.1f mm)", b0.rmse * 1e3, d.noiseFloor * 1e3);
+    d.sentence = b;
+  } else {
+    std::string joined;
+    for (const std::string& c : chosen) joined += (joined.empty() ? "" : "+") + c;
+    d.verdict = "most likely missing: " + joined;
+    // "table_slope (slope_y = 6.1e-4 rad, error 23.4 -> 1.1 mm)"
+    std::string detail;
+    for (const CandidateResult& r : d.ranking)
+      if (r.name == chosen.front()) {
+        for (size_t k = 0; k < r.paramNames.size(); ++k)
+          detail += (k ? ", " : "") + r.paramNames[k] + " = " + fmtValue(r.values[k]) + " " + r.units[k];
+      }
+    char b[600];
+    std::snprintf(b, sizeof b, "most likely missing: %s (%s, error %.1f -> %.1f mm)", joined.c_str(), detail.c_str(),
+                  b0.rmse * 1e3, d.ladder.back().rmse * 1e3);
+    d.sentence = b;
+  }
+  d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return d;
+}
+
+}  // namespace carom

@@ -1,0 +1,222 @@
+#include "carom/diagnose/diagnose_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "carom/core/atomic_file.h"
+#include "carom/physics/evolve.h"
+
+namespace fs = std::filesystem;
+
+namespace carom {
+namespace {
+std::string f(const char* fmt, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string joinLaws(const std::vector<std::string>& l) {
+  if (l.empty()) return "baseline";
+  std::string s = "baseline";
+  for (const std::string& x : l) s += " + " + x;
+  return s;
+}
+
+// RMSE per rung as bars, the noise floor as a dashed line
+std::string ladderSvg(const Diagnosis& d) {
+  const int W = 640, H = 360, left = 70, right = 20, top = 30, bottom = 90;
+  double ymax = d.noiseFloor * 1.6;
+  for (const Rung& r : d.ladder) ymax = std::max(ymax, r.rmse * 1.1);
+  ymax *= 1e3;
+  std::ostringstream o;
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+    << "' font-family='DejaVu Sans, sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
+  o << "<text x='" << W / 2 << "' y='18' text-anchor='middle' font-size='14'>RMSE per rung of the ladder</text>\n";
+  const double plotW = W - left - right, plotH = H - top - bottom;
+  auto y = [&](double mm) { return top + plotH * (1.0 - mm / ymax); };
+  // axis and ticks
+  o << "<line x1='" << left << "' y1='" << top << "' x2='" << left << "' y2='" << top + plotH << "' stroke='black'/>\n";
+  o << "<line x1='" << left << "' y1='" << top + plotH << "' x2='" << W - right << "' y2='" << top + plotH << "' stroke='black'/>\n";
+  const double step = std::pow(10.0, std::floor(std::log10(ymax / 4.0)));
+  const double tick = ymax / step > 20 ? 5 * step : ymax / step > 8 ? 2 * step : step;
+  for (double v = 0; v <= ymax + 1e-12; v += tick) {
+    o << "<line x1='" << left - 4 << "' y1='" << y(v) << "' x2='" << left << "' y2='" << y(v) << "' stroke='black'/>";
+    o << "<text x='" << left - 8 << "' y='" << y(v) + 4 << "' text-anchor='end'>" << f("%g", v) << "</text>\n";
+  }
+  o << "<text transform='translate(18," << top + plotH / 2 << ") rotate(-90)' text-anchor='middle'>RMSE (mm)</text>\n";
+  const size_t n = d.ladder.size();
+  const double slot = plotW / double(std::max<size_t>(n, 1));
+  for (size_t k = 0; k < n; ++k) {
+    const double v = d.ladder[k].rmse * 1e3;
+    const double x = left + slot * double(k) + slot * 0.2;
+    o << "<rect x='" << x << "' y='" << y(v) << "' width='" << slot * 0.6 << "' height='" << top + plotH - y(v)
+      << "' fill='" << (k == 0 ? "#999999" : "#0072B2") << "'/>\n";
+    o << "<text x='" << x + slot * 0.3 << "' y='" << y(v) - 5 << "' text-anchor='middle'>" << f("%.2f", v) << "</text>\n";
+    const std::string label = k == 0 ? "baseline" : "+ " + d.ladder[k].laws.back();
+    o << "<text x='" << x + slot * 0.3 << "' y='" << top + plotH + 18 << "' text-anchor='middle'>" << label << "</text>\n";
+  }
+  const double nf = d.noiseFloor * 1e3;
+  o << "<line x1='" << left << "' y1='" << y(nf) << "' x2='" << W - right << "' y2='" << y(nf)
+    << "' stroke='#D55E00' stroke-dasharray='6,4'/>\n";
+  o << "<text x='" << W - right << "' y='" << y(nf) - 5 << "' text-anchor='end' fill='#D55E00'>noise floor "
+    << f("%.2f", nf) << " mm</text>\n";
+  o << "</svg>\n";
+  return o.str();
+}
+
+void writeRungReport(const std::string& dir, const Model& model, const FitResult& fit, const FitCase& shot,
+                     const std::string& sceneFile, const std::string& measuredFile, const FigureWriter& figures) {
+  if (fit.cases.empty()) return;
+  const InitialFit& init = fit.cases[0].initial;
+  EvolveOptions eo;
+  eo.strikeBall = init.ball;
+  const Shot s = simulate(model, init.state, eo);
+  CompareOptions co;
+  co.timeOffset = init.timeOffset;
+  co.cueBall = init.ball;
+  const Comparison c = compareShot(model, s, shot.measured, co);
+  ReportInput in;
+  in.sceneFile = sceneFile;
+  in.measuredFile = measuredFile;
+  in.model = &model;
+  in.shot = &s;
+  in.measurement = &shot.measured;
+  in.comparison = &c;
+  in.initial = &init.state;
+  in.fit = init;
+  in.usedFit = true;
+  if (figures) writeReport(dir, in, figures);
+  else writeReport(dir, in);
+}
+}  // namespace
+
+nlohmann::json diagnosisJson(const Diagnosis& d) {
+  using nlohmann::json;
+  json j;
+  j["verdict"] = d.verdict;
+  j["sentence"] = d.sentence;
+  j["noise_floor_m"] = d.noiseFloor;
+  j["baseline_rmse_m"] = d.baselineRmse;
+  j["ranking"] = json::array();
+  for (const CandidateResult& r : d.ranking) {
+    json e;
+    e["law"] = r.name;
+    e["kind"] = r.isParameter ? "parameter" : "law";
+    e["params"] = json::object();
+    e["stderr"] = json::object();
+    e["units"] = json::object();
+    for (size_t k = 0; k < r.paramNames.size(); ++k) {
+      e["params"][r.paramNames[k]] = num(r.values[k]);
+      e["stderr"][r.paramNames[k]] = num(r.stdErr[k]);
+      e["units"][r.paramNames[k]] = r.units[k];
+    }
+    e["rmse_before_m"] = r.rmseBefore;
+    e["rmse_after_m"] = r.rmseAfter;
+    e["delta_bic"] = r.deltaBic;
+    e["seconds"] = r.seconds;
+    j["ranking"].push_back(e);
+  }
+  j["ladder"] = json::array();
+  for (const Rung& r : d.ladder) {
+    json e;
+    e["laws"] = r.laws;
+    e["rmse_m"] = r.rmse;
+    e["bic"] = r.bic;
+    e["params"] = json::object();
+    for (const auto& [n, v] : r.params) e["params"][n] = num(v);
+    j["ladder"].push_back(e);
+  }
+  json loc;
+  if (d.firstDivergence) {
+    const Divergence& v = *d.firstDivergence;
+    loc["first_divergence"] = {{"t", v.t}, {"ball", v.ball >= 0 ? json(v.ball) : json(nullptr)},
+                               {"event", v.event}, {"event_t", v.eventTime}, {"sentence", v.sentence}};
+  } else {
+    loc["first_divergence"] = nullptr;
+  }
+  loc["segments"] = json::array();
+  for (const Localized& l : d.localization)
+    loc["segments"].push_back({{"ball", l.ball}, {"from", l.from}, {"to", l.to}, {"t0", l.t0}, {"t1", l.t1},
+                               {"rmse_m", l.rmse}, {"along_rms_m", l.alongRms}, {"cross_rms_m", l.crossRms},
+                               {"growth", l.growth}, {"sliding_share", l.slidingShare},
+                               {"centroid", {l.centroid.x(), l.centroid.y()}}, {"character", l.character}});
+  j["localization"] = loc;
+  j["confounded"] = json::array();
+  for (const auto& [a, b] : d.confounded) j["confounded"].push_back({a, b});
+  j["not_tested"] = d.notTested;
+  j["simulations"] = d.evals;
+  j["seconds"] = d.seconds;
+  return j;
+}
+
+void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot,
+                          const std::string& sceneFile, const std::string& measuredFile,
+                          const FigureWriter& figures) {
+  fs::create_directories(dir);
+  const fs::path D(dir);
+  writeFileAtomic((D / "report.json").string(), [&](std::ostream& s) { s << diagnosisJson(d).dump(2) << "\n"; });
+  writeFileAtomic((D / "ladder.svg").string(), [&](std::ostream& s) { s << ladderSvg(d); });
+  // the comparison of the first and the last rung
+  if (!d.rungFits.empty()) {
+    writeRungReport((D / "baseline").string(), shot.model, d.rungFits.front(), shot, sceneFile, measuredFile, figures);
+    if (d.rungFits.size() > 1)
+      writeRungReport((D / "final").string(), d.finalModel, d.rungFits.back(), shot, sceneFile, measuredFile, figures);
+  }
+  writeFileAtomic((D / "report.md").string(), [&](std::ostream& o) {
+    o << "# Diagnosis: " << sceneFile << " against " << measuredFile << "\n\n";
+    o << "**" << d.sentence << "**\n\n";
+    o << "Noise floor (estimated from the data): " << f("%.2f", d.noiseFloor * 1e3) << " mm. Baseline RMSE with the "
+      << "initial state fitted: " << f("%.2f", d.baselineRmse * 1e3) << " mm.\n\n";
+    o << "## Where the baseline leaves the data\n\n";
+    if (d.firstDivergence) o << d.firstDivergence->sentence << "\n\n";
+    else o << "The baseline follows the data within the divergence threshold throughout.\n\n";
+    if (!d.localization.empty()) {
+      o << "Segments whose error is above " << "the noise floor:\n\n";
+      for (const Localized& l : d.localization) o << "- " << l.character << "\n";
+      o << "\n";
+    }
+    o << "## Ranking of the candidates\n\nEach candidate is fitted with the initial state; ΔBIC < 0 is better "
+         "(N ln(RSS/N) + k ln N).\n\n| rank | candidate | fitted | RMSE before (mm) | RMSE after (mm) | ΔBIC |\n"
+         "|---:|---|---|---:|---:|---:|\n";
+    int rank = 1;
+    for (const CandidateResult& r : d.ranking) {
+      std::string p;
+      for (size_t k = 0; k < r.paramNames.size(); ++k) {
+        char b[160];
+        std::snprintf(b, sizeof b, "%s%s = %.4g ± %.2g %s", k ? ", " : "", r.paramNames[k].c_str(), r.values[k],
+                      r.stdErr[k], r.units[k].c_str());
+        p += b;
+      }
+      o << "| " << rank++ << " | " << r.name << (r.isParameter ? " (parameter)" : "") << " | " << p << " | "
+        << f("%.2f", r.rmseBefore * 1e3) << " | " << f("%.2f", r.rmseAfter * 1e3) << " | " << f("%+.1f", r.deltaBic)
+        << " |\n";
+    }
+    if (!d.confounded.empty()) {
+      o << "\nConfounded: the data cannot tell these apart (similar error after the fit):";
+      for (const auto& [a, b] : d.confounded) o << " " << a << " / " << b << ";";
+      o << "\n";
+    }
+    if (!d.notTested.empty()) {
+      o << "\nNot tested:\n";
+      for (const std::string& n : d.notTested) o << "- " << n << "\n";
+    }
+    o << "\n## The ladder\n\n| rung | model | RMSE (mm) | fitted |\n|---:|---|---:|---|\n";
+    for (size_t k = 0; k < d.ladder.size(); ++k) {
+      std::string p;
+      for (const auto& [n, v] : d.ladder[k].params) p += (p.empty() ? "" : ", ") + n + " = " + f("%.4g", v);
+      o << "| " << k << " | " << joinLaws(d.ladder[k].laws) << " | " << f("%.2f", d.ladder[k].rmse * 1e3) << " | " << p
+        << " |\n";
+    }
+    o << "\n![RMSE per rung](ladder.svg)\n\n";
+    o << "Comparison of the baseline: [baseline/report.md](baseline/report.md)";
+    if (d.rungFits.size() > 1) o << "; of the last rung: [final/report.md](final/report.md)";
+    o << " (path overlays and error against time in each).\n\n";
+    o << f("%.1f", d.seconds) << " s, " << d.evals << " simulations.\n";
+  });
+}
+
+}  // namespace carom

@@ -1,0 +1,164 @@
+// The general evolver (adaptive Dormand-Prince with dense output): it must reproduce the exact
+// evolver on the baseline, and follow closed forms where an effect has one.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "carom/physics/evolve.h"
+#include "carom/physics/law.h"
+#include "carom/physics/motion.h"
+#include "fixtures.h"
+
+using namespace carom;
+using carom::test::scene;
+
+namespace {
+// largest centre distance between two shots of the same scene over [0, tEnd], checked at the
+// events of both and on a fine grid
+double maxPathGap(const Model& model, const Shot& a, const Shot& b, double tEnd) {
+  double gap = 0.0;
+  for (size_t i = 0; i < a.ids.size(); ++i)
+    for (int k = 0; k <= 4000; ++k) {
+      const double t = tEnd * k / 4000.0;
+      gap = std::max(gap, (a.stateAt(model, int(i), t).p - b.stateAt(model, int(i), t).p).norm());
+    }
+  return gap;
+}
+
+std::string threeBalls(double speed, double aim, const char* cue, const char* preset = "han2005") {
+  char buf[900];
+  std::snprintf(buf, sizeof buf, R"({
+    "table": {"preset": "%s"},
+    "balls": [{"id": "white", "pos": [0.55, 0.40]}, {"id": "yellow", "pos": [1.95, 0.90]},
+              {"id": "red", "pos": [0.95, 0.30]}],
+    "shot": {"ball": "white", "speed": %g, "aim_deg": %g, "cue_point": "%s"},
+    "physics": {"preset": "%s"}})",
+                preset, speed, aim, cue, preset);
+  return buf;
+}
+}  // namespace
+
+TEST_CASE("the general evolver agrees with the exact one on the baseline to 1e-6 m",
+          "[physics][general]") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> aim(0.0, 360.0), speed(0.8, 5.0);
+  const char* cues[] = {"C", "RF", "LD", "F", "D", "R"};
+  for (int k = 0; k < 12; ++k) {
+    const Scene sc = scene(threeBalls(speed(rng), aim(rng), cues[k % 6], k % 2 ? "match" : "han2005"));
+    EvolveOptions opt;
+    opt.strikeBall = 0;
+    const Shot exact = evolveExact(sc.model, sc.struck(), opt);
+    const Shot general = evolveGeneral(sc.model, sc.struck(), opt);
+    INFO("shot " << k << ": " << exact.events.size() << " events, rest " << exact.restTime);
+    // the same events, in the same order, at the same times
+    REQUIRE(general.events.size() == exact.events.size());
+    for (size_t e = 0; e < exact.events.size(); ++e) {
+      CHECK(general.events[e].type == exact.events[e].type);
+      CHECK(general.events[e].ball == exact.events[e].ball);
+      CHECK(general.events[e].t == Approx(exact.events[e].t).margin(1e-6));
+    }
+    CHECK(general.restTime == Approx(exact.restTime).margin(1e-5));
+    CHECK(maxPathGap(sc.model, exact, general, exact.restTime + 0.1) < 1e-6);
+  }
+}
+
+TEST_CASE("simulate() keeps the exact evolver for the baseline and switches for motion effects",
+          "[physics][general]") {
+  Scene sc = scene(threeBalls(3.0, 30.0, "C"));
+  CHECK_FALSE(sc.model.hasMotionEffects());
+  sc.model.laws.push_back(activate("table_slope"));
+  CHECK(sc.model.hasMotionEffects());
+  const Shot s = simulate(sc.model, sc.struck());
+  CHECK_FALSE(s.knots.empty());  // dense output only comes from the general evolver
+}
+
+TEST_CASE("a ball rolling down a sloped bed accelerates by 5/7 g sin(alpha)", "[physics][general]") {
+  // rolling without slip on an incline: m a = m g sin(a) - f, I alpha = f R, a = alpha R
+  // => a = g sin(a) / (1 + I / (m R^2)) = (5/7) g sin(a); the rolling resistance M_R opposes it
+  Scene sc = scene(R"({
+    "table": {"preset": "han2005"},
+    "balls": [{"id": "white", "pos": [0.3, 0.7], "vel": [0.5, 0.0], "spin": [0, 17.543859649122805, 0]}],
+    "physics": {"preset": "han2005", "params": {"M_R": 0.0, "M_z": 0.0},
+                "effects": [{"name": "table_slope", "params": {"slope_x": 0.004}}]}})");
+  const double R = sc.model.ball.R;
+  sc.initial.balls[0].w = Vec3(0.0, 0.5 / R, 0.0);
+  sc.initial.balls[0].phase = Phase::Rolling;
+  const Shot s = simulate(sc.model, sc.initial);
+  const double a = 5.0 / 7.0 * sc.model.params.g * std::sin(0.004);
+  for (double t : {0.2, 0.6, 1.0}) {
+    const BallState b = s.stateAt(sc.model, 0, t);
+    CHECK(b.v.x() == Approx(0.5 + a * t).epsilon(1e-6));
+    CHECK(b.p.x() == Approx(0.3 + 0.5 * t + 0.5 * a * t * t).epsilon(1e-6));
+    CHECK(b.v.y() == Approx(0.0).margin(1e-9));
+    CHECK(b.w.y() * R == Approx(b.v.x()).epsilon(1e-6));  // still rolling
+  }
+}
+
+TEST_CASE("a resting ball on a slope stays put while static friction can hold it",
+          "[physics][general]") {
+  // the hold rule (DESIGN §2): a ball at rest stays at rest while the pull, m g sin(alpha) R,
+  // is below the rolling resistance moment M_R
+  Scene sc = scene(R"({
+    "table": {"preset": "han2005"},
+    "balls": [{"id": "white", "pos": [1.0, 0.6]}, {"id": "red", "pos": [0.4, 0.3], "vel": [0.3, 0.0]}],
+    "physics": {"preset": "han2005",
+                "effects": [{"name": "table_slope", "params": {"slope_y": 0.0001}}]}})");
+  const double pull = sc.model.ball.m * sc.model.params.g * std::sin(0.0001) * sc.model.ball.R;
+  REQUIRE(pull < sc.model.params.M_R);
+  const Shot s = simulate(sc.model, sc.initial);
+  CHECK((s.final.balls[0].p - Vec2(1.0, 0.6)).norm() == 0.0);
+}
+
+TEST_CASE("air drag only takes energy and shortens the roll", "[physics][general]") {
+  Scene base = scene(R"({
+    "table": {"preset": "han2005"},
+    "balls": [{"id": "white", "pos": [0.3, 0.7]}],
+    "shot": {"ball": "white", "speed": 0.6, "aim_deg": 0, "cue_point": "F"},
+    "physics": {"preset": "han2005"}})");
+  Scene drag = base;
+  ActiveLaw l = activate("air_drag");
+  l.params[0] = 0.05;
+  drag.model.laws.push_back(l);
+  const Shot a = simulate(base.model, base.struck());
+  const Shot b = simulate(drag.model, drag.struck());
+  REQUIRE_FALSE(b.knots.empty());
+  // kinetic energy of the struck ball never rises between events
+  double last = INFINITY;
+  const double m = base.model.ball.m, I = base.model.ball.inertia();
+  double tPrevEvent = 0.0;
+  for (const Knot& k : b.knots[0]) {
+    const double E = 0.5 * m * k.s.v.squaredNorm() + 0.5 * I * k.s.w.squaredNorm();
+    bool eventBetween = false;
+    for (const Event& e : b.events)
+      if (e.t > tPrevEvent && e.t <= k.t) eventBetween = true;
+    if (!eventBetween) CHECK(E <= last * (1.0 + 1e-9) + 1e-12);
+    last = E;
+    tPrevEvent = k.t;
+  }
+  // a single ball rolling straight: drag stops it sooner and shorter
+  REQUIRE(a.events.size() == b.events.size());
+  CHECK(b.restTime < a.restTime);
+  CHECK(b.final.balls[0].p.x() < a.final.balls[0].p.x());
+  CHECK(b.final.balls[0].p.y() == Approx(0.7).margin(1e-9));
+}
+
+TEST_CASE("a formula effect equal to a built-in law gives the same shot", "[physics][general]") {
+  // the table slope written as a formula: F = m g (sin ax, sin ay, 0)
+  const Scene builtin = scene(R"({
+    "table": {"preset": "han2005"},
+    "balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "yellow", "pos": [1.9, 0.95]}, {"id": "red", "pos": [0.95, 0.32]}],
+    "shot": {"ball": "white", "speed": 2.0, "aim_deg": 25, "cue_point": "RF"},
+    "physics": {"preset": "han2005", "effects": [{"name": "table_slope", "params": {"slope_x": 0.0005, "slope_y": -0.0003}}]}})");
+  const Scene formula = scene(R"J({
+    "table": {"preset": "han2005"},
+    "balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "yellow", "pos": [1.9, 0.95]}, {"id": "red", "pos": [0.95, 0.32]}],
+    "shot": {"ball": "white", "speed": 2.0, "aim_deg": 25, "cue_point": "RF"},
+    "physics": {"preset": "han2005", "effects": [{"name": "formula",
+      "params": {"ax": 0.0005, "ay": -0.0003},
+      "force": ["m*g*sin(ax)", "m*g*sin(ay)", "0"], "torque": ["0", "0", "0"]}]}})J");
+  const Shot a = simulate(builtin.model, builtin.struck());
+  const Shot b = simulate(formula.model, formula.struck());
+  REQUIRE(a.events.size() == b.events.size());
+  CHECK(maxPathGap(builtin.model, a, b, a.restTime) < 1e-9);
+}
