@@ -6,6 +6,7 @@
 #include "carom/core/atomic_file.h"
 #include "carom/physics/stress.h"
 #include "cli/commands.h"
+#include "cli/validators.h"
 
 namespace carom::cli {
 namespace {
@@ -64,14 +65,14 @@ int runStressCmd(const StressCliOptions& o) {
 std::function<int()> setupStress(CLI::App& sub) {
   auto o = std::make_shared<StressCliOptions>();
   sub.add_option("--shots", o->shots, "random shots (both presets, speeds up to 8 m/s)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub.add_option("--seed", o->seed, "seed of the random shots and the adversarial jitter");
   sub.add_flag("--adversarial", o->adversarial,
                "also run the adversarial set (corners, parallel rolling, clusters, cradles, "
                "grazing, simultaneous events, tunnelling, slow, fast, extreme spin)");
   sub.add_option("--repeat", o->repeat, "copies of the adversarial set (copy 0 exact, the rest jittered)")
-      ->check(CLI::PositiveNumber);
-  sub.add_option("--max-events", o->maxEvents, "event cap per shot")->check(CLI::PositiveNumber);
+      ->check(kPositive);
+  sub.add_option("--max-events", o->maxEvents, "event cap per shot")->check(kPositive);
   sub.add_option("--save-failures", o->saveFailures,
                  "write each failing case as a scene file DIR/<family>_<index>.json");
   sub.footer("Counts shots with: an overlap deeper than 1e-9 m, a ball off the table by more "

@@ -17,6 +17,11 @@ namespace carom {
 namespace {
 using nlohmann::json;
 
+// " m/s" after a value in a message; nothing for a dimensionless one ("-")
+std::string unitSuffix(const std::string& unit) {
+  return unit.empty() || unit == "-" ? "" : " " + unit;
+}
+
 struct Reader {
   std::string file;
 
@@ -128,7 +133,7 @@ ActiveLaw readLaw(const Reader& rd, const json& e, const std::string& path) {
                                         closestName(it.key(), names) + "\"?)");
       double x = rd.number(it.value(), kp);
       if (x < a.info[k].lo || x > a.info[k].hi)
-        rd.fail(kp, std::to_string(x) + " " + a.info[k].unit + " is outside [" + std::to_string(a.info[k].lo) + ", " +
+        rd.fail(kp, std::to_string(x) + unitSuffix(a.info[k].unit) + " is outside [" + std::to_string(a.info[k].lo) + ", " +
                         std::to_string(a.info[k].hi) + "]");
       a.params[k] = x;
     }
@@ -155,7 +160,7 @@ void readPhysics(const Reader& rd, const json& j, Scene& sc, const std::string& 
       double x = rd.number(it.value(), path);
       for (const ParamSpec& s : baselineParamSpecs())
         if (it.key() == s.name && (x < s.lo || x > s.hi))
-          rd.fail(path, std::to_string(x) + " " + s.unit + " is outside [" + std::to_string(s.lo) +
+          rd.fail(path, std::to_string(x) + unitSuffix(s.unit) + " is outside [" + std::to_string(s.lo) +
                             ", " + std::to_string(s.hi) + "]");
       *dst = x;
     }
@@ -278,6 +283,11 @@ Scene parseScene(const std::string& text, const std::string& source) {
     auto cut = what.find("syntax error");
     throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col),
                      "malformed JSON: " + (cut != std::string::npos ? what.substr(cut) : what));
+  } catch (const json::exception& e) {
+    // a number too large for a double (1e999) and the like
+    std::string what = e.what();
+    auto cut = what.find("] ");
+    throw InputError(source, "malformed JSON: " + (cut != std::string::npos ? what.substr(cut + 2) : what));
   }
   rd.checkKeys(j, "", {"table", "balls", "shot", "physics", "frames", "description"});
   Scene sc;

@@ -1,0 +1,176 @@
+// Bad input at the command line (docs/bad-inputs.md): every case ends with one line on stderr
+// that names the file (or flag) and the key, a non-zero exit, and no output file, not even a
+// temporary one.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "fixtures.h"
+
+using namespace carom::test;
+namespace fs = std::filesystem;
+
+namespace {
+const char* kScene = R"({"table": {"preset": "han2005"},
+  "balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "red", "pos": [1.2, 0.7]}],
+  "shot": {"ball": "white", "speed": 2, "aim_deg": 10, "cue_point": "C"}})";
+
+// a scene with one ball and `extra` spliced into the top-level object
+std::string oneBall(const std::string& extra) {
+  return R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [0.6, 0.4]}])" + extra + "}";
+}
+
+struct Case {
+  std::string name;     // also the input file name
+  std::string content;  // input file text
+  std::string args;     // CLI arguments; IN is the input file, DIR the test folder
+  int exitCode;         // 1: bad input, 2: bad usage
+  std::vector<std::string> mentions;  // what the message must name (the file is always checked)
+};
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+std::string replaceAll(std::string s, const std::string& from, const std::string& to) {
+  for (size_t k = s.find(from); k != std::string::npos; k = s.find(from, k + to.size())) s.replace(k, from.size(), to);
+  return s;
+}
+
+void check(const Case& c) {
+  const fs::path dir = tempDir("bad_" + c.name);
+  const fs::path in = dir / c.name;
+  write(in, c.content);
+  write(dir / "scene.json", kScene);
+  const std::string args = replaceAll(replaceAll(c.args, "IN", in.string()), "DIR", dir.string());
+  const std::string err = (dir / "stderr.txt").string();
+  const int rc = runCli(args, "/dev/null", err);
+  const std::string msg = slurp(err);
+  INFO(c.name << ": carom " << args << "\n" << msg);
+  CHECK(rc == c.exitCode);
+  // one line, the program's prefix, naming the file (or flag) and the key
+  CHECK(msg.rfind("carom: error: ", 0) == 0);
+  CHECK(std::count(msg.begin(), msg.end(), '\n') == 1);
+  const bool aboutFlag = !c.mentions.empty() && c.mentions[0].rfind("--", 0) == 0;
+  if (c.exitCode == 1 && c.args.find("IN") != std::string::npos && !aboutFlag)
+    CHECK(msg.find(c.name) != std::string::npos);
+  for (const std::string& m : c.mentions) CHECK(msg.find(m) != std::string::npos);
+  // nothing written: no output, no temporary file, no report folder
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string f = e.path().filename().string();
+    if (f != c.name && f != "scene.json" && f != "stderr.txt") left.push_back(f);
+  }
+  INFO("left behind: " << left.size());
+  CHECK(left.empty());
+}
+
+const std::string kSim = "simulate IN --out DIR/traj.csv --events DIR/events.csv";
+const std::string kCmp = "compare DIR/scene.json IN --report DIR/report";
+}  // namespace
+
+TEST_CASE("bad scene files: one clear line, exit 1, nothing written", "[cli]") {
+  const std::vector<Case> cases = {
+      {"malformed.json", R"({"table": {"preset": "han2005"}, "balls": [)", kSim, 1, {"malformed JSON", ":1:"}},
+      {"empty.json", "", kSim, 1, {"malformed JSON"}},
+      {"not_object.json", "[1, 2, 3]", kSim, 1, {"expected an object"}},
+      {"unknown_key.json", oneBall(R"(, "colour": "green")"), kSim, 1, {"colour", "unknown key"}},
+      {"missing_pos.json", R"({"balls": [{"id": "white"}]})", kSim, 1, {"balls[0]", "pos"}},
+      {"missing_balls.json", R"({"table": {"preset": "han2005"}})", kSim, 1, {"balls"}},
+      {"off_table.json", R"({"balls": [{"id": "white", "pos": [3.0, 0.4]}]})", kSim, 1, {"white", "off the table"}},
+      {"overlap.json", R"({"balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "red", "pos": [0.62, 0.4]}]})",
+       kSim, 1, {"white", "red", "overlap"}},
+      {"duplicate_id.json", R"({"balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "white", "pos": [1.6, 0.4]}]})",
+       kSim, 1, {"balls[1].id", "duplicate"}},
+      {"nan_pos.json", R"({"balls": [{"id": "white", "pos": [NaN, 0.4]}]})", kSim, 1, {"malformed JSON"}},
+      {"huge_number.json", oneBall(R"(, "physics": {"params": {"mu_cloth": 1e999}})"), kSim, 1, {"malformed JSON", "1e999"}},
+      {"negative_param.json", oneBall(R"(, "physics": {"params": {"mu_cloth": -0.1}})"), kSim, 1, {"physics.params.mu_cloth", "outside"}},
+      {"unknown_param.json", oneBall(R"(, "physics": {"params": {"mu_clot": 0.1}})"), kSim, 1, {"mu_clot"}},
+      {"string_param.json", oneBall(R"(, "physics": {"params": {"mu_cloth": "high"}})"), kSim, 1, {"physics.params.mu_cloth"}},
+      {"unknown_table.json", R"({"table": {"preset": "snooker"}, "balls": [{"id": "white", "pos": [0.6, 0.4]}]})",
+       kSim, 1, {"table.preset", "snooker"}},
+      {"unknown_physics.json", oneBall(R"(, "physics": {"preset": "pool"})"), kSim, 1, {"physics.preset", "pool"}},
+      {"unknown_cue_point.json", oneBall(R"(, "shot": {"ball": "white", "speed": 2, "aim_deg": 0, "cue_point": "XX"})"),
+       kSim, 1, {"shot.cue_point", "XX"}},
+      {"unknown_shot_ball.json", oneBall(R"(, "shot": {"ball": "blue", "speed": 2, "aim_deg": 0})"), kSim, 1, {"shot.ball", "blue"}},
+      {"negative_speed.json", oneBall(R"(, "shot": {"ball": "white", "speed": -2, "aim_deg": 0})"), kSim, 1, {"shot.speed"}},
+      {"zero_fps.json", oneBall(R"(, "frames": {"fps": 0})"), kSim, 1, {"frames.fps"}},
+      {"unknown_effect.json", oneBall(R"(, "physics": {"effects": [{"name": "table_slop"}]})"), kSim, 1,
+       {"physics.effects[0].name", "table_slope"}},
+      {"bad_formula.json", oneBall(R"(, "physics": {"effects": [{"name": "formula", "force": ["-k*vx+", "0"], "params": {"k": 1}}]})"),
+       kSim, 1, {"physics.effects[0].force[0]", "-k*vx+"}},
+      {"formula_unknown_variable.json", oneBall(R"(, "physics": {"effects": [{"name": "formula", "force": ["-q*vx", "0"]}]})"),
+       kSim, 1, {"physics.effects[0].force[0]", "q"}},
+      {"formula_one_force.json", oneBall(R"(, "physics": {"effects": [{"name": "formula", "force": ["1"]}]})"),
+       kSim, 1, {"physics.effects[0]"}},
+  };
+  for (const Case& c : cases) check(c);
+}
+
+TEST_CASE("bad measurement files: one clear line, exit 1, no report", "[cli]") {
+  const std::vector<Case> cases = {
+      {"unknown_ball.csv", "t,ball,x,y\n0.00,blue,0.60,0.40\n0.02,blue,0.62,0.41\n", kCmp, 1, {"blue", "--rename"}},
+      {"nan_time.csv", "t,ball,x,y\nnan,white,0.60,0.40\n", kCmp, 1, {":2:", "time"}},
+      {"bad_number.csv", "t,ball,x,y\n0.00,white,abc,0.40\n", kCmp, 1, {":2:", "abc"}},
+      {"missing_column.csv", "t,ball,x\n0.00,white,0.60\n", kCmp, 1, {":1:"}},
+      {"all_gaps.csv", "t,ball,x,y\n0,white,nan,nan\n0.02,white,,\n", kCmp, 1, {"no usable samples"}},
+      {"header_only.csv", "t,ball,x,y\n", kCmp, 1, {"no usable samples"}},
+      {"empty_ball.csv", "t,ball,x,y\n0,white,0.6,0.4\n0.02,,0.61,0.4\n", kCmp, 1, {":3:", "ball"}},
+      {"unknown_format.txt", "hello world\n", kCmp, 1, {"--format"}},
+      {"degenerate_corners.csv", "# corners_px: 0 0 0 0 0 0 0 0\nt,ball,u,v\n0,white,1,1\n", kCmp, 1, {"corners"}},
+      {"collinear_corners.csv", "# corners_px: 0 0 100 0 200 0 300 0\nt,ball,u,v\n0,white,1,1\n", kCmp, 1, {"collinear"}},
+      {"short_corners.csv", "# corners_px: 1 2 3\nt,ball,u,v\n0,white,1,1\n", kCmp, 1, {":1:", "corners_px"}},
+      {"mywebsport_bad.json", R"({"PathTracking": {"DataSets": [{"BallColor": 1, "Coords": [{"DeltaT_500us": "x", "X": 0.2, "Y": 0.3}]}]}})",
+       kCmp, 1, {"DataSets[0].Coords[0]", "DeltaT_500us"}},
+      {"mywebsport_malformed.json", R"({"PathTracking": {"DataSets": [)", kCmp, 1, {"malformed JSON"}},
+      {"tracker_no_header.txt", "white\n0.00\t0.60\t0.40\n", kCmp + " --format tracker", 1, {}},
+      {"kinovea_pixels.csv", "Time (ms);X (px);Y (px)\n0;1;2\n", kCmp + " --format kinovea", 1, {"pixel"}},
+  };
+  for (const Case& c : cases) check(c);
+}
+
+TEST_CASE("bad flags and missing files: one clear line, non-zero exit, nothing written", "[cli]") {
+  const std::vector<Case> cases = {
+      {"no_scene.txt", "", "simulate", 2, {"scene"}},
+      {"unknown_flag.txt", "", "simulate DIR/scene.json --bogus", 2, {"--bogus"}},
+      {"negative_fps.txt", "", "simulate DIR/scene.json --fps -1 --out DIR/traj.csv", 2, {"--fps"}},
+      {"text_fps.txt", "", "simulate DIR/scene.json --fps abc --out DIR/traj.csv", 2, {"--fps", "abc"}},
+      {"unknown_command.txt", "", "frobnicate", 2, {}},
+      {"missing_scene.txt", "", "simulate DIR/nothere.json --out DIR/traj.csv", 1, {"nothere.json", "cannot open"}},
+      {"missing_measurement.txt", "", "compare DIR/scene.json DIR/nothere.csv --report DIR/report", 1, {"nothere.csv"}},
+      {"unwritable_out.txt", "", "simulate DIR/scene.json --out DIR/no/such/folder/traj.csv", 1, {"traj.csv"}},
+      {"unknown_format_flag.txt", "t,ball,x,y\n0,white,0.6,0.4\n", "compare DIR/scene.json IN --report DIR/report --format xyz", 1,
+       {"--format", "xyz"}},
+      {"short_corners_flag.txt", "t,ball,u,v\n0,white,1,1\n", "compare DIR/scene.json IN --report DIR/report --corners 1,2,3", 1,
+       {"--corners"}},
+      {"negative_shots.txt", "", "stress --shots -5", 2, {"--shots"}},
+      {"zero_repeat.txt", "", "stress --repeat 0", 2, {"--repeat"}},
+  };
+  for (const Case& c : cases) check(c);
+}
+
+TEST_CASE("measurement quirks DESIGN section 6 allows are read, with a note", "[cli]") {
+  // rows in any order, empty or NaN cells as gaps, a ball seen twice at one time (averaged)
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"unsorted.csv", "t,ball,x,y\n0.04,white,0.64,0.42\n0.00,white,0.60,0.40\n0.02,white,0.62,0.41\n"},
+      {"gaps.csv", "t,ball,x,y\n0.00,white,0.60,0.40\n0.02,white,nan,0.41\n0.04,white,,\n0.06,white,0.66,0.43\n"},
+      {"duplicate.csv", "t,ball,x,y\n0.00,white,0.60,0.40\n0.00,white,0.61,0.40\n0.02,white,0.62,0.41\n"},
+  };
+  for (const auto& [name, text] : files) {
+    const fs::path dir = tempDir("quirk_" + name);
+    write(dir / name, text);
+    write(dir / "scene.json", kScene);
+    const std::string err = (dir / "stderr.txt").string();
+    const int rc = runCli("compare " + (dir / "scene.json").string() + " " + (dir / name).string() + " --report " +
+                              (dir / "report").string(),
+                          "/dev/null", err);
+    const std::string msg = slurp(err);
+    INFO(name << "\n" << msg);
+    CHECK(rc == 0);
+    CHECK(msg.find("carom: note: ") != std::string::npos);
+    CHECK(fs::exists(dir / "report" / "report.md"));
+  }
+}
