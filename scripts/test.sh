@@ -1,8 +1,18 @@
 #!/usr/bin/env bash
-# Installs dependencies, builds carom and its tests, and runs the test suite.
+# Installs dependencies, builds carom and its tests, and runs the test suite: once in Release,
+# once under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan, -O1, no renderer: the
+# sanitizers are for the physics, files and CLI; any report fails the run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
+jobs="$(nproc)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCAROM_WERROR=ON >/dev/null
-cmake --build build -j"$(nproc)"
-cd build && ctest --output-on-failure -j"$(nproc)"
+cmake --build build -j"$jobs"
+(cd build && ctest --output-on-failure -j"$jobs")
+
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DCAROM_SANITIZE=ON -DCAROM_WITH_RENDER=OFF -DCAROM_WITH_BENCH=OFF >/dev/null
+cmake --build build-asan -j"$jobs" --target carom carom_tests
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+(cd build-asan && ctest --output-on-failure -j"$jobs")
