@@ -132,6 +132,48 @@ TEST_CASE("a ball's pixel centroid is the projection of its centre, corner-match
   }
 }
 
+TEST_CASE("drawn onto a video frame: the frame shows through, the ball lands on its pixel",
+          "[render][gl]") {
+  const Scene sc = matchScene();
+  const double R = sc.model.ball.R, L = sc.model.table.length, W = sc.model.table.width;
+  const int w = 320, h = 180;
+  const Mat34 P = pinhole(Vec3(1.0, -1.2, 2.4), Vec3(1.4, 0.7, 0), 200.0, w, h);
+  auto proj = [&](const Vec3& X) {
+    const Vec3 q = P * X.homogeneous();
+    return Vec2(q.x() / q.z(), q.y() / q.z());
+  };
+  const Camera cam = cameraFromCorners(sc.model.table, R, w, h,
+                                       {proj(Vec3(0, 0, R)), proj(Vec3(L, 0, R)),
+                                        proj(Vec3(L, W, R)), proj(Vec3(0, W, R))});
+  // a stand-in video frame: a flat grey with a darker left half
+  auto frame = std::make_shared<Image>(w, h, uint8_t(90));
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w / 2; ++i) frame->at(i, j)[0] = frame->at(i, j)[1] = frame->at(i, j)[2] = 40;
+  DrawList dl = tableDrawList(sc.model);
+  dl.table->visible = false;
+  dl.table->noseOnly = true;
+  dl.background = frame;
+  BallDraw b;
+  b.p = Vec2(1.9, 0.5);
+  b.R = R;
+  b.colour = Rgba::hex(0xf2c919);
+  b.markColour = Rgba{0, 0, 0, 0};
+  b.shadow = false;
+  dl.add(b);
+  const Image img = renderer().render(dl, cam);
+  // the corners of the image are the frame's own pixels
+  CHECK(img.at(0, 0)[0] == 40);
+  CHECK(img.at(w - 1, h - 1)[0] == 90);
+  // the ball is where camera.json's map puts it
+  const Blob ball = centroid(img, [](const uint8_t* q) { return q[0] > q[2] + 60; });
+  REQUIRE(ball.n > 10);
+  CHECK((ball.c - applyH(cam.planeToPixel(R), b.p)).norm() < 1.0);
+  // and the nose line is drawn through the corners
+  const Vec2 corner = cam.project(Vec3(L, 0, sc.model.ball.R + sc.model.params.eps));
+  const uint8_t* q = img.at(int(std::lround(corner.x())), int(std::lround(corner.y())));
+  CHECK(q[2] > 150);
+}
+
 TEST_CASE("the diamonds are found where they belong", "[render][gl]") {
   for (const char* preset : {"match", "han2005"}) {
     const Scene sc = test::scene(std::string(R"({"table":{"preset":")") + preset +
