@@ -80,14 +80,13 @@ static void BM_RenderShotToPngs(benchmark::State& st) {
   size_t frames = 0;
   for (auto _ : st) {
     PngWriterPool pool(int(st.range(0)), size_t(2 * st.range(0) + 2));
-    Image img;
     for (size_t k = 0; k < f.frames.size(); ++k) {
       DrawList dl = frameDrawList(f.sc.model, f.shot, f.frames[k], f.sc.cueBall, f.style);
+      Image img = pool.recycled();
       renderer().render(dl, f.cam, img);
       char name[32];
       std::snprintf(name, sizeof name, "/frame_%06zu.png", k + 1);
       pool.submit(dir.string() + name, std::move(img));
-      img = Image();
     }
     pool.finish();
     frames += f.frames.size();

@@ -180,7 +180,7 @@ int runRender(const RenderOptions& o) {
   for (size_t k = 0; k < frames.size(); ++k) {
     if (isPattern(bgPath) && k > 0) loadBackground(k + 1);
     DrawList dl = frameDrawList(sc.model, shot, frames[k], sc.cueBall, st);
-    Image img;
+    Image img = pool.recycled();
     if (bg) {
       if (bg->width != cam.width || bg->height != cam.height)
         throw InputError(bgPath, "the background is " + std::to_string(bg->width) + "x" +
@@ -189,7 +189,8 @@ int runRender(const RenderOptions& o) {
       if (o.sideBySide) {
         // left: the video frame as it is; right: the simulation seen by the same camera
         r.render(dl, cam, sim);
-        img = Image(2 * cam.width, cam.height);
+        if (img.width != 2 * cam.width || img.height != cam.height)
+          img = Image(2 * cam.width, cam.height);
         blit(*bg, img, 0, 0);
         blit(sim, img, cam.width, 0);
       } else {

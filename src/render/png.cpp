@@ -84,6 +84,14 @@ void PngWriterPool::finish() {
   if (error_) std::rethrow_exception(error_);
 }
 
+Image PngWriterPool::recycled() {
+  std::lock_guard<std::mutex> lk(mu_);
+  if (spare_.empty()) return Image();
+  Image img = std::move(spare_.back());
+  spare_.pop_back();
+  return img;
+}
+
 size_t PngWriterPool::written() const {
   std::lock_guard<std::mutex> lk(mu_);
   return written_;
@@ -105,6 +113,7 @@ void PngWriterPool::work() {
       writePng(job.path, job.img);
       std::lock_guard<std::mutex> lk(mu_);
       ++written_;
+      if (spare_.size() < maxQueued_) spare_.push_back(std::move(job.img));
     } catch (...) {
       std::lock_guard<std::mutex> lk(mu_);
       if (!error_) error_ = std::current_exception();

@@ -29,6 +29,9 @@ class PngWriterPool {
   PngWriterPool& operator=(const PngWriterPool&) = delete;
 
   void submit(std::string path, Image img);
+  // an image whose pixels were written, to render the next frame into (its buffer is reused, so
+  // a long sequence does not allocate per frame); an empty image when none is free yet
+  Image recycled();
   // waits for every submitted image to be written; rethrows the first worker error
   void finish();
   size_t written() const;
@@ -42,6 +45,7 @@ class PngWriterPool {
   mutable std::mutex mu_;
   std::condition_variable ready_, space_, idle_;
   std::deque<Job> queue_;
+  std::vector<Image> spare_;
   std::vector<std::thread> workers_;
   size_t maxQueued_;
   size_t busy_ = 0, written_ = 0;
