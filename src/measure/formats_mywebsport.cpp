@@ -37,7 +37,8 @@ Measurement parseMyWebSportJson(const std::string& text, const std::string& sour
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse errors, and numbers too large for a double (out_of_range)
     throw InputError(source, std::string("malformed JSON: ") + e.what());
   }
   // collect the entries with tracking
