@@ -30,12 +30,13 @@ namespace {
 using namespace carom::render;
 
 // "1280x640" -> (1280, 640); throws InputError naming the flag
-std::pair<int, int> parsePair(const std::string& s, const char* flag) {
+std::pair<int, int> parsePair(const std::string& s, const char* flag,
+                              const char* form = "WxH with positive integers (e.g. 1280x640)") {
   int a = 0, b = 0;
   char x = 0, extra = 0;
   if (std::sscanf(s.c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X') ||
       a <= 0 || b <= 0 || a > 16384 || b > 16384)
-    throw InputError(flag, "expected WxH with positive integers (e.g. 1280x640), got \"" + s + "\"");
+    throw InputError(flag, std::string("expected ") + form + ", got \"" + s + "\"");
   return {a, b};
 }
 
@@ -245,7 +246,7 @@ struct SheetCliOptions {
 
 int runSheet(const SheetCliOptions& o) {
   Scene sc = loadScene(o.scene);
-  auto [cols, rows] = parsePair(o.grid, "--grid");
+  auto [cols, rows] = parsePair(o.grid, "--grid", "COLSxROWS (e.g. 4x3)");
   if (cols * rows > 400) throw InputError("--grid", "at most 400 tiles");
   Shot shot = simulateScene(sc);
   SheetOptions so;
