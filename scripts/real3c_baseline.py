@@ -5,7 +5,9 @@ Runs `carom compare SCENE MEASURED --fit-initial --report DIR` on every shot of 
 and summarises the reports: cue-ball RMSE (median, quartiles, against the source project's
 reference), cushion sequences that match, fit time.
 
-  scripts/real3c_baseline.py BUILD/carom ../shared/data/real3c OUT_DIR [--jobs 2]
+  scripts/real3c_baseline.py BUILD/carom ../shared/data/real3c OUT_DIR [--jobs 2] [--whole]
+
+--whole fits the strike to the whole measurement (--fit-window -1), as the reference did.
 
 Writes OUT_DIR/shots.csv (one row per shot) and prints the summary in Markdown.
 """
@@ -19,12 +21,15 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 
 
+EXTRA = []
+
+
 def run_one(carom, data, out, shot):
     d = os.path.join(data, "shots", shot)
     rep = os.path.join(out, shot)
     t = time.time()
     p = subprocess.run([carom, "compare", os.path.join(d, "scene.json"), os.path.join(d, "measured.csv"),
-                        "--fit-initial", "--report", rep], capture_output=True, text=True)
+                        "--fit-initial", "--report", rep] + EXTRA, capture_output=True, text=True)
     wall = time.time() - t
     if p.returncode != 0:
         return {"shot": shot, "error": p.stderr.strip()}
@@ -47,6 +52,8 @@ def main():
     if "--jobs" in sys.argv:
         jobs = int(sys.argv[sys.argv.index("--jobs") + 1])
         args.remove(str(jobs))
+    if "--whole" in sys.argv:
+        EXTRA.extend(["--fit-window", "-1"])
     if len(args) != 3:
         sys.exit(__doc__)
     carom, data, out = args

@@ -30,7 +30,7 @@ struct CompareCliOptions {
   bool fitElevation = false;
   bool mirror = false;
   double timeOffset = NAN;
-  double fitWindow = 0.0;
+  double fitWindow = -1.0;
 };
 
 std::array<Vec2, 4> parseCorners(const std::string& s) {
@@ -132,8 +132,8 @@ std::function<int()> setupCompare(CLI::App& sub) {
   sub.add_flag("--fit-initial", o->fitInitial, "estimate the struck ball's speed, direction, spin and the strike time "
                                                "from the data");
   sub.add_flag("--fit-elevation", o->fitElevation, "with --fit-initial: free the cue elevation too");
-  sub.add_option("--fit-window", o->fitWindow, "with --fit-initial: seconds of data after the strike to fit; 0 "
-                                              "(default): through the struck ball's 3rd event; -1: the whole measurement");
+  sub.add_option("--fit-window", o->fitWindow, "with --fit-initial: seconds of data after the strike to fit; -1 "
+                                              "(default): the whole measurement; 0: through the struck ball's 3rd event");
   sub.add_option("--format", o->format, "auto, carom, pixel, tracker, kinovea, mywebsport (default auto)");
   sub.add_option("--corners", o->corners, "pixel tracks: u0,v0,u1,v1,u2,v2,u3,v3 of the lower-left, lower-right, "
                                           "upper-right, upper-left cushion-nose corners");

@@ -147,7 +147,7 @@ std::vector<Event> detectEvents(const Measurement& m, const Model& model, const 
         const double tOut = s[i].t + dOut / vnOut;   // vnOut < 0: back-extrapolated
         double tc = 0.5 * (tIn + tOut);
         tc = std::clamp(tc, i > 0 ? s[i - 1].t : s[i].t - dt, i + 1 < s.size() ? s[i + 1].t : s[i].t + dt);
-        if (tc - lastT < W) continue;
+        if (tc - lastT < Wc) continue;  // the same contact seen twice
         lastT = tc;
         Event e;
         e.t = tc;

@@ -49,9 +49,29 @@ struct Problem {
     return simulate(model, s, eo);
   }
 
+  // the first segment again, weighted: the strike must explain the ball's first free run
+  // before any later event may pull it (the physics after the first event is under test)
+  const SampleSet* first = nullptr;
+  double firstWeight = 3.0;
+  VecX rFirst;
+
   void residuals(const VecX& x, const SampleSet& set, double until, VecX& r) {
     const Shot shot = simulateFor(x, until);
     positionResiduals(model, shot, set, offsetOf(x), r);
+    if (!first || first->t.empty()) return;
+    positionResiduals(model, shot, *first, offsetOf(x), rFirst);
+    const Eigen::Index n = r.size();
+    r.conservativeResize(n + rFirst.size());
+    r.tail(rFirst.size()) = firstWeight * rFirst;
+  }
+  // plain RMSE over `set` (no weighting)
+  double rmse(const VecX& x, const SampleSet& set, double until) {
+    const SampleSet* keep = first;
+    first = nullptr;
+    VecX r;
+    residuals(x, set, until, r);
+    first = keep;
+    return std::sqrt(r.squaredNorm() / double(std::max<size_t>(1, set.t.size())));
   }
 };
 }  // namespace
@@ -106,6 +126,29 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     return std::min({t, t0 + cap, m.t1()});
   };
   const double tShort = through(2, 2.5);
+  // the first free run of the struck ball: up to just before its first measured event
+  double tFirst = t0 + 0.5;
+  for (const Event& e : evs)
+    if (e.t > t0 + 0.01 && (e.ball == out.ball || (e.type == EventType::BallBall && e.other == out.ball))) {
+      tFirst = std::min(tFirst, e.t - 0.01);
+      break;
+    }
+  SampleSet firstSet;
+  {
+    const SampleSet all = flattenSamples(m, before.ids, tFirst);
+    firstSet.begin.assign(before.ids.size() + 1, 0);
+    for (size_t b = 0; b < before.ids.size(); ++b) {
+      firstSet.begin[b] = firstSet.t.size();
+      if (int(b) != out.ball) continue;
+      for (size_t i = all.begin[b]; i < all.begin[b + 1]; ++i)
+        if (all.t[i] > t0 - 0.05) firstSet.ball.push_back(all.ball[i]), firstSet.t.push_back(all.t[i]), firstSet.p.push_back(all.p[i]);
+    }
+    firstSet.begin[before.ids.size()] = firstSet.t.size();
+  }
+  if (opt.firstSegmentWeight > 0.0) {
+    pb.first = &firstSet;
+    pb.firstWeight = opt.firstSegmentWeight;
+  }
   const SampleSet shortSet = flattenSamples(m, before.ids, tShort);
   const double tEnd = opt.window < 0.0 ? m.t1() : opt.window > 0.0 ? t0 + opt.window : through(opt.events, 5.0);
   const SampleSet fullSet = flattenSamples(m, before.ids, tEnd);
@@ -117,8 +160,7 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     };
   };
   {
-    Objective f = objective(fullSet, tEnd);
-    out.rmseGuess = std::sqrt(f(x0) / std::max<size_t>(1, fullSet.t.size()));
+    out.rmseGuess = pb.rmse(x0, fullSet, tEnd - pb.offsetOf(x0) + 0.05);
   }
   // the budget is shared out: a third for the short window, the rest for the whole shot
   const int budget = std::max(opt.maxEvals, 300);
@@ -189,7 +231,7 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
   out.timeOffset = pb.offsetOf(best.x);
   out.state = before;
   applyStrike(model, out.strike, out.state, "fit");
-  out.rmse = std::sqrt(best.f / std::max<size_t>(1, fullSet.t.size()));
+  out.rmse = pb.rmse(best.x, fullSet, tEnd - pb.offsetOf(best.x) + 0.05);
   out.window = tEnd;
   out.evals = pb.evals;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -122,9 +122,10 @@ TEST_CASE("fitting the initial state brings an unknown strike down to the noise"
   const double noise2d = std::sqrt(2.0) * o.sigma;
   const State struck = truth.struck();
   const BallState& want = struck.balls[0];
-  SECTION("default window: the first events fix the strike, the rest tests the physics") {
+  SECTION("early window: the first events fix the strike, the rest tests the physics") {
     CompareRunOptions ro;
     ro.fitInitial = true;
+    ro.fit.window = 0.0;
     const CompareRun run = compareScene(blank, m, ro);
     REQUIRE(run.fit.has_value());
     REQUIRE(run.fit->ok);
@@ -136,13 +137,11 @@ TEST_CASE("fitting the initial state brings an unknown strike down to the noise"
     CHECK(c.rmse < 2.5 * noise2d);                            // small spin errors grow later
     CHECK(std::abs(c.timeOffset - o.shift) < 2e-3);
     CHECK((run.initial.balls[0].v - want.v).norm() < 0.05 * want.v.norm());
-    CHECK_FALSE(c.firstDivergence.has_value());
     CHECK(c.sequenceMatches);
   }
-  SECTION("the whole measurement: the RMSE is the noise") {
+  SECTION("the whole measurement (default): the RMSE is the noise") {
     CompareRunOptions ro;
     ro.fitInitial = true;
-    ro.fit.window = -1.0;
     const CompareRun run = compareScene(blank, m, ro);
     REQUIRE(run.fit->ok);
     const Comparison& c = run.comparison;
@@ -151,6 +150,7 @@ TEST_CASE("fitting the initial state brings an unknown strike down to the noise"
     const BallState& got = run.initial.balls[0];
     CHECK((got.v - want.v).norm() < 0.05 * want.v.norm());
     CHECK((got.w - want.w).norm() < 0.15 * want.w.norm());
+    CHECK_FALSE(c.firstDivergence.has_value());
     CHECK(c.sequenceMatches);
   }
 }

@@ -12,7 +12,7 @@
 //     Nelder-Mead finds the basin and Levenberg-Marquardt walks the narrow curved valley of
 //     speed against follow; the first segment and the first events fix the strike without being
 //     swamped by what the physics does later;
-//  3. the fit window (`window`, by default through the third event): Levenberg-Marquardt from the best three distinct candidates,
+//  3. the fit window (`window`, by default the whole measurement): Levenberg-Marquardt from the best three distinct candidates,
 //     Nelder-Mead to step over the jumps an appearing or vanishing event makes, and
 //     Levenberg-Marquardt again.
 // Cost: about maxEvals simulations, most of them short; 0.1 to 0.3 s for a 13 s real shot.
@@ -36,12 +36,16 @@ struct InitialFitOptions {
   bool fitElevation = false;  // free the cue elevation (masse, swerve)
   double maxOffset = 0.8;     // largest |side|, |height| tip offset, ball radii (radius <= this)
   double maxSpeed = 10.0;     // m/s
-  // data the final stage fits: > 0: that many seconds after the strike; 0: through the struck
-  // ball's `events`-th measured impact (+0.25 s, at most 5 s), so the initial state comes from
-  // the first segment and the first events and the rest of the shot tests the physics;
-  // < 0: the whole measurement (the strike then also absorbs what the model gets wrong later)
-  double window = 0.0;
+  // data the final stage fits: < 0 (default): the whole measurement; > 0: that many seconds
+  // after the strike; 0: through the struck ball's `events`-th measured impact (+0.25 s, at most
+  // 5 s), leaving the rest of the shot as a test of the physics (small spin errors then grow
+  // over a long shot, so a matching model may leave the noise floor late in the shot)
+  double window = -1.0;
   int events = 3;
+  // weight of the struck ball's first free run (strike to its first measured event), counted
+  // once more on top of the window: the strike must explain that run before later events,
+  // where the physics is under test, may pull it (0: off)
+  double firstSegmentWeight = 3.0;
   int maxEvals = 3000;        // simulation budget (the stages share it out; a guide, not a cap)
 };
 
