@@ -231,6 +231,9 @@ struct General {
       auto at = [&](double t) { return interp(k0[size_t(i)], k1[size_t(i)], t); };
       // phase ends: slip, speed or spin through zero along their direction at the step start
       if (b0.phase == Phase::Sliding) {
+        // a slip below 1e-7 m/s is rolling: effects can keep it from crossing zero along its
+        // start direction, and friction's direction would then flip from stage to stage
+        if (slip(b0, R).norm() < 1e-7) { consider(t0, Kind::PhaseEnd, i, -1); continue; }
         Vec2 u0 = slip(b0, R).normalized();
         consider(firstCrossing([&](double t) { return slip(at(t), R).dot(u0); }, t0, t1, 4), Kind::PhaseEnd, i, -1);
       } else if (b0.phase == Phase::Rolling && b0.v.norm() > 0.0) {
@@ -327,8 +330,11 @@ struct General {
 
     int events = 0;
     const double tEnd = initial.t + opt.maxTime;
+    long steps = 0;
+    const long maxSteps = 200L * opt.maxEvents;  // a step cap, like the event cap, so nothing hangs
     while (std::any_of(balls.begin(), balls.end(), moving)) {
       if (now >= tEnd) { ++shot.final.warnings.timeCap; break; }
+      if (++steps > maxSteps) { ++shot.final.warnings.eventCap; break; }
       if (events > opt.maxEvents) { ++shot.final.warnings.eventCap; break; }
       // one error-controlled step of all balls
       double hh = std::min({h, gopt.maxStep, tEnd - now});
