@@ -5,9 +5,10 @@ Runs `carom compare SCENE MEASURED --fit-initial --report DIR` on every shot of 
 and summarises the reports: cue-ball RMSE (median, quartiles, against the source project's
 reference), cushion sequences that match, fit time.
 
-  scripts/real3c_baseline.py BUILD/carom ../shared/data/real3c OUT_DIR [--jobs 2] [--whole]
+  scripts/real3c_baseline.py BUILD/carom ../shared/data/real3c OUT_DIR [--jobs 2] [--early]
 
---whole fits the strike to the whole measurement (--fit-window -1), as the reference did.
+--early fits the strike to the data through the cue ball's third event only (--fit-window 0);
+by default it is fitted to the whole shot, as the reference was.
 
 Writes OUT_DIR/shots.csv (one row per shot) and prints the summary in Markdown.
 """
@@ -28,8 +29,11 @@ def run_one(carom, data, out, shot):
     d = os.path.join(data, "shots", shot)
     rep = os.path.join(out, shot)
     t = time.time()
-    p = subprocess.run([carom, "compare", os.path.join(d, "scene.json"), os.path.join(d, "measured.csv"),
-                        "--fit-initial", "--report", rep] + EXTRA, capture_output=True, text=True)
+    try:
+        p = subprocess.run([carom, "compare", os.path.join(d, "scene.json"), os.path.join(d, "measured.csv"),
+                            "--fit-initial", "--report", rep] + EXTRA, capture_output=True, text=True)
+    except OSError as e:
+        return {"shot": shot, "error": str(e)}
     wall = time.time() - t
     if p.returncode != 0:
         return {"shot": shot, "error": p.stderr.strip()}
@@ -52,8 +56,8 @@ def main():
     if "--jobs" in sys.argv:
         jobs = int(sys.argv[sys.argv.index("--jobs") + 1])
         args.remove(str(jobs))
-    if "--whole" in sys.argv:
-        EXTRA.extend(["--fit-window", "-1"])
+    if "--early" in sys.argv:
+        EXTRA.extend(["--fit-window", "0"])
     if len(args) != 3:
         sys.exit(__doc__)
     carom, data, out = args
