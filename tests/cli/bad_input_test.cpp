@@ -125,6 +125,8 @@ TEST_CASE("bad measurement files: one clear line, exit 1, no report", "[cli]") {
       {"short_corners.csv", "# corners_px: 1 2 3\nt,ball,u,v\n0,white,1,1\n", kCmp, 1, {":1:", "corners_px"}},
       {"mywebsport_bad.json", R"({"PathTracking": {"DataSets": [{"BallColor": 1, "Coords": [{"DeltaT_500us": "x", "X": 0.2, "Y": 0.3}]}]}})",
        kCmp, 1, {"DataSets[0].Coords[0]", "DeltaT_500us"}},
+      {"mywebsport_overflow.json", R"({"PathTracking": {"DataSets": [{"BallColor": 1, "Coords": [{"DeltaT_500us": 0, "X": 1e999, "Y": 0.3}]}]}})",
+       kCmp, 1, {"malformed JSON"}},
       {"mywebsport_malformed.json", R"({"PathTracking": {"DataSets": [)", kCmp, 1, {"malformed JSON"}},
       {"tracker_no_header.txt", "white\n0.00\t0.60\t0.40\n", kCmp + " --format tracker", 1, {}},
       {"kinovea_pixels.csv", "Time (ms);X (px);Y (px)\n0;1;2\n", kCmp + " --format kinovea", 1, {"pixel"}},
