@@ -97,7 +97,7 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     Vec2 v;
     if (tr && trackVelocity(*tr, tr->t0(), tr->t0() + 0.1, v)) aim0 = std::atan2(v.y(), v.x()) * 57.29577951308232, v0 = v.norm();
   }
-  Problem pb{model, before, out.ball, opt.fitElevation, opt.maxOffset, t0, fitOffset};
+  Problem pb{model, before, out.ball, opt.fitElevation, opt.maxOffset, t0, fitOffset, 0, nullptr, 3.0, VecX()};
   const int n = opt.fitElevation ? 6 : 5;
   Box box{VecX(n), VecX(n)};
     // the strike lies between the last sample at rest and the first moving one (a little slack
