@@ -67,8 +67,8 @@ int runFit(const FitCliOptions& o) {
   if (!o.physics.empty())
     for (FitCase& c : cases) fixed = applyFitPhysics(c.model, o.physics);
   // the free parameters: named, or the default set (none when the physics is fixed)
-  std::vector<std::string> names = splitList(o.params);
-  if (names.empty() && o.physics.empty()) names = defaultFreeParams(cases[0].model);
+  std::vector<std::string> names = o.params == "none" ? std::vector<std::string>{} : splitList(o.params);
+  if (o.params.empty() && o.physics.empty()) names = defaultFreeParams(cases[0].model);
   std::vector<FreeParam> params;
   for (FitCase& c : cases) params = resolveFreeParams(c.model, names);  // same laws on every case
 
@@ -125,7 +125,7 @@ std::function<int()> setupFit(CLI::App& sub) {
                  "free parameters, comma separated: baseline (mu_cloth, M_R, M_z, e_ball, eps, ...), "
                  "a law's (slope_y or table_slope.slope_y; a law not on is turned on) or a law name "
                  "(all its parameters). Default: mu_cloth,M_R,M_z,e_ball and every parameter of the "
-                 "laws the scene turns on");
+                 "laws the scene turns on; \"none\": initial states only");
   sub.add_flag("--initial", o->initial, "fit the initial state (strike and clock offset) as well; without it a "
                                         "single shot keeps the scene's strike (always on with --dataset)");
   sub.add_option("--physics", o->physics, "fit.json of an earlier fit: its parameters are set and held "
@@ -137,7 +137,7 @@ std::function<int()> setupFit(CLI::App& sub) {
   sub.add_flag("-q,--quiet", o->quiet, "no progress on stderr");
   sub.footer("Bounded Nelder-Mead from several starts, then Levenberg-Marquardt over physics and initial "
              "states; standard errors and correlations from the Gauss-Newton covariance "
-             "(docs/fitting.md).");
+             "(docs/diagnosis.md).");
   return [o] { return runFit(*o); };
 }
 

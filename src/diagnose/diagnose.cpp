@@ -178,7 +178,12 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
 
   // the baseline: initial state only
   std::vector<FitCase> base = {shot};
-  FitResult b0 = fitPhysics(base, {}, opt.fit);
+  // the laws the scene itself turns on (the user's own additions) are fitted in every rung
+  std::vector<std::string> own;
+  for (const ActiveLaw& a : shot.model.laws)
+    if (!a.info.empty()) own.push_back(a.label);
+  std::vector<FreeParam> ownParams = resolveFreeParams(base[0].model, own, "diagnose");
+  FitResult b0 = fitPhysics(base, ownParams, opt.fit);
   d.evals += b0.evals;
   d.baselineRmse = b0.rmse;
   d.ladder.push_back({{}, b0.rmse, b0.bic(), {}});
@@ -202,7 +207,7 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   // rank every candidate against the baseline
   const double floor = opt.floorFactor * d.noiseFloor;
   for (size_t k = 0; k < names.size(); ++k) {
-    CandidateResult r = runCandidate(shot, {}, names[k], b0.cases[0].initial, b0, opt.fit, nullptr);
+    CandidateResult r = runCandidate(shot, own, names[k], b0.cases[0].initial, b0, opt.fit, nullptr);
     if (opt.progress)
       std::fprintf(stderr, "diagnose: [%zu/%zu] %-26s RMSE %.2f -> %.2f mm, dBIC %+.1f (%.2f s)\n", k + 1,
                    names.size(), r.name.c_str(), r.rmseBefore * 1e3, r.rmseAfter * 1e3, r.deltaBic, r.seconds);
@@ -222,7 +227,7 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
         d.confounded.push_back({d.ranking[0].name, d.ranking[k].name});
 
   // the ladder
-  std::vector<std::string> chosen;
+  std::vector<std::string> chosen;  // candidates added by the ladder
   FitResult current = b0;
   if (b0.rmse > floor) {
     std::vector<CandidateResult> round = d.ranking;
@@ -231,7 +236,9 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
       if (!helps(best, current.rmse)) break;
       // refit with the chosen set (keeps the fitted result of this rung)
       FitResult f;
-      runCandidate(shot, chosen, best.name, current.cases[0].initial, current, opt.fit, &f);
+      std::vector<std::string> with = own;
+      with.insert(with.end(), chosen.begin(), chosen.end());
+      runCandidate(shot, with, best.name, current.cases[0].initial, current, opt.fit, &f);
       chosen.push_back(best.name);
       Rung r;
       r.laws = chosen;
@@ -257,7 +264,9 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
         }
         if (clash || tried >= 4) continue;
         ++tried;
-        next.push_back(runCandidate(shot, chosen, c.name, current.cases[0].initial, current, opt.fit, nullptr));
+        std::vector<std::string> with = own;
+        with.insert(with.end(), chosen.begin(), chosen.end());
+        next.push_back(runCandidate(shot, with, c.name, current.cases[0].initial, current, opt.fit, nullptr));
       }
       std::stable_sort(next.begin(), next.end(),
                        [](const CandidateResult& a, const CandidateResult& b) { return a.deltaBic < b.deltaBic; });
@@ -267,7 +276,9 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   // the final model: the shot's model with the chosen candidates at their fitted values
   {
     std::vector<FitCase> cs = {shot};
-    const std::vector<FreeParam> ps = resolveFreeParams(cs[0].model, chosen, "diagnose");
+    std::vector<std::string> with = own;
+    with.insert(with.end(), chosen.begin(), chosen.end());
+    const std::vector<FreeParam> ps = resolveFreeParams(cs[0].model, with, "diagnose");
     for (size_t k = 0; k < ps.size() && k < size_t(current.value.size()); ++k)
       setParam(cs[0].model, ps[k], current.value[Eigen::Index(k)]);
     d.finalModel = cs[0].model;

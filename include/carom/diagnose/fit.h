@@ -41,7 +41,7 @@ std::vector<FreeParam> resolveFreeParams(Model& model, const std::vector<std::st
                                          const std::string& what = "--params");
 
 // The documented default set: mu_cloth, M_R, M_z, e_ball, plus every parameter of every law the
-// scene turns on (docs/fitting.md).
+// scene turns on (docs/diagnosis.md).
 std::vector<std::string> defaultFreeParams(const Model& model);
 
 double getParam(const Model& model, const FreeParam& p);
