@@ -15,4 +15,6 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_REL
 cmake --build build-asan -j"$jobs" --target carom carom_tests
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-(cd build-asan && ctest --output-on-failure -j"$jobs")
+# the diagnosis tests run thousands of simulations (minutes under ASan); the code they use is
+# covered there by the fit and synth tests
+(cd build-asan && ctest --output-on-failure -j"$jobs" -E '^(diagnose|carom synth, fit and diagnose)')

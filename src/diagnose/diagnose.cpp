@@ -240,6 +240,23 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
       with.insert(with.end(), chosen.begin(), chosen.end());
       runCandidate(shot, with, best.name, current.cases[0].initial, current, opt.fit, &f);
       chosen.push_back(best.name);
+      if (f.rmse > floor) {
+        // before a second candidate is asked for, make sure this rung is not just a local
+        // minimum: refit it once more from its result with more effort
+        FitOptions thorough = opt.fit;
+        thorough.starts = opt.fit.starts + 2;
+        thorough.globalEvals = 3 * opt.fit.globalEvals;
+        std::vector<std::string> with = own;
+        with.insert(with.end(), chosen.begin(), chosen.end() - 1);
+        FitCase from = shot;  // starting at this rung's fitted values
+        std::vector<std::string> all = with;
+        all.push_back(best.name);
+        const std::vector<FreeParam> ps = resolveFreeParams(from.model, all, "diagnose");
+        for (size_t k = 0; k < ps.size() && k < size_t(f.value.size()); ++k) setParam(from.model, ps[k], f.value[Eigen::Index(k)]);
+        FitResult f2;
+        runCandidate(from, with, best.name, f.cases[0].initial, current, thorough, &f2);
+        if (f2.rmse < f.rmse) f = std::move(f2);
+      }
       Rung r;
       r.laws = chosen;
       r.rmse = f.rmse;

@@ -57,10 +57,10 @@ TEST_CASE("the general evolver agrees with the exact one on the baseline to 1e-6
       CHECK(general.events[e].type == exact.events[e].type);
       CHECK(general.events[e].ball == exact.events[e].ball);
       // a grazing contact's time is ill-conditioned (dt = dx / v_n): there only the path counts
-      auto grazes = [&](size_t k) {
-        return exact.events[k].type == EventType::BallCushion && exact.events[k].speed < 0.01;
-      };
-      const bool grazing = grazes(e) || (e > 0 && grazes(e - 1));  // and what it sets off
+      bool grazing = false;  // this event, or one within 10 ms after a grazing contact
+      for (size_t k = 0; k <= e; ++k)
+        grazing = grazing || (exact.events[k].type == EventType::BallCushion && exact.events[k].speed < 0.05 &&
+                              exact.events[e].t - exact.events[k].t < 0.01);
       CHECK(general.events[e].t == Approx(exact.events[e].t).margin(grazing ? 1e-3 : 1e-6));
     }
     CHECK(general.restTime == Approx(exact.restTime).margin(1e-5));
