@@ -246,8 +246,6 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
         FitOptions thorough = opt.fit;
         thorough.starts = opt.fit.starts + 2;
         thorough.globalEvals = 3 * opt.fit.globalEvals;
-        std::vector<std::string> with = own;
-        with.insert(with.end(), chosen.begin(), chosen.end() - 1);
         FitCase from = shot;  // starting at this rung's fitted values
         std::vector<std::string> all = with;
         all.push_back(best.name);
@@ -281,9 +279,9 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
         }
         if (clash || tried >= 4) continue;
         ++tried;
-        std::vector<std::string> with = own;
-        with.insert(with.end(), chosen.begin(), chosen.end());
-        next.push_back(runCandidate(shot, with, c.name, current.cases[0].initial, current, opt.fit, nullptr));
+        std::vector<std::string> withChosen = own;
+        withChosen.insert(withChosen.end(), chosen.begin(), chosen.end());
+        next.push_back(runCandidate(shot, withChosen, c.name, current.cases[0].initial, current, opt.fit, nullptr));
       }
       std::stable_sort(next.begin(), next.end(),
                        [](const CandidateResult& a, const CandidateResult& b) { return a.deltaBic < b.deltaBic; });
