@@ -265,8 +265,6 @@ Shot simulate(const Model& model, const State& initial, const EvolveOptions& opt
   return evolveExact(model, initial, opt);
 }
 
-namespace {
-// cubic Hermite between two knots
 BallState hermite(const Knot& k0, const Knot& k1, double t) {
   const double h = k1.t - k0.t;
   if (!(h > 0.0)) return k1.s;
@@ -279,6 +277,7 @@ BallState hermite(const Knot& k0, const Knot& k1, double t) {
   return b;
 }
 
+namespace {
 BallState fromKnots(const std::vector<Knot>& ks, double t, bool before) {
   auto it = before ? std::lower_bound(ks.begin(), ks.end(), t, [](const Knot& k, double x) { return k.t < x; })
                    : std::upper_bound(ks.begin(), ks.end(), t, [](double x, const Knot& k) { return x < k.t; });

@@ -187,16 +187,6 @@ struct General {
     Cushion c = Cushion::Bottom;
   };
 
-  static BallState interp(const Knot& k0, const Knot& k1, double t) {
-    const double hh = k1.t - k0.t;
-    const double s = (t - k0.t) / hh, s2 = s * s, s3 = s2 * s;
-    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-    BallState b = k0.s;
-    b.p = h00 * k0.s.p + h10 * hh * k0.s.v + h01 * k1.s.p + h11 * hh * k1.s.v;
-    b.v = h00 * k0.s.v + h10 * hh * k0.a + h01 * k1.s.v + h11 * hh * k1.a;
-    b.w = h00 * k0.s.w + h10 * hh * k0.alpha + h01 * k1.s.w + h11 * hh * k1.alpha;
-    return b;
-  }
 
   // first t in (t0, t1] where g goes from > 0 to <= 0, sampled at `samples` points, bisected
   template <class G>
@@ -228,7 +218,7 @@ struct General {
     for (int i = 0; i < n; ++i) {
       const BallState& b0 = k0[size_t(i)].s;
       if (!moving(b0)) continue;
-      auto at = [&](double t) { return interp(k0[size_t(i)], k1[size_t(i)], t); };
+      auto at = [&](double t) { return hermite(k0[size_t(i)], k1[size_t(i)], t); };
       // phase ends: slip, speed or spin through zero along their direction at the step start
       if (b0.phase == Phase::Sliding) {
         // a slip below 1e-7 m/s is rolling: effects can keep it from crossing zero along its
@@ -267,7 +257,7 @@ struct General {
         if (!moving(a0) && !moving(b0)) continue;
         const double twoR = 2.0 * R;
         auto dist2 = [&](double t) {
-          Vec2 d = interp(k0[size_t(j)], k1[size_t(j)], t).p - interp(k0[size_t(i)], k1[size_t(i)], t).p;
+          Vec2 d = hermite(k0[size_t(j)], k1[size_t(j)], t).p - hermite(k0[size_t(i)], k1[size_t(i)], t).p;
           return d.squaredNorm() - twoR * twoR;
         };
         Vec2 d0 = b0.p - a0.p;
@@ -276,7 +266,7 @@ struct General {
         if (dist2(t0) <= 0.0 && (a0.v - b0.v).dot(d0) > 0.0) { consider(t0, Kind::PairHit, i, j); continue; }
         const double tc = firstCrossing(dist2, t0, t1, 16);
         if (tc < kInf) {  // only an approach is a contact (as at a cushion)
-          const BallState a = interp(k0[size_t(i)], k1[size_t(i)], tc), b = interp(k0[size_t(j)], k1[size_t(j)], tc);
+          const BallState a = hermite(k0[size_t(i)], k1[size_t(i)], tc), b = hermite(k0[size_t(j)], k1[size_t(j)], tc);
           if ((a.v - b.v).dot(b.p - a.p) > 0.0) consider(tc, Kind::PairHit, i, j);
         }
       }

@@ -30,6 +30,10 @@ struct Knot {
   Vec3 alpha = Vec3::Zero();  // dw/dt, rad/s^2
 };
 
+// Cubic Hermite interpolation of p, v and w between two knots at time t (the dense output);
+// k1.s when the knots share a time.
+BallState hermite(const Knot& k0, const Knot& k1, double t);
+
 // A simulated shot: every event, every ball's path as segments, and the final state.
 struct Shot {
   std::vector<std::string> ids;
