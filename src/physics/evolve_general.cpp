@@ -321,7 +321,8 @@ struct General {
     int events = 0;
     const double tEnd = initial.t + opt.maxTime;
     long steps = 0;
-    const long maxSteps = 200L * opt.maxEvents;  // a step cap, like the event cap, so nothing hangs
+    // a step cap, like the event cap, so nothing hangs (a whole shot takes a few thousand steps)
+    const long maxSteps = 100000;
     while (std::any_of(balls.begin(), balls.end(), moving)) {
       if (now >= tEnd) { ++shot.final.warnings.timeCap; break; }
       if (++steps > maxSteps) { ++shot.final.warnings.eventCap; break; }
