@@ -58,9 +58,9 @@ TEST_CASE("the general evolver agrees with the exact one on the baseline to 1e-6
       CHECK(general.events[e].ball == exact.events[e].ball);
       // a grazing contact's time is ill-conditioned (dt = dx / v_n): there only the path counts
       bool grazing = false;  // this event, or one within 10 ms after a grazing contact
-      for (size_t k = 0; k <= e; ++k)
-        grazing = grazing || (exact.events[k].type == EventType::BallCushion && exact.events[k].speed < 0.05 &&
-                              exact.events[e].t - exact.events[k].t < 0.01);
+      for (size_t q = 0; q <= e; ++q)
+        grazing = grazing || (exact.events[q].type == EventType::BallCushion && exact.events[q].speed < 0.05 &&
+                              exact.events[e].t - exact.events[q].t < 0.01);
       CHECK(general.events[e].t == Approx(exact.events[e].t).margin(grazing ? 1e-3 : 1e-6));
     }
     CHECK(general.restTime == Approx(exact.restTime).margin(1e-5));
