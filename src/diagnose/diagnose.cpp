@@ -26,7 +26,7 @@ bool kindReplaced(const Model& m, LawKind k) {
   return false;
 }
 
-// the model with the candidate's law taken from `from` (fitted values kept)
+// the shot of a fitted initial state under `model`
 Shot simulateFit(const Model& model, const InitialFit& f) {
   EvolveOptions eo;
   eo.strikeBall = f.ball;

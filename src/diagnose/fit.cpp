@@ -34,8 +34,7 @@ struct StrikeBox {
   Box box;
   double maxOffset;
   int ball;
-  bool elevation;  // the strike keeps its elevation (not fitted here)
-  double elevationDeg;
+  double elevationDeg;  // kept from the initial fit (not fitted here)
 };
 
 VecX strikeVector(const InitialFit& f) {
@@ -61,7 +60,6 @@ StrikeBox strikeBoxAround(const InitialFit& f, const InitialFitOptions& o) {
   StrikeBox sb;
   sb.maxOffset = o.maxOffset;
   sb.ball = f.ball;
-  sb.elevation = false;
   sb.elevationDeg = f.strike.elevationDeg;
   const double v = *f.strike.speed;
   sb.box.lo = VecX(kStrikeDims);
