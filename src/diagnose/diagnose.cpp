@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include "carom/core/error.h"
 #include "carom/diagnose/noise.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/law.h"
@@ -31,6 +32,18 @@ Shot simulateFit(const Model& model, const InitialFit& f) {
   EvolveOptions eo;
   eo.strikeBall = f.ball;
   return simulate(model, f.state, eo);
+}
+
+// RMSE of a fitted initial state under `model` over the whole measurement
+double rmseUnder(const Model& model, const FitCase& c, const InitialFit& f) {
+  const SampleSet ss = flattenSamples(c.measured, c.before.ids);
+  if (ss.t.empty()) return INFINITY;
+  EvolveOptions eo;
+  eo.strikeBall = f.ball;
+  eo.maxTime = c.measured.t1() - f.timeOffset + 0.05;
+  Eigen::VectorXd r;
+  positionResiduals(model, simulate(model, f.state, eo), ss, f.timeOffset, r);
+  return r.allFinite() ? std::sqrt(r.squaredNorm() / double(ss.t.size())) : INFINITY;
 }
 
 std::string fmtValue(double v) {
@@ -112,15 +125,31 @@ std::vector<Localized> localize(const Model& model, const Shot& shot, const Comp
   return out;
 }
 
+// Fits one candidate (with the candidates already chosen) from its starting values.
+// The first strike: `init` when given; else a strike fitted from scratch under the candidate's
+// starting values, as `carom fit` does: `fresh` (fitted under the physics before the
+// candidate) when the candidate at its starting values leaves that strike's shot unchanged (a
+// law whose defaults do nothing), else one fitted anew. A strike fitted over the whole shot
+// under the wrong physics bends to hide the error, and is a worse start than one fitted to the
+// first runs of the shot.
 CandidateResult runCandidate(const FitCase& base, const std::vector<std::string>& chosen,
-                             const std::string& name, const InitialFit& init, const FitResult& before,
-                             const FitOptions& fo, FitResult* fitOut) {
+                             const std::string& name, const InitialFit* init, const InitialFit& fresh,
+                             const FitResult& before, const FitOptions& fo, FitResult* fitOut) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<FitCase> cs = {base};
   std::vector<std::string> names = chosen;
   names.push_back(name);
   const std::vector<FreeParam> all = resolveFreeParams(cs[0].model, names, "diagnose");
-  std::vector<InitialFit> inits = {init};
+  std::vector<InitialFit> inits = {init ? *init : fresh};
+  if (!init) {
+    const double same = rmseUnder(base.model, cs[0], fresh), now = rmseUnder(cs[0].model, cs[0], fresh);
+    if (!(std::abs(now - same) <= 1e-9 * std::max(same, 1e-12))) {
+      InitialFitOptions io = fo.initial;
+      io.ball = base.ball >= 0 ? base.ball : fresh.ball;
+      const InitialFit f0 = fitInitialState(cs[0].model, cs[0].before, cs[0].measured, io);
+      if (f0.ok) inits[0] = f0;
+    }
+  }
   FitResult f = fitPhysics(cs, all, fo, &inits);
   CandidateResult r;
   r.name = name;
@@ -183,7 +212,13 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   for (const ActiveLaw& a : shot.model.laws)
     if (!a.info.empty()) own.push_back(a.label);
   std::vector<FreeParam> ownParams = resolveFreeParams(base[0].model, own, "diagnose");
-  FitResult b0 = fitPhysics(base, ownParams, opt.fit);
+  InitialFitOptions io = opt.fit.initial;
+  io.ball = shot.ball;
+  const InitialFit fresh = fitInitialState(shot.model, shot.before, shot.measured, io);
+  if (!fresh.ok) throw InputError(shot.name, "cannot fit the initial state: " + fresh.message);
+  const std::vector<InitialFit> freshInit = {fresh};
+  FitResult b0 = fitPhysics(base, ownParams, opt.fit, &freshInit);
+  d.evals += fresh.evals;
   d.evals += b0.evals;
   d.baselineRmse = b0.rmse;
   d.ladder.push_back({{}, b0.rmse, b0.bic(), {}});
@@ -206,15 +241,78 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
 
   // rank every candidate against the baseline
   const double floor = opt.floorFactor * d.noiseFloor;
+  std::vector<FitResult> fits(names.size());
   for (size_t k = 0; k < names.size(); ++k) {
-    CandidateResult r = runCandidate(shot, own, names[k], b0.cases[0].initial, b0, opt.fit, nullptr);
+    CandidateResult r = runCandidate(shot, own, names[k], nullptr, fresh, b0, opt.fit, &fits[k]);
     if (opt.progress)
       std::fprintf(stderr, "diagnose: [%zu/%zu] %-26s RMSE %.2f -> %.2f mm, dBIC %+.1f (%.2f s)\n", k + 1,
                    names.size(), r.name.c_str(), r.rmseBefore * 1e3, r.rmseAfter * 1e3, r.deltaBic, r.seconds);
     d.ranking.push_back(r);
   }
-  std::stable_sort(d.ranking.begin(), d.ranking.end(),
-                   [](const CandidateResult& a, const CandidateResult& b) { return a.deltaBic < b.deltaBic; });
+  // A second pass for the leaders that stay above the floor, from the other start: the strike
+  // of the baseline's fit.
+  {
+    std::vector<size_t> order(names.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return d.ranking[a].deltaBic < d.ranking[b].deltaBic; });
+    for (size_t q = 0; q < order.size() && q < 3; ++q) {
+      const size_t k = order[q];
+      if (d.ranking[k].rmseAfter <= floor || fits[k].cases.empty()) continue;
+      FitResult f2;
+      CandidateResult r2 = runCandidate(shot, own, names[k], &b0.cases[0].initial, fresh, b0, opt.fit, &f2);
+      r2.seconds += d.ranking[k].seconds;
+      if (opt.progress)
+        std::fprintf(stderr, "diagnose: second pass %-26s RMSE %.2f -> %.2f mm (%.2f s)\n", names[k].c_str(),
+                     d.ranking[k].rmseAfter * 1e3, r2.rmseAfter * 1e3, r2.seconds);
+      if (r2.deltaBic < d.ranking[k].deltaBic) d.ranking[k] = r2, fits[k] = std::move(f2);
+      if (d.ranking[k].rmseAfter <= floor) continue;
+      // A profile for cheap candidates of one or two parameters (impact laws and parameters,
+      // which run on the exact evolver): the strike fitted from scratch at nearby values of each
+      // parameter. Where the event sequence hangs on a parameter (eps, e_ball) the joint fit
+      // stops in a neighbouring basin a few per cent off.
+      FitCase from = shot;
+      std::vector<std::string> with = own;
+      with.push_back(names[k]);
+      const std::vector<FreeParam> ps = resolveFreeParams(from.model, with, "diagnose");
+      if (from.model.hasMotionEffects() || d.ranking[k].paramNames.size() > 2) continue;
+      for (size_t j = 0; j < ps.size() && j < size_t(fits[k].value.size()); ++j)
+        setParam(from.model, ps[j], fits[k].value[Eigen::Index(j)]);
+      double bestRmse = fits[k].rmse;
+      Model bestModel = from.model;
+      InitialFit bestInit;
+      for (size_t j = ps.size() - d.ranking[k].paramNames.size(); j < ps.size(); ++j)
+        for (double step : {-0.05, -0.02, 0.02, 0.05}) {
+          const double v = getParam(from.model, ps[j]);
+          const double nv = std::clamp(v != 0.0 ? v * (1.0 + step) : step * (ps[j].hi - ps[j].lo), ps[j].lo, ps[j].hi);
+          Model m = from.model;
+          setParam(m, ps[j], nv);
+          const InitialFit g = fitInitialState(m, shot.before, shot.measured, io);
+          d.evals += g.evals;
+          if (g.ok && g.rmse < bestRmse) bestRmse = g.rmse, bestModel = m, bestInit = g;
+        }
+      if (!bestInit.ok) continue;
+      from.model = bestModel;
+      FitResult f3;
+      CandidateResult r3 = runCandidate(from, own, names[k], &bestInit, fresh, b0, opt.fit, &f3);
+      r3.seconds += d.ranking[k].seconds;
+      if (opt.progress)
+        std::fprintf(stderr, "diagnose: profile %-26s RMSE %.2f -> %.2f mm (%.2f s)\n", names[k].c_str(),
+                     d.ranking[k].rmseAfter * 1e3, r3.rmseAfter * 1e3, r3.seconds);
+      if (r3.deltaBic < d.ranking[k].deltaBic) d.ranking[k] = r3, fits[k] = std::move(f3);
+    }
+  }
+  {
+    std::vector<size_t> order(names.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return d.ranking[a].deltaBic < d.ranking[b].deltaBic; });
+    std::vector<CandidateResult> rs;
+    std::vector<FitResult> fs;
+    for (size_t k : order) rs.push_back(d.ranking[k]), fs.push_back(std::move(fits[k]));
+    d.ranking = std::move(rs);
+    fits = std::move(fs);
+  }
   auto helps = [&](const CandidateResult& r, double rmseNow) {
     return r.deltaBic < -opt.minDeltaBic && r.rmseAfter < (1.0 - opt.minGain) * rmseNow;
   };
@@ -234,11 +332,12 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
     for (int rung = 0; rung < opt.maxRungs && !round.empty(); ++rung) {
       const CandidateResult& best = round.front();
       if (!helps(best, current.rmse)) break;
-      // refit with the chosen set (keeps the fitted result of this rung)
+      // the fit with the chosen set (the first rung has it from the ranking)
       FitResult f;
       std::vector<std::string> with = own;
       with.insert(with.end(), chosen.begin(), chosen.end());
-      runCandidate(shot, with, best.name, current.cases[0].initial, current, opt.fit, &f);
+      if (rung == 0) f = fits[0];
+      else runCandidate(shot, with, best.name, &current.cases[0].initial, fresh, current, opt.fit, &f);
       chosen.push_back(best.name);
       if (f.rmse > floor) {
         // before a second candidate is asked for, make sure this rung is not just a local
@@ -252,7 +351,7 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
         const std::vector<FreeParam> ps = resolveFreeParams(from.model, all, "diagnose");
         for (size_t k = 0; k < ps.size() && k < size_t(f.value.size()); ++k) setParam(from.model, ps[k], f.value[Eigen::Index(k)]);
         FitResult f2;
-        runCandidate(from, with, best.name, f.cases[0].initial, current, thorough, &f2);
+        runCandidate(from, with, best.name, &f.cases[0].initial, fresh, current, thorough, &f2);
         if (f2.rmse < f.rmse) f = std::move(f2);
       }
       Rung r;
@@ -281,7 +380,7 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
         ++tried;
         std::vector<std::string> withChosen = own;
         withChosen.insert(withChosen.end(), chosen.begin(), chosen.end());
-        next.push_back(runCandidate(shot, withChosen, c.name, current.cases[0].initial, current, opt.fit, nullptr));
+        next.push_back(runCandidate(shot, withChosen, c.name, &current.cases[0].initial, fresh, current, opt.fit, nullptr));
       }
       std::stable_sort(next.begin(), next.end(),
                        [](const CandidateResult& a, const CandidateResult& b) { return a.deltaBic < b.deltaBic; });

@@ -12,6 +12,17 @@
 // contact resolution as the exact evolver, so on the baseline both agree to round-off.
 // Failure modes: a chattering contact (event cap) and a ball that never rests (time cap),
 // both counted in the shot's warnings.
+//
+// Three limits keep effects that push a ball (a slope above all) from stalling the integrator:
+//  - leaning on a cushion: a ball that reaches a cushion slower than kLeanSpeed while the
+//    effects press it on gets a plastic contact, and from then on the cushion carries the normal
+//    part of its acceleration (a frictionless support) until the push turns away; without it a
+//    ball rolled onto a cushion by a slope bounces ever lower and ever faster (Zeno);
+//  - coming to rest: a rolling ball that the cloth will hold stops once it is slower than
+//    kStopSpeed; its direction turns towards the push ever faster as the speed vanishes, so the
+//    speed never passes through zero along one direction;
+//  - a resting ball is released only by a push above M_R / R by a relative margin, so a push
+//    at the threshold cannot start and stop a ball at one instant for ever.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -24,6 +35,11 @@
 namespace carom {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kLeanSpeed = 5e-4;   // m/s: slower cushion approaches under a push are plastic
+constexpr double kStopSpeed = 1e-6;   // m/s: a held rolling ball this slow is at rest
+constexpr double kHoldMargin = 1e-9;  // relative margin of the push over M_R / R that releases
+
+unsigned bit(Cushion c) { return 1u << int(c); }
 
 struct Deriv {
   Vec2 a = Vec2::Zero();
@@ -36,6 +52,7 @@ struct General {
   const GeneralOptions& gopt;
   Shot& shot;
   std::vector<BallState> balls;
+  std::vector<unsigned> lean;  // per ball: the cushions it leans on (bits of Cushion)
   int n = 0;
   double now = 0.0;
   double h = 1e-3;
@@ -55,27 +72,78 @@ struct General {
     return sum;
   }
 
-  // the cloth holds a resting ball while the effects push less than M_R / R
-  bool held(const BallState& b, double t) const {
-    return xy(effects(b, t).F).norm() <= model.params.M_R / model.ball.R;
+  // the cloth holds a resting ball while the effects push less than M_R / R (a cushion it leans
+  // on carries the part of the push against it)
+  bool held(const BallState& b, double t, unsigned leanOn = 0) const {
+    Vec2 F = xy(effects(b, t).F);
+    for (Cushion c : kCushions)
+      if (leanOn & bit(c)) F -= std::max(0.0, F.dot(cushionNormal(c))) * cushionNormal(c);
+    return F.norm() <= (1.0 + kHoldMargin) * model.params.M_R / model.ball.R;
   }
 
-  // Directions at the start of a step. Within a step the rolling resistance and the spin
-  // friction keep these once the speed or wz has passed through zero, so the right-hand side
+  // Directions at the start of a step. Within a step the cloth friction, the rolling resistance
+  // and the spin friction keep these once the slip, the speed or wz has passed through zero, so the right-hand side
   // stays smooth over the step and the event finder (not the error control) finds the stop.
+  // Below kSlowSpeed the rolling resistance keeps one direction over the whole step, taken
+  // implicitly: that of v + h a_push (a_push: the rolling acceleration the effects alone give),
+  // which is where backward Euler puts the velocity at the step's end. Near zero speed the
+  // resistance's direction turns at a rate of (resistance / speed), a stiffness that stalls an
+  // explicit step (a ball starting from rest under a push just above M_R / R); the implicit
+  // direction is stable for any step, and its error is bounded by the distance a ball rolls
+  // from that speed, about 0.01 mm.
+  // The same holds for the cloth friction of a sliding ball below kSlowSlip: an effect turns a
+  // small slip at a rate of (its push / slip); the implicit direction costs about 0.01 mm.
+  static constexpr double kSlowSpeed = 0.05;  // m/s
+  static constexpr double kSlowSlip = 0.5;    // m/s
   struct StepRef {
     Vec2 dir = Vec2::Zero();  // direction of motion of a rolling ball
+    bool frozen = false;      // the rolling resistance keeps `dir` over the step
     double wzSign = 0.0;      // sign of wz
+    Vec2 slipDir = Vec2::Zero();  // direction of the slip of a sliding ball
+    bool slipFrozen = false;      // the cloth friction keeps `slipDir` over the step
   };
-  static StepRef stepRef(const BallState& b) {
+  StepRef stepRef(const BallState& b, double t, double hh, unsigned leanOn) const {
     StepRef r;
     const double s = b.v.norm();
     if (s > 0.0) r.dir = b.v / s;
+    if (b.phase == Phase::Rolling && s < kSlowSpeed) {
+      Vec2 ahead = b.v + hh * rolling(effects(b, t), Vec2::Zero()).a;
+      for (Cushion c : kCushions)  // a cushion it leans on stops the part against it
+        if (leanOn & bit(c)) ahead -= std::max(0.0, ahead.dot(cushionNormal(c))) * cushionNormal(c);
+      if (ahead.norm() > 0.0) r.dir = ahead / ahead.norm(), r.frozen = true;
+    }
     r.wzSign = b.w.z() > 0.0 ? 1.0 : b.w.z() < 0.0 ? -1.0 : 0.0;
+    if (b.phase == Phase::Sliding) {
+      const double R = model.ball.R, I = model.ball.inertia();
+      const Vec2 u = slip(b, R);
+      if (u.norm() > 0.0) r.slipDir = u / u.norm();
+      if (u.norm() < kSlowSlip) {  // implicit direction, as for slow rolling
+        const Wrench e = effects(b, t);
+        Vec2 a = xy(e.F) / model.ball.m;
+        for (Cushion c : kCushions)  // a cushion it leans on carries the push against it
+          if (leanOn & bit(c)) a -= std::max(0.0, a.dot(cushionNormal(c))) * cushionNormal(c);
+        const Vec2 ahead = u + hh * (a + R * Vec2(-e.T.y() / I, e.T.x() / I));
+        if (ahead.norm() > 0.0) r.slipDir = ahead / ahead.norm(), r.slipFrozen = true;
+      }
+    }
     return r;
   }
 
-  Deriv deriv(const BallState& b, double t, const StepRef* ref = nullptr) const {
+  // rolling under the effects `e` and the rolling resistance against `dir` (zero: none): the
+  // cloth force is whatever keeps du/dt = 0, (1/m + R^2/I) f = ..., diagonal for a sphere
+  Deriv rolling(const Wrench& e, const Vec2& dir) const {
+    const double R = model.ball.R, m = model.ball.m, I = model.ball.inertia();
+    const Vec3 rc(0.0, 0.0, -R);  // centre -> cloth contact
+    const Vec3 T = e.T - model.params.M_R * Vec3(-dir.y(), dir.x(), 0.0);  // Han Eq. 7/8
+    const double k = 1.0 / m + R * R / I;
+    const Vec3 f((R * T.y() / I - e.F.x() / m) / k, -(e.F.y() / m + R * T.x() / I) / k, 0.0);
+    Deriv d;
+    d.a = xy(e.F + f) / m;
+    d.alpha = (T + rc.cross(f)) / I;
+    return d;
+  }
+
+  Deriv deriv(const BallState& b, double t, const StepRef* ref = nullptr, unsigned leanOn = 0) const {
     const double R = model.ball.R, m = model.ball.m, I = model.ball.inertia();
     const double fmax = model.params.mu_cloth * m * model.params.g;
     const Vec3 rc(0.0, 0.0, -R);  // centre -> cloth contact
@@ -86,6 +154,9 @@ struct General {
         Vec2 u = slip(b, R);
         double un = u.norm();
         Vec3 f = un > 0.0 ? lift(-fmax * u / un) : Vec3::Zero();
+        // past zero slip along the start direction: the friction continues (the event stops it)
+        if (ref && ref->slipDir.squaredNorm() > 0.0 && (ref->slipFrozen || !(u.dot(ref->slipDir) > 0.0)))
+          f = lift(-fmax * ref->slipDir);
         d.a = xy(e.F + f) / m;
         d.alpha = (e.T + rc.cross(f)) / I;
         break;
@@ -93,14 +164,9 @@ struct General {
       case Phase::Rolling: {
         double s = b.v.norm();
         Vec2 dir = s > 0.0 ? Vec2(b.v / s) : xy(e.F).normalized();
-        if (ref && ref->dir.squaredNorm() > 0.0 && !(b.v.dot(ref->dir) > 0.0)) dir = ref->dir;
+        if (ref && ref->dir.squaredNorm() > 0.0 && (ref->frozen || !(b.v.dot(ref->dir) > 0.0))) dir = ref->dir;
         if (!dir.allFinite()) dir.setZero();
-        Vec3 T = e.T - model.params.M_R * Vec3(-dir.y(), dir.x(), 0.0);  // Han Eq. 7/8
-        // cloth force keeping du/dt = 0: (1/m + R^2/I) f = ..., diagonal for a sphere
-        const double k = 1.0 / m + R * R / I;
-        Vec3 f(( R * T.y() / I - e.F.x() / m) / k, -(e.F.y() / m + R * T.x() / I) / k, 0.0);
-        d.a = xy(e.F + f) / m;
-        d.alpha = (T + rc.cross(f)) / I;
+        d = rolling(e, dir);
         break;
       }
       case Phase::Spinning:
@@ -115,6 +181,16 @@ struct General {
       d.alpha.z() -= ref->wzSign * model.params.M_z / I;  // past zero: continued, the event stops it
     else if (b.w.z() != 0.0) d.alpha.z() -= std::copysign(model.params.M_z, b.w.z()) / I;
     else d.alpha.z() = std::abs(Tz) <= model.params.M_z ? 0.0 : (Tz - std::copysign(model.params.M_z, Tz)) / I;
+    // a cushion the ball leans on takes the acceleration against it; a rolling ball's spin
+    // follows its acceleration
+    for (Cushion c : kCushions) {
+      if (!(leanOn & bit(c))) continue;
+      const Vec2 nrm = cushionNormal(c);
+      const double an = d.a.dot(nrm);
+      if (an <= 0.0) continue;
+      d.a -= an * nrm;
+      if (b.phase == Phase::Rolling) d.alpha.x() = -d.a.y() / R, d.alpha.y() = d.a.x() / R;
+    }
     return d;
   }
 
@@ -127,8 +203,8 @@ struct General {
     Vec3 dw;
   };
 
-  Stage f(const BallState& b, double t, const StepRef* ref = nullptr) const {
-    Deriv d = deriv(b, t, ref);
+  Stage f(const BallState& b, double t, const StepRef* ref, unsigned leanOn) const {
+    Deriv d = deriv(b, t, ref, leanOn);
     Stage s{b.v, d.a, d.alpha};
     if (b.phase == Phase::Spinning || b.phase == Phase::Stationary) s.dp.setZero(), s.dv.setZero();
     return s;
@@ -145,9 +221,9 @@ struct General {
   }
 
   // advances ball b by step h from time t; returns the error estimate
-  double rkStep(const BallState& b, double t, double hh, BallState& out) const {
-    const StepRef ref = stepRef(b);
-    auto f = [&](const BallState& x, double tt) { return this->f(x, tt, &ref); };
+  double rkStep(const BallState& b, double t, double hh, BallState& out, unsigned leanOn) const {
+    const StepRef ref = stepRef(b, t, hh, leanOn);
+    auto f = [&](const BallState& x, double tt) { return this->f(x, tt, &ref, leanOn); };
     const Stage k1 = f(b, t);
     const Stage k2 = f(add(b, hh, {{1.0 / 5, &k1}}), t + hh / 5);
     const Stage k3 = f(add(b, hh, {{3.0 / 40, &k1}, {9.0 / 40, &k2}}), t + 3 * hh / 10);
@@ -169,8 +245,16 @@ struct General {
                           model.ball.R * ew.cwiseAbs().maxCoeff()});
   }
 
-  // after a step: keep a rolling ball exactly on the no-slip manifold
-  void project(BallState& b) const {
+  // after a step: keep a leaning ball on its cushion and a rolling ball exactly on the no-slip
+  // manifold
+  void project(BallState& b, unsigned leanOn) const {
+    for (Cushion c : kCushions) {
+      if (!(leanOn & bit(c))) continue;
+      const Vec2 nrm = cushionNormal(c);
+      b.v -= std::max(0.0, b.v.dot(nrm)) * nrm;
+      const double over = b.p.dot(nrm) - noseDistance(c);
+      if (over > 0.0) b.p -= over * nrm;
+    }
     if (b.phase == Phase::Rolling) {
       b.w.x() = -b.v.y() / model.ball.R;
       b.w.y() = b.v.x() / model.ball.R;
@@ -178,6 +262,12 @@ struct General {
   }
 
   // --- events on the dense output ------------------------------------------------------------
+
+  // distance of the centre's nose line from the origin along the cushion's outward normal
+  double noseDistance(Cushion c) const {
+    const double R = model.ball.R;
+    return (c == Cushion::Right) ? model.table.length - R : (c == Cushion::Top) ? model.table.width - R : -R;
+  }
 
   enum class Kind { None, PhaseEnd, SpinZero, CushionHit, PairHit };
   struct Found {
@@ -229,6 +319,11 @@ struct General {
       } else if (b0.phase == Phase::Rolling && b0.v.norm() > 0.0) {
         Vec2 v0 = b0.v.normalized();
         consider(firstCrossing([&](double t) { return at(t).v.dot(v0); }, t0, t1, 4), Kind::PhaseEnd, i, -1);
+        if (held(b0, t0, lean[size_t(i)])) {  // the cloth will hold it: at rest once this slow
+          if (b0.v.norm() < kStopSpeed) consider(t0, Kind::PhaseEnd, i, -1);
+          else consider(firstCrossing([&](double t) { return at(t).v.norm() - kStopSpeed; }, t0, t1, 4),
+                        Kind::PhaseEnd, i, -1);
+        }
       }
       if (b0.w.z() != 0.0) {
         const double sg = b0.w.z() > 0 ? 1.0 : -1.0;
@@ -238,9 +333,9 @@ struct General {
       if (b0.phase == Phase::Spinning) continue;
       // cushions: the gap to each nose line
       for (Cushion c : kCushions) {
+        if (lean[size_t(i)] & bit(c)) continue;  // carried, not hit
         const Vec2 nrm = cushionNormal(c);
-        const double D = (c == Cushion::Right) ? model.table.length - R
-                       : (c == Cushion::Top)   ? model.table.width - R : -R;
+        const double D = noseDistance(c);
         auto gap = [&](double t) { return D - at(t).p.dot(nrm); };
         if (gap(t0) <= 0.0 && b0.v.dot(nrm) > 0.0) { consider(t0, Kind::CushionHit, i, -1, c); continue; }
         if (std::min(gap(t0), gap(t1)) > 0.05 && gap(0.5 * (t0 + t1)) > 0.05) continue;
@@ -264,7 +359,12 @@ struct General {
         const double reach = (k1[size_t(i)].s.p - a0.p).norm() + (k1[size_t(j)].s.p - b0.p).norm() + 1e-3;
         if (d0.norm() - twoR > 2.0 * reach) continue;
         if (dist2(t0) <= 0.0 && (a0.v - b0.v).dot(d0) > 0.0) { consider(t0, Kind::PairHit, i, j); continue; }
-        const double tc = firstCrossing(dist2, t0, t1, 16);
+        // samples at most R/4 of relative travel apart: a graze deeper than about R/256
+        // (0.1 mm) cannot fall between two of them
+        const double rel = ((k1[size_t(j)].s.p - b0.p) - (k1[size_t(i)].s.p - a0.p)).norm() +
+                           (b0.v - a0.v).norm() * (t1 - t0);
+        const int samples = std::clamp(int(std::ceil(rel / (0.25 * R))), 16, 4096);
+        const double tc = firstCrossing(dist2, t0, t1, samples);
         if (tc < kInf) {  // only an approach is a contact (as at a cushion)
           const BallState a = hermite(k0[size_t(i)], k1[size_t(i)], tc), b = hermite(k0[size_t(j)], k1[size_t(j)], tc);
           if ((a.v - b.v).dot(b.p - a.p) > 0.0) consider(tc, Kind::PairHit, i, j);
@@ -283,7 +383,7 @@ struct General {
   }
 
   Knot knot(int i) const {
-    Deriv d = deriv(balls[size_t(i)], now);
+    Deriv d = deriv(balls[size_t(i)], now, nullptr, lean[size_t(i)]);
     Knot k{now, balls[size_t(i)], d.a, d.alpha};
     if (!moving(k.s) || k.s.phase == Phase::Spinning) k.a.setZero();
     return k;
@@ -299,7 +399,8 @@ struct General {
   void release(int i) {
     // a resting ball pushed harder than the cloth holds it starts to roll
     BallState& b = balls[size_t(i)];
-    if ((b.phase == Phase::Stationary || b.phase == Phase::Spinning) && !held(b, now)) b.phase = Phase::Rolling;
+    if ((b.phase == Phase::Stationary || b.phase == Phase::Spinning) && !held(b, now, lean[size_t(i)]))
+      b.phase = Phase::Rolling;
     if (b.phase == Phase::Stationary && b.w.z() != 0.0) b.phase = Phase::Spinning;
   }
 
@@ -307,6 +408,7 @@ struct General {
     n = int(initial.balls.size());
     now = initial.t;
     balls = initial.balls;
+    lean.assign(size_t(n), 0u);
     shot.ids = initial.ids;
     shot.paths.assign(size_t(n), {});
     shot.knots.assign(size_t(n), {});
@@ -327,6 +429,15 @@ struct General {
       if (now >= tEnd) { ++shot.final.warnings.timeCap; break; }
       if (++steps > maxSteps) { ++shot.final.warnings.eventCap; break; }
       if (events > opt.maxEvents) { ++shot.final.warnings.eventCap; break; }
+      // a ball leaves a cushion it leans on once the push turns away or it moves off
+      for (int i = 0; i < n; ++i) {
+        unsigned& L = lean[size_t(i)];
+        if (!L || !moving(balls[size_t(i)])) continue;
+        const Deriv free = deriv(balls[size_t(i)], now);
+        for (Cushion c : kCushions)
+          if ((L & bit(c)) && (free.a.dot(cushionNormal(c)) < 0.0 || balls[size_t(i)].v.dot(cushionNormal(c)) < 0.0))
+            L &= ~bit(c);
+      }
       // one error-controlled step of all balls
       double hh = std::min({h, gopt.maxStep, tEnd - now});
       std::vector<BallState> next(static_cast<size_t>(n));
@@ -334,7 +445,7 @@ struct General {
         double err = 0.0;
         for (int i = 0; i < n; ++i) {
           if (!moving(balls[size_t(i)])) { next[size_t(i)] = balls[size_t(i)]; continue; }
-          err = std::max(err, rkStep(balls[size_t(i)], now, hh, next[size_t(i)]));
+          err = std::max(err, rkStep(balls[size_t(i)], now, hh, next[size_t(i)], lean[size_t(i)]));
         }
         if (err <= gopt.tol || hh < 1e-9) {
           h = hh * std::min(5.0, 0.9 * std::pow(gopt.tol / std::max(err, 1e-300), 0.2));
@@ -346,8 +457,8 @@ struct General {
       for (int i = 0; i < n; ++i) k0[size_t(i)] = knot(i);
       const double t1 = now + hh;
       for (int i = 0; i < n; ++i) {
-        const StepRef ref = stepRef(balls[size_t(i)]);  // the same continuation as the step
-        Deriv d = deriv(next[size_t(i)], t1, &ref);
+        const StepRef ref = stepRef(balls[size_t(i)], now, hh, lean[size_t(i)]);  // the same continuation as the step
+        Deriv d = deriv(next[size_t(i)], t1, &ref, lean[size_t(i)]);
         k1[size_t(i)] = {t1, next[size_t(i)], d.a, d.alpha};
         if (!moving(next[size_t(i)]) || next[size_t(i)].phase == Phase::Spinning) k1[size_t(i)].a.setZero();
       }
@@ -356,7 +467,7 @@ struct General {
         // redo the step to the event time
         const double he = ev.t - now;
         for (int i = 0; i < n; ++i)
-          if (moving(balls[size_t(i)]) && he > 0.0) rkStep(balls[size_t(i)], now, he, next[size_t(i)]);
+          if (moving(balls[size_t(i)]) && he > 0.0) rkStep(balls[size_t(i)], now, he, next[size_t(i)], lean[size_t(i)]);
           else next[size_t(i)] = balls[size_t(i)];
         now = ev.t;
       } else {
@@ -364,7 +475,7 @@ struct General {
         now = t1;
       }
       for (int i = 0; i < n; ++i) {
-        if (moving(balls[size_t(i)])) project(next[size_t(i)]);
+        if (moving(balls[size_t(i)])) project(next[size_t(i)], lean[size_t(i)]);
         balls[size_t(i)] = next[size_t(i)];
       }
       for (int i = 0; i < n; ++i)
@@ -392,7 +503,16 @@ struct General {
           break;
         case Kind::CushionHit: {
           BallState& b = balls[size_t(ev.i)];
-          const double vn = resolveCushionContact(model, b, ev.c);
+          const Vec2 nrm = cushionNormal(ev.c);
+          double vn = b.v.dot(nrm);
+          if (vn < kLeanSpeed && deriv(b, now).a.dot(nrm) > 0.0) {
+            b.v -= vn * nrm;  // too slow to bounce, and pressed on: it leans on the cushion
+            lean[size_t(ev.i)] |= bit(ev.c);
+            classify(model, b);
+          } else {
+            vn = resolveCushionContact(model, b, ev.c);
+            lean[size_t(ev.i)] &= ~bit(ev.c);
+          }
           release(ev.i);
           record(ev.i);
           log(EventType::BallCushion, ev.i, -1, b.p, vn, ev.c);
@@ -400,9 +520,10 @@ struct General {
         }
         case Kind::PairHit: {
           BallState &a = balls[size_t(ev.i)], &b = balls[size_t(ev.j)];
-          const Vec2 aa = deriv(a, now).a, ab = deriv(b, now).a;
+          const Vec2 aa = deriv(a, now, nullptr, lean[size_t(ev.i)]).a, ab = deriv(b, now, nullptr, lean[size_t(ev.j)]).a;
           BallContactOutcome o = resolveBallContact(model, a, b, moving(a) ? aa : Vec2::Zero(),
                                                     moving(b) ? ab : Vec2::Zero());
+          lean[size_t(ev.i)] = lean[size_t(ev.j)] = 0u;  // a hit may drive a ball into its cushion
           release(ev.i);
           release(ev.j);
           record(ev.i);
@@ -433,7 +554,7 @@ Shot evolveGeneral(const Model& model, const State& initial, const EvolveOptions
                    const GeneralOptions& gopt) {
   validatePlacement(model, initial, "");
   Shot shot;
-  General g{model, opt, gopt, shot, {}, 0, 0.0, 1e-3};
+  General g{model, opt, gopt, shot, {}, {}, 0, 0.0, 1e-3};
   g.run(initial);
   return shot;
 }

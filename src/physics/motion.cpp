@@ -122,8 +122,9 @@ int endPhase(const Model& model, BallState& b) {
       b.w.x() = -b.v.y() / model.ball.R;
       b.w.y() = b.v.x() / model.ball.R;
       break;
-    case Phase::Rolling:
+    case Phase::Rolling:  // at rest: no speed and no roll (a curved stop may leave some of both)
       b.v.setZero();
+      b.w.x() = b.w.y() = 0.0;
       break;
     case Phase::Spinning:
       b.w.z() = 0.0;

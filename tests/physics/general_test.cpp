@@ -115,6 +115,60 @@ TEST_CASE("a resting ball on a slope stays put while static friction can hold it
   CHECK((s.final.balls[0].p - Vec2(1.0, 0.6)).norm() == 0.0);
 }
 
+TEST_CASE("a push just above the hold threshold starts a ball from rest along the push",
+          "[physics][general]") {
+  // pull m g alpha above M_R / R by 1 %: the ball rolls off along the fall line at
+  // a = (5/7) (m g alpha - M_R / R) / m (near zero speed the resistance's direction is stiff)
+  Scene sc = scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1.27, 0.635]}],
+                       "physics": {"preset": "han2005"}})");
+  const Model& m0 = sc.model;
+  const double thr = m0.params.M_R / (m0.ball.R * m0.ball.m * m0.params.g);
+  const double alpha = 1.01 * thr;
+  ActiveLaw slope = activate("table_slope");
+  slope.params = {alpha / std::sqrt(2.0), alpha / std::sqrt(2.0)};  // slope_x, slope_y
+  sc.model.laws.push_back(slope);
+  const Model& m = sc.model;
+  const Shot s = simulate(m, sc.initial);
+  const double a = 5.0 / 7.0 * (m.ball.m * m.params.g * alpha - m.params.M_R / m.ball.R) / m.ball.m;
+  for (double t : {0.5, 2.0, 5.0}) {
+    const BallState b = s.stateAt(m, 0, t);
+    CHECK(b.v.norm() == Approx(a * t).epsilon(1e-3));
+    CHECK(std::abs(b.v.x() - b.v.y()) < 1e-6 * b.v.norm());  // along the fall line
+  }
+  CHECK(s.final.warnings.total() == 0);
+  CHECK(s.events.size() < 40);
+  const BallState& f = s.final.balls[0];
+  CHECK(f.phase == Phase::Stationary);
+  // it reaches the top cushion first; along it the pull is alpha / sqrt 2, below the threshold,
+  // so it stops leaning on that cushion
+  CHECK(f.p.y() == Approx(m.table.width - m.ball.R).margin(1e-9));
+  CHECK(f.p.x() > 1.27 + (m.table.width - m.ball.R - 0.635));
+}
+
+TEST_CASE("a ball a slope presses on a cushion leans on it instead of bouncing for ever",
+          "[physics][general]") {
+  // rolled slowly up to the top cushion with the bed falling towards it: without a resting
+  // contact it would bounce ever lower and faster (Zeno); it must lean, roll along the nose
+  // and stop there, never through it
+  Scene sc = scene(R"({"table": {"preset": "han2005"},
+                       "balls": [{"id": "white", "pos": [0.8, 1.0], "vel": [0.4, 0.3]}],
+                       "physics": {"preset": "han2005",
+                                   "effects": [{"name": "table_slope", "params": {"slope_y": 0.003}}]}})");
+  const Model& m = sc.model;
+  const double R = m.ball.R;
+  sc.initial.balls[0].w = Vec3(-0.3 / R, 0.4 / R, 0.0);
+  sc.initial.balls[0].phase = Phase::Rolling;
+  const Shot s = simulate(m, sc.initial);
+  CHECK(s.final.warnings.total() == 0);
+  CHECK(s.events.size() < 40);
+  const double top = m.table.width - R;
+  double worst = -1.0;
+  for (int k = 0; k <= 20000; ++k) worst = std::max(worst, s.stateAt(m, 0, s.restTime * k / 20000.0).p.y() - top);
+  CHECK(worst < 1e-9);
+  CHECK(s.final.balls[0].p.y() == Approx(top).margin(1e-9));
+  CHECK(s.final.balls[0].p.x() > 1.0);  // it rolled on along the cushion
+}
+
 TEST_CASE("air drag only takes energy and shortens the roll", "[physics][general]") {
   Scene base = scene(R"({
     "table": {"preset": "han2005"},

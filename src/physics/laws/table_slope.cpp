@@ -4,8 +4,8 @@
 namespace carom::laws {
 namespace {
 constexpr ParamSpec kParams[] = {
-    {"slope_x", 0.0, "rad", -0.01, 0.01, "bed falls towards +x"},
-    {"slope_y", 0.0, "rad", -0.01, 0.01, "bed falls towards +y"},
+    {"slope_x", 0.0, "rad", -0.004, 0.004, "bed falls towards +x"},
+    {"slope_y", 0.0, "rad", -0.004, 0.004, "bed falls towards +y"},
 };
 
 Wrench apply(const BallView& b, const double* p, const void*) {
