@@ -114,29 +114,59 @@ TEST_CASE("diagnose: no hidden effect gives no verdict", "[diagnose][slow]") {
   CHECK(d.baselineRmse < 1.5 * d.noiseFloor);
 }
 
-TEST_CASE("diagnose finds each hidden effect, recovers its parameter and reaches the noise floor",
-          "[diagnose][slow]") {
-  struct Hidden {
-    const char* spec;
-    const char* name;   // the candidate to be ranked first
-    const char* param;  // and its parameter
-    double value;
-  };
+namespace {
+struct Hidden {
+  const char* spec;
+  const char* name;   // the candidate to be ranked first
+  const char* param;  // and its parameter
+  double value;
+};
+
+// the hidden effect is ranked first, its parameter is recovered within 15 %, the verdict names
+// it alone and the ladder ends within 1.5 noise floors
+void checkFound(const Hidden& h) {
+  INFO(h.spec);
+  const FitCase c = syntheticCase(h.spec);
+  const Diagnosis d = diagnose(c);
+  REQUIRE_FALSE(d.ranking.empty());
+  CHECK(d.ranking[0].name == h.name);
+  CHECK(paramOf(d.ranking[0], h.param) == Approx(h.value).epsilon(0.15));
+  CHECK(d.verdict == std::string("most likely missing: ") + h.name);
+  CHECK(d.ladder.back().rmse < 1.5 * d.noiseFloor);
+  CHECK(d.ladder.front().rmse > 2.0 * d.noiseFloor);  // the baseline alone does not explain it
+}
+}  // namespace
+
+TEST_CASE("diagnose finds each hidden motion effect", "[diagnose][slow]") {
   const Hidden cases[] = {
       {"table_slope:slope_y=6e-4", "table_slope", "slope_y", 6e-4},
+      {"table_slope:slope_x=-1.2e-3", "table_slope", "slope_x", -1.2e-3},
       {"air_drag:c_drag=0.02", "air_drag", "c_drag", 0.02},
+      {"rolling_resistance_speed:M_R_v=1e-3", "rolling_resistance_speed", "M_R_v", 1e-3},
+      {"spin_decay_linear:k_spin=0.3", "spin_decay_linear", "k_spin", 0.3},
   };
-  for (const Hidden& h : cases) {
-    INFO(h.spec);
-    const FitCase c = syntheticCase(h.spec);
-    const Diagnosis d = diagnose(c);
-    REQUIRE_FALSE(d.ranking.empty());
-    CHECK(d.ranking[0].name == h.name);
-    CHECK(paramOf(d.ranking[0], h.param) == Approx(h.value).epsilon(0.15));
-    CHECK(d.verdict == std::string("most likely missing: ") + h.name);
-    CHECK(d.ladder.back().rmse < 1.5 * d.noiseFloor);
-    CHECK(d.ladder.front().rmse > 2.0 * d.noiseFloor);  // the baseline alone does not explain it
-  }
+  for (const Hidden& h : cases) checkFound(h);
+}
+
+TEST_CASE("diagnose finds each hidden impact law", "[diagnose][slow]") {
+  const Hidden cases[] = {
+      {"rail_constant:e=0.8,mu=0.2", "rail_constant", "e", 0.8},
+      {"mathavan2010:e_e=0.9,mu_w=0.2", "mathavan2010", "e_e", 0.9},
+      {"ball_friction_constant:mu_ball=0.1", "ball_friction_constant", "mu_ball", 0.1},
+      {"ball_friction_alciatore:a=0.015,b=0.15,c=1.5", "ball_friction_alciatore", "b", 0.15},
+  };
+  for (const Hidden& h : cases) checkFound(h);
+}
+
+TEST_CASE("diagnose names a wrong baseline parameter", "[diagnose][slow]") {
+  const Hidden cases[] = {
+      {"e_ball=0.85", "e_ball", "e_ball", 0.85},
+      {"mu_cloth=0.08", "mu_cloth", "mu_cloth", 0.08},
+      {"M_z=6e-4", "M_z", "M_z", 6e-4},
+      {"M_R=6e-4", "M_R", "M_R", 6e-4},
+      {"eps=0.012", "eps", "eps", 0.012},
+  };
+  for (const Hidden& h : cases) checkFound(h);
 }
 
 TEST_CASE("carom synth, fit and diagnose through the CLI", "[diagnose][cli][slow]") {
