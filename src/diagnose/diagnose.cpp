@@ -243,14 +243,21 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   const double floor = opt.floorFactor * d.noiseFloor;
   std::vector<FitResult> fits(names.size());
   for (size_t k = 0; k < names.size(); ++k) {
+    // from both starts: a strike fitted from scratch, and the baseline's (whichever ends lower)
     CandidateResult r = runCandidate(shot, own, names[k], nullptr, fresh, b0, opt.fit, &fits[k]);
+    if (!fits[k].profiled) {  // a profile refits the strike at every point: the start is moot
+      FitResult f2;
+      CandidateResult r2 = runCandidate(shot, own, names[k], &b0.cases[0].initial, fresh, b0, opt.fit, &f2);
+      r2.seconds += r.seconds;
+      r.seconds = r2.seconds;
+      if (r2.deltaBic < r.deltaBic) r = r2, fits[k] = std::move(f2);
+    }
     if (opt.progress)
       std::fprintf(stderr, "diagnose: [%zu/%zu] %-26s RMSE %.2f -> %.2f mm, dBIC %+.1f (%.2f s)\n", k + 1,
                    names.size(), r.name.c_str(), r.rmseBefore * 1e3, r.rmseAfter * 1e3, r.deltaBic, r.seconds);
     d.ranking.push_back(r);
   }
-  // A second pass for the leaders that stay above the floor, from the other start: the strike
-  // of the baseline's fit.
+  // A second pass for the leaders that stay above the floor.
   {
     std::vector<size_t> order(names.size());
     for (size_t k = 0; k < order.size(); ++k) order[k] = k;
@@ -259,14 +266,6 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
     for (size_t q = 0; q < order.size() && q < 3; ++q) {
       const size_t k = order[q];
       if (d.ranking[k].rmseAfter <= floor || fits[k].cases.empty()) continue;
-      FitResult f2;
-      CandidateResult r2 = runCandidate(shot, own, names[k], &b0.cases[0].initial, fresh, b0, opt.fit, &f2);
-      r2.seconds += d.ranking[k].seconds;
-      if (opt.progress)
-        std::fprintf(stderr, "diagnose: second pass %-26s RMSE %.2f -> %.2f mm (%.2f s)\n", names[k].c_str(),
-                     d.ranking[k].rmseAfter * 1e3, r2.rmseAfter * 1e3, r2.seconds);
-      if (r2.deltaBic < d.ranking[k].deltaBic) d.ranking[k] = r2, fits[k] = std::move(f2);
-      if (d.ranking[k].rmseAfter <= floor) continue;
       // A profile for cheap candidates of one or two parameters (impact laws and parameters,
       // which run on the exact evolver): the strike fitted from scratch at nearby values of each
       // parameter. Where the event sequence hangs on a parameter (eps, e_ball) the joint fit

@@ -312,76 +312,182 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
       d.samples = flattenSamples(d.c->measured, d.c->before.ids, frac >= 1.0 ? INFINITY : d.tEnd);
     }
   };
-  bool first = true;
-  for (double frac : fracs) {
-    setWindow(frac);
-    if (residualCount(cs) == 0) continue;
-    if (np == 0) {
-      refitStrikes(frac < 1.0 ? 8 : 15);
-      continue;
-    }
-    if (first) {
-      // 2. global search over the physics, initial states held
-      VecX r;
-      Objective f = [&](const VecX& x) {
-        physicsResiduals(x, r);
-        return r.allFinite() ? r.squaredNorm() : INFINITY;
-      };
-      std::vector<VecX> starts = {pbox.clamp(p)};
-      for (int s = 1; s < opt.starts; ++s) {
-        VecX q = p;
-        for (int k = 0; k < np; ++k) {
-          // spread over the box, alternately above and below the start
-          const double fr = 0.15 * double((s + 1) / 2) * ((s + k) % 2 ? 1.0 : -1.0);
-          q[k] = p[k] + fr * (pbox.hi[k] - pbox.lo[k]);
+  // The search box: the plausible range around the start, not the whole validity box (M_z may
+  // be anything up to 0.05 N m, a real cloth's is near 4e-4): 0 to 2.5 times a nonzero start,
+  // 30 % of the range either side of a zero one. The local refinement works in the whole box.
+  Box searchBox = pbox;
+  for (int k = 0; k < np; ++k) {
+    const double w = p[k] != 0.0 ? 1.5 * std::abs(p[k]) : 0.3 * (pbox.hi[k] - pbox.lo[k]);
+    searchBox.lo[k] = std::max(pbox.lo[k], p[k] - w);
+    searchBox.hi[k] = std::min(pbox.hi[k], p[k] + w);
+    if (!(searchBox.hi[k] > searchBox.lo[k])) searchBox.lo[k] = pbox.lo[k], searchBox.hi[k] = pbox.hi[k];
+  }
+
+  // Profile on a grid (one shot, one or two parameters, cheap simulations): at each grid point
+  // the strike is refitted from scratch, so the physics is judged with the strike it needs;
+  // with the strike held (below) a wrong starting strike can lead the physics astray, and
+  // where the event sequence hangs on a parameter the joint fit can stop in a neighbouring
+  // basin. From the profile's best only the whole data is fitted (jointly); the result is the
+  // better of this and the windowed search from the start (and never worse than the start).
+  struct Best {
+    double rmse = INFINITY;
+    VecX p;
+    std::vector<VecX> x;
+    std::vector<StrikeBox> sb;
+  };
+  auto snapshot = [&]() {
+    Best b;
+    b.p = p;
+    for (const CaseData& d : cs) b.x.push_back(d.x), b.sb.push_back(d.sb);
+    setWindow(1.0);
+    VecX r;
+    physicsResiduals(p, r);
+    b.rmse = r.size() > 0 && r.allFinite() ? std::sqrt(r.squaredNorm() / double(r.size() / 2)) : INFINITY;
+    return b;
+  };
+  auto restore = [&](const Best& b) {
+    p = b.p;
+    for (size_t i = 0; i < cs.size(); ++i) cs[i].x = b.x[i], cs[i].sb = b.sb[i];
+    setAll(cs, params, p);
+  };
+  bool profiled = false;
+  auto runWindows = [&](bool wholeOnly) {
+    bool first = !wholeOnly;
+    for (double frac : fracs) {
+      if (wholeOnly && frac < 1.0) continue;
+      setWindow(frac);
+      if (residualCount(cs) == 0) continue;
+      if (np == 0) {
+        refitStrikes(frac < 1.0 ? 8 : 15);
+        continue;
+      }
+      if (first) {
+        // 2. global search over the physics, initial states held
+        VecX r;
+        Objective f = [&](const VecX& x) {
+          physicsResiduals(x, r);
+          return r.allFinite() ? r.squaredNorm() : INFINITY;
+        };
+        std::vector<VecX> starts = {searchBox.clamp(p)};
+        for (int s = 1; s < opt.starts; ++s) {
+          VecX q = p;
+          for (int k = 0; k < np; ++k) {
+            // spread over the search box, alternately above and below the start
+            const double fr = 0.15 * double((s + 1) / 2) * ((s + k) % 2 ? 1.0 : -1.0);
+            q[k] = p[k] + fr * (searchBox.hi[k] - searchBox.lo[k]);
+          }
+          starts.push_back(searchBox.clamp(q));
         }
-        starts.push_back(pbox.clamp(q));
+        NelderMeadOptions nm;
+        nm.maxEvals = opt.globalEvals;
+        nm.initialStep = 0.1;
+        nm.xTol = 1e-4;
+        nm.maxRestarts = 1;
+        const OptimizeResult g = nelderMeadMultiStart(f, starts, searchBox, nm);
+        p = g.x;
+        first = false;
+        if (opt.progress)
+          std::fprintf(stderr, "fit: global search on the first %.0f%%: rmse %.2f mm (%d simulations)\n", frac * 100,
+                       std::sqrt(g.f / double(residualCount(cs) / 2)) * 1e3, evals);
       }
-      NelderMeadOptions nm;
-      nm.maxEvals = opt.globalEvals;
-      nm.initialStep = 0.1;
-      nm.xTol = 1e-4;
-      nm.maxRestarts = 1;
-      const OptimizeResult g = nelderMeadMultiStart(f, starts, pbox, nm);
-      p = g.x;
-      first = false;
-      if (opt.progress)
-        std::fprintf(stderr, "fit: global search on the first %.0f%%: rmse %.2f mm (%d simulations)\n", frac * 100,
-                     std::sqrt(g.f / double(residualCount(cs) / 2)) * 1e3, evals);
-    }
-    // 3. local refinement
-    if (cs.size() == 1) {
-      const Box sbox = freeBox(cs[0]);
-      Box jb{VecX(np + ns), VecX(np + ns)};
-      jb.lo << pbox.lo, sbox.lo;
-      jb.hi << pbox.hi, sbox.hi;
-      VecX x0(np + ns);
-      x0 << p, freeStrike(cs[0], cs[0].x);
-      LevenbergMarquardtOptions lo;
-      lo.maxIterations = frac < 1.0 ? 8 : 20;
-      lo.maxEvals = 25 * (np + ns);
-      const OptimizeResult o = levenbergMarquardt(joint, x0, jb, lo);
-      p = o.x.head(np);
-      cs[0].x = fullStrike(cs[0], o.x.tail(ns));
-    } else {
-      const int rounds = frac < 1.0 ? 1 : opt.rounds;
-      for (int round = 0; round < rounds; ++round) {
-        refitStrikes(frac < 1.0 ? 5 : 8);
+      // 3. local refinement
+      if (cs.size() == 1) {
+        const Box sbox = freeBox(cs[0]);
+        Box jb{VecX(np + ns), VecX(np + ns)};
+        jb.lo << pbox.lo, sbox.lo;
+        jb.hi << pbox.hi, sbox.hi;
+        VecX x0(np + ns);
+        x0 << p, freeStrike(cs[0], cs[0].x);
         LevenbergMarquardtOptions lo;
-        lo.maxIterations = 10;
-        lo.maxEvals = 20 * (np + 1);
-        p = levenbergMarquardt(physicsResiduals, p, pbox, lo).x;
+        lo.maxIterations = frac < 1.0 ? 8 : 20;
+        lo.maxEvals = 25 * (np + ns);
+        const OptimizeResult o = levenbergMarquardt(joint, x0, jb, lo);
+        p = o.x.head(np);
+        cs[0].x = fullStrike(cs[0], o.x.tail(ns));
+      } else {
+        const int rounds = frac < 1.0 ? 1 : opt.rounds;
+        for (int round = 0; round < rounds; ++round) {
+          refitStrikes(frac < 1.0 ? 5 : 8);
+          LevenbergMarquardtOptions lo;
+          lo.maxIterations = 10;
+          lo.maxEvals = 20 * (np + 1);
+          p = levenbergMarquardt(physicsResiduals, p, pbox, lo).x;
+        }
       }
+      setAll(cs, params, p);
+      if (opt.progress) {
+        VecX r;
+        physicsResiduals(p, r);
+        std::fprintf(stderr, "fit: first %.0f%% of the data: rmse %.2f mm (%d simulations)\n", frac * 100,
+                     std::sqrt(r.squaredNorm() / double(r.size() / 2)) * 1e3, evals);
+      }
+    }
+  };
+  const Best atStart = snapshot();
+  runWindows(false);
+  Best best = snapshot();
+  if (atStart.rmse < best.rmse) best = atStart;  // the windows led away from a better start
+  restore(atStart);
+  if (cs.size() == 1 && np >= 1 && np <= 2 && opt.profile && !opt.holdStrike) {
+    FitCase& c = *cs[0].c;
+    auto rmseOf = [&](const InitialFit& f) { return f.ok ? f.rmse : INFINITY; };
+    InitialFitOptions io = opt.initial;
+    io.ball = cs[0].sb.ball;
+    io.maxEvals = 500;
+    const auto t0 = std::chrono::steady_clock::now();
+    setAll(cs, params, p);
+    const InitialFit at0 = fitInitialState(c.model, c.before, c.measured, io);
+    evals += at0.evals;
+    const double perSim = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+                          std::max(1, at0.evals);
+    if (perSim < 1e-4) {  // the exact evolver: a grid costs well under a second
+      const int g = np == 1 ? 9 : 5;
+      double bestR = rmseOf(at0);
+      VecX bestP = p;
+      InitialFit bestF = at0;
+      for (int a = 0; a < g; ++a)
+        for (int b = 0; b < (np == 2 ? g : 1); ++b) {
+          VecX q = p;
+          q[0] = searchBox.lo[0] + (searchBox.hi[0] - searchBox.lo[0]) * (a + 0.5) / g;
+          if (np == 2) q[1] = searchBox.lo[1] + (searchBox.hi[1] - searchBox.lo[1]) * (b + 0.5) / g;
+          setAll(cs, params, q);
+          const InitialFit f = fitInitialState(c.model, c.before, c.measured, io);
+          evals += f.evals;
+          if (rmseOf(f) < bestR) bestR = rmseOf(f), bestP = q, bestF = f;
+        }
+      // then around the best point, halving the spacing each round
+      VecX span = (searchBox.hi - searchBox.lo) / double(g);
+      for (int round = 0; round < 4; ++round) {
+        span *= 0.5;
+        const VecX centre = bestP;
+        for (int a = -1; a <= 1; ++a)
+          for (int b = (np == 2 ? -1 : 0); b <= (np == 2 ? 1 : 0); ++b) {
+            if (a == 0 && b == 0) continue;
+            VecX q = centre;
+            q[0] += a * span[0];
+            if (np == 2) q[1] += b * span[1];
+            q = pbox.clamp(q);
+            setAll(cs, params, q);
+            const InitialFit f = fitInitialState(c.model, c.before, c.measured, io);
+            evals += f.evals;
+            if (rmseOf(f) < bestR) bestR = rmseOf(f), bestP = q, bestF = f;
+          }
+      }
+      p = bestP;
+      if (bestF.ok) cs[0].x = strikeVector(bestF), cs[0].sb = strikeBoxAround(bestF, opt.initial);
+      profiled = true;
+      if (opt.progress)
+        std::fprintf(stderr, "fit: profile over %d points: rmse %.2f mm (%d simulations)\n", np == 1 ? g : g * g,
+                     bestR * 1e3, evals);
     }
     setAll(cs, params, p);
-    if (opt.progress) {
-      VecX r;
-      physicsResiduals(p, r);
-      std::fprintf(stderr, "fit: first %.0f%% of the data: rmse %.2f mm (%d simulations)\n", frac * 100,
-                   std::sqrt(r.squaredNorm() / double(r.size() / 2)) * 1e3, evals);
-    }
   }
-  setAll(cs, params, p);
+  if (profiled) {
+    runWindows(true);
+    const Best fromProfile = snapshot();
+    if (fromProfile.rmse < best.rmse) best = fromProfile, res.profiled = true;
+  }
+  restore(best);
   const size_t N = residualCount(cs);
 
   // 4. final residuals, per case and ball; the joint Jacobian for the uncertainty
