@@ -5,6 +5,7 @@
 #include "carom/diagnose/diagnose_report.h"
 #include "cli/commands.h"
 #include "cli/compare_figures.h"
+#include "cli/lists.h"
 
 namespace carom::cli {
 namespace {
@@ -19,13 +20,7 @@ int runDiagnose(const DiagnoseCliOptions& o) {
   DiagnoseOptions opt;
   opt.progress = !o.quiet;
   opt.maxRungs = o.rungs;
-  size_t start = 0;
-  while (start < o.only.size()) {
-    size_t c = o.only.find(',', start);
-    if (c == std::string::npos) c = o.only.size();
-    if (c > start) opt.only.push_back(o.only.substr(start, c - start));
-    start = c + 1;
-  }
+  opt.only = splitList(o.only);
   const Diagnosis d = diagnose(shot, opt);
 #ifdef CAROM_HAVE_RENDER
   writeDiagnosisReport(o.report, d, shot, o.scene, o.measured, drawCompareFigures);

@@ -11,6 +11,7 @@
 #include "carom/diagnose/noise.h"
 #include "carom/io/scene_json.h"
 #include "cli/commands.h"
+#include "cli/lists.h"
 
 namespace carom::cli {
 namespace {
@@ -22,18 +23,6 @@ struct FitCliOptions {
   int starts = 3;
   bool quiet = false;
 };
-
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (start <= s.size()) {
-    size_t c = s.find(',', start);
-    if (c == std::string::npos) c = s.size();
-    if (c > start) out.push_back(s.substr(start, c - start));
-    start = c + 1;
-  }
-  return out;
-}
 
 // the scene's own strike as the starting (or held) initial state
 InitialFit sceneStrike(const std::string& scenePath, const FitCase& c) {

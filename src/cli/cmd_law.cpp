@@ -9,6 +9,7 @@
 #include "carom/core/error.h"
 #include "carom/physics/law_table.h"
 #include "cli/commands.h"
+#include "cli/lists.h"
 
 namespace carom::cli {
 namespace {
@@ -59,9 +60,7 @@ int runLaw(const LawOptions& o) {
 
   // a sweep of one law, or of several comma-separated laws of one kind side by side
   std::vector<ImpactLaw> laws;
-  std::stringstream names(o.name);
-  for (std::string n; std::getline(names, n, ',');)
-    if (!n.empty()) laws.push_back(makeImpactLaw(n, overrides, o.table));
+  for (const std::string& n : splitList(o.name)) laws.push_back(makeImpactLaw(n, overrides, o.table));
   if (laws.empty()) throw InputError("", "no law named");
   SweepGrid g;
   g.speeds = parseNumberList(o.speeds, "--speed");

@@ -223,7 +223,10 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   d.baselineRmse = b0.rmse;
   d.ladder.push_back({{}, b0.rmse, b0.bic(), {}});
   d.rungFits.push_back(b0);
-  d.finalModel = shot.model;
+  // the baseline's model: the scene's own laws at their fitted values
+  d.baselineModel = shot.model;
+  for (size_t k = 0; k < ownParams.size(); ++k) setParam(d.baselineModel, ownParams[k], b0.value[Eigen::Index(k)]);
+  d.finalModel = d.baselineModel;
   if (opt.progress)
     std::fprintf(stderr, "diagnose: baseline RMSE %.2f mm, noise floor %.2f mm, %zu candidates\n",
                  b0.rmse * 1e3, d.noiseFloor * 1e3, names.size());
@@ -231,12 +234,13 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   // where the baseline leaves the data
   {
     const InitialFit& f = b0.cases[0].initial;
-    const Shot s = simulateFit(shot.model, f);
+    const Shot s = simulateFit(d.baselineModel, f);
     CompareOptions co;
     co.timeOffset = f.timeOffset;
-    const Comparison c = compareShot(shot.model, s, shot.measured, co);
+    const Comparison c = compareShot(d.baselineModel, s, shot.measured, co);
     d.firstDivergence = c.firstDivergence;
-    d.localization = localize(shot.model, s, c, shot.measured, std::max(c.threshold, opt.floorFactor * d.noiseFloor));
+    d.localization =
+        localize(d.baselineModel, s, c, shot.measured, std::max(c.threshold, opt.floorFactor * d.noiseFloor));
   }
 
   // rank every candidate against the baseline

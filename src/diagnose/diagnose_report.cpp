@@ -162,7 +162,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
   writeFileAtomic((D / "ladder.svg").string(), [&](std::ostream& s) { s << ladderSvg(d); });
   // the comparison of the first and the last rung
   if (!d.rungFits.empty()) {
-    writeRungReport((D / "baseline").string(), shot.model, d.rungFits.front(), shot, sceneFile, measuredFile, figures);
+    writeRungReport((D / "baseline").string(), d.baselineModel, d.rungFits.front(), shot, sceneFile, measuredFile, figures);
     if (d.rungFits.size() > 1)
       writeRungReport((D / "final").string(), d.finalModel, d.rungFits.back(), shot, sceneFile, measuredFile, figures);
   }

@@ -323,8 +323,8 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
     if (!(searchBox.hi[k] > searchBox.lo[k])) searchBox.lo[k] = pbox.lo[k], searchBox.hi[k] = pbox.hi[k];
   }
 
-  // Profile on a grid (one shot, one or two parameters, cheap simulations): at each grid point
-  // the strike is refitted from scratch, so the physics is judged with the strike it needs;
+  // Profile on a grid (one or two parameters, cheap simulations): at each grid point every
+  // shot's strike is refitted from scratch, so the physics is judged with the strike it needs;
   // with the strike held (below) a wrong starting strike can lead the physics astray, and
   // where the event sequence hangs on a parameter the joint fit can stop in a neighbouring
   // basin. From the profile's best only the whole data is fitted (jointly); the result is the
@@ -428,32 +428,44 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
   Best best = snapshot();
   if (atStart.rmse < best.rmse) best = atStart;  // the windows led away from a better start
   restore(atStart);
-  if (cs.size() == 1 && np >= 1 && np <= 2 && opt.profile && !opt.holdStrike) {
-    FitCase& c = *cs[0].c;
-    auto rmseOf = [&](const InitialFit& f) { return f.ok ? f.rmse : INFINITY; };
-    InitialFitOptions io = opt.initial;
-    io.ball = cs[0].sb.ball;
-    io.maxEvals = 500;
+  if (np >= 1 && np <= 2 && opt.profile && !opt.holdStrike) {
+    // every shot's strike from scratch at physics q; the RMSE over all shots
+    auto evaluate = [&](const VecX& q, std::vector<InitialFit>& fs) -> double {
+      setAll(cs, params, q);
+      fs.resize(cs.size());
+      double ss = 0.0, n = 0.0;
+      for (size_t i = 0; i < cs.size(); ++i) {
+        FitCase& c = *cs[i].c;
+        InitialFitOptions io = opt.initial;
+        io.ball = cs[i].sb.ball;
+        io.maxEvals = 500;
+        fs[i] = fitInitialState(c.model, c.before, c.measured, io);
+        evals += fs[i].evals;
+        if (!fs[i].ok) return INFINITY;
+        const double k = double(flattenSamples(c.measured, c.before.ids).t.size());
+        ss += fs[i].rmse * fs[i].rmse * k, n += k;
+      }
+      return n > 0.0 ? std::sqrt(ss / n) : INFINITY;
+    };
     const auto t0 = std::chrono::steady_clock::now();
-    setAll(cs, params, p);
-    const InitialFit at0 = fitInitialState(c.model, c.before, c.measured, io);
-    evals += at0.evals;
-    const double perSim = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
-                          std::max(1, at0.evals);
-    if (perSim < 1e-4) {  // the exact evolver: a grid costs well under a second
+    const int e0 = evals;
+    std::vector<InitialFit> bestF, fs;
+    double bestR = evaluate(p, bestF);
+    const double perSim =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / std::max(1, evals - e0);
+    if (perSim < 1e-4) {  // the exact evolver: about 0.05 s per shot and grid point
       const int g = np == 1 ? 9 : 5;
-      double bestR = rmseOf(at0);
       VecX bestP = p;
-      InitialFit bestF = at0;
+      auto consider = [&](const VecX& q) {
+        const double r = evaluate(q, fs);
+        if (r < bestR) bestR = r, bestP = q, bestF = fs;
+      };
       for (int a = 0; a < g; ++a)
         for (int b = 0; b < (np == 2 ? g : 1); ++b) {
           VecX q = p;
           q[0] = searchBox.lo[0] + (searchBox.hi[0] - searchBox.lo[0]) * (a + 0.5) / g;
           if (np == 2) q[1] = searchBox.lo[1] + (searchBox.hi[1] - searchBox.lo[1]) * (b + 0.5) / g;
-          setAll(cs, params, q);
-          const InitialFit f = fitInitialState(c.model, c.before, c.measured, io);
-          evals += f.evals;
-          if (rmseOf(f) < bestR) bestR = rmseOf(f), bestP = q, bestF = f;
+          consider(q);
         }
       // then around the best point, halving the spacing each round
       VecX span = (searchBox.hi - searchBox.lo) / double(g);
@@ -466,15 +478,12 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
             VecX q = centre;
             q[0] += a * span[0];
             if (np == 2) q[1] += b * span[1];
-            q = pbox.clamp(q);
-            setAll(cs, params, q);
-            const InitialFit f = fitInitialState(c.model, c.before, c.measured, io);
-            evals += f.evals;
-            if (rmseOf(f) < bestR) bestR = rmseOf(f), bestP = q, bestF = f;
+            consider(pbox.clamp(q));
           }
       }
       p = bestP;
-      if (bestF.ok) cs[0].x = strikeVector(bestF), cs[0].sb = strikeBoxAround(bestF, opt.initial);
+      for (size_t i = 0; i < cs.size() && i < bestF.size(); ++i)
+        if (bestF[i].ok) cs[i].x = strikeVector(bestF[i]), cs[i].sb = strikeBoxAround(bestF[i], opt.initial);
       profiled = true;
       if (opt.progress)
         std::fprintf(stderr, "fit: profile over %d points: rmse %.2f mm (%d simulations)\n", np == 1 ? g : g * g,

@@ -79,6 +79,7 @@ struct Diagnosis {
   std::vector<std::string> notTested;          // candidates left out, with the reason
   std::string verdict;               // "most likely missing: A+B" or "no missing effect"
   std::string sentence;              // the verdict with numbers
+  Model baselineModel;               // the scene's model, its own laws at their fitted values
   Model finalModel;                  // the model of the last rung
   std::vector<FitResult> rungFits;   // one per rung
   int evals = 0;

@@ -63,7 +63,7 @@ struct FitOptions {
   int rounds = 2;          // alternations (several shots)
   bool progress = false;   // one line per stage on stderr
   bool holdStrike = false; // keep each shot's strike as given (only the clock offset is free)
-  bool profile = true;     // one shot, 1-2 parameters: a grid with the strike refitted at each point
+  bool profile = true;     // 1-2 parameters: a grid with every strike refitted at each point
   InitialFitOptions initial;
 };
 
@@ -86,7 +86,7 @@ struct FitResult {
   std::vector<CaseFit> cases;
   int evals = 0;                  // simulations run
   double seconds = 0.0;
-  bool profiled = false;          // the physics was found by the profile grid (one shot)
+  bool profiled = false;          // the physics was found by the profile grid
   // BIC of the fit: N ln(RSS / N) + k ln N with N residuals and k free numbers
   double bic() const;
 };

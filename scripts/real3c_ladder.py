@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""The error ladder on a dataset of real shots (docs/real-data.md).
+
+  scripts/real3c_ladder.py BUILD/carom ../shared/data/real3c OUT_DIR [--candidates a,b,...] [--rungs 3]
+
+Rung 0 fits every shot's initial state with the scene's physics (`carom fit --dataset DIR
+--params none`). Each further rung tries every remaining candidate with the physics of the rungs
+before held (`--physics` of the last rung's fit.json) and the candidate's parameters shared by all
+shots (each shot keeps its own strike), and adds the one that lowers the BIC most, if by more than
+10. One or two parameters are fitted by a profile over a grid with every strike refitted at each
+point (docs/diagnosis.md). The ladder is coordinate-wise: earlier rungs' parameters are held.
+
+Then a held-out check of the last rung: its candidates are fitted on the even-numbered half of the
+shots and the odd half is scored with only the initial states refitted.
+
+Prints a Markdown table: median cue-ball RMSE per rung (the cue ball is named in shots.csv), its
+quartiles, shots that beat their reference, the median over all balls, the BIC.
+"""
+import csv
+import json
+import os
+import statistics
+import subprocess
+import sys
+
+CANDIDATES = ["rail_constant", "mathavan2010", "ball_friction_constant", "ball_friction_alciatore",
+              "mu_cloth", "M_R", "M_z", "e_ball", "eps"]
+SAME_RULE = [{"rail_constant", "mathavan2010"}, {"ball_friction_constant", "ball_friction_alciatore"}]
+
+
+def run_fit(carom, data, out, params, physics=None, shots=None):
+    cmd = [carom, "fit", "--dataset", data, "--params", params, "--out", out, "-q"]
+    if physics:
+        cmd += ["--physics", physics]
+    if shots:
+        cmd += ["--shots", ",".join(shots)]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"real3c_ladder: {' '.join(cmd)}: {p.stderr.strip()}")
+    with open(os.path.join(out, "fit.json")) as f:
+        return json.load(f)
+
+
+def summary(fit, ref):
+    cue, allb, beats = [], [], 0
+    for s, v in fit["shots"].items():
+        c = ref[s]["cue_ball"]
+        r = v["balls"][c]["rmse_m"] * 100
+        cue.append(r)
+        allb.append(v["rmse_m"] * 100)
+        beats += r < float(ref[s]["reference_cue_rmse_cm"])
+    q = statistics.quantiles(cue, n=4)
+    return {"n": len(cue), "cue": statistics.median(cue), "q1": q[0], "q3": q[2], "all": statistics.median(allb),
+            "beats": beats, "bic": fit["bic"]}
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    opts = dict(zip(sys.argv[1:], sys.argv[2:]))
+    if len(args) < 3:
+        sys.exit(__doc__)
+    carom, data, out = args[0], args[1], args[2]
+    cands = opts.get("--candidates", ",".join(CANDIDATES)).split(",")
+    max_rungs = int(opts.get("--rungs", "3"))
+    args = [a for a in args if a not in (opts.get("--candidates"), opts.get("--rungs"))]
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(data, "shots.csv")) as f:
+        ref = {r["shot"]: r for r in csv.DictReader(f)}
+
+    rows = []
+    fit0 = run_fit(carom, data, os.path.join(out, "rung0"), "none")
+    rows.append(("baseline", {}, summary(fit0, ref)))
+    print(f"rung 0: median cue-ball RMSE {rows[-1][2]['cue']:.1f} cm", file=sys.stderr)
+    chosen, physics, bic = [], None, fit0["bic"]
+    for rung in range(1, max_rungs + 1):
+        best = None
+        for c in cands:
+            if c in chosen or any(c in g and g & set(chosen) for g in SAME_RULE):
+                continue
+            d = os.path.join(out, f"rung{rung}_{c}")
+            fit = run_fit(carom, data, d, c, physics)
+            s = summary(fit, ref)
+            print(f"rung {rung}: {c}: cue {s['cue']:.1f} cm, dBIC {fit['bic'] - bic:+.0f}", file=sys.stderr)
+            if best is None or fit["bic"] < best[1]["bic"]:
+                best = (c, fit, d, s)
+        if best is None or best[1]["bic"] > bic - 10:
+            break
+        c, fit, d, s = best
+        chosen.append(c)
+        physics = os.path.join(d, "fit.json")
+        bic = fit["bic"]
+        rows.append(("+" + c, {k: v["value"] for k, v in fit["params"].items()}, s))
+
+    print("| rung | fitted (shared) | median cue-ball RMSE | quartiles | beat their reference | median, all balls | BIC |")
+    print("|---|---|---|---|---|---|---|")
+    for name, params, s in rows:
+        ps = ", ".join(f"{k} = {v:.4g}" for k, v in params.items()) or "-"
+        print(f"| {name} | {ps} | {s['cue']:.1f} cm | {s['q1']:.1f} / {s['q3']:.1f} cm | {s['beats']} of {s['n']} "
+              f"| {s['all']:.1f} cm | {s['bic']:.0f} |")
+
+    # held out: the chosen candidates fitted on the even half, the odd half scored
+    if chosen:
+        shots = sorted(ref)
+        train, test = shots[0::2], shots[1::2]
+        phys = None
+        for k, c in enumerate(chosen):
+            fit = run_fit(carom, data, os.path.join(out, f"train{k}_{c}"), c, phys, train)
+            phys = os.path.join(out, f"train{k}_{c}", "fit.json")
+        held = run_fit(carom, data, os.path.join(out, "heldout"), "none", phys, test)
+        base = run_fit(carom, data, os.path.join(out, "heldout_baseline"), "none", None, test)
+        sh, sb = summary(held, ref), summary(base, ref)
+        print(f"\nheld out ({len(test)} odd-numbered shots, physics fitted on the {len(train)} others): median "
+              f"cue-ball RMSE {sb['cue']:.1f} cm with the baseline, {sh['cue']:.1f} cm with "
+              f"{'+'.join(chosen)}; {sh['beats']} of {sh['n']} beat their reference")
+
+
+if __name__ == "__main__":
+    main()
