@@ -2,6 +2,8 @@
 // carom fit --dataset DIR [--params a,b] [--physics fit.json] [--out DIR]
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "carom/core/atomic_file.h"
@@ -97,7 +99,19 @@ int runFit(const FitCliOptions& o) {
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     const std::string path = (std::filesystem::path(o.out) / "fit.json").string();
-    writeFileAtomic(path, [&](std::ostream& s) { s << fitJson(r, cases).dump(2) << "\n"; });
+    nlohmann::json j = fitJson(r, cases);
+    // the physics held from --physics goes along (marked held), so fits can be chained
+    if (!o.physics.empty()) {
+      std::ifstream in(o.physics);
+      const nlohmann::json earlier = nlohmann::json::parse(in, nullptr, false);
+      if (earlier.is_object() && earlier.contains("params") && earlier["params"].is_object())
+        for (const auto& [name, e] : earlier["params"].items())
+          if (!j["params"].contains(name)) {
+            j["params"][name] = e;
+            j["params"][name]["held"] = true;
+          }
+    }
+    writeFileAtomic(path, [&](std::ostream& s) { s << j.dump(2) << "\n"; });
     std::printf("wrote %s\n", path.c_str());
   }
   return 0;

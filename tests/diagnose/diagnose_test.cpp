@@ -197,6 +197,10 @@ TEST_CASE("carom synth, fit and diagnose through the CLI", "[diagnose][cli][slow
                  " --out " + (dir / "held").string()) == 0);
   const nlohmann::json h = nlohmann::json::parse(slurp((dir / "held" / "fit.json").string()));
   CHECK(h["rmse_m"].get<double>() < 1.5e-3);
+  // the held physics goes along, so that fits chain (a ladder of --physics runs)
+  REQUIRE(h["params"].contains("slope_y"));
+  CHECK(h["params"]["slope_y"]["held"] == true);
+  CHECK(h["params"]["slope_y"]["value"].get<double>() == f["params"]["slope_y"]["value"].get<double>());
   // bad input: an unknown effect is one line and no file
   const std::string err = (dir / "err.txt").string();
   CHECK(runCli("synth " + kScene + " --effect table_slop:slope_y=1 -o " + (dir / "bad.csv").string(), "/dev/null", err) != 0);
