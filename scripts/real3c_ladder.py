@@ -14,7 +14,8 @@ Then a held-out check of the last rung: its candidates are fitted on the even-nu
 shots and the odd half is scored with only the initial states refitted.
 
 Prints a Markdown table: median cue-ball RMSE per rung (the cue ball is named in shots.csv), its
-quartiles, shots that beat their reference, the median over all balls, the BIC.
+quartiles, shots that beat their reference, the median over all balls, the BIC; and draws
+OUT_DIR/ladder_cdf.svg, the cumulative share of shots against cue-ball RMSE for every rung.
 """
 import csv
 import json
@@ -54,6 +55,48 @@ def summary(fit, ref):
             "beats": beats, "bic": fit["bic"]}
 
 
+def cdf_svg(path, series, ref):
+    """Cumulative share of shots against cue-ball RMSE, one line per rung and the reference."""
+    W, H, L, B, T, R = 640, 380, 60, 50, 20, 20
+    xmax = 60.0
+
+    def X(v):
+        return L + (W - L - R) * min(v, xmax) / xmax
+
+    def Y(f):
+        return H - B - (H - B - T) * f
+
+    colors = ["#555555", "#0072b2", "#d55e00", "#009e73", "#cc79a7"]
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" font-family="DejaVu Sans" font-size="12">',
+           f'<rect width="{W}" height="{H}" fill="white"/>']
+    for v in range(0, int(xmax) + 1, 10):
+        out.append(f'<line x1="{X(v)}" y1="{Y(0)}" x2="{X(v)}" y2="{Y(1)}" stroke="#e5e5e5"/>')
+        out.append(f'<text x="{X(v)}" y="{Y(0) + 16}" text-anchor="middle">{v}</text>')
+    for f in (0, 0.25, 0.5, 0.75, 1.0):
+        out.append(f'<line x1="{X(0)}" y1="{Y(f)}" x2="{X(xmax)}" y2="{Y(f)}" stroke="#e5e5e5"/>')
+        out.append(f'<text x="{X(0) - 6}" y="{Y(f) + 4}" text-anchor="end">{f:g}</text>')
+    out.append(f'<text x="{(L + W - R) / 2}" y="{H - 12}" text-anchor="middle">cue-ball RMSE per shot (cm)</text>')
+    out.append(f'<text x="14" y="{(T + H - B) / 2}" transform="rotate(-90 14 {(T + H - B) / 2})" '
+               f'text-anchor="middle">share of shots</text>')
+    allseries = series + [("reference (source project)", ref)]
+    for k, (name, values) in enumerate(allseries):
+        v = sorted(values)
+        pts = " ".join(f"{X(x):.1f},{Y((i + 1) / len(v)):.1f}" for i, x in enumerate(v))
+        dash = ' stroke-dasharray="5,4"' if k == len(allseries) - 1 else ""
+        c = colors[k % len(colors)] if k < len(allseries) - 1 else "#999999"
+        out.append(f'<polyline points="{pts}" fill="none" stroke="{c}" stroke-width="2"{dash}/>')
+        out.append(f'<line x1="{W - R - 200}" y1="{T + 150 + 16 * k}" x2="{W - R - 180}" y2="{T + 150 + 16 * k}" '
+                   f'stroke="{c}" stroke-width="2"{dash}/>')
+        out.append(f'<text x="{W - R - 175}" y="{T + 154 + 16 * k}">{name} (median {statistics.median(v):.1f})</text>')
+    out.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
+
+
+def cue_values(fit, ref):
+    return [v["balls"][ref[s]["cue_ball"]]["rmse_m"] * 100 for s, v in fit["shots"].items()]
+
+
 def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
     opts = dict(zip(sys.argv[1:], sys.argv[2:]))
@@ -67,9 +110,10 @@ def main():
     with open(os.path.join(data, "shots.csv")) as f:
         ref = {r["shot"]: r for r in csv.DictReader(f)}
 
-    rows = []
+    rows, curves = [], []
     fit0 = run_fit(carom, data, os.path.join(out, "rung0"), "none")
     rows.append(("baseline", {}, summary(fit0, ref)))
+    curves.append(("baseline", cue_values(fit0, ref)))
     print(f"rung 0: median cue-ball RMSE {rows[-1][2]['cue']:.1f} cm", file=sys.stderr)
     chosen, physics, bic = [], None, fit0["bic"]
     for rung in range(1, max_rungs + 1):
@@ -90,6 +134,7 @@ def main():
         physics = os.path.join(d, "fit.json")
         bic = fit["bic"]
         rows.append(("+" + c, {k: v["value"] for k, v in fit["params"].items()}, s))
+        curves.append(("+" + c, cue_values(fit, ref)))
 
     print("| rung | fitted (shared) | median cue-ball RMSE | quartiles | beat their reference | median, all balls | BIC |")
     print("|---|---|---|---|---|---|---|")
@@ -97,6 +142,10 @@ def main():
         ps = ", ".join(f"{k} = {v:.4g}" for k, v in params.items()) or "-"
         print(f"| {name} | {ps} | {s['cue']:.1f} cm | {s['q1']:.1f} / {s['q3']:.1f} cm | {s['beats']} of {s['n']} "
               f"| {s['all']:.1f} cm | {s['bic']:.0f} |")
+
+    cdf_svg(os.path.join(out, "ladder_cdf.svg"), curves,
+            [float(ref[s]["reference_cue_rmse_cm"]) for s in fit0["shots"]])
+    print(f"\nfigure: {os.path.join(out, 'ladder_cdf.svg')}")
 
     # held out: the chosen candidates fitted on the even half, the odd half scored
     if chosen:

@@ -254,7 +254,9 @@ TEST_CASE("mathavan2010: frictionless it is e_e along the normal", "[physics][la
         b.v = V * Vec2(std::cos(a), std::sin(a));
         b.w = Vec3(10.0, -20.0, 30.0);
         law->cushion(kBall, kBase, p, Vec2(1.0, 0.0), b);
-        CHECK(b.v.x() == Approx(-ee * V * std::cos(a)).epsilon(1e-6));
+        // the work of restitution is summed with the trapezoidal rule over 1000 impulse steps:
+        // an error of order 1/N^2 (2.2e-6 at N = 1000)
+        CHECK(b.v.x() == Approx(-ee * V * std::cos(a)).epsilon(1e-5));
         CHECK(b.v.y() == Approx(V * std::sin(a)).epsilon(1e-12));
         CHECK((b.w - Vec3(10.0, -20.0, 30.0)).norm() < 1e-9);
       }

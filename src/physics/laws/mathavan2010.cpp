@@ -34,7 +34,7 @@ constexpr ParamSpec kParams[] = {
     {"mu_w", 0.14, "-", 0.0, 1.0, "ball-cushion sliding friction"},
 };
 
-constexpr int kSteps = 500;   // nominal steps over the frictionless total impulse
+constexpr int kSteps = 1000;  // nominal steps over the frictionless total impulse
 
 struct Integrator {
   double m, I, muS, muW, A;
