@@ -341,7 +341,13 @@ struct General {
         if (std::min(gap(t0), gap(t1)) > 0.05 && gap(0.5 * (t0 + t1)) > 0.05) continue;
         // a crossing counts only while the ball approaches the cushion: a ball that slides
         // along the nose after a plastic contact (normal speed exactly zero) has no new hit
-        const double tc = firstCrossing(gap, t0, t1, 8);
+        // A ball leaving the nose that a push brings back within the step: its gap starts at
+        // zero or a rounding below it (the contact is located to the first instant the gap is
+        // not positive), so it is measured from its start, and the search starts just after t0,
+        // where the ball has moved out.
+        const double g0 = gap(t0);
+        auto rel = [&](double t) { return gap(t) - std::min(g0, 0.0); };
+        const double tc = firstCrossing(rel, g0 > 0.0 ? t0 : t0 + 1e-9 * (t1 - t0), t1, 8);
         if (tc < kInf && at(tc).v.dot(nrm) > 0.0) consider(tc, Kind::CushionHit, i, -1, c);
       }
     }
@@ -364,7 +370,9 @@ struct General {
         const double rel = ((k1[size_t(j)].s.p - b0.p) - (k1[size_t(i)].s.p - a0.p)).norm() +
                            (b0.v - a0.v).norm() * (t1 - t0);
         const int samples = std::clamp(int(std::ceil(rel / (0.25 * R))), 16, 4096);
-        const double tc = firstCrossing(dist2, t0, t1, samples);
+        const double q0 = dist2(t0);
+        auto relDist2 = [&](double t) { return dist2(t) - std::min(q0, 0.0); };  // as at a cushion
+        const double tc = firstCrossing(relDist2, q0 > 0.0 ? t0 : t0 + 1e-9 * (t1 - t0), t1, samples);
         if (tc < kInf) {  // only an approach is a contact (as at a cushion)
           const BallState a = hermite(k0[size_t(i)], k1[size_t(i)], tc), b = hermite(k0[size_t(j)], k1[size_t(j)], tc);
           if ((a.v - b.v).dot(b.p - a.p) > 0.0) consider(tc, Kind::PairHit, i, j);
@@ -513,6 +521,10 @@ struct General {
             vn = resolveCushionContact(model, b, ev.c);
             lean[size_t(ev.i)] &= ~bit(ev.c);
           }
+          // on the nose line, not past it (the contact is found to rounding, and a ball that
+          // leaves from inside would be measured from there)
+          const double over = b.p.dot(nrm) - noseDistance(ev.c);
+          if (over > 0.0) b.p -= over * nrm;
           release(ev.i);
           record(ev.i);
           log(EventType::BallCushion, ev.i, -1, b.p, vn, ev.c);
