@@ -520,6 +520,12 @@ struct General {
           } else {
             vn = resolveCushionContact(model, b, ev.c);
             lean[size_t(ev.i)] &= ~bit(ev.c);
+            // an impact that leaves (almost) no rebound while the push goes on: leaning too
+            if (b.v.dot(nrm) > -1e-6 && deriv(b, now).a.dot(nrm) > 0.0) {
+              b.v -= b.v.dot(nrm) * nrm;
+              lean[size_t(ev.i)] |= bit(ev.c);
+              classify(model, b);
+            }
           }
           // on the nose line, not past it (the contact is found to rounding, and a ball that
           // leaves from inside would be measured from there)

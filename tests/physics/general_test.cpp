@@ -169,6 +169,53 @@ TEST_CASE("a ball a slope presses on a cushion leans on it instead of bouncing f
   CHECK(s.final.balls[0].p.x() > 1.0);  // it rolled on along the cushion
 }
 
+TEST_CASE("on sloped beds nothing leaves the table and no ball passes into another",
+          "[physics][general]") {
+  // random strikes on beds tilted below the hold threshold, and two shots that once let a ball
+  // through a cushion: a push bringing it back within one step (from 68 nm inside the nose),
+  // and an impact that left no rebound under the push
+  struct Case {
+    double sx, sy, speed, aim, side, height;
+  };
+  std::vector<Case> cases = {{5.14616e-05, -0.00163176, 3.62, 142.5, 0.21, 0.37},
+                             {-0.000254396, -0.00106885, 6.06, 37.1, 0.18, -0.37}};
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 40; ++k)
+    cases.push_back({(2 * u(rng) - 1) * 0.0035, (2 * u(rng) - 1) * 0.0035, 0.3 + 5.7 * u(rng), 360 * u(rng),
+                     (2 * u(rng) - 1) * 0.5, (2 * u(rng) - 1) * 0.5});
+  for (const Case& c : cases) {
+    Scene sc = loadScene(std::string(CAROM_SOURCE_DIR) + "/scenes/han2005_three_cushion.json");
+    ActiveLaw slope = activate("table_slope");
+    slope.params = {c.sx, c.sy};
+    sc.model.laws.push_back(slope);
+    Strike st = *sc.strike;  // the scene's (its stroke force), then these
+    st.speed = c.speed, st.aimDeg = c.aim, st.side = c.side, st.height = c.height;
+    State s0 = sc.initial;
+    applyStrike(sc.model, st, s0, "test");
+    EvolveOptions eo;
+    eo.strikeBall = 0;
+    const Shot shot = simulate(sc.model, s0, eo);
+    INFO("slope " << c.sx << ", " << c.sy << ", speed " << c.speed << ", aim " << c.aim);
+    CHECK(shot.final.warnings.total() == 0);
+    const Model& m = sc.model;
+    const double R = m.ball.R;
+    double out = -1.0, over = -1.0;
+    for (double t = 0.0; t < shot.restTime; t += 0.002) {
+      std::vector<Vec2> p;
+      for (size_t i = 0; i < shot.ids.size(); ++i) {
+        const Vec2 q = shot.stateAt(m, int(i), t).p;
+        out = std::max({out, R - q.x(), q.x() - (m.table.length - R), R - q.y(), q.y() - (m.table.width - R)});
+        p.push_back(q);
+      }
+      for (size_t i = 0; i < p.size(); ++i)
+        for (size_t j = i + 1; j < p.size(); ++j) over = std::max(over, 2 * R - (p[i] - p[j]).norm());
+    }
+    CHECK(out < 1e-6);
+    CHECK(over < 1e-6);
+  }
+}
+
 TEST_CASE("air drag only takes energy and shortens the roll", "[physics][general]") {
   Scene base = scene(R"({
     "table": {"preset": "han2005"},
