@@ -249,7 +249,8 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   for (size_t k = 0; k < names.size(); ++k) {
     // from both starts: a strike fitted from scratch, and the baseline's (whichever ends lower)
     CandidateResult r = runCandidate(shot, own, names[k], nullptr, fresh, b0, opt.fit, &fits[k]);
-    if (!fits[k].profiled) {  // a profile refits the strike at every point: the start is moot
+    // a profile refits the strike at every point (the start is moot); a fit at the floor is done
+    if (!fits[k].profiled && r.rmseAfter > floor) {
       FitResult f2;
       CandidateResult r2 = runCandidate(shot, own, names[k], &b0.cases[0].initial, fresh, b0, opt.fit, &f2);
       r2.seconds += r.seconds;

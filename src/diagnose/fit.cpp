@@ -438,7 +438,7 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
         FitCase& c = *cs[i].c;
         InitialFitOptions io = opt.initial;
         io.ball = cs[i].sb.ball;
-        io.maxEvals = 500;
+        io.maxEvals = 300;
         fs[i] = fitInitialState(c.model, c.before, c.measured, io);
         evals += fs[i].evals;
         if (!fs[i].ok) return INFINITY;
@@ -494,7 +494,8 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
   if (profiled) {
     runWindows(true);
     const Best fromProfile = snapshot();
-    if (fromProfile.rmse < best.rmse) best = fromProfile, res.profiled = true;
+    res.profiled = true;
+    if (fromProfile.rmse < best.rmse) best = fromProfile;
   }
   restore(best);
   const size_t N = residualCount(cs);

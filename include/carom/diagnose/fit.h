@@ -86,7 +86,7 @@ struct FitResult {
   std::vector<CaseFit> cases;
   int evals = 0;                  // simulations run
   double seconds = 0.0;
-  bool profiled = false;          // the physics was found by the profile grid
+  bool profiled = false;          // the profile grid ran (its start strikes did not matter)
   // BIC of the fit: N ln(RSS / N) + k ln N with N residuals and k free numbers
   double bic() const;
 };
