@@ -41,6 +41,14 @@ constexpr double kHoldMargin = 1e-9;  // relative margin of the push over M_R / 
 
 unsigned bit(Cushion c) { return 1u << int(c); }
 
+// what of a push, velocity or acceleration the cushions a ball leans on leave: they carry the
+// part against them
+Vec2 carried(Vec2 a, unsigned leanOn) {
+  for (Cushion c : kCushions)
+    if (leanOn & bit(c)) a -= std::max(0.0, a.dot(cushionNormal(c))) * cushionNormal(c);
+  return a;
+}
+
 struct Deriv {
   Vec2 a = Vec2::Zero();
   Vec3 alpha = Vec3::Zero();
@@ -75,9 +83,7 @@ struct General {
   // the cloth holds a resting ball while the effects push less than M_R / R (a cushion it leans
   // on carries the part of the push against it)
   bool held(const BallState& b, double t, unsigned leanOn = 0) const {
-    Vec2 F = xy(effects(b, t).F);
-    for (Cushion c : kCushions)
-      if (leanOn & bit(c)) F -= std::max(0.0, F.dot(cushionNormal(c))) * cushionNormal(c);
+    const Vec2 F = carried(xy(effects(b, t).F), leanOn);
     return F.norm() <= (1.0 + kHoldMargin) * model.params.M_R / model.ball.R;
   }
 
@@ -107,9 +113,7 @@ struct General {
     const double s = b.v.norm();
     if (s > 0.0) r.dir = b.v / s;
     if (b.phase == Phase::Rolling && s < kSlowSpeed) {
-      Vec2 ahead = b.v + hh * rolling(effects(b, t), Vec2::Zero()).a;
-      for (Cushion c : kCushions)  // a cushion it leans on stops the part against it
-        if (leanOn & bit(c)) ahead -= std::max(0.0, ahead.dot(cushionNormal(c))) * cushionNormal(c);
+      const Vec2 ahead = carried(b.v + hh * rolling(effects(b, t), Vec2::Zero()).a, leanOn);
       if (ahead.norm() > 0.0) r.dir = ahead / ahead.norm(), r.frozen = true;
     }
     r.wzSign = b.w.z() > 0.0 ? 1.0 : b.w.z() < 0.0 ? -1.0 : 0.0;
@@ -119,9 +123,7 @@ struct General {
       if (u.norm() > 0.0) r.slipDir = u / u.norm();
       if (u.norm() < kSlowSlip) {  // implicit direction, as for slow rolling
         const Wrench e = effects(b, t);
-        Vec2 a = xy(e.F) / model.ball.m;
-        for (Cushion c : kCushions)  // a cushion it leans on carries the push against it
-          if (leanOn & bit(c)) a -= std::max(0.0, a.dot(cushionNormal(c))) * cushionNormal(c);
+        const Vec2 a = carried(xy(e.F) / model.ball.m, leanOn);
         const Vec2 ahead = u + hh * (a + R * Vec2(-e.T.y() / I, e.T.x() / I));
         if (ahead.norm() > 0.0) r.slipDir = ahead / ahead.norm(), r.slipFrozen = true;
       }
@@ -183,13 +185,10 @@ struct General {
     else d.alpha.z() = std::abs(Tz) <= model.params.M_z ? 0.0 : (Tz - std::copysign(model.params.M_z, Tz)) / I;
     // a cushion the ball leans on takes the acceleration against it; a rolling ball's spin
     // follows its acceleration
-    for (Cushion c : kCushions) {
-      if (!(leanOn & bit(c))) continue;
-      const Vec2 nrm = cushionNormal(c);
-      const double an = d.a.dot(nrm);
-      if (an <= 0.0) continue;
-      d.a -= an * nrm;
-      if (b.phase == Phase::Rolling) d.alpha.x() = -d.a.y() / R, d.alpha.y() = d.a.x() / R;
+    if (leanOn) {
+      const Vec2 a = carried(d.a, leanOn);
+      if (a != d.a && b.phase == Phase::Rolling) d.alpha.x() = -a.y() / R, d.alpha.y() = a.x() / R;
+      d.a = a;
     }
     return d;
   }
@@ -248,13 +247,9 @@ struct General {
   // after a step: keep a leaning ball on its cushion and a rolling ball exactly on the no-slip
   // manifold
   void project(BallState& b, unsigned leanOn) const {
-    for (Cushion c : kCushions) {
-      if (!(leanOn & bit(c))) continue;
-      const Vec2 nrm = cushionNormal(c);
-      b.v -= std::max(0.0, b.v.dot(nrm)) * nrm;
-      const double over = b.p.dot(nrm) - noseDistance(c);
-      if (over > 0.0) b.p -= over * nrm;
-    }
+    b.v = carried(b.v, leanOn);
+    for (Cushion c : kCushions)
+      if (leanOn & bit(c)) onNose(b, c);
     if (b.phase == Phase::Rolling) {
       b.w.x() = -b.v.y() / model.ball.R;
       b.w.y() = b.v.x() / model.ball.R;
@@ -267,6 +262,12 @@ struct General {
   double noseDistance(Cushion c) const {
     const double R = model.ball.R;
     return (c == Cushion::Right) ? model.table.length - R : (c == Cushion::Top) ? model.table.width - R : -R;
+  }
+  // on the nose line of c, not past it
+  void onNose(BallState& b, Cushion c) const {
+    const Vec2 nrm = cushionNormal(c);
+    const double over = b.p.dot(nrm) - noseDistance(c);
+    if (over > 0.0) b.p -= over * nrm;
   }
 
   enum class Kind { None, PhaseEnd, SpinZero, CushionHit, PairHit };
@@ -513,24 +514,20 @@ struct General {
           BallState& b = balls[size_t(ev.i)];
           const Vec2 nrm = cushionNormal(ev.c);
           double vn = b.v.dot(nrm);
-          if (vn < kLeanSpeed && deriv(b, now).a.dot(nrm) > 0.0) {
-            b.v -= vn * nrm;  // too slow to bounce, and pressed on: it leans on the cushion
+          const bool slow = vn < kLeanSpeed && deriv(b, now).a.dot(nrm) > 0.0;
+          if (!slow) vn = resolveCushionContact(model, b, ev.c);
+          // too slow to bounce, or an impact that left (almost) no rebound, while the push goes
+          // on: it leans on the cushion
+          if (slow || (b.v.dot(nrm) > -1e-6 && deriv(b, now).a.dot(nrm) > 0.0)) {
+            b.v -= b.v.dot(nrm) * nrm;
             lean[size_t(ev.i)] |= bit(ev.c);
             classify(model, b);
           } else {
-            vn = resolveCushionContact(model, b, ev.c);
             lean[size_t(ev.i)] &= ~bit(ev.c);
-            // an impact that leaves (almost) no rebound while the push goes on: leaning too
-            if (b.v.dot(nrm) > -1e-6 && deriv(b, now).a.dot(nrm) > 0.0) {
-              b.v -= b.v.dot(nrm) * nrm;
-              lean[size_t(ev.i)] |= bit(ev.c);
-              classify(model, b);
-            }
           }
-          // on the nose line, not past it (the contact is found to rounding, and a ball that
-          // leaves from inside would be measured from there)
-          const double over = b.p.dot(nrm) - noseDistance(ev.c);
-          if (over > 0.0) b.p -= over * nrm;
+          // on the nose line (the contact is found to rounding, and a ball that leaves from
+          // inside would be measured from there)
+          onNose(b, ev.c);
           release(ev.i);
           record(ev.i);
           log(EventType::BallCushion, ev.i, -1, b.p, vn, ev.c);
