@@ -46,6 +46,21 @@ double rmseUnder(const Model& model, const FitCase& c, const InitialFit& f) {
   return r.allFinite() ? std::sqrt(r.squaredNorm() / double(ss.t.size())) : INFINITY;
 }
 
+// `model` with the named candidates (turned on where needed) at a fit's values, in its order
+Model withFitted(Model model, const std::vector<std::string>& names, const FitResult& f) {
+  const std::vector<FreeParam> ps = resolveFreeParams(model, names, "diagnose");
+  for (size_t k = 0; k < ps.size() && k < size_t(f.value.size()); ++k) setParam(model, ps[k], f.value[Eigen::Index(k)]);
+  return model;
+}
+
+// indices of the candidates, best (lowest delta BIC) first
+std::vector<size_t> bicOrder(const std::vector<CandidateResult>& rs) {
+  std::vector<size_t> order(rs.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rs[a].deltaBic < rs[b].deltaBic; });
+  return order;
+}
+
 std::string fmtValue(double v) {
   char b[64];
   std::snprintf(b, sizeof b, "%.3g", v);
@@ -224,8 +239,7 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   d.ladder.push_back({{}, b0.rmse, b0.bic(), {}});
   d.rungFits.push_back(b0);
   // the baseline's model: the scene's own laws at their fitted values
-  d.baselineModel = shot.model;
-  for (size_t k = 0; k < ownParams.size(); ++k) setParam(d.baselineModel, ownParams[k], b0.value[Eigen::Index(k)]);
+  d.baselineModel = withFitted(shot.model, own, b0);
   d.finalModel = d.baselineModel;
   if (opt.progress)
     std::fprintf(stderr, "diagnose: baseline RMSE %.2f mm, noise floor %.2f mm, %zu candidates\n",
@@ -247,7 +261,7 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   const double floor = opt.floorFactor * d.noiseFloor;
   std::vector<FitResult> fits(names.size());
   for (size_t k = 0; k < names.size(); ++k) {
-    // from both starts: a strike fitted from scratch, and the baseline's (whichever ends lower)
+    // from a strike fitted from scratch, then (unless done) from the baseline's: the lower wins
     CandidateResult r = runCandidate(shot, own, names[k], nullptr, fresh, b0, opt.fit, &fits[k]);
     // a profile refits the strike at every point (the start is moot); a fit at the floor is done
     if (!fits[k].profiled && r.rmseAfter > floor) {
@@ -264,10 +278,7 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   }
   // A second pass for the leaders that stay above the floor.
   {
-    std::vector<size_t> order(names.size());
-    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return d.ranking[a].deltaBic < d.ranking[b].deltaBic; });
+    const std::vector<size_t> order = bicOrder(d.ranking);
     for (size_t q = 0; q < order.size() && q < 3; ++q) {
       const size_t k = order[q];
       if (d.ranking[k].rmseAfter <= floor || fits[k].cases.empty()) continue;
@@ -278,10 +289,9 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
       FitCase from = shot;
       std::vector<std::string> with = own;
       with.push_back(names[k]);
-      const std::vector<FreeParam> ps = resolveFreeParams(from.model, with, "diagnose");
+      from.model = withFitted(shot.model, with, fits[k]);
       if (from.model.hasMotionEffects() || d.ranking[k].paramNames.size() > 2) continue;
-      for (size_t j = 0; j < ps.size() && j < size_t(fits[k].value.size()); ++j)
-        setParam(from.model, ps[j], fits[k].value[Eigen::Index(j)]);
+      const std::vector<FreeParam> ps = resolveFreeParams(from.model, with, "diagnose");
       double bestRmse = fits[k].rmse;
       Model bestModel = from.model;
       InitialFit bestInit;
@@ -307,10 +317,7 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
     }
   }
   {
-    std::vector<size_t> order(names.size());
-    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return d.ranking[a].deltaBic < d.ranking[b].deltaBic; });
+    const std::vector<size_t> order = bicOrder(d.ranking);
     std::vector<CandidateResult> rs;
     std::vector<FitResult> fs;
     for (size_t k : order) rs.push_back(d.ranking[k]), fs.push_back(std::move(fits[k]));
@@ -352,8 +359,7 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
         FitCase from = shot;  // starting at this rung's fitted values
         std::vector<std::string> all = with;
         all.push_back(best.name);
-        const std::vector<FreeParam> ps = resolveFreeParams(from.model, all, "diagnose");
-        for (size_t k = 0; k < ps.size() && k < size_t(f.value.size()); ++k) setParam(from.model, ps[k], f.value[Eigen::Index(k)]);
+        from.model = withFitted(shot.model, all, f);
         FitResult f2;
         runCandidate(from, with, best.name, &f.cases[0].initial, fresh, current, thorough, &f2);
         if (f2.rmse < f.rmse) f = std::move(f2);
@@ -393,13 +399,9 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   }
   // the final model: the shot's model with the chosen candidates at their fitted values
   {
-    std::vector<FitCase> cs = {shot};
     std::vector<std::string> with = own;
     with.insert(with.end(), chosen.begin(), chosen.end());
-    const std::vector<FreeParam> ps = resolveFreeParams(cs[0].model, with, "diagnose");
-    for (size_t k = 0; k < ps.size() && k < size_t(current.value.size()); ++k)
-      setParam(cs[0].model, ps[k], current.value[Eigen::Index(k)]);
-    d.finalModel = cs[0].model;
+    d.finalModel = withFitted(shot.model, with, current);
   }
   if (chosen.empty()) {
     d.verdict = "no missing effect";

@@ -350,7 +350,6 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
     for (size_t i = 0; i < cs.size(); ++i) cs[i].x = b.x[i], cs[i].sb = b.sb[i];
     setAll(cs, params, p);
   };
-  bool profiled = false;
   auto runWindows = [&](bool wholeOnly) {
     bool first = !wholeOnly;
     for (double frac : fracs) {
@@ -429,6 +428,8 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
   if (atStart.rmse < best.rmse) best = atStart;  // the windows led away from a better start
   restore(atStart);
   if (np >= 1 && np <= 2 && opt.profile && !opt.holdStrike) {
+    std::vector<double> samples;  // per shot, over the whole measurement
+    for (const CaseData& d : cs) samples.push_back(double(flattenSamples(d.c->measured, d.c->before.ids).t.size()));
     // every shot's strike from scratch at physics q; the RMSE over all shots
     auto evaluate = [&](const VecX& q, std::vector<InitialFit>& fs) -> double {
       setAll(cs, params, q);
@@ -442,8 +443,7 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
         fs[i] = fitInitialState(c.model, c.before, c.measured, io);
         evals += fs[i].evals;
         if (!fs[i].ok) return INFINITY;
-        const double k = double(flattenSamples(c.measured, c.before.ids).t.size());
-        ss += fs[i].rmse * fs[i].rmse * k, n += k;
+        ss += fs[i].rmse * fs[i].rmse * samples[i], n += samples[i];
       }
       return n > 0.0 ? std::sqrt(ss / n) : INFINITY;
     };
@@ -484,17 +484,16 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
       p = bestP;
       for (size_t i = 0; i < cs.size() && i < bestF.size(); ++i)
         if (bestF[i].ok) cs[i].x = strikeVector(bestF[i]), cs[i].sb = strikeBoxAround(bestF[i], opt.initial);
-      profiled = true;
+      res.profiled = true;
       if (opt.progress)
         std::fprintf(stderr, "fit: profile over %d points: rmse %.2f mm (%d simulations)\n", np == 1 ? g : g * g,
                      bestR * 1e3, evals);
     }
     setAll(cs, params, p);
   }
-  if (profiled) {
+  if (res.profiled) {
     runWindows(true);
     const Best fromProfile = snapshot();
-    res.profiled = true;
     if (fromProfile.rmse < best.rmse) best = fromProfile;
   }
   restore(best);
