@@ -42,14 +42,14 @@ def run_fit(carom, data, out, params, physics=None, shots=None):
         return json.load(f)
 
 
+def cue_values(fit, ref):
+    return [v["balls"][ref[s]["cue_ball"]]["rmse_m"] * 100 for s, v in fit["shots"].items()]
+
+
 def summary(fit, ref):
-    cue, allb, beats = [], [], 0
-    for s, v in fit["shots"].items():
-        c = ref[s]["cue_ball"]
-        r = v["balls"][c]["rmse_m"] * 100
-        cue.append(r)
-        allb.append(v["rmse_m"] * 100)
-        beats += r < float(ref[s]["reference_cue_rmse_cm"])
+    cue = cue_values(fit, ref)
+    allb = [v["rmse_m"] * 100 for v in fit["shots"].values()]
+    beats = sum(r < float(ref[s]["reference_cue_rmse_cm"]) for s, r in zip(fit["shots"], cue))
     q = statistics.quantiles(cue, n=4)
     return {"n": len(cue), "cue": statistics.median(cue), "q1": q[0], "q3": q[2], "all": statistics.median(allb),
             "beats": beats, "bic": fit["bic"]}
@@ -93,19 +93,15 @@ def cdf_svg(path, series, ref):
         f.write("\n".join(out) + "\n")
 
 
-def cue_values(fit, ref):
-    return [v["balls"][ref[s]["cue_ball"]]["rmse_m"] * 100 for s, v in fit["shots"].items()]
-
-
 def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
     opts = dict(zip(sys.argv[1:], sys.argv[2:]))
+    values = {opts.get("--candidates"), opts.get("--rungs")}
+    args = [a for a in sys.argv[1:] if not a.startswith("--") and a not in values]
     if len(args) < 3:
         sys.exit(__doc__)
     carom, data, out = args[0], args[1], args[2]
     cands = opts.get("--candidates", ",".join(CANDIDATES)).split(",")
     max_rungs = int(opts.get("--rungs", "3"))
-    args = [a for a in args if a not in (opts.get("--candidates"), opts.get("--rungs"))]
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(data, "shots.csv")) as f:
         ref = {r["shot"]: r for r in csv.DictReader(f)}
