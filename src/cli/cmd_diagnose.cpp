@@ -3,6 +3,7 @@
 
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/diagnose_report.h"
+#include "carom/diagnose/tuning.h"
 #include "cli/commands.h"
 #include "cli/compare_figures.h"
 #include "cli/lists.h"
@@ -30,13 +31,20 @@ int runDiagnose(const DiagnoseCliOptions& o) {
   std::printf("noise floor %.2f mm, baseline RMSE %.2f mm (initial state fitted)\n", d.noiseFloor * 1e3,
               d.baselineRmse * 1e3);
   if (d.firstDivergence) std::printf("%s\n", d.firstDivergence->sentence.c_str());
-  std::printf("ranking (dBIC < 0 is better):\n");
+  std::printf("ranking (dBIC < 0 is better; decisive below -%.0f):\n", kDiagnoseTuning.decisiveEvidence);
   for (size_t k = 0; k < d.ranking.size() && k < 6; ++k)
-    std::printf("  %zu. %-26s RMSE %7.2f -> %7.2f mm  dBIC %+9.1f\n", k + 1, d.ranking[k].name.c_str(),
-                d.ranking[k].rmseBefore * 1e3, d.ranking[k].rmseAfter * 1e3, d.ranking[k].deltaBic);
+    std::printf("  %zu. %-26s RMSE %7.2f -> %7.2f mm  dBIC %+9.1f%s\n", k + 1, d.ranking[k].name.c_str(),
+                d.ranking[k].rmseBefore * 1e3, d.ranking[k].rmseAfter * 1e3, d.ranking[k].deltaBic,
+                d.ranking[k].decisive ? "  decisive" : "");
+  for (const CandidateResult& r : d.failed)
+    std::printf("  failed fit: %s (ended at %.2f mm, worse than the baseline)\n", r.name.c_str(), r.rmseAfter * 1e3);
   for (const auto& [a, b] : d.confounded) std::printf("confounded: %s and %s fit the data about equally\n", a.c_str(), b.c_str());
   std::printf("ladder:");
-  for (const Rung& r : d.ladder) std::printf(" %s %.2f mm;", r.laws.empty() ? "baseline" : ("+" + r.laws.back()).c_str(), r.rmse * 1e3);
+  for (const Rung& r : d.ladder) {
+    std::string dropped;
+    for (const std::string& n : r.dropped) dropped += " -" + n;
+    std::printf(" %s%s %.2f mm;", r.laws.empty() ? "baseline" : ("+" + r.added).c_str(), dropped.c_str(), r.rmse * 1e3);
+  }
   std::printf("\n%s\nreport: %s/report.md (%.1f s)\n", d.sentence.c_str(), o.report.c_str(), d.seconds);
   std::printf("%s\n", d.verdict.c_str());  // the verdict is always the last line
   return 0;
@@ -55,7 +63,8 @@ std::function<int()> setupDiagnose(CLI::App& sub) {
   sub.add_flag("-q,--quiet", o->quiet, "no progress on stderr");
   sub.footer("Fits the initial state, then every candidate with it, ranks them by BIC and climbs the ladder "
              "baseline -> + best -> ... until nothing helps. The last line of output is the verdict: "
-             "\"most likely missing: NAME[+NAME]\" or \"no missing effect\" (docs/diagnosis.md).");
+             "\"most likely missing: NAME[+NAME]\", \"no missing effect\" (the data are explained) or \"no candidate "
+             "explains the error (RMSE X mm, N noise floors)\" (docs/diagnosis.md).");
   return [o] { return runDiagnose(*o); };
 }
 

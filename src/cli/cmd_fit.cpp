@@ -71,18 +71,34 @@ int runFit(const FitCliOptions& o) {
   if (hold) {
     held.push_back(sceneStrike(o.scene, cases[0]));
     fo.holdStrike = true;
+  } else if (!o.physics.empty()) {
+    // the strikes and clock offsets of that fit are the start (the error it reported is
+    // reproduced, and a fit from there is never worse); shots it does not hold are fitted anew
+    held = readFitStrikes(o.physics, cases);
   }
   if (!o.quiet)
     std::fprintf(stderr, "fit: %zu shot(s), %zu free parameter(s)%s%s\n", cases.size(), params.size(),
                  hold ? ", strike held at the scene's" : ", initial states fitted",
                  fixed.empty() ? "" : ", physics fixed from --physics");
-  const FitResult r = fitPhysics(cases, params, fo, hold ? &held : nullptr);
+  const FitResult r = fitPhysics(cases, params, fo, held.empty() ? nullptr : &held);
 
   std::printf("fitted %zu parameter(s) over %zu shot(s), %d samples: RMSE %.2f mm (%d simulations, %.2f s)\n",
               r.params.size(), r.cases.size(), r.residuals / 2, r.rmse * 1e3, r.evals, r.seconds);
-  for (size_t k = 0; k < r.params.size(); ++k)
-    std::printf("  %-22s = %-12.6g +- %-10.3g %s\n", r.params[k].name.c_str(), r.value[Eigen::Index(k)],
-                r.stdErr[Eigen::Index(k)], r.params[k].unit.c_str());
+  for (size_t k = 0; k < r.params.size(); ++k) {
+    const double v = r.value[Eigen::Index(k)];
+    const char* unit = r.params[k].unit.c_str();
+    if (r.status[k] == ParamStatus::AtBound)
+      std::printf("  %-22s = %-12.6g (on its bound: the optimum may lie beyond) %s\n", r.params[k].name.c_str(), v, unit);
+    else if (r.status[k] == ParamStatus::Unmoved)
+      std::printf("  %-22s = %-12.6g (did not move from its start: not constrained by the data) %s\n",
+                  r.params[k].name.c_str(), v, unit);
+    else
+      std::printf("  %-22s = %-12.6g +- %-10.3g %s\n", r.params[k].name.c_str(), v, r.stdErr[Eigen::Index(k)], unit);
+  }
+  if (r.modelError && !r.params.empty())
+    std::printf("  the error is %.1f noise floors: standard errors scaled x%.1f for the model error "
+                "(residual autocorrelation %.3f)\n",
+                r.noiseFloor > 0 ? r.rmse / r.noiseFloor : INFINITY, r.seScale, r.rho);
   for (Eigen::Index a = 0; a < r.corr.rows(); ++a)
     for (Eigen::Index b = a + 1; b < r.corr.cols(); ++b)
       if (std::abs(r.corr(a, b)) > 0.8)

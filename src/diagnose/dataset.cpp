@@ -73,6 +73,8 @@ nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases) {
     e["unit"] = p.unit;
     e["bounds"] = {p.lo, p.hi};
     e["law"] = p.law.empty() ? json(nullptr) : json(p.law);
+    if (k < r.status.size()) e["status"] = paramStatusName(r.status[k]);
+    if (k < size_t(r.start.size())) e["start"] = num(r.start[Eigen::Index(k)]);
     j["params"][p.name] = e;
     names.push_back(p.name);
   }
@@ -86,8 +88,11 @@ nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases) {
   j["rmse_m"] = r.rmse;
   j["residuals"] = r.residuals;
   j["bic"] = r.bic();
+  j["noise_floor_m"] = r.noiseFloor;
+  // standard errors: Gauss-Newton, scaled by se_scale for the residuals' autocorrelation rho
+  j["uncertainty"] = {{"rho", r.rho}, {"se_scale", r.seScale}, {"model_error", r.modelError}};
+  j["start_rmse_m"] = num(r.startRmse);
   j["simulations"] = r.evals;
-  j["seconds"] = r.seconds;
   j["shots"] = json::object();
   for (size_t i = 0; i < r.cases.size(); ++i) {
     const CaseFit& c = r.cases[i];
@@ -115,6 +120,53 @@ nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases) {
     j["shots"][c.name] = s;
   }
   return j;
+}
+
+std::vector<InitialFit> readFitStrikes(const std::string& path, const std::vector<FitCase>& cases) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw InputError(path, std::string("not valid JSON: ") + e.what());
+  }
+  std::vector<InitialFit> out(cases.size());
+  if (!j.is_object() || !j.contains("shots") || !j["shots"].is_object()) return out;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const FitCase& c = cases[i];
+    if (!j["shots"].contains(c.name)) continue;
+    const auto& s = j["shots"][c.name];
+    const std::string where = "shots." + c.name;
+    if (!s.is_object() || !s.contains("strike") || !s["strike"].is_object() || !s.contains("time_offset_s") ||
+        !s["time_offset_s"].is_number())
+      throw InputError(path, where + ": expected \"strike\" and \"time_offset_s\"");
+    const auto& st = s["strike"];
+    for (const char* k : {"speed", "aim_deg", "side", "height", "elevation_deg"})
+      if (!st.contains(k) || !st[k].is_number()) throw InputError(path, where + ".strike." + k + ": expected a number");
+    if (!st.contains("ball") || !st["ball"].is_string()) throw InputError(path, where + ".strike.ball: expected a ball id");
+    const std::string id = st["ball"].get<std::string>();
+    int ball = -1;
+    for (size_t b = 0; b < c.before.ids.size(); ++b)
+      if (c.before.ids[b] == id) ball = int(b);
+    if (ball < 0) throw InputError(path, where + ".strike.ball: no ball \"" + id + "\" in the shot's scene");
+    InitialFit f;
+    f.ok = true;
+    f.ball = ball;
+    f.strike.ball = ball;
+    f.strike.speed = st["speed"].get<double>();
+    f.strike.aimDeg = st["aim_deg"].get<double>();
+    f.strike.side = st["side"].get<double>();
+    f.strike.height = st["height"].get<double>();
+    f.strike.elevationDeg = st["elevation_deg"].get<double>();
+    if (!(*f.strike.speed > 0.0) || !std::isfinite(*f.strike.speed))
+      throw InputError(path, where + ".strike.speed: expected a positive speed");
+    f.timeOffset = s["time_offset_s"].get<double>();
+    f.state = c.before;
+    applyStrike(c.model, f.strike, f.state, path + ": " + where);
+    out[i] = f;
+  }
+  return out;
 }
 
 std::vector<std::string> applyFitPhysics(Model& model, const std::string& path) {

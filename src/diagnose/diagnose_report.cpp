@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "carom/core/atomic_file.h"
+#include "carom/diagnose/tuning.h"
 #include "carom/physics/evolve.h"
 
 namespace fs = std::filesystem;
@@ -56,7 +57,7 @@ std::string ladderSvg(const Diagnosis& d) {
     o << "<rect x='" << x << "' y='" << y(v) << "' width='" << slot * 0.6 << "' height='" << top + plotH - y(v)
       << "' fill='" << (k == 0 ? "#999999" : "#0072B2") << "'/>\n";
     o << "<text x='" << x + slot * 0.3 << "' y='" << y(v) - 5 << "' text-anchor='middle'>" << f("%.2f", v) << "</text>\n";
-    const std::string label = k == 0 ? "baseline" : "+ " + d.ladder[k].laws.back();
+    const std::string label = k == 0 ? "baseline" : "+ " + d.ladder[k].added;
     o << "<text x='" << x + slot * 0.3 << "' y='" << top + plotH + 18 << "' text-anchor='middle'>" << label << "</text>\n";
   }
   const double nf = d.noiseFloor * 1e3;
@@ -101,8 +102,12 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
   j["sentence"] = d.sentence;
   j["noise_floor_m"] = d.noiseFloor;
   j["baseline_rmse_m"] = d.baselineRmse;
+  j["chosen"] = d.chosen;
+  j["final_rmse_m"] = d.finalRmse;
+  j["small_but_decisive"] = d.smallButDecisive;
+  j["evidence_threshold"] = kDiagnoseTuning.decisiveEvidence;
   j["ranking"] = json::array();
-  for (const CandidateResult& r : d.ranking) {
+  auto candidate = [&](const CandidateResult& r) {
     json e;
     e["law"] = r.name;
     e["kind"] = r.isParameter ? "parameter" : "law";
@@ -114,20 +119,36 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
       e["stderr"][r.paramNames[k]] = num(r.stdErr[k]);
       e["units"][r.paramNames[k]] = r.units[k];
     }
+    e["status"] = json::object();
+    for (size_t k = 0; k < r.paramNames.size() && k < r.status.size(); ++k)
+      e["status"][r.paramNames[k]] = paramStatusName(r.status[k]);
     e["rmse_before_m"] = r.rmseBefore;
     e["rmse_after_m"] = r.rmseAfter;
     e["delta_bic"] = r.deltaBic;
-    e["seconds"] = r.seconds;
-    j["ranking"].push_back(e);
-  }
+    e["delta_bic_plain"] = r.plainDeltaBic;
+    e["decisive"] = r.decisive;
+    return e;
+  };
+  for (const CandidateResult& r : d.ranking) j["ranking"].push_back(candidate(r));
+  j["failed_fits"] = json::array();
+  for (const CandidateResult& r : d.failed) j["failed_fits"].push_back(candidate(r));
   j["ladder"] = json::array();
   for (const Rung& r : d.ladder) {
     json e;
     e["laws"] = r.laws;
+    e["added"] = r.added;
+    e["dropped"] = r.dropped;
     e["rmse_m"] = r.rmse;
     e["bic"] = r.bic;
+    e["evidence"] = r.evidence;
     e["params"] = json::object();
-    for (const auto& [n, v] : r.params) e["params"][n] = num(v);
+    e["stderr"] = json::object();
+    e["status"] = json::object();
+    for (size_t k = 0; k < r.params.size(); ++k) {
+      e["params"][r.params[k].first] = num(r.params[k].second);
+      if (k < r.stdErr.size()) e["stderr"][r.params[k].first] = num(r.stdErr[k]);
+      if (k < r.status.size()) e["status"][r.params[k].first] = paramStatusName(r.status[k]);
+    }
     j["ladder"].push_back(e);
   }
   json loc;
@@ -149,7 +170,6 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
   for (const auto& [a, b] : d.confounded) j["confounded"].push_back({a, b});
   j["not_tested"] = d.notTested;
   j["simulations"] = d.evals;
-  j["seconds"] = d.seconds;
   return j;
 }
 
@@ -179,21 +199,34 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
       for (const Localized& l : d.localization) o << "- " << l.character << "\n";
       o << "\n";
     }
-    o << "## Ranking of the candidates\n\nEach candidate is fitted with the initial state; ΔBIC < 0 is better "
-         "(N ln(RSS/N) + k ln N).\n\n| rank | candidate | fitted | RMSE before (mm) | RMSE after (mm) | ΔBIC |\n"
-         "|---:|---|---|---:|---:|---:|\n";
+    o << "## Ranking of the candidates\n\nEach candidate is fitted with the initial state; ΔBIC < 0 is better: "
+         "N_eff ln(RSS/RSS_baseline) + Δk ln N_eff, with N_eff the number of independent residuals (the "
+         "residuals' autocorrelation counted). Decisive: ΔBIC < −"
+      << f("%.0f", kDiagnoseTuning.decisiveEvidence)
+      << " and a visible fall of the error.\n\n| rank | candidate | fitted | RMSE before (mm) | RMSE after (mm) | ΔBIC "
+         "| decisive |\n|---:|---|---|---:|---:|---:|:---:|\n";
     int rank = 1;
     for (const CandidateResult& r : d.ranking) {
       std::string p;
       for (size_t k = 0; k < r.paramNames.size(); ++k) {
         char b[160];
-        std::snprintf(b, sizeof b, "%s%s = %.4g ± %.2g %s", k ? ", " : "", r.paramNames[k].c_str(), r.values[k],
-                      r.stdErr[k], r.units[k].c_str());
+        const ParamStatus st = k < r.status.size() ? r.status[k] : ParamStatus::Free;
+        if (st == ParamStatus::Free)
+          std::snprintf(b, sizeof b, "%s%s = %.4g ± %.2g %s", k ? ", " : "", r.paramNames[k].c_str(), r.values[k],
+                        r.stdErr[k], r.units[k].c_str());
+        else
+          std::snprintf(b, sizeof b, "%s%s = %.4g %s (%s)", k ? ", " : "", r.paramNames[k].c_str(), r.values[k],
+                        r.units[k].c_str(), st == ParamStatus::AtBound ? "on its bound" : "did not move");
         p += b;
       }
       o << "| " << rank++ << " | " << r.name << (r.isParameter ? " (parameter)" : "") << " | " << p << " | "
         << f("%.2f", r.rmseBefore * 1e3) << " | " << f("%.2f", r.rmseAfter * 1e3) << " | " << f("%+.1f", r.deltaBic)
-        << " |\n";
+        << " | " << (r.decisive ? "yes" : "") << " |\n";
+    }
+    if (!d.failed.empty()) {
+      o << "\nFailed fits (ended worse than the baseline, not ranked):";
+      for (const CandidateResult& r : d.failed) o << " " << r.name << " (" << f("%.2f", r.rmseAfter * 1e3) << " mm);";
+      o << "\n";
     }
     if (!d.confounded.empty()) {
       o << "\nConfounded: the data cannot tell these apart (similar error after the fit):";
@@ -204,18 +237,21 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
       o << "\nNot tested:\n";
       for (const std::string& n : d.notTested) o << "- " << n << "\n";
     }
-    o << "\n## The ladder\n\n| rung | model | RMSE (mm) | fitted |\n|---:|---|---:|---|\n";
+    o << "\n## The ladder\n\nEach rung is refitted jointly; a member no longer needed is dropped.\n\n"
+         "| rung | model | RMSE (mm) | evidence | fitted |\n|---:|---|---:|---:|---|\n";
     for (size_t k = 0; k < d.ladder.size(); ++k) {
       std::string p;
       for (const auto& [n, v] : d.ladder[k].params) p += (p.empty() ? "" : ", ") + n + " = " + f("%.4g", v);
-      o << "| " << k << " | " << joinLaws(d.ladder[k].laws) << " | " << f("%.2f", d.ladder[k].rmse * 1e3) << " | " << p
-        << " |\n";
+      std::string model = joinLaws(d.ladder[k].laws);
+      if (!d.ladder[k].dropped.empty()) model += " (dropped " + joinLaws(d.ladder[k].dropped) + ")";
+      o << "| " << k << " | " << model << " | " << f("%.2f", d.ladder[k].rmse * 1e3) << " | "
+        << (k ? f("%+.1f", d.ladder[k].evidence) : std::string("")) << " | " << p << " |\n";
     }
     o << "\n![RMSE per rung](ladder.svg)\n\n";
     o << "Comparison of the baseline: [baseline/report.md](baseline/report.md)";
     if (d.rungFits.size() > 1) o << "; of the last rung: [final/report.md](final/report.md)";
     o << " (path overlays and error against time in each).\n\n";
-    o << f("%.1f", d.seconds) << " s, " << d.evals << " simulations.\n";
+    o << d.evals << " simulations.\n";
   });
 }
 

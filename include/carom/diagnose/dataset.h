@@ -23,6 +23,12 @@ std::vector<FitCase> loadDataset(const std::string& dir, int limit = 0,
 // balls.<id>.rmse_m and the fitted initial state.
 nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases);
 
+// The fitted strike and clock offset of every case that an earlier fit.json holds (by shot
+// name), so holding that fit's physics starts from the strikes it found and reproduces its
+// error; a case the file does not hold gets ok = false. Call after the physics is set (the
+// strike's state depends on the model). Throws InputError naming the file for a bad entry.
+std::vector<InitialFit> readFitStrikes(const std::string& fitJsonPath, const std::vector<FitCase>& cases);
+
 // Sets the parameter values of an earlier fit.json on a model (turning on the laws they belong
 // to). Returns the names set. Throws InputError naming the file for a bad or unknown entry.
 std::vector<std::string> applyFitPhysics(Model& model, const std::string& fitJsonPath);

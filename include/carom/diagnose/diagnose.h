@@ -1,16 +1,25 @@
-// Which physics is missing: every candidate (a registered law not yet on, or a baseline
-// parameter set free) is fitted with the initial state and ranked by the drop of the error with
-// a complexity penalty (BIC); then the ladder adds the best candidate, refits, and tries the
-// rest again until nothing helps (docs/diagnosis.md).
+// Which physics is missing (docs/diagnosis.md). Stages, each in its own file:
+//  1. baseline (diagnose_baseline.cpp): the strike fitted from scratch, the scene's own laws
+//     fitted with it; the noise floor of the data;
+//  2. localize (diagnose_localize.cpp): where the baseline leaves the data and how;
+//  3. rank (diagnose_rank.cpp): every candidate — a registered law not on, or a parameter a
+//     scene can set (mu_cloth, M_R, M_z, e_ball, eps, e_rail alone, mu_rail alone) — fitted with
+//     the strike, scored by the fall of an effective BIC (deltaBicEffective in fit.h: the BIC
+//     with the number of independent residuals, so smooth model-error residuals do not count as
+//     thousands of independent measurements);
+//  4. search (diagnose_search.cpp): a set of candidates chosen by evidence, not greedily:
+//     singles, pairs of the best few, forward steps refitted jointly with the set, and a backward
+//     step that drops any member no longer needed;
+//  5. verdict (diagnose_verdict.cpp).
 //
-// Verdict rules:
-//  - no missing effect: the baseline (initial state fitted) is within `floorFactor` noise
-//    floors, or no candidate lowers the BIC by more than `minDeltaBic` and the RMSE by more than
-//    `minGain`;
-//  - otherwise "most likely missing: A" (or "A+B" when the ladder needed more than one rung).
-// Two candidates are reported as confounded when both lower the BIC by more than minDeltaBic
-// and their RMSEs after the fit differ by less than `confoundedGap` (relative): the data cannot
-// tell them apart (air drag against speed-dependent rolling resistance is the classic pair).
+// What the verdict means, and nothing else (DESIGN.md §7):
+//  - "most likely missing: A[+B]": the evidence for every member of the set passes a threshold
+//    (DiagnoseTuning::decisiveEvidence, checked against shots with nothing hidden by the
+//    validation battery); the numbers printed are the last rung's;
+//  - "no missing effect": the baseline sits at the noise floor and no candidate passes it;
+//  - "no candidate explains the error (RMSE X mm, N noise floors)": the baseline is above the
+//    floor and no candidate passes it.
+// Two decisive candidates whose fits end about equally well are reported as confounded.
 //
 // Shot effects (cue squirt) are not candidates when the initial state is fitted: the fitted
 // aim absorbs any deflection at the cue, so they cannot be told apart from the data; the report
@@ -27,14 +36,12 @@
 
 namespace carom {
 
+// What the user chooses; the tuning constants are in tuning.h (DiagnoseTuning).
 struct DiagnoseOptions {
-  double floorFactor = 1.5;    // "at the noise floor": RMSE below this many noise floors
-  double minDeltaBic = 10.0;   // a candidate must lower the BIC by more than this
-  double minGain = 0.10;       // ... and the RMSE by more than this fraction
-  double confoundedGap = 0.05;
-  int maxRungs = 3;
+  int maxRungs = 3;  // most candidates the verdict may name
   bool progress = false;
-  std::vector<std::string> only;  // restrict candidates to these names (empty: all)
+  std::vector<std::string> only;  // restrict candidates to these names (empty: all); an unknown
+                                  // name is an InputError naming the closest candidate
   FitOptions fit;
 };
 
@@ -45,15 +52,26 @@ struct CandidateResult {
   std::vector<double> values, stdErr;
   std::vector<std::string> units;
   double rmseBefore = 0.0, rmseAfter = 0.0;  // m
-  double deltaBic = 0.0;        // BIC(candidate) - BIC(before); < 0 is better
-  double seconds = 0.0;
+  std::vector<ParamStatus> status;  // per parameter: free, on a bound, or unmoved
+  double deltaBic = 0.0;        // effective BIC(candidate) - BIC(baseline); < 0 is better
+  double plainDeltaBic = 0.0;   // the same with every residual counted as independent
+  bool decisive = false;        // passes DiagnoseTuning::decisiveEvidence and the size floor
+  double seconds = 0.0;         // wall time (reported only)
 };
 
 struct Rung {
-  std::vector<std::string> laws;  // candidates added so far (empty: the baseline)
+  std::vector<std::string> laws;  // the candidate set of this rung (empty: the baseline)
+  std::string added;              // the candidate this rung added ("" for the baseline)
+  std::vector<std::string> dropped;  // candidates the backward step dropped at this rung
   double rmse = 0.0;              // m
-  double bic = 0.0;
-  std::vector<std::pair<std::string, double>> params;  // fitted values of the added candidates
+  double bic = 0.0;               // BIC of the rung's fit (every residual counted)
+  double evidence = 0.0;          // effective delta BIC against the rung before (< 0 better)
+  // fitted values of every free parameter of the rung (the scene's own laws and the set), with
+  // standard errors (scaled for model error, see fit.h) and their status
+  std::vector<std::pair<std::string, double>> params;
+  std::vector<double> stdErr;
+  std::vector<ParamStatus> status;
+  std::vector<std::string> units;
 };
 
 // Where the residual of the baseline leaves the noise floor, and its character.
@@ -77,13 +95,18 @@ struct Diagnosis {
   std::optional<Divergence> firstDivergence;  // of the baseline
   std::vector<std::pair<std::string, std::string>> confounded;
   std::vector<std::string> notTested;          // candidates left out, with the reason
-  std::string verdict;               // "most likely missing: A+B" or "no missing effect"
+  std::vector<CandidateResult> failed;         // candidates whose fit ended worse than the baseline
+  std::vector<std::string> chosen;             // the verdict's candidate set
+  double finalRmse = 0.0;            // m, the last rung's
+  bool smallButDecisive = false;     // named although the baseline was within the floor
+  std::string verdict;               // "most likely missing: A+B", "no missing effect" or
+                                     // "no candidate explains the error (...)"
   std::string sentence;              // the verdict with numbers
   Model baselineModel;               // the scene's model, its own laws at their fitted values
   Model finalModel;                  // the model of the last rung
   std::vector<FitResult> rungFits;   // one per rung
   int evals = 0;
-  double seconds = 0.0;
+  double seconds = 0.0;              // wall time (reported only)
 };
 
 // The candidate names for a model: registered laws not on (and not replacing a rule another

@@ -9,9 +9,16 @@
 //  - local refinement: Levenberg-Marquardt over physics and every shot's initial state jointly
 //    (one shot) or alternately (several shots: physics with the initial states held, then each
 //    shot's initial state with the physics held, twice);
+//  - profile (one or two parameters): a grid with every strike refitted from scratch at each
+//    point, then the joint fit from the best point;
+//  - the result is the best of these and the start, each scored on all the data: a fit is
+//    never worse than where it started;
 //  - uncertainty: the Gauss-Newton covariance s^2 (J^T J)^-1 of the joint problem, with
-//    s^2 = RSS / (N - p); standard errors and correlations come from it. It assumes independent
-//    noise and a smooth objective near the optimum, so treat it as a local estimate.
+//    s^2 = RSS / (N - p), scaled by (1 + rho) / (1 - rho) for the lag-1 autocorrelation rho of
+//    the residuals (with model error the residuals are smooth curves, not independent noise);
+//    a parameter on a bound or that did not move from its start is flagged.
+// Every choice is made by the model (exact or general evolver) and by counts, never by the
+// clock: the same input gives the same result on any machine (tuning.h).
 #pragma once
 #include <string>
 #include <vector>
@@ -67,6 +74,14 @@ struct FitOptions {
   InitialFitOptions initial;
 };
 
+// What a fitted value's standard error means.
+enum class ParamStatus {
+  Free,     // inside its bounds and moved from its start: the standard error is a real one
+  AtBound,  // ended on a bound: the optimum may lie beyond it, the standard error says nothing
+  Unmoved,  // did not move from its start: the data did not constrain it (or the fit stalled)
+};
+const char* paramStatusName(ParamStatus s);  // "free", "at_bound", "unmoved"
+
 struct CaseFit {
   std::string name;
   InitialFit initial;                                    // final strike, offset, state
@@ -85,11 +100,25 @@ struct FitResult {
   int dof = 0;                    // free numbers in the fit (physics + 5 per shot)
   std::vector<CaseFit> cases;
   int evals = 0;                  // simulations run
-  double seconds = 0.0;
+  double seconds = 0.0;           // wall time (reported, never used for a decision)
   bool profiled = false;          // the profile grid ran (its start strikes did not matter)
+  Eigen::VectorXd start;          // per parameter: the value the fit started from
+  std::vector<ParamStatus> status;  // per parameter
+  double rho = 0.0;               // lag-1 autocorrelation of the residuals (0..maxRho)
+  double seScale = 1.0;           // factor applied to the Gauss-Newton standard errors
+  double noiseFloor = 0.0;        // noise floor of the data (2-D RMS, sample-weighted), m
+  bool modelError = false;        // RMSE above FitTuning::modelErrorFloors noise floors
+  double startRmse = 0.0;         // RMSE at the start (strikes and physics as given), m
   // BIC of the fit: N ln(RSS / N) + k ln N with N residuals and k free numbers
   double bic() const;
+  // the number of independent residuals: N (1 - rho) / (1 + rho)
+  double effectiveResiduals() const;
 };
+
+// Evidence for `fit` against `reference` (nested or not) as a fall of an effective BIC:
+// N_eff ln(RSS_fit / RSS_ref) + (k_fit - k_ref) ln N_eff, with N_eff the fit's number of
+// independent residuals (both fits over the same data). < 0 favours `fit`.
+double deltaBicEffective(const FitResult& fit, const FitResult& reference);
 
 // Fits `params` (which may be empty: initial states only). The cases' models get the fitted
 // values. Initial states are fitted from scratch unless `initial` gives them (one per case).

@@ -1,0 +1,87 @@
+// Every tuning constant of the fits and the diagnosis, named once, with the reason for its value.
+// Nothing here depends on the machine or the clock: the same inputs take the same path and give
+// the same numbers everywhere (choices are made by the model and by counts only).
+#pragma once
+#include <array>
+
+namespace carom {
+
+struct FitTuning {
+  // Growing windows (a continuation): billiard trajectories are chaotic, a small error at an
+  // early event grows through every later one, so strike and physics are found together on the
+  // early part of each shot first. Six steps were enough for every shot of the test suite to
+  // follow its basin from 25 % to the whole shot.
+  std::array<double, 6> windows = {0.25, 0.4, 0.55, 0.7, 0.85, 1.0};
+  // Search box of the global search: 0 to 2.5 times a nonzero start (a real cloth's M_z is near
+  // 4e-4 N m while its validity bound is 0.05), 30 % of the bounds either side of a zero start.
+  double searchWidthFactor = 1.5;
+  double searchZeroShare = 0.3;
+  // Spread of the extra starts of the global search, share of the search box per start.
+  double startSpread = 0.15;
+  // Profile (one or two free parameters): a grid over the search box, every shot's strike
+  // refitted from scratch at each point, then rounds of halved spacing around the best point.
+  // On the exact evolver a strike fit costs about 300 simulations of ~50 us.
+  int profileGrid1 = 9;       // points for one parameter
+  int profileGrid2 = 5;       // points per axis for two
+  int profileRounds = 4;      // halvings around the best point: 1/16 of a grid step
+  int profileStrikeEvals = 300;
+  // The same on the general evolver (motion effects): each simulation costs several times
+  // more, so a coarser grid with fewer halvings and a shorter strike fit.
+  int profileGrid1Motion = 5;
+  int profileGrid2Motion = 3;
+  int profileRoundsMotion = 3;
+  int profileStrikeEvalsMotion = 200;
+  // Flags. A value closer than this share of its range to a bound is "at a bound"; one that
+  // moved less than this share from its start "did not move": its standard error says nothing.
+  double boundShare = 1e-3;
+  double unmovedShare = 1e-7;
+  // Residual autocorrelation: lag-1 correlation of consecutive residuals of one ball, pooled,
+  // clamped to [0, maxRho]. With model error the residuals are smooth curves (rho near 1) and
+  // the number of independent residuals is N (1 - rho) / (1 + rho), not N. 0.999 keeps at least
+  // one independent residual in 2000 (a 13 s real shot at 50 Hz has about 2000 residuals).
+  double maxRho = 0.999;
+  // "Model error": the RMSE is above this many noise floors; the report then says that the
+  // standard errors are scaled for it.
+  double modelErrorFloors = 2.0;
+  // Finite-difference steps of the Jacobian for the uncertainty, share of each box range.
+  double physicsStep = 1e-4;
+  double strikeStep = 1e-5;
+  // Rail restitution and friction default to Han's Eq. 26 and 27 (no constant): a fit of the
+  // constant starts from the values of Han's Table 1 ranges that rail_constant also uses.
+  double railRestitutionStart = 0.75;
+  double railFrictionStart = 0.25;
+};
+
+struct DiagnoseTuning {
+  // "At the noise floor": the RMSE within this many noise floors (the floor is estimated from
+  // the data, its own error is about 10-20 % on short tracks).
+  double floorFactor = 1.5;
+  // Decisive evidence: an effect is taken when it lowers the effective BIC by more than this
+  // (2 ln of the Bayes factor; above 10 is "very strong" on the Kass-Raftery scale). The
+  // validation battery's controls (docs/diagnosis.md) check that shots with nothing hidden stay
+  // below it.
+  double decisiveEvidence = 10.0;
+  // Practical significance: the effect must explain at least this share of the noise floor as
+  // RMS (sqrt of the fall of the mean square). A smaller change moves no position by more than
+  // the tracking can see, and differences between implementations of the same physics live there.
+  double minExplainedFloors = 0.1;
+  // Two candidates are confounded when both are decisive and their RMSEs after the fit differ by
+  // less than this share (plus a tenth of the floor): the data cannot tell them apart.
+  double confoundedGap = 0.05;
+  // Search: the best few single candidates are tried in pairs, and a forward step tries this
+  // many candidates with the current set.
+  int pairCandidates = 3;
+  int forwardCandidates = 4;
+  // Strike profile of the leading candidates: the strike refitted at these relative changes of
+  // each parameter (where the event sequence hangs on a parameter, eps or e_ball, the joint fit
+  // stops in a neighbouring basin a few per cent off).
+  std::array<double, 4> profileSteps = {-0.05, -0.02, 0.02, 0.05};
+  int profiledLeaders = 3;
+  // A fit worse than the baseline by more than this share is a failed fit, not a ranking entry.
+  double failedFitShare = 1e-6;
+};
+
+inline constexpr FitTuning kFitTuning{};
+inline constexpr DiagnoseTuning kDiagnoseTuning{};
+
+}  // namespace carom

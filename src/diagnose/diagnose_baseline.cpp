@@ -1,0 +1,66 @@
+// Stage 1 of diagnose(): the candidates, the noise floor, and the baseline — the strike fitted
+// from scratch under the scene's physics, with the laws the scene itself turns on (the user's own
+// additions) fitted along, as they are in every later rung.
+#include <algorithm>
+#include <cstdio>
+
+#include "carom/core/error.h"
+#include "carom/diagnose/noise.h"
+#include "carom/physics/law.h"
+#include "diagnose/diagnose_stages.h"
+
+namespace carom::diagnosis {
+
+void baseline(Context& c) {
+  Diagnosis& d = c.d;
+  d.noiseFloor = c.floor = estimateNoise(c.shot.measured).rms;
+  c.names = candidateNames(c.shot.model, &d.notTested);
+  if (!c.opt.only.empty()) {
+    // every name must be a candidate of this scene: a typo is an error, not an empty search
+    std::vector<std::string> keep;
+    for (const std::string& n : c.opt.only) {
+      if (std::find(c.names.begin(), c.names.end(), n) != c.names.end()) {
+        if (std::find(keep.begin(), keep.end(), n) == keep.end()) keep.push_back(n);
+        continue;
+      }
+      const std::string close = closestName(n, c.names);
+      throw InputError("--only", "\"" + n + "\" is not a candidate for this scene" +
+                                     (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
+    }
+    c.names = keep;
+  }
+
+  for (const ActiveLaw& a : c.shot.model.laws)
+    if (!a.info.empty()) c.own.push_back(a.label);
+  std::vector<FitCase> base = {c.shot};
+  const std::vector<FreeParam> ownParams = resolveFreeParams(base[0].model, c.own, "diagnose");
+  InitialFitOptions io = c.opt.fit.initial;
+  io.ball = c.shot.ball;
+  c.fresh = fitInitialState(c.shot.model, c.shot.before, c.shot.measured, io);
+  if (!c.fresh.ok) throw InputError(c.shot.name, "cannot fit the initial state: " + c.fresh.message);
+  d.evals += c.fresh.evals;
+  const std::vector<InitialFit> freshInit = {c.fresh};
+  c.base = fitPhysics(base, ownParams, c.opt.fit, &freshInit);
+  d.evals += c.base.evals;
+  c.fits[""] = c.base;
+  d.baselineRmse = c.base.rmse;
+  d.finalRmse = c.base.rmse;
+  d.rungFits.push_back(c.base);
+  d.baselineModel = c.modelAt({}, c.base);
+  d.finalModel = d.baselineModel;
+  Rung r;
+  r.rmse = c.base.rmse;
+  r.bic = c.base.bic();
+  for (size_t k = 0; k < c.base.params.size(); ++k) {
+    r.params.push_back({c.base.params[k].name, c.base.value[Eigen::Index(k)]});
+    r.stdErr.push_back(c.base.stdErr[Eigen::Index(k)]);
+    r.status.push_back(c.base.status[k]);
+    r.units.push_back(c.base.params[k].unit);
+  }
+  d.ladder.push_back(r);
+  if (c.opt.progress)
+    std::fprintf(stderr, "diagnose: baseline RMSE %.2f mm, noise floor %.2f mm, %zu candidates\n", c.base.rmse * 1e3,
+                 c.floor * 1e3, c.names.size());
+}
+
+}  // namespace carom::diagnosis

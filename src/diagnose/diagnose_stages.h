@@ -1,0 +1,50 @@
+// The stages of diagnose() (diagnose.h) and what they share: the shot, the candidate names, the
+// baseline, and every fit of a candidate set made so far (a set is fitted once, whoever asks).
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "carom/diagnose/diagnose.h"
+
+namespace carom::diagnosis {
+
+struct Context {
+  Context(const FitCase& s, const DiagnoseOptions& o, Diagnosis& out) : shot(s), opt(o), d(out) {}
+  const FitCase& shot;
+  const DiagnoseOptions& opt;
+  Diagnosis& d;
+
+  std::vector<std::string> names;  // candidates, in registry order
+  std::vector<std::string> own;    // the scene's own laws: fitted in every rung
+  InitialFit fresh;                // strike fitted from scratch under the scene's physics
+  FitResult base;                  // the baseline fit
+  double floor = 0.0;              // noise floor, m
+
+  // fits of candidate sets (key: the sorted names joined by '+'; "" is the baseline)
+  std::map<std::string, FitResult> fits;
+  static std::string key(std::vector<std::string> set);
+  // The set (with the scene's own laws) fitted jointly, from each of `starts` (fits of subsets
+  // already made: their values and strike, the new members at their starting values); the
+  // best is kept and returned. Memoised.
+  const FitResult& fitSet(const std::vector<std::string>& set, const std::vector<std::string>& startKeys,
+                          const FitOptions* options = nullptr);
+  // the scene's model with `set` (and the scene's own laws) at the values of `fit`
+  Model modelAt(const std::vector<std::string>& set, const FitResult& fit) const;
+
+  // evidence of `fit` against `ref`: effective delta BIC (< 0 favours fit)
+  double evidence(const FitResult& fit, const FitResult& ref) const;
+  // decisive: the evidence passes the threshold and the fall of the RMS error is visible
+  bool decisive(const FitResult& fit, const FitResult& ref) const;
+};
+
+// one rule per impact kind: candidates that replace the same impact rule cannot be combined
+bool compatible(const std::string& a, const std::string& b);
+
+void baseline(Context& c);
+void localize(Context& c);
+void rank(Context& c);
+void search(Context& c);
+void verdict(Context& c);
+
+}  // namespace carom::diagnosis

@@ -1,0 +1,92 @@
+// The problem fitPhysics solves, shared by its stages (fit_search.cpp, fit_profile.cpp,
+// fit_uncertainty.cpp): every shot's samples and strike as a point of the joint search, the free
+// physics parameters with their validity and search boxes, and the residuals of both.
+#pragma once
+#include <vector>
+
+#include "carom/diagnose/compare.h"
+#include "carom/diagnose/fit.h"
+#include "carom/diagnose/optimize.h"
+
+namespace carom::fitting {
+
+constexpr int kStrikeDims = 5;  // speed, aim, side, height, clock offset
+
+// the strike of one shot as a point in the joint search
+struct StrikeBox {
+  Box box;
+  double maxOffset = 0.8;
+  int ball = -1;
+  double elevationDeg = 0.0;  // kept from the initial fit (not fitted here)
+};
+
+VecX strikeVector(const InitialFit& f);
+Strike strikeOf(const StrikeBox& sb, const VecX& x);
+StrikeBox strikeBoxAround(const InitialFit& f, const InitialFitOptions& o);
+
+struct CaseData {
+  FitCase* c = nullptr;
+  SampleSet samples;  // the current window's samples
+  size_t allSamples = 0;  // samples over the whole measurement
+  StrikeBox sb;
+  VecX x;             // current strike vector
+  double tEnd = 0.0;  // end of the current window, measurement clock, s
+  bool held = false;  // only the clock offset (x[4]) is free
+};
+
+// where the fit stands: physics and every strike
+struct Snapshot {
+  double rmse = INFINITY;  // over all the data
+  VecX p;
+  std::vector<VecX> x;
+  std::vector<StrikeBox> sb;
+};
+
+struct FitProblem {
+  FitProblem(std::vector<FitCase>& cases, const std::vector<FreeParam>& params, const FitOptions& opt,
+             const std::vector<InitialFit>* initial);
+
+  std::vector<CaseData> cs;
+  std::vector<FreeParam> params;
+  const FitOptions& opt;
+  int np = 0;      // free physics parameters
+  int ns = 0;      // free strike numbers per shot
+  Box pbox;        // validity bounds of the physics
+  Box searchBox;   // plausible range around the start (global search and profile)
+  VecX p;          // current physics
+  int evals = 0;   // simulations run
+  bool motion = false;  // the model runs on the general evolver (motion effects on)
+
+  // the free part of a strike vector and back
+  VecX freeStrike(const CaseData& d, const VecX& x) const;
+  VecX fullStrike(const CaseData& d, const VecX& f) const;
+  Box freeBox(const CaseData& d) const;
+
+  void setPhysics(const VecX& x);
+  // residuals of one shot for a strike vector (the shot's model holds the physics)
+  void caseResiduals(const CaseData& d, const VecX& xs, VecX& r);
+  // residuals of every shot for physics x, strikes held
+  void physicsResiduals(const VecX& x, VecX& r);
+  // one shot: physics then its free strike numbers
+  void jointResiduals(const VecX& x, VecX& r);
+  // each shot's strike refitted with the physics held (Levenberg-Marquardt)
+  void refitStrikes(int maxIterations);
+  // the data up to `frac` of each shot (1: all of it)
+  void setWindow(double frac);
+  size_t residualCount() const;
+
+  Snapshot snapshot();  // scored on all the data (leaves the window at 1)
+  void restore(const Snapshot& s);
+};
+
+// Stages of fitPhysics, in order.
+// Growing windows from the current point: global search on the first window (unless
+// `wholeOnly`), local refinement in every window.
+void searchWindows(FitProblem& pb, bool wholeOnly);
+// One or two parameters: the profile grid with every strike refitted from scratch; moves the
+// problem to the best grid point. Returns false when it does not apply.
+bool profile(FitProblem& pb);
+// Final residuals, per-shot results and the uncertainty of the parameters.
+void finish(FitProblem& pb, FitResult& res);
+
+}  // namespace carom::fitting

@@ -1,0 +1,84 @@
+// Profile of one or two physics parameters: on a grid over the search box, and then in rounds of
+// halved spacing around the best point, every shot's strike is refitted from scratch, so each
+// value of the physics is judged with the strike it needs. With the strikes held, a strike
+// fitted under the wrong physics can lead the physics astray, and where the event sequence hangs
+// on a parameter the joint fit stops in a neighbouring basin. The grid is finer on the exact
+// evolver than on the general one (motion effects), where each simulation costs more; which one
+// runs is a property of the model, so the same input always takes the same path.
+#include <cmath>
+#include <cstdio>
+
+#include "carom/diagnose/tuning.h"
+#include "diagnose/fit_problem.h"
+
+namespace carom::fitting {
+
+bool profile(FitProblem& pb) {
+  const FitTuning& T = kFitTuning;
+  const int np = pb.np;
+  if (np < 1 || np > 2 || !pb.opt.profile || pb.opt.holdStrike) return false;
+  const int grid = pb.motion ? (np == 1 ? T.profileGrid1Motion : T.profileGrid2Motion)
+                             : (np == 1 ? T.profileGrid1 : T.profileGrid2);
+  const int rounds = pb.motion ? T.profileRoundsMotion : T.profileRounds;
+  const int strikeEvals = pb.motion ? T.profileStrikeEvalsMotion : T.profileStrikeEvals;
+
+  // every shot's strike from scratch at physics q; the RMSE over all shots (each shot's samples
+  // counted once)
+  auto evaluate = [&](const VecX& q, std::vector<InitialFit>& fs) -> double {
+    pb.setPhysics(q);
+    fs.resize(pb.cs.size());
+    double ss = 0.0, n = 0.0;
+    for (size_t i = 0; i < pb.cs.size(); ++i) {
+      FitCase& c = *pb.cs[i].c;
+      InitialFitOptions io = pb.opt.initial;
+      io.ball = pb.cs[i].sb.ball;
+      io.maxEvals = strikeEvals;
+      fs[i] = fitInitialState(c.model, c.before, c.measured, io);
+      pb.evals += fs[i].evals;
+      if (!fs[i].ok) return INFINITY;
+      const double m = double(pb.cs[i].allSamples);
+      ss += fs[i].rmse * fs[i].rmse * m, n += m;
+    }
+    return n > 0.0 ? std::sqrt(ss / n) : INFINITY;
+  };
+
+  std::vector<InitialFit> bestF, fs;
+  double bestR = evaluate(pb.p, bestF);
+  VecX bestP = pb.p;
+  auto consider = [&](const VecX& q) {
+    const double r = evaluate(q, fs);
+    if (r < bestR) bestR = r, bestP = q, bestF = fs;
+  };
+  const Box& sb = pb.searchBox;
+  for (int a = 0; a < grid; ++a)
+    for (int b = 0; b < (np == 2 ? grid : 1); ++b) {
+      VecX q = pb.p;
+      q[0] = sb.lo[0] + (sb.hi[0] - sb.lo[0]) * (a + 0.5) / grid;
+      if (np == 2) q[1] = sb.lo[1] + (sb.hi[1] - sb.lo[1]) * (b + 0.5) / grid;
+      consider(q);
+    }
+  // then around the best point, halving the spacing each round
+  VecX span = (sb.hi - sb.lo) / double(grid);
+  for (int round = 0; round < rounds; ++round) {
+    span *= 0.5;
+    const VecX centre = bestP;
+    for (int a = -1; a <= 1; ++a)
+      for (int b = (np == 2 ? -1 : 0); b <= (np == 2 ? 1 : 0); ++b) {
+        if (a == 0 && b == 0) continue;
+        VecX q = centre;
+        q[0] += a * span[0];
+        if (np == 2) q[1] += b * span[1];
+        consider(pb.pbox.clamp(q));
+      }
+  }
+  pb.p = bestP;
+  for (size_t i = 0; i < pb.cs.size() && i < bestF.size(); ++i)
+    if (bestF[i].ok) pb.cs[i].x = strikeVector(bestF[i]), pb.cs[i].sb = strikeBoxAround(bestF[i], pb.opt.initial);
+  pb.setPhysics(pb.p);
+  if (pb.opt.progress)
+    std::fprintf(stderr, "fit: profile over %d points: rmse %.2f mm (%d simulations)\n", np == 1 ? grid : grid * grid,
+                 bestR * 1e3, pb.evals);
+  return true;
+}
+
+}  // namespace carom::fitting

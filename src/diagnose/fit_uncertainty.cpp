@@ -1,0 +1,144 @@
+// The end of fitPhysics: final residuals per shot and ball, and the uncertainty of the physics.
+//
+// Standard errors come from the Gauss-Newton covariance s^2 (J^T J)^-1 of the whole problem
+// (physics and every strike, forward differences), s^2 = RSS / (N - p). That assumes
+// independent residuals. Where the model is wrong the residuals are smooth curves: consecutive
+// residuals of a ball are strongly correlated and the data hold far fewer independent numbers
+// than N. With rho the pooled lag-1 autocorrelation of consecutive residuals of each ball, an
+// AR(1) model of the residuals has N (1 - rho) / (1 + rho) independent ones, so the covariance
+// is scaled by (1 + rho) / (1 - rho). On data the model explains rho is near 0 and nothing
+// changes. A parameter on a bound or that did not move from its start gets a flag instead of a
+// meaningful standard error.
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "carom/diagnose/noise.h"
+#include "carom/diagnose/tuning.h"
+#include "carom/physics/evolve.h"
+#include "diagnose/fit_problem.h"
+
+namespace carom::fitting {
+namespace {
+
+// pooled lag-1 autocorrelation of consecutive residuals of one ball (x with x, y with y)
+double residualRho(const std::vector<CaseData>& cs, const VecX& rAll) {
+  double num = 0.0, den = 0.0;
+  Eigen::Index at = 0;
+  for (const CaseData& d : cs) {
+    for (size_t b = 0; b + 1 < d.samples.begin.size(); ++b) {
+      const size_t b0 = d.samples.begin[b], b1 = d.samples.begin[b + 1];
+      for (size_t k = b0; k < b1; ++k) {
+        const Eigen::Index i = at + Eigen::Index(2 * k);
+        den += rAll[i] * rAll[i] + rAll[i + 1] * rAll[i + 1];
+        if (k + 1 < b1) num += rAll[i] * rAll[i + 2] + rAll[i + 1] * rAll[i + 3];
+      }
+    }
+    at += Eigen::Index(2 * d.samples.t.size());
+  }
+  if (!(den > 0.0)) return 0.0;
+  return std::clamp(num / den, 0.0, kFitTuning.maxRho);
+}
+
+}  // namespace
+
+void finish(FitProblem& pb, FitResult& res) {
+  const FitTuning& T = kFitTuning;
+  const int np = pb.np;
+  pb.setWindow(1.0);
+  const size_t N = pb.residualCount();
+  res.residuals = int(N);
+  res.dof = np + pb.ns * int(pb.cs.size());
+  VecX rAll = VecX::Zero(Eigen::Index(N));
+  double floorSs = 0.0, floorN = 0.0;
+  {
+    Eigen::Index at = 0;
+    for (CaseData& d : pb.cs) {
+      VecX rc;
+      pb.caseResiduals(d, d.x, rc);
+      rAll.segment(at, rc.size()) = rc;
+      at += rc.size();
+      CaseFit cf;
+      cf.name = d.c->name;
+      InitialFit f;
+      f.ok = true;
+      f.ball = d.sb.ball;
+      f.strike = strikeOf(d.sb, d.x);
+      f.timeOffset = d.x[4];
+      f.state = d.c->before;
+      applyStrike(d.c->model, f.strike, f.state, "fit");
+      cf.samples = int(d.samples.t.size());
+      cf.rmse = cf.samples ? std::sqrt(rc.squaredNorm() / cf.samples) : 0.0;
+      f.rmse = cf.rmse;
+      for (size_t b = 0; b + 1 < d.samples.begin.size(); ++b) {
+        const size_t b0 = d.samples.begin[b], b1 = d.samples.begin[b + 1];
+        if (b1 <= b0) continue;
+        double ss = 0.0;
+        for (size_t k = b0; k < b1; ++k) ss += rc.segment(Eigen::Index(2 * k), 2).squaredNorm();
+        cf.ballRmse.push_back({d.c->before.ids[b], std::sqrt(ss / double(b1 - b0))});
+      }
+      cf.initial = f;
+      res.cases.push_back(cf);
+      const double floor = estimateNoise(d.c->measured).rms;
+      floorSs += floor * floor * cf.samples, floorN += cf.samples;
+    }
+  }
+  res.rss = rAll.squaredNorm();
+  res.rmse = std::sqrt(res.rss / double(N / 2));
+  res.noiseFloor = floorN > 0.0 ? std::sqrt(floorSs / floorN) : 0.0;
+  res.modelError = res.rmse > T.modelErrorFloors * res.noiseFloor;
+  res.rho = residualRho(pb.cs, rAll);
+  res.seScale = std::sqrt((1.0 + res.rho) / (1.0 - res.rho));
+  res.value = pb.p;
+  res.stdErr = VecX::Constant(np, NAN);
+  res.corr = Eigen::MatrixXd::Identity(np, np);
+  res.status.assign(size_t(np), ParamStatus::Free);
+  for (int k = 0; k < np; ++k) {
+    const double range = pb.pbox.hi[k] - pb.pbox.lo[k];
+    if (std::abs(pb.p[k] - res.start[k]) <= T.unmovedShare * range) res.status[size_t(k)] = ParamStatus::Unmoved;
+    else if (pb.p[k] - pb.pbox.lo[k] <= T.boundShare * range || pb.pbox.hi[k] - pb.p[k] <= T.boundShare * range)
+      res.status[size_t(k)] = ParamStatus::AtBound;
+  }
+  if (np == 0) return;
+
+  // Jacobian of all residuals by physics and every strike (block structure)
+  const int nc = int(pb.cs.size());
+  const int nAll = np + kStrikeDims * nc;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(Eigen::Index(N), nAll);
+  VecX rt;
+  for (int k = 0; k < np; ++k) {
+    const double h = T.physicsStep * (pb.pbox.hi[k] - pb.pbox.lo[k]);
+    const double step = (pb.p[k] + h > pb.pbox.hi[k]) ? -h : h;
+    VecX q = pb.p;
+    q[k] += step;
+    pb.physicsResiduals(q, rt);
+    J.col(k) = (rt - rAll) / step;
+  }
+  pb.setPhysics(pb.p);
+  Eigen::Index at = 0;
+  for (int c = 0; c < nc; ++c) {
+    CaseData& d = pb.cs[size_t(c)];
+    const Eigen::Index len = Eigen::Index(2 * d.samples.t.size());
+    for (int j = d.held ? 4 : 0; j < kStrikeDims; ++j) {
+      const double h = T.strikeStep * (d.sb.box.hi[j] - d.sb.box.lo[j]);
+      VecX xs = d.x;
+      const double step = (xs[j] + h > d.sb.box.hi[j]) ? -h : h;
+      xs[j] += step;
+      pb.caseResiduals(d, xs, rt);
+      J.block(at, np + kStrikeDims * c + j, len, 1) = (rt - rAll.segment(at, len)) / step;
+    }
+    at += len;
+  }
+  const double s2 = res.rss / std::max(1.0, double(N) - double(nAll));
+  const Eigen::MatrixXd A = J.transpose() * J;
+  const Eigen::MatrixXd cov = A.completeOrthogonalDecomposition().pseudoInverse() * (s2 * res.seScale * res.seScale);
+  for (int k = 0; k < np; ++k) res.stdErr[k] = std::sqrt(std::max(0.0, cov(k, k)));
+  for (int a = 0; a < np; ++a)
+    for (int b = 0; b < np; ++b) {
+      const double den = std::sqrt(cov(a, a) * cov(b, b));
+      res.corr(a, b) = den > 0.0 ? cov(a, b) / den : (a == b ? 1.0 : 0.0);
+    }
+}
+
+}  // namespace carom::fitting
