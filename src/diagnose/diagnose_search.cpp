@@ -7,7 +7,7 @@
 //     a pair counts only when each member is needed (the pair is decisive against each single);
 //     the option with the strongest evidence against the baseline is taken;
 //  2. forward steps: each decisive single not in the set is fitted jointly with the set (from
-//     the set's fit and from its own); the best is added when it is decisive against the set;
+//     the set's fit); the best is added when it is decisive against the set;
 //  3. backward step after each addition: every earlier member is refitted out of the set and
 //     dropped when the set without it explains the data as well (an effect that only helped
 //     while its partner was missing, or one whose parameters went back to no effect).
@@ -90,6 +90,14 @@ const FitResult& thorough(Context& c, const std::vector<std::string>& set) {
   return c.fitSet(set, {Context::key(set)}, &more);
 }
 
+// Whether a fit leaves anything a further effect could visibly explain: no fit goes below the
+// noise, so when the RMSE is within the size floor of it (sqrt(floor^2 + (share floor)^2)) no
+// addition can be decisive, and trying one only costs simulations.
+bool roomLeft(const Context& c, const FitResult& f) {
+  const double share = kDiagnoseTuning.minExplainedFloors;
+  return f.rmse * f.rmse > c.floor * c.floor * (1.0 + share * share);
+}
+
 }  // namespace
 
 void search(Context& c) {
@@ -109,9 +117,11 @@ void search(Context& c) {
     if (r.deltaBic < 0.0 && int(top.size()) < T.pairCandidates) top.push_back(r.name);
   for (size_t a = 0; a < top.size(); ++a)
     for (size_t b = a + 1; b < top.size(); ++b) {
-      if (!compatible(top[a], top[b])) continue;
+      if (!compatible(top[a], top[b]) || !roomLeft(c, c.fits.at(Context::key({top[a]})))) continue;
       const std::vector<std::string> pair = {top[a], top[b]};
-      const FitResult& f = c.fitSet(pair, {Context::key({top[a]}), Context::key({top[b]})});
+      // from the better single (top is in the order of evidence), the other at its start: the
+      // pair's fit is then never worse than that single
+      const FitResult& f = c.fitSet(pair, {Context::key({top[a]})});
       if (c.opt.progress)
         std::fprintf(stderr, "diagnose: pair %s+%s RMSE %.2f mm, evidence %+.1f\n", top[a].c_str(), top[b].c_str(),
                      f.rmse * 1e3, c.evidence(f, c.base));
@@ -131,6 +141,7 @@ void search(Context& c) {
   // each step adds one candidate and may drop others: a cap on the steps ends any cycle
   for (int step = 0; int(set.size()) < c.opt.maxRungs && step < 2 * c.opt.maxRungs; ++step) {
     const FitResult current = c.fits.at(Context::key(set));
+    if (!roomLeft(c, current)) break;
     std::string bestName;
     double bestEvidence = 0.0;
     int tried = 0;
@@ -142,7 +153,7 @@ void search(Context& c) {
       ++tried;
       std::vector<std::string> with = set;
       with.push_back(r.name);
-      const FitResult& f = c.fitSet(with, {Context::key(set), Context::key({r.name})});
+      const FitResult& f = c.fitSet(with, {Context::key(set)});
       const double e = c.evidence(f, current);
       if (c.decisive(f, current) && (bestName.empty() || e < bestEvidence)) bestName = r.name, bestEvidence = e;
     }
