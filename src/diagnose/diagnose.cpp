@@ -93,33 +93,39 @@ Model Context::modelAt(const std::vector<std::string>& set, const FitResult& fit
   return model;
 }
 
+FitResult Context::fitOnce(const std::vector<std::string>& set, const std::string& startKey,
+                           const FitOptions& options) {
+  const FitResult& from = fits.at(startKey);
+  // the start's values, the new members at their starting values
+  std::vector<std::string> fromSet;
+  if (!startKey.empty())
+    for (size_t a = 0, b; a <= startKey.size(); a = b + 1) {
+      b = startKey.find('+', a);
+      if (b == std::string::npos) b = startKey.size();
+      fromSet.push_back(startKey.substr(a, b - a));
+    }
+  std::vector<FitCase> cs = {shot};
+  cs[0].model = modelAt(fromSet, from);
+  std::vector<std::string> all = own;
+  all.insert(all.end(), set.begin(), set.end());
+  const std::vector<FreeParam> ps = resolveFreeParams(cs[0].model, all, "diagnose");
+  const std::vector<InitialFit> inits = {from.cases[0].initial};
+  FitResult f = fitPhysics(cs, ps, options, &inits);
+  d.evals += f.evals;
+  return f;
+}
+
 const FitResult& Context::fitSet(const std::vector<std::string>& set, const std::vector<std::string>& startKeys,
                                  const FitOptions* options) {
   const std::string k = key(set);
   const auto hit = fits.find(k);
   if (hit != fits.end() && !options) return hit->second;
-  const FitOptions& fo = options ? *options : opt.fit;
   FitResult best;
   bool any = false;
   for (const std::string& sk : startKeys) {
     const auto from = fits.find(sk);
     if (from == fits.end() || from->second.cases.empty()) continue;
-    // the start's values, the new members at their starting values
-    std::vector<std::string> fromSet;
-    if (!sk.empty())
-      for (size_t a = 0, b; a <= sk.size(); a = b + 1) {
-        b = sk.find('+', a);
-        if (b == std::string::npos) b = sk.size();
-        fromSet.push_back(sk.substr(a, b - a));
-      }
-    std::vector<FitCase> cs = {shot};
-    cs[0].model = modelAt(fromSet, from->second);
-    std::vector<std::string> all = own;
-    all.insert(all.end(), set.begin(), set.end());
-    const std::vector<FreeParam> ps = resolveFreeParams(cs[0].model, all, "diagnose");
-    const std::vector<InitialFit> inits = {from->second.cases[0].initial};
-    FitResult f = fitPhysics(cs, ps, fo, &inits);
-    d.evals += f.evals;
+    FitResult f = fitOnce(set, sk, options ? *options : opt.fit);
     if (!any || f.rss < best.rss) best = std::move(f), any = true;
   }
   CAROM_DEMAND(any);

@@ -6,8 +6,9 @@
 //  1. first step: every decisive single, and every pair of the best few singles fitted jointly;
 //     a pair counts only when each member is needed (the pair is decisive against each single);
 //     the option with the strongest evidence against the baseline is taken;
-//  2. forward steps: each decisive single not in the set is fitted jointly with the set (from
-//     the set's fit); the best is added when it is decisive against the set;
+//  2. forward steps: each decisive single not in the set is screened by a cheap joint fit with
+//     the set (from the set's fit), the best few are fitted fully, and the best of those is added
+//     when it is decisive against the set;
 //  3. backward step after each addition: every earlier member is refitted out of the set and
 //     dropped when the set without it explains the data as well (an effect that only helped
 //     while its partner was missing, or one whose parameters went back to no effect).
@@ -142,20 +143,35 @@ void search(Context& c) {
   for (int step = 0; int(set.size()) < c.opt.maxRungs && step < 2 * c.opt.maxRungs; ++step) {
     const FitResult current = c.fits.at(Context::key(set));
     if (!roomLeft(c, current)) break;
-    std::string bestName;
-    double bestEvidence = 0.0;
-    int tried = 0;
+    // screen every decisive single with the set by a cheap fit (the order of the singles alone
+    // says little about what helps once the set is in), then fit the best few fully
+    FitOptions cheap = c.opt.fit;
+    cheap.starts = 1;
+    cheap.globalEvals = T.screenEvals;
+    cheap.profile = false;
+    cheap.rounds = 1;
+    std::vector<std::pair<double, std::string>> screened;
     for (const CandidateResult& r : d.ranking) {
-      if (!r.decisive || contains(set, r.name) || tried >= T.forwardCandidates) continue;
+      if (!r.decisive || contains(set, r.name)) continue;
       bool ok = true;
       for (const std::string& m : set) ok = ok && compatible(m, r.name);
       if (!ok) continue;
-      ++tried;
       std::vector<std::string> with = set;
       with.push_back(r.name);
+      const auto known = c.fits.find(Context::key(with));
+      const double rss = known != c.fits.end() ? known->second.rss : c.fitOnce(with, Context::key(set), cheap).rss;
+      screened.push_back({rss, r.name});
+    }
+    std::stable_sort(screened.begin(), screened.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::string bestName;
+    double bestEvidence = 0.0;
+    for (size_t q = 0; q < screened.size() && int(q) < T.forwardCandidates; ++q) {
+      std::vector<std::string> with = set;
+      with.push_back(screened[q].second);
       const FitResult& f = c.fitSet(with, {Context::key(set)});
       const double e = c.evidence(f, current);
-      if (c.decisive(f, current) && (bestName.empty() || e < bestEvidence)) bestName = r.name, bestEvidence = e;
+      if (c.decisive(f, current) && (bestName.empty() || e < bestEvidence)) bestName = screened[q].second, bestEvidence = e;
     }
     if (bestName.empty()) break;
     std::vector<std::string> with = set;

@@ -29,6 +29,8 @@ struct Context {
   // best is kept and returned. Memoised.
   const FitResult& fitSet(const std::vector<std::string>& set, const std::vector<std::string>& startKeys,
                           const FitOptions* options = nullptr);
+  // one fit of the set from one start (not memoised): the cheap screening of forward steps
+  FitResult fitOnce(const std::vector<std::string>& set, const std::string& startKey, const FitOptions& options);
   // the scene's model with `set` (and the scene's own laws) at the values of `fit`
   Model modelAt(const std::vector<std::string>& set, const FitResult& fit) const;
 

@@ -68,10 +68,12 @@ struct DiagnoseTuning {
   // Two candidates are confounded when both are decisive and their RMSEs after the fit differ by
   // less than this share (plus a tenth of the floor): the data cannot tell them apart.
   double confoundedGap = 0.05;
-  // Search: the best few single candidates are tried in pairs, and a forward step tries this
-  // many candidates with the current set.
+  // Search: the best few single candidates are tried in pairs; a forward step screens every
+  // decisive single with the current set by a cheap fit (one start, this many Nelder-Mead
+  // evaluations, no profile) and fits the best few of them fully.
   int pairCandidates = 3;
-  int forwardCandidates = 4;
+  int screenEvals = 40;
+  int forwardCandidates = 2;
   // Strike profile of the leading candidates: the strike refitted at these relative changes of
   // each parameter (where the event sequence hangs on a parameter, eps or e_ball, the joint fit
   // stops in a neighbouring basin a few per cent off).
