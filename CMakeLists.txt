@@ -14,6 +14,7 @@ option(CAROM_WITH_RENDER "build the OSMesa renderer" ON)
 option(CAROM_WITH_BENCH "build the Google Benchmark programs" ON)
 option(CAROM_WITH_FUZZ "build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
+include(GNUInstallDirs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -40,27 +41,86 @@ if(CAROM_WITH_FUZZ)
   target_link_options(carom_warnings INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
-# physics, shots, files, measurement and diagnosis: no GL
-file(GLOB_RECURSE CAROM_CORE_SOURCES CONFIGURE_DEPENDS
-  src/core/*.cpp src/table/*.cpp src/physics/*.cpp src/shot/*.cpp src/io/*.cpp
-  src/measure/*.cpp src/diagnose/*.cpp)
-add_library(carom_core STATIC ${CAROM_CORE_SOURCES})
-target_include_directories(carom_core PUBLIC include PRIVATE src)
-target_link_libraries(carom_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PkgConfig::MUPARSER carom_warnings)
+# One static library per module (STYLE §8): carom_<name> holds every .cpp under src/<name>/
+# (a glob, so new files land in their module) and links the modules named after MODULES, and
+# nothing else of carom. The link graph is the architecture: the `module_includes` test
+# (cmake/check_includes.cmake) fails when a file of a module includes a header of a module it
+# does not link. A module without sources yet is an INTERFACE library. Each is also
+# carom::<name>, the name find_package(carom) gives it.
+set_property(GLOBAL PROPERTY CAROM_MODULE_NAMES "")
+function(carom_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 M "" "" "MODULES;PUBLIC_LIBS;PRIVATE_LIBS;EXTRA_SOURCES")
+  set(target carom_${name})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  if(sources OR M_EXTRA_SOURCES)
+    add_library(${target} STATIC ${sources} ${M_EXTRA_SOURCES})
+    set(scope PUBLIC)
+  else()
+    add_library(${target} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  target_include_directories(${target} ${scope} $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  if(scope STREQUAL "PUBLIC")
+    target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+    target_link_libraries(${target} PRIVATE carom_warnings ${M_PRIVATE_LIBS})
+  endif()
+  foreach(m ${M_MODULES})
+    target_link_libraries(${target} ${scope} carom_${m})
+  endforeach()
+  target_link_libraries(${target} ${scope} ${M_PUBLIC_LIBS})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  add_library(carom::${name} ALIAS ${target})
+  set_property(GLOBAL APPEND PROPERTY CAROM_MODULE_NAMES ${name})
+  set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_${name} ${M_MODULES})
+endfunction()
 
+carom_module(core PUBLIC_LIBS Eigen3::Eigen)
+carom_module(table MODULES core)
+# the cue strike is part of physics (physics/strike.h): shot laws need it, scenes apply it
+carom_module(physics MODULES core table PRIVATE_LIBS PkgConfig::MUPARSER)
+carom_module(io MODULES core table physics PRIVATE_LIBS nlohmann_json::nlohmann_json)
+carom_module(measure MODULES core table physics PRIVATE_LIBS nlohmann_json::nlohmann_json)
+# figures as SVG or PNG, no GL
+carom_module(plot MODULES core)
+carom_module(diagnose MODULES core table physics io measure plot
+  PUBLIC_LIBS nlohmann_json::nlohmann_json)
+# the robustness harness: random and adversarial shots, the exact invariant checker
+carom_module(stress MODULES core table physics)
 if(CAROM_WITH_RENDER)
   include(cmake/render.cmake OPTIONAL RESULT_VARIABLE CAROM_RENDER_CMAKE)
 endif()
 
+# the command line: a table of subcommands on top of the libraries, no physics of its own
 file(GLOB CAROM_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(carom ${CAROM_CLI_SOURCES})
 target_include_directories(carom PRIVATE src)
-target_link_libraries(carom PRIVATE carom_core CLI11::CLI11 carom_warnings)
+target_link_libraries(carom PRIVATE carom_io carom_measure carom_diagnose carom_stress carom_plot
+  CLI11::CLI11 carom_warnings)
+set(CAROM_CLI_MODULES core table physics io measure plot diagnose stress)
 if(TARGET carom_render)
   target_link_libraries(carom PRIVATE carom_render)
   target_compile_definitions(carom PRIVATE CAROM_HAVE_RENDER=1)
+  list(APPEND CAROM_CLI_MODULES render)
 endif()
+set_property(GLOBAL APPEND PROPERTY CAROM_MODULE_NAMES cli)
+set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_cli ${CAROM_CLI_MODULES})
+
+# the link graph as the include check reads it (a module the build leaves out, such as render
+# without OSMesa, is still checked against what it would link)
+get_property(CAROM_MODULE_NAMES GLOBAL PROPERTY CAROM_MODULE_NAMES)
+if(NOT render IN_LIST CAROM_MODULE_NAMES)
+  list(APPEND CAROM_MODULE_NAMES render)
+  set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_render core table physics)
+endif()
+set(CAROM_MODULES_FILE ${CMAKE_BINARY_DIR}/carom_modules.cmake)
+set(modules_text "# written by CMakeLists.txt: each module and the modules it links\n")
+string(APPEND modules_text "set(CAROM_MODULE_NAMES ${CAROM_MODULE_NAMES})\n")
+foreach(m ${CAROM_MODULE_NAMES})
+  get_property(deps GLOBAL PROPERTY CAROM_MODULE_DEPS_${m})
+  string(APPEND modules_text "set(CAROM_DEPS_${m} ${deps})\n")
+endforeach()
+file(WRITE ${CAROM_MODULES_FILE} "${modules_text}")
 
 # tests: one Catch2 binary, registered test case by test case
 enable_testing()
@@ -72,17 +132,21 @@ if(NOT TARGET carom_render)
 endif()
 add_executable(carom_tests ${CAROM_TEST_SOURCES})
 target_include_directories(carom_tests PRIVATE tests src)
-target_link_libraries(carom_tests PRIVATE carom_core Catch2::Catch2 carom_warnings)
-if(TARGET carom_render)
-  target_link_libraries(carom_tests PRIVATE carom_render)
-endif()
+target_link_libraries(carom_tests PRIVATE carom_io carom_measure carom_diagnose carom_stress
+  carom_plot nlohmann_json::nlohmann_json Catch2::Catch2 carom_warnings)
 target_compile_definitions(carom_tests PRIVATE
   CAROM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   CAROM_BINARY="$<TARGET_FILE:carom>")
 add_dependencies(carom_tests carom)
+if(TARGET carom_render)
+  target_link_libraries(carom_tests PRIVATE carom_render)
+endif()
 include(Catch)
 catch_discover_tests(carom_tests)
 
+# the include check of the link graph
+add_test(NAME module_includes COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+  -DMODULES=${CAROM_MODULES_FILE} -P ${CMAKE_SOURCE_DIR}/cmake/check_includes.cmake)
 if(CAROM_WITH_BENCH)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
@@ -90,7 +154,7 @@ if(CAROM_WITH_BENCH)
     foreach(src ${CAROM_BENCH_SOURCES})
       get_filename_component(name ${src} NAME_WE)
       add_executable(${name} ${src})
-      target_link_libraries(${name} PRIVATE carom_core benchmark::benchmark carom_warnings)
+      target_link_libraries(${name} PRIVATE carom_io carom_diagnose benchmark::benchmark carom_warnings)
       target_compile_definitions(${name} PRIVATE CAROM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
       if(TARGET carom_render AND name MATCHES "render")
         target_link_libraries(${name} PRIVATE carom_render)
@@ -113,6 +177,6 @@ if(CAROM_WITH_FUZZ)
     target_include_directories(${name} PRIVATE tests/fuzz)
     target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(${name} PRIVATE carom_core carom_warnings)
+    target_link_libraries(${name} PRIVATE carom_io carom_measure carom_warnings)
   endforeach()
 endif()

@@ -48,15 +48,12 @@ add_custom_command(OUTPUT ${CAROM_SHADER_CPP}
   DEPENDS ${CAROM_SHADER_FILES} ${CMAKE_SOURCE_DIR}/cmake/render.cmake
   COMMENT "embedding shaders" VERBATIM)
 
-file(GLOB CAROM_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/render/*.cpp)
-add_library(carom_render STATIC ${CAROM_RENDER_SOURCES} ${CAROM_SHADER_CPP})
-target_include_directories(carom_render PUBLIC ${CMAKE_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_SOURCE_DIR}/src)
+# the library: every .cpp under src/render/ plus the embedded shaders (carom_module, top level)
+carom_module(render MODULES core table physics EXTRA_SOURCES ${CAROM_SHADER_CPP}
+  PRIVATE_LIBS PkgConfig::OSMESA ZLIB::ZLIB Threads::Threads nlohmann_json::nlohmann_json)
 target_include_directories(carom_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 if(GLM_INCLUDE_DIR)
   target_include_directories(carom_render PRIVATE ${GLM_INCLUDE_DIR})
 endif()
 target_compile_definitions(carom_render PRIVATE
   CAROM_FONT_DIR="/usr/share/fonts/truetype/dejavu")
-target_link_libraries(carom_render PUBLIC carom_core PRIVATE PkgConfig::OSMESA ZLIB::ZLIB
-  Threads::Threads carom_warnings)

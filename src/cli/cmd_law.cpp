@@ -7,9 +7,11 @@
 
 #include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
+#include "carom/io/law_csv.h"
 #include "carom/physics/law_table.h"
 #include "cli/commands.h"
 #include "cli/lists.h"
+#include "cli/number_list.h"
 
 namespace carom::cli {
 namespace {

@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "carom/core/atomic_file.h"
-#include "carom/physics/stress.h"
+#include "carom/stress/stress.h"
 #include "cli/commands.h"
 #include "cli/validators.h"
 

@@ -24,31 +24,6 @@ std::string num(double x) {
   return std::string(buf, r.ptr);
 }
 
-std::string trim(const std::string& s) {
-  size_t a = s.find_first_not_of(" \t\r\n"), b = s.find_last_not_of(" \t\r\n");
-  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-}
-
-std::vector<std::string> splitCells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream s(line);
-  while (std::getline(s, cell, ',')) cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') cells.push_back("");
-  return cells;
-}
-
-// a finite number, or InputError naming the place
-double parseFinite(const std::string& text, const std::string& where, const std::string& what) {
-  const char* b = text.c_str();
-  char* e = nullptr;
-  const double x = std::strtod(b, &e);
-  if (text.empty() || e == b || *e != '\0')
-    throw InputError(where, what + ": not a number: \"" + text + "\"");
-  if (!std::isfinite(x)) throw InputError(where, what + ": not a finite number: \"" + text + "\"");
-  return x;
-}
-
 std::string knownNames() {
   std::string s;
   for (const auto& n : impactLawNames()) s += (s.empty() ? "" : ", ") + n;
@@ -187,23 +162,6 @@ std::vector<SweepRow> sweepLaws(const std::vector<ImpactLaw>& laws, const SweepG
   return rows;
 }
 
-void writeSweepCsv(std::ostream& out, LawKind kind, const std::vector<SweepRow>& rows) {
-  if (kind == LawKind::CushionImpact) {
-    out << "law,speed,side,top,incidence_deg,rebound_deg,rebound_speed,vx,vy,wx,wy,wz\n";
-    for (const SweepRow& r : rows)
-      out << r.law << ',' << num(r.speed) << ',' << num(r.side) << ',' << num(r.top) << ','
-          << num(r.angleDeg) << ',' << num(r.outAngleDeg) << ',' << num(r.outSpeed) << ','
-          << num(r.b1.v.x()) << ',' << num(r.b1.v.y()) << ',' << num(r.b1.w.x()) << ','
-          << num(r.b1.w.y()) << ',' << num(r.b1.w.z()) << '\n';
-  } else {
-    out << "law,speed,side,top,cut_deg,throw_deg,object_speed,cue_deflection_deg,cue_speed\n";
-    for (const SweepRow& r : rows)
-      out << r.law << ',' << num(r.speed) << ',' << num(r.side) << ',' << num(r.top) << ','
-          << num(r.angleDeg) << ',' << num(r.outAngleDeg) << ',' << num(r.outSpeed) << ','
-          << num(r.cueDeflectionDeg) << ',' << num(r.cueSpeed) << '\n';
-  }
-}
-
 namespace {
 // a "nice" axis range and tick step covering [lo, hi]
 struct Axis {
@@ -318,110 +276,6 @@ void writeSweepSvg(std::ostream& out, LawKind kind, const std::vector<SweepRow>&
         }
     }
   out << "</svg>\n";
-}
-
-std::vector<double> parseNumberList(const std::string& text, const std::string& what) {
-  std::vector<double> out;
-  const std::string t = trim(text);
-  if (t.find(':') != std::string::npos) {
-    std::vector<std::string> parts;
-    std::string part;
-    std::istringstream s(t);
-    while (std::getline(s, part, ':')) parts.push_back(trim(part));
-    if (parts.size() != 3)
-      throw InputError(what, "expected start:stop:step, got \"" + text + "\"");
-    const double a = parseFinite(parts[0], what, "start"), b = parseFinite(parts[1], what, "stop"),
-                 st = parseFinite(parts[2], what, "step");
-    if (!(st > 0.0) || b < a)
-      throw InputError(what, "need stop >= start and step > 0 in \"" + text + "\"");
-    const long n = std::lround(std::floor((b - a) / st + 1e-9));
-    if (n > 100000) throw InputError(what, "too many values in \"" + text + "\"");
-    for (long i = 0; i <= n; ++i) out.push_back(a + double(i) * st);
-    return out;
-  }
-  for (const std::string& c : splitCells(t)) out.push_back(parseFinite(c, what, "value"));
-  if (out.empty()) throw InputError(what, "empty list");
-  return out;
-}
-
-// ---------------------------------------------------------------------------------------------
-// pre-impact states
-
-std::string applyLawToStatesCsv(const ImpactLaw& law, const std::string& csv,
-                                const std::string& where) {
-  const bool cushion = law.kind == LawKind::CushionImpact;
-  const std::vector<std::string> cols =
-      cushion ? std::vector<std::string>{"cushion", "vx", "vy", "wx", "wy", "wz"}
-              : std::vector<std::string>{"vx1", "vy1", "wx1", "wy1", "wz1", "vx2", "vy2",
-                                         "wx2", "wy2", "wz2", "x1",  "y1",  "x2",  "y2"};
-  std::istringstream in(csv);
-  std::string line, out;
-  int lineNo = 0;
-  std::vector<std::string> header;
-  std::map<std::string, size_t> at;  // column name -> index
-
-  while (std::getline(in, line)) {
-    ++lineNo;
-    const std::string here = where + ":" + std::to_string(lineNo);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (trim(line).empty()) continue;
-    std::vector<std::string> cells = splitCells(line);
-
-    // the header: every required column once
-    if (header.empty()) {
-      header = cells;
-      for (size_t i = 0; i < header.size(); ++i) at[header[i]] = i;
-      for (const std::string& c : cols)
-        if (!at.count(c)) {
-          std::string need;
-          for (const auto& k : cols) need += (need.empty() ? "" : ",") + k;
-          throw InputError(here, "missing column \"" + c + "\" (a " +
-                                     std::string(cushion ? "cushion" : "ball-ball") +
-                                     " law needs " + need + ")");
-        }
-      out += line + "\n";
-      continue;
-    }
-    if (cells.size() != header.size())
-      throw InputError(here, "expected " + std::to_string(header.size()) + " cells as in the "
-                             "header, got " + std::to_string(cells.size()));
-    auto get = [&](const std::string& c) { return parseFinite(cells[at[c]], here, "column " + c); };
-
-    if (cushion) {
-      const std::string& name = cells[at["cushion"]];
-      auto c = cushionFromName(name);
-      if (!c)
-        throw InputError(here, "unknown cushion \"" + name + "\" (known: bottom, right, top, left)");
-      BallState b;
-      b.v = Vec2(get("vx"), get("vy"));
-      b.w = Vec3(get("wx"), get("wy"), get("wz"));
-      law.cushion(cushionNormal(*c), b);
-      cells[at["vx"]] = num(b.v.x()), cells[at["vy"]] = num(b.v.y());
-      cells[at["wx"]] = num(b.w.x()), cells[at["wy"]] = num(b.w.y()), cells[at["wz"]] = num(b.w.z());
-    } else {
-      BallState b[2];
-      for (int k = 0; k < 2; ++k) {
-        const std::string s = std::to_string(k + 1);
-        b[k].p = Vec2(get("x" + s), get("y" + s));
-        b[k].v = Vec2(get("vx" + s), get("vy" + s));
-        b[k].w = Vec3(get("wx" + s), get("wy" + s), get("wz" + s));
-      }
-      if (!((b[1].p - b[0].p).norm() > 0.0))
-        throw InputError(here, "the two ball centres coincide: no line of centres");
-      law.ballBall(b[0], b[1]);
-      for (int k = 0; k < 2; ++k) {
-        const std::string s = std::to_string(k + 1);
-        cells[at["vx" + s]] = num(b[k].v.x()), cells[at["vy" + s]] = num(b[k].v.y());
-        cells[at["wx" + s]] = num(b[k].w.x()), cells[at["wy" + s]] = num(b[k].w.y());
-        cells[at["wz" + s]] = num(b[k].w.z());
-      }
-    }
-    std::string row;
-    for (size_t i = 0; i < cells.size(); ++i) row += (i ? "," : "") + cells[i];
-    out += row + "\n";
-  }
-  if (header.empty()) throw InputError(where, "empty file: no header");
-  return out;
 }
 
 }  // namespace carom

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "carom/io/trajectory_csv.h"
-#include "carom/physics/invariants.h"
 #include "carom/physics/sample.h"
+#include "carom/stress/invariants.h"
 #include "fixtures.h"
 
 using namespace carom;
@@ -21,11 +21,11 @@ const char* kThree = R"({
 })";
 
 void requireClean(const Model& m, const Shot& shot) {
-  InvariantReport r = checkInvariants(m, shot, 2e-3);
+  StressOutcome r = checkShotExact(m, shot);
   CHECK(r.maxOverlap < 1e-9);
   CHECK(r.maxOffTable < 1e-9);
   CHECK(r.maxEnergyGain < 1e-12);
-  CHECK(r.nonFinite == 0);
+  CHECK_FALSE(r.nonFinite);
   CHECK(shot.final.warnings.total() == 0);
 }
 
@@ -203,11 +203,11 @@ TEST_CASE("randomized sweep: thousands of shots keep every invariant", "[physics
     st.elevationDeg = U(rng) < 0.2 ? 30.0 * U(rng) : 0.0;
     sc.strike = st;
     Shot shot = test::run(sc);
-    InvariantReport rep = checkInvariants(sc.model, shot, 5e-3);
+    StressOutcome rep = checkShotExact(sc.model, shot);
     worstOverlap = std::max(worstOverlap, rep.maxOverlap);
     worstOff = std::max(worstOff, rep.maxOffTable);
     worstGain = std::max(worstGain, rep.maxEnergyGain);
-    nonFinite += rep.nonFinite;
+    nonFinite += rep.nonFinite ? 1 : 0;
     warnings += shot.final.warnings.total();
     events += int(shot.events.size());
     ++shots;

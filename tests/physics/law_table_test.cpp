@@ -34,16 +34,6 @@ std::vector<std::vector<std::string>> readCsv(const std::string& path) {
 std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 }  // namespace
 
-TEST_CASE("number lists: a,b,c and start:stop:step", "[physics][law_table]") {
-  CHECK(parseNumberList("0:85:5", "test").size() == 18);
-  CHECK(parseNumberList("0:85:5", "test").back() == 85.0);
-  CHECK(parseNumberList("0.5, 1,2", "test") == std::vector<double>{0.5, 1.0, 2.0});
-  CHECK(parseNumberList("-1,0,1", "test") == std::vector<double>{-1.0, 0.0, 1.0});
-  CHECK_THROWS_AS(parseNumberList("1,x", "--speed"), InputError);
-  CHECK_THROWS_AS(parseNumberList("0:10", "--angles"), InputError);
-  CHECK_THROWS_AS(parseNumberList("5:0:1", "--angles"), InputError);
-}
-
 TEST_CASE("impact laws by name, with parameters and presets", "[physics][law_table]") {
   ImpactLaw h = makeImpactLaw("han2005");
   CHECK(h.kind == LawKind::CushionImpact);

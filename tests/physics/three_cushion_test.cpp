@@ -3,8 +3,8 @@
 
 #include <filesystem>
 
-#include "carom/physics/invariants.h"
 #include "carom/physics/three_cushion.h"
+#include "carom/stress/invariants.h"
 #include "fixtures.h"
 
 using namespace carom;
@@ -54,7 +54,7 @@ TEST_CASE("every bundled scene parses, runs to rest and keeps the invariants", "
     INFO(f.path().string());
     Scene sc = loadScene(f.path().string());
     Shot shot = test::run(sc);
-    InvariantReport rep = checkInvariants(sc.model, shot);
+    StressOutcome rep = checkShotExact(sc.model, shot);
     CHECK(rep.maxOverlap < 1e-9);
     CHECK(rep.maxOffTable < 1e-9);
     CHECK(rep.maxEnergyGain < 1e-12);

@@ -25,7 +25,7 @@
 #include "carom/measure/track.h"
 #include "carom/physics/model.h"
 #include "carom/physics/state.h"
-#include "carom/shot/cue.h"
+#include "carom/physics/strike.h"
 
 namespace carom {
 

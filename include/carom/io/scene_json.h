@@ -5,7 +5,7 @@
 
 #include "carom/physics/model.h"
 #include "carom/physics/state.h"
-#include "carom/shot/cue.h"
+#include "carom/physics/strike.h"
 
 namespace carom {
 

@@ -1,5 +1,6 @@
 // Impact laws on their own, outside a shot: apply one to pre-impact states, or tabulate it over a
-// grid of speeds, angles and spins (what `carom law` prints; docs/laws.md).
+// grid of speeds, angles and spins (what `carom law` prints; docs/laws.md). Their CSV files are
+// read and written by carom/io/law_csv.h.
 #pragma once
 #include <iosfwd>
 #include <string>
@@ -70,23 +71,8 @@ struct SweepRow {
 // Tabulates each law over the grid (all laws of one kind; throws InputError otherwise).
 std::vector<SweepRow> sweepLaws(const std::vector<ImpactLaw>& laws, const SweepGrid& grid);
 
-// CSV of a sweep: cushion laws
-// `law,speed,side,top,incidence_deg,rebound_deg,rebound_speed,vx,vy,wx,wy,wz`; ball laws
-// `law,speed,side,top,cut_deg,throw_deg,object_speed,cue_deflection_deg,cue_speed`.
-void writeSweepCsv(std::ostream& out, LawKind kind, const std::vector<SweepRow>& rows);
 // SVG figure of a sweep: one row of panels per speed, outgoing angle and speed against the
 // incidence / cut angle; a colour per spin, a dash pattern per law, so laws sit side by side.
 void writeSweepSvg(std::ostream& out, LawKind kind, const std::vector<SweepRow>& rows);
-
-// Parses "a,b,c" or "start:stop:step" (inclusive) into numbers. Throws InputError naming `what`.
-std::vector<double> parseNumberList(const std::string& text, const std::string& what);
-
-// Applies the law to every row of a CSV of pre-impact states and returns the post-impact CSV.
-// Cushion laws read `cushion,vx,vy,wx,wy,wz` (cushion = bottom/right/top/left), ball laws
-// `vx1,vy1,wx1,wy1,wz1,vx2,vy2,wx2,wy2,wz2,x1,y1,x2,y2`; columns are found by header name, the
-// header and every other column are kept as they are. Throws InputError naming `where` and the
-// line for a missing column, a wrong cell count, a non-finite number or an unknown cushion.
-std::string applyLawToStatesCsv(const ImpactLaw& law, const std::string& csv,
-                                const std::string& where);
 
 }  // namespace carom

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "carom/physics/law.h"
-#include "carom/shot/cue.h"
+#include "carom/physics/strike.h"
 
 namespace carom::laws {
 namespace {

@@ -20,6 +20,7 @@
 #include "carom/physics/evolve.h"
 #include "carom/physics/model.h"
 #include "carom/physics/state.h"
+#include "carom/stress/invariants.h"
 
 namespace carom {
 
@@ -32,32 +33,6 @@ struct StressCase {
   Model model;
   State initial;       // t = 0, after the strike
   int strikeBall = 0;
-};
-
-// Thresholds of the counted outcomes.
-inline constexpr double kStressOverlap = 1e-9;   // ball-ball overlap deeper than this, m
-inline constexpr double kStressOffTable = 1e-9;  // centre past its nose line minus R, m
-inline constexpr double kStressEnergy = 1e-12;   // energy rise, J (relative to max(1 J, E0))
-
-// What one shot did.
-struct StressOutcome {
-  double maxOverlap = 0.0;     // deepest ball-ball overlap, m (exact, over every segment)
-  double maxOffTable = 0.0;    // furthest past a nose line minus R, m (exact)
-  double maxEnergyGain = 0.0;  // largest rise of total kinetic energy between events, J
-  bool nonFinite = false;      // a NaN or infinity in any state
-  Warnings warnings;           // the evolver's counters
-  bool ended = true;           // every ball at rest, no cap hit
-  bool rejected = false;       // simulate() threw (a bug: every case is a valid placement)
-  std::string error;           // its message
-  int events = 0;
-
-  bool overlap() const { return maxOverlap > kStressOverlap; }
-  bool offTable() const { return maxOffTable > kStressOffTable; }
-  bool energyGained(double e0) const { return maxEnergyGain > kStressEnergy * std::max(1.0, e0); }
-  bool clean(double e0) const {
-    return !overlap() && !offTable() && !energyGained(e0) && !nonFinite && ended &&
-           warnings.total() == 0 && !rejected;
-  }
 };
 
 // Counts of shots with each outcome (a shot may count in several rows).
@@ -112,14 +87,8 @@ std::vector<StressCase> adversarialStressCases(uint64_t seed, int copy = 0);
 // Names of the adversarial families, in report order.
 const std::vector<std::string>& adversarialFamilies();
 
-// Runs one case through simulate() and checks it exactly.
+// Runs one case through simulate() and checks it exactly (checkShotExact, invariants.h).
 StressOutcome runStressCase(const StressCase& c, const EvolveOptions& opt = {});
-
-// Exact invariant check of a finished shot (see the top of this file).
-StressOutcome checkShotExact(const Model& model, const Shot& shot);
-
-// Total kinetic energy of a state, J.
-double totalEnergy(const Model& model, const State& s);
 
 // Runs the suite.
 StressReport runStress(const StressOptions& opt);

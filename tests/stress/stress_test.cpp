@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "carom/physics/motion.h"
-#include "carom/physics/stress.h"
+#include "carom/stress/stress.h"
 #include "fixtures.h"
 
 using namespace carom;
@@ -55,7 +55,7 @@ std::string describe(const StressReport& r) {
 }
 }  // namespace
 
-TEST_CASE("the exact checker finds a pass-through between samples", "[physics][stress]") {
+TEST_CASE("the exact checker finds a pass-through between samples", "[stress]") {
   Model m = hanModel();
   // two balls crossing head on with no collision: overlap 2R at the crossing, whatever the
   // sampling would have seen
@@ -68,7 +68,7 @@ TEST_CASE("the exact checker finds a pass-through between samples", "[physics][s
   CHECK(checkShotExact(m, g).maxOverlap == Approx(1e-6).margin(1e-12));
 }
 
-TEST_CASE("the exact checker finds a ball through a cushion", "[physics][stress]") {
+TEST_CASE("the exact checker finds a ball through a cushion", "[stress]") {
   Model m = hanModel();
   Shot s = handMade(m, {rollingBall(m, {2.0, 0.6}, {3.0, 0.0})}, 0.5);
   StressOutcome o = checkShotExact(m, s);
@@ -87,7 +87,7 @@ TEST_CASE("the exact checker finds a ball through a cushion", "[physics][stress]
   CHECK(r.clean(totalEnergy(m, ok.final)));
 }
 
-TEST_CASE("stress cases are reproducible and round-trip through scene files", "[physics][stress]") {
+TEST_CASE("stress cases are reproducible and round-trip through scene files", "[stress]") {
   StressCase a = randomStressCase(7, 123), b = randomStressCase(7, 123);
   REQUIRE(a.initial.balls.size() == b.initial.balls.size());
   for (size_t i = 0; i < a.initial.balls.size(); ++i) {
@@ -108,7 +108,7 @@ TEST_CASE("stress cases are reproducible and round-trip through scene files", "[
   }
 }
 
-TEST_CASE("every adversarial family is present", "[physics][stress]") {
+TEST_CASE("every adversarial family is present", "[stress]") {
   std::vector<StressCase> cases = adversarialStressCases(1, 0);
   for (const std::string& f : adversarialFamilies()) {
     long count = 0;
@@ -118,7 +118,7 @@ TEST_CASE("every adversarial family is present", "[physics][stress]") {
   }
 }
 
-TEST_CASE("random and adversarial shots keep every invariant (fast subset)", "[physics][stress]") {
+TEST_CASE("random and adversarial shots keep every invariant (fast subset)", "[stress]") {
   StressOptions opt;
   opt.shots = 3000;
   opt.seed = 2026;

@@ -6,7 +6,7 @@
 // part, as at a cushion) and w = r x (P f) / I. With a cue speed V0 the impulse follows from a
 // point collision of the cue (mass M) with the ball's effective mass along f:
 // P = (1 + e_tip) V0 / (1/M + 1/m + |r x f|^2 / I).
-#include "carom/shot/cue.h"
+#include "carom/physics/strike.h"
 
 #include <cmath>
 #include <numbers>
