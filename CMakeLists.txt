@@ -122,6 +122,15 @@ foreach(m ${CAROM_MODULE_NAMES})
 endforeach()
 file(WRITE ${CAROM_MODULES_FILE} "${modules_text}")
 
+# examples: carom used as a library, built with everything else and run by the tests
+add_executable(simulate_and_render examples/simulate_and_render.cpp)
+target_link_libraries(simulate_and_render PRIVATE carom_io carom_diagnose carom_warnings)
+if(TARGET carom_render)
+  target_link_libraries(simulate_and_render PRIVATE carom_render)
+else()
+  set_target_properties(simulate_and_render PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
+
 # tests: one Catch2 binary, registered test case by test case
 enable_testing()
 find_package(Catch2 REQUIRED)
@@ -129,6 +138,7 @@ file(GLOB_RECURSE CAROM_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
 list(FILTER CAROM_TEST_SOURCES EXCLUDE REGEX "tests/fuzz/")
 if(NOT TARGET carom_render)
   list(FILTER CAROM_TEST_SOURCES EXCLUDE REGEX "tests/render/")
+  list(FILTER CAROM_TEST_SOURCES EXCLUDE REGEX "tests/examples/")
 endif()
 add_executable(carom_tests ${CAROM_TEST_SOURCES})
 target_include_directories(carom_tests PRIVATE tests src)
@@ -140,13 +150,19 @@ target_compile_definitions(carom_tests PRIVATE
 add_dependencies(carom_tests carom)
 if(TARGET carom_render)
   target_link_libraries(carom_tests PRIVATE carom_render)
+  add_dependencies(carom_tests simulate_and_render)  # run by tests/examples, beside CAROM_BINARY
 endif()
 include(Catch)
 catch_discover_tests(carom_tests)
 
-# the include check of the link graph
+# the include check of the link graph, and the installed package used by a consumer
 add_test(NAME module_includes COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
   -DMODULES=${CAROM_MODULES_FILE} -P ${CMAKE_SOURCE_DIR}/cmake/check_includes.cmake)
+add_test(NAME install_and_find_package COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+  -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DWORK_DIR=${CMAKE_BINARY_DIR}/install_test
+  -DCXX=${CMAKE_CXX_COMPILER} -DCONFIG=$<CONFIG> -P ${CMAKE_SOURCE_DIR}/cmake/install_test.cmake)
+set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
+
 if(CAROM_WITH_BENCH)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
@@ -180,3 +196,28 @@ if(CAROM_WITH_FUZZ)
     target_link_libraries(${name} PRIVATE carom_io carom_measure carom_warnings)
   endforeach()
 endif()
+
+# install: headers, libraries and the CLI, with carom::<module> targets for find_package(carom)
+set(CAROM_INSTALL_TARGETS carom_warnings carom_core carom_table carom_physics carom_io carom_measure
+  carom_plot carom_diagnose carom_stress)
+if(TARGET carom_render)
+  list(APPEND CAROM_INSTALL_TARGETS carom_render)
+  set(CAROM_HAVE_RENDER ON)
+else()
+  set(CAROM_HAVE_RENDER OFF)
+endif()
+set_target_properties(carom_warnings PROPERTIES EXPORT_NAME warnings)
+install(TARGETS ${CAROM_INSTALL_TARGETS} EXPORT caromTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS carom RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/carom DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(CAROM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/carom)
+install(EXPORT caromTargets NAMESPACE carom:: DESTINATION ${CAROM_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/caromConfig.cmake.in ${CMAKE_BINARY_DIR}/caromConfig.cmake
+  INSTALL_DESTINATION ${CAROM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/caromConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/caromConfig.cmake ${CMAKE_BINARY_DIR}/caromConfigVersion.cmake
+  DESTINATION ${CAROM_CMAKE_DIR})

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs dependencies, builds carom and its tests, and runs the test suite: once in Release,
+# Installs dependencies, builds carom and its tests, and runs the test suite (ctest: the Catch2
+# cases, the include check of the module graph `module_includes`, and `install_and_find_package`,
+# which installs into a temporary prefix and builds a consumer with find_package): once in Release,
 # once under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan, -O1, no renderer: the
 # sanitizers are for the physics, files and CLI; any report fails the run).
 set -euo pipefail
@@ -16,5 +18,6 @@ cmake --build build-asan -j"$jobs" --target carom carom_tests
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # the diagnosis tests run thousands of simulations (minutes under ASan); the code they use is
-# covered there by the fit and synth tests
-(cd build-asan && ctest --output-on-failure -j"$jobs" -E '^(diagnose|carom synth, fit and diagnose)')
+# covered there by the fit and synth tests. The install test ran in the Release build.
+(cd build-asan && ctest --output-on-failure -j"$jobs" \
+  -E '^(diagnose|carom synth, fit and diagnose|install_and_find_package)')

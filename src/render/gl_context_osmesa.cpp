@@ -36,11 +36,23 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
     std::fprintf(stderr, "carom: GL_VERSION %s, GL_RENDERER %s\n", version_.c_str(), renderer_.c_str());
 }
 
+GlContext::GlContext(AdoptCurrent) : impl_(std::make_unique<Impl>()) {
+  // any current context answers glGetString; none current gives a null string
+  const GLubyte* v = glGetString(GL_VERSION);
+  const GLubyte* r = glGetString(GL_RENDERER);
+  if (!v) throw std::runtime_error("no OpenGL context is current on this thread");
+  version_ = reinterpret_cast<const char*>(v);
+  renderer_ = r ? reinterpret_cast<const char*>(r) : "?";
+}
+
 GlContext::~GlContext() {
   if (impl_->ctx) OSMesaDestroyContext(impl_->ctx);
 }
 
+bool GlContext::owned() const { return impl_->ctx != nullptr; }
+
 void GlContext::makeCurrent() {
+  if (!impl_->ctx) return;  // adopted: the caller keeps its context current
   if (!OSMesaMakeCurrent(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, 16, 16))
     throw std::runtime_error("OSMesa: cannot make the context current");
 }

@@ -102,7 +102,8 @@ struct Renderer::Impl {
   OverlayBuilder under{noCamera}, over{noCamera};
   std::vector<OverlayVertex> packed;
 
-  explicit Impl(const RendererOptions& o) : opt(o) {
+  explicit Impl(const RendererOptions& o)
+      : ctx(o.useCurrentContext ? GlContext(GlContext::AdoptCurrent{}) : GlContext()), opt(o) {
     tableProg = buildProgram("table");
     ballProg = buildProgram("ball");
     overlayProg = buildProgram("overlay");

@@ -359,6 +359,31 @@ TEST_CASE("output is identical run to run", "[render][gl]") {
   CHECK(a.rgb != renderer().render(tableDrawList(sc.model), top).rgb);
 }
 
+TEST_CASE("the renderer draws into a GL context the caller made current", "[render][gl]") {
+  const Scene sc = test::scene(R"({
+    "table": {"preset": "han2005"},
+    "balls": [ {"id": "white", "pos": [0.60, 0.40]}, {"id": "yellow", "pos": [1.90, 0.95]} ]})");
+  const DrawList dl = tableDrawList(sc.model);
+  const Camera top = topDownCamera(sc.model.table, dl.table->style.border(), 320, 160);
+  const Image own = renderer().render(dl, top);
+  // the caller's context (OSMesa here; a window toolkit's or EGL's in an application)
+  GlContext mine;
+  RendererOptions opt;
+  opt.useCurrentContext = true;
+  Image adopted;
+  {
+    Renderer r(opt);
+    CHECK_FALSE(r.context().owned());
+    CHECK(r.context().version() == mine.version());
+    adopted = r.render(dl, top);
+    mine.makeCurrent();  // still current: the renderer never switched away from it
+    CHECK(r.render(dl, top).rgb == adopted.rgb);
+  }
+  CHECK(adopted.width == own.width);
+  CHECK(adopted.rgb == own.rgb);
+  CHECK(renderer().context().owned());
+}
+
 TEST_CASE("carom render writes numbered frames and camera.json", "[render][gl][cli]") {
   const auto dir = test::tempDir("render_cli");
   const std::string scene = std::string(CAROM_SOURCE_DIR) + "/scenes/han2005_three_cushion.json";

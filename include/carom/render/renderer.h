@@ -16,11 +16,16 @@ namespace carom::render {
 
 struct RendererOptions {
   int samples = 4;  // multisampling (1 = off)
+  // draw into the OpenGL (3.3 core or newer) context the caller made current on this thread
+  // instead of creating an OSMesa one; the caller keeps it current whenever it calls the
+  // renderer, its destructor included, and alive until the renderer is destroyed
+  bool useCurrentContext = false;
 };
 
 class Renderer {
  public:
-  explicit Renderer(const RendererOptions& opt = {});  // creates its own GL context
+  // creates its own GL context, or with opt.useCurrentContext uses the caller's
+  explicit Renderer(const RendererOptions& opt = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;

@@ -1,0 +1,42 @@
+# Installs the build into a temporary prefix and builds and runs cmake/consumer against it with
+# find_package(carom): the installed headers, libraries and caromConfig.cmake work on their own.
+#
+# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DCXX=... -DCONFIG=... -P install_test.cmake
+foreach(v BUILD_DIR SOURCE_DIR WORK_DIR)
+  if(NOT ${v})
+    message(FATAL_ERROR "install_test.cmake: ${v} is not set")
+  endif()
+endforeach()
+if(NOT CONFIG)
+  set(CONFIG Release)
+endif()
+file(REMOVE_RECURSE ${WORK_DIR})
+set(prefix ${WORK_DIR}/prefix)
+
+function(run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "install test: ${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  set(run_output "${out}" PARENT_SCOPE)
+endfunction()
+
+run("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --config ${CONFIG})
+foreach(f include/carom/physics/evolve.h include/carom/physics/strike.h)
+  if(NOT EXISTS ${prefix}/${f})
+    message(FATAL_ERROR "install test: ${f} was not installed")
+  endif()
+endforeach()
+file(GLOB_RECURSE configs ${prefix}/*/caromConfig.cmake)
+if(NOT configs)
+  message(FATAL_ERROR "install test: no caromConfig.cmake under ${prefix}")
+endif()
+set(cxx_arg "")
+if(CXX)
+  set(cxx_arg -DCMAKE_CXX_COMPILER=${CXX})
+endif()
+run("configuring the consumer" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/cmake/consumer -B ${WORK_DIR}/consumer
+  -DCMAKE_BUILD_TYPE=${CONFIG} -DCMAKE_PREFIX_PATH=${prefix} ${cxx_arg})
+run("building the consumer" ${CMAKE_COMMAND} --build ${WORK_DIR}/consumer --config ${CONFIG})
+run("running the consumer" ${WORK_DIR}/consumer/consumer)
+message(STATUS "install test: consumer ran: ${run_output}")
