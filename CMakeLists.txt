@@ -40,10 +40,10 @@ if(CAROM_WITH_FUZZ)
   target_link_options(carom_warnings INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
-# physics, shots, files, measurement and diagnosis: no GL
+# physics, shots, files, measurement, diagnosis and figures (plot/ needs only core/): no GL
 file(GLOB_RECURSE CAROM_CORE_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/table/*.cpp src/physics/*.cpp src/shot/*.cpp src/io/*.cpp
-  src/measure/*.cpp src/diagnose/*.cpp)
+  src/measure/*.cpp src/diagnose/*.cpp src/plot/*.cpp)
 add_library(carom_core STATIC ${CAROM_CORE_SOURCES})
 target_include_directories(carom_core PUBLIC include PRIVATE src)
 target_link_libraries(carom_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json

@@ -13,7 +13,9 @@
 #include "carom/io/scene_json.h"
 #include "carom/measure/formats.h"
 #include "cli/commands.h"
-#include "cli/compare_figures.h"
+#ifdef CAROM_HAVE_RENDER
+#include "carom/render/compare_figures.h"
+#endif
 
 namespace carom::cli {
 namespace {
@@ -101,7 +103,7 @@ int runCompare(const CompareCliOptions& o) {
   in.usedFit = run.usedFit;
   if (fit) in.rmseBeforeFit = run.rmseScene;
 #ifdef CAROM_HAVE_RENDER
-  writeReport(o.report, in, drawCompareFigures);
+  writeReport(o.report, in, render::drawCompareFigures);
 #else
   writeReport(o.report, in);
 #endif

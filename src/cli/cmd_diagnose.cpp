@@ -4,7 +4,10 @@
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/diagnose_report.h"
 #include "cli/commands.h"
-#include "cli/compare_figures.h"
+#ifdef CAROM_HAVE_RENDER
+#include "carom/render/compare_figures.h"
+#include "carom/render/figure_png.h"
+#endif
 #include "cli/lists.h"
 
 namespace carom::cli {
@@ -23,7 +26,8 @@ int runDiagnose(const DiagnoseCliOptions& o) {
   opt.only = splitList(o.only);
   const Diagnosis d = diagnose(shot, opt);
 #ifdef CAROM_HAVE_RENDER
-  writeDiagnosisReport(o.report, d, shot, o.scene, o.measured, drawCompareFigures);
+  writeDiagnosisReport(o.report, d, shot, o.scene, o.measured, render::drawCompareFigures,
+                       [](const plot::Figure& f, const std::string& path) { render::writeFigurePng(f, path); });
 #else
   writeDiagnosisReport(o.report, d, shot, o.scene, o.measured);
 #endif

@@ -1,13 +1,20 @@
 // carom law NAME --sweep [--speed LIST] [--angles LIST] [--spins LIST] [--top LIST] --out CSV
 //                [--plot SVG] [--param k=v ...] [--table PRESET]
+//   (--plot also writes the figure as PNG beside the SVG when carom is built with the renderer)
 // carom law NAME --states IN.csv --out OUT.csv [--param k=v ...] [--table PRESET]
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
+#include "carom/diagnose/law_figure.h"
 #include "carom/physics/law_table.h"
+#include "carom/plot/figure.h"
+#ifdef CAROM_HAVE_RENDER
+#include "carom/render/figure_png.h"
+#endif
 #include "cli/commands.h"
 #include "cli/lists.h"
 
@@ -74,10 +81,18 @@ int runLaw(const LawOptions& o) {
   const std::vector<SweepRow> rows = sweepLaws(laws, g);
   const LawKind kind = laws.front().kind;
   writeFileAtomic(o.out, [&](std::ostream& s) { writeSweepCsv(s, kind, rows); });
-  if (!o.plot.empty())
-    writeFileAtomic(o.plot, [&](std::ostream& s) { writeSweepSvg(s, kind, rows); });
-  std::printf("sweep:  %s, %zu rows -> %s%s%s\n", o.name.c_str(), rows.size(), o.out.c_str(),
-              o.plot.empty() ? "" : ", ", o.plot.c_str());
+  std::string figures;
+  if (!o.plot.empty()) {
+    const plot::FigureGrid fig = lawSweepFigure(kind, rows);
+    plot::writeSvg(fig, o.plot);
+    figures = ", " + o.plot;
+#ifdef CAROM_HAVE_RENDER
+    const std::string png = std::filesystem::path(o.plot).replace_extension(".png").string();
+    render::writeFigurePng(fig, png);
+    figures += ", " + png;
+#endif
+  }
+  std::printf("sweep:  %s, %zu rows -> %s%s\n", o.name.c_str(), rows.size(), o.out.c_str(), figures.c_str());
   return 0;
 }
 }  // namespace
@@ -93,7 +108,7 @@ std::function<int()> setupLaw(CLI::App& sub) {
                  "CSV of pre-impact states: cushion,vx,vy,wx,wy,wz (cushion laws) or "
                  "vx1,vy1,wx1,wy1,wz1,vx2,vy2,wx2,wy2,wz2,x1,y1,x2,y2 (ball-ball laws)");
   sub.add_option("--out", o->out, "output CSV (sweep table, or post-impact states)")->required();
-  sub.add_option("--plot", o->plot, "SVG figure of the sweep");
+  sub.add_option("--plot", o->plot, "SVG figure of the sweep (and a PNG of it beside, same name, .png)");
   sub.add_option("--speed", o->speeds, "approach speeds, m/s: list a,b,c or start:stop:step")
       ->capture_default_str();
   sub.add_option("--angles", o->angles, "incidence angles from the normal (cushion) or cut "

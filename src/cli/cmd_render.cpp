@@ -6,7 +6,6 @@
 #ifdef CAROM_HAVE_RENDER
 #include <unistd.h>
 
-#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +19,7 @@
 #include "carom/physics/three_cushion.h"
 #include "carom/render/camera.h"
 #include "carom/render/contact_sheet.h"
+#include "carom/render/frame_sequence.h"
 #include "carom/render/png.h"
 #include "carom/render/renderer.h"
 #include "carom/render/shot_drawing.h"
@@ -51,20 +51,6 @@ void applyLabels(const std::string& v, ShotStyle& st) {
 const char* kLabelsHelp =
     "text at the event markers: diamonds (the cue ball's cushion contacts in diamonds, "
     "default), time (s after the strike, at every impact), both, or none";
-
-// a background file name with a printf field (frame_%06d.png) names one image per frame
-bool isPattern(const std::string& path) { return path.find('%') != std::string::npos; }
-bool validPattern(const std::string& p) {
-  const size_t a = p.find('%');
-  size_t b = a + 1;
-  while (b < p.size() && std::isdigit(static_cast<unsigned char>(p[b]))) ++b;
-  return b < p.size() && p[b] == 'd' && p.find('%', b) == std::string::npos;
-}
-std::string patternName(const std::string& pattern, size_t frame) {
-  char buf[4096];
-  std::snprintf(buf, sizeof buf, pattern.c_str(), int(frame));
-  return buf;
-}
 
 Shot simulateScene(const Scene& sc) {
   EvolveOptions eo;
@@ -147,16 +133,15 @@ int runRender(const RenderOptions& o) {
                                      " (the corner pixels belong to that size)");
   }
   const std::string bgPath = !o.background.empty() ? o.background : cam.background;
-  if (isPattern(bgPath) && !validPattern(bgPath))
+  if (isFramePattern(bgPath) && !validFramePattern(bgPath))
     throw InputError("--background", "a numbered name takes one %d field (e.g. frame_%06d.png)");
   if (o.sideBySide && bgPath.empty())
     throw InputError("--side-by-side", "needs a background image (--background or the camera file)");
-  // one background for every frame, or one per frame from a numbered pattern
+  // one background for every frame, or one per frame from a numbered pattern: the first sets
+  // the image size
   std::shared_ptr<const Image> bg;
-  auto loadBackground = [&](size_t frame) {
-    bg = std::make_shared<const Image>(readImage(isPattern(bgPath) ? patternName(bgPath, frame) : bgPath));
-  };
-  if (!bgPath.empty()) loadBackground(1);
+  if (!bgPath.empty())
+    bg = std::make_shared<const Image>(readImage(isFramePattern(bgPath) ? framePatternName(bgPath, 1) : bgPath));
   if (bg && !sizeGiven && !fileCamera) w = bg->width, h = bg->height;
   if (o.camera == "top") cam = topDownCamera(sc.model.table, style.border(), w, h);
   if (o.camera == "persp") cam = perspectiveCamera(sc.model.table, w, h);
@@ -169,47 +154,19 @@ int runRender(const RenderOptions& o) {
   std::filesystem::create_directories(o.out);
   writeFileAtomic(o.out + "/camera.json", [&](std::ostream& s) { writeCameraJson(s, cam, zBall); });
 
-  Renderer r;
-  PngWriterPool pool(o.threads, size_t(2 * o.threads + 2));
   Progress progress(frames.size());
-  ShotStyle st;
-  st.labelSize = std::max(12.0f, float(cam.height) / 42.0f);
-  st.markerSize = std::max(9.0f, float(cam.height) / 52.0f);
-  st.pathWidth = std::max(2.0f, float(cam.height) / 250.0f);
-  applyLabels(o.labels, st);
-  Image sim;
-  for (size_t k = 0; k < frames.size(); ++k) {
-    if (isPattern(bgPath) && k > 0) loadBackground(k + 1);
-    DrawList dl = frameDrawList(sc.model, shot, frames[k], sc.cueBall, st);
-    Image img = pool.recycled();
-    if (bg) {
-      if (bg->width != cam.width || bg->height != cam.height)
-        throw InputError(bgPath, "the background is " + std::to_string(bg->width) + "x" +
-                                     std::to_string(bg->height) + ", the camera's image " +
-                                     std::to_string(cam.width) + "x" + std::to_string(cam.height));
-      if (o.sideBySide) {
-        // left: the video frame as it is; right: the simulation seen by the same camera
-        r.render(dl, cam, sim);
-        if (img.width != 2 * cam.width || img.height != cam.height)
-          img = Image(2 * cam.width, cam.height);
-        blit(*bg, img, 0, 0);
-        blit(sim, img, cam.width, 0);
-      } else {
-        // the simulated balls, paths and nose line drawn onto the video frame
-        dl.background = bg;
-        dl.table->visible = false;
-        dl.table->noseOnly = true;
-        r.render(dl, cam, img);
-      }
-    } else {
-      r.render(dl, cam, img);
-    }
-    char name[32];
-    std::snprintf(name, sizeof name, "/frame_%06zu.png", k + 1);
-    pool.submit(o.out + name, std::move(img));
-    progress.update(pool.written());
-  }
-  pool.finish();
+  FrameSequenceOptions fo;
+  fo.outDir = o.out;
+  fo.background = bgPath;
+  fo.firstBackground = bg;
+  fo.sideBySide = o.sideBySide;
+  fo.threads = o.threads;
+  fo.style.labelSize = std::max(12.0f, float(cam.height) / 42.0f);
+  fo.style.markerSize = std::max(9.0f, float(cam.height) / 52.0f);
+  fo.style.pathWidth = std::max(2.0f, float(cam.height) / 250.0f);
+  applyLabels(o.labels, fo.style);
+  fo.progress = [&](size_t written, size_t) { progress.update(written); };
+  writeFrameSequence(sc.model, shot, frames, sc.cueBall, cam, fo);
   progress.update(frames.size());
   std::printf("wrote %zu frames (%dx%d, %g fps, %s camera) and camera.json to %s in %.2f s\n",
               frames.size(), o.sideBySide ? 2 * cam.width : cam.width, cam.height, o.fps,

@@ -7,6 +7,7 @@
 
 #include "carom/core/atomic_file.h"
 #include "carom/physics/evolve.h"
+#include "carom/plot/figure.h"
 
 namespace fs = std::filesystem;
 
@@ -24,48 +25,6 @@ std::string joinLaws(const std::vector<std::string>& l) {
   std::string s = "baseline";
   for (const std::string& x : l) s += " + " + x;
   return s;
-}
-
-// RMSE per rung as bars, the noise floor as a dashed line
-std::string ladderSvg(const Diagnosis& d) {
-  const int W = 640, H = 360, left = 70, right = 20, top = 30, bottom = 90;
-  double ymax = d.noiseFloor * 1.6;
-  for (const Rung& r : d.ladder) ymax = std::max(ymax, r.rmse * 1.1);
-  ymax *= 1e3;
-  std::ostringstream o;
-  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-    << "' font-family='DejaVu Sans, sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
-  o << "<text x='" << W / 2 << "' y='18' text-anchor='middle' font-size='14'>RMSE per rung of the ladder</text>\n";
-  const double plotW = W - left - right, plotH = H - top - bottom;
-  auto y = [&](double mm) { return top + plotH * (1.0 - mm / ymax); };
-  // axis and ticks
-  o << "<line x1='" << left << "' y1='" << top << "' x2='" << left << "' y2='" << top + plotH << "' stroke='black'/>\n";
-  o << "<line x1='" << left << "' y1='" << top + plotH << "' x2='" << W - right << "' y2='" << top + plotH << "' stroke='black'/>\n";
-  const double step = std::pow(10.0, std::floor(std::log10(ymax / 4.0)));
-  const double tick = ymax / step > 20 ? 5 * step : ymax / step > 8 ? 2 * step : step;
-  for (double v = 0; v <= ymax + 1e-12; v += tick) {
-    o << "<line x1='" << left - 4 << "' y1='" << y(v) << "' x2='" << left << "' y2='" << y(v) << "' stroke='black'/>";
-    o << "<text x='" << left - 8 << "' y='" << y(v) + 4 << "' text-anchor='end'>" << f("%g", v) << "</text>\n";
-  }
-  o << "<text transform='translate(18," << top + plotH / 2 << ") rotate(-90)' text-anchor='middle'>RMSE (mm)</text>\n";
-  const size_t n = d.ladder.size();
-  const double slot = plotW / double(std::max<size_t>(n, 1));
-  for (size_t k = 0; k < n; ++k) {
-    const double v = d.ladder[k].rmse * 1e3;
-    const double x = left + slot * double(k) + slot * 0.2;
-    o << "<rect x='" << x << "' y='" << y(v) << "' width='" << slot * 0.6 << "' height='" << top + plotH - y(v)
-      << "' fill='" << (k == 0 ? "#999999" : "#0072B2") << "'/>\n";
-    o << "<text x='" << x + slot * 0.3 << "' y='" << y(v) - 5 << "' text-anchor='middle'>" << f("%.2f", v) << "</text>\n";
-    const std::string label = k == 0 ? "baseline" : "+ " + d.ladder[k].laws.back();
-    o << "<text x='" << x + slot * 0.3 << "' y='" << top + plotH + 18 << "' text-anchor='middle'>" << label << "</text>\n";
-  }
-  const double nf = d.noiseFloor * 1e3;
-  o << "<line x1='" << left << "' y1='" << y(nf) << "' x2='" << W - right << "' y2='" << y(nf)
-    << "' stroke='#D55E00' stroke-dasharray='6,4'/>\n";
-  o << "<text x='" << W - right << "' y='" << y(nf) - 5 << "' text-anchor='end' fill='#D55E00'>noise floor "
-    << f("%.2f", nf) << " mm</text>\n";
-  o << "</svg>\n";
-  return o.str();
 }
 
 void writeRungReport(const std::string& dir, const Model& model, const FitResult& fit, const FitCase& shot,
@@ -93,6 +52,32 @@ void writeRungReport(const std::string& dir, const Model& model, const FitResult
   else writeReport(dir, in);
 }
 }  // namespace
+
+plot::Figure ladderFigure(const Diagnosis& d) {
+  plot::Figure fig;
+  fig.title = "RMSE per rung of the ladder";
+  fig.width = 760;
+  fig.height = 420;
+  fig.x.label = "rung (candidate added)";
+  // log scale: the noise floor is a few tenths of a mm, the baseline error up to hundreds
+  fig.y.label = "RMSE (mm, log scale)";
+  fig.y.scale = plot::AxisScale::Log;
+  plot::Series s;
+  s.label = "RMSE with every rung's parameters and the strike refitted";
+  s.style = plot::SeriesStyle::LinePoints;
+  s.colour = 0x0072b2;
+  s.markerSize = 9.0;
+  for (size_t k = 0; k < d.ladder.size(); ++k) {
+    s.x.push_back(double(k));
+    s.y.push_back(d.ladder[k].rmse * 1e3);
+    fig.x.ticks.push_back({double(k), k == 0 ? "baseline" : "+ " + d.ladder[k].laws.back()});
+  }
+  if (fig.x.ticks.empty()) fig.x.ticks.push_back({0.0, "baseline"});
+  fig.series.push_back(std::move(s));
+  fig.refs.push_back({plot::RefDirection::Horizontal, d.noiseFloor * 1e3, "noise floor " + f("%.2f", d.noiseFloor * 1e3) + " mm",
+                    0xd55e00, true, 1.5});
+  return fig;
+}
 
 nlohmann::json diagnosisJson(const Diagnosis& d) {
   using nlohmann::json;
@@ -155,11 +140,13 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
 
 void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot,
                           const std::string& sceneFile, const std::string& measuredFile,
-                          const FigureWriter& figures) {
+                          const FigureWriter& figures, const PlotPngWriter& png) {
   fs::create_directories(dir);
   const fs::path D(dir);
   writeFileAtomic((D / "report.json").string(), [&](std::ostream& s) { s << diagnosisJson(d).dump(2) << "\n"; });
-  writeFileAtomic((D / "ladder.svg").string(), [&](std::ostream& s) { s << ladderSvg(d); });
+  const plot::Figure ladder = ladderFigure(d);
+  plot::writeSvg(ladder, (D / "ladder.svg").string());
+  if (png) png(ladder, (D / "ladder.png").string());
   // the comparison of the first and the last rung
   if (!d.rungFits.empty()) {
     writeRungReport((D / "baseline").string(), d.baselineModel, d.rungFits.front(), shot, sceneFile, measuredFile, figures);
@@ -211,7 +198,8 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
       o << "| " << k << " | " << joinLaws(d.ladder[k].laws) << " | " << f("%.2f", d.ladder[k].rmse * 1e3) << " | " << p
         << " |\n";
     }
-    o << "\n![RMSE per rung](ladder.svg)\n\n";
+    o << "\n![RMSE per rung](" << (png ? "ladder.png" : "ladder.svg") << ")\n\n";
+    if (png) o << "(also as [ladder.svg](ladder.svg))\n\n";
     o << "Comparison of the baseline: [baseline/report.md](baseline/report.md)";
     if (d.rungFits.size() > 1) o << "; of the last rung: [final/report.md](final/report.md)";
     o << " (path overlays and error against time in each).\n\n";

@@ -97,6 +97,7 @@ TEST_CASE("carom compare writes report.md, report.json and the figures", "[diagn
   CHECK(md.find("noise floor") != std::string::npos);
   // figures: drawn when carom has the renderer, else the report says why there are none
   if (!fs::exists(dir / "rep" / "paths.png")) CHECK(md.find("without the renderer") != std::string::npos);
+  else for (const char* f : {"error.png", "error.svg"}) CHECK(fs::exists(dir / "rep" / f));
 }
 
 TEST_CASE("a perturbed model is reported as diverging, with exit code 0", "[diagnose][cli]") {

@@ -1,6 +1,6 @@
 // The diagnosis report: DIR/report.json (verdict, ranking, ladder, localization and every
-// number), DIR/report.md (readable by itself), DIR/ladder.svg (RMSE per rung against the noise
-// floor) and the comparison reports of the first and last rung in DIR/baseline/ and DIR/final/
+// number), DIR/report.md (readable by itself), DIR/ladder.svg and DIR/ladder.png (RMSE per rung
+// against the noise floor, log scale; the PNG when a PNG writer is given) and the comparison reports of the first and last rung in DIR/baseline/ and DIR/final/
 // (their path overlays among their figures).
 #pragma once
 #include <string>
@@ -9,14 +9,22 @@
 
 #include "carom/diagnose/diagnose.h"
 #include "carom/diagnose/report.h"
+#include "carom/plot/figure.h"
 
 namespace carom {
 
 nlohmann::json diagnosisJson(const Diagnosis& d);
 
-// `figures` draws the comparison figures of the two rungs (the renderer's; may be empty).
+// Writes a figure as PNG to a path (the renderer's render::writeFigurePng).
+using PlotPngWriter = std::function<void(const plot::Figure& fig, const std::string& path)>;
+
+// The ladder figure: RMSE (mm, log scale) of each rung, the noise floor as a labelled line.
+plot::Figure ladderFigure(const Diagnosis& d);
+
+// `figures` draws the comparison figures of the two rungs and `png` writes ladder.png (both the
+// renderer's; either may be empty).
 void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot,
                           const std::string& sceneFile, const std::string& measuredFile,
-                          const FigureWriter& figures = nullptr);
+                          const FigureWriter& figures = nullptr, const PlotPngWriter& png = nullptr);
 
 }  // namespace carom

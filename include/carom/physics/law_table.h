@@ -74,9 +74,7 @@ std::vector<SweepRow> sweepLaws(const std::vector<ImpactLaw>& laws, const SweepG
 // `law,speed,side,top,incidence_deg,rebound_deg,rebound_speed,vx,vy,wx,wy,wz`; ball laws
 // `law,speed,side,top,cut_deg,throw_deg,object_speed,cue_deflection_deg,cue_speed`.
 void writeSweepCsv(std::ostream& out, LawKind kind, const std::vector<SweepRow>& rows);
-// SVG figure of a sweep: one row of panels per speed, outgoing angle and speed against the
-// incidence / cut angle; a colour per spin, a dash pattern per law, so laws sit side by side.
-void writeSweepSvg(std::ostream& out, LawKind kind, const std::vector<SweepRow>& rows);
+// (the figure of a sweep is diagnose/law_figure.h's: physics draws no figures)
 
 // Parses "a,b,c" or "start:stop:step" (inclusive) into numbers. Throws InputError naming `what`.
 std::vector<double> parseNumberList(const std::string& text, const std::string& what);

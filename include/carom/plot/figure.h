@@ -65,16 +65,18 @@ struct RefLine {
   double width = 1.2;              // px
 };
 
-enum class LegendPlace { TopRight, TopLeft, BottomRight, BottomLeft, Above, None };
+// Auto: the inside corner covering the fewest data points, above the panel when all cover some.
+enum class LegendPlace { Auto, TopRight, TopLeft, BottomRight, BottomLeft, Above, None };
 
 struct Figure {
   std::string title;               // above the panel (empty: none)
   Axis x, y;
   std::vector<Series> series;      // drawn in order, later on top
   std::vector<RefLine> refs;       // drawn beneath the series
-  LegendPlace legend = LegendPlace::TopRight;
+  LegendPlace legend = LegendPlace::Auto;
   int width = 800;                 // px (the SVG's user units and the PNG's pixels)
   int height = 500;                // px
+  double fontSize = 13.0;          // tick labels, px; titles and labels scale from it
 };
 
 // Several panels side by side and row by row (a sweep per speed, say), sharing one title.
@@ -84,6 +86,9 @@ struct FigureGrid {
   int columns = 1;
   std::vector<Figure> panels;
 };
+
+// The colours given to series without one, in order (colour-blind safe: Okabe-Ito first).
+Colour paletteColour(size_t index);
 
 // A standalone SVG document of the figure (or grid).
 std::string toSvg(const Figure& fig);

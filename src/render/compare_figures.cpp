@@ -1,24 +1,19 @@
-// The comparison figures drawn through the renderer's draw list (render/draw_list.h):
-//   paths.png  measured (solid, dots at the samples) and simulated (dashed) paths on the table,
-//              the divergence point marked;
-//   error.png  error versus time per ball, log scale, with the measured events, the noise floor
-//              and the divergence threshold.
-// Built only with the renderer; without it the report says that it has no figures.
-#include "cli/compare_figures.h"
+// The comparison figures: the paths through the renderer's draw list (render/draw_list.h), the
+// error against time as a plot::Figure (SVG and PNG from one description).
+#include "carom/render/compare_figures.h"
 
-#ifdef CAROM_HAVE_RENDER
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "carom/render/camera.h"
 #include "carom/render/draw_list.h"
+#include "carom/render/figure_png.h"
 #include "carom/render/png.h"
 #include "carom/render/renderer.h"
 #include "carom/render/shot_drawing.h"
 
-namespace carom::cli {
-using namespace carom::render;
+namespace carom::render {
 
 namespace {
 std::string fmt(const char* spec, double x) {
@@ -34,12 +29,26 @@ int indexOf(const std::vector<std::string>& ids, const std::string& id) {
 }
 
 // colours of the error plot, on white paper (a white line would vanish)
-Rgba plotColour(const std::string& id, int index) {
-  if (id == "white") return Rgba::hex(0x5a5a5a);
-  if (id == "yellow") return Rgba::hex(0xd8a400);
-  if (id == "red") return Rgba::hex(0xd55e00);
-  return pathColour(id, index);
+plot::Colour plotColour(const std::string& id, int index) {
+  if (id == "white") return 0x5a5a5a;
+  if (id == "yellow") return 0xd8a400;
+  if (id == "red") return 0xd55e00;
+  const Rgba c = pathColour(id, index);
+  auto ch = [](float v) { return plot::Colour(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  return (ch(c.r) << 16) | (ch(c.g) << 8) | ch(c.b);
 }
+
+// how the error figure draws samples
+struct ErrorFigureTuning {
+  // consecutive samples further apart than this are not joined: at a tracker's 25-60 Hz a
+  // moving ball has a row every 17-40 ms, and a gap of 0.1 s means the ball sat still or was
+  // lost, so a straight line would invent the error in between
+  double maxJoinGap = 0.1;  // s
+  // a ball with fewer samples than this is drawn as points only (a line through three samples
+  // says nothing a reader can trust)
+  int minSamplesForLine = 8;
+};
+constexpr ErrorFigureTuning kErrorTune{};
 
 Label pixelLabel(const std::string& text, Vec2 p, float size, Rgba colour, Align h = Align::Start,
                  Align v = Align::End) {
@@ -177,96 +186,56 @@ DrawList pathsDrawList(const ReportInput& in, const Camera& cam, int legendTop) 
   return dl;
 }
 
-DrawList errorDrawList(const ReportInput& in, int w, int h) {
-  const Comparison& c = *in.comparison;
-  const double left = 78, right = 24, top = 44, bottom = 58;
-  double t0 = INFINITY, t1 = -INFINITY, emax = 1e-4;
-  for (const BallErrors& b : c.balls) {
-    if (b.t.empty()) continue;
-    t0 = std::min(t0, b.t.front()), t1 = std::max(t1, b.t.back());
-    for (double e : b.err) emax = std::max(emax, e);
-  }
-  if (!std::isfinite(t0)) t0 = 0.0, t1 = 1.0;
-  if (!(t1 > t0)) t1 = t0 + 1.0;
-  // log scale in mm, from a little below the noise floor to above the largest error
-  const double floorMm = std::max(c.noiseFloor * 1e3, 0.01);
-  const double lo = std::floor(std::log10(0.3 * floorMm));
-  const double hi = std::max(std::log10(emax * 1e3 * 1.5), lo + 1.0);
-  auto X = [&](double t) { return left + (t - t0) / (t1 - t0) * (w - left - right); };
-  auto Y = [&](double e) {
-    const double v = std::log10(std::max(e * 1e3, std::pow(10.0, lo)));
-    return top + (hi - v) / (hi - lo) * (h - top - bottom);
-  };
-  DrawList dl;
-  dl.clear = Rgba::hex(0xffffff);
-  const Rgba ink = Rgba::hex(0x1a1a1a), grid = Rgba::hex(0xdddddd);
-  // frame, decades, time ticks
-  dl.add(pixelLine({Vec2(left, top), Vec2(w - right, top), Vec2(w - right, h - bottom), Vec2(left, h - bottom),
-                    Vec2(left, top)},
-                   Rgba::hex(0x888888), 1.0f));
-  for (int d = int(std::ceil(lo)); d <= int(std::floor(hi)); ++d) {
-    const double y = Y(std::pow(10.0, d) * 1e-3);
-    dl.add(pixelLine({Vec2(left, y), Vec2(w - right, y)}, grid, 1.0f));
-    const double v = std::pow(10.0, d);
-    dl.add(pixelLabel(fmt(d >= 0 ? "%.0f" : d == -1 ? "%.1f" : "%.2f", v), Vec2(left - 8, y), 14.0f, ink, Align::End,
-                      Align::Centre));
-  }
-  dl.add(pixelLabel("error (mm, log scale)", Vec2(left, top - 12), 14.0f, ink));
-  const double span = t1 - t0;
-  double step = std::pow(10.0, std::floor(std::log10(span / 4.0)));
-  if (span / step > 12) step *= 2;
-  if (span / step > 12) step *= 2.5;
-  for (double t = std::ceil(t0 / step) * step; t <= t1 + 1e-9; t += step) {
-    dl.add(pixelLine({Vec2(X(t), h - bottom), Vec2(X(t), h - bottom + 6)}, ink, 1.0f));
-    dl.add(pixelLabel(fmt(step < 0.1 ? "%.2f" : step < 1 ? "%.1f" : "%.0f", t), Vec2(X(t), h - bottom + 9), 14.0f, ink,
-                      Align::Centre, Align::Start));
-  }
-  dl.add(pixelLabel("measurement time (s)", Vec2(0.5 * (left + w - right), h - 12), 14.0f, ink, Align::Centre));
-  // measured events: grey when the model has them too, pink when it does not
-  for (const EventMatch& e : c.events) {
-    const double t = e.measured ? e.measured->t : e.simulated->t + c.timeOffset;
-    if (t < t0 || t > t1) continue;
-    const Rgba col = e.measured && e.simulated ? Rgba::hex(0xaaaaaa) : Rgba::hex(0xff7ab6);
-    dl.add(pixelLine({Vec2(X(t), top), Vec2(X(t), h - bottom)}, col, 1.0f, e.measured ? 4.0f : 1.5f, 4.0f));
-  }
-  // noise floor and threshold
-  dl.add(pixelLine({Vec2(left, Y(c.noiseFloor)), Vec2(w - right, Y(c.noiseFloor))}, Rgba::hex(0x22a02a), 2.0f, 10.0f,
-                   5.0f));
-  dl.add(pixelLabel("noise floor " + fmt("%.2f", c.noiseFloor * 1e3) + " mm", Vec2(w - right - 6, Y(c.noiseFloor) - 4),
-                    14.0f, Rgba::hex(0x1a7a1f), Align::End));
-  dl.add(pixelLine({Vec2(left, Y(c.threshold)), Vec2(w - right, Y(c.threshold))}, Rgba::hex(0xcc6600), 1.5f, 3.0f, 4.0f));
-  dl.add(pixelLabel("divergence threshold " + fmt("%.1f", c.threshold * 1e3) + " mm",
-                    Vec2(w - right - 6, Y(c.threshold) - 4), 14.0f, Rgba::hex(0xa04f00), Align::End));
-  // the errors
-  int k = 0;
-  double lx = left + 10;
-  for (const BallErrors& b : c.balls) {
-    const int bi = indexOf(c.ids, b.ball);
-    std::vector<Vec2> pts;
-    for (size_t i = 0; i < b.t.size(); ++i) pts.push_back(Vec2(X(b.t[i]), Y(b.err[i])));
-    dl.add(pixelLine(pts, plotColour(b.ball, bi), 1.8f));
-    dl.overlayLines.push_back(pixelLine({Vec2(lx, 16), Vec2(lx + 30, 16)}, plotColour(b.ball, bi), 3.5f));
-    dl.add(pixelLabel(b.ball + " " + fmt("%.1f", b.rmse * 1e3) + " mm", Vec2(lx + 36, 16), 14.0f, ink, Align::Start,
-                      Align::Centre));
-    lx += 36 + textWidth(b.ball + " " + fmt("%.1f", b.rmse * 1e3) + " mm", 14.0f) + 22;
-    ++k;
-  }
-  dl.add(pixelLabel("dashed grey: measured events the model has too; pink: events only one side has", Vec2(lx, 16),
-                    13.0f, Rgba::hex(0x666666), Align::Start, Align::Centre));
-  if (c.firstDivergence) {
-    const double x = X(c.firstDivergence->eventTime);
-    dl.add(pixelLine({Vec2(x, top), Vec2(x, h - bottom)}, Rgba::hex(0xff2bd6), 2.5f));
-    const bool rightSide = x > 0.6 * w;
-    dl.add(pixelLabel(c.firstDivergence->event, Vec2(rightSide ? x - 6 : x + 6, top + 6), 14.0f, Rgba::hex(0xc0009c),
-                      rightSide ? Align::End : Align::Start, Align::Start));
-  }
-  return dl;
-}
 }  // namespace
 
-std::vector<Figure> drawCompareFigures(const std::string& dir, const ReportInput& in) {
+plot::Figure errorFigure(const Comparison& c) {
+  plot::Figure f;
+  f.width = 1400;
+  f.height = 620;
+  f.fontSize = 15.0;
+  f.x.label = "measurement time (s)";
+  f.y.label = "position error |simulated - measured| (mm, log scale)";
+  f.y.scale = plot::AxisScale::Log;
+  f.legend = plot::LegendPlace::Auto;
+  // the errors, broken where the samples are far apart in time
+  for (const BallErrors& b : c.balls) {
+    plot::Series s;
+    s.label = b.ball + ": RMSE " + fmt("%.1f", b.rmse * 1e3) + " mm";
+    s.colour = plotColour(b.ball, indexOf(c.ids, b.ball));
+    s.width = 2.0;
+    s.markerSize = 6.0;
+    const bool sparse = int(b.t.size()) < kErrorTune.minSamplesForLine;
+    s.style = sparse ? plot::SeriesStyle::Points : plot::SeriesStyle::Line;
+    for (size_t i = 0; i < b.t.size(); ++i) {
+      if (!sparse && i > 0 && b.t[i] - b.t[i - 1] > kErrorTune.maxJoinGap) s.x.push_back(NAN), s.y.push_back(NAN);
+      s.x.push_back(b.t[i]);
+      s.y.push_back(b.err[i] * 1e3);
+    }
+    f.series.push_back(std::move(s));
+  }
+  // the noise floor and the divergence threshold
+  f.refs.push_back({plot::RefDirection::Horizontal, c.noiseFloor * 1e3,
+                    "noise floor " + fmt("%.2f", c.noiseFloor * 1e3) + " mm", 0x1a7a1f, true, 2.0});
+  f.refs.push_back({plot::RefDirection::Horizontal, c.threshold * 1e3,
+                    "divergence threshold " + fmt("%.1f", c.threshold * 1e3) + " mm", 0xa04f00, true, 1.5});
+  // every event, labelled; the one blamed for the divergence in magenta
+  const Divergence* dv = c.firstDivergence ? &*c.firstDivergence : nullptr;
+  for (size_t k = 0; k < c.events.size(); ++k) {
+    const EventMatch& e = c.events[k];
+    const double t = e.measured ? e.measured->t : e.simulated->t + c.timeOffset;
+    if (dv && dv->match == int(k)) continue;
+    const bool both = e.measured && e.simulated;
+    const std::string side = both ? "" : e.measured ? " (data only)" : " (model only)";
+    f.refs.push_back({plot::RefDirection::Vertical, t, e.label + side, both ? 0x888888u : 0xe0569au, true, 1.0});
+  }
+  if (dv)
+    f.refs.push_back({plot::RefDirection::Vertical, dv->eventTime, "diverges after: " + dv->event, 0xc0009c, false, 2.5});
+  return f;
+}
+
+std::vector<carom::Figure> drawCompareFigures(const std::string& dir, const ReportInput& in) {
   Renderer r;
-  std::vector<Figure> out;
+  std::vector<carom::Figure> out;
   {
     const Table& table = in.model->table;
     const int w = 1600, legend = 90;
@@ -279,13 +248,13 @@ std::vector<Figure> drawCompareFigures(const std::string& dir, const ReportInput
     out.push_back({"paths.png", "measured (solid, dots at the samples) and simulated (dashed) paths"});
   }
   {
-    const int w = 1400, h = 520;
-    const Camera cam = topDownCamera(in.model->table, 0.1, w, h);
-    writePng(dir + "/error.png", r.render(errorDrawList(in, w, h), cam));
-    out.push_back({"error.png", "error versus time per ball, with the events, the noise floor and the threshold"});
+    const plot::Figure f = errorFigure(*in.comparison);
+    writeFigurePng(r, f, dir + "/error.png");
+    plot::writeSvg(f, dir + "/error.svg");
+    out.push_back({"error.png", "error against time per ball (log scale), every event labelled, the noise floor and "
+                                "the divergence threshold (also error.svg)"});
   }
   return out;
 }
 
-}  // namespace carom::cli
-#endif
+}  // namespace carom::render
