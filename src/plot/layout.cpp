@@ -181,14 +181,19 @@ void Panel::run(LegendPlace place, const std::vector<Colour>& colours) {
   mx.p1 = ox + W - std::max(16.0, 0.5 * lastX + kTune.edge);
   if (mx.p1 < mx.p0 + 40) mx.p1 = mx.p0 + 40;
 
-  // event labels: rows in a strip above the data area, row 0 nearest to it; a label never
-  // overlaps another in its row, and its leader never crosses a label nearer the data
+  // event labels: rows in a strip above the data area, row 0 nearest to it. A label never
+  // overlaps another in its row, its leader never crosses a label nearer the data, and no
+  // leader from further up crosses it. Placing from the right, with labels to the right of
+  // their lines, a free row always exists; a label that would leave the figure goes to the
+  // left of its line. The strip takes at most a third of the figure's height.
   const double refFs = kTune.refScale * fs(), refRow = rowH(refFs);
+  const int maxRows = std::max(1, int(H / 3.0 / refRow));
   struct VLabel {
     const RefLine* ref;
     LaidText t;
     Box box;
     int row;
+    double x;
   };
   std::vector<VLabel> vlabels;
   {
@@ -197,26 +202,33 @@ void Panel::run(LegendPlace place, const std::vector<Colour>& colours) {
       if (r.direction == RefDirection::Vertical && !r.label.empty() && mx.valid(r.value) && r.value >= xt.lo &&
           r.value <= xt.hi)
         vr.push_back(&r);
-    std::stable_sort(vr.begin(), vr.end(), [](const RefLine* a, const RefLine* b) { return a->value < b->value; });
+    std::stable_sort(vr.begin(), vr.end(), [](const RefLine* a, const RefLine* b) { return a->value > b->value; });
     for (const RefLine* r : vr) {
       const double x = mx(r->value);
       LaidText t{r->label, {x + 3.0, 0.0}, refFs, r->colour, HAlign::Start, VAlign::Baseline, false, false};
-      double w = measure(t.text, refFs, false);
+      const double w = measure(t.text, refFs, false);
       if (x + 3.0 + w > ox + W - 4) t.h = HAlign::End, t.anchor.x = x - 3.0;
-      for (int row = 0;; ++row) {
-        // rows are measured upwards: y = -(row + 1) * refRow relative to the strip's bottom
-        t.anchor.y = -double(row) * refRow - 0.3 * refFs;
-        Box b = textBox(t, measure);
-        bool free = true;
+      // conflicts of the label in `row`: overlapping labels and crossing leaders
+      auto conflicts = [&](int row) {
+        LaidText u = t;
+        u.anchor.y = -double(row) * refRow - 0.3 * refFs;
+        const Box b = textBox(u, measure);
+        int n = 0;
         for (const VLabel& o : vlabels) {
-          if (o.row == row && b.overlaps(o.box, 6.0)) free = false;
-          if (o.row < row && x >= o.box.x0 - 2 && x <= o.box.x1 + 2) free = false;
+          if (o.row == row && b.overlaps(o.box, 6.0)) ++n;
+          if (o.row < row && x >= o.box.x0 - 2 && x <= o.box.x1 + 2) ++n;
+          if (o.row > row && o.x >= b.x0 - 2 && o.x <= b.x1 + 2) ++n;
         }
-        if (free || row > 40) {
-          vlabels.push_back({r, t, b, row});
-          break;
-        }
+        return std::make_pair(n, std::make_pair(u, b));
+      };
+      int bestRow = 0, bestN = -1;
+      for (int row = 0; row < maxRows; ++row) {
+        const int n = conflicts(row).first;
+        if (bestN < 0 || n < bestN) bestN = n, bestRow = row;
+        if (n == 0) break;
       }
+      const auto [n, placed_] = conflicts(bestRow);
+      vlabels.push_back({r, placed_.first, placed_.second, bestRow, x});
     }
   }
   int stripRows = 0;
