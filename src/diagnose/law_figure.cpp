@@ -56,7 +56,9 @@ plot::FigureGrid lawSweepFigure(LawKind kind, const std::vector<SweepRow>& rows)
       f.height = 380;
       if (!speeds.empty()) f.title = "V = " + fmt(speeds[si]) + " m/s";
       f.x = {xLabel, plot::AxisScale::Linear, xt.lo, xt.hi, {}};
-      f.y = {yLabel[q], plot::AxisScale::Linear, yt[q].lo, yt[q].hi, {}};
+      // 3 % beyond the whole ticks, so a line at the edge (no throw at all) is not hidden in the frame
+      const double pad = 0.03 * (yt[q].hi - yt[q].lo);
+      f.y = {yLabel[q], plot::AxisScale::Linear, yt[q].lo - pad, yt[q].hi + pad, {}};
       // the legend once, in the first panel
       f.legend = si == 0 && q == 0 ? plot::LegendPlace::Auto : plot::LegendPlace::None;
       for (size_t li = 0; li < laws.size(); ++li)

@@ -99,9 +99,11 @@ struct Panel {
     if (obstacle) placed.push_back(textBox(t, measure));
     out.texts.push_back(std::move(t));
   }
+  // data points inside the box or within 4 px of it (a line's own width, and some air)
   int covered(const Box& b) const {
+    const Box g{b.x0 - 4.0, b.y0 - 4.0, b.x1 + 4.0, b.y1 + 4.0};
     int n = 0;
-    for (const Px& p : points) n += b.contains(p);
+    for (const Px& p : points) n += g.contains(p);
     return n;
   }
   bool onPlaced(const Box& b) const {

@@ -178,3 +178,31 @@ TEST_CASE("a grid of panels puts each panel in its cell", "[plot]") {
   CHECK(L.y0 > 200);  // ... and the second row
   CHECK(wellFormed(toSvg(g)));
 }
+
+TEST_CASE("many close events are all labelled, apart, and leave room for the data", "[plot]") {
+  Figure f = sample();
+  f.refs.clear();
+  for (int k = 0; k < 12; ++k)
+    f.refs.push_back({RefDirection::Vertical, 0.5 + 0.05 * k, std::to_string(k + 1) + "th cushion of white (top)",
+                      0x888888, true, 1.0});
+  const FigureLayout L = layoutFigure(f);
+  std::vector<Box> boxes;
+  for (const LaidText& t : L.texts)
+    if (t.text.find("cushion") != std::string::npos) boxes.push_back(boxOf(t));
+  REQUIRE(boxes.size() == 12);
+  int apart = 0;
+  for (size_t i = 0; i < boxes.size(); ++i)
+    for (size_t j = i + 1; j < boxes.size(); ++j) apart += !overlap(boxes[i], boxes[j]);
+  // the strip holds at most a third of the height: labels may share rows only when it is full
+  CHECK(L.y1 - L.y0 > f.height / 3.0);
+  CHECK(apart >= 66 - 12);
+  // with fewer events than rows, none overlaps
+  f.refs.resize(5);
+  const FigureLayout L5 = layoutFigure(f);
+  boxes.clear();
+  for (const LaidText& t : L5.texts)
+    if (t.text.find("cushion") != std::string::npos) boxes.push_back(boxOf(t));
+  REQUIRE(boxes.size() == 5);
+  for (size_t i = 0; i < boxes.size(); ++i)
+    for (size_t j = i + 1; j < boxes.size(); ++j) CHECK_FALSE(overlap(boxes[i], boxes[j]));
+}
