@@ -470,7 +470,7 @@ double estimateTextWidth(const std::string& text, double size, bool bold) {
     else if (c >= 'A' && c <= 'Z') em += 0.72;
     else em += 0.61;
   }
-  return em * size * (bold ? 1.1 : 1.0);
+  return em * size * kSvgEmPerSize * (bold ? 1.125 : 1.0);
 }
 
 Colour paletteColour(size_t index) {

@@ -74,7 +74,7 @@ std::string svgOf(const FigureLayout& L) {
     if (t.v == VAlign::Top) y += 0.76 * t.size;
     if (t.v == VAlign::Middle) y += 0.36 * t.size;
     const char* anchor = t.h == HAlign::Start ? "start" : t.h == HAlign::Middle ? "middle" : "end";
-    o << "<text x='" << num(t.anchor.x) << "' y='" << num(y) << "' font-size='" << num(t.size) << "' text-anchor='"
+    o << "<text x='" << num(t.anchor.x) << "' y='" << num(y) << "' font-size='" << num(t.size * kSvgEmPerSize) << "' text-anchor='"
       << anchor << "' fill='" << hex(t.colour) << "'";
     if (t.bold) o << " font-weight='bold'";
     if (t.halo) o << " stroke='white' stroke-width='3' stroke-linejoin='round' paint-order='stroke'";

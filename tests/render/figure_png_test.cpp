@@ -89,3 +89,14 @@ TEST_CASE("carom law --plot writes the sweep figure as SVG and PNG", "[gl][plot]
   CHECK(png.width == 2 * 560);
   CHECK(png.height > 2 * 380);
 }
+
+TEST_CASE("the SVG's text-width estimate is close to the renderer's font", "[plot]") {
+  // the SVG is laid out with the estimate, the PNG with the font itself: labels land alike
+  for (const char* s : {"position error |simulated - measured| (mm, log scale)", "2nd cushion of white (top)",
+                        "noise floor 0.68 mm", "RMSE 12.3 mm", "0.001", "+ table_slope", "WMW iii"})
+    for (bool bold : {false, true}) {
+      INFO(s << (bold ? " bold" : ""));
+      const double font = textWidth(s, 15.0f, bold), est = plot::estimateTextWidth(s, 15.0, bold);
+      CHECK(est == Approx(font).epsilon(0.10));
+    }
+}

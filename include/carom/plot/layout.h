@@ -43,10 +43,14 @@ struct LaidRect {
 enum class HAlign { Start, Middle, End };
 enum class VAlign { Top, Middle, Baseline };
 
+// Text sizes are the renderer's: the font's height from descent to ascent, in px. For DejaVu
+// Sans that is 1.164 em, so the SVG asks for font-size = size * kSvgEmPerSize and both look alike.
+constexpr double kSvgEmPerSize = 1.0 / 1.164;
+
 struct LaidText {
   std::string text;
   Px anchor;
-  double size = 13.0;  // em size, px
+  double size = 13.0;  // px from descent to ascent (the renderer's text size)
   Colour colour = 0x1a1a1a;
   HAlign h = HAlign::Start;
   VAlign v = VAlign::Baseline;
@@ -69,10 +73,11 @@ struct FigureLayout {
   AxisTicks xTicks, yTicks;  // the last panel's ticks
 };
 
-// Width of `text` at em size `size` px, px.
+// Width of `text` at text size `size` px (see LaidText), px.
 using TextMeasure = std::function<double(const std::string& text, double size, bool bold)>;
 
-// An estimate for DejaVu Sans (what the SVG asks for and the renderer uses), px.
+// An estimate for DejaVu Sans (what the SVG asks for and the renderer uses), px; within about
+// 10 % of the renderer's own measure.
 double estimateTextWidth(const std::string& text, double size, bool bold);
 
 FigureLayout layoutFigure(const Figure& fig, const TextMeasure& measure = estimateTextWidth);
