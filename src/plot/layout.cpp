@@ -14,17 +14,21 @@
 
 namespace carom::plot {
 namespace {
-// proportions of a panel, in px or as multiples of the tick font size
+// proportions of a panel, in px or as multiples of the tick text size
 struct LayoutTuning {
-  double tick = 5.0;          // major tick length, px (minor: 3)
-  double pad = 8.0;           // between a tick label and its tick, px
-  double edge = 10.0;         // outer margin of the figure, px
-  double titleScale = 1.25;   // title em size / tick font size
-  double labelScale = 1.08;   // axis label em size / tick font size
-  double refScale = 0.92;     // reference-line label em size / tick font size
-  double rowScale = 1.45;     // text row height / its em size
-  double swatch = 26.0;       // legend sample line length, px
-  double sampleStep = 3.0;    // spacing of the data points counted along a line, px
+  double tick = 5.0;          // major tick length, px (minor: 3): visible at print size, short
+                              // enough not to read as data
+  double pad = 8.0;           // tick label to tick, px: the labels do not touch the frame
+  double edge = 10.0;         // outer margin, px: nothing is cut when the figure is cropped
+  double titleScale = 1.25;   // title size / tick size: a title reads as a heading
+  double labelScale = 1.08;   // axis label size / tick size: a touch above the numbers
+  double refScale = 0.92;     // reference-line label size / tick size: many event labels fit
+                              // and stay secondary to the data
+  double rowScale = 1.45;     // text row height / text size: rows of labels do not touch
+  double swatch = 26.0;       // legend sample line, px: long enough to show a dash pattern
+  double sampleStep = 3.0;    // spacing of the points counted along a line, px: below a text
+                              // height, so a line crossing a label is always seen
+  // frame and ink near black, grid light, so grid lines never compete with data lines
   Colour frame = 0x444444, grid = 0xe4e4e4, minorGrid = 0xf2f2f2, ink = 0x1a1a1a;
 };
 constexpr LayoutTuning kTune{};
