@@ -71,8 +71,7 @@ struct SweepRow {
 // Tabulates each law over the grid (all laws of one kind; throws InputError otherwise).
 std::vector<SweepRow> sweepLaws(const std::vector<ImpactLaw>& laws, const SweepGrid& grid);
 
-// SVG figure of a sweep: one row of panels per speed, outgoing angle and speed against the
-// incidence / cut angle; a colour per spin, a dash pattern per law, so laws sit side by side.
-void writeSweepSvg(std::ostream& out, LawKind kind, const std::vector<SweepRow>& rows);
+// (the CSV of a sweep is io/law_csv.h's, its figure diagnose/law_figure.h's: physics
+// reads and draws nothing)
 
 }  // namespace carom
