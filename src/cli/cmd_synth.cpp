@@ -1,5 +1,5 @@
 // carom synth SCENE.json --effect NAME:p=v ... --noise 0.001 --fps 120 --drop 0.02 --seed N
-//                        -o measured.csv
+//                        [--round 0.001 --min-move 0.002] -o measured.csv
 #include <cstdio>
 #include <iostream>
 
@@ -50,10 +50,18 @@ std::function<int()> setupSynth(CLI::App& sub) {
   sub.add_option("--t0", o->synth.strikeTime, "measurement time of the strike, s (default 0)");
   sub.add_option("--before", o->synth.before, "seconds of frames before the strike (default 0)")
       ->check(CLI::NonNegativeNumber);
+  sub.add_option("--round", o->synth.round,
+                 "grid the positions are rounded to, m, e.g. 0.001 like a tracker (default 0: off)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--min-move", o->synth.minMove,
+                 "keep a ball's row only when it moved at least this far (m) since its last kept row, "
+                 "e.g. 0.002; its first and last rows are always kept (default 0: off)")
+      ->check(CLI::NonNegativeNumber);
   sub.add_option("-o,--out", o->out, "measurement CSV to write: t,ball,x,y")->required();
   sub.footer("Simulates the scene with the hidden effects switched on (the scene file itself is not "
              "changed), samples every ball at the frame rate from the strike until 0.3 s after rest, "
-             "adds Gaussian noise and drops frames. The analysis is not told what was hidden.\n"
+             "adds Gaussian noise and drops frames; --round and --min-move then make it look like a tracker "
+             "that rounds positions and reports a ball only when it moved. The analysis is not told what was hidden.\n"
              "Laws: carom law --list. The file is written under a temporary name and renamed.");
   return [o] { return runSynth(*o); };
 }

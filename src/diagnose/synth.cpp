@@ -99,7 +99,8 @@ void applyHiddenEffects(Model& model, const std::vector<HiddenEffect>& effects, 
 }
 
 Measurement synthesize(const Model& model, const Shot& shot, const SynthOptions& opt) {
-  CAROM_DEMAND(opt.fps > 0.0 && opt.noise >= 0.0 && opt.drop >= 0.0 && opt.drop < 1.0);
+  CAROM_DEMAND(opt.fps > 0.0 && opt.noise >= 0.0 && opt.drop >= 0.0 && opt.drop < 1.0 && opt.round >= 0.0 &&
+               opt.minMove >= 0.0);
   std::mt19937_64 rng(opt.seed);
   std::normal_distribution<double> gauss(0.0, opt.noise / std::sqrt(2.0));
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -107,8 +108,10 @@ Measurement synthesize(const Model& model, const Shot& shot, const SynthOptions&
   const double t0 = shot.startTime();
   const long first = -long(std::floor(opt.before * opt.fps));
   const long last = long(std::ceil((shot.restTime - t0 + opt.after) * opt.fps));
-  std::vector<RawSample> rows;
-  rows.reserve(size_t(last - first + 1) * shot.ids.size());
+  auto onGrid = [&](double c) { return opt.round > 0.0 ? std::round(c / opt.round) * opt.round : c; };
+  // rows[i]: ball i's rows in time order
+  std::vector<std::vector<RawSample>> rows(shot.ids.size());
+  for (auto& r : rows) r.reserve(size_t(last - first + 1));
   for (long k = first; k <= last; ++k) {
     const double ts = t0 + double(k) * dt;  // simulation clock
     for (size_t i = 0; i < shot.ids.size(); ++i) {
@@ -119,12 +122,22 @@ Measurement synthesize(const Model& model, const Shot& shot, const SynthOptions&
       RawSample r;
       r.t = opt.strikeTime + double(k) * dt;
       r.ball = shot.ids[i];
-      r.x = p.x() + nx;
-      r.y = p.y() + ny;
-      rows.push_back(r);
+      r.x = onGrid(p.x() + nx);
+      r.y = onGrid(p.y() + ny);
+      rows[i].push_back(r);
     }
   }
-  return buildMeasurement(std::move(rows), "<synthetic>", "carom");
+  std::vector<RawSample> kept;
+  for (const std::vector<RawSample>& ball : rows) {
+    for (size_t k = 0; k < ball.size(); ++k) {
+      const bool ends = k == 0 || k + 1 == ball.size();
+      if (!ends && opt.minMove > 0.0 &&
+          std::hypot(ball[k].x - kept.back().x, ball[k].y - kept.back().y) < opt.minMove)
+        continue;
+      kept.push_back(ball[k]);
+    }
+  }
+  return buildMeasurement(std::move(kept), "<synthetic>", "carom");
 }
 
 }  // namespace carom

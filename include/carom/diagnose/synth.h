@@ -21,6 +21,9 @@ struct SynthOptions {
   double strikeTime = 0.0;  // measurement time of the strike, s (the clock the file uses)
   double before = 0.0;      // seconds of frames before the strike (balls at rest)
   double after = 0.3;       // seconds of frames after the last ball stops
+  double round = 0.0;       // m: positions rounded to this grid (0: off)
+  double minMove = 0.0;     // m: a row kept only when the ball moved at least this far since its
+                            // last kept row; each ball's first and last rows are always kept (0: off)
 };
 
 // A hidden change to the model: a law turned on with parameter values, or a baseline
@@ -40,7 +43,9 @@ void applyHiddenEffects(Model& model, const std::vector<HiddenEffect>& effects,
                         const std::string& what = "--effect");
 
 // Samples `shot` at the frame rate and adds noise and drops. Frames run from
-// strikeTime - before to strikeTime + restTime + after on the measurement clock.
+// strikeTime - before to strikeTime + restTime + after on the measurement clock. Like a tracker
+// that reports a ball only when it moved, `round` then puts each noisy position on a grid and
+// `minMove` thins each ball's rows (measured on the rounded positions, from its last kept row).
 Measurement synthesize(const Model& model, const Shot& shot, const SynthOptions& opt);
 
 }  // namespace carom
