@@ -9,7 +9,8 @@
 
 namespace carom {
 
-StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::string>& ids, double sigma) {
+StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::string>& ids, double sigma,
+                              const State* before) {
   StrikeEstimate best;
   const double threshold = std::max(5.0 * sigma, 0.003);
   double bestMove = INFINITY;
@@ -29,9 +30,24 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     // rest position: mean of the samples before k (within the threshold of the first)
     Vec2 p0 = Vec2::Zero();
     for (size_t j = 0; j < k; ++j) p0 += s[j].p / double(k);
+    // a ball whose second row, one spacing after the first, is already away moves from its
+    // first row: it may have been struck before it, from where the scene puts it
+    std::vector<double> gaps;
+    for (size_t j = 1; j < std::min<size_t>(s.size(), 12); ++j) gaps.push_back(s[j].t - s[j - 1].t);
+    std::nth_element(gaps.begin(), gaps.begin() + long(gaps.size() / 2), gaps.end());
+    const double spacing = std::max(gaps[gaps.size() / 2], 1e-4);
+    const bool fromFirst = k == 1 && s[1].t - s[0].t <= 1.5 * spacing;
+    if (fromFirst && before) p0 = before->balls[size_t(it - ids.begin())].p;
+    const double tRest = fromFirst ? s[0].t - spacing : s[k - 1].t;
     // velocity from the first moving samples (up to 0.06 s or 4 samples)
     size_t e = k;
-    while (e + 1 < s.size() && (e - k < 3 || s[e + 1].t - s[k].t <= 0.06) && s[e + 1].t - s[k].t <= 0.12) ++e;
+    // ... and only while the path runs straight on: a step that turns by more than 45 degrees
+    // from the chord so far is an event (a cushion right after the strike)
+    auto straightOn = [&](size_t j) {
+      const Vec2 chord = s[j].p - s[k].p, step = s[j + 1].p - s[j].p;
+      return j == k || chord.norm() < threshold || step.dot(chord) > std::cos(std::numbers::pi / 4) * step.norm() * chord.norm();
+    };
+    while (e + 1 < s.size() && (e - k < 3 || s[e + 1].t - s[k].t <= 0.06) && s[e + 1].t - s[k].t <= 0.12 && straightOn(e)) ++e;
     Vec2 v, pk;
     if (!trackVelocity(tr, s[k].t, s[e].t, v, &pk) || v.norm() < 1e-6) {
       if (s[k].t - s[k - 1].t <= 0.0) continue;
@@ -41,18 +57,26 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     // run the line back to the rest position
     const double back = (pk - p0).dot(v.normalized()) / v.norm();
     double ts = s[k].t - back;
-    ts = std::clamp(ts, s[k - 1].t, s[k].t);
+    ts = std::clamp(ts, tRest, s[k].t);
     bestMove = s[k].t;
     best.found = true;
     best.ball = int(it - ids.begin());
     best.t = ts;
-    best.tRest = s[k - 1].t;
+    best.tRest = tRest;
+    best.spacing = spacing;
     best.tMove = s[k].t;
     best.p = p0;
     best.v = v;
     best.aimDeg = std::atan2(v.y(), v.x()) * 180.0 / std::numbers::pi;
   }
   return best;
+}
+
+double firstRunEnd(const std::vector<Event>& measured, int ball, double tStrike, double cap, double gap) {
+  for (const Event& e : measured)
+    if (e.t > tStrike + gap && (e.ball == ball || (e.type == EventType::BallBall && e.other == ball)))
+      return std::min(e.t - gap, tStrike + cap);
+  return tStrike + cap;
 }
 
 double alignTime(const Model& model, const Shot& shot, const Measurement& m, int ball, double guess, double window,

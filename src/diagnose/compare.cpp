@@ -391,7 +391,7 @@ namespace carom {
 CompareRun compareScene(const Scene& sc, const Measurement& m, const CompareRunOptions& opt) {
   CompareRun run;
   const NoiseEstimate noise = estimateNoise(m);
-  const StrikeEstimate strike = estimateStrike(m, sc.initial.ids, noise.sigma);
+  const StrikeEstimate strike = estimateStrike(m, sc.initial.ids, noise.sigma, &sc.initial);
 
   // the scene's own state after its strike (or as given), aligned in time
   State s0 = sc.struck();
@@ -403,7 +403,13 @@ CompareRun compareScene(const Scene& sc, const Measurement& m, const CompareRunO
   Shot shot0 = simulate(sc.model, s0, eo);
   double off0 = opt.timeOffset ? *opt.timeOffset : (strike.found ? strike.t : m.t0());
   const int moving = struck >= 0 ? struck : (strike.found ? strike.ball : -1);
-  if (!opt.timeOffset && anyMotion && moving >= 0) off0 = alignTime(sc.model, shot0, m, moving, off0);
+  if (!opt.timeOffset && anyMotion && moving >= 0) {
+    // over the struck ball's first free run only: an error at its first event is the physics
+    // under test and must not shift the strike
+    const std::vector<Event> evs = detectEvents(m, sc.model, sc.initial.ids, noise.sigma);
+    const double window = std::max(firstRunEnd(evs, moving, off0, 0.5) - off0, 0.05);
+    off0 = alignTime(sc.model, shot0, m, moving, off0, window);
+  }
   CompareOptions co = opt.compare;
   co.timeOffset = off0;
   if (co.cueBall < 0) co.cueBall = struck >= 0 ? struck : (strike.found ? strike.ball : -1);

@@ -13,6 +13,52 @@
 
 namespace carom {
 namespace {
+// The tuning of the strike fit, in one place.
+struct StrikeFitTuning {
+  // basin window: the struck ball's first free run, its first event and this long after it
+  // (the outgoing direction and speed show the side spin, which the free run cannot), s
+  double basinTail = 0.3;
+  // ... but at least this long after the strike (a short first run still shows the bend of
+  // slide to roll) and at most this long, s
+  double basinMin = 0.4, basinMax = 2.5;
+  // the first free run ends this long before the first measured event (a detected contact
+  // time is good to about a frame; the samples at it belong to neither line), s
+  double firstRunGap = 0.01;
+  // tip offsets of the spin starts {-s, 0, s} per axis, R: Han's cue points lie at 0.5 R
+  double spinStart = 0.45;
+  // speed starts v0 (1 -+ s): the valley of speed against follow runs a few percent either way
+  double speedStep = 0.1;
+  // aim starts aim0 -+ this, deg: the first samples give the direction to about a degree
+  double aimStep = 1.0;
+  // clock starts: the first guess and this fraction of a sample spacing earlier (the strike lies
+  // between two samples; the line run back tends to put it late)
+  double clockStep = 0.5;
+  // in the basin window the first free run counts this many times as much as the whole window:
+  // the run fixes speed, aim, follow and the clock, and the event after it may only decide what
+  // the run cannot see (side spin), however wrong the physics at that event is
+  double basinFirstShare = 4.0;
+  // screened starts refined in the basin window, and basin results refined over the window
+  int refineBasin = 3, refineWindow = 2;
+  // two starts or results are one when no coordinate differs by more than this fraction of
+  // its box range
+  double sameFraction = 0.02;
+  // the fit over the whole window is kept only while it explains the struck ball's first free
+  // run about as well as the basin fit did: its first-run RMSE may exceed the basin fit's by
+  // this many noise floors, or reach this many floors in all (a model that is wrong after the
+  // first event must not move the strike to buy a smaller error later)
+  double guardExcess = 0.25, guardFloors = 1.25;
+  // ... where the noise floor is taken as at least this, m: rows on a 1 mm grid leave 0.41 mm
+  // even when the estimate from the data (noise.h) comes out near zero
+  double guardMinFloor = 0.0005;
+  // box: aim within -+ this of the guess, deg; the clock this far before the last sample at
+  // rest and after the first moving one, s
+  double aimRange = 25.0, clockBefore = 0.03, clockAfter = 0.002;
+  // seconds simulated past the last sample a window uses (the sample times are shifted by the
+  // clock offset being fitted)
+  double simMargin = 0.05;
+};
+constexpr StrikeFitTuning kTune;
+
 // x = [speed, aimDeg, side, height, offset, (elevationDeg)]
 struct Problem {
   const Model& model;
@@ -49,14 +95,15 @@ struct Problem {
     return simulate(model, s, eo);
   }
 
-  // the first segment again, weighted: the strike must explain the ball's first free run
+  // the first free run again, weighted: the strike must explain the ball's first free run
   // before any later event may pull it (the physics after the first event is under test)
   const SampleSet* first = nullptr;
   double firstWeight = 3.0;
   VecX rFirst;
 
-  void residuals(const VecX& x, const SampleSet& set, double until, VecX& r) {
-    const Shot shot = simulateFor(x, until);
+  // residuals over `set` (measured times up to tEnd), the first run appended with its weight
+  void residuals(const VecX& x, const SampleSet& set, double tEnd, VecX& r) {
+    const Shot shot = simulateFor(x, tEnd - offsetOf(x) + kTune.simMargin);
     positionResiduals(model, shot, set, offsetOf(x), r);
     if (!first || first->t.empty()) return;
     positionResiduals(model, shot, *first, offsetOf(x), rFirst);
@@ -65,32 +112,74 @@ struct Problem {
     r.tail(rFirst.size()) = firstWeight * rFirst;
   }
   // plain RMSE over `set` (no weighting)
-  double rmse(const VecX& x, const SampleSet& set, double until) {
+  double rmse(const VecX& x, const SampleSet& set, double tEnd) {
     const SampleSet* keep = first;
     first = nullptr;
     VecX r;
-    residuals(x, set, until, r);
+    residuals(x, set, tEnd, r);
     first = keep;
     return std::sqrt(r.squaredNorm() / double(std::max<size_t>(1, set.t.size())));
   }
 };
+
+// the samples of `ball` in [t0, t1] (measurement clock) as a set over all scene balls
+SampleSet ballSamples(const Measurement& m, const std::vector<std::string>& ids, int ball, double t0, double t1) {
+  const SampleSet all = flattenSamples(m, ids, t1);
+  SampleSet s;
+  s.begin.assign(ids.size() + 1, 0);
+  for (size_t b = 0; b < ids.size(); ++b) {
+    s.begin[b] = s.t.size();
+    if (int(b) != ball) continue;
+    for (size_t i = all.begin[b]; i < all.begin[b + 1]; ++i)
+      if (all.t[i] >= t0) s.ball.push_back(all.ball[i]), s.t.push_back(all.t[i]), s.p.push_back(all.p[i]);
+  }
+  s.begin[ids.size()] = s.t.size();
+  return s;
+}
+
+// the time of the `nth` measured event of `ball` after t (INFINITY when it has fewer)
+double nthEventOf(const std::vector<Event>& evs, int ball, double t, int nth) {
+  int seen = 0;
+  for (const Event& e : evs)
+    if (e.t > t && (e.ball == ball || (e.type == EventType::BallBall && e.other == ball)) && ++seen == nth) return e.t;
+  return INFINITY;
+}
+
+bool sameStart(const VecX& a, const VecX& b, const Box& box) {
+  return ((a - b).cwiseAbs().cwiseQuotient(box.range())).maxCoeff() < kTune.sameFraction;
+}
+
+// the best `count` distinct points of (f, x) pairs, best first
+std::vector<VecX> bestDistinct(std::vector<std::pair<double, VecX>> pts, const Box& box, int count) {
+  std::stable_sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<VecX> out;
+  for (const auto& [f, x] : pts) {
+    if (int(out.size()) == count) break;
+    if (!std::isfinite(f)) continue;
+    bool same = false;
+    for (const VecX& y : out) same = same || sameStart(x, y, box);
+    if (!same) out.push_back(x);
+  }
+  return out;
+}
 }  // namespace
 
 InitialFit fitInitialState(const Model& model, const State& before, const Measurement& m, const InitialFitOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
   InitialFit out;
   const NoiseEstimate noise = estimateNoise(m);
-  const StrikeEstimate st = estimateStrike(m, before.ids, noise.sigma);
+  const StrikeEstimate st = estimateStrike(m, before.ids, noise.sigma, &before);
   out.ball = opt.ball >= 0 ? opt.ball : st.ball;
   if (!st.found || out.ball < 0) {
     out.message = "no ball moves in the measurement: nothing to fit";
     out.state = before;
     return out;
   }
-  // first guess: strike time, direction and speed from the first moving samples; the speed
-  // right after the strike is a little above what the first samples show (sliding friction)
+  // stage 1, first guess: strike time, direction and speed from the first moving samples; the
+  // speed right after the strike is a little above what the first samples show (sliding friction)
   const bool fitOffset = opt.fitTimeOffset && !opt.timeOffset;
   double t0 = opt.timeOffset ? *opt.timeOffset : st.t, aim0 = st.aimDeg, v0 = std::max(st.v.norm() + model.slideDecel() * 0.03, 0.05);
+  const double spacing = st.spacing;
   if (opt.ball >= 0 && opt.ball != st.ball) {
     // a ball other than the first mover: use its own first motion
     const Track* tr = m.find(before.ids[size_t(opt.ball)]);
@@ -100,117 +189,119 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
   Problem pb{model, before, out.ball, opt.fitElevation, opt.maxOffset, t0, fitOffset, 0, nullptr, 3.0, VecX()};
   const int n = opt.fitElevation ? 6 : 5;
   Box box{VecX(n), VecX(n)};
-    // the strike lies between the last sample at rest and the first moving one (a little slack
-  // for noise; more before when the tracking starts with the ball already moving)
-  const double tLo = std::min(st.tRest, t0 - 0.02) - 0.01, tHi = std::max(st.tMove, t0) + 0.002;
-  box.lo << std::max(0.02, 0.5 * v0), aim0 - 25.0, -opt.maxOffset, -opt.maxOffset, tLo;
-  box.hi << std::min(opt.maxSpeed, 2.0 * v0 + 0.5), aim0 + 25.0, opt.maxOffset, opt.maxOffset, tHi;
+  // the strike lies between the last time the ball may have been at rest and its first moving
+  // sample (a little slack for noise; tRest lies before the first row when the ball moves from it)
+  const double tLo = std::min(st.tRest, t0) - kTune.clockBefore, tHi = std::max(st.tMove, t0) + kTune.clockAfter;
+  box.lo << std::max(0.02, 0.5 * v0), aim0 - kTune.aimRange, -opt.maxOffset, -opt.maxOffset, tLo;
+  box.hi << std::min(opt.maxSpeed, 2.0 * v0 + 0.5), aim0 + kTune.aimRange, opt.maxOffset, opt.maxOffset, tHi;
   if (opt.fitElevation) box.lo[5] = 0.0, box.hi[5] = 60.0;
   if (!fitOffset) box.lo[4] = t0 - 1e-6, box.hi[4] = t0 + 1e-6;
   VecX x0(n);
   x0 << v0, aim0, 0.0, 0.0, t0;
   if (opt.fitElevation) x0[5] = 5.0;
 
-  // stage 2: a short window around the first segment and the first events
+  // the windows: the struck ball's first free run (strike to just before its first measured
+  // event), the basin window (that run, the event and what follows it) and the fit window
   const std::vector<Event> evs = detectEvents(m, model, before.ids, noise.sigma);
-  // the window through the cue ball's n-th measured event (+0.25 s), within [0.4, cap] s
+  const double tEvent1 = nthEventOf(evs, out.ball, t0 + kTune.firstRunGap, 1);
+  const double tEvent2 = nthEventOf(evs, out.ball, t0 + kTune.firstRunGap, 2);
+  const double tFirst = firstRunEnd(evs, out.ball, t0, kTune.basinMax, kTune.firstRunGap);
+  const double tBasin = std::min({std::max(std::min(tEvent1 + kTune.basinTail, tEvent2), t0 + kTune.basinMin),
+                                  t0 + kTune.basinMax, m.t1()});
   auto through = [&](int nth, double cap) {
-    double t = t0 + 0.4;
-    int seen = 0;
-    for (const Event& e : evs)
-      if (e.t > t0 && (e.ball == out.ball || (e.type == EventType::BallBall && e.other == out.ball)) && ++seen == nth) {
-        t = std::max(t, e.t + 0.25);
-        break;
-      }
-    if (seen < nth) t = t0 + cap;  // fewer events than that: as far as allowed
-    return std::min({t, t0 + cap, m.t1()});
+    const double te = nthEventOf(evs, out.ball, t0, nth);
+    return std::min({std::isfinite(te) ? std::max(te + 0.25, t0 + 0.4) : t0 + cap, t0 + cap, m.t1()});
   };
-  const double tShort = through(2, 2.5);
-  // the first free run of the struck ball: up to just before its first measured event
-  double tFirst = t0 + 0.5;
-  for (const Event& e : evs)
-    if (e.t > t0 + 0.01 && (e.ball == out.ball || (e.type == EventType::BallBall && e.other == out.ball))) {
-      tFirst = std::min(tFirst, e.t - 0.01);
-      break;
-    }
-  SampleSet firstSet;
-  {
-    const SampleSet all = flattenSamples(m, before.ids, tFirst);
-    firstSet.begin.assign(before.ids.size() + 1, 0);
-    for (size_t b = 0; b < before.ids.size(); ++b) {
-      firstSet.begin[b] = firstSet.t.size();
-      if (int(b) != out.ball) continue;
-      for (size_t i = all.begin[b]; i < all.begin[b + 1]; ++i)
-        if (all.t[i] > t0 - 0.05) firstSet.ball.push_back(all.ball[i]), firstSet.t.push_back(all.t[i]), firstSet.p.push_back(all.p[i]);
-    }
-    firstSet.begin[before.ids.size()] = firstSet.t.size();
-  }
+  const double tEnd = opt.window < 0.0 ? m.t1() : opt.window > 0.0 ? t0 + opt.window : through(opt.events, 5.0);
+  const SampleSet firstSet = ballSamples(m, before.ids, out.ball, t0 - kTune.simMargin, tFirst);
   if (opt.firstSegmentWeight > 0.0) {
     pb.first = &firstSet;
     pb.firstWeight = opt.firstSegmentWeight;
   }
-  const SampleSet shortSet = flattenSamples(m, before.ids, tShort);
-  const double tEnd = opt.window < 0.0 ? m.t1() : opt.window > 0.0 ? t0 + opt.window : through(opt.events, 5.0);
+  const SampleSet basinSet = flattenSamples(m, before.ids, tBasin);
   const SampleSet fullSet = flattenSamples(m, before.ids, tEnd);
   VecX r;
   auto objective = [&](const SampleSet& set, double until) {
     return [&, until](const VecX& x) {
-      pb.residuals(x, set, until - pb.offsetOf(x) + 0.05, r);
+      pb.residuals(x, set, until, r);
       return r.squaredNorm();
     };
   };
-  {
-    out.rmseGuess = pb.rmse(x0, fullSet, tEnd - pb.offsetOf(x0) + 0.05);
-  }
-  // the budget is shared out: a third for the short window, the rest for the whole shot
-  const int budget = std::max(opt.maxEvals, 300);
   auto residualsFor = [&](const SampleSet& set, double until) {
-    return Residuals([&, until](const VecX& x, VecX& rr) { pb.residuals(x, set, until - pb.offsetOf(x) + 0.05, rr); });
+    return Residuals([&, until](const VecX& x, VecX& rr) { pb.residuals(x, set, until, rr); });
   };
+  out.rmseGuess = pb.rmse(x0, fullSet, tEnd);
+  // the budget is shared out: a third for the basin window, the rest for the fit window
+  const int budget = std::max(opt.maxEvals, 300);
 
-  // stage 2: short window, nine starts over the tip offset; Nelder-Mead finds the basin,
-  // Levenberg-Marquardt walks the curved valley of speed against follow (Nelder-Mead alone
+  if (pb.first)
+    pb.firstWeight = std::max(opt.firstSegmentWeight,
+                              std::sqrt(kTune.basinFirstShare * double(basinSet.t.size()) /
+                                        double(std::max<size_t>(1, firstSet.t.size()))));
+
+  // stage 2a, screening: every start over aim, speed, tip offset and clock, judged on the basin
+  // window (one short simulation each)
+  const Objective fBasin = objective(basinSet, tBasin);
+  std::vector<std::pair<double, VecX>> screened;
+  for (double dAim : {0.0, -kTune.aimStep, kTune.aimStep})
+    for (double fSpeed : {1.0, 1.0 - kTune.speedStep, 1.0 + kTune.speedStep})
+      for (double dClock : {0.0, -kTune.clockStep * spacing})
+        for (double side : {0.0, -kTune.spinStart, kTune.spinStart})
+          for (double height : {0.0, -kTune.spinStart, kTune.spinStart}) {
+            if (!fitOffset && dClock != 0.0) continue;
+            VecX s0 = x0;
+            s0[0] *= fSpeed, s0[1] += dAim, s0[2] = side, s0[3] = height, s0[4] += dClock;
+            s0 = box.clamp(s0);
+            screened.push_back({fBasin(s0), s0});
+          }
+
+  // stage 2b, the best distinct starts refined in the basin window: Nelder-Mead for the basin,
+  // Levenberg-Marquardt along the curved valley of speed against follow (Nelder-Mead alone
   // stalls there)
-  std::vector<std::pair<double, VecX>> results;
+  std::vector<std::pair<double, VecX>> basin;
   {
-    Objective f = objective(shortSet, tShort);
-    const Residuals rs = residualsFor(shortSet, tShort);
+    const Residuals rs = residualsFor(basinSet, tBasin);
     NelderMeadOptions nm;
-    nm.initialStep = 0.08;
+    nm.initialStep = 0.05;
     nm.xTol = 1e-3;
     nm.maxRestarts = 0;
     nm.maxEvals = std::max(30, budget / 60);
     LevenbergMarquardtOptions lm;
     lm.maxIterations = 10;
     lm.maxEvals = std::max(30, budget / 40);
-    for (double side : {-0.4, 0.0, 0.4})
-      for (double height : {-0.4, 0.0, 0.4}) {
-        VecX s0 = x0;
-        s0[2] = side, s0[3] = height;
-        OptimizeResult res = nelderMead(f, s0, box, nm);
-        OptimizeResult ref = levenbergMarquardt(rs, res.x, box, lm);
-        if (ref.f < res.f) res = ref;
-        results.push_back({res.f, res.x});
-      }
+    for (const VecX& s0 : bestDistinct(screened, box, kTune.refineBasin)) {
+      OptimizeResult res = nelderMead(fBasin, s0, box, nm);
+      OptimizeResult ref = levenbergMarquardt(rs, res.x, box, lm);
+      if (ref.f < res.f) res = ref;
+      basin.push_back({res.f, res.x});
+    }
   }
-  std::sort(results.begin(), results.end(), [](auto& a, auto& b) { return a.first < b.first; });
+  const std::vector<VecX> basinBest = bestDistinct(basin, box, kTune.refineWindow);
+  pb.firstWeight = opt.firstSegmentWeight;
 
-  // stage 3: the whole measurement from the best distinct candidates (Levenberg-Marquardt),
-  // then Nelder-Mead to step over event jumps, then Levenberg-Marquardt again
+  // stage 2c, what the first free run alone demands: Levenberg-Marquardt on it from the best
+  // basin result (side spin does not show there and stays as the basin fit put it)
+  VecX xRun = basinBest.front();
+  if (firstSet.t.size() >= 3) {
+    const SampleSet* keep = pb.first;
+    pb.first = nullptr;
+    LevenbergMarquardtOptions lr;
+    lr.maxIterations = 10;
+    lr.maxEvals = std::max(30, budget / 40);
+    xRun = levenbergMarquardt(residualsFor(firstSet, tFirst), xRun, box, lr).x;
+    pb.first = keep;
+  }
+
+  // stage 3, the fit window from the best distinct basin results (Levenberg-Marquardt), then
+  // Nelder-Mead to step over event jumps, then Levenberg-Marquardt again
   const Residuals rFull = residualsFor(fullSet, tEnd);
-  Objective full = objective(fullSet, tEnd);
+  const Objective full = objective(fullSet, tEnd);
   LevenbergMarquardtOptions lm;
   lm.maxIterations = 20;
   lm.maxEvals = std::max(40, budget / 12);
   OptimizeResult best;
   best.f = INFINITY;
-  std::vector<VecX> tried;
-  for (const auto& [fv, x] : results) {
-    if (tried.size() == 3) break;
-    bool same = false;
-    for (const VecX& y : tried) same = same || ((x - y).cwiseAbs().cwiseQuotient(box.range())).maxCoeff() < 0.02;
-    if (same) continue;
-    tried.push_back(x);
+  for (const VecX& x : basinBest) {
     OptimizeResult res = levenbergMarquardt(rFull, x, box, lm);
     if (res.f < best.f) best = res;
   }
@@ -226,13 +317,29 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     if (ref.f < best.f) best = ref;
   }
 
+  // the guard: a fit that moves the strike away from what the first free run demands is trading
+  // an error of the physics under test for a wrong strike; then the basin fit stands if it
+  // explains the run, else the run's own fit
+  if (!firstSet.t.empty()) {
+    const double floor = std::max(noise.rms, kTune.guardMinFloor);
+    const double limit = std::max(pb.rmse(xRun, firstSet, tFirst) + kTune.guardExcess * floor, kTune.guardFloors * floor);
+    out.rmseFirstRun = pb.rmse(best.x, firstSet, tFirst);
+    if (out.rmseFirstRun > limit) {
+      out.basinKept = true;
+      const double basinRun = pb.rmse(basinBest.front(), firstSet, tFirst);
+      best.x = basinRun <= limit ? basinBest.front() : xRun;
+      out.rmseFirstRun = std::min(basinRun, pb.rmse(xRun, firstSet, tFirst));
+    }
+  }
+
   out.ok = true;
   out.strike = pb.strikeOf(best.x);
   out.timeOffset = pb.offsetOf(best.x);
   out.state = before;
   applyStrike(model, out.strike, out.state, "fit");
-  out.rmse = pb.rmse(best.x, fullSet, tEnd - pb.offsetOf(best.x) + 0.05);
+  out.rmse = pb.rmse(best.x, fullSet, tEnd);
   out.window = tEnd;
+  out.firstRunEnd = tFirst;
   out.evals = pb.evals;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -66,7 +66,8 @@ TEST_CASE("synth: without rounding and minimum move every frame is kept", "[diag
   SynthOptions so;
   so.fps = 50.0;
   const Measurement m = synthesize(sc.model, shot, so);
-  const double frames = std::floor((shot.restTime + so.after) * so.fps) + 1.0;
+  // frames k = 0 .. ceil((rest + after) fps)
+  const double frames = std::ceil((shot.restTime + so.after) * so.fps) + 1.0;
   CHECK(double(m.find("red")->samples.size()) == frames);
   CHECK(double(m.find("white")->samples.size()) == frames);
 }

@@ -58,6 +58,10 @@ struct InitialFit {
   double rmseGuess = 0.0;     // RMSE of the first guess, m
   double rmse = 0.0;          // RMSE of the fit over the fitted window, m
   double window = 0.0;        // end of the fitted window, measurement time, s
+  double firstRunEnd = 0.0;   // end of the struck ball's first free run, measurement time, s
+  double rmseFirstRun = 0.0;  // the struck ball's RMSE over its first free run, m
+  bool basinKept = false;     // the fit window would have moved the strike away from what the
+                              // first free run demands; the basin window's strike was kept
   int evals = 0;              // simulations run
   double seconds = 0.0;       // wall time of the fit, s
   std::string message;        // why ok is false
