@@ -8,7 +8,8 @@
 //
 // BM_StrikeFitRealShots fits the strike alone (baseline `match` physics, the whole shot) to each
 // real shot of CAROM_REAL3C or ../shared/data/real3c and reports the median cue-ball RMSE, as
-// `carom compare --fit-initial` would give it (skipped when the data is absent).
+// `carom compare --fit-initial` would give it (skipped when the data is absent);
+// CAROM_STRIKE_NO_HOLD=1 turns the first-run guard off (InitialFitOptions::holdFirstRun).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -84,7 +85,9 @@ static void BM_StrikeFitRealShots(benchmark::State& st) {
   for (auto _ : st) {
     cue.clear(), seconds.clear(), evals = 0.0;
     for (FitCase& c : cases) {
-      const InitialFit f = fitInitialState(c.model, c.before, c.measured);
+      InitialFitOptions io;
+      io.holdFirstRun = !std::getenv("CAROM_STRIKE_NO_HOLD");
+      const InitialFit f = fitInitialState(c.model, c.before, c.measured, io);
       if (!f.ok) continue;
       EvolveOptions eo;
       eo.strikeBall = f.ball;
@@ -99,8 +102,8 @@ static void BM_StrikeFitRealShots(benchmark::State& st) {
       seconds.push_back(f.seconds);
       evals += f.evals;
       if (verbose)
-        std::fprintf(stderr, "%s cue %.1f cm strike at %.3f s sims %d%s\n", c.name.c_str(), cue.back() * 100.0,
-                     f.timeOffset, f.evals, f.basinKept ? " (basin kept)" : "");
+        std::fprintf(stderr, "%s cue %.1f cm strike at %.3f s sims %d first run %.2f mm (to %.2f s) floor %.2f mm%s\n", c.name.c_str(), cue.back() * 100.0,
+                     f.timeOffset, f.evals, f.rmseFirstRun * 1e3, f.firstRunEnd, estimateNoise(c.measured).rms * 1e3, f.basinKept ? " (basin kept)" : "");
     }
   }
   auto quantile = [](std::vector<double> v, double q) {

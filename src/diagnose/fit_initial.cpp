@@ -15,8 +15,9 @@ namespace carom {
 namespace {
 // The tuning of the strike fit, in one place.
 struct StrikeFitTuning {
-  // basin window: the struck ball's first free run, its first event and this long after it
-  // (the outgoing direction and speed show the side spin, which the free run cannot), s
+  // basin window: the struck ball's first free run, its first two events and this long after
+  // the second (the outgoing directions show the side spin, which the free run cannot; one
+  // event alone left shots in a shallow local minimum), s
   double basinTail = 0.3;
   // ... but at least this long after the strike (a short first run still shows the bend of
   // slide to roll) and at most this long, s
@@ -43,10 +44,14 @@ struct StrikeFitTuning {
   // its box range
   double sameFraction = 0.02;
   // the fit over the whole window is kept only while it explains the struck ball's first free
-  // run about as well as the basin fit did: its first-run RMSE may exceed the basin fit's by
-  // this many noise floors, or reach this many floors in all (a model that is wrong after the
-  // first event must not move the strike to buy a smaller error later)
-  double guardExcess = 0.25, guardFloors = 1.25;
+  // run about as well as the run's own fit does: its first-run RMSE may exceed that by this many
+  // noise floors, or reach this many floors in all (a model that is wrong after the first event
+  // must not move the strike to buy a smaller error later; one that matches leaves a run error
+  // within two floors even from a shallow local minimum of the window, and a run explained
+  // within two floors keeps the running error under the divergence threshold of three)
+  double guardExcess = 1.0, guardFloors = 2.0;
+  // weight of the first free run in that refit, as a share of the whole window
+  double guardFirstShare = 25.0;
   // ... where the noise floor is taken as at least this, m: rows on a 1 mm grid leave 0.41 mm
   // even when the estimate from the data (noise.h) comes out near zero
   double guardMinFloor = 0.0005;
@@ -201,12 +206,12 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
   if (opt.fitElevation) x0[5] = 5.0;
 
   // the windows: the struck ball's first free run (strike to just before its first measured
-  // event), the basin window (that run, the event and what follows it) and the fit window
+  // event), the basin window (that run, its first two events and what follows) and the fit window
   const std::vector<Event> evs = detectEvents(m, model, before.ids, noise.sigma);
   const double tEvent1 = nthEventOf(evs, out.ball, t0 + kTune.firstRunGap, 1);
   const double tEvent2 = nthEventOf(evs, out.ball, t0 + kTune.firstRunGap, 2);
   const double tFirst = firstRunEnd(evs, out.ball, t0, kTune.basinMax, kTune.firstRunGap);
-  const double tBasin = std::min({std::max(std::min(tEvent1 + kTune.basinTail, tEvent2), t0 + kTune.basinMin),
+  const double tBasin = std::min({std::max((std::isfinite(tEvent2) ? tEvent2 : tEvent1) + kTune.basinTail, t0 + kTune.basinMin),
                                   t0 + kTune.basinMax, m.t1()});
   auto through = [&](int nth, double cap) {
     const double te = nthEventOf(evs, out.ball, t0, nth);
@@ -292,7 +297,8 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     pb.first = keep;
   }
 
-  // stage 3, the fit window from the best distinct basin results (Levenberg-Marquardt), then
+  // stage 3, the fit window from the best distinct basin results and the first run's own fit
+  // (Levenberg-Marquardt), then
   // Nelder-Mead to step over event jumps, then Levenberg-Marquardt again
   const Residuals rFull = residualsFor(fullSet, tEnd);
   const Objective full = objective(fullSet, tEnd);
@@ -301,7 +307,9 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
   lm.maxEvals = std::max(40, budget / 12);
   OptimizeResult best;
   best.f = INFINITY;
-  for (const VecX& x : basinBest) {
+  std::vector<VecX> starts = basinBest;
+  if (!sameStart(xRun, basinBest.front(), box)) starts.push_back(xRun);
+  for (const VecX& x : starts) {
     OptimizeResult res = levenbergMarquardt(rFull, x, box, lm);
     if (res.f < best.f) best = res;
   }
@@ -317,19 +325,34 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     if (ref.f < best.f) best = ref;
   }
 
-  // the guard: a fit that moves the strike away from what the first free run demands is trading
-  // an error of the physics under test for a wrong strike; then the basin fit stands if it
-  // explains the run, else the run's own fit
-  if (!firstSet.t.empty()) {
+  // the guard (only where the model explains the first free run by itself, within guardFloors:
+  // else there is no right strike to keep): a fit that moves the strike away from what the run
+  // demands is trading
+  // an error of the physics under test for a wrong strike; the window is then fitted again with
+  // the run held (counted guardFirstShare times as much as the whole window), from the run's own
+  // fit and from the fit; of those, the basin results and the run's own fit, the one that
+  // explains the run and the window best stands
+  if (opt.holdFirstRun && !firstSet.t.empty()) {
     const double floor = std::max(noise.rms, kTune.guardMinFloor);
-    const double limit = std::max(pb.rmse(xRun, firstSet, tFirst) + kTune.guardExcess * floor, kTune.guardFloors * floor);
-    out.rmseFirstRun = pb.rmse(best.x, firstSet, tFirst);
-    if (out.rmseFirstRun > limit) {
+    const double runOwn = pb.rmse(xRun, firstSet, tFirst);
+    const double limit = std::max(runOwn + kTune.guardExcess * floor, kTune.guardFloors * floor);
+    auto runOk = [&](const VecX& x) { return pb.rmse(x, firstSet, tFirst) <= limit; };
+    if (runOwn <= kTune.guardFloors * floor && !runOk(best.x)) {
       out.basinKept = true;
-      const double basinRun = pb.rmse(basinBest.front(), firstSet, tFirst);
-      best.x = basinRun <= limit ? basinBest.front() : xRun;
-      out.rmseFirstRun = std::min(basinRun, pb.rmse(xRun, firstSet, tFirst));
+      pb.firstWeight = std::max(opt.firstSegmentWeight,
+                                std::sqrt(kTune.guardFirstShare * double(fullSet.t.size()) /
+                                          double(std::max<size_t>(1, firstSet.t.size()))));
+      std::vector<VecX> held = {xRun};
+      for (const VecX& x : {xRun, best.x}) held.push_back(levenbergMarquardt(rFull, x, box, lm).x);
+      held.insert(held.end(), basinBest.begin(), basinBest.end());
+      pb.firstWeight = opt.firstSegmentWeight;
+      double bestAll = INFINITY;
+      best.x = xRun;
+      for (const VecX& x : held)
+        if (runOk(x))
+          if (const double e = pb.rmse(x, fullSet, tEnd); e < bestAll) bestAll = e, best.x = x;
     }
+    out.rmseFirstRun = pb.rmse(best.x, firstSet, tFirst);
   }
 
   out.ok = true;

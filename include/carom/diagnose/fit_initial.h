@@ -6,16 +6,24 @@
 // the cue. The objective is the sum of squared centre errors of every ball at the measured times
 // (Shot::stateAt via positionResiduals, no frame sampling).
 //  1. a first guess from the data: strike time, direction and speed of the first moving samples
-//     (align.h);
-//  2. a short window (up to the cue ball's 2nd detected event, at least 0.4 s, at most 2.5 s
-//     after the strike), simulated only that long: from nine starts over the tip offset,
-//     Nelder-Mead finds the basin and Levenberg-Marquardt walks the narrow curved valley of
-//     speed against follow; the first segment and the first events fix the strike without being
-//     swamped by what the physics does later;
-//  3. the fit window (`window`, by default the whole measurement): Levenberg-Marquardt from the best three distinct candidates,
-//     Nelder-Mead to step over the jumps an appearing or vanishing event makes, and
-//     Levenberg-Marquardt again.
-// Cost: about maxEvals simulations, most of them short; 0.1 to 0.3 s for a 13 s real shot.
+//     (align.h; a ball that moves from its first row may have been struck before it);
+//  2. the basin window: the struck ball's first free run (strike to just before its first
+//     measured event), its first two events and 0.3 s after (at least 0.4 s, at most 2.5 s
+//     after the strike), simulated only that long, the run counted four times as much as the
+//     whole window. 162 starts over aim, speed, tip offset and clock are screened (one short
+//     simulation each); from the best three Nelder-Mead finds the basin and Levenberg-Marquardt
+//     walks the narrow curved valley of speed against follow. Levenberg-Marquardt on the first
+//     run alone then gives what the run demands;
+//  3. the fit window (`window`, by default the whole measurement): Levenberg-Marquardt from the
+//     best two basin results and the run's own fit, Nelder-Mead to step over the jumps an
+//     appearing or vanishing event makes, and Levenberg-Marquardt again;
+//  4. the guard: where the model explains the first run by itself (within two noise floors),
+//     a window fit that leaves the run by more than one floor beyond that is trading an error
+//     of the physics after the first event for a wrong strike; the window is refitted holding
+//     the run, and the candidate that explains the run and then the window best stands
+//     (basinKept).
+// Deterministic (no decision depends on elapsed time). Cost: about 900-1400 simulations at the
+// default budget, most of them short; 0.03-0.2 s for a 13 s real shot.
 // The side spin sign is free (DESIGN: the y axis of a recording may be mirrored).
 #pragma once
 #include <optional>
@@ -46,6 +54,9 @@ struct InitialFitOptions {
   // once more on top of the window: the strike must explain that run before later events,
   // where the physics is under test, may pull it (0: off)
   double firstSegmentWeight = 3.0;
+  // the guard (stage 4): keep the strike that the struck ball's first free run demands when
+  // the model explains that run and the window fit would leave it (false: the window fit stands)
+  bool holdFirstRun = true;
   int maxEvals = 3000;        // simulation budget (the stages share it out; a guide, not a cap)
 };
 
@@ -61,7 +72,7 @@ struct InitialFit {
   double firstRunEnd = 0.0;   // end of the struck ball's first free run, measurement time, s
   double rmseFirstRun = 0.0;  // the struck ball's RMSE over its first free run, m
   bool basinKept = false;     // the fit window would have moved the strike away from what the
-                              // first free run demands; the basin window's strike was kept
+                              // first free run demands; the basin (or first-run) strike stands
   int evals = 0;              // simulations run
   double seconds = 0.0;       // wall time of the fit, s
   std::string message;        // why ok is false
