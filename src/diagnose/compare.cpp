@@ -422,6 +422,9 @@ CompareRun compareScene(const Scene& sc, const Measurement& m, const CompareRunO
   // the strike that best explains the data
   InitialFitOptions fo = opt.fit;
   if (opt.timeOffset) fo.timeOffset = *opt.timeOffset;
+  // a comparison must blame the right event: where the model explains the first free run, the
+  // strike that run demands is kept (fits and diagnoses take the whole-shot optimum instead)
+  fo.holdFirstRun = true;
   run.fit = fitInitialState(sc.model, sc.initial, m, fo);
   if (!run.fit->ok) return run;
   EvolveOptions fe;

@@ -55,10 +55,35 @@ NoiseEstimate estimateNoise(const Track& track, double maxWindow) {
   return fromResiduals(r);
 }
 
+double positionGrid(const Measurement& m) {
+  // the smallest nonzero step between distinct coordinate values is the candidate spacing; every
+  // coordinate must then be a whole multiple of it (to a millionth of the spacing)
+  std::vector<double> v;
+  for (const Track& t : m.tracks)
+    for (const auto& s : t.samples) v.push_back(s.p.x()), v.push_back(s.p.y());
+  if (v.size() < 20) return 0.0;
+  std::sort(v.begin(), v.end());
+  double q = INFINITY;
+  for (size_t i = 1; i < v.size(); ++i)
+    if (v[i] - v[i - 1] > 1e-9) q = std::min(q, v[i] - v[i - 1]);
+  if (!std::isfinite(q) || q < 1e-6) return 0.0;
+  for (const double x : v)
+    if (std::abs(x / q - std::round(x / q)) > 1e-6 * std::max(1.0, std::abs(x / q)) + 1e-6) return 0.0;
+  return q;
+}
+
 NoiseEstimate estimateNoise(const Measurement& m, double maxWindow) {
   std::vector<double> r;
   for (const Track& t : m.tracks) residuals(t, maxWindow, r);
-  return fromResiduals(r);
+  NoiseEstimate e = fromResiduals(r);
+  // rounding to a grid leaves at least its own uniform error (header)
+  e.grid = positionGrid(m);
+  const double sigmaGrid = e.grid / std::sqrt(12.0);
+  if (e.grid > 0.0 && e.sigma < sigmaGrid) {
+    e.sigma = sigmaGrid;
+    e.rms = std::sqrt(2.0) * sigmaGrid;
+  }
+  return e;
 }
 
 }  // namespace carom

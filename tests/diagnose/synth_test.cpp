@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "carom/diagnose/noise.h"
 #include "carom/diagnose/synth.h"
 #include "fixtures.h"
 
@@ -70,4 +71,24 @@ TEST_CASE("synth: without rounding and minimum move every frame is kept", "[diag
   const double frames = std::ceil((shot.restTime + so.after) * so.fps) + 1.0;
   CHECK(double(m.find("red")->samples.size()) == frames);
   CHECK(double(m.find("white")->samples.size()) == frames);
+}
+
+TEST_CASE("noise floor of rounded positions: at least the grid's own error", "[diagnose][synth]") {
+  const Scene sc = test::scene(kAlongTheRail);
+  const Shot shot = test::run(sc);
+  SynthOptions so;
+  so.noise = 0.0;  // nothing but the rounding
+  so.fps = 50.0;
+  so.round = 0.001;
+  so.minMove = 0.002;
+  const Measurement m = synthesize(sc.model, shot, so);
+  const NoiseEstimate e = estimateNoise(m);
+  CHECK(e.grid == Approx(0.001).epsilon(1e-6));
+  // a uniform error on a 1 mm grid: 1 mm / sqrt(12) per axis, 1 mm / sqrt(6) as 2-D RMS
+  CHECK(e.rms >= 0.001 / std::sqrt(6.0) * (1.0 - 1e-9));
+  CHECK(e.rms < 0.0006);
+  // positions off any grid: none found
+  so.round = 0.0;
+  so.noise = 0.001;
+  CHECK(estimateNoise(synthesize(sc.model, shot, so)).grid == 0.0);
 }

@@ -56,7 +56,7 @@ struct InitialFitOptions {
   double firstSegmentWeight = 3.0;
   // the guard (stage 4): keep the strike that the struck ball's first free run demands when
   // the model explains that run and the window fit would leave it (false: the window fit stands)
-  bool holdFirstRun = true;
+  bool holdFirstRun = false;
   int maxEvals = 3000;        // simulation budget (the stages share it out; a guide, not a cap)
 };
 
