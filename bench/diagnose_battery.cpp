@@ -3,7 +3,7 @@
 // confusion matrix, the share named right per kind, the false-positive rate and how well the
 // hidden parameters were recovered, against the targets of docs/diagnosis.md.
 //
-//   diagnose_battery [--cases 60] [--seed 1] [--first K] [--csv FILE] [--tracking]
+//   diagnose_battery [--cases 60] [--seed 1] [--first K] [--csv FILE] [--no-tracking]
 //                    [--max-shot 10]
 //
 // --first K starts at case K (resume): the rows of cases below K are taken from --csv FILE
@@ -230,7 +230,7 @@ void printSummary(const std::vector<Row>& rows, int seed) {
 struct Options {
   int cases = 60, first = 0, seed = 1;
   std::string csv;
-  bool tracking = false;
+  bool noTracking = false;
   double maxShot = 10.0;
 };
 
@@ -239,7 +239,7 @@ int run(const Options& o) {
   if (o.first > 0 && !o.csv.empty() && std::filesystem::exists(o.csv)) rows = readRows(o.csv, o.first);
   BatteryOptions bo;
   bo.seed = std::uint64_t(o.seed);
-  bo.trackingLike = o.tracking;
+  bo.trackingLike = !o.noTracking;
   bo.maxShotSeconds = o.maxShot;
   const auto start = std::chrono::steady_clock::now();
   for (int i = o.first; i < o.cases; ++i) {
@@ -284,7 +284,8 @@ int main(int argc, char** argv) {
   app.add_option("--first", o.first, "first case to run (resume; earlier rows come from --csv)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--csv", o.csv, "one row per case, rewritten after every case");
-  app.add_flag("--tracking", o.tracking, "a third of the cases tracking-like (50 Hz, 1 mm rounding, 2 mm moves)");
+  app.add_flag("--no-tracking", o.noTracking,
+               "no tracking-like cases (else every third: 50 Hz, 1 mm rounding, 2 mm moves)");
   app.add_option("--max-shot", o.maxShot, "longest true shot, s (default 10)")->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
@@ -292,8 +293,6 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (o.tracking && !trackingLikeAvailable())
-      throw InputError("--tracking", "this build's synthetic sampling has no rounding or minimum move");
     return run(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "diagnose_battery: %s\n", e.what());

@@ -199,19 +199,6 @@ std::string sceneText(const std::string& preset, const std::array<Vec2, 3>& pos,
   return j.dump(2);
 }
 
-// sets the tracking-like fields where SynthOptions has them
-template <class S>
-bool setTrackingLike(S& so, double round, double minMove) {
-  if constexpr (requires { so.round = round; so.minMove = minMove; }) {
-    so.round = round;
-    so.minMove = minMove;
-    return true;
-  } else {
-    (void)so, (void)round, (void)minMove;
-    return false;
-  }
-}
-
 std::string fmtNumber(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.6g", v);
@@ -236,11 +223,6 @@ BatteryKind batteryKind(int index) {
     case 'S': return BatteryKind::Single;
     default: return BatteryKind::Pair;
   }
-}
-
-bool trackingLikeAvailable() {
-  SynthOptions so;
-  return setTrackingLike(so, kTune.trackRound, kTune.trackMinMove);
 }
 
 std::string BatteryCase::hiddenSpec() const {
@@ -271,8 +253,6 @@ BatteryCase makeBatteryCase(int index, const BatteryOptions& opt) {
   c.seed = opt.seed;
   c.kind = batteryKind(index);
   c.tracking = opt.trackingLike && index % 3 == 2;
-  if (c.tracking && !trackingLikeAvailable())
-    throw std::runtime_error("tracking-like sampling needs SynthOptions::round and ::minMove");
   const std::vector<const BatteryEffect*> effects = effectsFor(index);
   for (const BatteryEffect* e : effects) c.expected.push_back(e->name);
 
@@ -285,7 +265,8 @@ BatteryCase makeBatteryCase(int index, const BatteryOptions& opt) {
   c.sampling.strikeTime = rng.uniform(0.0, kTune.strikeTimeHi);
   if (c.tracking) {
     c.sampling.fps = kTune.trackFps;
-    setTrackingLike(c.sampling, kTune.trackRound, kTune.trackMinMove);
+    c.sampling.round = kTune.trackRound;
+    c.sampling.minMove = kTune.trackMinMove;
   }
   const double visible = std::max(kTune.visibleAbs, kTune.visibleNoise * c.sampling.noise);
 

@@ -5,8 +5,8 @@
 // random stream, no std distributions), so a case can be regenerated anywhere and a run resumed.
 // Each case is a random three-ball layout on the `han2005` or `match` preset, a random strike
 // (speed, aim, tip offset within 0.5 R), a hidden truth drawn from `batteryEffects()` and a
-// random sampling (frame rate, noise, drops; with `trackingLike`, a third of the cases as a
-// camera tracker gives them). A draw is kept only when the shot it gives is non-trivial (the
+// random sampling (frame rate, noise, drops; a third of the cases as a camera tracker gives
+// them). A draw is kept only when the shot it gives is non-trivial (the
 // cue ball meets a cushion and another ball, the truth comes to rest within `maxShotSeconds`,
 // no simulation warnings) and each hidden effect alone moves the balls visibly against the
 // preset's physics with the same strike; otherwise the case draws again.
@@ -55,16 +55,13 @@ BatteryKind batteryKind(int index);
 
 struct BatteryOptions {
   std::uint64_t seed = 1;
-  // a third of the cases sampled as a tracker gives them: 50 Hz, positions rounded to 1 mm, a
-  // row only when the ball moved 2 mm (DESIGN §7). Needs SynthOptions::round and ::minMove;
-  // makeBatteryCase throws when they are not available (trackingLikeAvailable()).
-  bool trackingLike = false;
+  // a third of the cases (index % 3 == 2) sampled as a tracker gives them: 50 Hz, positions
+  // rounded to 1 mm, a row only when the ball moved 2 mm (DESIGN §7); the other cases are the
+  // same with or without it
+  bool trackingLike = true;
   double maxShotSeconds = 10.0;  // the hidden truth's shot comes to rest within this, s
   int maxDraws = 500;            // draws per case before giving up (throws)
 };
-
-// Whether SynthOptions offers the tracking-like fields (round, minMove).
-bool trackingLikeAvailable();
 
 struct BatteryCase {
   int index = 0;
