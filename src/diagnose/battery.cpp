@@ -421,8 +421,14 @@ BatterySummary summarizeBattery(const std::vector<CaseScore>& scores, double tol
     share.right += c.outcome == BatteryOutcome::Right;
     s.falsePositives += c.outcome == BatteryOutcome::FalsePositive;
     ++s.outcomes[c.outcome];
-    const std::string named = c.outcome == BatteryOutcome::NoCandidate ? "no candidate" : batteryLabel(c.named);
-    ++s.confusion[batteryLabel(c.expected)][named];
+    // labels of sorted names, so that a pair named in another order lands in its own column
+    auto sorted = [](std::vector<std::string> v) {
+      std::sort(v.begin(), v.end());
+      return v;
+    };
+    const std::string named =
+        c.outcome == BatteryOutcome::NoCandidate ? "no candidate" : batteryLabel(sorted(c.named));
+    ++s.confusion[batteryLabel(sorted(c.expected))][named];
     for (const ParamRecovery& r : c.recovery) {
       ++s.recovered;
       s.within += r.relError <= tolerance;

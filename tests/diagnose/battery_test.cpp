@@ -10,11 +10,12 @@
 using namespace carom;
 
 namespace {
-// the subset the suite diagnoses: short shots (the truth at rest within 6 s)
+// the subset the suite diagnoses: the shortest shots the strikes give often enough (the truth
+// at rest within 7.5 s; with 1.5-4 m/s strikes about one draw in ten, under 6 s one in thousands)
 BatteryOptions subsetOptions() {
   BatteryOptions o;
   o.seed = 1;
-  o.maxShotSeconds = 6.0;
+  o.maxShotSeconds = 7.5;
   return o;
 }
 
@@ -174,8 +175,8 @@ TEST_CASE("battery: the scorer classifies verdicts against the hidden set", "[di
   CHECK(sum.recovered == 3);
   CHECK(sum.within == 2);                     // 0.1 and 0.0 within 15 %, 0.5 not
   CHECK(sum.medianRelError == Approx(0.1));
-  CHECK(sum.confusion["none"]["eps"] == 1);
-  CHECK(sum.confusion["M_R+e_ball"]["e_ball+M_R"] == 1);
+  CHECK(sum.confusion.at("none").at("eps") == 1);
+  CHECK(sum.confusion.at("M_R+e_ball").at("M_R+e_ball") == 1);  // names sorted in a label
 }
 
 // The first ten cases of seed 1 with short shots: 3 controls, 6 single effects of different

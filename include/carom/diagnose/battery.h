@@ -130,8 +130,8 @@ struct BatterySummary {
   Share singles, pairs, controls;
   int falsePositives = 0;        // controls with something named
   std::map<BatteryOutcome, int> outcomes;
-  // hidden label ("none", "e_ball", "table_slope+e_ball") -> named label ("none",
-  // "no candidate", "rail_constant", ...) -> cases
+  // hidden label ("none", "e_ball", "e_ball+table_slope") -> named label ("none",
+  // "no candidate", "rail_constant", ...) -> cases; a label's names are sorted
   std::map<std::string, std::map<std::string, int>> confusion;
   int recovered = 0;             // hidden parameters of right answers
   int within = 0;                // ... within `tolerance`
