@@ -4,7 +4,11 @@
 // hidden parameters were recovered, against the targets of docs/diagnosis.md.
 //
 //   diagnose_battery [--cases 60] [--seed 1] [--first K] [--csv FILE] [--no-tracking]
-//                    [--max-shot 10]
+//                    [--max-shot 10] [--write DIR [--generate-only]]
+//
+// --write DIR writes every case as DIR/shots/NNN/{scene.json, measured.csv, hidden.txt} (the
+// dataset layout, so `carom diagnose DIR/shots/NNN/scene.json DIR/shots/NNN/measured.csv`
+// repeats one); --generate-only writes them without diagnosing.
 //
 // --first K starts at case K (resume): the rows of cases below K are taken from --csv FILE
 // when it exists, so the summary covers the whole run. The CSV is rewritten (atomically) after
@@ -24,6 +28,7 @@
 #include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
 #include "carom/diagnose/battery.h"
+#include "carom/measure/formats.h"
 
 using namespace carom;
 
@@ -232,7 +237,24 @@ struct Options {
   std::string csv;
   bool noTracking = false;
   double maxShot = 10.0;
+  std::string write;
+  bool generateOnly = false;
 };
+
+// the case as files `carom diagnose` reads, and its hidden truth
+void writeCase(const std::string& dir, const BatteryCase& c) {
+  char name[16];
+  std::snprintf(name, sizeof name, "%03d", c.index);
+  const std::filesystem::path d = std::filesystem::path(dir) / "shots" / name;
+  std::filesystem::create_directories(d);
+  writeFileAtomic((d / "scene.json").string(), [&](std::ostream& s) { s << c.sceneJson << '\n'; });
+  writeFileAtomic((d / "measured.csv").string(), [&](std::ostream& s) { writeCaromCsv(s, c.measured); });
+  writeFileAtomic((d / "hidden.txt").string(), [&](std::ostream& s) {
+    s << "kind: " << batteryKindName(c.kind) << "\nexpected: " << batteryLabel(c.expected)
+      << "\nhidden: " << c.hiddenSpec() << "\nfps: " << c.sampling.fps << "\nnoise_m: " << c.sampling.noise
+      << "\ndrop: " << c.sampling.drop << "\ntracking: " << (c.tracking ? 1 : 0) << '\n';
+  });
+}
 
 int run(const Options& o) {
   std::vector<Row> rows;
@@ -244,6 +266,12 @@ int run(const Options& o) {
   const auto start = std::chrono::steady_clock::now();
   for (int i = o.first; i < o.cases; ++i) {
     const BatteryCase c = makeBatteryCase(i, bo);
+    if (!o.write.empty()) writeCase(o.write, c);
+    if (o.generateOnly) {
+      std::fprintf(stderr, "[%d/%d] case %d %s %s written\n", i + 1, o.cases, i, batteryKindName(c.kind),
+                   batteryLabel(c.expected).c_str());
+      continue;
+    }
     Row r;
     r.preset = c.scene.model.table.preset;
     r.hidden = c.hiddenSpec();
@@ -271,7 +299,7 @@ int run(const Options& o) {
                  c.shotSeconds, c.sampling.fps, r.score.verdict.c_str(), batteryOutcomeName(r.score.outcome),
                  r.score.seconds, elapsed / done * left / 60.0);
   }
-  printSummary(rows, o.seed);
+  if (!o.generateOnly) printSummary(rows, o.seed);
   return 0;
 }
 }  // namespace
@@ -279,18 +307,21 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{"diagnose_battery: the diagnosis against synthetic shots with a known hidden truth"};
   Options o;
-  app.add_option("--cases", o.cases, "number of cases (default 60)")->check(CLI::PositiveNumber);
+  app.add_option("--cases", o.cases, "number of cases (default 60)")->check(CLI::Range(1, 100000));
   app.add_option("--seed", o.seed, "seed of the cases (default 1)");
   app.add_option("--first", o.first, "first case to run (resume; earlier rows come from --csv)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 100000));
   app.add_option("--csv", o.csv, "one row per case, rewritten after every case");
   app.add_flag("--no-tracking", o.noTracking,
                "no tracking-like cases (else every third: 50 Hz, 1 mm rounding, 2 mm moves)");
-  app.add_option("--max-shot", o.maxShot, "longest true shot, s (default 10)")->check(CLI::PositiveNumber);
+  app.add_option("--max-shot", o.maxShot, "longest true shot, s (default 10)")->check(CLI::Range(1.0, 600.0));
+  app.add_option("--write", o.write, "write every case to DIR/shots/NNN/{scene.json,measured.csv,hidden.txt}");
+  app.add_flag("--generate-only", o.generateOnly, "write the cases (--write) without diagnosing them")
+      ->needs(app.get_option("--write"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? 0 : 1;  // --help: 0; a bad flag: its message and 1
   }
   try {
     return run(o);
