@@ -258,7 +258,10 @@ BatteryCase makeBatteryCase(int index, const BatteryOptions& opt) {
 
   Stream rng{Stream{opt.seed}.next() ^ Stream{0xC0FFEEULL + std::uint64_t(index)}.next()};
   // the sampling first, so that a case's sampling does not depend on how many draws it took
-  c.sampling.fps = kTune.fps[size_t(rng.below(int(kTune.fps.size())))];
+  int rates = 0;  // the rates up to maxFps (the list is ascending)
+  while (rates < int(kTune.fps.size()) && kTune.fps[size_t(rates)] <= opt.maxFps) ++rates;
+  if (rates == 0) throw std::runtime_error("battery: no frame rate up to maxFps");
+  c.sampling.fps = kTune.fps[size_t(rng.below(rates))];
   c.sampling.noise = rng.uniform(kTune.noiseLo, kTune.noiseHi);
   c.sampling.drop = rng.uniform(0.0, kTune.dropHi);
   c.sampling.seed = rng.next();

@@ -10,12 +10,14 @@
 using namespace carom;
 
 namespace {
-// the subset the suite diagnoses: the shortest shots the strikes give often enough (the truth
-// at rest within 7.5 s; with 1.5-4 m/s strikes about one draw in ten, under 6 s one in thousands)
+// the subset the suite diagnoses, kept affordable: the shortest shots the strikes give often
+// enough (the truth at rest within 7.5 s; with 1.5-4 m/s strikes about one draw in ten, under
+// 6 s one in thousands) at up to 120 fps
 BatteryOptions subsetOptions() {
   BatteryOptions o;
   o.seed = 1;
   o.maxShotSeconds = 7.5;
+  o.maxFps = 120.0;
   return o;
 }
 
@@ -97,7 +99,7 @@ TEST_CASE("battery: cases are reproducible from seed and index, non-trivial and 
     CHECK(a.expected.size() == a.hidden.size());
     CHECK(a.shotSeconds <= o.maxShotSeconds);
     CHECK(a.sampling.fps >= 50.0);
-    CHECK(a.sampling.fps <= 600.0);
+    CHECK(a.sampling.fps <= o.maxFps);
     CHECK(a.sampling.noise >= 0.5e-3);
     CHECK(a.sampling.noise <= 2e-3);
     REQUIRE(a.scene.strike.has_value());

@@ -60,6 +60,8 @@ struct BatteryOptions {
   // same with or without it
   bool trackingLike = true;
   double maxShotSeconds = 10.0;  // the hidden truth's shot comes to rest within this, s
+  double maxFps = 600.0;         // frame rates above this are not drawn, 1/s (the cost of a
+                                 // diagnosis grows with the samples)
   int maxDraws = 500;            // draws per case before giving up (throws)
 };
 
