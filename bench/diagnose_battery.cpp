@@ -4,7 +4,7 @@
 // hidden parameters were recovered, against the targets of docs/diagnosis.md.
 //
 //   diagnose_battery [--cases 60] [--seed 1] [--first K] [--csv FILE] [--no-tracking]
-//                    [--max-shot 10] [--write DIR [--generate-only]]
+//                    [--max-shot 10] [--max-fps 600] [--write DIR [--generate-only]]
 //
 // --write DIR writes every case as DIR/shots/NNN/{scene.json, measured.csv, hidden.txt} (the
 // dataset layout, so `carom diagnose DIR/shots/NNN/scene.json DIR/shots/NNN/measured.csv`
@@ -237,6 +237,7 @@ struct Options {
   std::string csv;
   bool noTracking = false;
   double maxShot = 10.0;
+  double maxFps = 600.0;
   std::string write;
   bool generateOnly = false;
 };
@@ -263,6 +264,7 @@ int run(const Options& o) {
   bo.seed = std::uint64_t(o.seed);
   bo.trackingLike = !o.noTracking;
   bo.maxShotSeconds = o.maxShot;
+  bo.maxFps = o.maxFps;
   const auto start = std::chrono::steady_clock::now();
   for (int i = o.first; i < o.cases; ++i) {
     const BatteryCase c = makeBatteryCase(i, bo);
@@ -315,6 +317,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-tracking", o.noTracking,
                "no tracking-like cases (else every third: 50 Hz, 1 mm rounding, 2 mm moves)");
   app.add_option("--max-shot", o.maxShot, "longest true shot, s (default 10)")->check(CLI::Range(1.0, 600.0));
+  app.add_option("--max-fps", o.maxFps, "highest frame rate drawn, 1/s (default 600)")->check(CLI::Range(50.0, 600.0));
   app.add_option("--write", o.write, "write every case to DIR/shots/NNN/{scene.json,measured.csv,hidden.txt}");
   app.add_flag("--generate-only", o.generateOnly, "write the cases (--write) without diagnosing them")
       ->needs(app.get_option("--write"));
