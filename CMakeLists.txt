@@ -182,7 +182,7 @@ if(CAROM_WITH_BENCH)
   endif()
   # validation programs with their own main
   add_executable(diagnose_battery bench/diagnose_battery.cpp)
-  target_link_libraries(diagnose_battery PRIVATE carom_core CLI11::CLI11 carom_warnings)
+  target_link_libraries(diagnose_battery PRIVATE carom_io carom_diagnose CLI11::CLI11 carom_warnings)
 endif()
 
 # libFuzzer targets: one per reader (scripts/fuzz.sh runs them, with CAROM_SANITIZE=ON)
