@@ -18,7 +18,7 @@ namespace {
 
 // Tuning of the case generator: one place, each value with its reason.
 struct BatteryTuning {
-  // the strike: the brief of a realistic shot (a soft 1.5 m/s to a firm 4 m/s), tip offsets
+  // the strike: a realistic shot (a soft 1.5 m/s to a firm 4 m/s), tip offsets
   // within Han's 0.5 R cue points, a level cue
   double speedLo = 1.5, speedHi = 4.0;  // m/s
   double tipRadius = 0.5;               // ball radii

@@ -28,7 +28,7 @@ const ParamSpec* specOf(const Law& law, const std::string& name) {
 }
 }  // namespace
 
-TEST_CASE("battery: every effect's range lies in its parameter's bounds and off the presets' defaults",
+TEST_CASE("diagnose battery: every effect's range lies in its parameter's bounds and off the presets' defaults",
           "[diagnose][battery]") {
   for (const BatteryEffect& e : batteryEffects()) {
     INFO(e.name);
@@ -67,7 +67,7 @@ TEST_CASE("battery: every effect's range lies in its parameter's bounds and off 
   }
 }
 
-TEST_CASE("battery: the mix has the kinds the brief of a run needs", "[diagnose][battery]") {
+TEST_CASE("diagnose battery: the mix has the kinds a run needs", "[diagnose][battery]") {
   int counts[3] = {0, 0, 0};
   for (int i = 0; i < 60; ++i) ++counts[int(batteryKind(i))];
   CHECK(counts[int(BatteryKind::Control)] >= 15);
@@ -81,7 +81,7 @@ TEST_CASE("battery: the mix has the kinds the brief of a run needs", "[diagnose]
   CHECK(first[2] == 1);
 }
 
-TEST_CASE("battery: cases are reproducible from seed and index, non-trivial and in range", "[diagnose][battery]") {
+TEST_CASE("diagnose battery: cases are reproducible from seed and index, non-trivial and in range", "[diagnose][battery]") {
   const BatteryOptions o = subsetOptions();
   std::set<std::string> singles;
   for (int i : {0, 1, 2, 3}) {
@@ -128,7 +128,7 @@ TEST_CASE("battery: cases are reproducible from seed and index, non-trivial and 
   CHECK(singles.size() == 2);  // cases 1 and 2 hide different effects
 }
 
-TEST_CASE("battery: the scorer classifies verdicts against the hidden set", "[diagnose][battery]") {
+TEST_CASE("diagnose battery: the scorer classifies verdicts against the hidden set", "[diagnose][battery]") {
   BatteryCase control;
   control.kind = BatteryKind::Control;
   BatteryCase single;
@@ -183,7 +183,7 @@ TEST_CASE("battery: the scorer classifies verdicts against the hidden set", "[di
 
 // The first ten cases of seed 1 with short shots: 3 controls, 6 single effects of different
 // kinds, 1 pair. Each must be named right. The diagnosis decides; nothing here is tuned to it.
-TEST_CASE("battery: a fixed subset is diagnosed right", "[diagnose][battery]") {
+TEST_CASE("diagnose battery: a fixed subset is diagnosed right", "[diagnose][battery]") {
   const BatteryOptions o = subsetOptions();
   for (int i = 0; i < 10; ++i) {
     const BatteryCase c = makeBatteryCase(i, o);
