@@ -13,6 +13,7 @@ const Command kCommands[] = {
     {"law", "apply an impact law to pre-impact states, or tabulate and plot it", setupLaw},
     {"fit", "fit physics parameters (and initial states) to one shot or a dataset of shots", setupFit},
     {"diagnose", "find which physical effect the model is missing, with the error ladder", setupDiagnose},
+    {"empirical", "measure rebounds, throw, deceleration and the residual force field from the tracks", setupEmpirical},
     {"synth", "make a synthetic measurement with hidden effects, noise and dropped frames", setupSynth},
     {"stress", "run random and adversarial shots and count broken invariants", setupStress},
 #ifdef CAROM_HAVE_RENDER

@@ -1,0 +1,242 @@
+// The laws measured straight from the tracks, before any global fit (docs/empirical.md).
+//
+// Han (2005) found Eq. 26 and 27 by measuring rebounds on video; this module does the same on
+// tracked shots. Per shot:
+//  - contacts: the cushion and ball-ball contacts detectEvents() finds, each with the incoming
+//    and outgoing centre velocity from a local quadratic fit of the track on each side
+//    (local_fit.h: the cloth's deceleration enters as a prior on the acceleration), and the
+//    model's prediction for the same incoming state (spin assumed rolling);
+//  - free motion: every run between contacts split into its sliding and rolling parts; on the
+//    rolling part, local fits give the deceleration against speed and the residual acceleration
+//    (measured minus the model's cloth deceleration) at each place on the table.
+// Over all shots: the residual acceleration binned on the table, its uniform part read as a bed
+// slope, and what is left searched for local residual forces (hotspots: a dip or a bump of the
+// bed) by a matched filter (empirical_field.cpp); and, on request, simple laws fitted to the
+// scatters (empirical_laws.cpp).
+#pragma once
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "carom/diagnose/fit.h"
+#include "carom/measure/track.h"
+#include "carom/physics/model.h"
+
+namespace carom {
+
+// Tuning constants of the measurement, each with why it has its value.
+struct EmpiricalTuning {
+  // longest stretch of track fitted on each side of a contact, s: long enough for 1 mm noise
+  // to average out (at 50 Hz, 12 samples), short enough that the cloth's pull on a sliding ball
+  // (mu g, 0.7 m/s^2) stays a small quadratic term
+  double contactWindow = 0.24;
+  // stretch kept clear of a neighbouring contact of the same ball, s (two 120 fps frames)
+  double contactGuard = 0.017;
+  // samples closer than this to the contact line (m) and within one spacing of the contact
+  // are left out: the ball is on the nose there, and the tracker may merge it with the rail
+  double noseGuard = 0.004;
+  // least samples on each side of a contact for a velocity (a quadratic with a prior needs 3)
+  int minContactSamples = 3;
+  // a run is cut this long after its starting contact and before its ending one, s
+  double runGuard = 0.03;
+  // slowest ball whose rolling motion is measured, m/s: slower balls are thinned out by the
+  // tracker (2 mm rule) and the rolling resistance is no longer a small part of the motion
+  double minSpeed = 0.08;
+  // a window of the rolling part covers about this distance, m (and at least 0.4 s, at most
+  // 1 s): an acceleration from positions has a standard error of about sigma sqrt(720 / n) / T^2
+  // (n samples over T seconds), 1 mm/s^2 at 1 s and 120 fps but 0.4 m/s^2 at 0.3 s, so windows
+  // are long and the field they give is coarse (the hotspot search works on whole runs)
+  double windowDistance = 0.4;
+  double minWindow = 0.4, maxWindow = 1.0;
+  int minWindowSamples = 6;
+  // shortest rolling run used for the slope and the hotspots, s
+  double minRollingRun = 0.4;
+  // grid of the motion field: L/32 by W/16 (a quarter of a diamond), m
+  int binsX = 32, binsY = 16;
+  // hotspot search: the matched filter on a grid of centres (a third of the width apart, then
+  // refined in `hotspotStep` steps), widths `hotspotScales` m (dips from a few centimetres to
+  // a few decimetres); a hotspot needs a z-score above `hotspotZ` (the search tries thousands
+  // of centres, so 3 would pass by chance; 6 did not on shots with nothing hidden) and at most
+  // `maxHotspots` are reported
+  double hotspotStep = 0.01;
+  std::vector<double> hotspotScales = {0.06, 0.09, 0.12, 0.18, 0.25};
+  double hotspotZ = 6.0;
+  int maxHotspots = 5;
+};
+
+struct EmpiricalOptions {
+  EmpiricalTuning tuning;
+  bool fitLaws = false;  // fit e(v_n), mu(theta) and mu_ball to the scatters (fitEmpiricalLaws)
+  int threads = 2;       // shots measured in parallel (the machine's cores)
+};
+
+// A centre velocity measured on one side of a contact.
+struct SideVelocity {
+  bool ok = false;
+  Vec2 v = Vec2::Zero();  // velocity at the contact time, m/s
+  double sigma = 0.0;     // 1-sigma uncertainty of each component, m/s
+  int samples = 0;        // samples fitted
+};
+
+// One cushion contact read from the data.
+struct CushionContact {
+  std::string shot;          // case name
+  double t = 0.0;            // contact time, measurement clock, s
+  int ball = -1;             // scene index
+  std::string ballId;
+  Cushion cushion = Cushion::Bottom;
+  Vec2 p = Vec2::Zero();     // centre on the contact line at t, m
+  double diamond = 0.0;      // position along the rail, diamonds
+  SideVelocity in, out;      // measured centre velocities just before and after
+  // in the cushion frame: n towards the cushion, t along the incoming tangential motion
+  double vnIn = 0.0, vtIn = 0.0;    // normal (> 0 approaching) and tangential speed in, m/s
+  double vnOut = 0.0, vtOut = 0.0;  // normal (< 0 leaving) and tangential speed out, m/s
+  double angleIn = 0.0;      // incidence from the normal, rad, [0, pi/2)
+  double angleOut = 0.0;     // rebound angle from the normal, rad, > 0 on the incoming side
+  double ratio = 0.0;        // normal rebound ratio -vnOut / vnIn, -
+  Vec2 vOutModel = Vec2::Zero();  // the model's outgoing velocity for `in` with rolling spin
+  double ratioModel = 0.0, angleOutModel = 0.0;
+  // Han's cushion law inverted on this contact (incoming spin assumed rolling): the constant
+  // e and mu that give the measured outgoing velocity; muLower: sticking, mu is a lower bound
+  double e = NAN, mu = NAN;
+  bool muLower = false;
+};
+
+// One ball-ball contact read from the data.
+struct BallContact {
+  std::string shot;
+  double t = 0.0;                 // contact time, measurement clock, s
+  int striker = -1, object = -1;  // scene indices (striker: larger approach speed, DESIGN §4)
+  std::string strikerId, objectId;
+  Vec2 pStriker = Vec2::Zero(), pObject = Vec2::Zero();  // centres at contact, m
+  SideVelocity strikerIn, strikerOut, objectIn, objectOut;
+  double cut = 0.0;          // angle between the relative approach velocity and the line of centres, rad
+  double throwAngle = NAN;   // object ball's outgoing direction from the line of centres, rad,
+                             // > 0 towards the striker's tangential motion (friction throw)
+  double throwModel = 0.0;   // the model's throw for the same incoming state (rolling spins), rad
+  double mu = NAN;           // ball-ball friction giving the measured throw (ball_friction_constant)
+};
+
+// A free run of one ball between two contacts.
+struct FreeRun {
+  std::string shot;
+  int ball = -1;
+  double t0 = 0.0, t1 = 0.0;  // measured span, s
+  bool sliding = false;       // the run starts sliding (a sliding part was found)
+  double slideTime = 0.0;     // slide-to-roll time after t0, s
+  double slideDecel = 0.0;    // |dv/dt| while sliding, m/s^2 (the model: mu_cloth g)
+  double slip0 = 0.0;         // initial slip |u0| = 7/2 |dv| over the sliding part, m/s
+};
+
+// One local fit on the rolling part of a run.
+struct RollingWindow {
+  std::string shot;
+  int ball = -1;
+  double t = 0.0;            // window centre, s
+  Vec2 p = Vec2::Zero();     // centre position at t, m
+  Vec2 v = Vec2::Zero();     // velocity at t, m/s
+  Vec2 a = Vec2::Zero();     // measured acceleration, m/s^2
+  Vec2 residual = Vec2::Zero();  // a minus the model's cloth deceleration (Han Eq. 7), m/s^2
+  double sigmaA = 0.0;       // 1-sigma of each acceleration component, m/s^2
+  double decel() const { return v.norm() > 0 ? -a.dot(v.normalized()) : 0.0; }  // along -v, m/s^2
+};
+
+// The rolling part of a free run as a whole: one quadratic over it (a rolling ball moves on a
+// straight line at constant deceleration, Han Eq. 7, so the quadratic is its exact path).
+struct RollingRun {
+  std::string shot;
+  int ball = -1;
+  std::vector<TrackSample> samples;  // the measured rolling part
+  double t0 = 0.0;           // reference time (its first sample), s
+  Vec2 p = Vec2::Zero(), v = Vec2::Zero(), a = Vec2::Zero();  // the fit at t0: m, m/s, m/s^2
+  Vec2 residual = Vec2::Zero();  // a minus the model's rolling deceleration, m/s^2
+  double sigmaA = 0.0;       // 1-sigma of each component of a, m/s^2
+};
+
+struct ShotEmpirics {
+  std::string name;
+  double sigma = 0.0;  // position noise per axis (noise.h), m
+  std::vector<CushionContact> cushions;
+  std::vector<BallContact> balls;
+  std::vector<FreeRun> runs;
+  std::vector<RollingWindow> windows;
+  std::vector<RollingRun> rolling;
+};
+
+// A bin of the motion field.
+struct FieldBin {
+  double x = 0.0, y = 0.0;    // bin centre, m
+  Vec2 a = Vec2::Zero();      // mean residual acceleration, m/s^2
+  int samples = 0;            // rolling windows in the bin
+};
+
+// A local residual force: the pull of a Gaussian dip (or the push of a bump) in the bed on the
+// centre, a(p) = A (c - p)/s exp(1/2 - |p - c|^2 / (2 s^2)) (peak A at |p - c| = s), found by a
+// matched filter over the rolling runs (empirical_field.cpp).
+struct Hotspot {
+  double x = 0.0, y = 0.0;  // centre, m
+  double magnitude = 0.0;   // peak residual acceleration |A|, m/s^2
+  double scale = 0.0;       // s, m
+  bool dip = true;          // pulls towards the centre (A > 0)
+  double depth = 0.0;       // bed depth (dip) or height (bump) for rolling balls: |A| s e^-1/2 7/(5 g), m
+  double z = 0.0;           // A over its standard error
+  int runs = 0;             // rolling runs that pass within 2 s
+};
+
+struct MotionField {
+  std::vector<FieldBin> bins;  // binsX * binsY, row-major from the lower-left corner
+  double binW = 0.0, binH = 0.0;
+  Vec2 uniform = Vec2::Zero();   // uniform residual acceleration, m/s^2
+  Vec2 uniformSigma = Vec2::Zero();
+  // the uniform part read as a bed slope (rolling: a = 5/7 g slope), rad, DESIGN §6 signs
+  double slopeX = 0.0, slopeY = 0.0, slopeSigma = 0.0;
+  std::vector<Hotspot> hotspots;  // strongest first
+  int windows = 0;           // rolling windows binned
+  int runs = 0;              // rolling runs behind the uniform part and the hotspots
+  double positionRms = 0.0;  // RMS per component of the rolling runs' position residuals after
+                             // their quadratics and the hotspots, m
+};
+
+// Laws fitted to the scatters (fitEmpiricalLaws).
+struct EmpiricalLaws {
+  double e[3] = {NAN, NAN, NAN};   // e(v_n) = e0 + e1 v_n + e2 v_n^2 (Han Eq. 26 form)
+  double eConst = NAN, eConstSigma = NAN;  // the constant restitution that fits best
+  int eContacts = 0;
+  double mu[3] = {NAN, NAN, NAN};  // mu(theta) = mu0 + mu1 theta + mu2 theta^2 (Han Eq. 27 form)
+  double muConst = NAN;
+  int muContacts = 0;
+  double muBall = NAN, muBallSigma = NAN;  // constant ball-ball friction (ball_friction_constant)
+  int muBallContacts = 0;
+  double rmsBefore = 0.0, rmsAfter = 0.0;  // RMS of the outgoing cushion velocity error, m/s, with
+                                           // the model's law and with the fitted one
+};
+
+struct EmpiricalResult {
+  std::vector<ShotEmpirics> shots;
+  MotionField field;
+  bool lawsFitted = false;
+  EmpiricalLaws laws;
+  std::string preset;  // physics preset of the first case (for physics.json)
+};
+
+// Measures one shot (stages: contacts, ball contacts, free motion).
+ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tuning = {});
+
+// Bins the rolling windows of every shot, separates the uniform part and finds hotspots.
+MotionField motionField(const std::vector<ShotEmpirics>& shots, const Model& model,
+                        const EmpiricalTuning& tuning = {});
+
+// Fits e(v_n), mu(theta) and mu_ball to the contacts' inverted values.
+EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Model& model);
+
+// The whole analysis over the cases.
+EmpiricalResult analyseEmpirics(const std::vector<FitCase>& cases, const EmpiricalOptions& opt = {});
+
+// Output (empirical_report.cpp): impacts.csv, motion_field.csv, runs.csv, rolling.csv,
+// summary.json and (with laws) physics.json into folder `dir` (which must exist).
+void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::string& dir);
+nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model);
+nlohmann::json empiricalPhysics(const EmpiricalResult& r);
+
+}  // namespace carom

@@ -1,0 +1,131 @@
+// carom empirical SCENE.json MEASURED --out DIR [--fit]
+// carom empirical --dataset DIR --out DIR [--fit] [--limit N] [--shots a,b]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include "carom/core/error.h"
+#include "carom/diagnose/dataset.h"
+#include "carom/diagnose/empirical.h"
+#include "cli/commands.h"
+#include "cli/lists.h"
+
+namespace carom::cli {
+namespace {
+struct EmpiricalCliOptions {
+  std::string scene, measured, dataset, out;
+  bool fit = false;
+  int limit = 0;
+  std::string shots;
+  bool quiet = false;
+};
+
+// a fresh folder next to `out` for the files, renamed to `out` once everything is written
+std::filesystem::path scratchFolder(const std::filesystem::path& out) {
+  std::random_device rd;
+  for (int k = 0; k < 100; ++k) {
+    char tag[16];
+    std::snprintf(tag, sizeof tag, ".tmp-%06x", unsigned(rd() & 0xffffff));
+    std::filesystem::path p = out;
+    p += tag;
+    if (std::filesystem::create_directory(p)) return p;
+  }
+  throw InputError(out.string(), "cannot create a temporary folder next to it");
+}
+
+// moves the finished folder into place, replacing an earlier result
+void publish(const std::filesystem::path& tmp, const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  if (fs::exists(out)) {
+    if (!fs::is_directory(out)) throw InputError(out.string(), "--out exists and is not a folder");
+    fs::path old = tmp;
+    old += ".old";
+    fs::rename(out, old);
+    fs::rename(tmp, out);
+    fs::remove_all(old);
+  } else {
+    fs::rename(tmp, out);
+  }
+}
+
+int runEmpirical(const EmpiricalCliOptions& o) {
+  namespace fs = std::filesystem;
+  const auto start = std::chrono::steady_clock::now();  // for the report only
+  std::vector<FitCase> cases;
+  if (!o.dataset.empty()) {
+    if (!o.scene.empty()) throw InputError("--dataset", "give either SCENE MEASURED or --dataset DIR, not both");
+    cases = loadDataset(o.dataset, o.limit, splitList(o.shots));
+  } else {
+    if (o.scene.empty() || o.measured.empty())
+      throw InputError("empirical", "needs SCENE.json MEASURED, or --dataset DIR");
+    cases.push_back(loadFitCase(o.scene, o.measured));
+  }
+  const fs::path out(o.out);
+  if (fs::exists(out) && !fs::is_directory(out)) throw InputError(o.out, "--out exists and is not a folder");
+  if (out.has_parent_path() && !fs::is_directory(out.parent_path()))
+    throw InputError(o.out, "--out: the folder " + out.parent_path().string() + " does not exist");
+
+  EmpiricalOptions eo;
+  eo.fitLaws = o.fit;
+  const EmpiricalResult r = analyseEmpirics(cases, eo);
+
+  const fs::path tmp = scratchFolder(out);
+  try {
+    writeEmpirics(r, cases.front().model, tmp.string());
+    publish(tmp, out);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // one screen of what the data show
+  size_t nc = 0, nb = 0, nw = 0;
+  for (const ShotEmpirics& s : r.shots) {
+    for (const CushionContact& k : s.cushions) nc += k.in.ok && k.out.ok;
+    for (const BallContact& k : s.balls) nb += std::isfinite(k.throwAngle);
+    nw += s.windows.size();
+  }
+  std::printf("measured %zu shot(s): %zu cushion contacts, %zu ball-ball contacts, %zu rolling windows (%.1f s)\n",
+              r.shots.size(), nc, nb, nw, seconds);
+  const MotionField& f = r.field;
+  std::printf("  uniform residual acceleration (%.4f, %.4f) +- %.4f m/s^2: slope_x %.2e, slope_y %.2e +- %.1e rad\n",
+              f.uniform.x(), f.uniform.y(), f.uniformSigma.x(), f.slopeX, f.slopeY, f.slopeSigma);
+  for (const Hotspot& h : f.hotspots)
+    std::printf("  hotspot (%s) at x %.3f, y %.3f m: %.3f m/s^2, width %.2f m, depth %.2f mm, z %.1f\n",
+                h.dip ? "dip" : "bump", h.x, h.y, h.magnitude, h.scale, h.depth * 1e3, h.z);
+  if (f.hotspots.empty()) std::printf("  no local residual force stands out of the noise\n");
+  if (r.lawsFitted) {
+    const EmpiricalLaws& L = r.laws;
+    std::printf("  e(v_n) = %.3f %+.3f v_n %+.3f v_n^2 (%d contacts; best constant %.3f +- %.3f)\n", L.e[0], L.e[1],
+                L.e[2], L.eContacts, L.eConst, L.eConstSigma);
+    std::printf("  mu(theta) = %.3f %+.3f theta %+.3f theta^2 (%d contacts; best constant %.3f)\n", L.mu[0], L.mu[1],
+                L.mu[2], L.muContacts, L.muConst);
+    std::printf("  mu_ball = %.3f +- %.3f (%d contacts)\n", L.muBall, L.muBallSigma, L.muBallContacts);
+    std::printf("  outgoing cushion velocity RMS: %.3f m/s with the model's law, %.3f m/s with the fitted one\n",
+                L.rmsBefore, L.rmsAfter);
+  }
+  std::printf("wrote %s\n", o.out.c_str());
+  return 0;
+}
+}  // namespace
+
+std::function<int()> setupEmpirical(CLI::App& sub) {
+  auto o = std::make_shared<EmpiricalCliOptions>();
+  sub.add_option("scene", o->scene, "scene file (JSON)");
+  sub.add_option("measured", o->measured, "measurement file (any format compare reads)");
+  sub.add_option("--dataset", o->dataset, "folder of shots laid out as DIR/shots/NNN/{scene.json,measured.csv}");
+  sub.add_option("--out", o->out, "folder for impacts.csv, motion_field.csv, summary.json, ...")->required();
+  sub.add_flag("--fit", o->fit, "fit e(v_n), mu(theta) and mu_ball to the contacts and write physics.json");
+  sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);
+  sub.add_option("--shots", o->shots, "with --dataset: these shots only (comma separated)");
+  sub.add_flag("-q,--quiet", o->quiet, "no progress on stderr");
+  sub.footer("Rebounds, throw, deceleration and the residual acceleration over the table, measured from the "
+             "tracks with the model's prediction beside them (docs/empirical.md).");
+  return [o] { return runEmpirical(*o); };
+}
+
+}  // namespace carom::cli

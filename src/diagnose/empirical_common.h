@@ -1,0 +1,43 @@
+// Pieces the stages of the empirical analysis share (empirical.h); private to src/diagnose.
+#pragma once
+#include <algorithm>
+#include <vector>
+
+#include "carom/diagnose/empirical.h"
+#include "carom/physics/events.h"
+
+namespace carom::empirical {
+
+// distance from the centre to the contact line of cushion c (R from the nose), m, >= 0 on the table
+inline double contactDistance(const Model& model, Cushion c, const Vec2& p) {
+  const double R = model.ball.R, L = model.table.length, W = model.table.width;
+  switch (c) {
+    case Cushion::Bottom: return p.y() - R;
+    case Cushion::Right: return L - R - p.x();
+    case Cushion::Top: return W - R - p.y();
+    case Cushion::Left: return p.x() - R;
+  }
+  return 0.0;
+}
+
+// median time between samples of a track, s (0.02 when too few)
+inline double medianSpacing(const Track& tr) {
+  std::vector<double> d;
+  for (size_t i = 1; i < tr.samples.size(); ++i) d.push_back(tr.samples[i].t - tr.samples[i - 1].t);
+  if (d.empty()) return 0.02;
+  std::nth_element(d.begin(), d.begin() + long(d.size() / 2), d.end());
+  return std::max(d[d.size() / 2], 1e-4);
+}
+
+// stage 1 (empirical_contacts.cpp): one measured contact; `all` = every detected event of the shot
+CushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
+                                     const Model& model, double sigma, const EmpiricalTuning& tu);
+BallContact measureBallContact(const Measurement& m, const Event& ev, const std::vector<Event>& all,
+                               const std::vector<std::string>& ids, const Model& model, double sigma,
+                               const EmpiricalTuning& tu);
+
+// stage 2 (empirical_motion.cpp): the free runs of one ball and the local fits of their rolling parts
+void measureFreeMotion(const Track& tr, int ball, const std::vector<Event>& all, const Model& model,
+                       double sigma, const EmpiricalTuning& tu, ShotEmpirics& out);
+
+}  // namespace carom::empirical

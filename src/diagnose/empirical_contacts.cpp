@@ -1,0 +1,243 @@
+// Cushion and ball-ball contacts measured from the tracks (empirical.h).
+//
+// detectEvents() finds the contacts and their times; here each side of a contact gets a local
+// quadratic fit (local_fit.h) over at most `contactWindow` seconds, cut short at the ball's
+// neighbouring contacts, with the cloth's pull as a prior on the acceleration (zero mean,
+// mu_cloth g per component: a sliding ball decelerates at mu g in a direction the data must
+// show). Samples on the nose (closer than `noseGuard` to the contact line within a frame of
+// the contact) are left out. The contact time is refined once: the mean of where the incoming
+// and outgoing fits cross the contact line. A ball with no sample for two spacings before a
+// ball-ball contact was at rest (the tracker keeps a point only when the ball moved).
+// Failure modes: two contacts closer than the guard (a corner) leave too few samples and give
+// no velocity; a slide-to-roll transition inside a window bends the track and biases the fit
+// by up to about 1 % of the speed.
+#include <algorithm>
+#include <cmath>
+
+#include "carom/diagnose/detect_events.h"
+#include "carom/diagnose/empirical.h"
+#include "carom/physics/impact.h"
+#include "carom/physics/motion.h"
+#include "diagnose/empirical_common.h"
+#include "diagnose/local_fit.h"
+#include "physics/contact.h"
+
+namespace carom::empirical {
+namespace {
+struct NoseCtx {
+  const Model* model;
+  Cushion c;
+  double tc, spacing, guard;
+};
+
+bool offTheNose(const TrackSample& s, const void* ctx) {
+  const auto& k = *static_cast<const NoseCtx*>(ctx);
+  return !(std::abs(s.t - k.tc) < k.spacing && contactDistance(*k.model, k.c, s.p) < k.guard);
+}
+
+// the measured velocity on one side of time tc over [lo, hi]
+SideVelocity sideVelocity(const Track& tr, double lo, double hi, double tc, double sigma, const Model& model,
+                          const EmpiricalTuning& tu, const NoseCtx* nose, LocalFit* fitOut = nullptr) {
+  SideVelocity sv;
+  const LocalFit f = fitLocal(tr, lo, hi, tc, sigma, Vec2::Zero(), model.slideDecel(), nose ? offTheNose : nullptr,
+                              nose);
+  if (fitOut) *fitOut = f;
+  if (!f.ok || f.n < tu.minContactSamples) return sv;
+  sv.ok = true;
+  sv.v = f.v;
+  sv.sigma = f.sigmaV;
+  sv.samples = f.n;
+  return sv;
+}
+
+// the model's post-impact state with rolling spin, and Han's law with constants e and mu
+BallState rollingBall(const Vec2& p, const Vec2& v, double R) {
+  BallState b;
+  b.p = p;
+  b.v = v;
+  b.w = Vec3(-v.y() / R, v.x() / R, 0.0);
+  b.phase = v.norm() > 0 ? Phase::Rolling : Phase::Stationary;
+  return b;
+}
+
+Vec2 hanOut(const Model& model, const Vec2& vin, double e, double mu, const Vec2& n, bool* sticking = nullptr) {
+  BallState b = rollingBall(Vec2::Zero(), vin, model.ball.R);
+  const CushionImpactInfo info = hanCushionImpact(model.ball, model.params.eps, e, mu, b.v, b.w, n);
+  if (sticking) *sticking = info.sticking;
+  return b.v;
+}
+
+// the constant e and mu of Han's law that reproduce vout from vin (rolling spin): a grid, then a
+// shrinking pattern search
+void invertCushion(const Model& model, CushionContact& k, const Vec2& n) {
+  auto cost = [&](double e, double mu) { return (hanOut(model, k.in.v, e, mu, n) - k.out.v).squaredNorm(); };
+  double be = 0.5, bm = 0.5, bc = 1e300;
+  for (int i = 0; i <= 20; ++i)
+    for (int j = 0; j <= 24; ++j) {
+      const double e = i / 20.0, mu = j / 20.0, c = cost(e, mu);
+      if (c < bc) bc = c, be = e, bm = mu;
+    }
+  for (double h = 0.025; h > 1e-5; h *= 0.5)
+    for (int it = 0; it < 4; ++it) {
+      bool moved = false;
+      for (const auto& [de, dm] : {std::pair{h, 0.0}, {-h, 0.0}, {0.0, h}, {0.0, -h}}) {
+        const double e = std::clamp(be + de, 0.0, 1.0), mu = std::clamp(bm + dm, 0.0, 1.2), c = cost(e, mu);
+        if (c < bc) bc = c, be = e, bm = mu, moved = true;
+      }
+      if (!moved) break;
+    }
+  k.e = be;
+  bool sticking = false;
+  hanOut(model, k.in.v, be, bm, n, &sticking);
+  k.mu = bm;
+  k.muLower = sticking;
+}
+
+// neighbouring contact times of `ball` around t (any kind), for the windows
+void neighbours(const std::vector<Event>& ev, int ball, double t, double& prev, double& next) {
+  prev = -1e300, next = 1e300;
+  for (const Event& e : ev) {
+    if (e.ball != ball && e.other != ball) continue;
+    if (e.t < t - 1e-9) prev = std::max(prev, e.t);
+    if (e.t > t + 1e-9) next = std::min(next, e.t);
+  }
+}
+}  // namespace
+
+CushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
+                                     const Model& model, double sigma, const EmpiricalTuning& tu) {
+  CushionContact k;
+  k.t = ev.t;
+  k.ball = ev.ball;
+  k.ballId = tr.ball;
+  k.cushion = ev.cushion;
+  const Vec2 n = cushionNormal(ev.cushion);
+  double prev, next;
+  neighbours(all, ev.ball, ev.t, prev, next);
+  const double spacing = medianSpacing(tr);
+  // fit both sides, then move the contact time to where the fits meet the contact line, refit
+  for (int pass = 0; pass < 2; ++pass) {
+    const NoseCtx nose{&model, ev.cushion, k.t, 1.01 * spacing, tu.noseGuard + 2.0 * sigma};
+    const double lo = std::max(k.t - tu.contactWindow, prev + tu.contactGuard);
+    const double hi = std::min(k.t + tu.contactWindow, next - tu.contactGuard);
+    LocalFit fin, fout;
+    k.in = sideVelocity(tr, lo, k.t - 1e-9, k.t, sigma, model, tu, &nose, &fin);
+    k.out = sideVelocity(tr, k.t + 1e-9, hi, k.t, sigma, model, tu, &nose, &fout);
+    if (!k.in.ok || !k.out.ok || pass == 1) break;
+    const double vnIn = fin.v.dot(n), vnOut = fout.v.dot(n);
+    if (!(vnIn > 0.02) || !(vnOut < -0.02)) break;
+    const double tIn = k.t + contactDistance(model, ev.cushion, fin.p) / vnIn;
+    const double tOut = k.t + contactDistance(model, ev.cushion, fout.p) / vnOut;
+    const double tNew = std::clamp(0.5 * (tIn + tOut), k.t - spacing, k.t + spacing);
+    if (std::abs(tNew - k.t) < 1e-4) break;
+    k.t = tNew;
+  }
+  k.p = tr.positionAt(k.t);
+  k.p -= n * contactDistance(model, ev.cushion, k.p);
+  k.diamond = model.table.diamond(ev.cushion, k.p);
+  if (!k.in.ok || !k.out.ok) return k;
+
+  // the cushion frame: n towards the cushion, s along the incoming tangential motion
+  const Vec2 tHat(-n.y(), n.x());
+  const Vec2 s = k.in.v.dot(tHat) >= 0.0 ? tHat : Vec2(-tHat);
+  k.vnIn = k.in.v.dot(n), k.vtIn = k.in.v.dot(s);
+  k.vnOut = k.out.v.dot(n), k.vtOut = k.out.v.dot(s);
+  k.angleIn = std::atan2(k.vtIn, k.vnIn);
+  k.angleOut = std::atan2(k.vtOut, -k.vnOut);
+  k.ratio = k.vnIn > 0 ? -k.vnOut / k.vnIn : NAN;
+
+  // the model's answer for the same incoming state, spin assumed rolling
+  BallState b = rollingBall(k.p, k.in.v, model.ball.R);
+  resolveCushionContact(model, b, ev.cushion);
+  k.vOutModel = b.v;
+  k.ratioModel = k.vnIn > 0 ? -b.v.dot(n) / k.vnIn : NAN;
+  k.angleOutModel = std::atan2(b.v.dot(s), -b.v.dot(n));
+  if (k.vnIn > 0.02 && k.vnOut < 0.0) invertCushion(model, k, n);
+  return k;
+}
+
+namespace {
+// the throw of the object ball: direction of its velocity change from the line of centres,
+// positive towards the tangential part of the relative approach velocity
+double throwOf(const Vec2& dv, const Vec2& line, const Vec2& tang) { return std::atan2(dv.dot(tang), dv.dot(line)); }
+
+// the model's object-ball velocity change for the incoming state under a ball-ball law
+Vec2 objectKick(const Model& model, const Law* law, double mu, const BallContact& k, const Vec2& line) {
+  BallState b1 = rollingBall(k.pStriker, k.strikerIn.v, model.ball.R);
+  BallState b2 = rollingBall(k.pStriker + 2.0 * model.ball.R * line, k.objectIn.v, model.ball.R);
+  const Vec2 before = b2.v;
+  if (law) {
+    law->ballBall(model.ball, model.params, &mu, b1, b2);
+  } else {
+    resolveBallContact(model, b1, b2, centreAcceleration(model, b1), centreAcceleration(model, b2));
+  }
+  return b2.v - before;
+}
+}  // namespace
+
+BallContact measureBallContact(const Measurement& m, const Event& ev, const std::vector<Event>& all,
+                               const std::vector<std::string>& ids, const Model& model, double sigma,
+                               const EmpiricalTuning& tu) {
+  BallContact k;
+  k.t = ev.t;
+  k.striker = ev.ball, k.object = ev.other;
+  k.strikerId = ids[size_t(ev.ball)], k.objectId = ids[size_t(ev.other)];
+  const Track* ts = m.find(k.strikerId);
+  const Track* to = m.find(k.objectId);
+  if (!ts || !to) return k;
+  auto sides = [&](const Track& tr, int ball, SideVelocity& in, SideVelocity& out, Vec2& p) {
+    double prev, next;
+    neighbours(all, ball, ev.t, prev, next);
+    const double spacing = medianSpacing(tr);
+    const auto& s = tr.samples;
+    auto it = std::lower_bound(s.begin(), s.end(), ev.t, [](const TrackSample& a, double x) { return a.t < x; });
+    LocalFit fin;
+    if (it != s.begin() && ev.t - (it - 1)->t > 2.0 * spacing) {
+      // no sample for a while: the ball was at rest where it was last seen
+      in.ok = true, in.v = Vec2::Zero(), in.sigma = sigma / std::max(spacing, 1e-3), in.samples = 1;
+      p = (it - 1)->p;
+    } else {
+      in = sideVelocity(tr, std::max(ev.t - tu.contactWindow, prev + tu.contactGuard), ev.t - 1e-9, ev.t, sigma,
+                        model, tu, nullptr, &fin);
+      p = fin.p;
+    }
+    out = sideVelocity(tr, ev.t + 1e-9, std::min(ev.t + tu.contactWindow, next - tu.contactGuard), ev.t, sigma,
+                       model, tu, nullptr);
+  };
+  sides(*ts, k.striker, k.strikerIn, k.strikerOut, k.pStriker);
+  sides(*to, k.object, k.objectIn, k.objectOut, k.pObject);
+  if (!k.strikerIn.ok || !k.objectIn.ok || !k.objectOut.ok) return k;
+
+  // the line of centres at contact and the cut angle of the relative approach
+  const Vec2 d = k.pObject - k.pStriker;
+  if (!(d.norm() > 1e-6)) return k;
+  const Vec2 line = d.normalized();
+  const Vec2 vrel = k.strikerIn.v - k.objectIn.v;
+  if (!(vrel.dot(line) > 0.0)) return k;
+  Vec2 tang = vrel - vrel.dot(line) * line;
+  tang = tang.norm() > 1e-9 ? Vec2(tang.normalized()) : Vec2(-line.y(), line.x());
+  k.cut = std::acos(std::clamp(vrel.dot(line) / vrel.norm(), -1.0, 1.0));
+  k.throwAngle = throwOf(k.objectOut.v - k.objectIn.v, line, tang);
+  k.throwModel = throwOf(objectKick(model, nullptr, 0.0, k, line), line, tang);
+
+  // the constant ball-ball friction giving the measured throw: a grid, then golden section
+  const Law* law = findLaw("ball_friction_constant");
+  if (law) {
+    auto cost = [&](double mu) {
+      const double th = throwOf(objectKick(model, law, mu, k, line), line, tang);
+      return (th - k.throwAngle) * (th - k.throwAngle);
+    };
+    double best = 0.0, bc = 1e300;
+    for (int i = 0; i <= 30; ++i)
+      if (const double c = cost(0.01 * i); c < bc) bc = c, best = 0.01 * i;
+    double a = std::max(best - 0.01, 0.0), b = std::min(best + 0.01, 0.3);
+    for (int it = 0; it < 30; ++it) {
+      const double m1 = a + 0.382 * (b - a), m2 = a + 0.618 * (b - a);
+      if (cost(m1) < cost(m2)) b = m2; else a = m1;
+    }
+    k.mu = 0.5 * (a + b);
+  }
+  return k;
+}
+
+}  // namespace carom::empirical

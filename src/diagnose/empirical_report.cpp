@@ -1,0 +1,228 @@
+// The files of `carom empirical` (empirical.h; columns in docs/empirical.md).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <ostream>
+
+#include "carom/core/atomic_file.h"
+#include "carom/diagnose/empirical.h"
+
+namespace carom {
+namespace {
+constexpr double kDeg = 180.0 / M_PI;
+
+std::string num(double x, const char* fmt = "%.6g") {
+  if (!std::isfinite(x)) return "";
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, x);
+  return b;
+}
+
+nlohmann::json jnum(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+// medians of y (and of the model's y) in bins of x of width h: the numbers behind a scatter figure
+nlohmann::json binned(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& ym,
+                      double h) {
+  nlohmann::json out = nlohmann::json::array();
+  if (x.empty()) return out;
+  const double hi = *std::max_element(x.begin(), x.end());
+  for (double lo = 0.0; lo <= hi; lo += h) {
+    std::vector<double> a, b;
+    for (size_t i = 0; i < x.size(); ++i)
+      if (x[i] >= lo && x[i] < lo + h) a.push_back(y[i]), b.push_back(ym.empty() ? NAN : ym[i]);
+    if (a.empty()) continue;
+    auto med = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    out.push_back({{"x", lo + 0.5 * h}, {"n", a.size()}, {"median", med(a)},
+                   {"model_median", ym.empty() ? nlohmann::json(nullptr) : jnum(med(b))}});
+  }
+  return out;
+}
+}  // namespace
+
+nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
+  nlohmann::json j;
+  size_t nc = 0, ncOk = 0, nb = 0, nbOk = 0, nw = 0;
+  std::vector<double> vn, ratio, ratioModel, ain, aout, aoutModel, cut, thr, thrModel, speed, decel, decelModel,
+      slip, slideT, slideMu;
+  for (const ShotEmpirics& s : r.shots) {
+    nc += s.cushions.size(), nb += s.balls.size(), nw += s.windows.size();
+    for (const CushionContact& k : s.cushions) {
+      if (!k.in.ok || !k.out.ok) continue;
+      ++ncOk;
+      vn.push_back(k.vnIn), ratio.push_back(k.ratio), ratioModel.push_back(k.ratioModel);
+      ain.push_back(k.angleIn * kDeg), aout.push_back(k.angleOut * kDeg), aoutModel.push_back(k.angleOutModel * kDeg);
+    }
+    for (const BallContact& k : s.balls) {
+      if (!std::isfinite(k.throwAngle)) continue;
+      ++nbOk;
+      cut.push_back(k.cut * kDeg), thr.push_back(k.throwAngle * kDeg), thrModel.push_back(k.throwModel * kDeg);
+    }
+    for (const RollingWindow& w : s.windows)
+      speed.push_back(w.v.norm()), decel.push_back(w.decel()), decelModel.push_back(model.rollDecel());
+    for (const FreeRun& run : s.runs)
+      if (run.sliding && run.slideTime > 0)
+        slip.push_back(run.slip0), slideT.push_back(run.slideTime), slideMu.push_back(run.slideDecel / model.params.g);
+  }
+  j["shots"] = r.shots.size();
+  j["cushion_contacts"] = {{"found", nc}, {"measured", ncOk}};
+  j["ball_contacts"] = {{"found", nb}, {"measured", nbOk}};
+  j["rolling_windows"] = nw;
+  j["figures"]["rebound_ratio_vs_normal_speed"] = binned(vn, ratio, ratioModel, 0.25);
+  j["figures"]["rebound_angle_vs_incidence_deg"] = binned(ain, aout, aoutModel, 10.0);
+  j["figures"]["throw_vs_cut_deg"] = binned(cut, thr, thrModel, 10.0);
+  j["figures"]["rolling_deceleration_vs_speed"] = binned(speed, decel, decelModel, 0.2);
+  j["figures"]["slide_time_vs_initial_slip"] = binned(slip, slideT, {}, 0.25);
+  std::vector<double> zeros(slideMu.size(), 0.0);
+  if (!slideMu.empty()) {
+    std::vector<double> v = slideMu;
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    j["cloth"] = {{"sliding_runs", v.size()}, {"mu_cloth_median", v[v.size() / 2]},
+                  {"model_mu_cloth", model.params.mu_cloth}};
+  }
+  if (!decel.empty()) {
+    std::vector<double> v = decel;
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    j["rolling"] = {{"windows", v.size()}, {"deceleration_median", v[v.size() / 2]},
+                    {"model_deceleration", model.rollDecel()},
+                    {"M_R_median", v[v.size() / 2] * 7.0 / 5.0 * model.ball.m * model.ball.R}};
+  }
+  const MotionField& f = r.field;
+  j["field"] = {{"windows", f.windows},
+                {"rolling_runs", f.runs},
+                {"bin_size_m", {f.binW, f.binH}},
+                {"uniform_accel", {f.uniform.x(), f.uniform.y()}},
+                {"uniform_accel_sigma", f.uniformSigma.x()},
+                {"position_rms", f.positionRms}};
+  j["slope"] = {{"slope_x", f.slopeX}, {"slope_y", f.slopeY}, {"sigma", f.slopeSigma},
+                {"direction_deg", std::atan2(f.slopeY, f.slopeX) * kDeg},
+                {"magnitude", std::hypot(f.slopeX, f.slopeY)}};
+  j["hotspots"] = nlohmann::json::array();
+  for (const Hotspot& h : f.hotspots)
+    j["hotspots"].push_back({{"x", h.x}, {"y", h.y}, {"magnitude", h.magnitude}, {"scale", h.scale},
+                             {"kind", h.dip ? "dip" : "bump"}, {"depth", h.depth}, {"z", h.z},
+                             {"runs", h.runs}});
+  if (r.lawsFitted) {
+    const EmpiricalLaws& L = r.laws;
+    j["laws"] = {{"e", {jnum(L.e[0]), jnum(L.e[1]), jnum(L.e[2])}},
+                 {"e_constant", jnum(L.eConst)},
+                 {"e_constant_sigma", jnum(L.eConstSigma)},
+                 {"e_contacts", L.eContacts},
+                 {"mu", {jnum(L.mu[0]), jnum(L.mu[1]), jnum(L.mu[2])}},
+                 {"mu_constant", jnum(L.muConst)},
+                 {"mu_contacts", L.muContacts},
+                 {"mu_ball", jnum(L.muBall)},
+                 {"mu_ball_sigma", jnum(L.muBallSigma)},
+                 {"mu_ball_contacts", L.muBallContacts},
+                 {"cushion_vout_rms_model", L.rmsBefore},
+                 {"cushion_vout_rms_fitted", L.rmsAfter}};
+  }
+  return j;
+}
+
+nlohmann::json empiricalPhysics(const EmpiricalResult& r) {
+  const EmpiricalLaws& L = r.laws;
+  // a coefficient the data could not give keeps Han's value (the law's default)
+  auto or_ = [](double x, double d) { return std::isfinite(x) ? x : d; };
+  nlohmann::json rail = {{"name", "rail_quadratic"},
+                         {"params",
+                          {{"e0", std::clamp(or_(L.e[0], 0.39), 0.0, 1.0)},
+                           {"e1", std::clamp(or_(L.e[1], 0.257), -2.0, 2.0)},
+                           {"e2", std::clamp(or_(L.e[2], -0.044), -1.0, 1.0)},
+                           {"mu0", std::clamp(or_(L.mu[0], 0.471), 0.0, 1.0)},
+                           {"mu1", std::clamp(or_(L.mu[1], -0.241), -2.0, 2.0)},
+                           {"mu2", std::clamp(or_(L.mu[2], 0.0), -2.0, 2.0)}}}};
+  nlohmann::json effects = nlohmann::json::array({rail});
+  if (std::isfinite(L.muBall))
+    effects.push_back({{"name", "ball_friction_constant"}, {"params", {{"mu_ball", std::clamp(L.muBall, 0.0, 0.3)}}}});
+  return {{"physics", {{"preset", r.preset.empty() ? "han2005" : r.preset}, {"effects", effects}}}};
+}
+
+void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::string& dir) {
+  namespace fs = std::filesystem;
+  auto path = [&](const char* name) { return (fs::path(dir) / name).string(); };
+  writeFileAtomic(path("impacts.csv"), [&](std::ostream& o) {
+    o << "t,ball,kind,cushion,other,x,y,diamond,vin_x,vin_y,vout_x,vout_y,sigma_vin,sigma_vout,speed_in,speed_out,"
+         "angle_in_deg,angle_out_deg,vn_in,vt_in,vn_out,vt_out,ratio,model_vout_x,model_vout_y,model_ratio,"
+         "model_angle_out_deg,e_fit,mu_fit,mu_lower,other_vin_x,other_vin_y,other_vout_x,other_vout_y,cut_deg,"
+         "throw_deg,model_throw_deg,mu_ball,shot\n";
+    for (const ShotEmpirics& s : r.shots) {
+      // cushion and ball contacts merged in time order
+      std::vector<std::pair<double, std::function<void()>>> rows;
+      for (const CushionContact& k : s.cushions)
+        rows.emplace_back(k.t, [&o, &k, &s] {
+          const bool ok = k.in.ok && k.out.ok;
+          const char* c = cushionName(k.cushion);
+          o << num(k.t, "%.5f") << ',' << k.ballId << ",cushion," << c << ',' << c << ',' << num(k.p.x(), "%.4f") << ','
+            << num(k.p.y(), "%.4f") << ',' << num(k.diamond, "%.3f") << ',';
+          if (k.in.ok) o << num(k.in.v.x()) << ',' << num(k.in.v.y()) << ',';
+          else o << ",,";
+          if (k.out.ok) o << num(k.out.v.x()) << ',' << num(k.out.v.y()) << ',';
+          else o << ",,";
+          o << (k.in.ok ? num(k.in.sigma) : "") << ',' << (k.out.ok ? num(k.out.sigma) : "") << ',';
+          if (ok) {
+            o << num(k.in.v.norm()) << ',' << num(k.out.v.norm()) << ',' << num(k.angleIn * kDeg) << ','
+              << num(k.angleOut * kDeg) << ',' << num(k.vnIn) << ',' << num(k.vtIn) << ',' << num(k.vnOut) << ','
+              << num(k.vtOut) << ',' << num(k.ratio) << ',' << num(k.vOutModel.x()) << ',' << num(k.vOutModel.y())
+              << ',' << num(k.ratioModel) << ',' << num(k.angleOutModel * kDeg) << ',' << num(k.e) << ','
+              << num(k.mu) << ',' << (k.muLower ? 1 : 0);
+          } else {
+            o << ",,,,,,,,,,,,,,,";
+          }
+          o << ",,,,,,,,," << s.name << '\n';
+        });
+      for (const BallContact& k : s.balls)
+        rows.emplace_back(k.t, [&o, &k, &s] {
+          auto v2 = [&o](const SideVelocity& v) {
+            if (v.ok) o << num(v.v.x()) << ',' << num(v.v.y()) << ',';
+            else o << ",,";
+          };
+          o << num(k.t, "%.5f") << ',' << k.strikerId << ",ball_ball,," << k.objectId << ','
+            << num(k.pStriker.x(), "%.4f") << ',' << num(k.pStriker.y(), "%.4f") << ",,";
+          v2(k.strikerIn);
+          v2(k.strikerOut);
+          o << (k.strikerIn.ok ? num(k.strikerIn.sigma) : "") << ',' << (k.strikerOut.ok ? num(k.strikerOut.sigma) : "")
+            << ',' << (k.strikerIn.ok ? num(k.strikerIn.v.norm()) : "") << ','
+            << (k.strikerOut.ok ? num(k.strikerOut.v.norm()) : "") << ",,,,,,,,,,,,,,,";
+          v2(k.objectIn);
+          v2(k.objectOut);
+          o << num(k.cut * kDeg) << ',' << num(k.throwAngle * kDeg) << ',' << num(k.throwModel * kDeg) << ','
+            << num(k.mu) << ',' << s.name << '\n';
+        });
+      std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (auto& [t, write] : rows) write();
+    }
+  });
+  writeFileAtomic(path("runs.csv"), [&](std::ostream& o) {
+    o << "shot,ball,t0,t1,sliding,slide_time,slide_decel,slip0\n";
+    for (const ShotEmpirics& s : r.shots)
+      for (const FreeRun& run : s.runs)
+        o << s.name << ',' << run.ball << ',' << num(run.t0, "%.4f") << ',' << num(run.t1, "%.4f") << ','
+          << (run.sliding ? 1 : 0) << ',' << (run.sliding ? num(run.slideTime) : "") << ','
+          << (run.sliding ? num(run.slideDecel) : "") << ',' << (run.sliding ? num(run.slip0) : "") << '\n';
+  });
+  writeFileAtomic(path("rolling.csv"), [&](std::ostream& o) {
+    o << "shot,ball,t,x,y,vx,vy,speed,ax,ay,decel,model_decel,res_ax,res_ay,sigma_a\n";
+    for (const ShotEmpirics& s : r.shots)
+      for (const RollingWindow& w : s.windows)
+        o << s.name << ',' << w.ball << ',' << num(w.t, "%.4f") << ',' << num(w.p.x(), "%.4f") << ','
+          << num(w.p.y(), "%.4f") << ',' << num(w.v.x()) << ',' << num(w.v.y()) << ',' << num(w.v.norm()) << ','
+          << num(w.a.x()) << ',' << num(w.a.y()) << ',' << num(w.decel()) << ',' << num(model.rollDecel()) << ','
+          << num(w.residual.x()) << ',' << num(w.residual.y()) << ',' << num(w.sigmaA) << '\n';
+  });
+  writeFileAtomic(path("motion_field.csv"), [&](std::ostream& o) {
+    o << "x,y,ax,ay,samples\n";
+    for (const FieldBin& b : r.field.bins)
+      o << num(b.x, "%.4f") << ',' << num(b.y, "%.4f") << ',' << (b.samples ? num(b.a.x()) : "") << ','
+        << (b.samples ? num(b.a.y()) : "") << ',' << b.samples << '\n';
+  });
+  writeFileAtomic(path("summary.json"), [&](std::ostream& o) { o << empiricalSummary(r, model).dump(2) << '\n'; });
+  if (r.lawsFitted)
+    writeFileAtomic(path("physics.json"), [&](std::ostream& o) { o << empiricalPhysics(r).dump(2) << '\n'; });
+}
+
+}  // namespace carom

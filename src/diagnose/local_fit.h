@@ -1,0 +1,33 @@
+// A local fit of a track: p(tau) = p + v tau + a tau^2 / 2 (tau = t - tRef) by least squares over
+// the samples of a time span, with a Gaussian prior on the acceleration (mean aPrior, standard
+// deviation aSigma per component; infinite: free, 0: held at aPrior). Between contacts the cloth
+// gives a ball a constant acceleration (Han Eq. 6-8), so the quadratic is the true shape of a
+// free run until the slide turns into roll; the prior keeps a short stretch of track from
+// trading velocity for acceleration. Uncertainties are the posterior's, with the per-axis
+// position noise `sigma`.
+#pragma once
+#include <vector>
+
+#include "carom/core/vec.h"
+#include "carom/measure/track.h"
+
+namespace carom {
+
+struct LocalFit {
+  bool ok = false;
+  Vec2 p = Vec2::Zero(), v = Vec2::Zero(), a = Vec2::Zero();  // at tRef: m, m/s, m/s^2
+  double sigmaP = 0.0, sigmaV = 0.0, sigmaA = 0.0;  // 1-sigma per component
+  int n = 0;              // samples used
+  double rms = 0.0;       // RMS residual per component, m
+};
+
+// Samples with t in [t0, t1] for which `keep` (if given) is true.
+LocalFit fitLocal(const Track& tr, double t0, double t1, double tRef, double sigma,
+                  const Vec2& aPrior, double aSigma,
+                  bool (*keep)(const TrackSample&, const void*) = nullptr, const void* ctx = nullptr);
+
+// The same over explicit samples.
+LocalFit fitLocal(const std::vector<TrackSample>& s, double tRef, double sigma, const Vec2& aPrior,
+                  double aSigma);
+
+}  // namespace carom

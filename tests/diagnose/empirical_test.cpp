@@ -1,0 +1,222 @@
+// The laws measured from the tracks (carom/diagnose/empirical.h) on synthetic shots whose truth
+// is known: the simulation's own events and states, and the laws hidden in it.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "carom/diagnose/empirical.h"
+#include "carom/diagnose/synth.h"
+#include "carom/io/scene_json.h"
+#include "carom/physics/impact.h"
+#include "fixtures.h"
+
+using namespace carom;
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+// a scene on the han2005 table: `balls` and `shot` are JSON fragments, `effects` the physics effects
+std::string sceneText(const std::string& balls, const std::string& shot, const std::string& effects = "") {
+  return R"({"table": {"preset": "han2005"}, "balls": [)" + balls + "]" + (shot.empty() ? "" : ", \"shot\": " + shot) +
+         R"(, "physics": {"preset": "han2005")" + (effects.empty() ? "" : ", \"effects\": [" + effects + "]") + "}}";
+}
+
+// the ball at p rolling with velocity v (w from the rolling condition, Han Eq. 3)
+std::string rollingBall(const std::string& id, double x, double y, double vx, double vy) {
+  const double R = 0.03275;
+  char b[256];
+  std::snprintf(b, sizeof b, R"({"id": "%s", "pos": [%.4f, %.4f], "vel": [%.4f, %.4f], "spin": [%.4f, %.4f, 0]})",
+                id.c_str(), x, y, vx, vy, -vy / R, vx / R);
+  return b;
+}
+
+// tracking-like sampling (DESIGN §7): positions rounded to 1 mm, a row kept only when the ball
+// moved at least 2 mm since the last kept one (and the last row of every ball)
+void trackingLike(Measurement& m) {
+  for (Track& tr : m.tracks) {
+    std::vector<TrackSample> kept;
+    for (size_t i = 0; i < tr.samples.size(); ++i) {
+      TrackSample s = tr.samples[i];
+      s.p = Vec2(std::round(s.p.x() * 1000.0) / 1000.0, std::round(s.p.y() * 1000.0) / 1000.0);
+      if (kept.empty() || (s.p - kept.back().p).norm() >= 0.002 - 1e-12 || i + 1 == tr.samples.size())
+        kept.push_back(s);
+    }
+    tr.samples = kept;
+  }
+}
+
+struct SynthCase {
+  FitCase c;
+  Shot truth;
+  Model truthModel;
+};
+
+// the analysis gets `scene` as written; the data come from `truthScene` (or scene with `hidden`)
+SynthCase synthCase(const std::string& scene, const std::vector<std::string>& hidden, bool tracking,
+                    std::uint64_t seed, const std::string& truthScene = "") {
+  SynthCase out;
+  const Scene sc = parseScene(scene, "test.json");
+  Scene truth = parseScene(truthScene.empty() ? scene : truthScene, "truth.json");
+  std::vector<HiddenEffect> hs;
+  for (const std::string& h : hidden) hs.push_back(parseHiddenEffect(h));
+  applyHiddenEffects(truth.model, hs);
+  EvolveOptions eo;
+  eo.strikeBall = truth.strike ? truth.strike->ball : -1;
+  out.truth = simulate(truth.model, truth.struck(), eo);
+  out.truthModel = truth.model;
+  SynthOptions so;
+  so.noise = tracking ? 0.0 : 0.001;
+  so.fps = tracking ? 50.0 : 120.0;
+  so.seed = seed;
+  out.c.name = "shot" + std::to_string(seed);
+  out.c.model = sc.model;
+  out.c.before = sc.initial;
+  out.c.measured = synthesize(truth.model, out.truth, so);
+  if (tracking) trackingLike(out.c.measured);
+  return out;
+}
+
+// single-ball shots with many cushion contacts at various speeds and angles
+std::vector<std::string> cushionShots() {
+  return {
+      sceneText(R"({"id": "white", "pos": [0.60, 0.40]})", R"({"ball": "white", "speed": 2.2, "aim_deg": 30, "cue_point": "C"})"),
+      sceneText(R"({"id": "white", "pos": [1.80, 0.30]})", R"({"ball": "white", "speed": 2.8, "aim_deg": 117, "cue_point": "F"})"),
+      sceneText(R"({"id": "white", "pos": [1.20, 0.90]})", R"({"ball": "white", "speed": 1.6, "aim_deg": 250, "cue_point": "D"})"),
+      sceneText(R"({"id": "white", "pos": [0.40, 1.00]})", R"({"ball": "white", "speed": 3.2, "aim_deg": -15, "cue_point": "RF"})"),
+      sceneText(R"({"id": "white", "pos": [2.10, 0.70]})", R"({"ball": "white", "speed": 2.0, "aim_deg": 160, "cue_point": "L"})"),
+  };
+}
+
+// fraction of the true cushion contacts (incoming speed above 0.1 m/s) measured within 3 % in
+// speed and 2 deg in direction, both before and after
+double cushionAccuracy(bool tracking) {
+  int total = 0, good = 0;
+  std::uint64_t seed = 1;
+  for (const std::string& sc : cushionShots()) {
+    const SynthCase s = synthCase(sc, {}, tracking, seed++);
+    const ShotEmpirics e = measureShot(s.c);
+    for (const Event& ev : s.truth.events) {
+      if (ev.type != EventType::BallCushion) continue;
+      const Vec2 vin = s.truth.stateBefore(s.truthModel, ev.ball, ev.t).v;
+      const Vec2 vout = s.truth.stateAt(s.truthModel, ev.ball, ev.t).v;
+      if (vin.norm() < 0.1) continue;
+      ++total;
+      for (const CushionContact& k : e.cushions) {
+        if (k.ball != ev.ball || k.cushion != ev.cushion || std::abs(k.t - ev.t) > 0.05) continue;
+        if (!k.in.ok || !k.out.ok) break;
+        auto close = [](const Vec2& m, const Vec2& t) {
+          const double ang = std::abs(std::atan2(m.x() * t.y() - m.y() * t.x(), m.dot(t)));
+          return std::abs(m.norm() / t.norm() - 1.0) < 0.03 && ang < 2.0 * kDeg;
+        };
+        if (close(k.in.v, vin) && close(k.out.v, vout)) ++good;
+        break;
+      }
+    }
+  }
+  REQUIRE(total >= 15);
+  return double(good) / double(total);
+}
+}  // namespace
+
+TEST_CASE("empirical: cushion velocities within 3 % and 2 deg at 120 fps, 1 mm noise", "[diagnose][empirical]") {
+  CHECK(cushionAccuracy(false) >= 0.9);
+}
+
+TEST_CASE("empirical: cushion velocities within 3 % and 2 deg on tracking-like data", "[diagnose][empirical]") {
+  CHECK(cushionAccuracy(true) >= 0.9);
+}
+
+TEST_CASE("empirical: the fit recovers a hidden constant rail restitution", "[diagnose][empirical]") {
+  std::vector<ShotEmpirics> shots;
+  std::uint64_t seed = 11;
+  Model model;
+  for (const std::string& sc : cushionShots()) {
+    const SynthCase s = synthCase(sc, {"e_rail=0.8"}, false, seed++);
+    model = s.c.model;
+    shots.push_back(measureShot(s.c));
+  }
+  const EmpiricalLaws L = fitEmpiricalLaws(shots, model);
+  REQUIRE(L.eContacts >= 15);
+  CHECK(L.eConst == Approx(0.8).margin(0.03));
+  for (double vn : {0.5, 1.0, 1.5}) CHECK(L.e[0] + L.e[1] * vn + L.e[2] * vn * vn == Approx(0.8).margin(0.03));
+}
+
+TEST_CASE("empirical: the fit recovers a hidden ball-ball friction", "[diagnose][empirical]") {
+  // a rolling white ball cutting a resting red at several angles
+  std::vector<ShotEmpirics> shots;
+  Model model;
+  std::uint64_t seed = 21;
+  for (double off : {-0.045, -0.03, -0.015, 0.02, 0.035, 0.05}) {
+    const std::string sc = sceneText(rollingBall("white", 0.5, 0.6, 1.4, 0.0) + R"(, {"id": "red", "pos": [1.3, )" +
+                                         std::to_string(0.6 + off) + "]}",
+                                     "");
+    const SynthCase s = synthCase(sc, {"ball_friction_constant:mu_ball=0.06"}, false, seed++);
+    model = s.c.model;
+    shots.push_back(measureShot(s.c));
+  }
+  const EmpiricalLaws L = fitEmpiricalLaws(shots, model);
+  REQUIRE(L.muBallContacts >= 4);
+  CHECK(L.muBall == Approx(0.06).epsilon(0.2));
+}
+
+TEST_CASE("empirical: a hidden bed slope is a uniform field, not a hotspot", "[diagnose][empirical]") {
+  std::vector<ShotEmpirics> shots;
+  Model model;
+  std::uint64_t seed = 31;
+  for (const std::string& sc : cushionShots()) {
+    const SynthCase s = synthCase(sc, {"table_slope:slope_x=1.2e-3,slope_y=-0.9e-3"}, false, seed++);
+    model = s.c.model;
+    shots.push_back(measureShot(s.c));
+  }
+  const MotionField f = motionField(shots, model);
+  const double dir = std::atan2(f.slopeY, f.slopeX), truth = std::atan2(-0.9e-3, 1.2e-3);
+  CHECK(std::abs(std::remainder(dir - truth, 2.0 * M_PI)) < 15.0 * kDeg);
+  CHECK(std::hypot(f.slopeX, f.slopeY) == Approx(1.5e-3).epsilon(0.3));
+  CHECK(f.hotspots.empty());
+}
+
+TEST_CASE("empirical: a hidden dip in the bed is the first hotspot", "[diagnose][empirical]") {
+  // a Gaussian dip 1.5 mm deep, sigma 12 cm, at (1.60, 0.55): gravity pulls the ball towards it
+  // with F = -m g grad h, h = -D exp(-r^2 / (2 s^2))
+  const std::string dip =
+      R"J({"name": "formula", "params": {"D": 0.0015, "x0": 1.60, "y0": 0.55, "s": 0.12},
+          "force": ["-m*g*D*(x-x0)/s^2*exp(-((x-x0)^2+(y-y0)^2)/(2*s^2))",
+                    "-m*g*D*(y-y0)/s^2*exp(-((x-x0)^2+(y-y0)^2)/(2*s^2))", "0"]})J";
+  std::vector<ShotEmpirics> shots;
+  Model model;
+  std::uint64_t seed = 41;
+  const double v[][4] = {{0.4, 0.50, 0.9, 0.05}, {2.3, 0.70, -0.8, -0.12}, {1.5, 0.15, 0.1, 0.8},
+                         {1.8, 1.10, -0.15, -0.9}, {0.6, 1.00, 0.85, -0.4}, {2.4, 0.20, -0.9, 0.3}};
+  for (const auto& b : v) {
+    const std::string balls = rollingBall("white", b[0], b[1], b[2], b[3]);
+    const SynthCase s = synthCase(sceneText(balls, ""), {}, false, seed++, sceneText(balls, "", dip));
+    model = s.c.model;
+    shots.push_back(measureShot(s.c));
+  }
+  const MotionField f = motionField(shots, model);
+  REQUIRE(!f.hotspots.empty());
+  CHECK(std::hypot(f.hotspots[0].x - 1.60, f.hotspots[0].y - 0.55) < 0.15);
+  CHECK(f.hotspots[0].dip);
+}
+
+TEST_CASE("empirical: rail_quadratic at its defaults is Han's Eq. 26 / 27 law", "[diagnose][empirical]") {
+  const Law* law = findLaw("rail_quadratic");
+  REQUIRE(law);
+  std::vector<double> p;
+  for (const ParamSpec& s : law->params) p.push_back(s.defaultValue);
+  const Model model = parseScene(sceneText(R"({"id": "white", "pos": [1, 0.5]})", ""), "t.json").model;
+  for (double ang : {0.0, 0.4, 1.0})
+    for (double speed : {0.3, 1.2, 2.5}) {
+      BallState a, b;
+      a.v = b.v = speed * Vec2(std::sin(ang), std::cos(ang));  // towards the top cushion
+      a.w = b.w = Vec3(-a.v.y() / model.ball.R, a.v.x() / model.ball.R, 3.0);
+      law->cushion(model.ball, model.params, p.data(), Vec2(0, 1), a);
+      hanCushionImpact(model, b, Vec2(0, 1));
+      CHECK((a.v - b.v).norm() < 1e-12);
+      CHECK((a.w - b.w).norm() < 1e-9);
+    }
+}
