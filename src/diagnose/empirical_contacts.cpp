@@ -39,8 +39,12 @@ bool offTheNose(const TrackSample& s, const void* ctx) {
 SideVelocity sideVelocity(const Track& tr, double lo, double hi, double tc, double sigma, const Model& model,
                           const EmpiricalTuning& tu, const NoseCtx* nose, LocalFit* fitOut = nullptr) {
   SideVelocity sv;
-  const LocalFit f = fitLocal(tr, lo, hi, tc, sigma, Vec2::Zero(), model.slideDecel(), nose ? offTheNose : nullptr,
-                              nose);
+  std::vector<TrackSample> sel;
+  const auto& s = tr.samples;
+  for (auto it = std::lower_bound(s.begin(), s.end(), lo, [](const TrackSample& a, double x) { return a.t < x; });
+       it != s.end() && it->t <= hi; ++it)
+    if (!nose || offTheNose(*it, nose)) sel.push_back(*it);
+  const LocalFit f = fitContactSide(sel, tc, sigma, model.slideDecel(), model.rollDecel(), lo >= tc - 1e-6);
   if (fitOut) *fitOut = f;
   if (!f.ok || f.n < tu.minContactSamples) return sv;
   sv.ok = true;

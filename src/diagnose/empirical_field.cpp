@@ -191,16 +191,20 @@ MotionField motionField(const std::vector<ShotEmpirics>& shots, const Model& mod
       }
     };
     // a coarse grid per width, then the best centre refined
+    const double m = tu.hotspotMargin;
     for (double s : tu.hotspotScales) {
       const double step = s / 3.0;
-      for (double cy = 0.5 * step; cy < W; cy += step)
-        for (double cx = 0.5 * step; cx < L; cx += step) consider(Vec2(cx, cy), s);
+      for (double cy = m; cy <= W - m; cy += step)
+        for (double cx = m; cx <= L - m; cx += step) consider(Vec2(cx, cy), s);
     }
     if (std::abs(bestZ) < tu.hotspotZ) break;
     const double s = best.scale;
     const Vec2 c0(best.x, best.y);
     for (double dy = -s / 3.0; dy <= s / 3.0 + 1e-9; dy += tu.hotspotStep)
-      for (double dx = -s / 3.0; dx <= s / 3.0 + 1e-9; dx += tu.hotspotStep) consider(c0 + Vec2(dx, dy), s);
+      for (double dx = -s / 3.0; dx <= s / 3.0 + 1e-9; dx += tu.hotspotStep) {
+        const Vec2 c = c0 + Vec2(dx, dy);
+        if (c.x() >= m && c.x() <= L - m && c.y() >= m && c.y() <= W - m) consider(c, s);
+      }
     best.z = std::abs(bestZ);
     best.magnitude = std::abs(bestR.A);
     best.dip = bestR.A > 0.0;

@@ -60,3 +60,85 @@ LocalFit fitLocal(const Track& tr, double t0, double t1, double tRef, double sig
 }
 
 }  // namespace carom
+
+namespace carom {
+namespace {
+// the displacement from a piecewise-constant acceleration, integrated twice from tau = 0:
+// aNear on [0, tauS] (towards the side's far end), aFar beyond (tau signed: < 0 before the contact)
+Vec2 pieceDisplacement(double tau, double tauS, const Vec2& aNear, const Vec2& aFar) {
+  const double at = std::abs(tau), as = std::abs(tauS);
+  if (at <= as) return 0.5 * aNear * tau * tau;
+  const double sgn = tau < 0 ? -1.0 : 1.0;
+  const double ts = sgn * as;
+  // p(ts) = aNear ts^2 / 2, velocity there aNear ts, then aFar
+  return 0.5 * aNear * ts * ts + aNear * ts * (tau - ts) + 0.5 * aFar * (tau - ts) * (tau - ts);
+}
+
+// least squares of p + v tau on the samples minus a known displacement; returns the RSS
+double linearFit(const std::vector<TrackSample>& s, const std::vector<double>& tau, const std::vector<Vec2>& known,
+                 Vec2& p, Vec2& v) {
+  double n = 0, st = 0, stt = 0;
+  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
+  for (size_t i = 0; i < s.size(); ++i) {
+    const Vec2 y = s[i].p - known[i];
+    n += 1, st += tau[i], stt += tau[i] * tau[i], sp += y, stp += tau[i] * y;
+  }
+  const double den = n * stt - st * st;
+  if (!(std::abs(den) > 1e-18)) return 1e300;
+  v = (n * stp - st * sp) / den;
+  p = (sp - v * st) / n;
+  double ss = 0;
+  for (size_t i = 0; i < s.size(); ++i) ss += (s[i].p - known[i] - p - v * tau[i]).squaredNorm();
+  return ss;
+}
+}  // namespace
+
+LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
+                        double rollDecel, bool after) {
+  LocalFit best;
+  best.n = int(s.size());
+  if (s.size() < 3) return best;
+  std::vector<double> tau;
+  for (const TrackSample& x : s) tau.push_back(x.t - tRef);
+  // the direction of motion from a straight line, for the rolling part
+  Vec2 p0, v0;
+  const std::vector<Vec2> zero(s.size(), Vec2::Zero());
+  if (linearFit(s, tau, zero, p0, v0) >= 1e300) return best;
+  const Vec2 aRoll = v0.norm() > 1e-6 ? Vec2(-rollDecel * v0.normalized()) : Vec2::Zero();
+  // switch times: none (rolling throughout), between samples, beyond the last (sliding throughout)
+  std::vector<double> switches = {0.0};
+  for (size_t i = 0; i + 1 < s.size(); ++i) switches.push_back(0.5 * (std::abs(tau[i]) + std::abs(tau[i + 1])));
+  switches.push_back(1e9);
+  double bestRss = 1e300, bestPhi = 0.0, bestScale = 1.0, bestSwitch = 0.0;
+  std::vector<Vec2> known(s.size());
+  auto trial = [&](double phi, double scale, double tauS) {
+    const Vec2 aSlide = scale * slideDecel * Vec2(std::cos(phi), std::sin(phi));
+    // after: slide near the contact, roll beyond; before: roll near the contact, slide beyond
+    const Vec2 aNear = after ? aSlide : aRoll, aFar = after ? aRoll : aSlide;
+    for (size_t i = 0; i < s.size(); ++i) known[i] = pieceDisplacement(tau[i], tauS, aNear, aFar);
+    Vec2 p, v;
+    const double rss = linearFit(s, tau, known, p, v);
+    if (rss < bestRss) {
+      bestRss = rss, bestPhi = phi, bestScale = scale, bestSwitch = tauS;
+      best.p = p, best.v = v, best.a = aNear;
+    }
+  };
+  // rolling throughout (no direction needed), then the grid of slides
+  trial(0.0, 0.0, after ? 0.0 : 1e9);
+  for (double scale : {0.6, 1.0, 1.6})
+    for (int k = 0; k < 48; ++k)
+      for (size_t j = after ? 1 : 0; j < switches.size(); ++j) trial(2.0 * M_PI * k / 48.0, scale, switches[j]);
+  // a finer direction around the best
+  if (bestScale > 0.0)
+    for (int k = -8; k <= 8; ++k) trial(bestPhi + k * M_PI / 192.0, bestScale, bestSwitch);
+  // the velocity's standard error as for a straight line over these samples
+  double st = 0, stt = 0;
+  for (double t : tau) st += t, stt += t * t;
+  const double n = double(s.size()), var = stt - st * st / n;
+  best.sigmaV = var > 0 ? std::max(sigma, 1e-5) / std::sqrt(var) : 0.0;
+  best.rms = std::sqrt(bestRss / (2.0 * n));
+  best.ok = std::isfinite(best.v.x()) && std::isfinite(best.v.y());
+  return best;
+}
+
+}  // namespace carom

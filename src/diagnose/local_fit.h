@@ -31,3 +31,17 @@ LocalFit fitLocal(const std::vector<TrackSample>& s, double tRef, double sigma, 
                   double aSigma);
 
 }  // namespace carom
+
+namespace carom {
+
+// A fit of one side of a contact with the cloth's deceleration in it: before the contact
+// (`after` false) the ball may roll up to it and have slid before some time; after it (`after`
+// true) it slides from the contact until some time and rolls on. Sliding pulls at a constant
+// |a| = slideDecel (times 0.6, 1 or 1.6, for a cloth the model may have wrong) in a direction
+// the fit chooses; rolling at rollDecel against the motion. Over a grid of directions and switch
+// times (every sample time, or none), p(tau) = p + v tau + (that acceleration integrated twice)
+// is linear in p and v; the best by least squares wins. tRef is the contact time.
+LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
+                        double rollDecel, bool after);
+
+}  // namespace carom

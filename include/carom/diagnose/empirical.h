@@ -60,6 +60,9 @@ struct EmpiricalTuning {
   // of centres, so 3 would pass by chance; 6 did not on shots with nothing hidden) and at most
   // `maxHotspots` are reported
   double hotspotStep = 0.01;
+  // centres at least this far from the nose lines, m: next to a cushion the runs end in
+  // contacts, whose leftovers (a slide not quite over, the nose) would read as local forces
+  double hotspotMargin = 0.10;
   std::vector<double> hotspotScales = {0.06, 0.09, 0.12, 0.18, 0.25};
   double hotspotZ = 6.0;
   int maxHotspots = 5;
