@@ -2,6 +2,7 @@
 // is known: the simulation's own events and states, and the laws hidden in it.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -224,4 +225,21 @@ TEST_CASE("empirical: rail_quadratic at its defaults is Han's Eq. 26 / 27 law", 
       CHECK((a.v - b.v).norm() < 1e-12);
       CHECK((a.w - b.w).norm() < 1e-9);
     }
+}
+
+TEST_CASE("empirical: bad input is one line, exit 1, and no output folder", "[diagnose][empirical][cli]") {
+  const auto dir = carom::test::tempDir("empirical_bad");
+  const std::string scene = (dir / "scene.json").string();
+  {
+    std::FILE* f = std::fopen(scene.c_str(), "w");
+    std::fputs(sceneText(R"({"id": "white", "pos": [1, 0.5]})", "").c_str(), f);
+    std::fclose(f);
+  }
+  const std::string out = (dir / "out").string(), err = (dir / "err.txt").string();
+  CHECK(carom::test::runCli("empirical " + scene + " " + (dir / "missing.csv").string() + " --out " + out,
+                            "/dev/null", err) == 1);
+  const std::string msg = carom::test::slurp(err);
+  CHECK(msg.find("missing.csv") != std::string::npos);
+  CHECK(std::count(msg.begin(), msg.end(), '\n') == 1);
+  CHECK(!std::filesystem::exists(out));
 }
