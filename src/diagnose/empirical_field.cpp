@@ -21,6 +21,8 @@
 // busy paths that the filter may read as weak hotspots (hence the high threshold).
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <thread>
 
 #include <Eigen/Dense>
 
@@ -41,6 +43,8 @@ struct FilterRun {
   Eigen::MatrixXd r;             // n x 2 residuals, the quadratic and the hotspots so far taken off
   Vec2 p, v, a;                  // the fitted path
   Vec2 lo, hi;                   // bounding box of the path, m
+  Vec2 a0, b;                    // the fitted path's first and last position, m
+  double bend = 0.0;             // largest distance of the fitted path from that segment, m
 };
 
 FilterRun prepare(const RollingRun& rr) {
@@ -60,6 +64,10 @@ FilterRun prepare(const RollingRun& rr) {
   f.Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, 3);
   f.r = P - f.Q * (f.Q.transpose() * P);
   f.p = rr.p, f.v = rr.v, f.a = rr.a;
+  const double T = f.tau.back();
+  f.a0 = f.p, f.b = f.p + f.v * T + 0.5 * f.a * T * T;
+  // a constant acceleration across the motion bends the path by at most |a_perp| T^2 / 8
+  f.bend = 0.125 * f.a.norm() * T * T;
   return f;
 }
 
@@ -87,9 +95,17 @@ Eigen::MatrixXd displacement(const FilterRun& f, const Vec2& c, double s) {
   return d - f.Q * (f.Q.transpose() * d);
 }
 
+// the search leaves out the kernel's tail beyond 2.5 s of the centre (under a fifth of its peak
+// there, and falling as exp(-r^2 / 2 s^2)); a rolling run's path is a straight segment (from its
+// first to its last fitted position, bent by at most `bend`): a run reaches c when the segment
+// passes within 2.5 s of it
 bool reaches(const FilterRun& f, const Vec2& c, double s) {
   const double m = 2.5 * s;
-  return c.x() > f.lo.x() - m && c.x() < f.hi.x() + m && c.y() > f.lo.y() - m && c.y() < f.hi.y() + m;
+  if (!(c.x() > f.lo.x() - m && c.x() < f.hi.x() + m && c.y() > f.lo.y() - m && c.y() < f.hi.y() + m)) return false;
+  const Vec2 ab = f.b - f.a0, ac = c - f.a0;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 0.0 ? std::clamp(ac.dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (ac - u * ab).norm() < m + f.bend;
 }
 
 struct Response {
@@ -190,12 +206,35 @@ MotionField motionField(const std::vector<ShotEmpirics>& shots, const Model& mod
         best.x = c.x(), best.y = c.y(), best.scale = s;
       }
     };
-    // a coarse grid per width, then the best centre refined
+    // a coarse grid per width (two threads share the rows; each keeps its own best, merged in a
+    // fixed order so the result does not depend on timing), then the best centre refined
     const double m = tu.hotspotMargin;
     for (double s : tu.hotspotScales) {
       const double step = s / 3.0;
-      for (double cy = m; cy <= W - m; cy += step)
-        for (double cx = m; cx <= L - m; cx += step) consider(Vec2(cx, cy), s);
+      std::vector<double> rows;
+      for (double cy = m; cy <= W - m; cy += step) rows.push_back(cy);
+      struct Best {
+        double z = 0.0, x = 0.0, y = 0.0;
+        Response r;
+      };
+      auto scan = [&](size_t first, Best& out) {
+        for (size_t i = first; i < rows.size(); i += 2)
+          for (double cx = m; cx <= L - m; cx += step) {
+            const Response q = respond(runs, Vec2(cx, rows[i]), s);
+            if (q.runs < 2 || !(q.den > 0.0)) continue;
+            const double z = q.A * std::sqrt(q.den) / sigma;
+            if (std::abs(z) > std::abs(out.z)) out = {z, cx, rows[i], q};
+          }
+      };
+      Best b0, b1;
+      std::thread other(scan, size_t(1), std::ref(b1));
+      scan(0, b0);
+      other.join();
+      for (const Best& b : {b0, b1})
+        if (std::abs(b.z) > std::abs(bestZ)) {
+          bestZ = b.z, bestR = b.r;
+          best.x = b.x, best.y = b.y, best.scale = s;
+        }
     }
     if (std::abs(bestZ) < tu.hotspotZ) break;
     const double s = best.scale;
