@@ -133,9 +133,12 @@ nlohmann::json empiricalPhysics(const EmpiricalResult& r) {
                           {{"e0", std::clamp(or_(L.e[0], 0.39), 0.0, 1.0)},
                            {"e1", std::clamp(or_(L.e[1], 0.257), -2.0, 2.0)},
                            {"e2", std::clamp(or_(L.e[2], -0.044), -1.0, 1.0)},
-                           {"mu0", std::clamp(or_(L.mu[0], 0.471), 0.0, 1.0)},
-                           {"mu1", std::clamp(or_(L.mu[1], -0.241), -2.0, 2.0)},
-                           {"mu2", std::clamp(or_(L.mu[2], 0.0), -2.0, 2.0)}}}};
+                           // the friction stays Han's Eq. 27: the inverted mu(theta) rests on the
+                           // rolling spin assumed at each contact, which the tangential rebound
+                           // depends on most (docs/empirical.md: on real shots it made the error grow)
+                           {"mu0", 0.471},
+                           {"mu1", -0.241},
+                           {"mu2", 0.0}}}};
   nlohmann::json effects = nlohmann::json::array({rail});
   if (std::isfinite(L.muBall))
     effects.push_back({{"name", "ball_friction_constant"}, {"params", {{"mu_ball", std::clamp(L.muBall, 0.0, 0.3)}}}});
@@ -182,7 +185,8 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
             else o << ",,";
           };
           o << num(k.t, "%.5f") << ',' << k.strikerId << ",ball_ball,," << k.objectId << ','
-            << num(k.pStriker.x(), "%.4f") << ',' << num(k.pStriker.y(), "%.4f") << ",,";
+            << (k.strikerIn.ok ? num(k.pStriker.x(), "%.4f") : "") << ','
+            << (k.strikerIn.ok ? num(k.pStriker.y(), "%.4f") : "") << ",,";
           v2(k.strikerIn);
           v2(k.strikerOut);
           o << (k.strikerIn.ok ? num(k.strikerIn.sigma) : "") << ',' << (k.strikerOut.ok ? num(k.strikerOut.sigma) : "")

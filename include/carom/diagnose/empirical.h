@@ -114,10 +114,10 @@ struct BallContact {
   std::string strikerId, objectId;
   Vec2 pStriker = Vec2::Zero(), pObject = Vec2::Zero();  // centres at contact, m
   SideVelocity strikerIn, strikerOut, objectIn, objectOut;
-  double cut = 0.0;          // angle between the relative approach velocity and the line of centres, rad
+  double cut = NAN;          // angle between the relative approach velocity and the line of centres, rad
   double throwAngle = NAN;   // object ball's outgoing direction from the line of centres, rad,
                              // > 0 towards the striker's tangential motion (friction throw)
-  double throwModel = 0.0;   // the model's throw for the same incoming state (rolling spins), rad
+  double throwModel = NAN;   // the model's throw for the same incoming state (rolling spins), rad
   double mu = NAN;           // ball-ball friction giving the measured throw (ball_friction_constant)
 };
 
