@@ -243,3 +243,24 @@ TEST_CASE("empirical: bad input is one line, exit 1, and no output folder", "[di
   CHECK(std::count(msg.begin(), msg.end(), '\n') == 1);
   CHECK(!std::filesystem::exists(out));
 }
+
+TEST_CASE("empirical: the command writes its files and a physics block a scene accepts", "[diagnose][empirical][cli]") {
+  const auto dir = carom::test::tempDir("empirical_cli");
+  const std::string scene = std::string(CAROM_SOURCE_DIR) + "/scenes/han2005_three_cushion.json";
+  const std::string meas = (dir / "m.csv").string(), out = (dir / "out").string();
+  REQUIRE(carom::test::runCli("synth " + scene + " --effect e_rail=0.8 --noise 0.001 --seed 5 -o " + meas) == 0);
+  REQUIRE(carom::test::runCli("empirical " + scene + " " + meas + " --out " + out + " --fit") == 0);
+  for (const char* f : {"impacts.csv", "runs.csv", "rolling.csv", "motion_field.csv", "summary.json", "physics.json"})
+    CHECK(std::filesystem::exists(std::filesystem::path(out) / f));
+  const std::string head = carom::test::slurp(out + "/impacts.csv").substr(0, 64);
+  CHECK(head.rfind("t,ball,kind,cushion,other,x,y,diamond,vin_x,vin_y,vout_x,vout_y", 0) == 0);
+  // the physics block pasted into a scene turns rail_quadratic on
+  nlohmann::json sc = nlohmann::json::parse(carom::test::slurp(scene));
+  sc["physics"] = nlohmann::json::parse(carom::test::slurp(out + "/physics.json"))["physics"];
+  const Scene parsed = parseScene(sc.dump(), "pasted.json");
+  REQUIRE(parsed.model.find("rail_quadratic"));
+  // no temporary folder is left next to OUT
+  int left = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) left += e.path().filename().string().find(".tmp-") != std::string::npos;
+  CHECK(left == 0);
+}
