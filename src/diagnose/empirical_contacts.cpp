@@ -1,16 +1,16 @@
 // Cushion and ball-ball contacts measured from the tracks (empirical.h).
 //
-// detectEvents() finds the contacts and their times; here each side of a contact gets a local
-// quadratic fit (local_fit.h) over at most `contactWindow` seconds, cut short at the ball's
-// neighbouring contacts, with the cloth's pull as a prior on the acceleration (zero mean,
-// mu_cloth g per component: a sliding ball decelerates at mu g in a direction the data must
-// show). Samples on the nose (closer than `noseGuard` to the contact line within a frame of
+// detectEvents() finds the contacts and their times; here each side of a contact is fitted over
+// at most `contactWindow` seconds, cut short at the ball's neighbouring contacts, with the
+// cloth in the fit (fitContactSide, local_fit.h): before the contact the ball rolls up to it and
+// may have slid earlier, after it the ball slides at mu g in a direction the data choose and
+// then rolls. Samples on the nose (closer than `noseGuard` to the contact line within a frame of
 // the contact) are left out. The contact time is refined once: the mean of where the incoming
 // and outgoing fits cross the contact line. A ball with no sample for two spacings before a
 // ball-ball contact was at rest (the tracker keeps a point only when the ball moved).
 // Failure modes: two contacts closer than the guard (a corner) leave too few samples and give
-// no velocity; a slide-to-roll transition inside a window bends the track and biases the fit
-// by up to about 1 % of the speed.
+// no velocity; a slow rebound (under about 0.3 m/s) slides through most of its window and its
+// direction is read to several degrees only.
 #include <algorithm>
 #include <cmath>
 

@@ -3,9 +3,9 @@
 // Han (2005) found Eq. 26 and 27 by measuring rebounds on video; this module does the same on
 // tracked shots. Per shot:
 //  - contacts: the cushion and ball-ball contacts detectEvents() finds, each with the incoming
-//    and outgoing centre velocity from a local quadratic fit of the track on each side
-//    (local_fit.h: the cloth's deceleration enters as a prior on the acceleration), and the
-//    model's prediction for the same incoming state (spin assumed rolling);
+//    and outgoing centre velocity from a fit of the track on each side with the cloth's slide
+//    and roll in it (fitContactSide, local_fit.h), and the model's prediction for the same
+//    incoming state (spin assumed rolling);
 //  - free motion: every run between contacts split into its sliding and rolling parts; on the
 //    rolling part, local fits give the deceleration against speed and the residual acceleration
 //    (measured minus the model's cloth deceleration) at each place on the table.
@@ -28,15 +28,15 @@ namespace carom {
 // Tuning constants of the measurement, each with why it has its value.
 struct EmpiricalTuning {
   // longest stretch of track fitted on each side of a contact, s: long enough for 1 mm noise
-  // to average out (at 50 Hz, 12 samples), short enough that the cloth's pull on a sliding ball
-  // (mu g, 0.7 m/s^2) stays a small quadratic term
+  // to average out (at 50 Hz, 12 samples), short enough that the spin the data do not show
+  // changes little within it (0.16 and 0.32 s did worse on the synthetic tests)
   double contactWindow = 0.24;
   // stretch kept clear of a neighbouring contact of the same ball, s (two 120 fps frames)
   double contactGuard = 0.017;
   // samples closer than this to the contact line (m) and within one spacing of the contact
   // are left out: the ball is on the nose there, and the tracker may merge it with the rail
   double noseGuard = 0.004;
-  // least samples on each side of a contact for a velocity (a quadratic with a prior needs 3)
+  // least samples on each side of a contact for a velocity (a line through 2 leaves no check)
   int minContactSamples = 3;
   // a run is cut this long after its starting contact and before its ending one, s
   double runGuard = 0.03;
