@@ -19,7 +19,6 @@ struct EmpiricalCliOptions {
   bool fit = false;
   int limit = 0;
   std::string shots;
-  bool quiet = false;
 };
 
 // a fresh folder next to `out` for the files, renamed to `out` once everything is written
@@ -122,7 +121,6 @@ std::function<int()> setupEmpirical(CLI::App& sub) {
   sub.add_flag("--fit", o->fit, "fit e(v_n), mu(theta) and mu_ball to the contacts and write physics.json");
   sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);
   sub.add_option("--shots", o->shots, "with --dataset: these shots only (comma separated)");
-  sub.add_flag("-q,--quiet", o->quiet, "no progress on stderr");
   sub.footer("Rebounds, throw, deceleration and the residual acceleration over the table, measured from the "
              "tracks with the model's prediction beside them (docs/empirical.md).");
   return [o] { return runEmpirical(*o); };
