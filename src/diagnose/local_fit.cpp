@@ -1,0 +1,144 @@
+#include "diagnose/local_fit.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+namespace carom {
+
+LocalFit fitLocal(const std::vector<TrackSample>& s, double tRef, double sigma, const Vec2& aPrior,
+                  double aSigma) {
+  LocalFit f;
+  f.n = int(s.size());
+  if (s.size() < 2) return f;
+  // normal equations of the columns (1, tau, tau^2/2), shared by both axes
+  Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, 2> b = Eigen::Matrix<double, 3, 2>::Zero();
+  for (const TrackSample& x : s) {
+    const double tau = x.t - tRef;
+    const Eigen::Vector3d c(1.0, tau, 0.5 * tau * tau);
+    N += c * c.transpose();
+    b += c * x.p.transpose();
+  }
+  // the prior on a, in units of the noise: sigma^2 / aSigma^2 added to the a-a entry
+  const double s2 = std::max(sigma, 1e-5) * std::max(sigma, 1e-5);
+  if (std::isfinite(aSigma)) {
+    const double w = aSigma > 0.0 ? s2 / (aSigma * aSigma) : 1e12;
+    N(2, 2) += w;
+    b.row(2) += w * aPrior.transpose();
+  }
+  if (s.size() < 3 && !std::isfinite(aSigma)) return f;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(N);
+  if (ldlt.info() != Eigen::Success || !(std::abs(N.determinant()) > 1e-30)) return f;
+  const Eigen::Matrix<double, 3, 2> c = ldlt.solve(b);
+  f.p = c.row(0).transpose();
+  f.v = c.row(1).transpose();
+  f.a = c.row(2).transpose();
+  const Eigen::Matrix3d cov = s2 * ldlt.solve(Eigen::Matrix3d::Identity());
+  f.sigmaP = std::sqrt(std::max(cov(0, 0), 0.0));
+  f.sigmaV = std::sqrt(std::max(cov(1, 1), 0.0));
+  f.sigmaA = std::sqrt(std::max(cov(2, 2), 0.0));
+  double ss = 0.0;
+  for (const TrackSample& x : s) {
+    const double tau = x.t - tRef;
+    ss += (x.p - (f.p + f.v * tau + 0.5 * f.a * tau * tau)).squaredNorm();
+  }
+  f.rms = std::sqrt(ss / (2.0 * double(s.size())));
+  f.ok = std::isfinite(f.v.x()) && std::isfinite(f.v.y());
+  return f;
+}
+
+LocalFit fitLocal(const Track& tr, double t0, double t1, double tRef, double sigma, const Vec2& aPrior,
+                  double aSigma, bool (*keep)(const TrackSample&, const void*), const void* ctx) {
+  const auto& s = tr.samples;
+  auto lo = std::lower_bound(s.begin(), s.end(), t0, [](const TrackSample& a, double x) { return a.t < x; });
+  std::vector<TrackSample> sel;
+  for (auto it = lo; it != s.end() && it->t <= t1; ++it)
+    if (!keep || keep(*it, ctx)) sel.push_back(*it);
+  return fitLocal(sel, tRef, sigma, aPrior, aSigma);
+}
+
+}  // namespace carom
+
+namespace carom {
+namespace {
+// the displacement from a piecewise-constant acceleration, integrated twice from tau = 0:
+// aNear on [0, tauS] (towards the side's far end), aFar beyond (tau signed: < 0 before the contact)
+Vec2 pieceDisplacement(double tau, double tauS, const Vec2& aNear, const Vec2& aFar) {
+  const double at = std::abs(tau), as = std::abs(tauS);
+  if (at <= as) return 0.5 * aNear * tau * tau;
+  const double sgn = tau < 0 ? -1.0 : 1.0;
+  const double ts = sgn * as;
+  // p(ts) = aNear ts^2 / 2, velocity there aNear ts, then aFar
+  return 0.5 * aNear * ts * ts + aNear * ts * (tau - ts) + 0.5 * aFar * (tau - ts) * (tau - ts);
+}
+
+// least squares of p + v tau on the samples minus a known displacement; returns the RSS
+double linearFit(const std::vector<TrackSample>& s, const std::vector<double>& tau, const std::vector<Vec2>& known,
+                 Vec2& p, Vec2& v) {
+  double n = 0, st = 0, stt = 0;
+  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
+  for (size_t i = 0; i < s.size(); ++i) {
+    const Vec2 y = s[i].p - known[i];
+    n += 1, st += tau[i], stt += tau[i] * tau[i], sp += y, stp += tau[i] * y;
+  }
+  const double den = n * stt - st * st;
+  if (!(std::abs(den) > 1e-18)) return 1e300;
+  v = (n * stp - st * sp) / den;
+  p = (sp - v * st) / n;
+  double ss = 0;
+  for (size_t i = 0; i < s.size(); ++i) ss += (s[i].p - known[i] - p - v * tau[i]).squaredNorm();
+  return ss;
+}
+}  // namespace
+
+LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
+                        double rollDecel, bool after) {
+  LocalFit best;
+  best.n = int(s.size());
+  if (s.size() < 3) return best;
+  std::vector<double> tau;
+  for (const TrackSample& x : s) tau.push_back(x.t - tRef);
+  // the direction of motion from a straight line, for the rolling part
+  Vec2 p0, v0;
+  const std::vector<Vec2> zero(s.size(), Vec2::Zero());
+  if (linearFit(s, tau, zero, p0, v0) >= 1e300) return best;
+  const Vec2 aRoll = v0.norm() > 1e-6 ? Vec2(-rollDecel * v0.normalized()) : Vec2::Zero();
+  // switch times: none (rolling throughout), between samples, beyond the last (sliding throughout)
+  std::vector<double> switches = {0.0};
+  for (size_t i = 0; i + 1 < s.size(); ++i) switches.push_back(0.5 * (std::abs(tau[i]) + std::abs(tau[i + 1])));
+  switches.push_back(1e9);
+  double bestRss = 1e300, bestPhi = 0.0, bestScale = 1.0, bestSwitch = 0.0;
+  std::vector<Vec2> known(s.size());
+  auto trial = [&](double phi, double scale, double tauS) {
+    const Vec2 aSlide = scale * slideDecel * Vec2(std::cos(phi), std::sin(phi));
+    // after: slide near the contact, roll beyond; before: roll near the contact, slide beyond
+    const Vec2 aNear = after ? aSlide : aRoll, aFar = after ? aRoll : aSlide;
+    for (size_t i = 0; i < s.size(); ++i) known[i] = pieceDisplacement(tau[i], tauS, aNear, aFar);
+    Vec2 p, v;
+    const double rss = linearFit(s, tau, known, p, v);
+    if (rss < bestRss) {
+      bestRss = rss, bestPhi = phi, bestScale = scale, bestSwitch = tauS;
+      best.p = p, best.v = v, best.a = aNear;
+    }
+  };
+  // rolling throughout (no direction needed), then the grid of slides
+  trial(0.0, 0.0, after ? 0.0 : 1e9);
+  for (double scale : {0.6, 1.0, 1.6})
+    for (int k = 0; k < 48; ++k)
+      for (size_t j = after ? 1 : 0; j < switches.size(); ++j) trial(2.0 * M_PI * k / 48.0, scale, switches[j]);
+  // a finer direction around the best
+  if (bestScale > 0.0)
+    for (int k = -8; k <= 8; ++k) trial(bestPhi + k * M_PI / 192.0, bestScale, bestSwitch);
+  // the velocity's standard error as for a straight line over these samples
+  double st = 0, stt = 0;
+  for (double t : tau) st += t, stt += t * t;
+  const double n = double(s.size()), var = stt - st * st / n;
+  best.sigmaV = var > 0 ? std::max(sigma, 1e-5) / std::sqrt(var) : 0.0;
+  best.rms = std::sqrt(bestRss / (2.0 * n));
+  best.ok = std::isfinite(best.v.x()) && std::isfinite(best.v.y());
+  return best;
+}
+
+}  // namespace carom
