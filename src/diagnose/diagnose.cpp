@@ -42,6 +42,11 @@ std::vector<std::string> candidateNames(const Model& model, std::vector<std::str
   for (const Law* l : registeredLaws()) {
     if (lawIsOn(model, l)) continue;
     if (l->params.empty()) continue;  // formula effects are the user's own
+    if (!l->candidate) {
+      if (notTested) notTested->push_back(std::string(l->name) + ": a law for coefficients measured from the data "
+                                                                  "(carom empirical --fit), not fitted by the diagnosis");
+      continue;
+    }
     if (l->kind == LawKind::Shot) {
       if (notTested)
         notTested->push_back(std::string(l->name) + ": a deflection at the cue is absorbed by the fitted aim");

@@ -58,6 +58,10 @@ struct Law {
   // Shot: adjust the just-struck ball (squirt, swerve) given the strike.
   void (*shot)(const Model& model, const Strike& strike, const double* p, BallState& b) = nullptr;
   bool dissipative = true;  // Motion: never adds kinetic energy (checked over the registry)
+  // a candidate of the diagnosis (false: a law meant to carry what is measured from the data,
+  // such as rail_quadratic from `carom empirical --fit`, whose many coefficients a global fit
+  // of one shot cannot pin down)
+  bool candidate = true;
 };
 
 // A parameter of an enabled law: its name, unit and bounds (from the law's ParamSpec table, or

@@ -35,5 +35,6 @@ extern const Law rail_quadratic{
     .name = "rail_quadratic",
     .summary = "Han's cushion law with e(v_n) and mu(theta) quadratics of free coefficients",
     .kind = LawKind::CushionImpact, .params = kParams,
-    .source = "Han (2005) Eq. 12-23, with Eq. 26 / 27 as quadratics", .cushion = apply};
+    .source = "Han (2005) Eq. 12-23, with Eq. 26 / 27 as quadratics", .cushion = apply,
+    .candidate = false};
 }  // namespace carom::laws
