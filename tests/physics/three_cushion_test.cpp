@@ -47,6 +47,57 @@ TEST_CASE("a point needs both object balls and three cushions before the second"
   CHECK_FALSE(readThreeCushion(m, shot, 0).scored);
 }
 
+TEST_CASE("re-contacts of a rail the ball never left count as one cushion", "[physics]") {
+  Model m = test::scene(R"({"balls":[{"id":"white","pos":[1,0.6]}]})").model;
+  const double R = m.ball.R;
+  // the cue ball touches the bottom rail three times within 37 ms; between the contacts its
+  // path (a ball at rest, so the closed form keeps it exactly there) is `gap` from the rail
+  auto reading = [&](double gap) {
+    Shot shot;
+    shot.ids = {"white", "yellow", "red"};
+    auto at = [&](double t, double y) {
+      Segment s;
+      s.t0 = t;
+      s.s.p = {1.0, y};
+      return s;
+    };
+    shot.paths = {{at(0.0, 0.5), at(0.100, R), at(0.101, R + gap), at(0.137, R), at(0.138, 0.5)},
+                  {at(0.0, 0.9)}, {at(0.0, 1.0)}};
+    shot.events = {cushion(0.100, 0, Cushion::Bottom, {1.0, R}), cushion(0.118, 0, Cushion::Bottom, {1.0, R}),
+                   cushion(0.137, 0, Cushion::Bottom, {1.0, R}), cushion(0.5, 0, Cushion::Top, {1.0, 1.27 - R})};
+    return readThreeCushion(m, shot, 0);
+  };
+  const ThreeCushionRules rules;
+  // grazing: never more than 1 mm away -> one contact
+  ThreeCushionReading graze = reading(0.001);
+  CHECK(graze.cushionSequence() == "bottom,top");
+  CHECK(graze.mergedContacts == 2);
+  CHECK(graze.cushions[0].t == Approx(0.100));
+  // just inside and just outside the limit
+  CHECK(reading(rules.railLeaveDistance * 0.9).cushions.size() == 2);
+  CHECK(reading(rules.railLeaveDistance * 1.1).cushionSequence() == "bottom,bottom,bottom,top");
+  // events without paths (detected in a measurement) keep every contact
+  Shot bare;
+  bare.ids = {"white", "yellow", "red"};
+  bare.events = {cushion(0.1, 0, Cushion::Bottom, {1.0, R}), cushion(0.12, 0, Cushion::Bottom, {1.0, R})};
+  CHECK(readThreeCushion(m, bare, 0).cushions.size() == 2);
+}
+
+TEST_CASE("a ball rolled along the rail after touching it counts one contact", "[physics]") {
+  // the exact evolver on a slow ball driven into the bottom rail at a grazing angle with
+  // running side: every contact it resolves lies within the merge distance of the first
+  Scene sc = test::scene(R"({"balls":[{"id":"white","pos":[0.5,0.0335]},{"id":"yellow","pos":[2.2,1.0]},
+    {"id":"red","pos":[2.3,0.4]}], "shot":{"ball":"white","speed":0.8,"aim_deg":-2,"side":-0.4,"height":0}})");
+  Shot shot = test::run(sc);
+  ThreeCushionReading r = readThreeCushion(sc.model, shot, 0);
+  int raw = 0;
+  for (const Event& e : shot.events) raw += e.type == EventType::BallCushion && e.ball == 0;
+  INFO("raw contacts " << raw);
+  CHECK(int(r.cushions.size()) + r.mergedContacts == raw);
+  REQUIRE(!r.cushions.empty());
+  CHECK(r.cushions[0].cushion == Cushion::Bottom);
+}
+
 TEST_CASE("every bundled scene parses, runs to rest and keeps the invariants", "[physics][scenes]") {
   int n = 0;
   for (const auto& f : std::filesystem::directory_iterator(std::string(CAROM_SOURCE_DIR) + "/scenes")) {
