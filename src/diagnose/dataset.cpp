@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "carom/core/bounds.h"
 #include "carom/core/error.h"
 #include "carom/io/scene_json.h"
 #include "carom/measure/formats.h"
@@ -137,7 +138,10 @@ std::vector<std::string> applyFitPhysics(Model& model, const std::string& path) 
     if (e.contains("law") && e["law"].is_string() && name.find('.') == std::string::npos)
       name = e["law"].get<std::string>() + "." + name;
     const std::vector<FreeParam> ps = resolveFreeParams(model, {name}, path);
-    for (const FreeParam& p : ps) setParam(model, p, e["value"].get<double>());
+    for (const FreeParam& p : ps) {
+      checkBounds(e["value"].get<double>(), p.lo, p.hi, p.unit, path + ": params." + it.key());
+      setParam(model, p, e["value"].get<double>());
+    }
     names.push_back(it.key());
   }
   return names;

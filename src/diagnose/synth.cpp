@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "carom/core/bounds.h"
 #include "carom/core/error.h"
 #include "carom/core/params.h"
 #include "carom/physics/law.h"
@@ -65,6 +66,9 @@ void applyHiddenEffects(Model& model, const std::vector<HiddenEffect>& effects, 
           throw InputError(what, "unknown parameter \"" + name + "\"" +
                                      (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
         }
+        // the bounds a scene's physics.params must keep
+        for (const ParamSpec& s : baselineParamSpecs())
+          if (name == s.name) checkBounds(value, s.lo, s.hi, s.unit, what + " " + name);
         *p = value;
       }
       continue;
@@ -79,7 +83,10 @@ void applyHiddenEffects(Model& model, const std::vector<HiddenEffect>& effects, 
     for (const auto& [name, value] : e.params) {
       bool found = false;
       for (size_t k = 0; k < law->info.size(); ++k)
-        if (law->info[k].name == name) law->params[k] = value, found = true;
+        if (law->info[k].name == name) {
+          checkBounds(value, law->info[k].lo, law->info[k].hi, law->info[k].unit, what + " " + e.law + ":" + name);
+          law->params[k] = value, found = true;
+        }
       if (!found) {
         std::vector<std::string> names;
         for (const ParamInfo& pi : law->info) names.push_back(pi.name);

@@ -1,15 +1,19 @@
-// Scene reader (DESIGN §6). Every error names the file and the JSON path of the key; unknown
+// Scene reader (docs/conventions.md §6). Every error names the file and the JSON path of the key; unknown
 // keys are rejected with the closest valid key.
 #include "carom/io/scene_json.h"
 
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "carom/core/bounds.h"
 #include "carom/core/error.h"
+#include "carom/io/input_limits.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/formula.h"
 
@@ -18,8 +22,16 @@ namespace {
 using nlohmann::json;
 
 // " m/s" after a value in a message; nothing for a dimensionless one ("-")
-std::string unitSuffix(const std::string& unit) {
-  return unit.empty() || unit == "-" ? "" : " " + unit;
+std::string fmtNumber(const char* f, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+// "LF" for "lf": the cue points are upper case
+std::string upper(std::string s) {
+  for (char& c : s) c = char(std::toupper(static_cast<unsigned char>(c)));
+  return s;
 }
 
 struct Reader {
@@ -132,9 +144,7 @@ ActiveLaw readLaw(const Reader& rd, const json& e, const std::string& path) {
                                   : "unknown parameter \"" + it.key() + "\" of \"" + name + "\" (did you mean \"" +
                                         closestName(it.key(), names) + "\"?)");
       double x = rd.number(it.value(), kp);
-      if (x < a.info[k].lo || x > a.info[k].hi)
-        rd.fail(kp, std::to_string(x) + unitSuffix(a.info[k].unit) + " is outside [" + std::to_string(a.info[k].lo) + ", " +
-                        std::to_string(a.info[k].hi) + "]");
+      checkBounds(x, a.info[k].lo, a.info[k].hi, a.info[k].unit, rd.file + ": " + kp);
       a.params[k] = x;
     }
   }
@@ -159,9 +169,7 @@ void readPhysics(const Reader& rd, const json& j, Scene& sc, const std::string& 
                           closestName(it.key(), names) + "\"?)");
       double x = rd.number(it.value(), path);
       for (const ParamSpec& s : baselineParamSpecs())
-        if (it.key() == s.name && (x < s.lo || x > s.hi))
-          rd.fail(path, std::to_string(x) + unitSuffix(s.unit) + " is outside [" + std::to_string(s.lo) +
-                            ", " + std::to_string(s.hi) + "]");
+        if (it.key() == s.name) checkBounds(x, s.lo, s.hi, s.unit, rd.file + ": " + path);
       *dst = x;
     }
   }
@@ -194,6 +202,16 @@ void readBalls(const Reader& rd, const json& j, Scene& sc) {
     s.p = rd.vec<2>(b["pos"], path + ".pos");
     if (b.contains("vel")) s.v = rd.vec<2>(b["vel"], path + ".vel");
     if (b.contains("spin")) s.w = rd.vec<3>(b["spin"], path + ".spin");
+    // hypot: |(1e300, 0)| is 1e300, not an overflow
+    const double speed = std::hypot(s.v.x(), s.v.y()), spin = std::hypot(s.w.x(), s.w.y(), s.w.z());
+    if (speed > kInputLimits.ballSpeed)
+      rd.fail(path + ".vel", "|vel| = " + fmtNumber("%.4g", speed) + " m/s is above " +
+                                 fmtNumber("%g", kInputLimits.ballSpeed) + " m/s, faster than any stroke (a unit mistake?)");
+    const double wMax = kInputLimits.spinSurfaceSpeed / sc.model.ball.R;
+    if (spin > wMax)
+      rd.fail(path + ".spin", "|spin| = " + fmtNumber("%.4g", spin) + " rad/s is above " + fmtNumber("%.0f", wMax) +
+                                  " rad/s (surface speed " + fmtNumber("%g", kInputLimits.spinSurfaceSpeed) +
+                                  " m/s), more than any cue strike gives (a unit mistake?)");
     sc.initial.ids.push_back(id);
     sc.initial.balls.push_back(s);
   }
@@ -225,7 +243,7 @@ void readShot(const Reader& rd, const json& j, Scene& sc) {
     std::string cp = rd.string(j["cue_point"], "shot.cue_point");
     if (!cuePointOffset(cp, st.side, st.height))
       rd.fail("shot.cue_point", "unknown cue point \"" + cp + "\" (known: C L R F D LF LD RF RD; did you mean \"" +
-                                    closestName(cp, {"C", "L", "R", "F", "D", "LF", "LD", "RF", "RD"}) + "\"?)");
+                                    closestName(upper(cp), {"C", "L", "R", "F", "D", "LF", "LD", "RF", "RD"}) + "\"?)");
   }
   if (j.contains("side")) st.side = rd.number(j["side"], "shot.side");
   if (j.contains("height")) st.height = rd.number(j["height"], "shot.height");
@@ -240,13 +258,36 @@ void readShot(const Reader& rd, const json& j, Scene& sc) {
     rd.fail("shot", "tip offset (side, height) lies outside the ball");
   if (st.elevationDeg < 0.0 || st.elevationDeg >= 90.0)
     rd.fail("shot.elevation_deg", "cue elevation must be in [0, 90) degrees");
+  // the ball speed and spin the strike gives, against the limits of a real stroke
+  const char* strength = j.contains("speed") ? "speed" : j.contains("cue_speed") ? "cue_speed"
+                         : j.contains("impulse") ? "impulse" : "stroke_force";
+  const std::string strengthKey = std::string("shot.") + strength;
+  const double value = rd.number(j[strength], strengthKey);
+  if (st.speed && *st.speed > kInputLimits.ballSpeed)
+    rd.fail(strengthKey, fmtNumber("%.4g", value) + " m/s is above " + fmtNumber("%g", kInputLimits.ballSpeed) +
+                             " m/s, faster than any stroke (a unit mistake?)");
+  State s = sc.initial;
+  applyStrike(sc.model, st, s, rd.file + ": shot");
+  const BallState& b = s.balls[size_t(st.ball)];
+  const double gives = std::hypot(b.v.x(), b.v.y());
+  if (!(gives <= kInputLimits.ballSpeed))
+    rd.fail(strengthKey, fmtNumber("%.4g", value) + " gives the ball " + fmtNumber("%.4g", gives) + " m/s, above " +
+                             fmtNumber("%g", kInputLimits.ballSpeed) + " m/s, faster than any stroke (a unit mistake?)");
+  if (!(b.w.norm() * sc.model.ball.R <= kInputLimits.spinSurfaceSpeed))
+    rd.fail(strengthKey, "the strike gives a spin of " + fmtNumber("%.4g", b.w.norm()) +
+                                                 " rad/s, more than any cue strike gives");
   sc.strike = st;
   sc.cueBall = st.ball;
 }
 
 void readFrames(const Reader& rd, const json& j, Scene& sc) {
   rd.checkKeys(j, "frames", {"fps", "until"});
-  if (j.contains("fps")) sc.frames.fps = rd.positive(j["fps"], "frames.fps");
+  if (j.contains("fps")) {
+    sc.frames.fps = rd.positive(j["fps"], "frames.fps");
+    if (sc.frames.fps > kInputLimits.fps)
+      rd.fail("frames.fps", fmtNumber("%g", sc.frames.fps) + " frames/s is above the limit of " +
+                                fmtNumber("%g", kInputLimits.fps) + " (docs/bad-inputs.md)");
+  }
   if (j.contains("until")) {
     const json& u = j["until"];
     if (u.is_string()) {
@@ -254,6 +295,9 @@ void readFrames(const Reader& rd, const json& j, Scene& sc) {
       sc.frames.until = -1.0;
     } else {
       sc.frames.until = rd.positive(u, "frames.until");
+      if (sc.frames.until > kInputLimits.until)
+        rd.fail("frames.until", fmtNumber("%g", sc.frames.until) + " s is beyond the simulator's " +
+                                    fmtNumber("%g", kInputLimits.until) + " s cap on a shot (a time in ms?)");
     }
   }
 }
@@ -304,6 +348,9 @@ Scene parseScene(const std::string& text, const std::string& source) {
       if (sc.initial.balls[i].v.norm() > 0.0 || sc.initial.balls[i].w.norm() > 0.0) { sc.cueBall = int(i); break; }
   }
   if (j.contains("frames")) readFrames(rd, j["frames"], sc);
+  if (sc.frames.until > 0.0)
+    checkFrameBudget(sc.frames.fps, sc.frames.until, double(sc.initial.balls.size()), kInputLimits.trajectoryRows,
+                     "trajectory rows", source + ": frames");
   if (j.contains("description") && !j["description"].is_string()) rd.fail("description", "expected a string");
   validatePlacement(sc.model, sc.initial, source);
   return sc;
