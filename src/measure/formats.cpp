@@ -142,6 +142,11 @@ MeasureFormat detectMeasureFormat(const std::string& text, const std::string& so
       timeCol = timeCol || x.rfind("time", 0) == 0;
       xCol = xCol || x == "x" || x.rfind("x (", 0) == 0 || x.find(" x") != std::string::npos || x.find("/x") != std::string::npos;
     }
+    // a t,x,y header as the first line: carom's format without its ball column (a Tracker
+    // export would name its track on the line above)
+    if (i == 0 && (has("t") || has("time")) && has("x") && has("y") && !has("ball"))
+      throw InputError(source, "the header \"" + trim(content[i]) + "\" has no ball column: add one (t,ball,x,y with "
+                               "the scene's ball ids), or give --format tracker for a one-ball Tracker export");
     if (timeCol && xCol) return MeasureFormat::Kinovea;
     if (!h.empty() && (h[0] == "t" || h[0].rfind("t (", 0) == 0) && has("x")) return MeasureFormat::Tracker;
   }

@@ -1,0 +1,91 @@
+#include "carom/io/scene_writer.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "carom/core/atomic_file.h"
+#include "carom/core/error.h"
+
+namespace carom {
+namespace {
+using nlohmann::json;
+
+// the shot block of a strike; the strength as the ball speed it gives
+json shotJson(const Model& model, const std::vector<std::string>& ids, const Strike& strike) {
+  State s;
+  s.ids = ids;
+  s.balls.resize(ids.size());
+  double speed = 0.0;
+  if (strike.speed) {
+    speed = *strike.speed;
+  } else {
+    // a cue speed or an impulse: the speed it gives (the strike replaces v and w)
+    applyStrike(model, strike, s, "shot");
+    speed = s.balls[size_t(strike.ball)].v.norm();
+  }
+  return {{"ball", ids[size_t(strike.ball)]}, {"speed", speed},      {"aim_deg", strike.aimDeg},
+          {"side", strike.side},              {"height", strike.height}, {"elevation_deg", strike.elevationDeg}};
+}
+
+// physics: preset, the parameters that differ from it, the laws in model order
+json physicsJson(const Model& model, const json& original) {
+  json p;
+  p["preset"] = model.physicsPreset;
+  const PhysicsParams preset = physicsPreset(model.physicsPreset);
+  json params = json::object();
+  for (const ParamSpec& s : baselineParamSpecs()) {
+    const double v = paramByName(model.params, s.name);
+    const double d = paramByName(preset, s.name);
+    if (std::isnan(v)) continue;  // the paper's law (e_rail, mu_rail)
+    if (!(v == d)) params[s.name] = v;
+  }
+  if (!params.empty()) p["params"] = params;
+  // formula effects are taken from the scene in order (their expressions live only there)
+  std::vector<json> formulas;
+  if (original.is_object() && original.contains("effects") && original["effects"].is_array())
+    for (const json& e : original["effects"])
+      if (e.is_object() && e.value("name", "") == "formula") formulas.push_back(e);
+  size_t nextFormula = 0;
+  json effects = json::array();
+  for (const ActiveLaw& a : model.laws) {
+    json e;
+    const bool formula = a.law && std::string(a.law->name) == "formula";
+    if (formula) {
+      if (nextFormula >= formulas.size()) continue;  // not from this scene: cannot be written
+      e = formulas[nextFormula++];
+    } else {
+      e["name"] = a.law ? a.law->name : a.label;
+    }
+    json ps = json::object();
+    for (size_t k = 0; k < a.info.size() && k < a.params.size(); ++k) ps[a.info[k].name] = a.params[k];
+    if (!ps.empty()) e["params"] = ps;
+    effects.push_back(e);
+  }
+  if (!effects.empty()) p["effects"] = effects;
+  return p;
+}
+}  // namespace
+
+json sceneWithStrike(const std::string& sceneText, const std::string& source, const Model& model,
+                     const std::vector<std::string>& ids, const Strike& strike) {
+  json j = json::parse(sceneText, nullptr, false);
+  if (!j.is_object()) throw InputError(source, "not a scene (expected a JSON object)");
+  if (strike.ball < 0 || size_t(strike.ball) >= ids.size()) throw InputError(source, "the strike names no ball");
+  j["shot"] = shotJson(model, ids, strike);
+  j["physics"] = physicsJson(model, j.contains("physics") ? j["physics"] : json::object());
+  // the struck ball's own velocity and spin are replaced by the strike
+  return j;
+}
+
+void writeSceneWithStrike(const std::string& scenePath, const std::string& outPath, const Model& model,
+                          const std::vector<std::string>& ids, const Strike& strike) {
+  std::ifstream in(scenePath, std::ios::binary);
+  if (!in) throw InputError(scenePath, "cannot open scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const json j = sceneWithStrike(ss.str(), scenePath, model, ids, strike);
+  writeFileAtomic(outPath, [&](std::ostream& s) { s << j.dump(2) << "\n"; });
+}
+
+}  // namespace carom
