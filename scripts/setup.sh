@@ -3,7 +3,8 @@
 set -euo pipefail
 PKGS=(build-essential cmake pkg-config
       libeigen3-dev catch2 nlohmann-json3-dev libcli11-dev libbenchmark-dev libmuparser-dev
-      libosmesa6-dev zlib1g-dev libglm-dev libstb-dev fonts-dejavu-core)
+      libosmesa6-dev zlib1g-dev libglm-dev libstb-dev fonts-dejavu-core
+      ffmpeg)  # ffmpeg: carom render --video
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,4 +1,5 @@
-// carom compare SCENE.json MEASURED --report DIR [--fit-initial] [--format F] [--corners ...]
+// carom compare SCENE.json MEASURED --report DIR [--fit-initial] [--physics fit.json]
+//               [--write-scene FILE] [--format F] [--corners ...]
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -7,11 +8,14 @@
 #include "carom/core/error.h"
 #include "carom/diagnose/align.h"
 #include "carom/diagnose/compare.h"
+#include "carom/diagnose/dataset.h"
 #include "carom/diagnose/fit_initial.h"
 #include "carom/diagnose/noise.h"
 #include "carom/diagnose/report.h"
 #include "carom/io/scene_json.h"
+#include "carom/io/scene_writer.h"
 #include "carom/measure/formats.h"
+#include "carom/measure/plausibility.h"
 #include "cli/commands.h"
 #include "cli/compare_figures.h"
 
@@ -26,6 +30,8 @@ struct CompareCliOptions {
   std::string rename;
   std::string shotId;
   std::string ball;
+  std::string physics;
+  std::string writeScene;
   bool fitInitial = false;
   bool fitElevation = false;
   bool mirror = false;
@@ -59,8 +65,22 @@ std::map<std::string, std::string> parseRename(const std::string& s) {
   return m;
 }
 
+// a scene with no strike and no moving ball simulates balls at rest: nothing to compare
+bool sceneMoves(const Scene& sc) {
+  if (sc.strike) return true;
+  for (const BallState& b : sc.initial.balls)
+    if (b.v.norm() > 0.0 || b.w.norm() > 0.0) return true;
+  return false;
+}
+
 int runCompare(const CompareCliOptions& o) {
   Scene sc = loadScene(o.scene);
+  if (!o.fitInitial && !sceneMoves(sc))
+    throw InputError(o.scene, "no \"shot\" and no moving ball, so the simulation is balls at rest: use --fit-initial "
+                              "to estimate the strike from the data, or give the scene a \"shot\"");
+  if (!o.writeScene.empty() && !o.fitInitial && !sc.strike)
+    throw InputError(o.scene, "no \"shot\" to write: --write-scene needs --fit-initial or a scene with a \"shot\"");
+  if (!o.physics.empty()) applyFitPhysics(sc.model, o.physics);
   ReadOptions ro;
   ro.format = measureFormatFromName(o.format);
   if (!o.corners.empty()) ro.cornersPx = parseCorners(o.corners);
@@ -72,6 +92,7 @@ int runCompare(const CompareCliOptions& o) {
   if (o.mirror) mirrorY(m, sc.model.table.width);
   checkAgainstScene(m, sc.model, sc.initial.ids);
   if (m.sampleCount() == 0) throw InputError(o.measured, "no usable samples");
+  for (const std::string& w : plausibilityWarnings(m, sc.initial)) std::fprintf(stderr, "carom: warning: %s\n", w.c_str());
   int ball = -1;
   if (!o.ball.empty()) {
     ball = sc.initial.indexOf(o.ball);
@@ -105,6 +126,12 @@ int runCompare(const CompareCliOptions& o) {
 #else
   writeReport(o.report, in);
 #endif
+  // the scene with the strike compared (fitted or the scene's own) and the physics held
+  if (!o.writeScene.empty()) {
+    const std::optional<Strike> strike = run.usedFit ? std::optional<Strike>(fit->strike) : sc.strike;
+    if (!strike) throw InputError("--write-scene", "the scene has no \"shot\" and no strike was fitted: nothing to write");
+    writeSceneWithStrike(o.scene, o.writeScene, sc.model, sc.initial.ids, *strike);
+  }
 
   std::printf("measured:  %s (%s, %zu samples, %zu balls)\n", o.measured.c_str(), m.format.c_str(), m.sampleCount(),
               m.tracks.size());
@@ -119,6 +146,9 @@ int runCompare(const CompareCliOptions& o) {
   for (const BallErrors& b : c.balls) std::printf("           %-8s %.1f mm (max %.1f mm)\n", b.ball.c_str(), b.rmse * 1e3, b.max * 1e3);
   std::printf("diverges:  %s\n", c.firstDivergence ? c.firstDivergence->sentence.c_str() : "no (within the noise floor)");
   std::printf("report:    %s/report.md\n", o.report.c_str());
+  if (!o.writeScene.empty())
+    std::printf("scene:     %s (strike at t = %.4f s of the measurement: --time-offset %.6f compares it again)\n",
+                o.writeScene.c_str(), c.timeOffset, c.timeOffset);
   for (const auto& n : m.notes) std::fprintf(stderr, "carom: note: %s\n", n.c_str());
   return 0;
 }
@@ -131,6 +161,10 @@ std::function<int()> setupCompare(CLI::App& sub) {
   sub.add_option("--report", o->report, "folder for report.md, report.json and the figures paths.png, error.png")->required();
   sub.add_flag("--fit-initial", o->fitInitial, "estimate the struck ball's speed, direction, spin and the strike time "
                                                "from the data");
+  sub.add_option("--physics", o->physics, "fit.json of carom fit: its parameters are set on the scene's model "
+                                          "(turning on the laws they belong to) before comparing");
+  sub.add_option("--write-scene", o->writeScene, "write the scene with the strike compared (the fitted one with "
+                                                 "--fit-initial) and the physics used, to simulate, draw or render it");
   sub.add_flag("--fit-elevation", o->fitElevation, "with --fit-initial: free the cue elevation too");
   sub.add_option("--fit-window", o->fitWindow, "with --fit-initial: seconds of data after the strike to fit; -1 "
                                               "(default): the whole measurement; 0: through the struck ball's 3rd event");
@@ -142,7 +176,10 @@ std::function<int()> setupCompare(CLI::App& sub) {
   sub.add_option("--shot", o->shotId, "mywebsport: PathTrackingId of the shot in a match file");
   sub.add_option("--ball", o->ball, "the struck ball (default: the scene's, else the first ball that moves)");
   sub.add_option("--time-offset", o->timeOffset, "measurement time of the strike, s (default: estimated)");
-  sub.footer("Exit code 0 whenever the comparison ran, however large the error; 1 on bad input.\n"
+  sub.footer("A scene without a \"shot\" (and no moving ball) needs --fit-initial.\n"
+             "Warns on stderr when the measurement lasts longer than any shot (times in ms?) or a ball is "
+             "first seen more than 5 cm from its scene position (another shot's scene?).\n"
+             "Exit code 0 whenever the comparison ran, however large the error; 1 on bad input.\n"
              "Every output file is written under a temporary name and renamed when complete.");
   return [o] { return runCompare(*o); };
 }

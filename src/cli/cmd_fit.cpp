@@ -1,5 +1,7 @@
 // carom fit SCENE.json MEASURED [--params a,b] [--initial] [--out DIR]
 // carom fit --dataset DIR [--params a,b] [--physics fit.json] [--out DIR]
+//   --out DIR also writes DIR/report.md and DIR/shots/NAME/ (the comparison under the fitted
+//   physics); --write-scenes DIR writes DIR/NAME.json (the scene with its fitted strike)
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,13 +14,15 @@
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/noise.h"
 #include "carom/io/scene_json.h"
+#include "carom/measure/plausibility.h"
 #include "cli/commands.h"
+#include "cli/fit_outputs.h"
 #include "cli/lists.h"
 
 namespace carom::cli {
 namespace {
 struct FitCliOptions {
-  std::string scene, measured, dataset, physics, out, params;
+  std::string scene, measured, dataset, physics, out, params, writeScenes;
   bool initial = false;
   int limit = 0;
   std::string shots;
@@ -47,12 +51,14 @@ InitialFit sceneStrike(const std::string& scenePath, const FitCase& c) {
 int runFit(const FitCliOptions& o) {
   std::vector<FitCase> cases;
   if (!o.dataset.empty()) {
-    if (!o.scene.empty()) throw InputError("--dataset", "give either SCENE MEASURED or --dataset DIR, not both");
+    if (!o.scene.empty()) throw UsageError("--dataset: give either SCENE MEASURED or --dataset DIR, not both");
     cases = loadDataset(o.dataset, o.limit, splitList(o.shots));
   } else {
-    if (o.scene.empty() || o.measured.empty()) throw InputError("fit", "needs SCENE.json MEASURED, or --dataset DIR");
+    if (o.scene.empty() || o.measured.empty()) throw UsageError("fit needs SCENE.json MEASURED, or --dataset DIR");
     cases.push_back(loadFitCase(o.scene, o.measured));
   }
+  for (const FitCase& c : cases)
+    for (const std::string& w : plausibilityWarnings(c.measured, c.before)) std::fprintf(stderr, "carom: warning: %s\n", w.c_str());
   // fixed physics of an earlier fit
   std::vector<std::string> fixed;
   if (!o.physics.empty())
@@ -114,6 +120,21 @@ int runFit(const FitCliOptions& o) {
     writeFileAtomic(path, [&](std::ostream& s) { s << j.dump(2) << "\n"; });
     std::printf("wrote %s\n", path.c_str());
   }
+  // the report of the fit, each shot's comparison under it, the scenes with the fitted strikes
+  if (!o.out.empty() || !o.writeScenes.empty()) {
+    FitOutputs fo2;
+    fo2.reportDir = o.out;
+    fo2.scenesDir = o.writeScenes;
+    fo2.physicsFile = o.physics;
+    for (const FitCase& c : cases) {
+      const std::filesystem::path shot = std::filesystem::path(o.dataset) / "shots" / c.name;
+      fo2.scenePaths.push_back(o.dataset.empty() ? o.scene : (shot / "scene.json").string());
+      fo2.measuredPaths.push_back(o.dataset.empty() ? o.measured : (shot / "measured.csv").string());
+    }
+    const std::vector<std::string> scenes = writeFitOutputs(fo2, r, cases);
+    if (!o.out.empty()) std::printf("wrote %s/report.md and %zu shot report(s)\n", o.out.c_str(), r.cases.size());
+    if (!scenes.empty()) std::printf("wrote %zu scene(s) with the fitted strike to %s\n", scenes.size(), o.writeScenes.c_str());
+  }
   return 0;
 }
 }  // namespace
@@ -136,7 +157,10 @@ std::function<int()> setupFit(CLI::App& sub) {
   sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);
   sub.add_option("--shots", o->shots, "with --dataset: these shots only (comma separated)");
   sub.add_option("--starts", o->starts, "starts of the global search (default 3)")->check(CLI::PositiveNumber);
-  sub.add_option("--out", o->out, "folder for fit.json");
+  sub.add_option("--out", o->out, "folder for fit.json, report.md (the fit) and shots/NAME/ (each shot's "
+                                  "comparison report under the fitted physics)");
+  sub.add_option("--write-scenes", o->writeScenes, "folder for NAME.json: each shot's scene with its fitted strike "
+                                                   "and the fitted physics (to simulate, draw, render or compare it)");
   sub.add_flag("-q,--quiet", o->quiet, "no progress on stderr");
   sub.footer("Bounded Nelder-Mead from several starts, then Levenberg-Marquardt over physics and initial "
              "states; standard errors and correlations from the Gauss-Newton covariance "

@@ -1,13 +1,16 @@
 // carom law NAME --sweep [--speed LIST] [--angles LIST] [--spins LIST] [--top LIST] --out CSV
 //                [--plot SVG] [--param k=v ...] [--table PRESET]
 // carom law NAME --states IN.csv --out OUT.csv [--param k=v ...] [--table PRESET]
+// carom law --list
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
+#include "carom/physics/law.h"
 #include "carom/physics/law_table.h"
+#include "carom/physics/model.h"
 #include "cli/commands.h"
 #include "cli/lists.h"
 
@@ -25,7 +28,25 @@ struct LawOptions {
   std::string tops = "0";
   std::vector<std::string> params;
   std::string table = "han2005";
+  bool list = false;
 };
+
+// every registered law with its kind and parameters, then the baseline parameters a scene's
+// physics.params (and synth PARAM=value, fit --params) sets
+int listLaws() {
+  auto row = [](const ParamSpec& p) {
+    std::printf("    %-24s %-8s default %-10g bounds [%g, %g]%s%s\n", p.name, p.unit[0] ? p.unit : "-", p.defaultValue,
+                p.lo, p.hi, p.summary[0] ? "  " : "", p.summary);
+  };
+  for (const Law* l : registeredLaws()) {
+    std::printf("%s (%s): %s\n", l->name, lawKindName(l->kind), l->summary);
+    if (l->params.empty()) std::printf("    (no parameters)\n");
+    for (const ParamSpec& p : l->params) row(p);
+  }
+  std::printf("baseline parameters (physics.params; han2005 preset defaults; NaN = Han Eq. 26 / 27):\n");
+  for (const ParamSpec& p : baselineParamSpecs()) row(p);
+  return 0;
+}
 
 std::vector<std::pair<std::string, double>> parseParams(const std::vector<std::string>& kv) {
   std::vector<std::pair<std::string, double>> out;
@@ -41,8 +62,10 @@ std::vector<std::pair<std::string, double>> parseParams(const std::vector<std::s
 }
 
 int runLaw(const LawOptions& o) {
-  if (o.sweep == !o.states.empty())
-    throw InputError("", "give exactly one of --sweep and --states IN.csv");
+  if (o.list) return listLaws();
+  if (o.name.empty()) throw UsageError("law needs a NAME (carom law --list shows them)");
+  if (o.sweep == !o.states.empty()) throw UsageError("give exactly one of --sweep and --states IN.csv");
+  if (o.out.empty()) throw UsageError("--out is required");
   const auto overrides = parseParams(o.params);
 
   if (!o.states.empty()) {
@@ -86,13 +109,13 @@ std::function<int()> setupLaw(CLI::App& sub) {
   auto o = std::make_shared<LawOptions>();
   sub.add_option("name", o->name,
                  "impact law: han2005 (baseline cushion), han2005_ball (baseline ball-ball) or a "
-                 "registered impact law; --sweep takes several joined by commas")
-      ->required();
+                 "registered impact law; --sweep takes several joined by commas");
+  sub.add_flag("--list", o->list, "list every law: kind, parameters with units, defaults and bounds");
   sub.add_flag("--sweep", o->sweep, "tabulate the law over speeds, angles and spins");
   sub.add_option("--states", o->states,
                  "CSV of pre-impact states: cushion,vx,vy,wx,wy,wz (cushion laws) or "
                  "vx1,vy1,wx1,wy1,wz1,vx2,vy2,wx2,wy2,wz2,x1,y1,x2,y2 (ball-ball laws)");
-  sub.add_option("--out", o->out, "output CSV (sweep table, or post-impact states)")->required();
+  sub.add_option("--out", o->out, "output CSV (sweep table, or post-impact states); required with --sweep, --states");
   sub.add_option("--plot", o->plot, "SVG figure of the sweep");
   sub.add_option("--speed", o->speeds, "approach speeds, m/s: list a,b,c or start:stop:step")
       ->capture_default_str();

@@ -1,5 +1,6 @@
-// carom render SCENE.json --out DIR [--fps N] [--size WxH] [--camera top|persp|CAMERA.json]
-//   [--background IMG] [--side-by-side] [--labels ...]
+// carom render SCENE.json [--out DIR] [--video shot.mp4] [--fps N] [--size WxH]
+//   [--camera top|persp|CAMERA.json] [--background IMG] [--side-by-side] [--labels ...]
+//   [--measured FILE [--measured-offset S]]
 // carom diagram SCENE.json -o shot.png [--width PX] [--labels ...]
 // carom sheet SCENE.json -o sheet.png [--grid 4x3] [--tile-width PX] [--events] [--labels ...]
 // (compiled only when the renderer is built)
@@ -8,14 +9,21 @@
 
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
+#include "carom/diagnose/align.h"
+#include "carom/diagnose/noise.h"
+#include "carom/io/input_limits.h"
 #include "carom/io/scene_json.h"
+#include "carom/measure/formats.h"
 #include "carom/physics/sample.h"
 #include "carom/physics/three_cushion.h"
 #include "carom/render/camera.h"
@@ -64,6 +72,14 @@ std::string patternName(const std::string& pattern, size_t frame) {
   char buf[4096];
   std::snprintf(buf, sizeof buf, pattern.c_str(), int(frame));
   return buf;
+}
+
+// diagram and sheet write PNG only: a name that says otherwise is refused, not silently ignored
+void requirePng(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".png")
+    throw InputError("-o", "writes PNG images only: give a .png file name (got \"" + path + "\")");
 }
 
 Shot simulateScene(const Scene& sc) {
@@ -124,10 +140,88 @@ std::string caption(const std::string& scene, const Scene& sc, const Shot& shot)
 // ---- render ---------------------------------------------------------------------------------
 struct RenderOptions {
   std::string scene, out, size, camera = "top", background, labels = "diamonds";
+  std::string video, measured;
+  double measuredOffset = NAN;
   double fps = 30.0;
   int threads = 2;
   bool sideBySide = false;
 };
+
+// frames piped into ffmpeg as raw RGB, encoded as H.264 into a temporary file that is renamed
+// when ffmpeg has finished without error
+class VideoPipe {
+ public:
+  VideoPipe(const std::string& path, int w, int h, double fps) : path_(path), tmp_(tempName(path)) {
+    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0)
+      throw InputError("--video", "ffmpeg not found on PATH: install it (scripts/setup.sh does, Debian package "
+                                  "ffmpeg) or write PNG frames with --out");
+    // yuv420p (what players expect) needs even sizes: pad by one pixel when odd
+    char cmd[2048];
+    std::snprintf(cmd, sizeof cmd,
+                  "ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgb24 -s %dx%d -r %.6g -i - "
+                  "-vf pad=ceil(iw/2)*2:ceil(ih/2)*2 -c:v libx264 -pix_fmt yuv420p -movflags +faststart -f mp4 '%s'",
+                  w, h, fps, tmp_.c_str());
+    pipe_ = popen(cmd, "w");
+    if (!pipe_) throw InputError("--video", "cannot start ffmpeg");
+  }
+  ~VideoPipe() {
+    if (pipe_) {
+      pclose(pipe_);
+      std::filesystem::remove(tmp_);
+    }
+  }
+  void write(const Image& img) {
+    if (std::fwrite(img.rgb.data(), 1, img.rgb.size(), pipe_) != img.rgb.size())
+      throw InputError(path_, "ffmpeg stopped taking frames");
+  }
+  void finish() {
+    const int rc = pclose(pipe_);
+    pipe_ = nullptr;
+    if (rc != 0) {
+      std::filesystem::remove(tmp_);
+      throw InputError(path_, "ffmpeg failed to encode the video (exit " + std::to_string(rc) + ")");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp_, path_, ec);
+    if (ec) {
+      std::filesystem::remove(tmp_);
+      throw InputError(path_, "cannot write: " + ec.message());
+    }
+  }
+
+ private:
+  static std::string tempName(const std::string& path) {
+    const std::filesystem::path p(path);
+    return (p.parent_path() / (".tmp-" + std::to_string(getpid()) + "-" + p.filename().string())).string();
+  }
+  std::string path_, tmp_;
+  FILE* pipe_ = nullptr;
+};
+
+// the measurement drawn beside the simulation, and the measurement time of the strike
+struct MeasuredOverlay {
+  Measurement m;
+  double offset = 0.0;
+};
+std::optional<MeasuredOverlay> loadOverlay(const RenderOptions& o, const Scene& sc, const Shot& shot) {
+  if (o.measured.empty()) return std::nullopt;
+  ReadOptions ro;
+  ro.tableLength = sc.model.table.length;
+  ro.tableWidth = sc.model.table.width;
+  MeasuredOverlay ov;
+  ov.m = readMeasurement(o.measured, ro);
+  checkAgainstScene(ov.m, sc.model, sc.initial.ids);
+  if (ov.m.sampleCount() == 0) throw InputError(o.measured, "no usable samples");
+  if (std::isfinite(o.measuredOffset)) {
+    ov.offset = o.measuredOffset;
+  } else {
+    // as compare does: the strike found in the data, refined against the simulation
+    const StrikeEstimate st = estimateStrike(ov.m, sc.initial.ids, estimateNoise(ov.m).sigma);
+    ov.offset = st.found ? st.t : ov.m.t0();
+    if (sc.strike) ov.offset = alignTime(sc.model, shot, ov.m, sc.strike->ball, ov.offset);
+  }
+  return ov;
+}
 
 int runRender(const RenderOptions& o) {
   Scene sc = loadScene(o.scene);
@@ -161,13 +255,23 @@ int runRender(const RenderOptions& o) {
   if (o.camera == "top") cam = topDownCamera(sc.model.table, style.border(), w, h);
   if (o.camera == "persp") cam = perspectiveCamera(sc.model.table, w, h);
 
-  // the shot
+  // the shot, its frames counted before any is drawn, the measurement beside it
+  if (o.out.empty() && o.video.empty()) throw UsageError("render needs --out DIR (PNG frames) or --video FILE.mp4");
+  if (!o.video.empty() && std::filesystem::path(o.video).extension() != ".mp4")
+    throw InputError("--video", "expected a .mp4 file name (H.264 through ffmpeg), got \"" + o.video + "\"");
   Shot shot = simulateScene(sc);
+  const double until = sc.frames.until > 0.0 ? sc.frames.until : shot.restTime - shot.startTime();
+  checkFrameBudget(o.fps, until, 1.0, kInputLimits.renderFrames, "frames", "--fps");
+  const std::optional<MeasuredOverlay> overlay = loadOverlay(o, sc, shot);
   std::vector<Frame> frames = sampleFrames(sc.model, shot, o.fps, sc.frames.until);
   if (frames.empty()) throw InputError(o.scene, "the shot produced no frames");
 
-  std::filesystem::create_directories(o.out);
-  writeFileAtomic(o.out + "/camera.json", [&](std::ostream& s) { writeCameraJson(s, cam, zBall); });
+  std::unique_ptr<VideoPipe> video;
+  if (!o.video.empty()) video = std::make_unique<VideoPipe>(o.video, o.sideBySide ? 2 * cam.width : cam.width, cam.height, o.fps);
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    writeFileAtomic(o.out + "/camera.json", [&](std::ostream& s) { writeCameraJson(s, cam, zBall); });
+  }
 
   Renderer r;
   PngWriterPool pool(o.threads, size_t(2 * o.threads + 2));
@@ -177,11 +281,13 @@ int runRender(const RenderOptions& o) {
   st.markerSize = std::max(9.0f, float(cam.height) / 52.0f);
   st.pathWidth = std::max(2.0f, float(cam.height) / 250.0f);
   applyLabels(o.labels, st);
-  Image sim;
+  Image sim, videoImg;
   for (size_t k = 0; k < frames.size(); ++k) {
     if (isPattern(bgPath) && k > 0) loadBackground(k + 1);
     DrawList dl = frameDrawList(sc.model, shot, frames[k], sc.cueBall, st);
-    Image img = pool.recycled();
+    if (overlay)
+      addMeasuredTracks(dl, overlay->m, shot.ids, frames[k].t - shot.startTime() + overlay->offset, zBall, st);
+    Image img = o.out.empty() ? std::move(videoImg) : pool.recycled();
     if (bg) {
       if (bg->width != cam.width || bg->height != cam.height)
         throw InputError(bgPath, "the background is " + std::to_string(bg->width) + "x" +
@@ -204,16 +310,26 @@ int runRender(const RenderOptions& o) {
     } else {
       r.render(dl, cam, img);
     }
+    if (video) video->write(img);
+    if (o.out.empty()) {
+      videoImg = std::move(img);
+      progress.update(k + 1);
+      continue;
+    }
     char name[32];
     std::snprintf(name, sizeof name, "/frame_%06zu.png", k + 1);
     pool.submit(o.out + name, std::move(img));
     progress.update(pool.written());
   }
   pool.finish();
+  if (video) video->finish();
   progress.update(frames.size());
-  std::printf("wrote %zu frames (%dx%d, %g fps, %s camera) and camera.json to %s in %.2f s\n",
-              frames.size(), o.sideBySide ? 2 * cam.width : cam.width, cam.height, o.fps,
-              cam.kind.c_str(), o.out.c_str(), progress.seconds());
+  const int outW = o.sideBySide ? 2 * cam.width : cam.width;
+  if (!o.out.empty())
+    std::printf("wrote %zu frames (%dx%d, %g fps, %s camera) and camera.json to %s in %.2f s\n", frames.size(), outW,
+                cam.height, o.fps, cam.kind.c_str(), o.out.c_str(), progress.seconds());
+  if (video)
+    std::printf("wrote %s (%zu frames, %dx%d, %g fps, H.264)\n", o.video.c_str(), frames.size(), outW, cam.height, o.fps);
   return 0;
 }
 
@@ -225,6 +341,7 @@ struct DiagramOptions {
 };
 
 int runDiagram(const DiagramOptions& o) {
+  requirePng(o.out);
   Scene sc = loadScene(o.scene);
   Shot shot = simulateScene(sc);
   ShotStyle st;
@@ -245,6 +362,7 @@ struct SheetCliOptions {
 };
 
 int runSheet(const SheetCliOptions& o) {
+  requirePng(o.out);
   Scene sc = loadScene(o.scene);
   auto [cols, rows] = parsePair(o.grid, "--grid", "COLSxROWS (e.g. 4x3)");
   if (cols * rows > 400) throw InputError("--grid", "at most 400 tiles");
@@ -265,9 +383,14 @@ int runSheet(const SheetCliOptions& o) {
 
 std::function<int()> setupRender(CLI::App& sub) {
   auto o = std::make_shared<RenderOptions>();
-  sub.add_option("scene", o->scene, "scene file (JSON, DESIGN.md section 6)")->required();
-  sub.add_option("--out", o->out, "output folder for frame_000001.png ... and camera.json")
-      ->required();
+  sub.add_option("scene", o->scene, "scene file (JSON, docs/conventions.md)")->required();
+  sub.add_option("--out", o->out, "output folder for frame_000001.png ... and camera.json");
+  sub.add_option("--video", o->video, "write the frames as an H.264 video (FILE.mp4) through ffmpeg; "
+                                      "with or without --out");
+  sub.add_option("--measured", o->measured, "measured tracks (any format compare reads) drawn beside the "
+                                            "simulation: a dotted trail and a ring at the latest sample per ball");
+  sub.add_option("--measured-offset", o->measuredOffset, "with --measured: measurement time of the strike, s "
+                                                         "(default: estimated from the data, as compare does)");
   sub.add_option("--fps", o->fps, "frames per second of the sequence (default 30)")
       ->check(CLI::Range(0.1, 10000.0));
   sub.add_option("--size", o->size, "image size WxH in pixels (default 1280x640)");
@@ -292,7 +415,7 @@ std::function<int()> setupRender(CLI::App& sub) {
 std::function<int()> setupDiagram(CLI::App& sub) {
   auto o = std::make_shared<DiagramOptions>();
   sub.add_option("scene", o->scene, "scene file (JSON)")->required();
-  sub.add_option("-o,--out", o->out, "output PNG")->required();
+  sub.add_option("-o,--out", o->out, "output PNG (.png)")->required();
   sub.add_option("--width", o->width, "image width in pixels (default 1600)")
       ->check(CLI::Range(400, 8000));
   sub.add_flag("--no-caption", o->noCaption, "leave out the caption line");
@@ -306,7 +429,7 @@ std::function<int()> setupDiagram(CLI::App& sub) {
 std::function<int()> setupSheet(CLI::App& sub) {
   auto o = std::make_shared<SheetCliOptions>();
   sub.add_option("scene", o->scene, "scene file (JSON)")->required();
-  sub.add_option("-o,--out", o->out, "output PNG")->required();
+  sub.add_option("-o,--out", o->out, "output PNG (.png)")->required();
   sub.add_option("--grid", o->grid, "columns x rows (default 4x3)");
   sub.add_option("--tile-width", o->tileWidth, "width of one tile in pixels (default 480)")
       ->check(CLI::Range(120, 4000));

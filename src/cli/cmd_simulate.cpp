@@ -1,10 +1,14 @@
-// carom simulate SCENE.json [--fps N] [--out traj.csv] [--events events.csv]
+// carom simulate SCENE.json [--fps N] [--out traj.csv] [--events events.csv] [--json summary.json]
 #include <cstdio>
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 #include "carom/core/atomic_file.h"
+#include "carom/io/input_limits.h"
 #include "carom/io/scene_json.h"
 #include "carom/io/trajectory_csv.h"
+#include "carom/physics/rail_range.h"
 #include "carom/physics/sample.h"
 #include "carom/physics/three_cushion.h"
 #include "cli/commands.h"
@@ -16,7 +20,41 @@ struct SimulateOptions {
   double fps = 0.0;  // 0: the scene's frames.fps
   std::string out;
   std::string events;
+  std::string json;
 };
+
+// the summary as JSON (docs/conventions.md lists the keys)
+nlohmann::json summaryJson(const std::string& scene, const Scene& sc, const Shot& shot, const ThreeCushionReading& r,
+                           const RailRangeCount& rail, int impacts) {
+  using nlohmann::json;
+  json j;
+  j["scene"] = scene;
+  j["table_preset"] = sc.model.table.preset;
+  j["physics_preset"] = sc.model.physicsPreset;
+  j["events"] = shot.events.size();
+  j["impacts"] = impacts;
+  j["rest_time_s"] = shot.restTime;
+  j["cue_ball"] = shot.ids[size_t(sc.cueBall)];
+  json cushions = json::array();
+  for (const CushionContact& c : r.cushions)
+    cushions.push_back({{"t_s", c.t}, {"cushion", cushionName(c.cushion)}, {"x_m", c.p.x()}, {"y_m", c.p.y()},
+                        {"along_m", c.along}, {"diamond", c.diamond}});
+  j["cushions"] = cushions;
+  j["merged_rail_recontacts"] = r.mergedContacts;
+  json hit = json::array();
+  for (size_t k = 0; k < r.ballsHit.size(); ++k)
+    hit.push_back({{"ball", shot.ids[size_t(r.ballsHit[k])]}, {"t_s", r.ballsHitTimes[k]}});
+  j["balls_hit"] = hit;
+  j["cushions_before_second"] = r.cushionsBeforeSecond;
+  j["point"] = shot.ids.size() >= 3 ? json(r.scored) : json(nullptr);
+  const RailLawRange range;
+  j["rail_law"] = {{"eq26", rail.eq26}, {"range_m_per_s", {range.vLow, range.vHigh}}, {"impacts", rail.impacts},
+                   {"below_range", rail.below}, {"above_range", rail.above}, {"fastest_m_per_s", rail.fastest}};
+  const Warnings& w = shot.final.warnings;
+  j["warnings"] = {{"event_cap", w.eventCap}, {"time_cap", w.timeCap}, {"non_finite", w.nonFinite},
+                   {"overlap_fixed", w.overlapFixed}};
+  return j;
+}
 
 int runSimulate(const SimulateOptions& o) {
   Scene sc = loadScene(o.scene);
@@ -24,19 +62,26 @@ int runSimulate(const SimulateOptions& o) {
   eo.strikeBall = sc.strike ? sc.strike->ball : -1;
   Shot shot = simulate(sc.model, sc.struck(), eo);  // the general evolver when effects need it
   const double fps = o.fps > 0.0 ? o.fps : sc.frames.fps;
+  ThreeCushionReading r = readThreeCushion(sc.model, shot, sc.cueBall);
+  const RailRangeCount rail = countRailRange(sc.model, shot);
+  int impacts = 0;
+  for (const Event& e : shot.events)
+    impacts += e.type == EventType::BallBall || e.type == EventType::BallCushion;
 
   if (!o.out.empty()) {
+    // the size of the trajectory before it is sampled
+    const double until = sc.frames.until > 0.0 ? sc.frames.until : shot.restTime - shot.startTime();
+    checkFrameBudget(fps, until, double(shot.ids.size()), kInputLimits.trajectoryRows, "trajectory rows",
+                     o.fps > 0.0 ? "--fps" : o.scene + ": frames");
     auto frames = sampleFrames(sc.model, shot, fps, sc.frames.until);
     writeFileAtomic(o.out, [&](std::ostream& s) { writeTrajectoryCsv(s, shot.ids, frames); });
   }
   if (!o.events.empty())
     writeFileAtomic(o.events, [&](std::ostream& s) { writeEventsCsv(s, shot); });
+  if (!o.json.empty())
+    writeFileAtomic(o.json, [&](std::ostream& s) { s << summaryJson(o.scene, sc, shot, r, rail, impacts).dump(2) << "\n"; });
 
   // summary
-  ThreeCushionReading r = readThreeCushion(sc.model, shot, sc.cueBall);
-  int impacts = 0;
-  for (const Event& e : shot.events)
-    impacts += e.type == EventType::BallBall || e.type == EventType::BallCushion;
   std::printf("scene:     %s (%s table, %s physics)\n", o.scene.c_str(), sc.model.table.preset.c_str(),
               sc.model.physicsPreset.c_str());
   std::printf("events:    %zu (%d impacts)\n", shot.events.size(), impacts);
@@ -54,6 +99,19 @@ int runSimulate(const SimulateOptions& o) {
                 r.cushionsBeforeSecond);
   else if (!r.ballsHit.empty())
     std::printf("first hit: after %d cushions\n", r.cushionsBeforeSecond);
+  if (r.mergedContacts > 0)
+    std::printf("           (%d re-contacts of a rail the ball never left counted with the contact before)\n",
+                r.mergedContacts);
+  const RailLawRange range;
+  if (rail.eq26 && rail.below + rail.above > 0)
+    std::printf("rail law:  Eq. 26 outside %.2f-%.2f m/s (where it gives Han's measured e = 0.6-0.95) at %d of %d "
+                "cushion impacts (%d slower, %d faster; fastest %.2f m/s)\n",
+                range.vLow, range.vHigh, rail.below + rail.above, rail.impacts, rail.below, rail.above, rail.fastest);
+  if (rail.above > 0)
+    std::fprintf(stderr,
+                 "carom: warning: %d cushion impact(s) above %.2f m/s normal speed, where Han's Eq. 26 falls "
+                 "below the restitutions he measured (e = 0.35 at 6 m/s, 0 at 7 m/s); for power shots consider %s\n",
+                 rail.above, range.vHigh, railLawAlternatives());
   const Warnings& w = shot.final.warnings;
   if (w.total() > 0)
     std::fprintf(stderr, "carom: warning: %d event cap, %d time cap, %d non-finite, %d overlaps fixed\n",
@@ -64,14 +122,17 @@ int runSimulate(const SimulateOptions& o) {
 
 std::function<int()> setupSimulate(CLI::App& sub) {
   auto o = std::make_shared<SimulateOptions>();
-  sub.add_option("scene", o->scene, "scene file (JSON, DESIGN.md section 6)")->required();
+  sub.add_option("scene", o->scene, "scene file (JSON, docs/conventions.md)")->required();
   sub.add_option("--fps", o->fps, "sampling rate of the trajectory CSV, frames per second "
                                   "(default: the scene's frames.fps, else 600)")
       ->check(CLI::PositiveNumber);
   sub.add_option("--out", o->out, "trajectory CSV: t,ball,x,y,vx,vy,wx,wy,wz,phase");
   sub.add_option("--events", o->events, "event CSV: t,type,ball,other,x,y,diamond");
+  sub.add_option("--json", o->json, "the summary as JSON: events, cushion sequence with diamonds, balls hit, "
+                                    "the point, rest time, rail-law range, warnings (docs/conventions.md)");
   sub.footer("Prints the number of events, the rest time, the cue ball's cushion sequence with "
-             "diamond readings, the balls it hit and whether the three-cushion point was made.\n"
+             "diamond readings, the balls it hit and whether the three-cushion point was made, and how many "
+             "cushion impacts lie outside the speeds where Han's Eq. 26 was measured.\n"
              "Output files are written under a temporary name and renamed when complete.");
   return [o] { return runSimulate(*o); };
 }

@@ -36,7 +36,7 @@ int runSynth(const SynthCliOptions& o) {
 
 std::function<int()> setupSynth(CLI::App& sub) {
   auto o = std::make_shared<SynthCliOptions>();
-  sub.add_option("scene", o->scene, "scene file (JSON, DESIGN.md section 6)")->required();
+  sub.add_option("scene", o->scene, "scene file (JSON, docs/conventions.md section 6)")->required();
   sub.add_option("--effect", o->effects,
                  "hidden effect, repeatable: NAME[:p=v[,q=w]] turns law NAME on with those "
                  "parameters; PARAM=value sets a baseline parameter (e.g. e_ball=0.85)");

@@ -1,12 +1,19 @@
 // carom: the command line. Parses flags, calls the library, prints one line on error.
+#include <cstring>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "carom/core/error.h"
+#include "carom/core/params.h"
 #include "cli/commands.h"
 
 namespace carom::cli {
 namespace {
+// the version printed by --version; the same as project(carom VERSION ...) in CMakeLists.txt
+// (a test holds them together)
+constexpr const char* kVersion = "0.1";
+
 const Command kCommands[] = {
     {"simulate", "simulate a scene and write its trajectory and events as CSV", setupSimulate},
     {"compare", "compare a scene with measured tracks and write a report", setupCompare},
@@ -29,11 +36,24 @@ int main(int argc, char** argv) {
   CLI::App app{"carom: carom and three-cushion billiards physics (Han 2005), rendering and "
                "model-versus-measurement analysis"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("carom ") + kVersion);
   std::function<int()> run;
+  std::vector<std::string> names;
   for (const Command& c : kCommands) {
     CLI::App* sub = app.add_subcommand(c.name, c.summary);
     auto fn = c.setup(*sub);
     sub->callback([&run, fn] { run = fn; });
+    names.push_back(c.name);
+  }
+  // an unknown command gets the nearest name rather than CLI11's "subcommand is required"
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const std::string& n : names) known = known || n == argv[1];
+    if (!known) {
+      std::cerr << "carom: error: unknown command \"" << argv[1] << "\" (did you mean \""
+                << carom::closestName(argv[1], names) << "\"? see --help)\n";
+      return 2;
+    }
   }
   try {
     app.parse(argc, argv);
@@ -48,6 +68,9 @@ int main(int argc, char** argv) {
   }
   try {
     return run ? run() : 2;
+  } catch (const UsageError& e) {
+    std::cerr << "carom: error: " << e.what() << " (see --help)\n";
+    return 2;
   } catch (const carom::InputError& e) {
     std::cerr << "carom: error: " << e.what() << "\n";
     return 1;

@@ -223,6 +223,39 @@ DrawList frameDrawList(const Model& model, const Shot& shot, const Frame& frame,
   return dl;
 }
 
+void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std::string>& ids, double tMeas,
+                       double z, const ShotStyle& st) {
+  for (const Track& tr : m.tracks) {
+    const auto it = std::find(ids.begin(), ids.end(), tr.ball);
+    if (it == ids.end() || tr.empty() || tr.t0() > tMeas) continue;
+    const Rgba c = pathColour(tr.ball, int(it - ids.begin()));
+    // the trail: every sample so far, as small dots
+    const TrackSample* last = nullptr;
+    for (const TrackSample& s : tr.samples) {
+      if (s.t > tMeas) break;
+      Marker d;
+      d.p = s.p;
+      d.z = z;
+      d.shape = MarkerShape::Circle;
+      d.size = std::max(3.0f, 0.3f * st.markerSize);
+      d.fill = c.withAlpha(0.8f);
+      d.outline = st.pathHalo;
+      d.outlineWidth = 0.75f;
+      dl.add(d);
+      last = &s;
+    }
+    if (!last) continue;
+    // the latest measured position: a ring the size of the ball, drawn over the trail
+    Marker ring;
+    ring.p = last->p;
+    ring.z = z;
+    ring.shape = MarkerShape::Ring;
+    ring.size = std::max(8.0f, st.markerSize);
+    ring.fill = c;
+    dl.add(ring);
+  }
+}
+
 DrawList diagramDrawList(const Model& model, const Shot& shot, int cueBall, const ShotStyle& st) {
   DrawList dl = tableDrawList(model, st.table);
   dl.clear = Rgba::hex(0xffffff);

@@ -1,5 +1,6 @@
 // Draw lists of a simulated shot: the table, balls, paths and event markers (no GL).
 #pragma once
+#include "carom/measure/track.h"
 #include <string>
 #include <vector>
 
@@ -60,6 +61,14 @@ void addEventMarkers(DrawList& dl, const Model& model, const Shot& shot, double 
 // One video frame: table, paths and markers so far, balls at `frame`, the time stamp.
 DrawList frameDrawList(const Model& model, const Shot& shot, const Frame& frame, int cueBall,
                        const ShotStyle& style = {});
+
+// Measured tracks beside the simulation (render --measured): per measured ball, the samples up
+// to measurement time tMeas (s) as a thin dotted trail, and the latest one as a ring (marker size),
+// both in the ball's path colour, so a frame shows where the tracker saw each
+// ball next to where the model puts it. `ids` gives the colours (tracks of other names are
+// skipped); z is the ball-centre height, m.
+void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std::string>& ids, double tMeas,
+                       double z, const ShotStyle& st = {});
 
 // The classic diagram: balls at the start, faded balls at rest, full paths, every impact.
 DrawList diagramDrawList(const Model& model, const Shot& shot, int cueBall,

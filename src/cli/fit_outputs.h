@@ -1,0 +1,23 @@
+// What `carom fit` writes beside fit.json: a report of the fit (DIR/report.md), every shot's
+// comparison report under the fitted physics (DIR/shots/NAME/), and, on request, every shot's
+// scene with its fitted strike and the fitted physics.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "carom/diagnose/fit.h"
+
+namespace carom::cli {
+
+struct FitOutputs {
+  std::string reportDir;               // "" = no report
+  std::string scenesDir;               // "" = no scenes
+  std::vector<std::string> scenePaths; // scene file of each case, in case order
+  std::vector<std::string> measuredPaths;
+  std::string physicsFile;             // --physics of the fit, "" if none (named in the report)
+};
+
+// The cases carry the fitted physics (fitPhysics sets it). Returns the scene files written.
+std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult& r, const std::vector<FitCase>& cases);
+
+}  // namespace carom::cli
