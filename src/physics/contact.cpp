@@ -24,7 +24,7 @@ double resolveCushionContact(const Model& model, BallState& b, Cushion c) {
     law->law->cushion(model.ball, model.params, law->params.data(), nrm, b);
   else
     hanCushionImpact(model, b, nrm);
-  // DESIGN §3: a centre still moving into the cushion keeps no normal speed
+  // docs/conventions.md §3: a centre still moving into the cushion keeps no normal speed
   if (b.v.dot(nrm) > 0.0) b.v -= b.v.dot(nrm) * nrm;
   // a ball left on the nose line with its cloth slip pushing into the cushion would press
   // into it without end: the rail takes the spin that drives it there (docs/physics.md)

@@ -1,5 +1,5 @@
 // Resolving one contact, shared by the exact and the general evolver: the active impact law
-// (Han's by default) plus the conventions of DESIGN §3-4 where the paper is silent.
+// (Han's by default) plus the conventions of docs/conventions.md §3-4 where the paper is silent.
 #pragma once
 #include "carom/physics/model.h"
 #include "carom/physics/state.h"

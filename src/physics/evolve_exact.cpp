@@ -1,4 +1,4 @@
-// The exact event-driven evolver (DESIGN §4, STYLE §1).
+// The exact event-driven evolver (docs/conventions.md §4, STYLE §1).
 //
 // Every ball moves in closed form between events with constant centre acceleration (motion.h),
 // so each kind of next event has a closed-form or polynomial time:

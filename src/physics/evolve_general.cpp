@@ -1,7 +1,7 @@
-// The general evolver (DESIGN §2, §4): any set of motion effects.
+// The general evolver (docs/conventions.md §2, §4): any set of motion effects.
 //
 // All moving balls are integrated together with the Dormand-Prince 5(4) pair and a shared,
-// error-controlled step. The equations are those of DESIGN §2: while sliding the cloth adds
+// error-controlled step. The equations are those of docs/conventions.md §2: while sliding the cloth adds
 // -mu m g u/|u|; while rolling the cloth force is whatever keeps du/dt = 0 (for a sphere the
 // 2x2 system is diagonal); spin friction M_z acts on wz, statically once wz is zero; a ball at
 // rest stays at rest while the effects' horizontal force is below M_R / R.
@@ -65,7 +65,7 @@ struct General {
   double now = 0.0;
   double h = 1e-3;
 
-  // --- equations of motion (DESIGN §2) ---------------------------------------------------------
+  // --- equations of motion (docs/conventions.md §2) ---------------------------------------------------------
 
   Wrench effects(const BallState& b, double t) const {
     Wrench sum;

@@ -38,14 +38,14 @@ CushionImpactInfo hanCushionImpact(const BallSpec& ball, double eps, double eRai
   // Han Eq. 26 / 27 (or constants): e from the normal approach speed, mu from the incidence
   const double vn = v.dot(n2);
   const double vt = (v - vn * n2).norm();
-  info.plastic = vn < 1e-3;  // DESIGN §3: below 1 mm/s no rebound
+  info.plastic = vn < 1e-3;  // docs/conventions.md §3: below 1 mm/s no rebound
   info.e = info.plastic ? 0.0 : (std::isnan(eRail) ? hanRailRestitution(vn) : eRail);
   info.mu = std::isnan(muRail) ? hanRailFriction(std::atan2(vt, std::max(vn, 0.0))) : muRail;
 
   // Han Eq. 16-20: normal impulse, and the tangential impulse that stops the slip or slides
   const double A = 7.0 / (2.0 * m), B = 1.0 / m;
   info.Pn = (1.0 + info.e) * c0 / B;                        // Eq. 17
-  info.sticking = info.mu * info.Pn >= slipSpeed / A;      // Eq. 20 with mu (DESIGN §3)
+  info.sticking = info.mu * info.Pn >= slipSpeed / A;      // Eq. 20 with mu (docs/conventions.md §3)
   info.Pt = info.sticking ? slipSpeed / A : info.mu * info.Pn;  // Eq. 18 / 19
   Vec3 J = -info.Pn * nc;
   if (slipSpeed > 0.0) J -= info.Pt * s0 / slipSpeed;
@@ -54,7 +54,7 @@ CushionImpactInfo hanCushionImpact(const BallSpec& ball, double eps, double eRai
   v += xy(J) / m;
   w += r.cross(J) / I;
 
-  // DESIGN §3: a centre still moving into the cushion, or a plastic hit, keeps no normal speed
+  // docs/conventions.md §3: a centre still moving into the cushion, or a plastic hit, keeps no normal speed
   const double vnAfter = v.dot(n2);
   if (vnAfter > 0.0 || info.plastic) v -= vnAfter * n2;
   return info;

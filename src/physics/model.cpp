@@ -77,7 +77,7 @@ BallSpec ballPreset(const std::string& name, const std::string& where) {
 PhysicsParams physicsPreset(const std::string& name, const std::string& where) {
   checkPreset(name, where);
   PhysicsParams p;
-  if (name == "match") p.eps = 0.00625;  // 37 mm nose with 61.5 mm balls (DESIGN §1)
+  if (name == "match") p.eps = 0.00625;  // 37 mm nose with 61.5 mm balls (docs/conventions.md §1)
   return p;
 }
 

@@ -10,7 +10,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTol = 1e-9;  // m/s and rad/s below which a motion counts as stopped
 
-// wz after dt under the constant-rate spin friction (DESIGN §2); reaching zero is not an event
+// wz after dt under the constant-rate spin friction (docs/conventions.md §2); reaching zero is not an event
 double decaySpin(double wz, double rate, double dt) {
   double mag = std::abs(wz) - rate * dt;
   return mag > 0.0 ? std::copysign(mag, wz) : 0.0;

@@ -18,7 +18,7 @@ struct MeshVertex {
 std::vector<MeshVertex> tableMesh(const TableDraw& t);
 
 // Centres of the diamonds on the rail tops, m: 7 per long rail at x = kL/8, 3 per short rail at
-// y = kW/4 (DESIGN §1), `TableStyle::diamondOffset()` outside the nose line.
+// y = kW/4 (docs/conventions.md §1), `TableStyle::diamondOffset()` outside the nose line.
 std::vector<Vec3> diamondCentres(const TableDraw& t);
 
 // Height of the rail top above the cloth, m.

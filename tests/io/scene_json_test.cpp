@@ -36,7 +36,7 @@ TEST_CASE("presets and parameter overrides", "[io]") {
   CHECK(std::isnan(b.model.params.mu_rail));
 }
 
-TEST_CASE("Han's cue points give the spin signs of DESIGN §6", "[io][shot]") {
+TEST_CASE("Han's cue points give the spin signs of docs/conventions.md §6", "[io][shot]") {
   auto struck = [](const std::string& cp, const std::string& stroke = "normal") {
     Scene s = test::scene(R"({"balls":[{"id":"white","pos":[1,0.6]}],
       "shot":{"ball":"white","speed":2,"aim_deg":0,"cue_point":")" + cp + R"(","stroke":")" + stroke + R"("}})");

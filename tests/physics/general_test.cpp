@@ -102,7 +102,7 @@ TEST_CASE("a ball rolling down a sloped bed accelerates by 5/7 g sin(alpha)", "[
 
 TEST_CASE("a resting ball on a slope stays put while static friction can hold it",
           "[physics][general]") {
-  // the hold rule (DESIGN §2): a ball at rest stays at rest while the pull, m g sin(alpha) R,
+  // the hold rule (docs/conventions.md §2): a ball at rest stays at rest while the pull, m g sin(alpha) R,
   // is below the rolling resistance moment M_R
   Scene sc = scene(R"({
     "table": {"preset": "han2005"},

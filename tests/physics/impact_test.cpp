@@ -1,4 +1,4 @@
-// Impact laws against the closed forms of Han (2005) and DESIGN §3.
+// Impact laws against the closed forms of Han (2005) and docs/conventions.md §3.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -38,7 +38,7 @@ TEST_CASE("a head-on spinless cushion hit follows Han Eq. 24", "[physics]") {
       CHECK((b.v - b.v.dot(n) * n).norm() == Approx(0.0).margin(1e-12));
     }
   }
-  // DESIGN §3: at 1 m/s the ball comes back at about 0.50 m/s
+  // docs/conventions.md §3: at 1 m/s the ball comes back at about 0.50 m/s
   BallState b;
   b.v = Vec2(1.0, 0.0);
   hanCushionImpact(m, b, Vec2(1.0, 0.0));

@@ -64,7 +64,7 @@ TEST_CASE("impact laws by name, with parameters and presets", "[physics][law_tab
   CHECK(std::find(names.begin(), names.end(), "ball_friction_alciatore") != names.end());
 }
 
-TEST_CASE("carom law --states applies han2005 row by row (DESIGN §3)", "[physics][law_table][cli]") {
+TEST_CASE("carom law --states applies han2005 row by row (docs/conventions.md §3)", "[physics][law_table][cli]") {
   auto dir = test::tempDir("law_states");
   writeText(dir / "in.csv",
             "id,cushion,vx,vy,wx,wy,wz,note\n"
@@ -97,7 +97,7 @@ TEST_CASE("carom law --states applies han2005 row by row (DESIGN §3)", "[physic
     CHECK(std::stod(r[5]) == w.y());
     CHECK(std::stod(r[6]) == w.z());
   }
-  // DESIGN §3's number: a spinless 1 m/s head-on hit comes back at about 0.50 m/s
+  // docs/conventions.md §3's number: a spinless 1 m/s head-on hit comes back at about 0.50 m/s
   writeText(dir / "head.csv", "cushion,vx,vy,wx,wy,wz\nright,1,0,0,0,0\n");
   REQUIRE(test::runCli("law han2005 --states " + q(dir / "head.csv") + " --out " + q(dir / "head_out.csv")) == 0);
   CHECK(std::stod(readCsv((dir / "head_out.csv").string())[1][1]) == Approx(-0.50).margin(0.01));
@@ -199,7 +199,7 @@ TEST_CASE("carom law --sweep tabulates and plots laws side by side", "[physics][
                                             "rebound_speed", "vx", "vy", "wx", "wy", "wz"});
   CHECK(rows[1][0] == "han2005");
   CHECK(rows.back()[0] == "mathavan2010");
-  // the spinless head-on han2005 row at 1 m/s: DESIGN §3's 0.50 m/s, straight back
+  // the spinless head-on han2005 row at 1 m/s: docs/conventions.md §3's 0.50 m/s, straight back
   bool found = false;
   for (const auto& r : rows)
     if (r[0] == "han2005" && r[1] == "1" && r[2] == "0" && r[4] == "0") {

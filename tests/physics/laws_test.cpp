@@ -284,7 +284,7 @@ TEST_CASE("mathavan2010: head-on rebound speed against e_e", "[physics][laws]") 
     CHECK(b.w.x() == Approx(0.0).margin(1e-12));
     CHECK(b.w.z() == Approx(0.0).margin(1e-12));
   }
-  // a slow approach is plastic (DESIGN §3)
+  // a slow approach is plastic (docs/conventions.md §3)
   const double p[] = {0.98, 0.212, 0.14};
   BallState slow;
   slow.v = Vec2(5e-4, 0.2);

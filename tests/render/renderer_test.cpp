@@ -1,5 +1,5 @@
 // The renderer's pixels against geometry: ball centroids where the camera projects the
-// centres, diamonds where DESIGN §1 puts them, the cloth colour on the bed, markings that turn
+// centres, diamonds where docs/conventions.md §1 puts them, the cloth colour on the bed, markings that turn
 // with the ball, and identical output run to run. Small images keep the whole set fast.
 #include <catch2/catch.hpp>
 

@@ -7,7 +7,7 @@
 
 namespace carom {
 
-// One parameter: name (DESIGN.md snake_case id), default, unit, and the bounds a scene value
+// One parameter: name (docs/conventions.md snake_case id), default, unit, and the bounds a scene value
 // must lie in (the fitter searches inside them).
 struct ParamSpec {
   const char* name;

@@ -7,7 +7,7 @@
 // back-extrapolation; the contact point and its diamond come from the incoming line.
 // Ball-ball: a local minimum of the centre distance below 2R plus a margin, with a velocity
 // change of at least one ball; the time solves |p_b - p_a| = 2R on the incoming lines; the
-// striker is the ball with the larger approach speed along the line of centres (DESIGN §4).
+// striker is the ball with the larger approach speed along the line of centres (docs/conventions.md §4).
 // Failure modes: contacts closer in time than `window` blur into one fit (a corner gives two
 // events only when both normal velocities flip); at very low frame rates a fast contact can
 // fall between samples far from the margin and is missed.

@@ -16,7 +16,7 @@
 //     Nelder-Mead to step over the jumps an appearing or vanishing event makes, and
 //     Levenberg-Marquardt again.
 // Cost: about maxEvals simulations, most of them short; 0.1 to 0.3 s for a 13 s real shot.
-// The side spin sign is free (DESIGN: the y axis of a recording may be mirrored).
+// The side spin sign is free (docs/conventions.md §6: the y axis of a recording may be mirrored).
 #pragma once
 #include <optional>
 #include <string>

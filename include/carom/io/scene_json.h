@@ -1,4 +1,4 @@
-// Scene files (DESIGN §6): table, balls, cue strike, physics, frames.
+// Scene files (docs/conventions.md §6): table, balls, cue strike, physics, frames.
 #pragma once
 #include <optional>
 #include <string>

@@ -1,4 +1,4 @@
-// Trajectory and event CSVs (DESIGN §6).
+// Trajectory and event CSVs (docs/conventions.md §6).
 #pragma once
 #include <ostream>
 #include <string>

@@ -1,7 +1,7 @@
 // Readers (and writers, for round trips and test data) of the measurement formats carom accepts.
 // docs/measurements.md documents every mapping.
 //
-//   carom       t,ball,x,y (DESIGN §6): table frame, SI, any row order, extra columns ignored
+//   carom       t,ball,x,y (docs/conventions.md §6): table frame, SI, any row order, extra columns ignored
 //   pixel       t,ball,u,v in pixels, mapped by the homography of the four nose corners
 //   tracker     Open Source Physics Tracker "Export Data" text (one track or "#multi:")
 //   kinovea     Kinovea trajectory CSV export (time column + X/Y per trajectory, units in headers)

@@ -1,4 +1,4 @@
-// Measured ball tracks: what a tracker saw, in the table frame (DESIGN §6).
+// Measured ball tracks: what a tracker saw, in the table frame (docs/conventions.md §6).
 //
 // A Measurement holds one Track per ball: time-sorted samples (t, x, y) plus the times at which
 // the tracker reported a gap (an empty or NaN cell, a sample dropped as off the table). Readers

@@ -1,4 +1,4 @@
-// What happens during a shot (DESIGN §4).
+// What happens during a shot (docs/conventions.md §4).
 #pragma once
 #include <string>
 #include <vector>
@@ -9,7 +9,7 @@
 namespace carom {
 
 enum class EventType { Strike, BallBall, BallCushion, SlideToRoll, RollToSpin, SpinStop, Stop };
-const char* eventTypeName(EventType t);  // DESIGN.md ids: "ball_ball", "slide_to_roll", ...
+const char* eventTypeName(EventType t);  // docs/conventions.md ids: "ball_ball", "slide_to_roll", ...
 
 // One event. For BallBall `ball` is the striker (larger approach speed along the line of
 // centres) and `other` the struck ball; for BallCushion `cushion` is set. p = centre of `ball`.

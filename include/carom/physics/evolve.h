@@ -1,4 +1,4 @@
-// The exact event-driven evolver (DESIGN §4) and the shot it produces.
+// The exact event-driven evolver (docs/conventions.md §4) and the shot it produces.
 #pragma once
 #include <vector>
 
@@ -56,8 +56,8 @@ struct Shot {
 // (a ball off the table or overlapping another).
 Shot evolveExact(const Model& model, const State& initial, const EvolveOptions& opt = {});
 
-// The general evolver (DESIGN §4): adaptive Dormand-Prince 5(4) integration of the equations
-// of DESIGN §2 with every active motion effect, events located on the dense output by
+// The general evolver (docs/conventions.md §4): adaptive Dormand-Prince 5(4) integration of the equations
+// of docs/conventions.md §2 with every active motion effect, events located on the dense output by
 // bisection, the same impact laws and conventions as the exact evolver.
 struct GeneralOptions {
   double tol = 1e-10;   // local error tolerance (absolute, m, m/s, rad/s)

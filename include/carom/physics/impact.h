@@ -17,10 +17,10 @@ struct CushionImpactInfo {
   double Pn = 0.0;    // normal impulse, N s (Han Eq. 17)
   double Pt = 0.0;    // tangential impulse, N s (Han Eq. 18/19)
   bool sticking = false;  // slip stopped during the impact (CASE 1-1)
-  bool plastic = false;   // approach below 1 mm/s: no rebound (DESIGN §3)
+  bool plastic = false;   // approach below 1 mm/s: no rebound (docs/conventions.md §3)
 };
 
-// Han's 3-D frictional cushion impact in the vector form of DESIGN §3. n = horizontal unit
+// Han's 3-D frictional cushion impact in the vector form of docs/conventions.md §3. n = horizontal unit
 // vector from the centre towards the cushion; v, w of `b` are replaced by the post-impact
 // values. Does nothing when the contact point is not approaching (c0 <= 0).
 CushionImpactInfo hanCushionImpact(const Model& model, BallState& b, const Vec2& n);

@@ -1,4 +1,4 @@
-// The seam for new physics (DESIGN §5, STYLE §3): a law is a plain struct — name, parameter
+// The seam for new physics (docs/conventions.md §5, STYLE §3): a law is a plain struct — name, parameter
 // table, function pointers — defined in one .cpp under src/physics/laws/ and listed once in
 // src/physics/laws/law_list.inc. A scene turns a law on by name; fitting sees its parameters.
 #pragma once

@@ -23,7 +23,7 @@ struct ImpactLaw {
   PhysicsParams base;                     // baseline values (eps, e_ball, ...)
 
   // replaces v, w of `b` hitting the cushion whose horizontal unit normal (centre -> cushion) is
-  // n; afterwards the centre never moves into the cushion (DESIGN §3)
+  // n; afterwards the centre never moves into the cushion (docs/conventions.md §3)
   void cushion(const Vec2& n, BallState& b) const;
   // replaces v, w of both balls at contact (positions b1.p, b2.p give the line of centres)
   void ballBall(BallState& b1, BallState& b2) const;

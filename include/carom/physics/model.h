@@ -18,7 +18,7 @@ struct BallSpec {
   double inertia() const { return 0.4 * m * R * R; }  // I = 2/5 m R^2, kg m^2
 };
 
-// Baseline parameters of Han (2005), Table 1, with the names of DESIGN.md.
+// Baseline parameters of Han (2005), Table 1, with the names of docs/conventions.md.
 // e_rail / mu_rail: NaN selects the paper's empirical laws Eq. 26 / Eq. 27.
 struct PhysicsParams {
   double mu_cloth = 0.069;  // ball-cloth Coulomb friction, -
@@ -44,7 +44,7 @@ struct Model {
   BallSpec ball;
   PhysicsParams params;
   std::string physicsPreset = "han2005";
-  std::vector<ActiveLaw> laws;  // laws beyond the baseline, in scene order (DESIGN §5)
+  std::vector<ActiveLaw> laws;  // laws beyond the baseline, in scene order (docs/conventions.md §5)
 
   // the active law of a kind replacing a baseline rule (the last one given wins), or nullptr
   const ActiveLaw* activeImpact(LawKind kind) const {
@@ -71,7 +71,7 @@ struct Model {
   double thetaA() const { return std::asin(params.eps / ball.R); }             // Fig. 5
 };
 
-// Presets of DESIGN §1. Throws InputError for an unknown name (with the closest known name).
+// Presets of docs/conventions.md §1. Throws InputError for an unknown name (with the closest known name).
 Table tablePreset(const std::string& name, const std::string& where = "");
 BallSpec ballPreset(const std::string& name, const std::string& where = "");
 PhysicsParams physicsPreset(const std::string& name, const std::string& where = "");

@@ -1,10 +1,10 @@
-// Closed-form motion of one ball between events (Han Eq. 6-8, DESIGN §2).
+// Closed-form motion of one ball between events (Han Eq. 6-8, docs/conventions.md §2).
 //
 // In every phase the centre has constant acceleration, so a ball's path between events is a
 // parabola: this is what makes the exact evolver exact. Sliding: the slip direction is constant
 // and |u| falls at (7/2) mu g (time to roll 2|u0|/(7 mu g)). Rolling: deceleration
 // (5/7) M_R/(m R) along v. Side spin wz decays at the constant rate 5 M_z/(2 m R^2) in every
-// phase (the constant-rate reading of DESIGN §2).
+// phase (the constant-rate reading of docs/conventions.md §2).
 #pragma once
 #include "carom/physics/model.h"
 #include "carom/physics/state.h"

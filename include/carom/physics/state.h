@@ -7,7 +7,7 @@
 
 namespace carom {
 
-// Motion phase of a ball on the cloth (DESIGN §2).
+// Motion phase of a ball on the cloth (docs/conventions.md §2).
 enum class Phase { Sliding, Rolling, Spinning, Stationary };
 const char* phaseName(Phase p);  // "sliding", "rolling", "spinning", "stationary"
 

@@ -1,4 +1,4 @@
-// The table: playing surface measured at the cushion noses, cushion names, diamonds (DESIGN §1).
+// The table: playing surface measured at the cushion noses, cushion names, diamonds (docs/conventions.md §1).
 #pragma once
 #include <array>
 #include <optional>
@@ -14,7 +14,7 @@ enum class Cushion { Bottom, Right, Top, Left };  // y = 0, x = L, y = W, x = 0
 inline constexpr std::array<Cushion, 4> kCushions = {Cushion::Bottom, Cushion::Right,
                                                      Cushion::Top, Cushion::Left};
 
-// DESIGN.md id: "bottom", "right", "top", "left".
+// docs/conventions.md id: "bottom", "right", "top", "left".
 const char* cushionName(Cushion c);
 std::optional<Cushion> cushionFromName(std::string_view name);
 

@@ -9,7 +9,7 @@
 // impulse J_t on ball 1 at r1 (and -J_t on ball 2 at r2) changes each contact point's velocity by
 // (1/m + R^2/I) J_t = 7/(2m) J_t, so the slip changes by 2 x 7/(2m) J_t = (7/m) J_t: the slip
 // stops when Pt = m |s0| / 7 (sticking), which needs mu Pn >= m |s0| / 7; otherwise Pt = mu Pn
-// (sliding throughout). As at the cushion (DESIGN §3), the cloth cancels the vertical part of the
+// (sliding throughout). As at the cushion (docs/conventions.md §3), the cloth cancels the vertical part of the
 // impulse on each ball, not its moment.
 #pragma once
 #include <algorithm>

@@ -83,7 +83,7 @@ void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, con
   Vec3 v = lift(b.v), w = b.w;
   const double c0 = in.normalSpeed(v);
   if (c0 <= 0.0 || cosT <= 0.0) return;
-  const bool plastic = b.v.dot(n2) < 1e-3;  // DESIGN §3: below 1 mm/s no rebound
+  const bool plastic = b.v.dot(n2) < 1e-3;  // docs/conventions.md §3: below 1 mm/s no rebound
 
   // step: the frictionless total impulse (1 + e_e) m c0 / cos^2 theta over kSteps
   const double dP = (1.0 + ee) * in.m * c0 / (cosT * cosT) / kSteps;

@@ -1,4 +1,4 @@
-// a bed tilted by small angles: gravity gains a horizontal part (DESIGN §6 signs)
+// a bed tilted by small angles: gravity gains a horizontal part (docs/conventions.md §6 signs)
 #include "carom/physics/law.h"
 
 namespace carom::laws {
