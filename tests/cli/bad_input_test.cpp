@@ -106,6 +106,29 @@ TEST_CASE("bad scene files: one clear line, exit 1, nothing written", "[cli]") {
        kSim, 1, {"physics.effects[0].force[0]", "q"}},
       {"formula_one_force.json", oneBall(R"(, "physics": {"effects": [{"name": "formula", "force": ["1"]}]})"),
        kSim, 1, {"physics.effects[0]"}},
+      // unphysical values: refused with the key, before anything runs
+      {"fast_ball.json", R"({"balls": [{"id": "white", "pos": [0.6, 0.4], "vel": [1e6, 0]}]})", kSim, 1,
+       {"balls[0].vel", "15 m/s"}},
+      {"huge_ball_speed.json", R"({"balls": [{"id": "white", "pos": [0.6, 0.4], "vel": [1e300, 1e300]}]})", kSim, 1,
+       {"balls[0].vel", "1.414e+300"}},
+      {"fast_spin.json", R"({"balls": [{"id": "white", "pos": [0.6, 0.4], "spin": [0, 0, 1e5]}]})", kSim, 1,
+       {"balls[0].spin", "rad/s"}},
+      {"fast_strike.json", oneBall(R"(, "shot": {"ball": "white", "speed": 20, "aim_deg": 0})"), kSim, 1,
+       {"shot.speed", "15 m/s"}},
+      {"strong_stroke.json", oneBall(R"(, "shot": {"ball": "white", "stroke_force": 1e6, "aim_deg": 0})"), kSim, 1,
+       {"shot.stroke_force", "gives the ball"}},
+      {"fast_cue.json", oneBall(R"(, "shot": {"ball": "white", "cue_speed": 1e300, "aim_deg": 0})"), kSim, 1,
+       {"shot.cue_speed"}},
+      {"steep_masse.json", oneBall(R"(, "shot": {"ball": "white", "speed": 3, "aim_deg": 0, "side": 0.5, "elevation_deg": 89.9})"),
+       kSim, 1, {"shot.speed", "spin"}},
+      {"long_until.json", oneBall(R"(, "frames": {"until": 1e9})"), kSim, 1, {"frames.until", "600 s"}},
+      {"high_fps.json", oneBall(R"(, "frames": {"fps": 1e7})"), kSim, 1, {"frames.fps", "limit"}},
+      {"too_many_rows.json", oneBall(R"(, "frames": {"fps": 50000, "until": 300})"), kSim, 1,
+       {"frames", "trajectory rows", "limit"}},
+      {"lowercase_cue_point.json", oneBall(R"(, "shot": {"ball": "white", "speed": 2, "aim_deg": 0, "cue_point": "lf"})"),
+       kSim, 1, {"shot.cue_point", "did you mean \"LF\""}},
+      {"law_param_bounds.json", oneBall(R"(, "physics": {"effects": [{"name": "table_slope", "params": {"slope_y": 5}}]})"),
+       kSim, 1, {"physics.effects[0].params.slope_y", "outside"}},
   };
   for (const Case& c : cases) check(c);
 }
@@ -130,6 +153,13 @@ TEST_CASE("bad measurement files: one clear line, exit 1, no report", "[cli]") {
       {"mywebsport_malformed.json", R"({"PathTracking": {"DataSets": [)", kCmp, 1, {"malformed JSON"}},
       {"tracker_no_header.txt", "white\n0.00\t0.60\t0.40\n", kCmp + " --format tracker", 1, {}},
       {"kinovea_pixels.csv", "Time (ms);X (px);Y (px)\n0;1;2\n", kCmp + " --format kinovea", 1, {"pixel"}},
+      {"no_ball_column.csv", "t,x,y\n0.00,0.60,0.40\n0.02,0.62,0.41\n", kCmp, 1, {"no ball column", "t,ball,x,y"}},
+      {"fit_out_of_bounds.json", R"({"params": {"e_ball": {"value": 2.0}}})",
+       "compare DIR/scene.json DIR/m.csv --report DIR/report --physics IN", 1, {"params.e_ball", "outside"}},
+      {"fit_unknown_param.json", R"({"params": {"e_bal": {"value": 0.9}}})",
+       "compare DIR/scene.json DIR/m.csv --report DIR/report --physics IN", 1, {"e_bal"}},
+      {"no_strike.json", R"({"balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "red", "pos": [1.2, 0.7]}]})",
+       "compare IN DIR/m.csv --report DIR/report", 1, {"shot", "--fit-initial"}},
   };
   for (const Case& c : cases) check(c);
 }
@@ -140,7 +170,14 @@ TEST_CASE("bad flags and missing files: one clear line, non-zero exit, nothing w
       {"unknown_flag.txt", "", "simulate DIR/scene.json --bogus", 2, {"--bogus"}},
       {"negative_fps.txt", "", "simulate DIR/scene.json --fps -1 --out DIR/traj.csv", 2, {"--fps"}},
       {"text_fps.txt", "", "simulate DIR/scene.json --fps abc --out DIR/traj.csv", 2, {"--fps", "abc"}},
-      {"unknown_command.txt", "", "frobnicate", 2, {}},
+      {"unknown_command.txt", "", "frobnicate", 2, {"unknown command", "frobnicate"}},
+      {"misspelt_command.txt", "", "simulat DIR/scene.json", 2, {"simulat", "did you mean \"simulate\""}},
+      {"fit_no_arguments.txt", "", "fit", 2, {"SCENE.json MEASURED", "--dataset"}},
+      {"law_no_name.txt", "", "law --sweep --out DIR/sweep.csv", 2, {"NAME", "--list"}},
+      {"synth_out_of_bounds.txt", "", "synth DIR/scene.json --effect e_ball=2 -o DIR/m.csv", 1, {"--effect", "e_ball", "outside"}},
+      {"synth_law_out_of_bounds.txt", "", "synth DIR/scene.json --effect table_slope:slope_y=3 -o DIR/m.csv", 1,
+       {"--effect", "slope_y", "outside"}},
+      {"fps_flag_rows.txt", "", "simulate DIR/scene.json --fps 1e7 --out DIR/traj.csv", 1, {"--fps", "trajectory rows"}},
       {"missing_scene.txt", "", "simulate DIR/nothere.json --out DIR/traj.csv", 1, {"nothere.json", "cannot open"}},
       {"missing_measurement.txt", "", "compare DIR/scene.json DIR/nothere.csv --report DIR/report", 1, {"nothere.csv"}},
       {"unwritable_out.txt", "", "simulate DIR/scene.json --out DIR/no/such/folder/traj.csv", 1, {"traj.csv"}},
@@ -154,7 +191,7 @@ TEST_CASE("bad flags and missing files: one clear line, non-zero exit, nothing w
   for (const Case& c : cases) check(c);
 }
 
-TEST_CASE("measurement quirks DESIGN section 6 allows are read, with a note", "[cli]") {
+TEST_CASE("measurement quirks docs/conventions.md section 6 allows are read, with a note", "[cli]") {
   // rows in any order, empty or NaN cells as gaps, a ball seen twice at one time (averaged)
   const std::vector<std::pair<std::string, std::string>> files = {
       {"unsorted.csv", "t,ball,x,y\n0.04,white,0.64,0.42\n0.00,white,0.60,0.40\n0.02,white,0.62,0.41\n"},

@@ -1,6 +1,7 @@
 // The three-cushion reading of a shot, on hand-made event logs and on the bundled scenes.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "carom/physics/invariants.h"
@@ -83,19 +84,26 @@ TEST_CASE("re-contacts of a rail the ball never left count as one cushion", "[ph
   CHECK(readThreeCushion(m, bare, 0).cushions.size() == 2);
 }
 
-TEST_CASE("a ball rolled along the rail after touching it counts one contact", "[physics]") {
-  // the exact evolver on a slow ball driven into the bottom rail at a grazing angle with
-  // running side: every contact it resolves lies within the merge distance of the first
+TEST_CASE("a slow ball grazing the bottom rail is read as one contact", "[physics]") {
+  // the exact evolver on a slow ball sent into the bottom rail at a grazing angle with side:
+  // it touches the rail more than once while it runs along it
   Scene sc = test::scene(R"({"balls":[{"id":"white","pos":[0.5,0.0335]},{"id":"yellow","pos":[2.2,1.0]},
-    {"id":"red","pos":[2.3,0.4]}], "shot":{"ball":"white","speed":0.8,"aim_deg":-2,"side":-0.4,"height":0}})");
+    {"id":"red","pos":[2.3,0.4]}], "shot":{"ball":"white","speed":0.3,"aim_deg":-1,"side":-0.4,"height":0}})");
   Shot shot = test::run(sc);
-  ThreeCushionReading r = readThreeCushion(sc.model, shot, 0);
-  int raw = 0;
-  for (const Event& e : shot.events) raw += e.type == EventType::BallCushion && e.ball == 0;
-  INFO("raw contacts " << raw);
-  CHECK(int(r.cushions.size()) + r.mergedContacts == raw);
+  std::vector<double> bottom;
+  for (const Event& e : shot.events)
+    if (e.type == EventType::BallCushion && e.ball == 0 && e.cushion == Cushion::Bottom) bottom.push_back(e.t);
+  REQUIRE(bottom.size() >= 2);
+  // between them the ball stays within the merge distance of the rail (read at 1 ms steps)
+  const double R = sc.model.ball.R;
+  double far = 0.0;
+  for (double t = bottom.front(); t <= bottom.back(); t += 1e-3) far = std::max(far, shot.stateAt(sc.model, 0, t).p.y() - R);
+  CHECK(far < ThreeCushionRules{}.railLeaveDistance);
+  const ThreeCushionReading r = readThreeCushion(sc.model, shot, 0);
+  CHECK(r.mergedContacts == int(bottom.size()) - 1);
   REQUIRE(!r.cushions.empty());
   CHECK(r.cushions[0].cushion == Cushion::Bottom);
+  CHECK(r.cushions[0].t == Approx(bottom.front()));
 }
 
 TEST_CASE("every bundled scene parses, runs to rest and keeps the invariants", "[physics][scenes]") {

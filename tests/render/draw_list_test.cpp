@@ -396,3 +396,25 @@ TEST_CASE("contact sheet times: evenly from strike to rest, or at impacts", "[re
   for (double tk : ev) atImpact += impacts.count(tk);
   CHECK(atImpact == std::min<size_t>(impacts.size(), 10));
 }
+
+TEST_CASE("measured tracks: a dot per sample up to the time, a ring at the latest", "[render]") {
+  Measurement m;
+  Track w;
+  w.ball = "white";
+  for (int k = 0; k < 10; ++k) w.samples.push_back({0.1 * k, Vec2(0.5 + 0.01 * k, 0.4)});
+  Track other;
+  other.ball = "blue";  // not a scene ball: skipped
+  other.samples.push_back({0.0, Vec2(1.0, 0.5)});
+  m.tracks = {w, other};
+  DrawList dl;
+  addMeasuredTracks(dl, m, {"white", "yellow", "red"}, 0.45, 0.03275);
+  // samples at 0.0 .. 0.4 (5 dots) and one ring at the one at 0.4
+  REQUIRE(dl.markers.size() == 6);
+  CHECK(dl.markers.back().shape == MarkerShape::Ring);
+  CHECK(dl.markers.back().p.x() == Approx(0.54));
+  for (size_t k = 0; k < 5; ++k) CHECK(dl.markers[k].p.x() == Approx(0.5 + 0.01 * double(k)));
+  // before the first sample nothing is drawn
+  DrawList none;
+  addMeasuredTracks(none, m, {"white"}, -1.0, 0.03275);
+  CHECK(none.markers.empty());
+}
