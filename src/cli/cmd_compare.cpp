@@ -75,9 +75,6 @@ bool sceneMoves(const Scene& sc) {
 
 int runCompare(const CompareCliOptions& o) {
   Scene sc = loadScene(o.scene);
-  if (!o.fitInitial && !sceneMoves(sc))
-    throw InputError(o.scene, "no \"shot\" and no moving ball, so the simulation is balls at rest: use --fit-initial "
-                              "to estimate the strike from the data, or give the scene a \"shot\"");
   if (!o.writeScene.empty() && !o.fitInitial && !sc.strike)
     throw InputError(o.scene, "no \"shot\" to write: --write-scene needs --fit-initial or a scene with a \"shot\"");
   if (!o.physics.empty()) applyFitPhysics(sc.model, o.physics);
@@ -92,6 +89,14 @@ int runCompare(const CompareCliOptions& o) {
   if (o.mirror) mirrorY(m, sc.model.table.width);
   checkAgainstScene(m, sc.model, sc.initial.ids);
   if (m.sampleCount() == 0) throw InputError(o.measured, "no usable samples");
+  // balls at rest held against a measured strike: nothing to compare
+  if (!o.fitInitial && !sceneMoves(sc)) {
+    const StrikeEstimate st = estimateStrike(m, sc.initial.ids, estimateNoise(m).sigma);
+    if (st.found)
+      throw InputError(o.scene, "no \"shot\" and no moving ball, so the simulation is balls at rest while the "
+                                "measurement shows a strike: use --fit-initial to estimate the strike from the data, "
+                                "or give the scene a \"shot\"");
+  }
   for (const std::string& w : plausibilityWarnings(m, sc.initial)) std::fprintf(stderr, "carom: warning: %s\n", w.c_str());
   int ball = -1;
   if (!o.ball.empty()) {
@@ -176,7 +181,7 @@ std::function<int()> setupCompare(CLI::App& sub) {
   sub.add_option("--shot", o->shotId, "mywebsport: PathTrackingId of the shot in a match file");
   sub.add_option("--ball", o->ball, "the struck ball (default: the scene's, else the first ball that moves)");
   sub.add_option("--time-offset", o->timeOffset, "measurement time of the strike, s (default: estimated)");
-  sub.footer("A scene without a \"shot\" (and no moving ball) needs --fit-initial.\n"
+  sub.footer("A scene without a \"shot\" (and no moving ball) needs --fit-initial when the data show a strike.\n"
              "Warns on stderr when the measurement lasts longer than any shot (times in ms?) or a ball is "
              "first seen more than 5 cm from its scene position (another shot's scene?).\n"
              "Exit code 0 whenever the comparison ran, however large the error; 1 on bad input.\n"

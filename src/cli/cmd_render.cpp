@@ -10,6 +10,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -156,11 +157,16 @@ class VideoPipe {
       throw InputError("--video", "ffmpeg not found on PATH: install it (scripts/setup.sh does, Debian package "
                                   "ffmpeg) or write PNG frames with --out");
     // yuv420p (what players expect) needs even sizes: pad by one pixel when odd
-    char cmd[2048];
+    std::string quoted = "'";
+    for (char c : tmp_) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    quoted += "'";
+    char cmd[4096];
     std::snprintf(cmd, sizeof cmd,
                   "ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgb24 -s %dx%d -r %.6g -i - "
-                  "-vf pad=ceil(iw/2)*2:ceil(ih/2)*2 -c:v libx264 -pix_fmt yuv420p -movflags +faststart -f mp4 '%s'",
-                  w, h, fps, tmp_.c_str());
+                  "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p -movflags +faststart -f mp4 %s",
+                  w, h, fps, quoted.c_str());
+    // a failing ffmpeg closes the pipe: the write must then fail with a message, not kill carom
+    std::signal(SIGPIPE, SIG_IGN);
     pipe_ = popen(cmd, "w");
     if (!pipe_) throw InputError("--video", "cannot start ffmpeg");
   }

@@ -5,6 +5,7 @@
 
 #include "carom/core/atomic_file.h"
 #include "carom/diagnose/synth.h"
+#include "carom/io/input_limits.h"
 #include "carom/io/scene_json.h"
 #include "carom/measure/formats.h"
 #include "cli/commands.h"
@@ -26,6 +27,9 @@ int runSynth(const SynthCliOptions& o) {
   EvolveOptions eo;
   eo.strikeBall = sc.strike ? sc.strike->ball : -1;
   const Shot shot = simulate(sc.model, sc.struck(), eo);
+  // the size of the measurement before it is made
+  checkFrameBudget(o.synth.fps, o.synth.before + shot.restTime - shot.startTime() + o.synth.after,
+                   double(shot.ids.size()), kInputLimits.trajectoryRows, "measurement rows", "--fps");
   const Measurement m = synthesize(sc.model, shot, o.synth);
   writeFileAtomic(o.out, [&](std::ostream& s) { writeCaromCsv(s, m); });
   std::fprintf(stderr, "carom synth: %zu samples of %zu balls over %.2f s (rest at %.2f s), %zu hidden effect(s)\n",

@@ -158,8 +158,10 @@ TEST_CASE("bad measurement files: one clear line, exit 1, no report", "[cli]") {
        "compare DIR/scene.json DIR/m.csv --report DIR/report --physics IN", 1, {"params.e_ball", "outside"}},
       {"fit_unknown_param.json", R"({"params": {"e_bal": {"value": 0.9}}})",
        "compare DIR/scene.json DIR/m.csv --report DIR/report --physics IN", 1, {"e_bal"}},
-      {"no_strike.json", R"({"balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "red", "pos": [1.2, 0.7]}]})",
-       "compare IN DIR/m.csv --report DIR/report", 1, {"shot", "--fit-initial"}},
+      {"no_strike.json", R"({"balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "yellow", "pos": [1.9, 0.95]},
+        {"id": "red", "pos": [0.95, 0.32]}]})",
+       "compare IN " + std::string(CAROM_SOURCE_DIR) + "/scenes/han2005_three_cushion_measured.csv --report DIR/report", 1,
+       {"shot", "--fit-initial"}},
   };
   for (const Case& c : cases) check(c);
 }
@@ -177,6 +179,7 @@ TEST_CASE("bad flags and missing files: one clear line, non-zero exit, nothing w
       {"synth_out_of_bounds.txt", "", "synth DIR/scene.json --effect e_ball=2 -o DIR/m.csv", 1, {"--effect", "e_ball", "outside"}},
       {"synth_law_out_of_bounds.txt", "", "synth DIR/scene.json --effect table_slope:slope_y=3 -o DIR/m.csv", 1,
        {"--effect", "slope_y", "outside"}},
+      {"synth_fps_rows.txt", "", "synth DIR/scene.json --fps 1e7 -o DIR/m.csv", 1, {"--fps", "measurement rows"}},
       {"fps_flag_rows.txt", "", "simulate DIR/scene.json --fps 1e7 --out DIR/traj.csv", 1, {"--fps", "trajectory rows"}},
       {"missing_scene.txt", "", "simulate DIR/nothere.json --out DIR/traj.csv", 1, {"nothere.json", "cannot open"}},
       {"missing_measurement.txt", "", "compare DIR/scene.json DIR/nothere.csv --report DIR/report", 1, {"nothere.csv"}},

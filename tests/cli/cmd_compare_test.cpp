@@ -67,11 +67,13 @@ TEST_CASE("compare --physics sets a fit.json's parameters on the scene's model",
 
 TEST_CASE("compare warns on a clock in ms and on a measurement of another scene", "[cli]") {
   const auto dir = tempDir("cli_compare_warn");
-  const std::string m = synthMeasurement(dir);
+  const std::string scene = sceneFile("han2005_one_cushion.json");
+  const std::string m = (dir / "measured.csv").string();
+  REQUIRE(runCarom("synth " + scene + " --noise 0.001 --fps 20 -o " + m, dir).rc == 0);
   // the same rows with times in ms
-  std::string text = slurp(m), ms;
+  std::string ms;
   {
-    std::istringstream in(text);
+    std::istringstream in(slurp(m));
     std::string line;
     std::getline(in, line);
     ms = line + "\n";
@@ -81,14 +83,16 @@ TEST_CASE("compare warns on a clock in ms and on a measurement of another scene"
     }
   }
   std::ofstream(dir / "ms.csv") << ms;
-  const std::string scene = sceneFile("han2005_three_cushion.json");
   const CliRun a = runCarom("compare " + scene + " " + (dir / "ms.csv").string() + " --report " + (dir / "a").string(), dir);
   CHECK(a.rc == 0);
   CHECK(a.err.find("carom: warning:") != std::string::npos);
   CHECK(a.err.find("in ms") != std::string::npos);
-  // the measurement against another scene: the bundled carom shot has its balls elsewhere
-  const CliRun b = runCarom("compare " + sceneFile("han2005_carom.json") + " " + m + " --report " + (dir / "b").string(), dir);
+  // the measurement against a scene with its balls elsewhere
+  std::ofstream(dir / "other.json") << R"({"balls": [{"id": "white", "pos": [1.5, 0.9]}, {"id": "red", "pos": [0.5, 1.0]}],
+    "shot": {"ball": "white", "speed": 2, "aim_deg": 180}})";
+  const CliRun b = runCarom("compare " + (dir / "other.json").string() + " " + m + " --report " + (dir / "b").string(), dir);
   INFO(b.err);
+  CHECK(b.rc == 0);
   CHECK(b.err.find("far from their scene positions") != std::string::npos);
   // the right scene: no warning
   const CliRun c = runCarom("compare " + scene + " " + m + " --report " + (dir / "c").string(), dir);

@@ -1,8 +1,9 @@
 // Every `build/carom ...` command in the README's shell examples runs as written from the source
 // folder's layout (scenes/ as shipped, outputs under out/), so a newcomer following the README
-// never meets a missing file. The commands run in groups, a few seconds each; the two that take
-// longer than a test may (the full stress run and diagnose, 8-20 s here) are listed in kSlow and
-// run with the rest by scripts/readme_commands.sh.
+// never meets a missing file. The commands run in groups, a few seconds each; those that take
+// longer than a test may (the full stress run, diagnose, and render's 335 full-size frames, 10-50 s
+// here) are listed in kSlow and run with the rest by scripts/readme_commands.sh
+// (tests/cli/cmd_render_test.cpp renders --video and --measured at a small size).
 #include <catch2/catch.hpp>
 
 #include <regex>
@@ -14,7 +15,7 @@ using namespace carom::test;
 namespace fs = std::filesystem;
 
 namespace {
-const char* kSlow[] = {"carom stress --shots 100000", "carom diagnose "};
+const char* kSlow[] = {"carom stress --shots 100000", "carom diagnose ", "carom render "};
 
 // the README's shell commands that call build/carom, continuation lines joined, comments cut
 std::vector<std::string> readmeCommands() {
@@ -40,7 +41,6 @@ std::vector<std::string> readmeCommands() {
   }
   return out;
 }
-}  // namespace
 
 // runs, in a fresh folder laid out like the source tree, the README commands whose command
 // line contains one of `picks` (after the synth commands they read from); returns how many ran
@@ -91,8 +91,4 @@ TEST_CASE("the README's compare example runs as written on the shipped measureme
 
 TEST_CASE("the README's fit and held-physics compare run as written", "[cli][readme]") {
   CHECK(runReadme("fit", {"carom fit ", "--physics out/fit/fit.json"}) == 2);
-}
-
-TEST_CASE("the README's render commands run as written", "[cli][readme][gl]") {
-  runReadme("render", {"carom render "});
 }

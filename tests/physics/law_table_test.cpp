@@ -184,8 +184,9 @@ TEST_CASE("carom law --states rejects bad rows and writes nothing", "[physics][l
   // unknown law, unknown parameter, both modes or none
   CHECK(test::runCli("law nosuchlaw --states " + q(dir / "c.csv") + " --out " + q(dir / "o.csv")) == 1);
   CHECK(test::runCli("law han2005 --param mu_x=1 --states " + q(dir / "c.csv") + " --out " + q(dir / "o.csv")) == 1);
-  CHECK(test::runCli("law han2005 --sweep --states " + q(dir / "c.csv") + " --out " + q(dir / "o.csv")) == 1);
-  CHECK(test::runCli("law han2005 --out " + q(dir / "o.csv")) == 1);
+  // both modes or none is a usage error (exit 2)
+  CHECK(test::runCli("law han2005 --sweep --states " + q(dir / "c.csv") + " --out " + q(dir / "o.csv")) == 2);
+  CHECK(test::runCli("law han2005 --out " + q(dir / "o.csv")) == 2);
   CHECK_FALSE(std::filesystem::exists(dir / "o.csv"));
 }
 
