@@ -38,14 +38,15 @@ FrameSequenceResult writeFrameSequence(const Model& model, const Shot& shot, con
 
   Renderer r;
   PngWriterPool pool(opt.threads, size_t(2 * opt.threads + 2));
-  Image sim;
+  Image sim, last;
   FrameSequenceResult res;
   res.width = opt.sideBySide ? 2 * cam.width : cam.width;
   res.height = cam.height;
   for (size_t k = 0; k < frames.size(); ++k) {
     if (numbered && k > 0) loadBackground(k + 1);
     DrawList dl = frameDrawList(model, shot, frames[k], cueBall, opt.style);
-    Image img = pool.recycled();
+    if (opt.decorate) opt.decorate(dl, frames[k], k);
+    Image img = opt.outDir.empty() ? std::move(last) : pool.recycled();
     if (bg) {
       if (bg->width != cam.width || bg->height != cam.height)
         throw InputError(numbered ? framePatternName(bgPath, k + 1) : bgPath,
@@ -66,6 +67,12 @@ FrameSequenceResult writeFrameSequence(const Model& model, const Shot& shot, con
       }
     } else {
       r.render(dl, cam, img);
+    }
+    if (opt.sink) opt.sink(img);
+    if (opt.outDir.empty()) {
+      last = std::move(img);
+      if (opt.progress) opt.progress(k + 1, frames.size());
+      continue;
     }
     char name[32];
     std::snprintf(name, sizeof name, "/frame_%06zu.png", k + 1);

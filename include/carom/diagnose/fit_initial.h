@@ -24,7 +24,7 @@
 //     (basinKept).
 // Deterministic (no decision depends on elapsed time). Cost: about 900-1400 simulations at the
 // default budget, most of them short; 0.03-0.2 s for a 13 s real shot.
-// The side spin sign is free (DESIGN: the y axis of a recording may be mirrored).
+// The side spin sign is free (docs/conventions.md §6: the y axis of a recording may be mirrored).
 #pragma once
 #include <optional>
 #include <string>
