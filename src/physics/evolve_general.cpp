@@ -23,9 +23,21 @@
 //    speed never passes through zero along one direction;
 //  - a resting ball is released only by a push above M_R / R by a relative margin, so a push
 //    at the threshold cannot start and stop a ball at one instant for ever.
+//
+// What a step costs. Fitting runs this loop millions of times, so a step does only what it
+// must: six new right-hand sides per moving ball (the first stage is the derivative of the knot
+// that ended the last step, the seventh that of the knot that ends this one), one more for the
+// knot after projection, and the event search. The dense output of each ball is expanded once
+// per step into cubics in the step's normalised time, so every sample of a gap or a slip is a
+// handful of flops, and a box bounding each ball's cubic over the step rules out most cushions
+// and pairs before any sampling. Nothing is allocated per step (buffers live for the shot) and
+// nothing is shared between shots: a law whose evaluation writes into its data (a formula) gets
+// a private copy for the shot, so shots on different threads never race.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "carom/core/error.h"
 #include "carom/physics/evolve.h"
@@ -35,23 +47,112 @@
 namespace carom {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kLeanSpeed = 5e-4;   // m/s: slower cushion approaches under a push are plastic
-constexpr double kStopSpeed = 1e-6;   // m/s: a held rolling ball this slow is at rest
-constexpr double kHoldMargin = 1e-9;  // relative margin of the push over M_R / R that releases
+
+// Tuning constants of the general evolver, each with the reason for its value.
+struct Tuning {
+  double leanSpeed = 5e-4;   // m/s: slower cushion approaches under a push are plastic (the
+                             // skipped bounce would be shorter than about 1 um)
+  double leanRebound = 1e-6;  // m/s: an impact leaving less rebound than this under a push leans
+  double stopSpeed = 1e-6;   // m/s: a held rolling ball this slow is at rest (it rolls < 1 nm on)
+  double holdMargin = 1e-9;  // relative margin of the push over M_R / R that releases a ball, so
+                             // a push at the threshold cannot start and stop it for ever
+  double slowSpeed = 0.05;   // m/s: below it the rolling resistance keeps an implicit direction
+  double slowSlip = 0.5;     // m/s: below it the cloth friction keeps an implicit direction
+  double rollingSlip = 1e-7;  // m/s: a sliding ball with less slip rolls now (effects can keep
+                              // such a slip from crossing zero along its start direction)
+  double bisectRel = 1e-14;  // relative width at which a bisection stops (a few ulps of t)
+  int bisectMax = 200;       // cap on bisection steps (never reached: 1e-14 needs about 50)
+  int phaseSamples = 4;      // samples of a slip or speed over a step: one zero crossing at most
+  int spinSamples = 2;       // samples of wz over a step: wz is monotone within a step
+  int cushionSamples = 8;    // samples of a cushion gap: a push may bring a ball back in-step
+  int pairSamplesMin = 16;   // samples of a pair's distance, at least
+  int pairSamplesMax = 4096;  // and at most (R/4 of relative travel apart in between)
+  double leaveOffset = 1e-9;  // fraction of the step after t0 where a search starts for a ball
+                              // that starts on a contact (it has moved out by then)
+  double safety = 0.9;       // step-size controller: safety factor,
+  double growMax = 5.0;      //   largest growth of the step after an accepted one,
+  double shrinkMin = 0.1;    //   largest cut after a rejected one,
+  double minStep = 1e-9;     //   s: a step this short is taken whatever its error,
+  double restartStep = 1e-6;  //  s: the step after an event is at least this long
+  long maxSteps = 100000;    // cap on steps, like the event cap, so nothing hangs (a whole shot
+                             // takes a few hundred)
+};
+constexpr Tuning kTune;
 
 unsigned bit(Cushion c) { return 1u << int(c); }
+
+// horizontal unit normals towards each cushion, indexed by Cushion
+const std::array<Vec2, 4> kNormals = {Vec2(0.0, -1.0), Vec2(1.0, 0.0), Vec2(0.0, 1.0), Vec2(-1.0, 0.0)};
+const Vec2& normalOf(Cushion c) { return kNormals[size_t(c)]; }
 
 // what of a push, velocity or acceleration the cushions a ball leans on leave: they carry the
 // part against them
 Vec2 carried(Vec2 a, unsigned leanOn) {
+  if (!leanOn) return a;
   for (Cushion c : kCushions)
-    if (leanOn & bit(c)) a -= std::max(0.0, a.dot(cushionNormal(c))) * cushionNormal(c);
+    if (leanOn & bit(c)) a -= std::max(0.0, a.dot(normalOf(c))) * normalOf(c);
   return a;
 }
+
+bool moving(const BallState& b) { return b.phase != Phase::Stationary; }
 
 struct Deriv {
   Vec2 a = Vec2::Zero();
   Vec3 alpha = Vec3::Zero();
+};
+
+// one motion effect as the evolver calls it: the law's function, its parameter values and the
+// data it reads (the shot's own copy for a law that writes into its data)
+struct Effect {
+  Wrench (*fn)(const BallView&, const double*, const void*) = nullptr;
+  const double* p = nullptr;
+  const void* data = nullptr;
+};
+
+// The dense output of one ball over a step, the cubic Hermite of hermite() expanded in
+// s = (t - t0) / h: x(s) = x[0] + x[1] s + x[2] s^2 + x[3] s^3 for the centre, its velocity and
+// the spin, with the box [lo, hi] that holds the centre for every s in [0, 1].
+struct Cubic {
+  double t0 = 0.0, h = 0.0;
+  std::array<Vec2, 4> p, v;
+  std::array<Vec3, 4> w;
+  Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();
+
+  template <class V>
+  static void expand(std::array<V, 4>& c, const V& x0, const V& d0, const V& x1, const V& d1, double h) {
+    c[0] = x0;
+    c[1] = h * d0;
+    c[2] = 3.0 * (x1 - x0) - h * (2.0 * d0 + d1);
+    c[3] = 2.0 * (x0 - x1) + h * (d0 + d1);
+  }
+  void set(const Knot& k0, const Knot& k1) {
+    t0 = k0.t, h = k1.t - k0.t;
+    if (h > 0.0) {
+      expand(p, k0.s.p, k0.s.v, k1.s.p, k1.s.v, h);
+      expand(v, k0.s.v, k0.a, k1.s.v, k1.a, h);
+      expand(w, k0.s.w, k0.alpha, k1.s.w, k1.alpha, h);
+    } else {  // knots at one instant: the later one (as hermite())
+      p = {k1.s.p, Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};
+      v = {k1.s.v, Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};
+      w = {k1.s.w, Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+    }
+    lo = hi = p[0];
+    for (int k = 1; k < 4; ++k) lo += p[k].cwiseMin(0.0), hi += p[k].cwiseMax(0.0);
+  }
+  // a ball at rest over the step
+  void rest(const BallState& b, double t, double hh) {
+    t0 = t, h = hh;
+    p = {b.p, Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};
+    v = {Vec2::Zero(), Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};
+    w = {b.w, Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+    lo = hi = b.p;
+  }
+  double s(double t) const { return h > 0.0 ? (t - t0) / h : 1.0; }
+  template <class V>
+  static V eval(const std::array<V, 4>& c, double s) { return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]; }
+  Vec2 pos(double t) const { return eval(p, s(t)); }
+  Vec2 vel(double t) const { return eval(v, s(t)); }
+  Vec3 spin(double t) const { return eval(w, s(t)); }
 };
 
 struct General {
@@ -59,23 +160,44 @@ struct General {
   const EvolveOptions& opt;
   const GeneralOptions& gopt;
   Shot& shot;
+  // constants of the shot
+  const double R, m, I, g, fmax, holdForce;
+  std::vector<Effect> effectList;               // the model's motion effects, in scene order
+  std::vector<std::shared_ptr<void>> ownData;   // the shot's copies of the laws' data
+  // state
   std::vector<BallState> balls;
   std::vector<unsigned> lean;  // per ball: the cushions it leans on (bits of Cushion)
   int n = 0;
   double now = 0.0;
   double h = 1e-3;
+  // buffers of one step, sized once per shot
+  std::vector<BallState> next;    // end of the step
+  std::vector<Knot> k0, k1;       // dense output knots at both ends
+  std::vector<Cubic> dense;       // the same as cubics
+  std::vector<unsigned> knotLean;  // per ball: the leaning of its last knot
+
+  General(const Model& mo, const EvolveOptions& o, const GeneralOptions& go, Shot& s)
+      : model(mo), opt(o), gopt(go), shot(s), R(mo.ball.R), m(mo.ball.m), I(mo.ball.inertia()),
+        g(mo.params.g), fmax(mo.params.mu_cloth * mo.ball.m * mo.params.g),
+        holdForce(mo.params.M_R / mo.ball.R) {
+    for (const ActiveLaw& l : model.laws) {
+      if (l.law->kind != LawKind::Motion) continue;
+      const void* data = l.data.get();
+      if (l.law->shotData && data) data = ownData.emplace_back(l.law->shotData(data)).get();
+      effectList.push_back({l.law->motion, l.params.data(), data});
+    }
+  }
 
   // --- equations of motion (DESIGN §2) ---------------------------------------------------------
 
   Wrench effects(const BallState& b, double t) const {
     Wrench sum;
-    const BallView view{b, model.ball.m, model.ball.R, model.params.g, t};
-    for (const ActiveLaw& l : model.laws)
-      if (l.law->kind == LawKind::Motion) {
-        Wrench w = l.law->motion(view, l.params.data(), l.data.get());
-        sum.F += w.F;
-        sum.T += w.T;
-      }
+    const BallView view{b, m, R, g, t};
+    for (const Effect& e : effectList) {
+      const Wrench w = e.fn(view, e.p, e.data);
+      sum.F += w.F;
+      sum.T += w.T;
+    }
     sum.F.z() = 0.0;  // the cloth carries any vertical force
     return sum;
   }
@@ -84,23 +206,21 @@ struct General {
   // on carries the part of the push against it)
   bool held(const BallState& b, double t, unsigned leanOn = 0) const {
     const Vec2 F = carried(xy(effects(b, t).F), leanOn);
-    return F.norm() <= (1.0 + kHoldMargin) * model.params.M_R / model.ball.R;
+    return F.norm() <= (1.0 + kTune.holdMargin) * holdForce;
   }
 
   // Directions at the start of a step. Within a step the cloth friction, the rolling resistance
-  // and the spin friction keep these once the slip, the speed or wz has passed through zero, so the right-hand side
-  // stays smooth over the step and the event finder (not the error control) finds the stop.
-  // Below kSlowSpeed the rolling resistance keeps one direction over the whole step, taken
-  // implicitly: that of v + h a_push (a_push: the rolling acceleration the effects alone give),
-  // which is where backward Euler puts the velocity at the step's end. Near zero speed the
-  // resistance's direction turns at a rate of (resistance / speed), a stiffness that stalls an
-  // explicit step (a ball starting from rest under a push just above M_R / R); the implicit
-  // direction is stable for any step, and its error is bounded by the distance a ball rolls
-  // from that speed, about 0.01 mm.
-  // The same holds for the cloth friction of a sliding ball below kSlowSlip: an effect turns a
+  // and the spin friction keep these once the slip, the speed or wz has passed through zero, so
+  // the right-hand side stays smooth over the step and the event finder (not the error control)
+  // finds the stop. Below slowSpeed the rolling resistance keeps one direction over the whole
+  // step, taken implicitly: that of v + h a_push (a_push: the rolling acceleration the effects
+  // alone give), which is where backward Euler puts the velocity at the step's end. Near zero
+  // speed the resistance's direction turns at a rate of (resistance / speed), a stiffness that
+  // stalls an explicit step (a ball starting from rest under a push just above M_R / R); the
+  // implicit direction is stable for any step, and its error is bounded by the distance a ball
+  // rolls from that speed, about 0.01 mm.
+  // The same holds for the cloth friction of a sliding ball below slowSlip: an effect turns a
   // small slip at a rate of (its push / slip); the implicit direction costs about 0.01 mm.
-  static constexpr double kSlowSpeed = 0.05;  // m/s
-  static constexpr double kSlowSlip = 0.5;    // m/s
   struct StepRef {
     Vec2 dir = Vec2::Zero();  // direction of motion of a rolling ball
     bool frozen = false;      // the rolling resistance keeps `dir` over the step
@@ -112,18 +232,17 @@ struct General {
     StepRef r;
     const double s = b.v.norm();
     if (s > 0.0) r.dir = b.v / s;
-    if (b.phase == Phase::Rolling && s < kSlowSpeed) {
+    if (b.phase == Phase::Rolling && s < kTune.slowSpeed) {
       const Vec2 ahead = carried(b.v + hh * rolling(effects(b, t), Vec2::Zero()).a, leanOn);
       if (ahead.norm() > 0.0) r.dir = ahead / ahead.norm(), r.frozen = true;
     }
     r.wzSign = b.w.z() > 0.0 ? 1.0 : b.w.z() < 0.0 ? -1.0 : 0.0;
     if (b.phase == Phase::Sliding) {
-      const double R = model.ball.R, I = model.ball.inertia();
       const Vec2 u = slip(b, R);
       if (u.norm() > 0.0) r.slipDir = u / u.norm();
-      if (u.norm() < kSlowSlip) {  // implicit direction, as for slow rolling
+      if (u.norm() < kTune.slowSlip) {  // implicit direction, as for slow rolling
         const Wrench e = effects(b, t);
-        const Vec2 a = carried(xy(e.F) / model.ball.m, leanOn);
+        const Vec2 a = carried(xy(e.F) / m, leanOn);
         const Vec2 ahead = u + hh * (a + R * Vec2(-e.T.y() / I, e.T.x() / I));
         if (ahead.norm() > 0.0) r.slipDir = ahead / ahead.norm(), r.slipFrozen = true;
       }
@@ -134,7 +253,6 @@ struct General {
   // rolling under the effects `e` and the rolling resistance against `dir` (zero: none): the
   // cloth force is whatever keeps du/dt = 0, (1/m + R^2/I) f = ..., diagonal for a sphere
   Deriv rolling(const Wrench& e, const Vec2& dir) const {
-    const double R = model.ball.R, m = model.ball.m, I = model.ball.inertia();
     const Vec3 rc(0.0, 0.0, -R);  // centre -> cloth contact
     const Vec3 T = e.T - model.params.M_R * Vec3(-dir.y(), dir.x(), 0.0);  // Han Eq. 7/8
     const double k = 1.0 / m + R * R / I;
@@ -146,10 +264,8 @@ struct General {
   }
 
   Deriv deriv(const BallState& b, double t, const StepRef* ref = nullptr, unsigned leanOn = 0) const {
-    const double R = model.ball.R, m = model.ball.m, I = model.ball.inertia();
-    const double fmax = model.params.mu_cloth * m * model.params.g;
     const Vec3 rc(0.0, 0.0, -R);  // centre -> cloth contact
-    Wrench e = effects(b, t);
+    const Wrench e = effects(b, t);
     Deriv d;
     switch (b.phase) {
       case Phase::Sliding: {
@@ -177,12 +293,13 @@ struct General {
         break;
     }
     // spin friction M_z (Han Eq. 1, 5); static once wz is zero
-    const double Tz = e.T.z();
-    d.alpha.z() = (b.phase == Phase::Sliding || b.phase == Phase::Rolling) ? d.alpha.z() : Tz / I;
-    if (ref && ref->wzSign != 0.0 && (b.phase == Phase::Sliding || b.phase == Phase::Rolling || b.phase == Phase::Spinning))
-      d.alpha.z() -= ref->wzSign * model.params.M_z / I;  // past zero: continued, the event stops it
-    else if (b.w.z() != 0.0) d.alpha.z() -= std::copysign(model.params.M_z, b.w.z()) / I;
-    else d.alpha.z() = std::abs(Tz) <= model.params.M_z ? 0.0 : (Tz - std::copysign(model.params.M_z, Tz)) / I;
+    const double Tz = e.T.z(), M_z = model.params.M_z;
+    const bool onCloth = b.phase == Phase::Sliding || b.phase == Phase::Rolling;
+    d.alpha.z() = onCloth ? d.alpha.z() : Tz / I;
+    if (ref && ref->wzSign != 0.0 && (onCloth || b.phase == Phase::Spinning))
+      d.alpha.z() -= ref->wzSign * M_z / I;  // past zero: continued, the event stops it
+    else if (b.w.z() != 0.0) d.alpha.z() -= std::copysign(M_z, b.w.z()) / I;
+    else d.alpha.z() = std::abs(Tz) <= M_z ? 0.0 : (Tz - std::copysign(M_z, Tz)) / I;
     // a cushion the ball leans on takes the acceleration against it; a rolling ball's spin
     // follows its acceleration
     if (leanOn) {
@@ -193,9 +310,7 @@ struct General {
     return d;
   }
 
-  static bool moving(const BallState& b) { return b.phase != Phase::Stationary; }
-
-  // --- one Dormand-Prince step of every moving ball ------------------------------------------
+  // --- one Dormand-Prince step of a moving ball ----------------------------------------------
 
   struct Stage {
     Vec2 dp, dv;
@@ -203,45 +318,60 @@ struct General {
   };
 
   Stage f(const BallState& b, double t, const StepRef* ref, unsigned leanOn) const {
-    Deriv d = deriv(b, t, ref, leanOn);
+    const Deriv d = deriv(b, t, ref, leanOn);
     Stage s{b.v, d.a, d.alpha};
     if (b.phase == Phase::Spinning || b.phase == Phase::Stationary) s.dp.setZero(), s.dv.setZero();
     return s;
   }
 
-  static BallState add(const BallState& b, double h, std::initializer_list<std::pair<double, const Stage*>> ks) {
-    BallState o = b;
-    for (auto [c, k] : ks) {
-      o.p += h * c * k->dp;
-      o.v += h * c * k->dv;
-      o.w += h * c * k->dw;
+  // o = b + h sum_i c[i] k[i] in p, v and w (phase and orientation those of b)
+  template <size_t N>
+  static void combine(BallState& o, const BallState& b, double hh, const std::array<double, N>& c,
+                      const Stage* k) {
+    o.phase = b.phase;
+    o.p = b.p, o.v = b.v, o.w = b.w;
+    for (size_t i = 0; i < N; ++i) {
+      if (c[i] == 0.0) continue;
+      const double s = hh * c[i];
+      o.p += s * k[i].dp;
+      o.v += s * k[i].dv;
+      o.w += s * k[i].dw;
     }
-    return o;
   }
 
-  // advances ball b by step h from time t; returns the error estimate
-  double rkStep(const BallState& b, double t, double hh, BallState& out, unsigned leanOn) const {
+  // advances ball b by step hh from time t into `out` and returns the error estimate; `start`
+  // is the knot at (t, b): its derivative is the first stage unless the step freezes a
+  // direction; `end` receives the derivative at the step's end (the seventh stage)
+  double rkStep(const BallState& b, double t, double hh, BallState& out, unsigned leanOn,
+                const Knot& start, Deriv& end) const {
     const StepRef ref = stepRef(b, t, hh, leanOn);
     auto f = [&](const BallState& x, double tt) { return this->f(x, tt, &ref, leanOn); };
-    const Stage k1 = f(b, t);
-    const Stage k2 = f(add(b, hh, {{1.0 / 5, &k1}}), t + hh / 5);
-    const Stage k3 = f(add(b, hh, {{3.0 / 40, &k1}, {9.0 / 40, &k2}}), t + 3 * hh / 10);
-    const Stage k4 = f(add(b, hh, {{44.0 / 45, &k1}, {-56.0 / 15, &k2}, {32.0 / 9, &k3}}), t + 4 * hh / 5);
-    const Stage k5 = f(add(b, hh, {{19372.0 / 6561, &k1}, {-25360.0 / 2187, &k2}, {64448.0 / 6561, &k3},
-                                   {-212.0 / 729, &k4}}), t + 8 * hh / 9);
-    const Stage k6 = f(add(b, hh, {{9017.0 / 3168, &k1}, {-355.0 / 33, &k2}, {46732.0 / 5247, &k3},
-                                   {49.0 / 176, &k4}, {-5103.0 / 18656, &k5}}), t + hh);
-    out = add(b, hh, {{35.0 / 384, &k1}, {500.0 / 1113, &k3}, {125.0 / 192, &k4}, {-2187.0 / 6784, &k5},
-                      {11.0 / 84, &k6}});
-    const Stage k7 = f(out, t + hh);
+    std::array<Stage, 7> k;
+    const bool still = b.phase == Phase::Spinning || b.phase == Phase::Stationary;
+    // the start's derivative, unless a frozen direction makes the right-hand side differ there
+    if (!ref.frozen && !ref.slipFrozen) k[0] = {still ? Vec2(Vec2::Zero()) : b.v, start.a, start.alpha};
+    else k[0] = f(b, t);
+    BallState y;
+    combine<1>(y, b, hh, {1.0 / 5}, k.data());
+    k[1] = f(y, t + hh / 5);
+    combine<2>(y, b, hh, {3.0 / 40, 9.0 / 40}, k.data());
+    k[2] = f(y, t + 3 * hh / 10);
+    combine<3>(y, b, hh, {44.0 / 45, -56.0 / 15, 32.0 / 9}, k.data());
+    k[3] = f(y, t + 4 * hh / 5);
+    combine<4>(y, b, hh, {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729}, k.data());
+    k[4] = f(y, t + 8 * hh / 9);
+    combine<5>(y, b, hh, {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656}, k.data());
+    k[5] = f(y, t + hh);
+    combine<6>(out, b, hh, {35.0 / 384, 0.0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}, k.data());
+    out.q = b.q;
+    k[6] = f(out, t + hh);
+    end = {k[6].dv, k[6].dw};
     // difference of the 5th- and 4th-order solutions
-    const double e[7] = {71.0 / 57600, 0.0, -71.0 / 16695, 71.0 / 1920, -17253.0 / 339200, 22.0 / 525, -1.0 / 40};
-    const Stage* ks[7] = {&k1, &k2, &k3, &k4, &k5, &k6, &k7};
+    constexpr double e[7] = {71.0 / 57600, 0.0, -71.0 / 16695, 71.0 / 1920, -17253.0 / 339200, 22.0 / 525, -1.0 / 40};
     Vec2 ep = Vec2::Zero(), ev = Vec2::Zero();
     Vec3 ew = Vec3::Zero();
-    for (int i = 0; i < 7; ++i) ep += e[i] * ks[i]->dp, ev += e[i] * ks[i]->dv, ew += e[i] * ks[i]->dw;
-    return hh * std::max({ep.cwiseAbs().maxCoeff(), ev.cwiseAbs().maxCoeff(),
-                          model.ball.R * ew.cwiseAbs().maxCoeff()});
+    for (int i = 0; i < 7; ++i) ep += e[i] * k[size_t(i)].dp, ev += e[i] * k[size_t(i)].dv, ew += e[i] * k[size_t(i)].dw;
+    return hh * std::max({ep.cwiseAbs().maxCoeff(), ev.cwiseAbs().maxCoeff(), R * ew.cwiseAbs().maxCoeff()});
   }
 
   // after a step: keep a leaning ball on its cushion and a rolling ball exactly on the no-slip
@@ -251,8 +381,8 @@ struct General {
     for (Cushion c : kCushions)
       if (leanOn & bit(c)) onNose(b, c);
     if (b.phase == Phase::Rolling) {
-      b.w.x() = -b.v.y() / model.ball.R;
-      b.w.y() = b.v.x() / model.ball.R;
+      b.w.x() = -b.v.y() / R;
+      b.w.y() = b.v.x() / R;
     }
   }
 
@@ -260,12 +390,11 @@ struct General {
 
   // distance of the centre's nose line from the origin along the cushion's outward normal
   double noseDistance(Cushion c) const {
-    const double R = model.ball.R;
     return (c == Cushion::Right) ? model.table.length - R : (c == Cushion::Top) ? model.table.width - R : -R;
   }
   // on the nose line of c, not past it
   void onNose(BallState& b, Cushion c) const {
-    const Vec2 nrm = cushionNormal(c);
+    const Vec2& nrm = normalOf(c);
     const double over = b.p.dot(nrm) - noseDistance(c);
     if (over > 0.0) b.p -= over * nrm;
   }
@@ -278,17 +407,16 @@ struct General {
     Cushion c = Cushion::Bottom;
   };
 
-
   // first t in (t0, t1] where g goes from > 0 to <= 0, sampled at `samples` points, bisected
   template <class G>
-  double firstCrossing(G&& g, double t0, double t1, int samples) const {
+  static double firstCrossing(G&& g, double t0, double t1, int samples) {
     double prevT = t0, prevG = g(t0);
     for (int k = 1; k <= samples; ++k) {
       double t = t0 + (t1 - t0) * k / samples;
       double gv = g(t);
       if (prevG > 0.0 && gv <= 0.0) {
         double lo = prevT, hi = t;
-        for (int it = 0; it < 200 && hi - lo > 1e-14 * std::max(1.0, hi); ++it) {
+        for (int it = 0; it < kTune.bisectMax && hi - lo > kTune.bisectRel * std::max(1.0, hi); ++it) {
           double mid = 0.5 * (lo + hi);
           (g(mid) > 0.0 ? lo : hi) = mid;
         }
@@ -299,90 +427,108 @@ struct General {
     return kInf;
   }
 
-  Found findEvent(const std::vector<Knot>& k0, const std::vector<Knot>& k1) const {
+  // the largest value of the centre's component along a cushion normal over the step (the
+  // normals are the axes, so the box gives it exactly)
+  static double reachTowards(const Cubic& c, Cushion cu) {
+    switch (cu) {
+      case Cushion::Bottom: return -c.lo.y();
+      case Cushion::Right: return c.hi.x();
+      case Cushion::Top: return c.hi.y();
+      case Cushion::Left: return -c.lo.x();
+    }
+    return kInf;
+  }
+
+  // the earliest event of the step [t0, t1] on the dense output of every ball
+  Found findEvent(double t0, double t1) const {
     Found best;
-    const double t0 = k0[0].t, t1 = k1[0].t;
-    const double R = model.ball.R;
     auto consider = [&](double t, Kind kind, int i, int j, Cushion c = Cushion::Bottom) {
       if (t < best.t) best = {t, kind, i, j, c};
     };
     for (int i = 0; i < n; ++i) {
       const BallState& b0 = k0[size_t(i)].s;
       if (!moving(b0)) continue;
-      auto at = [&](double t) { return hermite(k0[size_t(i)], k1[size_t(i)], t); };
+      const Cubic& c = dense[size_t(i)];
       // phase ends: slip, speed or spin through zero along their direction at the step start
       if (b0.phase == Phase::Sliding) {
-        // a slip below 1e-7 m/s is rolling: effects can keep it from crossing zero along its
-        // start direction, and friction's direction would then flip from stage to stage
-        if (slip(b0, R).norm() < 1e-7) { consider(t0, Kind::PhaseEnd, i, -1); continue; }
-        Vec2 u0 = slip(b0, R).normalized();
-        consider(firstCrossing([&](double t) { return slip(at(t), R).dot(u0); }, t0, t1, 4), Kind::PhaseEnd, i, -1);
+        if (slip(b0, R).norm() < kTune.rollingSlip) { consider(t0, Kind::PhaseEnd, i, -1); continue; }
+        const Vec2 u0 = slip(b0, R).normalized();
+        auto slipAlong = [&](double t) {
+          const Vec2 v = c.vel(t);
+          const Vec3 w = c.spin(t);
+          return Vec2(v.x() - R * w.y(), v.y() + R * w.x()).dot(u0);
+        };
+        consider(firstCrossing(slipAlong, t0, t1, kTune.phaseSamples), Kind::PhaseEnd, i, -1);
       } else if (b0.phase == Phase::Rolling && b0.v.norm() > 0.0) {
-        Vec2 v0 = b0.v.normalized();
-        consider(firstCrossing([&](double t) { return at(t).v.dot(v0); }, t0, t1, 4), Kind::PhaseEnd, i, -1);
+        const Vec2 v0 = b0.v.normalized();
+        consider(firstCrossing([&](double t) { return c.vel(t).dot(v0); }, t0, t1, kTune.phaseSamples),
+                 Kind::PhaseEnd, i, -1);
         if (held(b0, t0, lean[size_t(i)])) {  // the cloth will hold it: at rest once this slow
-          if (b0.v.norm() < kStopSpeed) consider(t0, Kind::PhaseEnd, i, -1);
-          else consider(firstCrossing([&](double t) { return at(t).v.norm() - kStopSpeed; }, t0, t1, 4),
+          if (b0.v.norm() < kTune.stopSpeed) consider(t0, Kind::PhaseEnd, i, -1);
+          else consider(firstCrossing([&](double t) { return c.vel(t).norm() - kTune.stopSpeed; }, t0, t1,
+                                      kTune.phaseSamples),
                         Kind::PhaseEnd, i, -1);
         }
       }
       if (b0.w.z() != 0.0) {
         const double sg = b0.w.z() > 0 ? 1.0 : -1.0;
-        consider(firstCrossing([&](double t) { return sg * at(t).w.z(); }, t0, t1, 2),
+        consider(firstCrossing([&](double t) { return sg * c.spin(t).z(); }, t0, t1, kTune.spinSamples),
                  b0.phase == Phase::Spinning ? Kind::PhaseEnd : Kind::SpinZero, i, -1);
       }
       if (b0.phase == Phase::Spinning) continue;
       // cushions: the gap to each nose line
-      for (Cushion c : kCushions) {
-        if (lean[size_t(i)] & bit(c)) continue;  // carried, not hit
-        const Vec2 nrm = cushionNormal(c);
-        const double D = noseDistance(c);
-        auto gap = [&](double t) { return D - at(t).p.dot(nrm); };
-        if (gap(t0) <= 0.0 && b0.v.dot(nrm) > 0.0) { consider(t0, Kind::CushionHit, i, -1, c); continue; }
-        if (std::min(gap(t0), gap(t1)) > 0.05 && gap(0.5 * (t0 + t1)) > 0.05) continue;
+      for (Cushion cu : kCushions) {
+        if (lean[size_t(i)] & bit(cu)) continue;  // carried, not hit
+        const Vec2& nrm = normalOf(cu);
+        const double D = noseDistance(cu);
+        if (D - reachTowards(c, cu) > 0.0) continue;  // the gap stays open over the whole step
+        auto gap = [&](double t) { return D - c.pos(t).dot(nrm); };
+        const double g0 = gap(t0);
+        if (g0 <= 0.0 && b0.v.dot(nrm) > 0.0) { consider(t0, Kind::CushionHit, i, -1, cu); continue; }
         // a crossing counts only while the ball approaches the cushion: a ball that slides
         // along the nose after a plastic contact (normal speed exactly zero) has no new hit
         // A ball leaving the nose that a push brings back within the step: its gap starts at
         // zero or a rounding below it (the contact is located to the first instant the gap is
         // not positive), so it is measured from its start, and the search starts just after t0,
         // where the ball has moved out.
-        const double g0 = gap(t0);
         auto rel = [&](double t) { return gap(t) - std::min(g0, 0.0); };
-        const double tc = firstCrossing(rel, g0 > 0.0 ? t0 : t0 + 1e-9 * (t1 - t0), t1, 8);
-        if (tc < kInf && at(tc).v.dot(nrm) > 0.0) consider(tc, Kind::CushionHit, i, -1, c);
+        const double tc = firstCrossing(rel, g0 > 0.0 ? t0 : t0 + kTune.leaveOffset * (t1 - t0), t1,
+                                        kTune.cushionSamples);
+        if (tc < kInf && c.vel(tc).dot(nrm) > 0.0) consider(tc, Kind::CushionHit, i, -1, cu);
       }
     }
     // pairs
+    const double twoR = 2.0 * R;
     for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j) {
         const BallState &a0 = k0[size_t(i)].s, &b0 = k0[size_t(j)].s;
         if (!moving(a0) && !moving(b0)) continue;
-        const double twoR = 2.0 * R;
-        auto dist2 = [&](double t) {
-          Vec2 d = hermite(k0[size_t(j)], k1[size_t(j)], t).p - hermite(k0[size_t(i)], k1[size_t(i)], t).p;
-          return d.squaredNorm() - twoR * twoR;
-        };
-        Vec2 d0 = b0.p - a0.p;
-        const double reach = (k1[size_t(i)].s.p - a0.p).norm() + (k1[size_t(j)].s.p - b0.p).norm() + 1e-3;
-        if (d0.norm() - twoR > 2.0 * reach) continue;
-        if (dist2(t0) <= 0.0 && (a0.v - b0.v).dot(d0) > 0.0) { consider(t0, Kind::PairHit, i, j); continue; }
+        const Cubic &ca = dense[size_t(i)], &cb = dense[size_t(j)];
+        // the relative position as a cubic; apart by more than its reach over the whole step:
+        // no contact
+        std::array<Vec2, 4> d;
+        for (size_t k = 0; k < 4; ++k) d[k] = cb.p[k] - ca.p[k];
+        if (d[0].norm() - (d[1].norm() + d[2].norm() + d[3].norm()) > twoR) continue;
+        auto dist2 = [&](double t) { return Cubic::eval(d, ca.s(t)).squaredNorm() - twoR * twoR; };
+        const Vec2 d0 = b0.p - a0.p;
+        const double q0 = dist2(t0);
+        if (q0 <= 0.0 && (a0.v - b0.v).dot(d0) > 0.0) { consider(t0, Kind::PairHit, i, j); continue; }
         // samples at most R/4 of relative travel apart: a graze deeper than about R/256
         // (0.1 mm) cannot fall between two of them
-        const double rel = ((k1[size_t(j)].s.p - b0.p) - (k1[size_t(i)].s.p - a0.p)).norm() +
-                           (b0.v - a0.v).norm() * (t1 - t0);
-        const int samples = std::clamp(int(std::ceil(rel / (0.25 * R))), 16, 4096);
-        const double q0 = dist2(t0);
+        const double relTravel = ((k1[size_t(j)].s.p - b0.p) - (k1[size_t(i)].s.p - a0.p)).norm() +
+                                 (b0.v - a0.v).norm() * (t1 - t0);
+        const int samples = std::clamp(int(std::ceil(relTravel / (0.25 * R))), kTune.pairSamplesMin,
+                                       kTune.pairSamplesMax);
         auto relDist2 = [&](double t) { return dist2(t) - std::min(q0, 0.0); };  // as at a cushion
-        const double tc = firstCrossing(relDist2, q0 > 0.0 ? t0 : t0 + 1e-9 * (t1 - t0), t1, samples);
+        const double tc = firstCrossing(relDist2, q0 > 0.0 ? t0 : t0 + kTune.leaveOffset * (t1 - t0), t1, samples);
         if (tc < kInf) {  // only an approach is a contact (as at a cushion)
-          const BallState a = hermite(k0[size_t(i)], k1[size_t(i)], tc), b = hermite(k0[size_t(j)], k1[size_t(j)], tc);
-          if ((a.v - b.v).dot(b.p - a.p) > 0.0) consider(tc, Kind::PairHit, i, j);
+          if ((ca.vel(tc) - cb.vel(tc)).dot(cb.pos(tc) - ca.pos(tc)) > 0.0) consider(tc, Kind::PairHit, i, j);
         }
       }
     return best;
   }
 
-  // --- the loop ------------------------------------------------------------------------------
+  // --- the shot's record ---------------------------------------------------------------------
 
   void log(EventType type, int ball, int other, const Vec2& p, double speed = 0.0, Cushion c = Cushion::Bottom) {
     Event e;
@@ -392,14 +538,27 @@ struct General {
   }
 
   Knot knot(int i) const {
-    Deriv d = deriv(balls[size_t(i)], now, nullptr, lean[size_t(i)]);
+    const Deriv d = deriv(balls[size_t(i)], now, nullptr, lean[size_t(i)]);
     Knot k{now, balls[size_t(i)], d.a, d.alpha};
     if (!moving(k.s) || k.s.phase == Phase::Spinning) k.a.setZero();
     return k;
   }
+  void pushKnot(int i) {
+    shot.knots[size_t(i)].push_back(knot(i));
+    knotLean[size_t(i)] = lean[size_t(i)];
+  }
+  // the knot of ball i now: its last one when that was taken of this very state
+  Knot knotNow(int i) const {
+    const Knot& last = shot.knots[size_t(i)].back();
+    const BallState& b = balls[size_t(i)];
+    if (last.t == now && knotLean[size_t(i)] == lean[size_t(i)] && last.s.phase == b.phase && last.s.p == b.p &&
+        last.s.v == b.v && last.s.w == b.w)
+      return last;
+    return knot(i);
+  }
 
   void record(int i) {
-    shot.knots[size_t(i)].push_back(knot(i));
+    pushKnot(i);
     auto& path = shot.paths[size_t(i)];
     if (!path.empty() && path.back().t0 == now) path.back().s = balls[size_t(i)];
     else path.push_back({now, balls[size_t(i)]});
@@ -413,11 +572,18 @@ struct General {
     if (b.phase == Phase::Stationary && b.w.z() != 0.0) b.phase = Phase::Spinning;
   }
 
-  void run(const State& initial) {
+  // --- the stages of the loop ----------------------------------------------------------------
+
+  void start(const State& initial) {
     n = int(initial.balls.size());
     now = initial.t;
     balls = initial.balls;
     lean.assign(size_t(n), 0u);
+    knotLean.assign(size_t(n), 0u);
+    next.resize(size_t(n));
+    k0.resize(size_t(n));
+    k1.resize(size_t(n));
+    dense.resize(size_t(n));
     shot.ids = initial.ids;
     shot.paths.assign(size_t(n), {});
     shot.knots.assign(size_t(n), {});
@@ -428,128 +594,155 @@ struct General {
       record(i);
     }
     if (opt.strikeBall >= 0 && opt.strikeBall < n) log(EventType::Strike, opt.strikeBall, -1, balls[size_t(opt.strikeBall)].p);
+  }
 
+  // a ball leaves a cushion it leans on once the push turns away or it moves off
+  void leaveCushions() {
+    for (int i = 0; i < n; ++i) {
+      unsigned& L = lean[size_t(i)];
+      if (!L || !moving(balls[size_t(i)])) continue;
+      const Deriv free = deriv(balls[size_t(i)], now);
+      for (Cushion c : kCushions)
+        if ((L & bit(c)) && (free.a.dot(normalOf(c)) < 0.0 || balls[size_t(i)].v.dot(normalOf(c)) < 0.0))
+          L &= ~bit(c);
+    }
+  }
+
+  // one error-controlled step of all moving balls from the start knots k0 into next and k1;
+  // returns its length
+  double step(double tEnd) {
+    // a resting ball's knot needs no derivative: nothing reads it
+    for (int i = 0; i < n; ++i)
+      k0[size_t(i)] = moving(balls[size_t(i)]) ? knotNow(i) : Knot{now, balls[size_t(i)], Vec2::Zero(), Vec3::Zero()};
+    double hh = std::min({h, gopt.maxStep, tEnd - now});
+    Deriv endDeriv;
+    for (;;) {
+      double err = 0.0;
+      for (int i = 0; i < n; ++i) {
+        Knot& e = k1[size_t(i)];
+        e.t = now + hh;
+        if (!moving(balls[size_t(i)])) { next[size_t(i)] = balls[size_t(i)]; continue; }
+        err = std::max(err, rkStep(balls[size_t(i)], now, hh, next[size_t(i)], lean[size_t(i)], k0[size_t(i)],
+                                   endDeriv));
+        e.a = endDeriv.a, e.alpha = endDeriv.alpha;
+      }
+      if (err <= gopt.tol || hh < kTune.minStep) {
+        h = hh * std::min(kTune.growMax, kTune.safety * std::pow(gopt.tol / std::max(err, 1e-300), 0.2));
+        break;
+      }
+      hh *= std::max(kTune.shrinkMin, kTune.safety * std::pow(gopt.tol / err, 0.2));
+    }
+    // the end knots (with the same continuation as the step) and the dense output
+    for (int i = 0; i < n; ++i) {
+      Knot& e = k1[size_t(i)];
+      e.s = next[size_t(i)];
+      if (!moving(next[size_t(i)]) || next[size_t(i)].phase == Phase::Spinning) e.a.setZero();
+      if (moving(balls[size_t(i)])) dense[size_t(i)].set(k0[size_t(i)], e);
+      else dense[size_t(i)].rest(balls[size_t(i)], now, hh);
+    }
+    return hh;
+  }
+
+  // ends the step at t: redone to t when an event cut it short, then projected and recorded
+  void finishStep(double t, bool cut) {
+    if (cut) {
+      const double he = t - now;
+      Deriv unused;
+      for (int i = 0; i < n; ++i)
+        if (moving(balls[size_t(i)]) && he > 0.0)
+          rkStep(balls[size_t(i)], now, he, next[size_t(i)], lean[size_t(i)], k0[size_t(i)], unused);
+        else next[size_t(i)] = balls[size_t(i)];
+    }
+    now = t;
+    for (int i = 0; i < n; ++i) {
+      if (moving(balls[size_t(i)])) project(next[size_t(i)], lean[size_t(i)]);
+      balls[size_t(i)] = next[size_t(i)];
+    }
+  }
+
+  // resolves the event found at `now` and logs it
+  void resolve(const Found& ev) {
+    switch (ev.kind) {
+      case Kind::PhaseEnd: {
+        BallState& b = balls[size_t(ev.i)];
+        auto type = static_cast<EventType>(endPhase(model, b));
+        release(ev.i);
+        record(ev.i);
+        log(type, ev.i, -1, b.p);
+        break;
+      }
+      case Kind::SpinZero:
+        balls[size_t(ev.i)].w.z() = 0.0;
+        record(ev.i);
+        break;
+      case Kind::CushionHit: {
+        BallState& b = balls[size_t(ev.i)];
+        const Vec2& nrm = normalOf(ev.c);
+        double vn = b.v.dot(nrm);
+        const bool slow = vn < kTune.leanSpeed && deriv(b, now).a.dot(nrm) > 0.0;
+        if (!slow) vn = resolveCushionContact(model, b, ev.c);
+        // too slow to bounce, or an impact that left (almost) no rebound, while the push goes
+        // on: it leans on the cushion
+        if (slow || (b.v.dot(nrm) > -kTune.leanRebound && deriv(b, now).a.dot(nrm) > 0.0)) {
+          b.v -= b.v.dot(nrm) * nrm;
+          lean[size_t(ev.i)] |= bit(ev.c);
+          classify(model, b);
+        } else {
+          lean[size_t(ev.i)] &= ~bit(ev.c);
+        }
+        // on the nose line (the contact is found to rounding, and a ball that leaves from
+        // inside would be measured from there)
+        onNose(b, ev.c);
+        release(ev.i);
+        record(ev.i);
+        log(EventType::BallCushion, ev.i, -1, b.p, vn, ev.c);
+        break;
+      }
+      case Kind::PairHit: {
+        BallState &a = balls[size_t(ev.i)], &b = balls[size_t(ev.j)];
+        const Vec2 aa = deriv(a, now, nullptr, lean[size_t(ev.i)]).a, ab = deriv(b, now, nullptr, lean[size_t(ev.j)]).a;
+        BallContactOutcome o = resolveBallContact(model, a, b, moving(a) ? aa : Vec2::Zero(),
+                                                  moving(b) ? ab : Vec2::Zero());
+        lean[size_t(ev.i)] = lean[size_t(ev.j)] = 0u;  // a hit may drive a ball into its cushion
+        release(ev.i);
+        release(ev.j);
+        record(ev.i);
+        record(ev.j);
+        if (o.firstStrikes) log(EventType::BallBall, ev.i, ev.j, a.p, o.approach);
+        else log(EventType::BallBall, ev.j, ev.i, b.p, o.approach);
+        break;
+      }
+      case Kind::None: break;
+    }
+  }
+
+  // --- the loop ------------------------------------------------------------------------------
+
+  void run(const State& initial) {
+    start(initial);
     int events = 0;
-    const double tEnd = initial.t + opt.maxTime;
     long steps = 0;
-    // a step cap, like the event cap, so nothing hangs (a whole shot takes a few thousand steps)
-    const long maxSteps = 100000;
+    const double tEnd = initial.t + opt.maxTime;
     while (std::any_of(balls.begin(), balls.end(), moving)) {
       if (now >= tEnd) { ++shot.final.warnings.timeCap; break; }
-      if (++steps > maxSteps) { ++shot.final.warnings.eventCap; break; }
-      if (events > opt.maxEvents) { ++shot.final.warnings.eventCap; break; }
-      // a ball leaves a cushion it leans on once the push turns away or it moves off
-      for (int i = 0; i < n; ++i) {
-        unsigned& L = lean[size_t(i)];
-        if (!L || !moving(balls[size_t(i)])) continue;
-        const Deriv free = deriv(balls[size_t(i)], now);
-        for (Cushion c : kCushions)
-          if ((L & bit(c)) && (free.a.dot(cushionNormal(c)) < 0.0 || balls[size_t(i)].v.dot(cushionNormal(c)) < 0.0))
-            L &= ~bit(c);
-      }
-      // one error-controlled step of all balls
-      double hh = std::min({h, gopt.maxStep, tEnd - now});
-      std::vector<BallState> next(static_cast<size_t>(n));
-      for (int tries = 0;; ++tries) {
-        double err = 0.0;
-        for (int i = 0; i < n; ++i) {
-          if (!moving(balls[size_t(i)])) { next[size_t(i)] = balls[size_t(i)]; continue; }
-          err = std::max(err, rkStep(balls[size_t(i)], now, hh, next[size_t(i)], lean[size_t(i)]));
-        }
-        if (err <= gopt.tol || hh < 1e-9) {
-          h = hh * std::min(5.0, 0.9 * std::pow(gopt.tol / std::max(err, 1e-300), 0.2));
-          break;
-        }
-        hh *= std::max(0.1, 0.9 * std::pow(gopt.tol / err, 0.2));
-      }
-      std::vector<Knot> k0(static_cast<size_t>(n)), k1(static_cast<size_t>(n));
-      for (int i = 0; i < n; ++i) k0[size_t(i)] = knot(i);
-      const double t1 = now + hh;
-      for (int i = 0; i < n; ++i) {
-        const StepRef ref = stepRef(balls[size_t(i)], now, hh, lean[size_t(i)]);  // the same continuation as the step
-        Deriv d = deriv(next[size_t(i)], t1, &ref, lean[size_t(i)]);
-        k1[size_t(i)] = {t1, next[size_t(i)], d.a, d.alpha};
-        if (!moving(next[size_t(i)]) || next[size_t(i)].phase == Phase::Spinning) k1[size_t(i)].a.setZero();
-      }
-      Found ev = findEvent(k0, k1);
-      if (ev.kind != Kind::None && ev.t < t1) {
-        // redo the step to the event time
-        const double he = ev.t - now;
+      if (++steps > kTune.maxSteps || events > opt.maxEvents) { ++shot.final.warnings.eventCap; break; }
+      leaveCushions();
+      const double t1 = now + step(tEnd);
+      const Found ev = findEvent(now, t1);
+      const bool cut = ev.kind != Kind::None && ev.t < t1;
+      finishStep(cut ? ev.t : t1, cut);
+      if (!cut) {
         for (int i = 0; i < n; ++i)
-          if (moving(balls[size_t(i)]) && he > 0.0) rkStep(balls[size_t(i)], now, he, next[size_t(i)], lean[size_t(i)]);
-          else next[size_t(i)] = balls[size_t(i)];
-        now = ev.t;
-      } else {
-        ev.kind = Kind::None;
-        now = t1;
+          if (moving(balls[size_t(i)])) pushKnot(i);
+        continue;
       }
-      for (int i = 0; i < n; ++i) {
-        if (moving(balls[size_t(i)])) project(next[size_t(i)], lean[size_t(i)]);
-        balls[size_t(i)] = next[size_t(i)];
-      }
-      for (int i = 0; i < n; ++i)
-        if (moving(balls[size_t(i)]) && ev.kind == Kind::None) shot.knots[size_t(i)].push_back(knot(i));
-      if (ev.kind == Kind::None) continue;
-      // resolve the event
       ++events;
       // left limits; a resting ball gets one too, so that its dense output stays at rest up to
       // the instant it is hit
       for (int i = 0; i < n; ++i)
-        if (moving(balls[size_t(i)]) || shot.knots[size_t(i)].back().t < now)
-          shot.knots[size_t(i)].push_back(knot(i));
-      switch (ev.kind) {
-        case Kind::PhaseEnd: {
-          BallState& b = balls[size_t(ev.i)];
-          auto type = static_cast<EventType>(endPhase(model, b));
-          release(ev.i);
-          record(ev.i);
-          log(type, ev.i, -1, b.p);
-          break;
-        }
-        case Kind::SpinZero:
-          balls[size_t(ev.i)].w.z() = 0.0;
-          record(ev.i);
-          break;
-        case Kind::CushionHit: {
-          BallState& b = balls[size_t(ev.i)];
-          const Vec2 nrm = cushionNormal(ev.c);
-          double vn = b.v.dot(nrm);
-          const bool slow = vn < kLeanSpeed && deriv(b, now).a.dot(nrm) > 0.0;
-          if (!slow) vn = resolveCushionContact(model, b, ev.c);
-          // too slow to bounce, or an impact that left (almost) no rebound, while the push goes
-          // on: it leans on the cushion
-          if (slow || (b.v.dot(nrm) > -1e-6 && deriv(b, now).a.dot(nrm) > 0.0)) {
-            b.v -= b.v.dot(nrm) * nrm;
-            lean[size_t(ev.i)] |= bit(ev.c);
-            classify(model, b);
-          } else {
-            lean[size_t(ev.i)] &= ~bit(ev.c);
-          }
-          // on the nose line (the contact is found to rounding, and a ball that leaves from
-          // inside would be measured from there)
-          onNose(b, ev.c);
-          release(ev.i);
-          record(ev.i);
-          log(EventType::BallCushion, ev.i, -1, b.p, vn, ev.c);
-          break;
-        }
-        case Kind::PairHit: {
-          BallState &a = balls[size_t(ev.i)], &b = balls[size_t(ev.j)];
-          const Vec2 aa = deriv(a, now, nullptr, lean[size_t(ev.i)]).a, ab = deriv(b, now, nullptr, lean[size_t(ev.j)]).a;
-          BallContactOutcome o = resolveBallContact(model, a, b, moving(a) ? aa : Vec2::Zero(),
-                                                    moving(b) ? ab : Vec2::Zero());
-          lean[size_t(ev.i)] = lean[size_t(ev.j)] = 0u;  // a hit may drive a ball into its cushion
-          release(ev.i);
-          release(ev.j);
-          record(ev.i);
-          record(ev.j);
-          if (o.firstStrikes) log(EventType::BallBall, ev.i, ev.j, a.p, o.approach);
-          else log(EventType::BallBall, ev.j, ev.i, b.p, o.approach);
-          break;
-        }
-        case Kind::None: break;
-      }
-      h = std::max(h, 1e-6);
+        if (moving(balls[size_t(i)]) || shot.knots[size_t(i)].back().t < now) pushKnot(i);
+      resolve(ev);
+      h = std::max(h, kTune.restartStep);
       bool finite = true;
       for (const BallState& b : balls) finite = finite && b.p.allFinite() && b.v.allFinite() && b.w.allFinite();
       if (!finite) { ++shot.final.warnings.nonFinite; break; }
@@ -569,7 +762,7 @@ Shot evolveGeneral(const Model& model, const State& initial, const EvolveOptions
                    const GeneralOptions& gopt) {
   validatePlacement(model, initial, "");
   Shot shot;
-  General g{model, opt, gopt, shot, {}, {}, 0, 0.0, 1e-3};
+  General g(model, opt, gopt, shot);
   g.run(initial);
   return shot;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "carom/io/trajectory_csv.h"
 #include "carom/physics/invariants.h"
@@ -218,4 +219,80 @@ TEST_CASE("randomized sweep: thousands of shots keep every invariant", "[physics
   CHECK(worstGain < 1e-12);
   CHECK(nonFinite == 0);
   CHECK(warnings == 0);
+}
+
+TEST_CASE("shots on two threads at once give the serial results bit for bit", "[physics]") {
+  // fits run shots on worker threads: simulate() must keep no mutable state outside its
+  // arguments. The models are copies of one another (a copied formula effect shares its
+  // compiled expressions), run on both threads at once, and every event time and final
+  // position must be the serial one exactly.
+  const std::string dir = std::string(CAROM_SOURCE_DIR) + "/scenes/";
+  struct Case {
+    Scene sc;
+    State s0;
+  };
+  std::vector<Case> cases;
+  auto add = [&](Scene sc) {
+    const State s0 = sc.struck();
+    cases.push_back({std::move(sc), s0});
+  };
+  add(loadScene(dir + "han2005_three_cushion.json"));  // the exact evolver
+  Scene sloped = loadScene(dir + "han2005_three_cushion.json");
+  ActiveLaw slope = activate("table_slope");
+  slope.params = {-2e-4, 6e-4};
+  sloped.model.laws.push_back(slope);
+  add(sloped);  // the general evolver
+  add(test::scene(R"J({
+    "table": {"preset": "han2005"},
+    "balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "yellow", "pos": [1.9, 0.95]}, {"id": "red", "pos": [0.95, 0.32]}],
+    "shot": {"ball": "white", "speed": 2.0, "aim_deg": 25, "cue_point": "RF"},
+    "physics": {"preset": "han2005", "effects": [{"name": "formula", "params": {"c": 0.02, "ay": 0.0004},
+      "force": ["-m*c*speed*vx", "m*g*ay - m*c*speed*vy"], "torque": ["0", "0", "-0.0001*wz"]}]}})J"));
+  REQUIRE(cases[0].sc.model.laws.empty());
+  REQUIRE(cases[1].sc.model.hasMotionEffects());
+
+  struct Outcome {
+    std::vector<double> times;
+    std::vector<double> finals;  // x, y of each ball
+    bool operator==(const Outcome&) const = default;
+  };
+  auto outcome = [](const Model& m, const State& s0) {
+    EvolveOptions eo;
+    eo.strikeBall = 0;
+    const Shot shot = simulate(m, s0, eo);
+    Outcome o;
+    for (const Event& e : shot.events) o.times.push_back(e.t);
+    for (const BallState& b : shot.final.balls) o.finals.insert(o.finals.end(), {b.p.x(), b.p.y()});
+    // and the path read back halfway (the stateAt path)
+    for (size_t i = 0; i < shot.ids.size(); ++i) {
+      const Vec2 p = shot.stateAt(m, int(i), 0.5 * shot.restTime).p;
+      o.finals.insert(o.finals.end(), {p.x(), p.y()});
+    }
+    return o;
+  };
+  std::vector<Outcome> serial;
+  for (const Case& c : cases) serial.push_back(outcome(c.sc.model, c.s0));
+
+  // each thread runs every case a few times, the formula shot first, on its own model copies
+  // (thread 0) or on the shared originals (thread 1)
+  constexpr int kRounds = 3;
+  std::vector<Outcome> got[2];
+  auto work = [&](int id) {
+    std::vector<Model> models;
+    for (const Case& c : cases) models.push_back(c.sc.model);
+    for (int r = 0; r < kRounds; ++r)
+      for (size_t k = cases.size(); k-- > 0;)
+        got[id].push_back(outcome(id == 0 ? models[k] : cases[k].sc.model, cases[k].s0));
+  };
+  std::thread a(work, 0), b(work, 1);
+  a.join();
+  b.join();
+  for (int id = 0; id < 2; ++id) {
+    REQUIRE(got[id].size() == kRounds * cases.size());
+    for (size_t q = 0; q < got[id].size(); ++q) {
+      const size_t k = cases.size() - 1 - q % cases.size();
+      INFO("thread " << id << ", case " << k);
+      CHECK(got[id][q] == serial[k]);
+    }
+  }
 }

@@ -2,7 +2,10 @@
 // evolver on the baseline, and follow closed forms where an effect has one.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <random>
 
 #include "carom/physics/evolve.h"
@@ -12,6 +15,18 @@
 
 using namespace carom;
 using carom::test::scene;
+
+// every allocation of the test program is counted (array and nothrow forms call this one)
+namespace {
+std::atomic<long> gAllocations{0};
+}
+void* operator new(std::size_t size) {
+  ++gAllocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 // largest centre distance between two shots of the same scene over [0, tEnd], checked at the
@@ -268,4 +283,33 @@ TEST_CASE("a formula effect equal to a built-in law gives the same shot", "[phys
   const Shot b = simulate(formula.model, formula.struck());
   REQUIRE(a.events.size() == b.events.size());
   CHECK(maxPathGap(builtin.model, a, b, a.restTime) < 1e-6);
+}
+
+TEST_CASE("the general evolver allocates per shot, not per step", "[physics][general]") {
+  // the sloped three-cushion shot with steps ten times shorter: many more steps, and only the
+  // growth of the shot's own record (its knot lists double in size) adds allocations
+  Scene sc = loadScene(std::string(CAROM_SOURCE_DIR) + "/scenes/han2005_three_cushion.json");
+  ActiveLaw slope = activate("table_slope");
+  slope.params = {0.0, 6e-4};
+  sc.model.laws.push_back(slope);
+  const State s0 = sc.struck();
+  auto run = [&](double maxStep, long& knots) {
+    GeneralOptions go;
+    go.maxStep = maxStep;
+    const long before = gAllocations.load();
+    const Shot shot = evolveGeneral(sc.model, s0, {}, go);
+    const long count = gAllocations.load() - before;
+    knots = 0;
+    for (const auto& k : shot.knots) knots += long(k.size());
+    CHECK(shot.final.warnings.total() == 0);
+    return count;
+  };
+  long coarseKnots = 0, fineKnots = 0;
+  const long coarse = run(GeneralOptions{}.maxStep, coarseKnots);
+  const long fine = run(0.1 * GeneralOptions{}.maxStep, fineKnots);
+  INFO("allocations " << coarse << " for " << coarseKnots << " knots, " << fine << " for " << fineKnots);
+  REQUIRE(fineKnots > coarseKnots + 1000);
+  // three knot lists, each doubling log2(fine / coarse) more times, and a margin of a few
+  const double doublings = std::ceil(std::log2(double(fineKnots) / double(coarseKnots)));
+  CHECK(double(fine - coarse) <= 3.0 * (doublings + 1.0) + 4.0);
 }

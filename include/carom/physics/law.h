@@ -49,6 +49,11 @@ struct Law {
   const char* source = "";  // where the formula comes from
   // Motion: the wrench on one ball. `data` is the law's per-scene data (formula effects).
   Wrench (*motion)(const BallView& ball, const double* p, const void* data) = nullptr;
+  // Motion, for a law whose evaluation writes into its data (a formula's variables, the
+  // parser's stack): a private copy of `data` for one shot, which the evolver passes to `motion`
+  // instead. Models copied from one another share `data`, so without the copy two shots run on
+  // different threads would race. nullptr: `motion` only reads `data`.
+  std::shared_ptr<void> (*shotData)(const void* data) = nullptr;
   // CushionImpact: replace v, w of `b` hitting the cushion whose outward normal is n.
   void (*cushion)(const BallSpec& ball, const PhysicsParams& base, const double* p, const Vec2& n,
                   BallState& b) = nullptr;

@@ -14,12 +14,15 @@ extern const Law formula;
 namespace carom {
 namespace {
 
-// compiled expressions with the variables they read; evaluation writes the variables, so the
-// object is used by one thread at a time (one shot)
+// compiled expressions with the variables they read. Evaluation writes the variables (and
+// muparser's stack), so one object serves one shot at a time: the scene's copy is parsed once to
+// report errors at load time, and every shot evaluates its own copy (`copyForShot`).
 struct Compiled {
   mutable std::array<double, 15> vars{};
   mutable std::vector<double> params;
   std::vector<std::unique_ptr<mu::Parser>> force, torque;
+  FormulaSpec spec;   // what was compiled, to compile it again
+  std::string where;  // the scene location, for errors
 };
 
 const char* const kVarNames[] = {"x", "y", "vx", "vy", "wx", "wy", "wz", "speed", "t",
@@ -52,6 +55,27 @@ Wrench evalFormula(const BallView& b, const double* p, const void* data) {
   return w;
 }
 
+// every expression of c.spec compiled against c's own variables
+void compileAll(Compiled& c) {
+  const FormulaSpec& spec = c.spec;
+  c.params = spec.paramValues;
+  for (size_t i = 0; i < spec.force.size(); ++i)
+    c.force.push_back(compile(spec.force[i], c, spec.paramNames, c.where + ".force[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < spec.torque.size(); ++i)
+    c.torque.push_back(compile(spec.torque[i], c, spec.paramNames, c.where + ".torque[" + std::to_string(i) + "]"));
+}
+
+// a private copy for one shot: the parsers hold the addresses of their variables, so a copy is
+// compiled anew (a few microseconds per expression, once per shot)
+std::shared_ptr<void> copyForShot(const void* data) {
+  const auto& from = *static_cast<const Compiled*>(data);
+  auto c = std::make_shared<Compiled>();
+  c->spec = from.spec;
+  c->where = from.where;
+  compileAll(*c);
+  return c;
+}
+
 }  // namespace
 
 ActiveLaw makeFormulaLaw(const FormulaSpec& spec, const std::string& where) {
@@ -65,11 +89,9 @@ ActiveLaw makeFormulaLaw(const FormulaSpec& spec, const std::string& where) {
     for (const char* v : kVarNames)
       if (n == v) throw InputError(where + ".params." + n, "parameter name clashes with the state variable \"" + n + "\"");
   auto c = std::make_shared<Compiled>();
-  c->params = spec.paramValues;
-  for (size_t i = 0; i < spec.force.size(); ++i)
-    c->force.push_back(compile(spec.force[i], *c, spec.paramNames, where + ".force[" + std::to_string(i) + "]"));
-  for (size_t i = 0; i < spec.torque.size(); ++i)
-    c->torque.push_back(compile(spec.torque[i], *c, spec.paramNames, where + ".torque[" + std::to_string(i) + "]"));
+  c->spec = spec;
+  c->where = where;
+  compileAll(*c);
   ActiveLaw a;
   a.law = &laws::formula;
   a.label = "formula";
@@ -84,7 +106,7 @@ namespace laws {
 extern const Law formula{
     .name = "formula", .summary = "force and torque written as formulas in the scene",
     .kind = LawKind::Motion, .params = {}, .source = "user-defined", .motion = evalFormula,
-    .dissipative = false};
+    .shotData = copyForShot, .dissipative = false};
 }  // namespace laws
 
 }  // namespace carom
