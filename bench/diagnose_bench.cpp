@@ -47,7 +47,10 @@ FitCase syntheticCase(const std::string& hidden) {
 }  // namespace
 
 // the general evolver on the three-cushion shot with a motion effect on (what every fit of a
-// motion-effect candidate runs)
+// motion-effect candidate runs); target <= 140 us per shot. Instructions per shot (callgrind,
+// independent of the machine's load): 4.38 M at 0.71 ms, 1.72 M since the dense output is
+// searched as cubics with bounds and the stages are reused (docs/physics.md, "What a step
+// costs")
 static void BM_GeneralEvolverShot(benchmark::State& st) {
   Scene sc = loadScene(kScene);
   applyHiddenEffects(sc.model, {parseHiddenEffect("table_slope:slope_y=6e-4")});

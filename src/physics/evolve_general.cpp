@@ -7,7 +7,7 @@
 // rest stays at rest while the effects' horizontal force is below M_R / R.
 //
 // Events are located on the step's dense output (cubic Hermite through both ends, exact for the
-// baseline's quadratic paths) by sampling and bisection; the step is then redone to the event
+// baseline's quadratic paths) by sampling and regula falsi; the step is then redone to the event
 // time so the state there comes from the integrator itself. Impacts go through the same
 // contact resolution as the exact evolver, so on the baseline both agree to round-off.
 // Failure modes: a chattering contact (event cap) and a ball that never rests (time cap),
@@ -27,12 +27,16 @@
 // What a step costs. Fitting runs this loop millions of times, so a step does only what it
 // must: six new right-hand sides per moving ball (the first stage is the derivative of the knot
 // that ended the last step, the seventh that of the knot that ends this one), one more for the
-// knot after projection, and the event search. The dense output of each ball is expanded once
-// per step into cubics in the step's normalised time, so every sample of a gap or a slip is a
-// handful of flops, and a box bounding each ball's cubic over the step rules out most cushions
-// and pairs before any sampling. Nothing is allocated per step (buffers live for the shot) and
-// nothing is shared between shots: a law whose evaluation writes into its data (a formula) gets
-// a private copy for the shot, so shots on different threads never race.
+// knot after projection, and the event search. Uniform effects (the same push for every state
+// and time, a slope) are summed once per shot.
+// The dense output of each ball is expanded once per step into cubics in the step's normalised
+// time, so every sample of a gap or a slip is a handful of flops; bounds on those cubics over
+// the step (a box around the centre's path, a lower bound on a slip or a speed along its start
+// direction) rule out most cushions, pairs and phase ends before any sampling, and a crossing
+// is refined by regula falsi (Illinois) rather than bisection. Nothing is allocated per step
+// (buffers live for the shot) and nothing is shared between shots: a law whose evaluation
+// writes into its data (a formula) gets a private copy for the shot, so shots on different
+// threads never race.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -60,8 +64,10 @@ struct Tuning {
   double slowSlip = 0.5;     // m/s: below it the cloth friction keeps an implicit direction
   double rollingSlip = 1e-7;  // m/s: a sliding ball with less slip rolls now (effects can keep
                               // such a slip from crossing zero along its start direction)
-  double bisectRel = 1e-14;  // relative width at which a bisection stops (a few ulps of t)
-  int bisectMax = 200;       // cap on bisection steps (never reached: 1e-14 needs about 50)
+  double bisectRel = 1e-14;  // relative width at which a root's bracket is narrow enough (a few
+                             // ulps of t)
+  int bisectMax = 200;       // cap on its narrowing steps (never reached: bisection alone would
+                             // need about 50)
   int phaseSamples = 4;      // samples of a slip or speed over a step: one zero crossing at most
   int spinSamples = 2;       // samples of wz over a step: wz is monotone within a step
   int cushionSamples = 8;    // samples of a cushion gap: a push may bring a ball back in-step
@@ -162,7 +168,10 @@ struct General {
   Shot& shot;
   // constants of the shot
   const double R, m, I, g, fmax, holdForce;
+  const double kRoll;  // 1/m + R^2/I of the rolling constraint, 1/kg
   std::vector<Effect> effectList;               // the model's motion effects, in scene order
+  bool uniform = true;                          // every effect pushes the same for any state
+  Wrench uniformPush;                           // their sum then, N and N m
   std::vector<std::shared_ptr<void>> ownData;   // the shot's copies of the laws' data
   // state
   std::vector<BallState> balls;
@@ -179,18 +188,22 @@ struct General {
   General(const Model& mo, const EvolveOptions& o, const GeneralOptions& go, Shot& s)
       : model(mo), opt(o), gopt(go), shot(s), R(mo.ball.R), m(mo.ball.m), I(mo.ball.inertia()),
         g(mo.params.g), fmax(mo.params.mu_cloth * mo.ball.m * mo.params.g),
-        holdForce(mo.params.M_R / mo.ball.R) {
+        holdForce(mo.params.M_R / mo.ball.R), kRoll(1.0 / m + R * R / I) {
     for (const ActiveLaw& l : model.laws) {
       if (l.law->kind != LawKind::Motion) continue;
       const void* data = l.data.get();
       if (l.law->shotData && data) data = ownData.emplace_back(l.law->shotData(data)).get();
       effectList.push_back({l.law->motion, l.params.data(), data});
+      uniform = uniform && l.law->uniform;
     }
+    if (uniform) uniformPush = sumEffects(BallState{}, 0.0);
   }
 
   // --- equations of motion (DESIGN §2) ---------------------------------------------------------
 
-  Wrench effects(const BallState& b, double t) const {
+  // the effects' wrench on a ball (uniform effects: the same for every ball state and time)
+  Wrench effects(const BallState& b, double t) const { return uniform ? uniformPush : sumEffects(b, t); }
+  Wrench sumEffects(const BallState& b, double t) const {
     Wrench sum;
     const BallView view{b, m, R, g, t};
     for (const Effect& e : effectList) {
@@ -255,7 +268,7 @@ struct General {
   Deriv rolling(const Wrench& e, const Vec2& dir) const {
     const Vec3 rc(0.0, 0.0, -R);  // centre -> cloth contact
     const Vec3 T = e.T - model.params.M_R * Vec3(-dir.y(), dir.x(), 0.0);  // Han Eq. 7/8
-    const double k = 1.0 / m + R * R / I;
+    const double k = kRoll;
     const Vec3 f((R * T.y() / I - e.F.x() / m) / k, -(e.F.y() / m + R * T.x() / I) / k, 0.0);
     Deriv d;
     d.a = xy(e.F + f) / m;
@@ -407,7 +420,10 @@ struct General {
     Cushion c = Cushion::Bottom;
   };
 
-  // first t in (t0, t1] where g goes from > 0 to <= 0, sampled at `samples` points, bisected
+  // first t in (t0, t1] where g goes from > 0 to <= 0, sampled at `samples` points; the bracket
+  // [lo, hi] (g(lo) > 0 >= g(hi)) is then narrowed by regula falsi with the Illinois rule (the
+  // end that stays has its value halved, so both ends converge) and hi returned: never after the
+  // crossing
   template <class G>
   static double firstCrossing(G&& g, double t0, double t1, int samples) {
     double prevT = t0, prevG = g(t0);
@@ -415,16 +431,34 @@ struct General {
       double t = t0 + (t1 - t0) * k / samples;
       double gv = g(t);
       if (prevG > 0.0 && gv <= 0.0) {
-        double lo = prevT, hi = t;
+        double lo = prevT, hi = t, glo = prevG, ghi = gv;
+        int side = 0;  // which end stayed last: -1 lo, +1 hi
         for (int it = 0; it < kTune.bisectMax && hi - lo > kTune.bisectRel * std::max(1.0, hi); ++it) {
-          double mid = 0.5 * (lo + hi);
-          (g(mid) > 0.0 ? lo : hi) = mid;
+          double mid = glo - ghi > 0.0 ? lo + (hi - lo) * (glo / (glo - ghi)) : 0.5 * (lo + hi);
+          if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
+          const double gm = g(mid);
+          if (gm > 0.0) {
+            lo = mid, glo = gm;
+            if (side == +1) ghi *= 0.5;
+            side = +1;
+          } else {
+            hi = mid, ghi = gm;
+            if (side == -1) glo *= 0.5;
+            side = -1;
+          }
         }
         return hi;
       }
       prevT = t, prevG = gv;
     }
     return kInf;
+  }
+
+  // whether c[0] + c[1] s + c[2] s^2 + c[3] s^3 stays positive on [0, 1], by a bound with a
+  // margin far above rounding (then no sample of it can be <= 0)
+  static bool staysPositive(const std::array<double, 4>& c) {
+    const double spread = std::abs(c[1]) + std::abs(c[2]) + std::abs(c[3]);
+    return c[0] - spread > 1e-9 * (std::abs(c[0]) + spread);
   }
 
   // the largest value of the centre's component along a cushion normal over the step (the
@@ -453,17 +487,25 @@ struct General {
       if (b0.phase == Phase::Sliding) {
         if (slip(b0, R).norm() < kTune.rollingSlip) { consider(t0, Kind::PhaseEnd, i, -1); continue; }
         const Vec2 u0 = slip(b0, R).normalized();
+        std::array<double, 4> along;
+        for (size_t k = 0; k < 4; ++k)
+          along[k] = Vec2(c.v[k].x() - R * c.w[k].y(), c.v[k].y() + R * c.w[k].x()).dot(u0);
         auto slipAlong = [&](double t) {
           const Vec2 v = c.vel(t);
           const Vec3 w = c.spin(t);
           return Vec2(v.x() - R * w.y(), v.y() + R * w.x()).dot(u0);
         };
-        consider(firstCrossing(slipAlong, t0, t1, kTune.phaseSamples), Kind::PhaseEnd, i, -1);
+        if (!staysPositive(along))
+          consider(firstCrossing(slipAlong, t0, t1, kTune.phaseSamples), Kind::PhaseEnd, i, -1);
       } else if (b0.phase == Phase::Rolling && b0.v.norm() > 0.0) {
         const Vec2 v0 = b0.v.normalized();
-        consider(firstCrossing([&](double t) { return c.vel(t).dot(v0); }, t0, t1, kTune.phaseSamples),
-                 Kind::PhaseEnd, i, -1);
-        if (held(b0, t0, lean[size_t(i)])) {  // the cloth will hold it: at rest once this slow
+        const std::array<double, 4> along = {c.v[0].dot(v0), c.v[1].dot(v0), c.v[2].dot(v0), c.v[3].dot(v0)};
+        if (!staysPositive(along))
+          consider(firstCrossing([&](double t) { return c.vel(t).dot(v0); }, t0, t1, kTune.phaseSamples),
+                   Kind::PhaseEnd, i, -1);
+        // the cloth will hold it: at rest once this slow (|v| >= |v[0]| - |v[1]| - ... bounds it)
+        const double slowest = c.v[0].norm() - c.v[1].norm() - c.v[2].norm() - c.v[3].norm();
+        if (!(slowest > 2.0 * kTune.stopSpeed) && held(b0, t0, lean[size_t(i)])) {
           if (b0.v.norm() < kTune.stopSpeed) consider(t0, Kind::PhaseEnd, i, -1);
           else consider(firstCrossing([&](double t) { return c.vel(t).norm() - kTune.stopSpeed; }, t0, t1,
                                       kTune.phaseSamples),
@@ -472,8 +514,10 @@ struct General {
       }
       if (b0.w.z() != 0.0) {
         const double sg = b0.w.z() > 0 ? 1.0 : -1.0;
-        consider(firstCrossing([&](double t) { return sg * c.spin(t).z(); }, t0, t1, kTune.spinSamples),
-                 b0.phase == Phase::Spinning ? Kind::PhaseEnd : Kind::SpinZero, i, -1);
+        const std::array<double, 4> wz = {sg * c.w[0].z(), sg * c.w[1].z(), sg * c.w[2].z(), sg * c.w[3].z()};
+        if (!staysPositive(wz))
+          consider(firstCrossing([&](double t) { return sg * c.spin(t).z(); }, t0, t1, kTune.spinSamples),
+                   b0.phase == Phase::Spinning ? Kind::PhaseEnd : Kind::SpinZero, i, -1);
       }
       if (b0.phase == Phase::Spinning) continue;
       // cushions: the gap to each nose line

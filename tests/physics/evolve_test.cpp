@@ -229,13 +229,9 @@ TEST_CASE("shots on two threads at once give the serial results bit for bit", "[
   const std::string dir = std::string(CAROM_SOURCE_DIR) + "/scenes/";
   struct Case {
     Scene sc;
-    State s0;
   };
   std::vector<Case> cases;
-  auto add = [&](Scene sc) {
-    const State s0 = sc.struck();
-    cases.push_back({std::move(sc), s0});
-  };
+  auto add = [&](Scene sc) { cases.push_back({std::move(sc)}); };
   add(loadScene(dir + "han2005_three_cushion.json"));  // the exact evolver
   Scene sloped = loadScene(dir + "han2005_three_cushion.json");
   ActiveLaw slope = activate("table_slope");
@@ -256,7 +252,10 @@ TEST_CASE("shots on two threads at once give the serial results bit for bit", "[
     std::vector<double> finals;  // x, y of each ball
     bool operator==(const Outcome&) const = default;
   };
-  auto outcome = [](const Model& m, const State& s0) {
+  // the cue strike, the shot, and its samples, all on the calling thread
+  auto outcome = [](const Model& m, const Scene& sc) {
+    State s0 = sc.initial;
+    applyStrike(m, *sc.strike, s0, "test");
     EvolveOptions eo;
     eo.strikeBall = 0;
     const Shot shot = simulate(m, s0, eo);
@@ -268,10 +267,12 @@ TEST_CASE("shots on two threads at once give the serial results bit for bit", "[
       const Vec2 p = shot.stateAt(m, int(i), 0.5 * shot.restTime).p;
       o.finals.insert(o.finals.end(), {p.x(), p.y()});
     }
+    for (const Frame& f : sampleFrames(m, shot, 10.0))
+      for (const BallState& b : f.balls) o.finals.insert(o.finals.end(), {b.p.x(), b.p.y(), b.q.w()});
     return o;
   };
   std::vector<Outcome> serial;
-  for (const Case& c : cases) serial.push_back(outcome(c.sc.model, c.s0));
+  for (const Case& c : cases) serial.push_back(outcome(c.sc.model, c.sc));
 
   // each thread runs every case a few times, the formula shot first, on its own model copies
   // (thread 0) or on the shared originals (thread 1)
@@ -282,7 +283,7 @@ TEST_CASE("shots on two threads at once give the serial results bit for bit", "[
     for (const Case& c : cases) models.push_back(c.sc.model);
     for (int r = 0; r < kRounds; ++r)
       for (size_t k = cases.size(); k-- > 0;)
-        got[id].push_back(outcome(id == 0 ? models[k] : cases[k].sc.model, cases[k].s0));
+        got[id].push_back(outcome(id == 0 ? models[k] : cases[k].sc.model, cases[k].sc));
   };
   std::thread a(work, 0), b(work, 1);
   a.join();

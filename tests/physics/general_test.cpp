@@ -2,6 +2,7 @@
 // evolver on the baseline, and follow closed forms where an effect has one.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -20,13 +21,14 @@ using carom::test::scene;
 namespace {
 std::atomic<long> gAllocations{0};
 }
-void* operator new(std::size_t size) {
+// (kept out of line: inlined, GCC would pair the malloc and free it sees with new and delete)
+[[gnu::noinline]] void* operator new(std::size_t size) {
   ++gAllocations;
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 // largest centre distance between two shots of the same scene over [0, tEnd], checked at the

@@ -317,7 +317,7 @@ TEST_CASE("running side spin widens the rebound angle", "[physics][laws]") {
   }
 }
 
-TEST_CASE("motion laws: zero parameters give zero wrench; dissipative ones have no positive power",
+TEST_CASE("motion laws: zero parameters give zero wrench; dissipative ones have no positive power; uniform ones ignore the state",
           "[physics][laws]") {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -342,6 +342,15 @@ TEST_CASE("motion laws: zero parameters give zero wrench; dissipative ones have 
       const Wrench z = law->motion(view, zero.data(), nullptr);
       CHECK(z.F.norm() == 0.0);
       CHECK(z.T.norm() == 0.0);
+      // a uniform law (the general evolver takes its wrench as constant) gives the same wrench
+      // for every state and time
+      if (law->uniform) {
+        const BallState still;
+        const BallView rest{still, kBall.m, kBall.R, kBase.g, 0.0};
+        const Wrench a = law->motion(view, hi.data(), nullptr), b = law->motion(rest, hi.data(), nullptr);
+        CHECK((a.F - b.F).norm() == 0.0);
+        CHECK((a.T - b.T).norm() == 0.0);
+      }
       if (!law->dissipative) continue;
       for (const std::vector<double>* p : {&std::as_const(def), &std::as_const(hi)}) {
         const Wrench wr = law->motion(view, p->data(), nullptr);

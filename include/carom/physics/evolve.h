@@ -57,17 +57,22 @@ struct Shot {
 Shot evolveExact(const Model& model, const State& initial, const EvolveOptions& opt = {});
 
 // The general evolver (DESIGN §4): adaptive Dormand-Prince 5(4) integration of the equations
-// of DESIGN §2 with every active motion effect, events located on the dense output by
-// bisection, the same impact laws and conventions as the exact evolver.
+// of DESIGN §2 with every active motion effect, events located on the dense output by sampling
+// and regula falsi, the same impact laws and conventions as the exact evolver. Safe to call
+// from several threads at once (on copies of a model, or one shared const model).
 struct GeneralOptions {
   double tol = 1e-10;   // local error tolerance (absolute, m, m/s, rad/s)
-  double maxStep = 0.05;  // s
+  // longest step, s. A step that holds a ball's friction direction (rolling slower than 5 cm/s
+  // or sliding with less than 0.5 m/s of slip, docs/physics.md) has an error that grows with it
+  // (about 0.1 mm over a sloped three-cushion shot at 0.05 s)
+  double maxStep = 0.05;
 };
 Shot evolveGeneral(const Model& model, const State& initial, const EvolveOptions& opt = {},
                    const GeneralOptions& gopt = {});
 
 // Runs the shot with the evolver the model needs: the exact one when every active law has a
 // closed form (the baseline), the general one otherwise. Use this unless you need a specific one.
+// Keeps no state outside its arguments: shots may run on several threads at once.
 Shot simulate(const Model& model, const State& initial, const EvolveOptions& opt = {});
 
 // Checks that every ball lies on the table and no two overlap; throws InputError naming the

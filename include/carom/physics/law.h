@@ -63,6 +63,9 @@ struct Law {
   // Shot: adjust the just-struck ball (squirt, swerve) given the strike.
   void (*shot)(const Model& model, const Strike& strike, const double* p, BallState& b) = nullptr;
   bool dissipative = true;  // Motion: never adds kinetic energy (checked over the registry)
+  // Motion: the wrench is the same for every ball state and time (a slope); the general
+  // evolver then evaluates it once per shot
+  bool uniform = false;
 };
 
 // A parameter of an enabled law: its name, unit and bounds (from the law's ParamSpec table, or
