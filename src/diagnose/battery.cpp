@@ -32,7 +32,7 @@ struct BatteryTuning {
   double noiseLo = 0.5e-3, noiseHi = 2.0e-3;  // m
   double dropHi = 0.05;
   double strikeTimeHi = 2.0;  // s: the measurement clock starts anywhere before the strike
-  // tracking-like sampling (DESIGN §7): 50 Hz, 1 mm rounding, a row after 2 mm of motion
+  // tracking-like sampling (docs/diagnosis.md): 50 Hz, 1 mm rounding, a row after 2 mm of motion
   double trackFps = 50.0, trackRound = 1e-3, trackMinMove = 2e-3;
   // a hidden effect alone must move the balls by this RMS (over the shot, every ball) against
   // the preset's physics with the same strike: 5 mm, and 3 noise floors; less may be absorbed

@@ -35,7 +35,7 @@ std::string rollingBall(const std::string& id, double x, double y, double vx, do
   return b;
 }
 
-// tracking-like sampling (DESIGN §7): positions rounded to 1 mm, a row kept only when the ball
+// tracking-like sampling (docs/diagnosis.md): positions rounded to 1 mm, a row kept only when the ball
 // moved at least 2 mm since the last kept one (and the last row of every ball)
 void trackingLike(Measurement& m) {
   for (Track& tr : m.tracks) {

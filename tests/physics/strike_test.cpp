@@ -1,5 +1,5 @@
 // The cue strike (docs/cue-strike.md): Han's named cue points at 0.5 R with the signs of
-// DESIGN §6, and the impulse model's closed forms for each way of giving the strength.
+// docs/conventions.md §6, and the impulse model's closed forms for each way of giving the strength.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -38,7 +38,7 @@ Strike horizontal(double speed, double side, double height, double aimDeg = 0.0)
 }
 }  // namespace
 
-TEST_CASE("strike: Han's nine cue points sit at 0.5 R with DESIGN's signs", "[physics][strike]") {
+TEST_CASE("strike: Han's nine cue points sit at 0.5 R with the conventions' signs", "[physics][strike]") {
   struct Expected {
     const char* name;
     int side, height;  // sign of each offset

@@ -56,7 +56,7 @@ BatteryKind batteryKind(int index);
 struct BatteryOptions {
   std::uint64_t seed = 1;
   // a third of the cases (index % 3 == 2) sampled as a tracker gives them: 50 Hz, positions
-  // rounded to 1 mm, a row only when the ball moved 2 mm (DESIGN §7); the other cases are the
+  // rounded to 1 mm, a row only when the ball moved 2 mm (docs/diagnosis.md); the other cases are the
   // same with or without it
   bool trackingLike = true;
   double maxShotSeconds = 10.0;  // the hidden truth's shot comes to rest within this, s

@@ -12,7 +12,7 @@
 //     step that drops any member no longer needed;
 //  5. verdict (diagnose_verdict.cpp).
 //
-// What the verdict means, and nothing else (DESIGN.md §7):
+// What the verdict means, and nothing else (docs/diagnosis.md):
 //  - "most likely missing: A[+B]": the evidence for every member of the set passes a threshold
 //    (DiagnoseTuning::decisiveEvidence, checked against shots with nothing hidden by the
 //    validation battery); the numbers printed are the last rung's;

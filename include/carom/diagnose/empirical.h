@@ -110,7 +110,7 @@ struct CushionContact {
 struct BallContact {
   std::string shot;
   double t = 0.0;                 // contact time, measurement clock, s
-  int striker = -1, object = -1;  // scene indices (striker: larger approach speed, DESIGN §4)
+  int striker = -1, object = -1;  // scene indices (striker: larger approach speed, docs/conventions.md §4)
   std::string strikerId, objectId;
   Vec2 pStriker = Vec2::Zero(), pObject = Vec2::Zero();  // centres at contact, m
   SideVelocity strikerIn, strikerOut, objectIn, objectOut;
@@ -192,7 +192,7 @@ struct MotionField {
   double binW = 0.0, binH = 0.0;
   Vec2 uniform = Vec2::Zero();   // uniform residual acceleration, m/s^2
   Vec2 uniformSigma = Vec2::Zero();
-  // the uniform part read as a bed slope (rolling: a = 5/7 g slope), rad, DESIGN §6 signs
+  // the uniform part read as a bed slope (rolling: a = 5/7 g slope), rad, docs/conventions.md §6 signs
   double slopeX = 0.0, slopeY = 0.0, slopeSigma = 0.0;
   std::vector<Hotspot> hotspots;  // strongest first
   int windows = 0;           // rolling windows binned

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "carom/physics/model.h"
-#include "carom/shot/cue.h"
+#include "carom/physics/strike.h"
 
 namespace carom {
 

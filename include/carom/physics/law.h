@@ -49,6 +49,11 @@ struct Law {
   const char* source = "";  // where the formula comes from
   // Motion: the wrench on one ball. `data` is the law's per-scene data (formula effects).
   Wrench (*motion)(const BallView& ball, const double* p, const void* data) = nullptr;
+  // Motion, for a law whose evaluation writes into its data (a formula's variables, the
+  // parser's stack): a private copy of `data` for one shot, which the evolver passes to `motion`
+  // instead. Models copied from one another share `data`, so without the copy two shots run on
+  // different threads would race. nullptr: `motion` only reads `data`.
+  std::shared_ptr<void> (*shotData)(const void* data) = nullptr;
   // CushionImpact: replace v, w of `b` hitting the cushion whose outward normal is n.
   void (*cushion)(const BallSpec& ball, const PhysicsParams& base, const double* p, const Vec2& n,
                   BallState& b) = nullptr;
@@ -58,6 +63,9 @@ struct Law {
   // Shot: adjust the just-struck ball (squirt, swerve) given the strike.
   void (*shot)(const Model& model, const Strike& strike, const double* p, BallState& b) = nullptr;
   bool dissipative = true;  // Motion: never adds kinetic energy (checked over the registry)
+  // Motion: the wrench is the same for every ball state and time (a slope); the general
+  // evolver then evaluates it once per shot
+  bool uniform = false;
   // a candidate of the diagnosis (false: a law meant to carry what is measured from the data,
   // such as rail_quadratic from `carom empirical --fit`, whose many coefficients a global fit
   // of one shot cannot pin down)

@@ -24,7 +24,7 @@ struct Strike {
 };
 
 // Han's nine cue points (C L R F D LF LD RF RD) as tip offsets (side, height) in radii:
-// 0.5 R on the axes and 0.5 R along 45 degrees on the diagonals (DESIGN §6).
+// 0.5 R on the axes and 0.5 R along 45 degrees on the diagonals (docs/conventions.md §6).
 // Returns false for an unknown name.
 bool cuePointOffset(const std::string& name, double& side, double& height);
 
