@@ -9,7 +9,9 @@
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/report.h"
 #include "carom/io/scene_writer.h"
-#include "cli/compare_figures.h"
+#ifdef CAROM_HAVE_RENDER
+#include "carom/render/compare_figures.h"
+#endif
 
 namespace carom::cli {
 namespace {
@@ -43,7 +45,7 @@ void writeShotReport(const std::string& dir, const FitCase& c, const CaseFit& cf
   in.fit = cf.initial;
   in.usedFit = true;
 #ifdef CAROM_HAVE_RENDER
-  writeReport(dir, in, drawCompareFigures);
+  writeReport(dir, in, render::drawCompareFigures);
 #else
   writeReport(dir, in);
 #endif

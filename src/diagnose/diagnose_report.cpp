@@ -71,7 +71,7 @@ plot::Figure ladderFigure(const Diagnosis& d) {
   for (size_t k = 0; k < d.ladder.size(); ++k) {
     s.x.push_back(double(k));
     s.y.push_back(d.ladder[k].rmse * 1e3);
-    fig.x.ticks.push_back({double(k), k == 0 ? "baseline" : "+ " + d.ladder[k].added});
+    fig.x.ticks.push_back({double(k), k == 0 ? "baseline" : "+ " + (d.ladder[k].added.empty() && !d.ladder[k].laws.empty() ? d.ladder[k].laws.back() : d.ladder[k].added)});
   }
   if (fig.x.ticks.empty()) fig.x.ticks.push_back({0.0, "baseline"});
   fig.series.push_back(std::move(s));

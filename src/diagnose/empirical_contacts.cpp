@@ -20,7 +20,7 @@
 #include "carom/physics/motion.h"
 #include "diagnose/empirical_common.h"
 #include "diagnose/local_fit.h"
-#include "physics/contact.h"
+#include "carom/physics/contact.h"
 
 namespace carom::empirical {
 namespace {

@@ -1,4 +1,4 @@
-#include "physics/contact.h"
+#include "carom/physics/contact.h"
 
 #include <cmath>
 

@@ -24,7 +24,7 @@
 #include "carom/physics/evolve.h"
 #include "carom/physics/motion.h"
 #include "carom/physics/roots.h"
-#include "physics/contact.h"
+#include "carom/physics/contact.h"
 
 namespace carom {
 namespace {

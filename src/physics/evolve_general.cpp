@@ -46,7 +46,7 @@
 #include "carom/core/error.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/motion.h"
-#include "physics/contact.h"
+#include "carom/physics/contact.h"
 
 namespace carom {
 namespace {

@@ -1,4 +1,5 @@
-// Resolving one contact, shared by the exact and the general evolver: the active impact law
+// Resolving one contact, shared by the exact and the general evolver and by what predicts a
+// measured contact (the empirical laws): the active impact law
 // (Han's by default) plus the conventions of docs/conventions.md §3-4 where the paper is silent.
 #pragma once
 #include "carom/physics/model.h"
