@@ -153,8 +153,8 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   Diagnosis d;
   diagnosis::Context c(shot, opt, d);
   diagnosis::baseline(c);
+  diagnosis::rank(c);      // may refit the baseline from a better strike basin
   diagnosis::localize(c);
-  diagnosis::rank(c);
   diagnosis::search(c);
   diagnosis::verdict(c);
   d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -157,6 +157,52 @@ void rank(Context& c) {
     all[q] = resultOf(c, all[q].name, c.fits[Context::key({all[q].name})]);
     all[q].seconds = secs;
   }
+  // The baseline must be the best the scene's own physics can do: a candidate's fit may have
+  // found a strike basin the baseline's own strike fit missed (a cushion right after the
+  // strike, a grazing contact). The baseline is refitted from the strikes of the candidates
+  // that beat it most; when one of those fits is better, it becomes the baseline and every
+  // candidate is scored against it (else the missed basin is credited to a candidate).
+  {
+    std::vector<std::pair<double, std::string>> best;
+    for (const CandidateResult& r : all) best.push_back({r.rmseAfter, r.name});
+    std::stable_sort(best.begin(), best.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    bool changed = false;
+    for (size_t q = 0; q < best.size() && int(q) < T.baselineRestarts; ++q) {
+      if (!(best[q].first < c.base.rmse)) break;
+      std::vector<FitCase> base = {c.shot};
+      base[0].model = c.shot.model;
+      const std::vector<FreeParam> ownParams = resolveFreeParams(base[0].model, c.own, "diagnose");
+      const std::vector<InitialFit> from = {c.fits.at(Context::key({best[q].second})).cases[0].initial};
+      FitResult b = fitPhysics(base, ownParams, c.opt.fit, &from);
+      d.evals += b.evals;
+      if (b.rss < c.base.rss) {
+        if (c.opt.progress)
+          std::fprintf(stderr, "diagnose: baseline refitted from %s's strike: RMSE %.2f -> %.2f mm\n",
+                       best[q].second.c_str(), c.base.rmse * 1e3, b.rmse * 1e3);
+        c.base = std::move(b);
+        changed = true;
+      }
+    }
+    if (changed) {
+      c.fits[""] = c.base;
+      d.baselineRmse = d.finalRmse = c.base.rmse;
+      d.rungFits.front() = c.base;
+      d.baselineModel = d.finalModel = c.modelAt({}, c.base);
+      Rung& r0 = d.ladder.front();
+      r0.rmse = c.base.rmse;
+      r0.bic = c.base.bic();
+      for (size_t k = 0; k < r0.params.size() && k < size_t(c.base.value.size()); ++k) {
+        r0.params[k].second = c.base.value[Eigen::Index(k)];
+        r0.stdErr[k] = c.base.stdErr[Eigen::Index(k)];
+        r0.status[k] = c.base.status[k];
+      }
+      for (CandidateResult& r : all) {
+        const double secs = r.seconds;
+        r = resultOf(c, r.name, c.fits.at(Context::key({r.name})));
+        r.seconds = secs;
+      }
+    }
+  }
   std::stable_sort(all.begin(), all.end(), byEvidence);
   // a fit that ends worse than the baseline failed (its start was worse and it did not recover)
   for (const CandidateResult& r : all)

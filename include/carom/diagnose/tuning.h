@@ -79,6 +79,9 @@ struct DiagnoseTuning {
   // stops in a neighbouring basin a few per cent off).
   std::array<double, 4> profileSteps = {-0.05, -0.02, 0.02, 0.05};
   int profiledLeaders = 3;
+  // The baseline is refitted from the strikes of this many best candidate fits (a basin its own
+  // strike fit missed must not be credited to a candidate).
+  int baselineRestarts = 2;
   // A fit worse than the baseline by more than this share is a failed fit, not a ranking entry.
   double failedFitShare = 1e-6;
 };
