@@ -67,7 +67,7 @@ void addRung(Context& c, const std::vector<std::string>& set, const std::string&
   for (size_t k = 0; k < f.params.size(); ++k) {
     r.params.push_back({f.params[k].name, f.value[Eigen::Index(k)]});
     r.stdErr.push_back(f.stdErr[Eigen::Index(k)]);
-    r.status.push_back(f.status[k]);
+    r.status.push_back(c.statusOf(f, k));
     r.units.push_back(f.params[k].unit);
   }
   c.d.ladder.push_back(r);

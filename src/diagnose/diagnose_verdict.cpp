@@ -65,7 +65,7 @@ void verdict(Context& c) {
     for (size_t k = 0; k < fit.params.size(); ++k)
       if (fit.params[k].law == p.law && fit.params[k].index == p.index && (p.law.empty() ? fit.params[k].name == p.name : true))
         detail += (detail.empty() ? "" : ", ") +
-                  valueText(fit.params[k], fit.value[Eigen::Index(k)], fit.stdErr[Eigen::Index(k)], fit.status[k]);
+                  valueText(fit.params[k], fit.value[Eigen::Index(k)], fit.stdErr[Eigen::Index(k)], c.statusOf(fit, k));
   d.smallButDecisive = c.base.rmse <= atFloor;
   double evidence = 0.0;
   for (size_t k = 1; k < d.ladder.size(); ++k) evidence += d.ladder[k].evidence;
