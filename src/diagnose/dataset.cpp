@@ -123,7 +123,9 @@ nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases) {
   return j;
 }
 
-std::vector<InitialFit> readFitStrikes(const std::string& path, const std::vector<FitCase>& cases) {
+namespace {
+// a fit.json read whole; InputError naming the file when it cannot be opened or parsed
+nlohmann::json readFitJson(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open");
   nlohmann::json j;
@@ -132,6 +134,12 @@ std::vector<InitialFit> readFitStrikes(const std::string& path, const std::vecto
   } catch (const std::exception& e) {
     throw InputError(path, std::string("not valid JSON: ") + e.what());
   }
+  return j;
+}
+}  // namespace
+
+std::vector<InitialFit> readFitStrikes(const std::string& path, const std::vector<FitCase>& cases) {
+  nlohmann::json j = readFitJson(path);
   std::vector<InitialFit> out(cases.size());
   if (!j.is_object() || !j.contains("shots") || !j["shots"].is_object()) return out;
   for (size_t i = 0; i < cases.size(); ++i) {
@@ -171,14 +179,7 @@ std::vector<InitialFit> readFitStrikes(const std::string& path, const std::vecto
 }
 
 std::vector<std::string> applyFitPhysics(Model& model, const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw InputError(path, std::string("not valid JSON: ") + e.what());
-  }
+  nlohmann::json j = readFitJson(path);
   if (!j.is_object() || !j.contains("params") || !j["params"].is_object())
     throw InputError(path, "expected a fit.json with a \"params\" object");
   std::vector<std::string> names;
