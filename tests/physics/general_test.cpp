@@ -17,7 +17,9 @@
 using namespace carom;
 using carom::test::scene;
 
-// every allocation of the test program is counted (array and nothrow forms call this one)
+// every allocation of the test program is counted (array and nothrow forms call this one);
+// not under AddressSanitizer, whose allocator owns new and delete
+#ifndef __SANITIZE_ADDRESS__
 namespace {
 std::atomic<long> gAllocations{0};
 }
@@ -29,6 +31,7 @@ std::atomic<long> gAllocations{0};
 }
 [[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace {
 // largest centre distance between two shots of the same scene over [0, tEnd], checked at the
@@ -287,6 +290,7 @@ TEST_CASE("a formula effect equal to a built-in law gives the same shot", "[phys
   CHECK(maxPathGap(builtin.model, a, b, a.restTime) < 1e-6);
 }
 
+#ifndef __SANITIZE_ADDRESS__
 TEST_CASE("the general evolver allocates per shot, not per step", "[physics][general]") {
   // the sloped three-cushion shot with steps ten times shorter: many more steps, and only the
   // growth of the shot's own record (its knot lists double in size) adds allocations
@@ -315,3 +319,4 @@ TEST_CASE("the general evolver allocates per shot, not per step", "[physics][gen
   const double doublings = std::ceil(std::log2(double(fineKnots) / double(coarseKnots)));
   CHECK(double(fine - coarse) <= 3.0 * (doublings + 1.0) + 4.0);
 }
+#endif
