@@ -84,6 +84,17 @@ std::string Context::key(std::vector<std::string> set) {
   return k;
 }
 
+std::vector<std::string> Context::members(const std::string& k) {
+  std::vector<std::string> out;
+  if (k.empty()) return out;
+  for (size_t a = 0, b; a <= k.size(); a = b + 1) {
+    b = k.find('+', a);
+    if (b == std::string::npos) b = k.size();
+    out.push_back(k.substr(a, b - a));
+  }
+  return out;
+}
+
 Model Context::modelAt(const std::vector<std::string>& set, const FitResult& fit) const {
   Model model = shot.model;
   std::vector<std::string> all = own;
@@ -102,13 +113,7 @@ FitResult Context::fitOnce(const std::vector<std::string>& set, const std::strin
                            const FitOptions& options) {
   const FitResult& from = fits.at(startKey);
   // the start's values, the new members at their starting values
-  std::vector<std::string> fromSet;
-  if (!startKey.empty())
-    for (size_t a = 0, b; a <= startKey.size(); a = b + 1) {
-      b = startKey.find('+', a);
-      if (b == std::string::npos) b = startKey.size();
-      fromSet.push_back(startKey.substr(a, b - a));
-    }
+  const std::vector<std::string> fromSet = members(startKey);
   std::vector<FitCase> cs = {shot};
   cs[0].model = modelAt(fromSet, from);
   std::vector<std::string> all = own;

@@ -24,17 +24,6 @@
 namespace carom::diagnosis {
 namespace {
 
-std::vector<std::string> splitKey(const std::string& k) {
-  std::vector<std::string> out;
-  if (k.empty()) return out;
-  for (size_t a = 0, b; a <= k.size(); a = b + 1) {
-    b = k.find('+', a);
-    if (b == std::string::npos) b = k.size();
-    out.push_back(k.substr(a, b - a));
-  }
-  return out;
-}
-
 bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
@@ -43,7 +32,7 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
 std::vector<std::string> subsetStarts(const Context& c, const std::vector<std::string>& set) {
   std::vector<std::pair<size_t, std::string>> subs;
   for (const auto& [k, f] : c.fits) {
-    const std::vector<std::string> s = splitKey(k);
+    const std::vector<std::string> s = Context::members(k);
     bool sub = s.size() <= set.size();
     for (const std::string& n : s) sub = sub && contains(set, n);
     if (sub) subs.push_back({s.size(), k});

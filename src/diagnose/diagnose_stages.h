@@ -24,6 +24,7 @@ struct Context {
   // fits of candidate sets (key: the sorted names joined by '+'; "" is the baseline)
   std::map<std::string, FitResult> fits;
   static std::string key(std::vector<std::string> set);
+  static std::vector<std::string> members(const std::string& key);  // the set a key names
   // The set (with the scene's own laws) fitted jointly, from each of `starts` (fits of subsets
   // already made: their values and strike, the new members at their starting values); the
   // best is kept and returned. Memoised.
