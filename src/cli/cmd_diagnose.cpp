@@ -1,5 +1,12 @@
 // carom diagnose SCENE.json MEASURED --report DIR [--only a,b]
+// carom diagnose --dataset DIR --report OUT [--limit N] [--shots a,b] [--folds K] [--jobs N] [--only a,b]
 #include <cstdio>
+#include <filesystem>
+
+#include "carom/core/error.h"
+#include "carom/core/parallel.h"
+#include "carom/diagnose/dataset_diagnosis_report.h"
+#include "cli/fit_outputs.h"
 
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/diagnose_report.h"
@@ -14,17 +21,72 @@
 namespace carom::cli {
 namespace {
 struct DiagnoseCliOptions {
-  std::string scene, measured, report, only;
-  bool quiet = false;
-  int rungs = 3;
+  std::string scene, measured, report, only, dataset, shots;
+  bool quiet = false, skipBad = false, elevation = false;
+  int rungs = 3, limit = 0, folds = 2, jobs = 0;
 };
 
+int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
+  if (!o.scene.empty() || !o.measured.empty())
+    throw UsageError("--dataset: give either SCENE MEASURED or --dataset DIR, not both");
+  std::vector<std::string> skipped;
+  std::vector<FitCase> cases = loadDataset(o.dataset, o.limit, splitList(o.shots), o.skipBad ? &skipped : nullptr);
+  for (const std::string& s : skipped) std::fprintf(stderr, "carom: left out %s\n", s.c_str());
+  if (cases.size() < 2) throw InputError(o.dataset, "a dataset diagnosis needs at least 2 shots (found " +
+                                                        std::to_string(cases.size()) + ")");
+  if (o.folds > int(cases.size()))
+    throw InputError("--folds", std::to_string(o.folds) + " folds for " + std::to_string(cases.size()) + " shots");
+  DatasetDiagnoseOptions opt;
+  opt.folds = o.folds;
+  opt.maxRungs = o.rungs;
+  opt.jobs = o.jobs > 0 ? o.jobs : hardwareJobs();
+  opt.progress = !o.quiet;
+  opt.only = splitList(o.only);
+  opt.fit.initial.fitElevation = o.elevation;
+  if (!o.quiet)
+    std::fprintf(stderr, "diagnose: %zu shots, %d folds, %d thread(s)\n", cases.size(), opt.folds, opt.jobs);
+  const DatasetDiagnosis d = diagnoseDataset(cases, opt);
+  DatasetReportFiles files;
+  files.skipped = skipped;
+  for (const FitCase& c : cases) {
+    const std::filesystem::path shot = std::filesystem::path(o.dataset) / "shots" / c.name;
+    files.scenePaths.push_back((shot / "scene.json").string());
+    files.measuredPaths.push_back((shot / "measured.csv").string());
+  }
+#ifdef CAROM_HAVE_RENDER
+  writeDatasetDiagnosisReport(o.report, d, cases, files, compareFigures(),
+                              [](const plot::Figure& f, const std::string& path) { render::writeFigurePng(f, path); });
+#else
+  writeDatasetDiagnosisReport(o.report, d, cases, files, compareFigures());
+#endif
+  std::printf("%zu shots, %d folds, noise floor %.2f mm\n", cases.size(), d.folds, d.noiseFloor * 1e3);
+  std::printf("ladder (median cue-ball RMSE, in sample / held out):\n");
+  for (const DatasetRung& r : d.ladder) {
+    std::string name = r.laws.empty() ? "baseline" : "+ " + r.added;
+    for (const std::string& x : r.dropped) name += " - " + x;
+    std::printf("  %-30s %6.1f / %6.1f cm  (RMSE %.2f mm, BIC %.0f)\n", name.c_str(), r.cue.median * 100,
+                r.cueHeldOut.median * 100, r.fit.rmse * 1e3, r.fit.bic());
+    for (size_t k = 0; k < r.fit.params.size(); ++k)
+      std::printf("      %-24s = %-12.6g %s\n", r.fit.params[k].name.c_str(), r.fit.value[Eigen::Index(k)],
+                  r.fit.status[k] == ParamStatus::Free
+                      ? ("+- " + std::to_string(r.fit.stdErr[Eigen::Index(k)])).c_str()
+                      : (std::string("(") + paramStatusName(r.fit.status[k]) + ")").c_str());
+  }
+  std::printf("%s\nreport: %s/report.md (%d simulations, %.0f s)\n", d.sentence.c_str(), o.report.c_str(), d.evals,
+              d.seconds);
+  std::printf("%s\n", d.verdict.c_str());  // the verdict is always the last line
+  return 0;
+}
+
 int runDiagnose(const DiagnoseCliOptions& o) {
+  if (!o.dataset.empty()) return runDatasetDiagnosis(o);
+  if (o.scene.empty() || o.measured.empty()) throw UsageError("diagnose needs SCENE.json MEASURED, or --dataset DIR");
   const FitCase shot = loadFitCase(o.scene, o.measured);
   DiagnoseOptions opt;
   opt.progress = !o.quiet;
   opt.maxRungs = o.rungs;
   opt.only = splitList(o.only);
+  opt.fit.initial.fitElevation = o.elevation;
   const Diagnosis d = diagnose(shot, opt);
 #ifdef CAROM_HAVE_RENDER
   writeDiagnosisReport(o.report, d, shot, o.scene, o.measured, render::drawCompareFigures,
@@ -57,9 +119,22 @@ int runDiagnose(const DiagnoseCliOptions& o) {
 
 std::function<int()> setupDiagnose(CLI::App& sub) {
   auto o = std::make_shared<DiagnoseCliOptions>();
-  sub.add_option("scene", o->scene, "scene file (JSON)")->required();
-  sub.add_option("measured", o->measured, "measurement file (any format compare reads)")->required();
-  sub.add_option("--report", o->report, "folder for report.md, report.json, ladder.svg, baseline/ and final/")
+  sub.add_option("scene", o->scene, "scene file (JSON)");
+  sub.add_option("measured", o->measured, "measurement file (any format compare reads)");
+  sub.add_option("--dataset", o->dataset, "a folder of shots DIR/shots/NNN/{scene.json,measured.csv}: physics shared "
+                                          "by all shots, each with its own strike, cross-validated over shots");
+  sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);
+  sub.add_option("--shots", o->shots, "with --dataset: these shots only (comma separated)");
+  sub.add_option("--folds", o->folds, "with --dataset: cross-validation folds over shots (default 2)")
+      ->check(CLI::Range(2, 1000));
+  sub.add_option("--jobs", o->jobs, "threads that simulate and fit the shots (default: every core; the result is "
+                                    "the same for any number)")
+      ->check(CLI::PositiveNumber);
+  sub.add_flag("--skip-bad", o->skipBad, "with --dataset: leave out shots that fail to load (listed in the report) "
+                                         "instead of stopping");
+  sub.add_flag("--elevation", o->elevation, "fit the cue elevation of every strike too (masse, swerve)");
+  sub.add_option("--report", o->report, "folder for report.md, report.json, ladder.svg, baseline/ and final/ (with --dataset: fit.json, "
+                 "report.json, report.md, ladder_cdf.png and worst/NNN/)")
       ->required();
   sub.add_option("--only", o->only, "candidates to try, comma separated (default: every law not on and the "
                                     "parameters mu_cloth, M_R, M_z, e_ball, eps)");

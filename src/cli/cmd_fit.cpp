@@ -10,6 +10,7 @@
 
 #include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
+#include "carom/core/parallel.h"
 #include "carom/diagnose/align.h"
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/noise.h"
@@ -27,6 +28,7 @@ struct FitCliOptions {
   int limit = 0;
   std::string shots;
   int starts = 3;
+  int jobs = 0;  // 0: every core
   bool quiet = false;
 };
 
@@ -72,6 +74,7 @@ int runFit(const FitCliOptions& o) {
   FitOptions fo;
   fo.progress = !o.quiet;
   fo.starts = o.starts;
+  fo.jobs = o.jobs > 0 ? o.jobs : hardwareJobs();
   std::vector<InitialFit> held;
   const bool hold = o.dataset.empty() && !o.initial;
   if (hold) {
@@ -172,6 +175,9 @@ std::function<int()> setupFit(CLI::App& sub) {
                                           "(only initial states, and any --params, are fitted)");
   sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);
   sub.add_option("--shots", o->shots, "with --dataset: these shots only (comma separated)");
+  sub.add_option("--jobs", o->jobs, "threads that simulate and fit the shots (default: every core; the result "
+                                   "is the same for any number)")
+      ->check(CLI::PositiveNumber);
   sub.add_option("--starts", o->starts, "starts of the global search (default 3)")->check(CLI::PositiveNumber);
   sub.add_option("--out", o->out, "folder for fit.json, report.md (the fit) and shots/NAME/ (each shot's "
                                   "comparison report under the fitted physics)");

@@ -23,34 +23,17 @@ std::string fmt(const char* f, double x) {
   return buf;
 }
 
-// one shot's comparison under the fitted physics and its fitted strike, as `carom compare`
-// writes it (report.md, report.json, figures)
-void writeShotReport(const std::string& dir, const FitCase& c, const CaseFit& cf, const std::string& scenePath,
-                     const std::string& measuredPath) {
-  EvolveOptions eo;
-  eo.strikeBall = cf.initial.ball;
-  const Shot shot = simulate(c.model, cf.initial.state, eo);
-  CompareOptions co;
-  co.timeOffset = cf.initial.timeOffset;
-  co.cueBall = cf.initial.ball;
-  const Comparison cmp = compareShot(c.model, shot, c.measured, co);
-  ReportInput in;
-  in.sceneFile = scenePath;
-  in.measuredFile = measuredPath;
-  in.model = &c.model;
-  in.shot = &shot;
-  in.measurement = &c.measured;
-  in.comparison = &cmp;
-  in.initial = &cf.initial.state;
-  in.fit = cf.initial;
-  in.usedFit = true;
+}  // namespace
+
+FigureWriter compareFigures() {
 #ifdef CAROM_HAVE_RENDER
-  writeReport(dir, in, render::drawCompareFigures);
+  return render::drawCompareFigures;
 #else
-  writeReport(dir, in);
+  return nullptr;
 #endif
 }
 
+namespace {
 std::string fitReportMd(const FitOutputs& out, const FitResult& r, const std::vector<FitCase>& cases,
                         const std::vector<std::string>& scenes) {
   std::ostringstream md;
@@ -107,8 +90,8 @@ std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult&
   if (!out.reportDir.empty()) {
     for (size_t i = 0; i < r.cases.size(); ++i)
       if (r.cases[i].initial.ok)
-        writeShotReport((fs::path(out.reportDir) / "shots" / r.cases[i].name).string(), cases[i], r.cases[i],
-                        out.scenePaths[i], out.measuredPaths[i]);
+        writeFitCaseReport((fs::path(out.reportDir) / "shots" / r.cases[i].name).string(), cases[i], r.cases[i],
+                           out.scenePaths[i], out.measuredPaths[i], compareFigures());
     const std::string md = fitReportMd(out, r, cases, scenes.size() == r.cases.size() ? scenes : std::vector<std::string>{});
     writeFileAtomic((fs::path(out.reportDir) / "report.md").string(), [&](std::ostream& s) { s << md; });
   }

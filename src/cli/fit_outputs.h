@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "carom/diagnose/fit.h"
+#include "carom/diagnose/report.h"
 
 namespace carom::cli {
 
@@ -16,6 +17,9 @@ struct FitOutputs {
   std::vector<std::string> measuredPaths;
   std::string physicsFile;             // --physics of the fit, "" if none (named in the report)
 };
+
+// The renderer's comparison figures (none when carom is built without it).
+FigureWriter compareFigures();
 
 // The cases carry the fitted physics (fitPhysics sets it). Returns the scene files written.
 std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult& r, const std::vector<FitCase>& cases);

@@ -35,13 +35,13 @@ FitCase loadFitCase(const std::string& scenePath, const std::string& measuredPat
   return c;
 }
 
-std::vector<FitCase> loadDataset(const std::string& dir, int limit, const std::vector<std::string>& only) {
+std::vector<FitCase> loadDataset(const std::string& dir, int limit, const std::vector<std::string>& only,
+                                 std::vector<std::string>* skipped) {
   const fs::path shots = fs::path(dir) / "shots";
   if (!fs::is_directory(shots)) throw InputError(dir, "no shots/ folder (expected DIR/shots/NNN/{scene.json,measured.csv})");
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(shots))
-    if (e.is_directory() && fs::exists(e.path() / "scene.json") && fs::exists(e.path() / "measured.csv"))
-      names.push_back(e.path().filename().string());
+    if (e.is_directory()) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   if (!only.empty()) {
     std::vector<std::string> keep;
@@ -55,8 +55,18 @@ std::vector<FitCase> loadDataset(const std::string& dir, int limit, const std::v
   if (limit > 0 && int(names.size()) > limit) names.resize(size_t(limit));
   if (names.empty()) throw InputError(dir, "no shots found under shots/");
   std::vector<FitCase> out;
-  for (const std::string& n : names)
-    out.push_back(loadFitCase((shots / n / "scene.json").string(), (shots / n / "measured.csv").string(), n));
+  for (const std::string& n : names) {
+    const fs::path sp = shots / n / "scene.json", mp = shots / n / "measured.csv";
+    try {
+      for (const fs::path& p : {sp, mp})
+        if (!fs::exists(p)) throw InputError((shots / n).string(), "shot " + n + " has no " + p.filename().string());
+      out.push_back(loadFitCase(sp.string(), mp.string(), n));
+    } catch (const InputError& e) {
+      if (!skipped) throw;
+      skipped->push_back(n + ": " + e.what());
+    }
+  }
+  if (out.empty()) throw InputError(dir, "no usable shot under shots/ (every one was left out)");
   return out;
 }
 

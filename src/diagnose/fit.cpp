@@ -61,7 +61,7 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
   res.startRmse = atStart.rmse;
 
   fitting::finish(pb, res);
-  res.evals = pb.evals;
+  res.evals = pb.evals.load();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "carom/core/error.h"
+#include "carom/core/parallel.h"
 #include "carom/diagnose/tuning.h"
 #include "carom/physics/evolve.h"
 
@@ -61,18 +62,22 @@ FitProblem::FitProblem(std::vector<FitCase>& cases, const std::vector<FreeParam>
                                                     : 0.5 * (fp.lo + fp.hi));
   motion = !cases.empty() && cases[0].model.hasMotionEffects();
 
-  // initial states under the starting physics
-  for (size_t i = 0; i < cases.size(); ++i) {
+  // initial states under the starting physics (shots in parallel, each into its own slot)
+  std::vector<InitialFit> fits(cases.size());
+  parallelFor(cases.size(), opt.jobs, [&](size_t i) {
     FitCase& c = cases[i];
-    InitialFit f;
     if (initial && i < initial->size() && (*initial)[i].ok) {
-      f = (*initial)[i];
+      fits[i] = (*initial)[i];
     } else {
       InitialFitOptions io = opt.initial;
       io.ball = c.ball;
-      f = fitInitialState(c.model, c.before, c.measured, io);
-      evals += f.evals;
+      fits[i] = fitInitialState(c.model, c.before, c.measured, io);
+      evals += fits[i].evals;
     }
+  });
+  for (size_t i = 0; i < cases.size(); ++i) {
+    FitCase& c = cases[i];
+    const InitialFit& f = fits[i];
     if (!f.ok) throw InputError(c.name, "cannot fit the initial state: " + f.message);
     CaseData d;
     d.c = &c;
@@ -83,7 +88,7 @@ FitProblem::FitProblem(std::vector<FitCase>& cases, const std::vector<FreeParam>
     d.held = opt.holdStrike;
     d.tEnd = c.measured.t1();
     cs.push_back(std::move(d));
-    if (opt.progress)
+    if (opt.progress && !(initial && i < initial->size() && (*initial)[i].ok))
       std::fprintf(stderr, "fit: initial state of %s: rmse %.1f mm\n", c.name.c_str(), f.rmse * 1e3);
   }
   if (residualCount() == 0) throw InputError("fit", "no measured samples");
@@ -137,13 +142,13 @@ void FitProblem::caseResiduals(const CaseData& d, const VecX& xs, VecX& r) {
 void FitProblem::physicsResiduals(const VecX& x, VecX& r) {
   setPhysics(x);
   r.resize(Eigen::Index(residualCount()));
-  Eigen::Index at = 0;
-  VecX rc;
-  for (const CaseData& d : cs) {
-    caseResiduals(d, d.x, rc);
-    r.segment(at, rc.size()) = rc;
-    at += rc.size();
-  }
+  std::vector<Eigen::Index> at(cs.size() + 1, 0);
+  for (size_t i = 0; i < cs.size(); ++i) at[i + 1] = at[i] + Eigen::Index(2 * cs[i].samples.t.size());
+  parallelFor(cs.size(), opt.jobs, [&](size_t i) {
+    VecX rc;
+    caseResiduals(cs[i], cs[i].x, rc);
+    r.segment(at[i], rc.size()) = rc;
+  });
 }
 
 void FitProblem::jointResiduals(const VecX& x, VecX& r) {
@@ -152,14 +157,15 @@ void FitProblem::jointResiduals(const VecX& x, VecX& r) {
 }
 
 void FitProblem::refitStrikes(int maxIterations) {
-  for (CaseData& d : cs) {
+  parallelFor(cs.size(), opt.jobs, [&](size_t i) {
+    CaseData& d = cs[i];
     LevenbergMarquardtOptions lo;
     lo.maxIterations = maxIterations;
     lo.maxEvals = 20 * maxIterations;
     const OptimizeResult o = levenbergMarquardt(
         [&](const VecX& xs, VecX& r) { caseResiduals(d, fullStrike(d, xs), r); }, freeStrike(d, d.x), freeBox(d), lo);
     d.x = fullStrike(d, o.x);
-  }
+  });
 }
 
 void FitProblem::setWindow(double frac) {

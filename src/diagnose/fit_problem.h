@@ -2,6 +2,7 @@
 // fit_uncertainty.cpp): every shot's samples and strike as a point of the joint search, the free
 // physics parameters with their validity and search boxes, and the residuals of both.
 #pragma once
+#include <atomic>
 #include <vector>
 
 #include "carom/diagnose/compare.h"
@@ -54,7 +55,7 @@ struct FitProblem {
   Box pbox;        // validity bounds of the physics
   Box searchBox;   // plausible range around the start (global search and profile)
   VecX p;          // current physics
-  int evals = 0;   // simulations run
+  std::atomic<int> evals{0};  // simulations run (shots are simulated on opt.jobs threads)
   bool motion = false;  // the model runs on the general evolver (motion effects on)
 
   // the free part of a strike vector and back

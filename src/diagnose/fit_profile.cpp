@@ -6,8 +6,10 @@
 // evolver than on the general one (motion effects), where each simulation costs more; which one
 // runs is a property of the model, so the same input always takes the same path.
 #include <cmath>
+#include <vector>
 #include <cstdio>
 
+#include "carom/core/parallel.h"
 #include "carom/diagnose/tuning.h"
 #include "diagnose/fit_problem.h"
 
@@ -21,20 +23,49 @@ bool profile(FitProblem& pb) {
                              : (np == 1 ? T.profileGrid1 : T.profileGrid2);
   const int rounds = pb.motion ? T.profileRoundsMotion : T.profileRounds;
   const int strikeEvals = pb.motion ? T.profileStrikeEvalsMotion : T.profileStrikeEvals;
+  const bool refineOnly = pb.opt.profileStrikes == FitOptions::ProfileStrikes::Refine ||
+                          (pb.motion && pb.opt.profileStrikes == FitOptions::ProfileStrikes::RefineOnMotion);
 
   // every shot's strike from scratch at physics q; the RMSE over all shots (each shot's samples
   // counted once)
   auto evaluate = [&](const VecX& q, std::vector<InitialFit>& fs) -> double {
     pb.setPhysics(q);
-    fs.resize(pb.cs.size());
+    fs.assign(pb.cs.size(), InitialFit{});
+    if (refineOnly) {
+      // strikes refined from the current point (the problem's), each shot's RMSE over all its data
+      const std::vector<VecX> from = [&] {
+        std::vector<VecX> x;
+        for (const CaseData& d : pb.cs) x.push_back(d.x);
+        return x;
+      }();
+      pb.setWindow(1.0);
+      pb.refitStrikes(T.profileRefineIterations);
+      parallelFor(pb.cs.size(), pb.opt.jobs, [&](size_t i) {
+        CaseData& d = pb.cs[i];
+        VecX r;
+        pb.caseResiduals(d, d.x, r);
+        InitialFit& f = fs[i];
+        f.ok = r.allFinite();
+        f.ball = d.sb.ball;
+        f.strike = strikeOf(d.sb, d.x);
+        f.timeOffset = d.x[4];
+        f.state = d.c->before;
+        applyStrike(d.c->model, f.strike, f.state, "fit");
+        f.rmse = d.samples.t.empty() ? 0.0 : std::sqrt(r.squaredNorm() / double(d.samples.t.size()));
+      });
+      for (size_t i = 0; i < pb.cs.size(); ++i) pb.cs[i].x = from[i];
+    } else {
+      parallelFor(pb.cs.size(), pb.opt.jobs, [&](size_t i) {
+        FitCase& c = *pb.cs[i].c;
+        InitialFitOptions io = pb.opt.initial;
+        io.ball = pb.cs[i].sb.ball;
+        io.maxEvals = strikeEvals;
+        fs[i] = fitInitialState(c.model, c.before, c.measured, io);
+        pb.evals += fs[i].evals;
+      });
+    }
     double ss = 0.0, n = 0.0;
     for (size_t i = 0; i < pb.cs.size(); ++i) {
-      FitCase& c = *pb.cs[i].c;
-      InitialFitOptions io = pb.opt.initial;
-      io.ball = pb.cs[i].sb.ball;
-      io.maxEvals = strikeEvals;
-      fs[i] = fitInitialState(c.model, c.before, c.measured, io);
-      pb.evals += fs[i].evals;
       if (!fs[i].ok) return INFINITY;
       const double m = double(pb.cs[i].allSamples);
       ss += fs[i].rmse * fs[i].rmse * m, n += m;
@@ -77,7 +108,7 @@ bool profile(FitProblem& pb) {
   pb.setPhysics(pb.p);
   if (pb.opt.progress)
     std::fprintf(stderr, "fit: profile over %d points: rmse %.2f mm (%d simulations)\n", np == 1 ? grid : grid * grid,
-                 bestR * 1e3, pb.evals);
+                 bestR * 1e3, pb.evals.load());
   return true;
 }
 

@@ -42,7 +42,7 @@ void globalSearch(FitProblem& pb, double frac) {
   pb.p = g.x;
   if (pb.opt.progress)
     std::fprintf(stderr, "fit: global search on the first %.0f%%: rmse %.2f mm (%d simulations)\n", frac * 100,
-                 std::sqrt(g.f / double(pb.residualCount() / 2)) * 1e3, pb.evals);
+                 std::sqrt(g.f / double(pb.residualCount() / 2)) * 1e3, pb.evals.load());
 }
 
 void refine(FitProblem& pb, double frac) {
@@ -93,7 +93,7 @@ void searchWindows(FitProblem& pb, bool wholeOnly) {
       VecX r;
       pb.physicsResiduals(pb.p, r);
       std::fprintf(stderr, "fit: first %.0f%% of the data: rmse %.2f mm (%d simulations)\n", frac * 100,
-                   std::sqrt(r.squaredNorm() / double(r.size() / 2)) * 1e3, pb.evals);
+                   std::sqrt(r.squaredNorm() / double(r.size() / 2)) * 1e3, pb.evals.load());
     }
   }
 }

@@ -14,6 +14,7 @@
 
 #include <Eigen/Dense>
 
+#include "carom/core/parallel.h"
 #include "carom/diagnose/noise.h"
 #include "carom/diagnose/tuning.h"
 #include "carom/physics/evolve.h"
@@ -53,10 +54,18 @@ void finish(FitProblem& pb, FitResult& res) {
   VecX rAll = VecX::Zero(Eigen::Index(N));
   double floorSs = 0.0, floorN = 0.0;
   {
+    // every shot's residuals and noise floor on the worker threads, then assembled in order
+    const size_t nc = pb.cs.size();
+    std::vector<VecX> rcs(nc);
+    std::vector<double> floors(nc, 0.0);
+    parallelFor(nc, pb.opt.jobs, [&](size_t i) {
+      pb.caseResiduals(pb.cs[i], pb.cs[i].x, rcs[i]);
+      floors[i] = estimateNoise(pb.cs[i].c->measured).rms;
+    });
     Eigen::Index at = 0;
-    for (CaseData& d : pb.cs) {
-      VecX rc;
-      pb.caseResiduals(d, d.x, rc);
+    for (size_t i = 0; i < nc; ++i) {
+      CaseData& d = pb.cs[i];
+      const VecX& rc = rcs[i];
       rAll.segment(at, rc.size()) = rc;
       at += rc.size();
       CaseFit cf;
@@ -80,7 +89,7 @@ void finish(FitProblem& pb, FitResult& res) {
       }
       cf.initial = f;
       res.cases.push_back(cf);
-      const double floor = estimateNoise(d.c->measured).rms;
+      const double floor = floors[i];
       floorSs += floor * floor * cf.samples, floorN += cf.samples;
     }
   }
@@ -102,10 +111,13 @@ void finish(FitProblem& pb, FitResult& res) {
   }
   if (np == 0) return;
 
-  // Jacobian of all residuals by physics and every strike (block structure)
+  // Jacobian of all residuals by physics (Jp, N x np) and by every shot's strike (a block
+  // diagonal of N_c x 5 blocks Js_c). The physics block of (J^T J)^-1 is the inverse of the Schur
+  // complement  S = Jp^T Jp - sum_c (Jp_c^T Js_c) (Js_c^T Js_c)^+ (Js_c^T Jp_c),  so the strike
+  // blocks are eliminated shot by shot and the full N x (np + 5 n) matrix is never formed.
   const int nc = int(pb.cs.size());
   const int nAll = np + kStrikeDims * nc;
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(Eigen::Index(N), nAll);
+  Eigen::MatrixXd Jp(Eigen::Index(N), np);
   VecX rt;
   for (int k = 0; k < np; ++k) {
     const double h = T.physicsStep * (pb.pbox.hi[k] - pb.pbox.lo[k]);
@@ -113,26 +125,33 @@ void finish(FitProblem& pb, FitResult& res) {
     VecX q = pb.p;
     q[k] += step;
     pb.physicsResiduals(q, rt);
-    J.col(k) = (rt - rAll) / step;
+    Jp.col(k) = (rt - rAll) / step;
   }
   pb.setPhysics(pb.p);
-  Eigen::Index at = 0;
-  for (int c = 0; c < nc; ++c) {
-    CaseData& d = pb.cs[size_t(c)];
+  std::vector<Eigen::Index> at(size_t(nc) + 1, 0);
+  for (int c = 0; c < nc; ++c) at[size_t(c) + 1] = at[size_t(c)] + Eigen::Index(2 * pb.cs[size_t(c)].samples.t.size());
+  std::vector<Eigen::MatrixXd> reduction(static_cast<size_t>(nc), Eigen::MatrixXd());  // (Jp_c^T Js_c) (Js_c^T Js_c)^+ (Js_c^T Jp_c)
+  parallelFor(size_t(nc), pb.opt.jobs, [&](size_t c) {
+    CaseData& d = pb.cs[c];
     const Eigen::Index len = Eigen::Index(2 * d.samples.t.size());
+    Eigen::MatrixXd Js = Eigen::MatrixXd::Zero(len, kStrikeDims);
+    VecX rs;
     for (int j = d.held ? 4 : 0; j < kStrikeDims; ++j) {
       const double h = T.strikeStep * (d.sb.box.hi[j] - d.sb.box.lo[j]);
       VecX xs = d.x;
       const double step = (xs[j] + h > d.sb.box.hi[j]) ? -h : h;
       xs[j] += step;
-      pb.caseResiduals(d, xs, rt);
-      J.block(at, np + kStrikeDims * c + j, len, 1) = (rt - rAll.segment(at, len)) / step;
+      pb.caseResiduals(d, xs, rs);
+      Js.col(j) = (rs - rAll.segment(at[c], len)) / step;
     }
-    at += len;
-  }
+    const Eigen::MatrixXd B = Jp.middleRows(at[c], len).transpose() * Js;
+    const Eigen::MatrixXd C = Js.transpose() * Js;
+    reduction[c] = B * C.completeOrthogonalDecomposition().pseudoInverse() * B.transpose();
+  });
+  Eigen::MatrixXd S = Jp.transpose() * Jp;
+  for (const Eigen::MatrixXd& m : reduction) S -= m;
   const double s2 = res.rss / std::max(1.0, double(N) - double(nAll));
-  const Eigen::MatrixXd A = J.transpose() * J;
-  const Eigen::MatrixXd cov = A.completeOrthogonalDecomposition().pseudoInverse() * (s2 * res.seScale * res.seScale);
+  const Eigen::MatrixXd cov = S.completeOrthogonalDecomposition().pseudoInverse() * (s2 * res.seScale * res.seScale);
   for (int k = 0; k < np; ++k) res.stdErr[k] = std::sqrt(std::max(0.0, cov(k, k)));
   for (int a = 0; a < np; ++a)
     for (int b = 0; b < np; ++b) {

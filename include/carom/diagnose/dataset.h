@@ -14,10 +14,12 @@ namespace carom {
 // against the scene's balls. The case is named `name` (default: the scene's folder name).
 FitCase loadFitCase(const std::string& scenePath, const std::string& measuredPath, std::string name = "");
 
-// Every DIR/shots/NNN that holds both files, in name order; `limit` > 0 keeps the first ones,
-// `only` (if not empty) keeps the named shots. Throws InputError when none is found.
-std::vector<FitCase> loadDataset(const std::string& dir, int limit = 0,
-                                 const std::vector<std::string>& only = {});
+// Every DIR/shots/NNN, in name order; `limit` > 0 keeps the first ones, `only` (if not empty)
+// keeps the named shots. A shot folder without scene.json or measured.csv, or whose files fail
+// to load, is an InputError naming it; with `skipped` it is left out and listed there instead
+// ("NNN: why"). Throws InputError when no shot is left.
+std::vector<FitCase> loadDataset(const std::string& dir, int limit = 0, const std::vector<std::string>& only = {},
+                                 std::vector<std::string>* skipped = nullptr);
 
 // fit.json: params (value, stderr, unit, bounds), correlations, rmse_m, and per shot rmse_m,
 // balls.<id>.rmse_m and the fitted initial state.

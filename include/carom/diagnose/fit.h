@@ -71,6 +71,13 @@ struct FitOptions {
   bool progress = false;   // one line per stage on stderr
   bool holdStrike = false; // keep each shot's strike as given (only the clock offset is free)
   bool profile = true;     // 1-2 parameters: a grid with every strike refitted at each point
+  int jobs = 1;            // shots simulated and fitted on this many threads (the result is the same for any)
+  // How the profile judges each grid point: every strike fitted from scratch (the default), or
+  // refined from the current ones by Levenberg-Marquardt (about ten times fewer simulations;
+  // over many shots one strike's basin matters little) on the general evolver only (motion
+  // effects, where each simulation costs most) or on both.
+  enum class ProfileStrikes { FromScratch, RefineOnMotion, Refine };
+  ProfileStrikes profileStrikes = ProfileStrikes::FromScratch;
   InitialFitOptions initial;
 };
 

@@ -47,4 +47,11 @@ nlohmann::json reportJson(const ReportInput& in);
 void writeReport(const std::string& dir, const ReportInput& in, const FigureWriter& figures = nullptr,
                  const std::string& noFigures = "carom was built without the renderer");
 
+struct FitCase;
+struct CaseFit;
+// One shot of a fit compared under the fitted physics (the case's model) and its fitted strike,
+// as `carom compare` writes it: DIR/report.md, report.json and the figures of `figures`.
+void writeFitCaseReport(const std::string& dir, const FitCase& c, const CaseFit& cf, const std::string& scenePath,
+                        const std::string& measuredPath, const FigureWriter& figures = nullptr);
+
 }  // namespace carom

@@ -31,6 +31,9 @@ struct FitTuning {
   int profileGrid2Motion = 3;
   int profileRoundsMotion = 3;
   int profileStrikeEvalsMotion = 200;
+  // ... or, when asked (FitOptions::profileStrikes, over many shots), Levenberg-Marquardt
+  // iterations refining every strike from the current one at each grid point.
+  int profileRefineIterations = 5;
   // Flags. A value closer than this share of its range to a bound is "at a bound"; one that
   // moved less than this share from its start "did not move": its standard error says nothing.
   double boundShare = 1e-3;
@@ -82,6 +85,10 @@ struct DiagnoseTuning {
   // The baseline is refitted from the strikes of this many best candidate fits (a basin its own
   // strike fit missed must not be credited to a candidate).
   int baselineRestarts = 2;
+  // Dataset diagnosis: every candidate is first fitted on this many shots spread over the
+  // dataset (each fit's cost grows with the shots; 16 shots hold thousands of samples, enough
+  // for a shared parameter's evidence to show), and only the best few over every shot.
+  int datasetScreenShots = 16;
   // A fit worse than the baseline by more than this share is a failed fit, not a ranking entry.
   double failedFitShare = 1e-6;
 };

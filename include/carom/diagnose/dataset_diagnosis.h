@@ -1,0 +1,101 @@
+// Which physics is missing over a whole dataset (docs/diagnosis.md, "A dataset"): the same
+// candidates and rules as diagnose() for one shot, with the physics shared by every shot and
+// each shot keeping its own strike.
+//
+//  1. baseline: every shot's strike fitted under the scene's physics (and its own laws);
+//  2. each rung: every candidate compatible with the set so far, fitted jointly with the whole
+//     set over all shots (every earlier member refitted too, nothing held), from the last rung's
+//     physics and strikes: first screened by the same fit on a subset of shots spread over the
+//     dataset (DiagnoseTuning::datasetScreenShots), then the best decisive ones over every shot
+//     (DiagnoseTuning::forwardCandidates); the
+//     evidence is the fall of the effective BIC of the joint fit (deltaBicEffective: the
+//     residuals of all shots pooled, with their autocorrelation);
+//  3. cross-validation: the shots are split into K folds (shot i in name order goes to fold
+//     i mod K); for each fold the set is fitted on the other folds and the fold's shots are
+//     scored with that physics held and their strikes fitted from scratch, as for shots never
+//     seen. A decisive candidate is taken only when it also lowers the held-out median cue-ball
+//     RMSE (the cue ball is the first ball to move); the best two decisive ones are checked;
+//  4. a backward step drops a member that is no longer decisive once the new one is in;
+//  5. the verdict, with the meanings of diagnose().
+//
+// Shots are simulated and fitted on `jobs` threads; the result is the same for any number.
+// No decision depends on elapsed time.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "carom/diagnose/diagnose.h"
+#include "carom/diagnose/fit.h"
+
+namespace carom {
+
+struct DatasetDiagnoseOptions {
+  int folds = 2;      // cross-validation folds over shots (>= 2, at most the number of shots)
+  int maxRungs = 3;   // most candidates the verdict may name
+  int jobs = 1;       // threads
+  bool progress = false;  // one line per fit on stderr, with an estimate of the time left
+  std::vector<std::string> only;  // candidates to try (empty: all); unknown names are an InputError
+  FitOptions fit;     // options of every fit (jobs is set from `jobs`)
+};
+
+// Median and quartiles of a per-shot error, m.
+struct Quartiles {
+  double q1 = NAN, median = NAN, q3 = NAN;
+};
+Quartiles quartilesOf(std::vector<double> v);
+
+// One shot's errors under a rung's physics.
+struct ShotScore {
+  double cue = NAN;         // cue-ball RMSE with the strike fitted under the rung's physics (in sample), m
+  double all = NAN;         // all balls, in sample, m
+  double cueHeldOut = NAN;  // cue-ball RMSE with the physics fitted without the shot's fold, m
+  double allHeldOut = NAN;  // all balls, held out, m
+};
+
+struct DatasetCandidate {
+  std::string name;
+  std::vector<std::string> set;  // the set it was fitted in (the rung's set plus this one)
+  double rmseAfter = 0.0;        // in sample, all shots and balls, m (NaN when only screened)
+  double deltaBic = 0.0;         // effective BIC against the rung before (< 0 is better)
+  bool decisive = false;
+  bool failed = false;           // the fit ended worse than the rung before
+  bool fullFit = false;          // fitted over every shot (else only screened on the subset)
+  double screenBic = 0.0;        // effective delta BIC on the screening subset
+  bool screenDecisive = false;
+  bool heldOutChecked = false;   // its cross-validation ran
+  double heldOutCueMedian = NAN; // held-out median cue-ball RMSE, m (when checked)
+  std::vector<std::pair<std::string, double>> params;  // fitted values
+};
+
+struct DatasetRung {
+  std::vector<std::string> laws;     // the candidate set (empty: the baseline)
+  std::string added;                 // "" for the baseline
+  std::vector<std::string> dropped;  // dropped by the backward step at this rung
+  FitResult fit;                     // in sample, every shot
+  double evidence = 0.0;             // effective delta BIC against the rung before
+  std::vector<ShotScore> shots;      // per shot, in case order
+  Quartiles cue, all, cueHeldOut, allHeldOut;  // over shots, m
+  int improved = 0;                  // shots whose in-sample cue-ball RMSE fell against the baseline
+  std::vector<DatasetCandidate> tried;  // the candidates tried for the next rung, best first
+};
+
+struct DatasetDiagnosis {
+  std::vector<std::string> shots;    // shot names, case order
+  std::vector<std::string> cueBall;  // per shot: the ball that moves first (the fitted struck ball)
+  std::vector<int> fold;             // per shot: its cross-validation fold
+  int folds = 0;
+  double noiseFloor = 0.0;           // sample-weighted over shots, m
+  std::vector<std::string> candidates;
+  std::vector<std::string> notTested;
+  std::vector<DatasetRung> ladder;   // the rungs taken, baseline first
+  std::vector<std::string> set;      // the final candidate set
+  std::string verdict;               // last stdout line, as diagnose()'s
+  std::string sentence;              // the verdict explained
+  int evals = 0;
+  double seconds = 0.0;              // wall time (reported only)
+};
+
+// Diagnoses the cases (their models get the final physics, their strikes are in the last rung).
+DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagnoseOptions& opt);
+
+}  // namespace carom

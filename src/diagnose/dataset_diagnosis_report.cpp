@@ -1,0 +1,252 @@
+#include "carom/diagnose/dataset_diagnosis_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "carom/core/atomic_file.h"
+#include "carom/diagnose/dataset.h"
+#include "carom/diagnose/tuning.h"
+
+namespace fs = std::filesystem;
+
+namespace carom {
+namespace {
+
+using nlohmann::json;
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::string f(const char* fmt, double v) {
+  if (!std::isfinite(v)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+json quartilesJson(const Quartiles& q) { return {{"q1_m", num(q.q1)}, {"median_m", num(q.median)}, {"q3_m", num(q.q3)}}; }
+
+std::string rungName(const DatasetRung& r) {
+  if (r.laws.empty()) return "baseline";
+  std::string s;
+  for (const std::string& l : r.laws) s += (s.empty() ? "" : " + ") + l;
+  return s;
+}
+
+// the cases ordered from the worst final cue-ball RMSE down
+std::vector<size_t> worstFirst(const DatasetDiagnosis& d) {
+  const DatasetRung& last = d.ladder.back();
+  std::vector<size_t> order(last.shots.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return last.shots[a].cue > last.shots[b].cue; });
+  return order;
+}
+
+}  // namespace
+
+json datasetDiagnosisJson(const DatasetDiagnosis& d) {
+  json j;
+  j["verdict"] = d.verdict;
+  j["sentence"] = d.sentence;
+  j["shots"] = d.shots.size();
+  j["folds"] = d.folds;
+  j["noise_floor_m"] = d.noiseFloor;
+  j["evidence_threshold"] = kDiagnoseTuning.decisiveEvidence;
+  j["chosen"] = d.set;
+  j["candidates"] = d.candidates;
+  j["not_tested"] = d.notTested;
+  j["simulations"] = d.evals;
+  j["ladder"] = json::array();
+  for (const DatasetRung& r : d.ladder) {
+    json e;
+    e["laws"] = r.laws;
+    e["added"] = r.added;
+    e["dropped"] = r.dropped;
+    e["rmse_m"] = r.fit.rmse;
+    e["bic"] = r.fit.bic();
+    e["evidence"] = r.evidence;
+    e["params"] = json::object();
+    for (size_t k = 0; k < r.fit.params.size(); ++k)
+      e["params"][r.fit.params[k].name] = {{"value", r.fit.value[Eigen::Index(k)]},
+                                           {"stderr", num(r.fit.stdErr[Eigen::Index(k)])},
+                                           {"unit", r.fit.params[k].unit},
+                                           {"status", paramStatusName(r.fit.status[k])}};
+    e["uncertainty"] = {{"rho", r.fit.rho}, {"se_scale", r.fit.seScale}, {"model_error", r.fit.modelError}};
+    e["cue_ball_rmse"] = quartilesJson(r.cue);
+    e["all_balls_rmse"] = quartilesJson(r.all);
+    e["held_out_cue_ball_rmse"] = quartilesJson(r.cueHeldOut);
+    e["held_out_all_balls_rmse"] = quartilesJson(r.allHeldOut);
+    e["shots_improved"] = r.improved;
+    e["tried"] = json::array();
+    for (const DatasetCandidate& c : r.tried) {
+      json t = {{"law", c.name},          {"rmse_m", c.rmseAfter},       {"delta_bic", c.deltaBic},
+                {"decisive", c.decisive}, {"failed", c.failed},          {"held_out_checked", c.heldOutChecked},
+                {"held_out_cue_ball_median_m", num(c.heldOutCueMedian)}};
+      t["params"] = json::object();
+      for (const auto& [n, v] : c.params) t["params"][n] = v;
+      e["tried"].push_back(t);
+    }
+    j["ladder"].push_back(e);
+  }
+  j["per_shot"] = json::array();
+  for (size_t i = 0; i < d.shots.size(); ++i) {
+    json s = {{"shot", d.shots[i]}, {"cue_ball", d.cueBall[i]}, {"fold", d.fold[i]}};
+    s["rungs"] = json::array();
+    for (const DatasetRung& r : d.ladder)
+      s["rungs"].push_back({{"cue_ball_rmse_m", num(r.shots[i].cue)},
+                            {"all_balls_rmse_m", num(r.shots[i].all)},
+                            {"held_out_cue_ball_rmse_m", num(r.shots[i].cueHeldOut)},
+                            {"held_out_all_balls_rmse_m", num(r.shots[i].allHeldOut)}});
+    j["per_shot"].push_back(s);
+  }
+  return j;
+}
+
+plot::Figure ladderCdfFigure(const DatasetDiagnosis& d) {
+  plot::Figure fig;
+  fig.title = "Share of shots against cue-ball RMSE, per rung (" + std::to_string(d.shots.size()) + " shots)";
+  fig.width = 820;
+  fig.height = 480;
+  fig.x.label = "cue-ball RMSE per shot (cm)";
+  fig.y.label = "share of shots";
+  fig.x.min = 0.0;
+  fig.y.min = 0.0;
+  fig.y.max = 1.0;
+  double top = 0.0;
+  auto cdf = [&](std::vector<double> v, const std::string& label, plot::SeriesStyle style, size_t colour) {
+    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+    std::sort(v.begin(), v.end());
+    plot::Series s;
+    s.label = label;
+    s.style = style;
+    s.colour = plot::paletteColour(colour);
+    // a step: the share jumps at each shot's error
+    double share = 0.0;
+    s.x.push_back(0.0), s.y.push_back(0.0);
+    for (double x : v) {
+      s.x.push_back(x * 100), s.y.push_back(share);
+      share += 1.0 / double(v.size());
+      s.x.push_back(x * 100), s.y.push_back(share);
+    }
+    if (!v.empty()) top = std::max(top, v[size_t(0.95 * double(v.size() - 1))] * 100);
+    fig.series.push_back(std::move(s));
+  };
+  for (size_t k = 0; k < d.ladder.size(); ++k) {
+    const DatasetRung& r = d.ladder[k];
+    std::vector<double> v;
+    for (const ShotScore& s : r.shots) v.push_back(s.cue);
+    cdf(v, (k == 0 ? "baseline" : "+ " + r.added) + " (median " + f("%.1f", r.cue.median * 100) + " cm)",
+        plot::SeriesStyle::Line, k);
+  }
+  if (d.ladder.size() > 1) {
+    const DatasetRung& r = d.ladder.back();
+    std::vector<double> v;
+    for (const ShotScore& s : r.shots) v.push_back(s.cueHeldOut);
+    cdf(v, "last rung, held out (median " + f("%.1f", r.cueHeldOut.median * 100) + " cm)", plot::SeriesStyle::Dashed,
+        d.ladder.size() - 1);
+  }
+  // the 95th percentile of the worst rung sets the range: a few wild shots do not squash the rest
+  if (top > 0.0) fig.x.max = top * 1.05;
+  fig.refs.push_back({plot::RefDirection::Horizontal, 0.5, "half the shots", 0x999999, true, 1.0});
+  fig.legend = plot::LegendPlace::BottomRight;
+  return fig;
+}
+
+void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis& d, const std::vector<FitCase>& cases,
+                                 const DatasetReportFiles& files, const FigureWriter& figures, const PlotPngWriter& png) {
+  const fs::path D(dir);
+  fs::create_directories(D);
+  const DatasetRung& last = d.ladder.back();
+  const json fit = fitJson(last.fit, cases);
+  writeFileAtomic((D / "fit.json").string(), [&](std::ostream& o) { o << fit.dump(2) << "\n"; });
+  json rj = datasetDiagnosisJson(d);
+  rj["skipped"] = files.skipped;
+  writeFileAtomic((D / "report.json").string(), [&](std::ostream& o) { o << rj.dump(2) << "\n"; });
+  const plot::Figure cdf = ladderCdfFigure(d);
+  plot::writeSvg(cdf, (D / "ladder_cdf.svg").string());
+  if (png) png(cdf, (D / "ladder_cdf.png").string());
+  // the worst shots under the final physics
+  const std::vector<size_t> order = worstFirst(d);
+  std::vector<size_t> worst(order.begin(), order.begin() + long(std::min<size_t>(order.size(), size_t(files.worst))));
+  for (size_t i : worst)
+    if (i < files.scenePaths.size())
+      writeFitCaseReport((D / "worst" / d.shots[i]).string(), cases[i], last.fit.cases[i], files.scenePaths[i],
+                         files.measuredPaths[i], figures);
+
+  writeFileAtomic((D / "report.md").string(), [&](std::ostream& o) {
+    o << "# Diagnosis of a dataset: " << d.shots.size() << " shots\n\n";
+    o << "**" << d.sentence << "**\n\n";
+    o << "Verdict: `" << d.verdict << "`.\n\n";
+    o << "Physics shared by every shot, each shot with its own strike; every rung refitted jointly. Evidence: the "
+         "fall of the effective BIC of the joint fit (decisive below -"
+      << f("%.0f", kDiagnoseTuning.decisiveEvidence) << "); a decisive candidate is taken only when it also lowers "
+      << "the held-out median cue-ball RMSE (" << d.folds << " folds over shots: shot i in name order in fold i mod "
+      << d.folds << "; held-out shots keep the trained physics and get their strikes fitted from scratch). The cue "
+         "ball is the first ball to move. Noise floor "
+      << f("%.2f", d.noiseFloor * 1e3) << " mm.\n\n";
+    if (!files.skipped.empty()) {
+      o << "Left out (`--skip-bad`):\n\n";
+      for (const std::string& s : files.skipped) o << "- " << s << "\n";
+      o << "\n";
+    }
+    o << "## Ladder\n\n";
+    o << "| rung | fitted (shared) | cue-ball RMSE, median (quartiles) | held out | all balls (median) | held out | "
+         "shots improved | BIC | evidence |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (size_t k = 0; k < d.ladder.size(); ++k) {
+      const DatasetRung& r = d.ladder[k];
+      std::string params;
+      for (size_t p = 0; p < r.fit.params.size(); ++p) {
+        params += (params.empty() ? "" : ", ") + r.fit.params[p].name + " = " + f("%.4g", r.fit.value[Eigen::Index(p)]);
+        if (r.fit.status[p] == ParamStatus::Free) params += " ± " + f("%.2g", r.fit.stdErr[Eigen::Index(p)]);
+        else params += std::string(" (") + paramStatusName(r.fit.status[p]) + ")";
+      }
+      std::string dropped;
+      for (const std::string& x : r.dropped) dropped += ", - " + x;
+      o << "| " << (k == 0 ? "baseline" : "+ " + r.added + dropped) << " | " << (params.empty() ? "-" : params) << " | "
+        << f("%.1f", r.cue.median * 100) << " cm (" << f("%.1f", r.cue.q1 * 100) << " / " << f("%.1f", r.cue.q3 * 100)
+        << ") | " << f("%.1f", r.cueHeldOut.median * 100) << " cm | " << f("%.1f", r.all.median * 100) << " cm | "
+        << f("%.1f", r.allHeldOut.median * 100) << " cm | " << (k == 0 ? "-" : std::to_string(r.improved)) << " | "
+        << f("%.0f", r.fit.bic()) << " | " << (k == 0 ? "-" : f("%+.1f", r.evidence)) << " |\n";
+    }
+    o << "\n![share of shots against cue-ball RMSE](ladder_cdf.png)\n\n";
+    if (last.fit.modelError)
+      o << "The error of the last rung is " << f("%.0f", d.noiseFloor > 0 ? last.fit.rmse / d.noiseFloor : NAN)
+        << " noise floors: standard errors are scaled x" << f("%.1f", last.fit.seScale)
+        << " for the model error (residual autocorrelation " << f("%.3f", last.fit.rho) << ").\n\n";
+    o << "## Candidates tried at each rung\n\n";
+    for (size_t k = 0; k < d.ladder.size(); ++k) {
+      const DatasetRung& r = d.ladder[k];
+      if (r.tried.empty()) continue;
+      o << "From " << rungName(r) << ":\n\n| candidate | RMSE (mm) | dBIC | decisive | held-out cue median |\n"
+        << "|---|---|---|---|---|\n";
+      for (const DatasetCandidate& c : r.tried)
+        o << "| " << c.name << (c.failed ? " (failed fit)" : "") << " | " << f("%.2f", c.rmseAfter * 1e3) << " | "
+          << f("%+.1f", c.deltaBic) << " | " << (c.decisive ? "yes" : "no") << " | "
+          << (c.heldOutChecked ? f("%.1f", c.heldOutCueMedian * 100) + " cm" : "-") << " |\n";
+      o << "\n";
+    }
+    if (!d.notTested.empty()) {
+      o << "Not tested:\n\n";
+      for (const std::string& s : d.notTested) o << "- " << s << "\n";
+      o << "\n";
+    }
+    o << "## Shots\n\nCue-ball RMSE (cm) per rung, in sample and held out; the worst five under the final physics "
+         "have their comparison report in `worst/`.\n\n| shot | cue ball | fold |";
+    for (size_t k = 0; k < d.ladder.size(); ++k) o << " " << (k == 0 ? "baseline" : "+ " + d.ladder[k].added) << " |";
+    o << " held out (last) | report |\n|---|---|---|";
+    for (size_t k = 0; k < d.ladder.size(); ++k) o << "---|";
+    o << "---|---|\n";
+    for (size_t i = 0; i < d.shots.size(); ++i) {
+      o << "| " << d.shots[i] << " | " << d.cueBall[i] << " | " << d.fold[i] << " |";
+      for (const DatasetRung& r : d.ladder) o << " " << f("%.1f", r.shots[i].cue * 100) << " |";
+      const bool bad = std::find(worst.begin(), worst.end(), i) != worst.end();
+      o << " " << f("%.1f", last.shots[i].cueHeldOut * 100) << " | "
+        << (bad ? "[worst](worst/" + d.shots[i] + "/report.md)" : "") << " |\n";
+    }
+    o << "\n`carom fit --dataset DIR --physics fit.json --params none` holds this physics on other shots.\n";
+  });
+}
+
+}  // namespace carom
