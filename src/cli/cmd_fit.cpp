@@ -24,7 +24,7 @@ namespace carom::cli {
 namespace {
 struct FitCliOptions {
   std::string scene, measured, dataset, physics, out, params, writeScenes;
-  bool initial = false;
+  bool initial = false, elevation = false;
   int limit = 0;
   std::string shots;
   int starts = 3;
@@ -74,6 +74,7 @@ int runFit(const FitCliOptions& o) {
   FitOptions fo;
   fo.progress = !o.quiet;
   fo.starts = o.starts;
+  fo.initial.fitElevation = o.elevation;
   fo.jobs = o.jobs > 0 ? o.jobs : hardwareJobs();
   std::vector<InitialFit> held;
   const bool hold = o.dataset.empty() && !o.initial;
@@ -171,6 +172,7 @@ std::function<int()> setupFit(CLI::App& sub) {
                  "laws the scene turns on; \"none\": initial states only");
   sub.add_flag("--initial", o->initial, "fit the initial state (strike and clock offset) as well; without it a "
                                         "single shot keeps the scene's strike (always on with --dataset)");
+  sub.add_flag("--elevation", o->elevation, "fit the cue elevation of every strike too (masse, swerve)");
   sub.add_option("--physics", o->physics, "fit.json of an earlier fit: its parameters are set and held "
                                           "(only initial states, and any --params, are fitted)");
   sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);

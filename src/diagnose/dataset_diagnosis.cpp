@@ -278,8 +278,8 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
       const int added = int(f.params.size()) - int(cur.fit.params.size());
       dc.screenBic = nEff * std::log(std::max(f.rss, 1e-300) / std::max(refRss, 1e-300)) + added * std::log(nEff);
       const double refRmse = std::sqrt(refRss / std::max(1.0, double(f.residuals / 2)));
-      dc.screenDecisive = dc.screenBic < -T.decisiveEvidence &&
-                          std::sqrt(std::max(0.0, refRmse * refRmse - f.rmse * f.rmse)) >= T.minExplainedFloors * run.floor;
+      dc.screenRmse = f.rmse;
+      dc.screenRefRmse = refRmse;
       const double spent = std::chrono::duration<double>(Clock::now() - rungStart).count();
       char buf[220];
       std::snprintf(buf, sizeof buf,
@@ -301,7 +301,9 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
                        [&](size_t a, size_t b) { return tried[a].screenBic < tried[b].screenBic; });
       int full = 0;
       for (size_t i : screened) {
-        if (!tried[i].screenDecisive || full >= T.forwardCandidates) continue;
+        // ranked by the screening, judged on every shot: 16 shots hold far fewer independent
+        // residuals than the dataset, so the screening's evidence ranks but does not decide
+        if (!(tried[i].screenRmse < tried[i].screenRefRmse) || full >= T.forwardCandidates) continue;
         ++full;
         fits[i] = run.fit(run.allShots(), tried[i].set, set, cur.fit);
         score(tried[i], fits[i], cur.fit);

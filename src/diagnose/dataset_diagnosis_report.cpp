@@ -83,7 +83,8 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
     for (const DatasetCandidate& c : r.tried) {
       json t = {{"law", c.name},          {"rmse_m", c.rmseAfter},       {"delta_bic", c.deltaBic},
                 {"decisive", c.decisive}, {"failed", c.failed},          {"held_out_checked", c.heldOutChecked},
-                {"held_out_cue_ball_median_m", num(c.heldOutCueMedian)}};
+                {"held_out_cue_ball_median_m", num(c.heldOutCueMedian)}, {"full_fit", c.fullFit},
+                {"screening", {{"delta_bic", c.screenBic}, {"rmse_m", num(c.screenRmse)}, {"rung_rmse_m", num(c.screenRefRmse)}}}};
       t["params"] = json::object();
       for (const auto& [n, v] : c.params) t["params"][n] = v;
       e["tried"].push_back(t);
@@ -219,11 +220,14 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
     for (size_t k = 0; k < d.ladder.size(); ++k) {
       const DatasetRung& r = d.ladder[k];
       if (r.tried.empty()) continue;
-      o << "From " << rungName(r) << ":\n\n| candidate | RMSE (mm) | dBIC | decisive | held-out cue median |\n"
-        << "|---|---|---|---|---|\n";
+      o << "From " << rungName(r) << " (screened on a subset of shots, the best fitted over every shot):\n\n"
+        << "| candidate | screening: RMSE (mm) | screening dBIC | every shot: RMSE (mm) | dBIC | decisive | held-out cue "
+           "median |\n|---|---|---|---|---|---|---|\n";
       for (const DatasetCandidate& c : r.tried)
-        o << "| " << c.name << (c.failed ? " (failed fit)" : "") << " | " << f("%.2f", c.rmseAfter * 1e3) << " | "
-          << f("%+.1f", c.deltaBic) << " | " << (c.decisive ? "yes" : "no") << " | "
+        o << "| " << c.name << (c.failed ? " (failed fit)" : "") << " | " << f("%.2f", c.screenRefRmse * 1e3) << " -> "
+          << f("%.2f", c.screenRmse * 1e3) << " | " << f("%+.1f", c.screenBic) << " | "
+          << (c.fullFit ? f("%.2f", c.rmseAfter * 1e3) : "-") << " | " << (c.fullFit ? f("%+.1f", c.deltaBic) : "-")
+          << " | " << (c.fullFit ? (c.decisive ? "yes" : "no") : "-") << " | "
           << (c.heldOutChecked ? f("%.1f", c.heldOutCueMedian * 100) + " cm" : "-") << " |\n";
       o << "\n";
     }

@@ -6,8 +6,8 @@
 //  2. each rung: every candidate compatible with the set so far, fitted jointly with the whole
 //     set over all shots (every earlier member refitted too, nothing held), from the last rung's
 //     physics and strikes: first screened by the same fit on a subset of shots spread over the
-//     dataset (DiagnoseTuning::datasetScreenShots), then the best decisive ones over every shot
-//     (DiagnoseTuning::forwardCandidates); the
+//     dataset (DiagnoseTuning::datasetScreenShots), then the best few by that screening over
+//     every shot (DiagnoseTuning::forwardCandidates), where their evidence decides; the
 //     evidence is the fall of the effective BIC of the joint fit (deltaBicEffective: the
 //     residuals of all shots pooled, with their autocorrelation);
 //  3. cross-validation: the shots are split into K folds (shot i in name order goes to fold
@@ -60,8 +60,9 @@ struct DatasetCandidate {
   bool decisive = false;
   bool failed = false;           // the fit ended worse than the rung before
   bool fullFit = false;          // fitted over every shot (else only screened on the subset)
-  double screenBic = 0.0;        // effective delta BIC on the screening subset
-  bool screenDecisive = false;
+  double screenBic = 0.0;        // effective delta BIC on the screening subset (ranks the candidates)
+  double screenRmse = NAN;       // RMSE of the screening fit, m
+  double screenRefRmse = NAN;    // the rung's RMSE on the same shots, m
   bool heldOutChecked = false;   // its cross-validation ran
   double heldOutCueMedian = NAN; // held-out median cue-ball RMSE, m (when checked)
   std::vector<std::pair<std::string, double>> params;  // fitted values
