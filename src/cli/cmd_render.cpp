@@ -2,7 +2,7 @@
 //   [--camera top|persp|CAMERA.json] [--background IMG] [--side-by-side] [--labels ...]
 //   [--measured FILE [--measured-offset S]]
 // carom diagram SCENE.json -o shot.png [--width PX] [--labels ...]
-// carom sheet SCENE.json -o sheet.png [--grid 4x3] [--tile-width PX] [--events] [--labels ...]
+// carom sheet SCENE.json -o sheet.png [--grid 4x3] [--tile-width PX] [--events [--phases]] [--labels ...]
 // (compiled only when the renderer is built)
 #ifdef CAROM_HAVE_RENDER
 #include <unistd.h>
@@ -320,10 +320,12 @@ struct SheetCliOptions {
   std::string scene, out, grid = "4x3", labels = "none";
   int tileWidth = 480;
   bool events = false;
+  bool phases = false;
 };
 
 int runSheet(const SheetCliOptions& o) {
   requirePng(o.out);
+  if (o.phases && !o.events) throw InputError("--phases", "needs --events (tiles at events)");
   Scene sc = loadScene(o.scene);
   auto [cols, rows] = parsePair(o.grid, "--grid", "COLSxROWS (e.g. 4x3)");
   if (cols * rows > 400) throw InputError("--grid", "at most 400 tiles");
@@ -333,11 +335,13 @@ int runSheet(const SheetCliOptions& o) {
   so.rows = rows;
   so.tileWidth = o.tileWidth;
   so.eventTimed = o.events;
+  so.phaseEvents = o.phases;
   applyLabels(o.labels, so.style);
   Renderer r;
   Image img = contactSheet(r, sc.model, shot, sc.cueBall, so);
   writePng(o.out, img);
-  std::printf("wrote %s (%dx%d, %d tiles)\n", o.out.c_str(), img.width, img.height, cols * rows);
+  const size_t tiles = sheetTiles(shot, cols * rows, so.eventTimed, so.phaseEvents).size();
+  std::printf("wrote %s (%dx%d, %zu tiles)\n", o.out.c_str(), img.width, img.height, tiles);
   return 0;
 }
 }  // namespace
@@ -381,9 +385,10 @@ std::function<int()> setupDiagram(CLI::App& sub) {
       ->check(CLI::Range(400, 8000));
   sub.add_flag("--no-caption", o->noCaption, "leave out the caption line");
   sub.add_option("--labels", o->labels, kLabelsHelp);
-  sub.footer("Start positions as ghosts, rest positions, full paths (dashed while sliding, "
+  sub.footer("Start positions faded, rest positions solid, full paths (dashed while sliding, "
              "solid while rolling), ball-cushion contacts as rings with the cue ball's diamond "
-             "readings, ball-ball contacts as diamonds.");
+             "readings, ball-ball contacts as diamonds, labels kept off the paths, a legend and a "
+             "metre scale bar.");
   return [o] { return runDiagram(*o); };
 }
 
@@ -394,9 +399,15 @@ std::function<int()> setupSheet(CLI::App& sub) {
   sub.add_option("--grid", o->grid, "columns x rows (default 4x3)");
   sub.add_option("--tile-width", o->tileWidth, "width of one tile in pixels (default 480)")
       ->check(CLI::Range(120, 4000));
-  sub.add_flag("--events", o->events, "tiles at the impacts instead of evenly spaced in time");
+  sub.add_flag("--events", o->events, "tiles at the strike and the impacts (ball-ball, ball-cushion) instead "
+                                      "of evenly spaced in time; each tile's caption names its event");
+  sub.add_flag("--phases", o->phases, "with --events: tiles at the phase changes too (slide_to_roll, "
+                                      "roll_to_spin, spin_stop, stop)");
   sub.add_option("--labels", o->labels, "text at the event markers: none (default), diamonds, "
                                         "time or both");
+  sub.footer("Every tile is captioned with its time since the strike (and with --events the event it "
+             "shows, e.g. \"t = 1.39 s  white - bottom cushion\"); an event sheet has as many tiles as "
+             "events, at most the grid.");
   return [o] { return runSheet(*o); };
 }
 

@@ -189,6 +189,7 @@ void addEventMarkers(DrawList& dl, const Model& model, const Shot& shot, double 
     dl.add(m);
     if (!text.empty()) {
       l.text = text;
+      l.movable = true;
       dl.add(l);
     }
   }
@@ -259,21 +260,24 @@ void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std
 DrawList diagramDrawList(const Model& model, const Shot& shot, int cueBall, const ShotStyle& st) {
   DrawList dl = tableDrawList(model, st.table);
   dl.clear = Rgba::hex(0xffffff);
-  // rest positions faded beneath, start positions solid on top (where the reader begins)
+  // start positions faded beneath, rest positions solid on top: the last frame of the shot with
+  // the ghosts of where it began (the one meaning of a faded disc in every figure)
   std::vector<BallState> start;
   for (const auto& segs : shot.paths) start.push_back(segs.front().s);
-  addBalls(dl, model, shot.ids, shot.final.balls, 0.4f);
+  addBalls(dl, model, shot.ids, start, kGhostAlpha);
   addShotPaths(dl, model, shot, shot.restTime, st);
   addEventMarkers(dl, model, shot, shot.restTime, cueBall, st);
-  addBalls(dl, model, shot.ids, start);
+  addBalls(dl, model, shot.ids, shot.final.balls);
   return dl;
 }
 
 double addLegend(DrawList& dl, const Vec2& topLeft, const std::vector<std::string>& ids,
                  const ShotStyle& st, float size, bool darkBg, double maxWidth) {
   const Rgba text = darkBg ? Rgba::hex(0xffffff) : Rgba::hex(0x1a1a1a);
-  const Rgba neutral = Rgba::hex(0xffffff);
-  // every symbol sits on a small piece of cloth (light paths vanish on a white page)
+  // line styles and markers are drawn in the text's ink on the page, so no style sample can be
+  // taken for a ball's path colour (a white line on cloth is the white ball, nothing else)
+  const Rgba ink = text;
+  const Rgba rim = Rgba::hex(0x0b1a2a, 0.9f);
   const double pad = 0.35 * size;              // cloth around a symbol, px
   const double swH = 1.25 * size;              // height of the cloth piece, px
   const double lineLen = 2.6 * size;           // length of a line sample, px
@@ -293,7 +297,7 @@ double addLegend(DrawList& dl, const Vec2& topLeft, const std::vector<std::strin
     dl.add(l);
     x += textWidth(s, size) + gapItem;
   };
-  // a rounded piece of cloth from x to x + w
+  // a rounded piece of cloth from x to x + w (light paths vanish on a white page)
   auto swatch = [&](double w) {
     Polyline bg;
     bg.space = Space::Pixel;
@@ -303,51 +307,88 @@ double addLegend(DrawList& dl, const Vec2& topLeft, const std::vector<std::strin
     bg.stroke.width = float(swH);
     dl.overlayLines.push_back(bg);
   };
-  auto lineEntry = [&](const Rgba& col, bool dashed, const std::string& s) {
+  auto marker = [&](MarkerShape shape, float msize, const Rgba& fill, const Rgba& outline, double cx) {
+    Marker m;
+    m.space = Space::Pixel;
+    m.p = Vec2(cx, y);
+    m.shape = shape;
+    m.size = msize;
+    m.fill = fill;
+    m.outline = outline;
+    m.outlineWidth = 1.2f;
+    dl.overlayMarkers.push_back(m);
+  };
+  // a ball: its path colour on cloth ending in a disc of the ball's own colour
+  auto ballEntry = [&](const std::string& id, int index) {
     const double w = lineLen + 2 * pad;
-    place(w + gapText + textWidth(s, size));
+    place(w + gapText + textWidth(id, size));
     swatch(w);
     Polyline p;
     p.space = Space::Pixel;
-    p.points = {Vec2(x + pad, y), Vec2(x + pad + lineLen, y)};
-    p.stroke = pathStroke(st, col, dashed);
+    p.points = {Vec2(x + pad, y), Vec2(x + pad + lineLen - 0.3 * size, y)};
+    p.stroke = pathStroke(st, pathColour(id, index), false);
+    dl.overlayLines.push_back(p);
+    marker(MarkerShape::Circle, float(0.8 * size), ballColour(id), rim, x + pad + lineLen - 0.3 * size);
+    x += w + gapText;
+    label(id);
+  };
+  // a line style in ink on the page
+  auto styleEntry = [&](bool dashed, const std::string& s) {
+    place(lineLen + gapText + textWidth(s, size));
+    Polyline p;
+    p.space = Space::Pixel;
+    p.points = {Vec2(x, y), Vec2(x + lineLen, y)};
+    p.stroke = pathStroke(st, ink, dashed);
+    p.stroke.halo = Rgba{0, 0, 0, 0};
     if (dashed) {
       // two whole dashes and a gap, whatever the style's dash length
       p.stroke.dash = float(0.4 * lineLen);
       p.stroke.gap = float(0.2 * lineLen);
     }
     dl.overlayLines.push_back(p);
+    x += lineLen + gapText;
+    label(s);
+  };
+  auto markerEntry = [&](MarkerShape shape, float msize, const std::string& s) {
+    const double w = std::max(double(swH), double(msize));
+    place(w + gapText + textWidth(s, size));
+    marker(shape, msize, ink, Rgba{0, 0, 0, 0}, x + 0.5 * w);
     x += w + gapText;
     label(s);
   };
-  auto markerEntry = [&](MarkerShape shape, float msize, const Rgba& fill, const std::string& s) {
-    const double w = std::max(double(swH), msize + 2 * pad);
+  // a ball position: a ghost or a solid disc of the first ball's colour on cloth
+  auto positionEntry = [&](bool ghost, const std::string& s) {
+    const double w = std::max(double(swH), 0.95 * swH + 2 * pad);
     place(w + gapText + textWidth(s, size));
     swatch(w);
-    Marker m;
-    m.space = Space::Pixel;
-    m.p = Vec2(x + 0.5 * w, y);
-    m.shape = shape;
-    m.size = msize;
-    m.fill = fill;
-    m.outline = Rgba::hex(0x0b1a2a, 0.9f);
-    m.outlineWidth = 1.2f;
-    dl.overlayMarkers.push_back(m);
+    const Rgba c = ballColour(ids.empty() ? std::string("white") : ids.front());
+    const float d = float(0.95 * swH);
+    if (ghost) {
+      marker(MarkerShape::Circle, d, c.withAlpha(kGhostAlpha), Rgba{0, 0, 0, 0}, x + 0.5 * w);
+      marker(MarkerShape::Ring, d, c, Rgba{0, 0, 0, 0}, x + 0.5 * w);
+    } else {
+      marker(MarkerShape::Circle, d, c, rim, x + 0.5 * w);
+    }
     x += w + gapText;
     label(s);
   };
-  for (size_t i = 0; i < ids.size(); ++i) lineEntry(pathColour(ids[i], int(i)), false, ids[i]);
-  lineEntry(neutral, false, "rolling");
-  lineEntry(neutral, true, "sliding");
-  markerEntry(MarkerShape::Ring, st.markerSize, neutral, "cushion contact");
-  markerEntry(MarkerShape::Diamond, st.markerSize * 1.15f, neutral, "ball-ball contact");
-  if (st.legendRest) markerEntry(MarkerShape::Ring, float(swH * 0.95), Rgba::hex(0x8c8c8c, 0.9f),
-                                 "rest position (faded)");
+  for (size_t i = 0; i < ids.size(); ++i) ballEntry(ids[i], int(i));
+  styleEntry(false, "rolling (solid)");
+  styleEntry(true, "sliding (dashed)");
+  markerEntry(MarkerShape::Ring, st.markerSize, "cushion contact");
+  markerEntry(MarkerShape::Diamond, st.markerSize * 1.15f, "ball-ball contact");
+  if (st.legendPositions) {
+    positionEntry(true, "start (faded)");
+    positionEntry(false, "rest");
+  }
+  auto note = [&](const std::string& s) {
+    place(textWidth(s, size));
+    label(s);
+  };
   if (st.cushionLabels)
-    label(st.timeLabels ? "numbers: diamonds, s after the strike"
-                                  : "numbers: cue-ball contacts in diamonds");
+    note(st.timeLabels ? "numbers: diamonds, s after the strike" : "numbers: cue-ball contacts in diamonds");
   else if (st.timeLabels)
-    label("numbers: s after the strike");
+    note("numbers: s after the strike");
   return y + 0.5 * lineH - topLeft.y();
 }
 

@@ -249,13 +249,14 @@ TEST_CASE("frame and diagram draw lists hold the balls where the shot has them",
   CHECK(stamp);
 
   DrawList d = diagramDrawList(sc.model, shot, sc.cueBall);
-  REQUIRE(d.balls.size() == 6);  // faded rest positions beneath, then the start positions
+  REQUIRE(d.balls.size() == 6);  // faded start positions beneath, then the rest positions solid
   for (size_t i = 0; i < 3; ++i) {
-    CHECK(d.balls[i].colour.a < 1);
+    CHECK(d.balls[i].colour.a == Approx(kGhostAlpha));
     CHECK(d.balls[i].outline);
-    CHECK((d.balls[i].p - shot.final.balls[i].p).norm() < 1e-12);
+    CHECK((d.balls[i].p - sc.initial.balls[i].p).norm() < 1e-12);
     CHECK(d.balls[3 + i].colour.a == 1);
-    CHECK((d.balls[3 + i].p - sc.initial.balls[i].p).norm() < 1e-12);
+    CHECK_FALSE(d.balls[3 + i].outline);
+    CHECK((d.balls[3 + i].p - shot.final.balls[i].p).norm() < 1e-12);
   }
 }
 
@@ -374,27 +375,61 @@ TEST_CASE("camera files: corners by name or in order, and errors naming the key"
   CHECK_THAT(err(R"({"image_size":[800,450]})"), Catch::Contains("corners_px"));
 }
 
-TEST_CASE("contact sheet times: evenly from strike to rest, or at impacts", "[render]") {
+TEST_CASE("contact sheet tiles: evenly from strike to rest, or one per impact, each captioned", "[render]") {
   Scene sc = test::scene(kThreeCushion);
   Shot shot = test::run(sc);
-  const std::vector<double> even = sheetTimes(shot, 12, false);
+  const std::vector<SheetTile> even = sheetTiles(shot, 12, false);
   REQUIRE(even.size() == 12);
-  CHECK(even.front() == Approx(shot.startTime()));
-  CHECK(even.back() == Approx(shot.restTime));
-  for (size_t k = 2; k < even.size(); ++k)
-    CHECK(even[k] - even[k - 1] == Approx(even[1] - even[0]));
-  const std::vector<double> ev = sheetTimes(shot, 12, true);
-  REQUIRE(ev.size() == 12);
-  CHECK(std::is_sorted(ev.begin(), ev.end()));
-  CHECK(ev.front() == Approx(shot.startTime()));
-  CHECK(ev.back() == Approx(shot.restTime));
-  // the tiles between hold as many distinct impact times as there are, up to ten
-  std::set<double> impacts;
-  for (const Event& e : shot.events)
-    if (e.type == EventType::BallBall || e.type == EventType::BallCushion) impacts.insert(e.t);
-  size_t atImpact = 0;
-  for (double tk : ev) atImpact += impacts.count(tk);
-  CHECK(atImpact == std::min<size_t>(impacts.size(), 10));
+  CHECK(even.front().t == Approx(shot.startTime()));
+  CHECK(even.back().t == Approx(shot.restTime));
+  for (size_t k = 2; k < even.size(); ++k) CHECK(even[k].t - even[k - 1].t == Approx(even[1].t - even[0].t));
+  for (const SheetTile& tl : even) CHECK(tl.label.rfind("t = ", 0) == 0);
+
+  // the instants of the strike and the impacts, and of the phase changes
+  std::set<double> impacts, phases;
+  for (const Event& e : shot.events) {
+    if (e.type == EventType::BallBall || e.type == EventType::BallCushion || e.type == EventType::Strike) impacts.insert(e.t);
+    if (e.type == EventType::SlideToRoll || e.type == EventType::Stop) phases.insert(e.t);
+  }
+  REQUIRE(impacts.size() < 40);
+  REQUIRE(!phases.empty());
+  const std::vector<SheetTile> ev = sheetTiles(shot, 40, true);
+  // one tile per instant, none at a phase change or at rest
+  REQUIRE(ev.size() == impacts.size());
+  for (const SheetTile& tl : ev) {
+    INFO(tl.label);
+    CHECK(impacts.count(tl.t) == 1);
+    REQUIRE(!tl.kinds.empty());
+    for (EventType k : tl.kinds)
+      CHECK((k == EventType::BallBall || k == EventType::BallCushion || k == EventType::Strike));
+  }
+  // captions say the time since the strike and what happens
+  CHECK(ev.front().label == "t = 0.00 s  strike (white)");
+  for (const Event& e : shot.events) {
+    if (e.type != EventType::BallCushion || e.ball != sc.cueBall) continue;
+    char want[64];
+    std::snprintf(want, sizeof want, "t = %.2f s  white - %s cushion", e.t - shot.startTime(), cushionName(e.cushion));
+    bool found = false;
+    for (const SheetTile& tl : ev) found |= tl.label.rfind(want, 0) == 0;
+    CHECK(found);
+    break;
+  }
+  bool hit = false;
+  for (const SheetTile& tl : ev) hit |= tl.label.find("white hits ") != std::string::npos;
+  CHECK(hit);
+  // fewer tiles than events: the strike, the last impact and an even choice between
+  const std::vector<SheetTile> few = sheetTiles(shot, 4, true);
+  REQUIRE(few.size() == 4);
+  CHECK(few.front().t == Approx(shot.startTime()));
+  CHECK(few.back().t == Approx(*impacts.rbegin()));
+  CHECK(std::is_sorted(few.begin(), few.end(), [](const SheetTile& a, const SheetTile& b) { return a.t < b.t; }));
+  // phase changes only when asked
+  const std::vector<SheetTile> all = sheetTiles(shot, 400, true, true);
+  size_t slideToRoll = 0;
+  for (const SheetTile& tl : all)
+    for (EventType k : tl.kinds) slideToRoll += k == EventType::SlideToRoll;
+  CHECK(slideToRoll > 0);
+  CHECK(all.size() > ev.size());
 }
 
 TEST_CASE("measured tracks: a dot per sample up to the time, a ring at the latest", "[render]") {

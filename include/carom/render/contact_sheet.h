@@ -1,4 +1,5 @@
-// Contact sheets: a grid of frames of one shot with time stamps, and a legend beneath.
+// Contact sheets: a grid of frames of one shot, each tile captioned with its time (and, for
+// event tiles, the event it shows), and a legend beneath.
 #pragma once
 #include <string>
 #include <vector>
@@ -12,18 +13,45 @@ struct SheetOptions {
   int cols = 4, rows = 3;
   int tileWidth = 640;     // px; the tile height follows the table's aspect ratio
   int gutter = 12;         // px between tiles
-  bool eventTimed = false;  // tiles at impacts (and start and rest) instead of evenly spaced
+  bool eventTimed = false;   // tiles at the strike and the impacts instead of evenly spaced
+  bool phaseEvents = false;  // with eventTimed: the phase changes too (slide_to_roll,
+                             // roll_to_spin, spin_stop, stop)
   ShotStyle style;
 };
 
-// Times (s) of the tiles: evenly from the start to rest, or at impacts.
-std::vector<double> sheetTimes(const Shot& shot, int count, bool eventTimed);
+// One tile of a sheet.
+struct SheetTile {
+  double t = 0.0;      // shot time of the frame, s (Shot clock)
+  std::string label;   // caption: "t = 1.39 s  white - bottom cushion", or "t = 1.390 s"
+  std::vector<EventType> kinds;  // the events shown (empty for evenly spaced tiles)
+};
 
+// What an event is, in words: "strike (white)", "white - bottom cushion", "white hits yellow",
+// "white slide → roll", "white roll → spin", "white stops spinning", "white stops".
+std::string eventCaption(const Shot& shot, const Event& e);
+
+// The tiles of a sheet of at most `count` tiles. Evenly spaced: `count` times from the strike to
+// rest. Event-timed: the strike and every impact (with phaseEvents the phase changes too), events
+// at one instant sharing a tile; when there are more than `count`, the strike and an even choice
+// of the rest (the last one included). An event-timed sheet may have fewer tiles than `count`:
+// tiles never show an instant at which nothing happens.
+std::vector<SheetTile> sheetTiles(const Shot& shot, int count, bool eventTimed, bool phaseEvents = false);
+
+// The sheet: tiles of sheetTiles(shot, cols x rows, ...) filled row by row (rows left empty at
+// the bottom are dropped), each with its caption above it on the page.
 Image contactSheet(Renderer& r, const Model& model, const Shot& shot, int cueBall,
                    const SheetOptions& opt = {});
 
 // The whole shot in one figure, `width` px wide: the diagram of diagramDrawList on a white
-// page, a legend beneath it and a one-line caption (may be empty) under that.
+// page, a legend beneath it, then a row with the one-line caption (may be empty) on the left
+// and a metre scale bar on the right. Event labels are moved off the paths (placeLabels).
+struct DiagramFigure {
+  Camera camera;  // the whole picture
+  DrawList list;
+};
+DiagramFigure diagramFigure(const Model& model, const Shot& shot, int cueBall, int width,
+                            const std::string& caption, const ShotStyle& style = {});
+// diagramFigure rendered
 Image shotDiagram(Renderer& r, const Model& model, const Shot& shot, int cueBall, int width,
                   const std::string& caption, const ShotStyle& style = {});
 

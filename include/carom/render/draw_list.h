@@ -71,6 +71,8 @@ struct Label {
   Rgba halo{0, 0, 0, 0};  // outline of about size / 10 px (a = 0: none)
   Align hAlign = Align::Start;
   Align vAlign = Align::End;  // End: anchor on the baseline; Start: top; Centre: middle
+  bool movable = false;  // placeLabels (label_placement.h) may move it around its anchor to keep
+                         // it off the lines, markers and balls
 };
 
 // A ball drawn as a shaded sphere with markings that turn with q.

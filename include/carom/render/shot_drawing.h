@@ -10,6 +10,10 @@
 
 namespace carom::render {
 
+// Opacity of a ball drawn at its start position in a figure that also shows where it went (the
+// diagram, compare's paths.png): faded means "start" in every figure, solid "now" or "at rest".
+inline constexpr float kGhostAlpha = 0.4f;
+
 // Ball colours: white, yellow, red for the three-cushion set; others get a grey.
 Rgba ballColour(const std::string& id);
 // Colour of the six orientation dots on a ball.
@@ -32,7 +36,8 @@ struct ShotStyle {
   bool cushionLabels = true;        // diamond readings at the cue ball's cushion contacts
   bool timeLabels = false;          // event times next to the markers
   bool timestamp = true;            // "t = 1.234 s" in the top-left corner (frames)
-  bool legendRest = false;          // legend entry for the faded rest positions (diagrams)
+  bool legendPositions = false;     // legend entries for the faded start and solid rest
+                                    // positions (diagrams)
   double pathStep = 0.003;          // m between points inside a segment
 };
 
@@ -70,12 +75,15 @@ DrawList frameDrawList(const Model& model, const Shot& shot, const Frame& frame,
 void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std::string>& ids, double tMeas,
                        double z, const ShotStyle& st = {});
 
-// The classic diagram: balls at the start, faded balls at rest, full paths, every impact.
+// The classic diagram: faded balls at the start, solid balls at rest, full paths, every impact
+// (marker labels movable, for placeLabels).
 DrawList diagramDrawList(const Model& model, const Shot& shot, int cueBall,
                          const ShotStyle& style = {});
 
-// A legend in pixel space starting at `topLeft`: one entry per ball, then the line styles and
-// markers. `dark` selects light text for a dark background. Returns the height used, px.
+// A legend in pixel space starting at `topLeft`: one entry per ball (its path colour on cloth
+// ending in a disc of the ball's colour), then the line styles and markers in the text's ink
+// (never in a ball's colour), and with style.legendPositions the faded start and solid rest
+// discs. `dark` selects light text for a dark background. Returns the height used, px.
 double addLegend(DrawList& dl, const Vec2& topLeft, const std::vector<std::string>& ids,
                  const ShotStyle& style = {}, float textSize = 15.0f, bool dark = false,
                  double maxWidth = 1e9);
