@@ -9,8 +9,10 @@
 #include "carom/render/camera.h"
 #include "carom/render/draw_list.h"
 #include "carom/render/figure_png.h"
+#include "carom/render/label_placement.h"
 #include "carom/render/png.h"
 #include "carom/render/renderer.h"
+#include "carom/render/scale_bar.h"
 #include "carom/render/shot_drawing.h"
 
 namespace carom::render {
@@ -50,6 +52,41 @@ struct ErrorFigureTuning {
 };
 constexpr ErrorFigureTuning kErrorTune{};
 
+// how paths.png draws a comparison
+struct PathsFigureTuning {
+  int width = 1600;            // px of the picture; the table fills it
+  float simWidth = 2.2f;       // px: the simulated line, thinner than a sample dot so the dots
+                               // stay visible where model and data agree
+  float dotSize = 6.5f;        // px: a measured sample (about 4 mm on a match table at 1600 px)
+  float insetDotSize = 11.0f;  // px: the same in the inset
+  float insetSimWidth = 3.0f;  // px
+  // error ticks: one every tickStep of measurement time after the strike, the step doubled
+  // (1-2-5) until a ball has at most maxTicks, so a long shot is not a hedge of ticks
+  double tickStep = 0.5;       // s
+  int maxTicks = 14;
+  // the inset follows the diverging ball from the event blamed until its error reaches
+  // zoomErrorFactor thresholds (then the miss is some 10-20 px in the inset), at most
+  // zoomLookahead after the error first passed the threshold
+  double zoomErrorFactor = 4.0;
+  double zoomLookahead = 0.4;  // s
+  // ... but at least this many samples after it, so a fast ball (5 cm between 60 Hz samples)
+  // still shows the direction of its miss and not one dot
+  int zoomMinSamples = 4;
+  double zoomMinSpan = 0.08;   // m: a few ball diameters, so the inset never zooms into noise
+  double zoomMaxSpan = 0.6;    // m: past this the inset would barely magnify
+  int insetWidth = 620, insetHeight = 380;  // px
+  double insetTickMargin = 0.2;  // s: the inset's ticks run this long before and after its window
+  double zoomPad = 0.15;       // fraction of the span added around the points shown
+};
+constexpr PathsFigureTuning kPathsTune{};
+
+const Rgba kInk = Rgba::hex(0x1a1a1a);
+constexpr int kInsetTitle = 32;  // px above the inset for its title
+const Rgba kTick = Rgba::hex(0x000000);                // error ticks
+const Rgba kFrame = Rgba::hex(0x111111);               // the inset's frame, on the table and round the inset
+const Rgba kDivergence = Rgba::hex(0xff2bd6);          // cross and ring
+const Rgba kEdge = Rgba::hex(0x0b1a2a, 0.55f);         // dark edge of light lines and dots
+
 Label pixelLabel(const std::string& text, Vec2 p, float size, Rgba colour, Align h = Align::Start,
                  Align v = Align::End) {
   Label l;
@@ -74,64 +111,309 @@ Polyline pixelLine(std::vector<Vec2> pts, Rgba colour, float width, float dash =
   return l;
 }
 
-DrawList pathsDrawList(const ReportInput& in, const Camera& cam, int legendTop) {
+Marker dot(const Vec2& p, float size, const Rgba& fill, Space space = Space::Table) {
+  Marker m;
+  m.p = p;
+  m.space = space;
+  m.size = size;
+  m.fill = fill;
+  m.outline = Rgba::hex(0x0b1a2a, 0.85f);
+  m.outlineWidth = 1.0f;
+  return m;
+}
+
+Marker crossAt(const Vec2& p, float size, Space space = Space::Table) {
+  Marker x;
+  x.p = p;
+  x.space = space;
+  x.shape = MarkerShape::Cross;
+  x.size = size;
+  x.fill = kDivergence;
+  x.outline = Rgba::hex(0x000000, 0.6f);
+  x.outlineWidth = 1.0f;
+  return x;
+}
+
+Marker ringAt(const Vec2& p, float size, Space space = Space::Table) {
+  Marker r;
+  r.p = p;
+  r.space = space;
+  r.shape = MarkerShape::Ring;
+  r.size = size;
+  r.fill = kDivergence;
+  return r;
+}
+
+const BallErrors* errorsOf(const Comparison& c, const std::string& ball) {
+  for (const BallErrors& be : c.balls)
+    if (be.ball == ball) return &be;
+  return nullptr;
+}
+
+// the simulated path of ball b on the measurement clock up to the end of the comparison
+Polyline simulatedLine(const ReportInput& in, const BallErrors& be, int b, float width) {
+  const Model& model = *in.model;
+  const Shot& shot = *in.shot;
+  Polyline sim;
+  const double tEnd = std::max(shot.restTime, be.t.empty() ? 0.0 : be.t.back() - in.comparison->timeOffset);
+  for (double t = 0.0; t <= tEnd + 1e-9; t += 0.004) sim.points.push_back(shot.stateAt(model, b, t).p);
+  sim.stroke = {pathColour(be.ball, b), width, 0.0f, 0.0f, kEdge, 1.0f};
+  return sim;
+}
+
+Polyline tick(const Vec2& measured, const Vec2& simulated, float width) {
+  Polyline l;
+  l.points = {measured, simulated};
+  l.stroke.colour = kTick;
+  l.stroke.width = width;
+  return l;
+}
+
+// the tick step: 0.5 s, doubled 1-2-5 until no ball needs more than maxTicks
+double tickStepFor(const Comparison& c) {
+  double span = 0.0;
+  for (const BallErrors& be : c.balls)
+    if (!be.t.empty()) span = std::max(span, be.t.back() - c.timeOffset);
+  double step = kPathsTune.tickStep;
+  for (int k = 0; span / step > kPathsTune.maxTicks && k < 30; ++k) step *= (k % 3 == 1) ? 2.5 : 2.0;
+  return step;
+}
+
+std::optional<ZoomRegion> zoomRegion(const ReportInput& in, double aspect) {
+  const Comparison& c = *in.comparison;
+  if (!c.firstDivergence) return std::nullopt;
+  const Divergence& d = *c.firstDivergence;
+  if (d.ball < 0 || size_t(d.ball) >= c.ids.size()) return std::nullopt;
+  const BallErrors* be = errorsOf(c, c.ids[size_t(d.ball)]);
+  const Track* tr = in.measurement->find(c.ids[size_t(d.ball)]);
+  if (!be || !tr || tr->empty() || be->t.empty()) return std::nullopt;
+  // from the event blamed until the error has grown to a few thresholds
+  const double tA = std::min(d.eventTime, d.t);
+  double tB = d.t;
+  int after = 0;
+  for (size_t i = 0; i < be->t.size(); ++i) {
+    if (be->t[i] < d.t) continue;
+    tB = be->t[i];
+    const bool grown = be->err[i] >= kPathsTune.zoomErrorFactor * c.threshold || be->t[i] >= d.t + kPathsTune.zoomLookahead;
+    if (++after >= kPathsTune.zoomMinSamples && grown) break;
+  }
+  Vec2 lo(1e9, 1e9), hi(-1e9, -1e9);
+  auto take = [&](const Vec2& p) { lo = lo.cwiseMin(p), hi = hi.cwiseMax(p); };
+  for (size_t i = 0; i < be->t.size(); ++i)
+    if (be->t[i] >= tA - 1e-9 && be->t[i] <= tB + 1e-9) take(tr->positionAt(be->t[i])), take(be->sim[i]);
+  const Vec2 q = tr->positionAt(d.t);
+  take(q);
+  take(tr->positionAt(d.eventTime));
+  // padded, at least zoomMinSpan, at most zoomMaxSpan (then centred on where the threshold
+  // was passed), and the inset's aspect ratio
+  Vec2 span = (hi - lo) * (1.0 + 2.0 * kPathsTune.zoomPad);
+  Vec2 mid = 0.5 * (lo + hi);
+  span = span.cwiseMax(Vec2(kPathsTune.zoomMinSpan, kPathsTune.zoomMinSpan));
+  if (span.x() > kPathsTune.zoomMaxSpan || span.y() > kPathsTune.zoomMaxSpan) {
+    span = span.cwiseMin(Vec2(kPathsTune.zoomMaxSpan, kPathsTune.zoomMaxSpan));
+    mid = q;
+  }
+  if (span.x() < aspect * span.y()) span.x() = aspect * span.y();
+  else span.y() = span.x() / aspect;
+  ZoomRegion z;
+  z.lo = mid - 0.5 * span;
+  z.hi = mid + 0.5 * span;
+  z.ball = d.ball;
+  z.t0 = tA;
+  z.t1 = tB;
+  return z;
+}
+
+// an orthographic camera showing [lo, hi] of the table exactly in a w x h image, y up
+Camera zoomCamera(const Vec2& lo, const Vec2& hi, int w, int h) {
+  Camera cam;
+  cam.width = w;
+  cam.height = h;
+  cam.kind = "top";
+  const double s = w / (hi.x() - lo.x());
+  cam.P << s, 0, 0, -0.5 - s * lo.x(),  //
+      0, -s, 0, -0.5 + s * hi.y(),        //
+      0, 0, 0, 1;
+  return cam;
+}
+
+// the inset: the zoomed region with every sample as a dot and, for the diverging ball, a tick
+// at every sample, the divergence marks, a frame and a scale bar
+DrawList insetDrawList(const ReportInput& in, const ZoomRegion& z, const Camera& cam) {
+  const Comparison& c = *in.comparison;
+  DrawList dl = tableDrawList(*in.model);
+  dl.clear = Rgba::hex(0xffffff);
+  const std::string& ball = c.ids[size_t(z.ball)];
+  for (const BallErrors& be : c.balls) {
+    const int b = indexOf(in.shot->ids, be.ball);
+    dl.add(simulatedLine(in, be, b, kPathsTune.insetSimWidth));
+    const Track* tr = in.measurement->find(be.ball);
+    if (!tr) continue;
+    // a tick at every sample of the diverging ball while the inset follows it (later passes
+    // of the ball through the region would hatch it with long ticks)
+    if (be.ball == ball)
+      for (size_t i = 0; i < be.t.size(); ++i)
+        if (be.t[i] >= z.t0 - kPathsTune.insetTickMargin && be.t[i] <= z.t1 + kPathsTune.insetTickMargin)
+          dl.add(tick(tr->positionAt(be.t[i]), be.sim[i], 1.6f));
+    for (const TrackSample& s : tr->samples) dl.add(dot(s.p, kPathsTune.insetDotSize, pathColour(be.ball, b)));
+  }
+  const Divergence& d = *c.firstDivergence;
+  const Track* tr = in.measurement->find(ball);
+  dl.add(crossAt(tr->positionAt(d.eventTime), 30.0f));
+  dl.add(ringAt(tr->positionAt(d.t), 24.0f));
+  // the frame, the magnification and what is shown, the scale
+  const double W = cam.width, H = cam.height;
+  dl.overlayLines.push_back(
+      pixelLine({Vec2(1.5, 1.5), Vec2(W - 1.5, 1.5), Vec2(W - 1.5, H - 1.5), Vec2(1.5, H - 1.5), Vec2(1.5, 1.5)}, kFrame, 3.0f));
+  addScaleBar(dl, cam, z.lo, Vec2(16, H - 16), 0.3 * W, Rgba::hex(0xffffff), Rgba::hex(0x000000, 0.85f), 15.0f);
+  return dl;
+}
+
+// one legend row after another beneath the table; symbols sit on pieces of cloth where they are
+// light (a white dot vanishes on the page)
+class PathsLegend {
+ public:
+  PathsLegend(DrawList& dl, const Vec2& topLeft, const TableStyle& table) : dl_(dl), x0_(topLeft.x()), y_(topLeft.y()), x_(x0_), table_(table) {}
+  void newRow() { x_ = x0_, y_ += kRow; }
+  // a piece of cloth w px wide at the pen
+  void cloth(double w) {
+    Polyline bg = pixelLine({Vec2(x_ + 9, y_), Vec2(x_ + w - 9, y_)}, table_.cloth, 18.0f);
+    dl_.overlayLines.push_back(bg);
+  }
+  void dots(const Rgba& c) {
+    cloth(52);
+    for (int k = 0; k < 3; ++k) dl_.overlayMarkers.push_back(dot(Vec2(x_ + 12 + 14 * k, y_), kPathsTune.dotSize, c, Space::Pixel));
+    x_ += 60;
+  }
+  void line(const Rgba& c) {
+    cloth(52);
+    Polyline l = pixelLine({Vec2(x_ + 8, y_), Vec2(x_ + 44, y_)}, c, kPathsTune.simWidth);
+    l.stroke.halo = kEdge;
+    l.stroke.haloWidth = 1.0f;
+    dl_.overlayLines.push_back(l);
+    x_ += 60;
+  }
+  void tickSample(const Rgba& c) {
+    cloth(52);
+    Polyline l = pixelLine({Vec2(x_ + 8, y_ + 4), Vec2(x_ + 44, y_ + 4)}, c, kPathsTune.simWidth);
+    l.stroke.halo = kEdge;
+    l.stroke.haloWidth = 1.0f;
+    dl_.overlayLines.push_back(l);
+    dl_.overlayLines.push_back(pixelLine({Vec2(x_ + 26, y_ - 5), Vec2(x_ + 26, y_ + 4)}, kTick, 1.8f));
+    dl_.overlayMarkers.push_back(dot(Vec2(x_ + 26, y_ - 5), kPathsTune.dotSize, c, Space::Pixel));
+    x_ += 60;
+  }
+  void ghost(const Rgba& c) {
+    cloth(30);
+    Marker m = dot(Vec2(x_ + 15, y_), 16.0f, c.withAlpha(kGhostAlpha), Space::Pixel);
+    m.outline = Rgba{0, 0, 0, 0};
+    dl_.overlayMarkers.push_back(m);
+    Marker rim = ringAt(Vec2(x_ + 15, y_), 16.0f, Space::Pixel);
+    rim.fill = c;
+    dl_.overlayMarkers.push_back(rim);
+    x_ += 38;
+  }
+  void marker(const Marker& m) {
+    Marker p = m;
+    p.p = Vec2(x_ + 12, y_);
+    p.space = Space::Pixel;
+    dl_.overlayMarkers.push_back(p);
+    x_ += 30;
+  }
+  void frame() {
+    dl_.overlayLines.push_back(pixelLine({Vec2(x_ + 2, y_ - 8), Vec2(x_ + 34, y_ - 8), Vec2(x_ + 34, y_ + 8), Vec2(x_ + 2, y_ + 8),
+                                          Vec2(x_ + 2, y_ - 8)},
+                                         kFrame, 2.0f));
+    x_ += 44;
+  }
+  void text(const std::string& s) {
+    dl_.add(pixelLabel(s, Vec2(x_, y_), kSize, kInk, Align::Start, Align::Centre));
+    x_ += textWidth(s, kSize) + 22;
+  }
+  double bottom() const { return y_ + 0.5 * kRow; }
+
+  static constexpr float kSize = 15.0f;  // text, px
+  static constexpr double kRow = 28.0;   // px between rows
+
+ private:
+  DrawList& dl_;
+  double x0_, y_, x_;
+  TableStyle table_;
+};
+
+// the legend beneath the table; returns its bottom, px
+double addPathsLegend(DrawList& dl, const ReportInput& in, const Vec2& topLeft, double tickStep, bool inset) {
+  const Comparison& c = *in.comparison;
+  const Shot& shot = *in.shot;
+  PathsLegend lg(dl, topLeft + Vec2(0, 0.5 * PathsLegend::kRow), TableStyle{});
+  for (const BallErrors& be : c.balls) {
+    const Rgba col = pathColour(be.ball, indexOf(shot.ids, be.ball));
+    lg.dots(col);
+    lg.text(be.ball + " measured (a dot per tracked sample)");
+    lg.line(col);
+    lg.text(be.ball + " simulated");
+    lg.newRow();
+  }
+  lg.tickSample(pathColour(c.balls.empty() ? std::string("white") : c.balls.front().ball, 0));
+  lg.text("error tick: a measured sample to the simulated position at the same time, every " + fmt("%g", tickStep) +
+          " s (where the error is above the noise floor)");
+  lg.newRow();
+  lg.ghost(ballColour(shot.ids.empty() ? std::string("white") : shot.ids.front()));
+  lg.text("faded disc: start position");
+  lg.newRow();
+  if (c.firstDivergence) {
+    lg.marker(crossAt(Vec2::Zero(), 18.0f));
+    lg.text("event after which the model leaves the data");
+    lg.marker(ringAt(Vec2::Zero(), 16.0f));
+    lg.text("error passes the threshold (" + fmt("%.1f", c.threshold * 1e3) + " mm)");
+    lg.newRow();
+  }
+  if (inset) {
+    lg.frame();
+    lg.text("framed: the region of the zoomed inset");
+    lg.newRow();
+  }
+  lg.text("RMSE " + fmt("%.1f", c.rmse * 1e3) + " mm, noise floor " + fmt("%.2f", c.noiseFloor * 1e3) + " mm, clock offset " +
+          fmt("%.3f", c.timeOffset) + " s");
+  return lg.bottom();
+}
+
+// the table with every ball's simulated line, measured dots, error ticks and start positions,
+// the divergence marked and the inset's region framed
+DrawList mainDrawList(const ReportInput& in, const std::optional<ZoomRegion>& zoom, double tickStep) {
   const Model& model = *in.model;
   const Comparison& c = *in.comparison;
   const Shot& shot = *in.shot;
   DrawList dl = tableDrawList(model);
   dl.clear = Rgba::hex(0xffffff);
-  // start positions as ghosts
   std::vector<BallState> start;
   for (const auto& segs : shot.paths) start.push_back(segs.front().s);
-  addBalls(dl, model, shot.ids, start, 0.45f);
+  addBalls(dl, model, shot.ids, start, kGhostAlpha);
   for (const BallErrors& be : c.balls) {
     const int b = indexOf(shot.ids, be.ball);
     const Rgba col = pathColour(be.ball, b);
-    const Rgba halo = Rgba::hex(0x0b1a2a, 0.55f);
-    // simulated: dashed, dense in time so curves stay smooth
-    Polyline sim;
-    const double tEnd = std::max(shot.restTime, be.t.back() - c.timeOffset);
-    for (double t = 0.0; t <= tEnd + 1e-9; t += 0.004) sim.points.push_back(shot.stateAt(model, b, t).p);
-    sim.stroke = {col, 2.4f, 10.0f, 6.0f, halo, 1.0f};
-    dl.add(sim);
-    // measured: thin solid line through the samples, a dot at each
+    dl.add(simulatedLine(in, be, b, kPathsTune.simWidth));
     const Track* tr = in.measurement->find(be.ball);
     if (!tr) continue;
-    Polyline meas;
-    for (const TrackSample& s : tr->samples) meas.points.push_back(s.p);
-    meas.stroke = {col.withAlpha(0.9f), 1.3f, 0.0f, 0.0f, halo, 0.8f};
-    dl.add(meas);
-    for (const TrackSample& s : tr->samples) {
-      Marker mk;
-      mk.p = s.p;
-      mk.size = 3.6f;
-      mk.fill = col;
-      mk.outline = halo;
-      mk.outlineWidth = 0.6f;
-      dl.add(mk);
+    // error ticks: the sample nearest each multiple of the step after the strike
+    for (double tk = c.timeOffset + tickStep; !be.t.empty() && tk <= be.t.back() + 0.5 * tickStep; tk += tickStep) {
+      size_t best = 0;
+      for (size_t i = 1; i < be.t.size(); ++i)
+        if (std::abs(be.t[i] - tk) < std::abs(be.t[best] - tk)) best = i;
+      if (std::abs(be.t[best] - tk) > 0.5 * tickStep || be.err[best] <= c.noiseFloor) continue;
+      dl.add(tick(tr->positionAt(be.t[best]), be.sim[best], 2.0f));
     }
+    for (const TrackSample& s : tr->samples) dl.add(dot(s.p, kPathsTune.dotSize, col));
   }
-  // divergence: a cross where the measured ball was at the event blamed, and where it was when
-  // the error passed the threshold
+  // divergence: a cross where the measured ball was at the event blamed, a ring where it was
+  // when the error passed the threshold
   if (c.firstDivergence) {
     const Divergence& d = *c.firstDivergence;
     const Track* tr = in.measurement->find(c.ids[size_t(d.ball)]);
     if (tr && !tr->empty()) {
-      const Vec2 p = tr->positionAt(d.eventTime), q = tr->positionAt(d.t);
-      Marker x;
-      x.p = p;
-      x.shape = MarkerShape::Cross;
-      x.size = 26.0f;
-      x.fill = Rgba::hex(0xff2bd6);
-      x.outlineWidth = 4.0f;
-      dl.add(x);
-      Marker r;
-      r.p = q;
-      r.shape = MarkerShape::Ring;
-      r.size = 18.0f;
-      r.fill = Rgba::hex(0xff2bd6);
-      r.outlineWidth = 2.5f;
-      dl.add(r);
+      const Vec2 p = tr->positionAt(d.eventTime);
+      dl.add(crossAt(p, 26.0f));
+      dl.add(ringAt(tr->positionAt(d.t), 18.0f));
       Label l;
       l.text = "diverges after: " + d.event;
       l.p = p;
@@ -140,53 +422,60 @@ DrawList pathsDrawList(const ReportInput& in, const Camera& cam, int legendTop) 
       l.bold = true;
       l.colour = Rgba::hex(0xffffff);
       l.halo = Rgba::hex(0x000000, 0.8f);
-      // keep the label on the picture
-      const Vec2 px = cam.project(Vec3(p.x(), p.y(), model.ball.R));
-      if (px.x() + 16 + textWidth(l.text, l.size, true) > cam.width - 10) {
-        l.hAlign = Align::End;
-        l.offset = Vec2(-16, -14);
-      }
+      l.movable = true;
       dl.add(l);
     }
   }
-  // legend beneath the table
-  const Rgba ink = Rgba::hex(0x1a1a1a);
-  double x = 20;
-  const double y = legendTop + 16;
-  for (const BallErrors& be : c.balls) {
-    const int b = indexOf(shot.ids, be.ball);
-    Polyline sw = pixelLine({Vec2(x, y), Vec2(x + 34, y)}, pathColour(be.ball, b), 4.0f);
-    sw.stroke.halo = Rgba::hex(0x0b1a2a, 0.8f);
-    sw.stroke.haloWidth = 1.2f;
-    dl.overlayLines.push_back(sw);
-    dl.add(pixelLabel(be.ball, Vec2(x + 42, y), 15.0f, ink, Align::Start, Align::Centre));
-    x += 42 + textWidth(be.ball, 15.0f) + 24;
+  if (zoom) {
+    Polyline f;
+    f.points = {zoom->lo, Vec2(zoom->hi.x(), zoom->lo.y()), zoom->hi, Vec2(zoom->lo.x(), zoom->hi.y()), zoom->lo};
+    f.stroke = {kFrame, 2.0f, 0.0f, 0.0f, Rgba::hex(0xffffff, 0.9f), 1.0f};
+    dl.add(f);
   }
-  dl.overlayLines.push_back(pixelLine({Vec2(x, y), Vec2(x + 34, y)}, ink, 1.5f));
-  dl.add(pixelLabel("measured (dots: samples)", Vec2(x + 42, y), 15.0f, ink, Align::Start, Align::Centre));
-  x += 42 + textWidth("measured (dots: samples)", 15.0f) + 24;
-  dl.overlayLines.push_back(pixelLine({Vec2(x, y), Vec2(x + 34, y)}, ink, 2.4f, 10.0f, 6.0f));
-  dl.add(pixelLabel("simulated", Vec2(x + 42, y), 15.0f, ink, Align::Start, Align::Centre));
-  x += 42 + textWidth("simulated", 15.0f) + 24;
-  if (c.firstDivergence) {
-    Marker mk;
-    mk.p = Vec2(x + 10, y);
-    mk.space = Space::Pixel;
-    mk.shape = MarkerShape::Cross;
-    mk.size = 16.0f;
-    mk.fill = Rgba::hex(0xff2bd6);
-    mk.outlineWidth = 3.0f;
-    dl.overlayMarkers.push_back(mk);
-    dl.add(pixelLabel("event after which the model leaves the data (ring: error passes the threshold)",
-                      Vec2(x + 26, y), 15.0f, ink, Align::Start, Align::Centre));
-  }
-  const std::string rms = "RMSE " + fmt("%.1f", c.rmse * 1e3) + " mm, noise floor " + fmt("%.2f", c.noiseFloor * 1e3) +
-                          " mm, clock offset " + fmt("%.3f", c.timeOffset) + " s";
-  dl.add(pixelLabel(rms, Vec2(20, legendTop + 44), 15.0f, ink, Align::Start, Align::Centre));
   return dl;
 }
 
 }  // namespace
+
+PathsFigure pathsFigure(const ReportInput& in) {
+  PathsFigure f;
+  const Table& table = in.model->table;
+  const int w = kPathsTune.width;
+  const TableStyle style;
+  const double border = style.border() + 0.02;
+  const int th = int(std::ceil(w * (table.width + 2 * border) / (table.length + 2 * border)));
+  f.tickStep = tickStepFor(*in.comparison);
+  const int iw = kPathsTune.insetWidth, ih = kPathsTune.insetHeight;
+  f.zoom = zoomRegion(in, double(iw) / ih);
+  // beneath the table: the legend on the left, the inset on the right
+  const double legendLeft = 20, legendTop = th + 6;
+  DrawList probe;
+  const double legendBottom = addPathsLegend(probe, in, Vec2(legendLeft, legendTop), f.tickStep, bool(f.zoom));
+  const int panel = std::max(int(std::ceil(legendBottom - th)) + 10, f.zoom ? ih + kInsetTitle + 14 : 0);
+  f.camera = topDownCamera(table, border, w, th + panel, 0, 0, w, th);
+  f.main = mainDrawList(in, f.zoom, f.tickStep);
+  addPathsLegend(f.main, in, Vec2(legendLeft, legendTop), f.tickStep, bool(f.zoom));
+  placeLabels(f.main, f.camera);
+  if (f.zoom) {
+    f.insetCamera = zoomCamera(f.zoom->lo, f.zoom->hi, iw, ih);
+    f.inset = insetDrawList(in, *f.zoom, f.insetCamera);
+    f.insetX = w - iw - 16;
+    f.insetY = th + kInsetTitle;
+    // its title on the page above it: the magnification and what it shows
+    const Comparison& c = *in.comparison;
+    const double zoom = pixelsPerMetre(f.insetCamera, f.zoom->lo) / pixelsPerMetre(f.camera, f.zoom->lo);
+    f.main.add(pixelLabel("zoom \u00d7" + fmt("%.0f", zoom) + " on the first divergence: " + c.ids[size_t(f.zoom->ball)] +
+                              " after " + c.firstDivergence->event,
+                          Vec2(f.insetX, f.insetY - 8), 15.0f, kInk, Align::Start, Align::End));
+  }
+  return f;
+}
+
+Image drawPathsFigure(Renderer& r, const PathsFigure& f) {
+  Image img = r.render(f.main, f.camera);
+  if (f.zoom) blit(r.render(f.inset, f.insetCamera), img, f.insetX, f.insetY);
+  return img;
+}
 
 plot::Figure errorFigure(const Comparison& c) {
   plot::Figure f;
@@ -237,15 +526,10 @@ std::vector<carom::Figure> drawCompareFigures(const std::string& dir, const Repo
   Renderer r;
   std::vector<carom::Figure> out;
   {
-    const Table& table = in.model->table;
-    const int w = 1600, legend = 90;
-    const TableStyle style;
-    const double border = style.border() + 0.02;
-    const int th = int(std::ceil(w * (table.width + 2 * border) / (table.length + 2 * border)));
-    const Camera cam = topDownCamera(table, border, w, th + legend, 0, 0, w, th);
-    const DrawList dl = pathsDrawList(in, cam, th);
-    writePng(dir + "/paths.png", r.render(dl, cam));
-    out.push_back({"paths.png", "measured (solid, dots at the samples) and simulated (dashed) paths"});
+    writePng(dir + "/paths.png", drawPathsFigure(r, pathsFigure(in)));
+    out.push_back({"paths.png", "measured samples (dots) and simulated paths (lines) in each ball's colour, error ticks "
+                                "joining them at equal times, faded discs at the start positions, the divergence marked "
+                                "and zoomed in an inset"});
   }
   {
     const plot::Figure f = errorFigure(*in.comparison);

@@ -1,10 +1,18 @@
-// The comparison's error figure from a comparison made by hand: sparse samples are points, a
-// long gap breaks a line, the legend says RMSE, every event line is labelled.
+// The comparison's figures. The error figure from a comparison made by hand: sparse samples are
+// points, a long gap breaks a line, the legend says RMSE, every event line is labelled. The
+// paths figure from a shot and a measurement of it with a drift hidden after the first cushion:
+// dots at the samples, lines for the simulation, ticks of the true error, an inset on it.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
+#include "carom/diagnose/compare.h"
+#include "carom/plot/layout.h"
 #include "carom/render/compare_figures.h"
+#include "carom/render/shot_drawing.h"
+#include "fixtures.h"
 
 using namespace carom;
 
@@ -91,4 +99,195 @@ TEST_CASE("the error figure draws sparse samples as points and labels every even
   CHECK(diverges);
   CHECK(dataOnly);
   CHECK(modelOnly);
+}
+
+TEST_CASE("the error figure's noise-floor label covers no data point and every event has its label", "[plot]") {
+  const plot::Figure f = render::errorFigure(comparison());
+  const plot::FigureLayout lay = plot::layoutFigure(f);
+  const plot::LaidText* floor = nullptr;
+  size_t eventLabels = 0;
+  for (const plot::LaidText& t : lay.texts) {
+    if (t.text.rfind("noise floor", 0) == 0) floor = &t;
+    for (const plot::RefLine& r : f.refs)
+      eventLabels += r.direction == plot::RefDirection::Vertical && t.text == r.label;
+  }
+  REQUIRE(floor);
+  CHECK(eventLabels == 3);  // three events (the blamed one among them), each once
+  // the label's box, as the layout measures it
+  const double w = plot::estimateTextWidth(floor->text, floor->size, floor->bold);
+  const double x0 = floor->h == plot::HAlign::Start ? floor->anchor.x
+                    : floor->h == plot::HAlign::End ? floor->anchor.x - w : floor->anchor.x - 0.5 * w;
+  const double y1 = floor->anchor.y + 0.25 * floor->size, y0 = y1 - floor->size;
+  auto inside = [&](const plot::Px& p) { return p.x > x0 && p.x < x0 + w && p.y > y0 && p.y < y1; };
+  // series points: the markers and the vertices of the coloured series lines
+  const std::vector<plot::Colour> series = {*f.series[0].colour, *f.series[1].colour};
+  int covered = 0;
+  for (const plot::LaidMarker& m : lay.dataMarkers) covered += inside(m.centre);
+  for (const plot::LaidLine& l : lay.dataLines)
+    if (std::find(series.begin(), series.end(), l.colour) != series.end())
+      for (const plot::Px& p : l.points) covered += inside(p);
+  CHECK(covered == 0);
+}
+
+// ---- paths.png ------------------------------------------------------------------------------
+namespace {
+const char* kShotScene = R"({
+  "table": {"preset": "han2005"},
+  "balls": [ {"id": "white", "pos": [0.60, 0.40]}, {"id": "yellow", "pos": [1.90, 0.95]},
+             {"id": "red", "pos": [0.95, 0.32]} ],
+  "shot": {"ball": "white", "stroke_force": 600, "aim_deg": 327, "cue_point": "LF"}
+})";
+
+// a shot, and a "measurement" of it at 50 Hz with 0.5 mm noise in which white drifts off the
+// simulation from its first cushion on at 8 cm/s (the hidden truth the figure must show)
+struct Case {
+  Scene scene = test::scene(kShotScene);
+  Shot shot;
+  Measurement m;
+  Comparison c;
+  double tCushion = 0.0;
+  ReportInput in() const {
+    ReportInput r;
+    r.model = &scene.model;
+    r.shot = &shot;
+    r.measurement = &m;
+    r.comparison = &c;
+    return r;
+  }
+};
+
+Case divergingCase() {
+  Case k;
+  k.shot = test::run(k.scene);
+  for (const Event& e : k.shot.events)
+    if (e.type == EventType::BallCushion && e.ball == 0) {
+      k.tCushion = e.t;
+      break;
+    }
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.0005);
+  for (size_t i = 0; i < k.shot.ids.size(); ++i) {
+    Track tr;
+    tr.ball = k.shot.ids[i];
+    for (double t = k.shot.startTime(); t <= k.shot.restTime + 0.2; t += 0.02) {
+      Vec2 p = k.shot.stateAt(k.scene.model, int(i), t).p + Vec2(noise(rng), noise(rng));
+      if (i == 0 && t > k.tCushion) p += 0.08 * (t - k.tCushion) * Vec2(0.6, 0.8);
+      tr.samples.push_back({t, p});
+    }
+    k.m.tracks.push_back(tr);
+  }
+  k.c = compareShot(k.scene.model, k.shot, k.m);
+  return k;
+}
+
+bool same(const render::Rgba& a, const render::Rgba& b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
+}  // namespace
+
+TEST_CASE("paths.png: measured samples as dots, simulated as lines, error ticks, an inset on the divergence",
+          "[render]") {
+  const Case k = divergingCase();
+  REQUIRE(k.c.firstDivergence);
+  REQUIRE(k.c.firstDivergence->ball == 0);
+  const render::PathsFigure f = render::pathsFigure(k.in());
+  const render::Rgba white = render::pathColour("white", 0);
+  const BallErrors& be = k.c.balls[0];
+  REQUIRE(be.ball == "white");
+  // one dot per measured sample, in the ball's colour, much wider than its simulated line
+  size_t dots = 0;
+  float dotSize = 0;
+  for (const render::Marker& mk : f.main.markers)
+    if (mk.shape == render::MarkerShape::Circle && same(mk.fill, white)) ++dots, dotSize = mk.size;
+  CHECK(dots == k.m.tracks[0].samples.size());
+  size_t solid = 0, dashed = 0;
+  float simWidth = 0;
+  for (const render::Polyline& l : f.main.lines)
+    if (same(l.stroke.colour, white) && l.points.size() > 10) (l.stroke.dash > 0 ? dashed : solid) += 1, simWidth = l.stroke.width;
+  CHECK(solid == 1);
+  CHECK(dashed == 0);
+  CHECK(dotSize >= 2.5f * simWidth);
+  // error ticks: each joins a measured sample to the simulated position at the same time, at
+  // most ~14 per ball, and only where the error is above the noise floor
+  int ticks = 0;
+  for (const render::Polyline& l : f.main.lines) {
+    if (l.points.size() != 2) continue;
+    for (size_t i = 0; i < be.t.size(); ++i)
+      if ((l.points[0] - k.m.tracks[0].positionAt(be.t[i])).norm() < 1e-12 && (l.points[1] - be.sim[i]).norm() < 1e-12) {
+        ++ticks;
+        CHECK((l.points[1] - l.points[0]).norm() == Approx(be.err[i]).epsilon(1e-9));
+        CHECK(be.err[i] > k.c.noiseFloor);
+      }
+  }
+  CHECK(ticks >= 5);
+  CHECK(ticks <= 16);
+  CHECK(f.tickStep >= 0.5);
+  // start positions faded
+  REQUIRE(f.main.balls.size() == 3);
+  for (size_t i = 0; i < 3; ++i) {
+    CHECK(f.main.balls[i].colour.a == Approx(render::kGhostAlpha));
+    CHECK((f.main.balls[i].p - k.scene.initial.balls[i].p).norm() < 1e-12);
+  }
+  // the legend says what dots, lines, ticks and faded discs are
+  auto has = [&](const render::DrawList& dl, const std::string& s) {
+    for (const render::Label& l : dl.labels)
+      if (l.text.find(s) != std::string::npos) return true;
+    return false;
+  };
+  CHECK(has(f.main, "white measured (a dot per tracked sample)"));
+  CHECK(has(f.main, "white simulated"));
+  CHECK(has(f.main, "error tick"));
+  CHECK(has(f.main, "faded disc: start position"));
+  // the inset: around where the error passed the threshold, framed, titled, with a scale
+  REQUIRE(f.zoom);
+  const Vec2 q = k.m.tracks[0].positionAt(k.c.firstDivergence->t);
+  CHECK(q.x() > f.zoom->lo.x());
+  CHECK(q.x() < f.zoom->hi.x());
+  CHECK(q.y() > f.zoom->lo.y());
+  CHECK(q.y() < f.zoom->hi.y());
+  CHECK(f.zoom->hi.x() - f.zoom->lo.x() < 0.7);
+  CHECK(has(f.main, "zoom \u00d7"));
+  bool scale = false;
+  for (const render::Label& l : f.inset.labels)
+    scale |= l.text.size() > 2 && (l.text.substr(l.text.size() - 2) == " m" || l.text.substr(l.text.size() - 3) == " cm");
+  CHECK(scale);
+  bool frame = false;
+  for (const render::Polyline& l : f.inset.overlayLines) frame |= l.points.size() == 5;
+  CHECK(frame);
+  // the inset lies in the picture, beneath the table
+  CHECK(f.insetX + f.insetCamera.width <= f.camera.width);
+  CHECK(f.insetY + f.insetCamera.height <= f.camera.height);
+}
+
+TEST_CASE("paths.png pixels: a measured dot where the sample is, the inset's frame and its dots",
+          "[render][gl]") {
+  const Case k = divergingCase();
+  const render::PathsFigure f = render::pathsFigure(k.in());
+  static render::Renderer r;
+  const render::Image img = render::drawPathsFigure(r, f);
+  REQUIRE(img.width == f.camera.width);
+  // a late white sample, several cm off the simulated line: its dot is white on the cloth
+  const BallErrors& be = k.c.balls[0];
+  int checked = 0;
+  for (size_t i = 0; i < be.t.size() && checked < 5; ++i) {
+    if (be.err[i] < 0.04) continue;
+    const Vec2 p = k.m.tracks[0].positionAt(be.t[i]);
+    const Vec2 px = f.camera.project(Vec3(p.x(), p.y(), 0.0));
+    const uint8_t* c = img.at(int(std::lround(px.x())), int(std::lround(px.y())));
+    INFO("sample at t = " << be.t[i]);
+    CHECK(std::min({c[0], c[1], c[2]}) > 200);
+    ++checked;
+  }
+  CHECK(checked == 5);
+  // the inset's frame is dark along its left edge, and white dots or line show inside it
+  REQUIRE(f.zoom);
+  int dark = 0, bright = 0;
+  for (int j = f.insetY + 10; j < f.insetY + f.insetCamera.height - 10; ++j) {
+    const uint8_t* c = img.at(f.insetX + 1, j);
+    dark += c[0] < 60 && c[1] < 60 && c[2] < 60;
+    for (int i = f.insetX + 10; i < f.insetX + f.insetCamera.width - 10; ++i) {
+      const uint8_t* d = img.at(i, j);
+      bright += std::min({d[0], d[1], d[2]}) > 220;
+    }
+  }
+  CHECK(dark == f.insetCamera.height - 20);
+  CHECK(bright > 200);
 }

@@ -1,14 +1,21 @@
 // The figures of a comparison (what `carom compare` and each rung of `carom diagnose` write):
-//   paths.png            measured (solid, dots at the samples) and simulated (dashed) paths on
-//                        the table, the divergence point marked (the renderer's draw list);
+//   paths.png            measured samples as dots and simulated paths as lines (same hue per
+//                        ball) on the table, error ticks joining a measured sample to the
+//                        simulated position at the same time, faded discs at the start
+//                        positions, the divergence marked and an inset zoomed on it with its
+//                        frame and scale (the renderer's draw lists);
 //   error.png, .svg      error against time per ball, log scale, with every event labelled, the
 //                        noise floor and the divergence threshold (a plot::Figure).
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "carom/diagnose/report.h"
 #include "carom/plot/figure.h"
+#include "carom/render/camera.h"
+#include "carom/render/draw_list.h"
+#include "carom/render/renderer.h"
 
 namespace carom::render {
 
@@ -18,6 +25,28 @@ namespace carom::render {
 // (grey: both sides have it; pink: only the data or only the model); the event after which the
 // model leaves the data is drawn solid in magenta.
 plot::Figure errorFigure(const Comparison& c);
+
+// The table region paths.png's inset shows: the diverging ball from the event blamed until its
+// error reaches a few divergence thresholds (or a short time after it first passed one).
+struct ZoomRegion {
+  Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  // corners in the table frame, m
+  int ball = -1;                              // index into Comparison::ids
+  double t0 = 0.0, t1 = 0.0;                  // measurement times it covers, s
+};
+
+// paths.png as draw lists: the picture (table above, legend beneath, the inset's place beside
+// the legend) and the inset drawn through its own camera, then copied in at (insetX, insetY).
+struct PathsFigure {
+  Camera camera;                      // the whole picture
+  DrawList main;
+  std::optional<ZoomRegion> zoom;     // no inset without a divergence
+  Camera insetCamera;                 // the inset's own image (insetCamera.width x height px)
+  DrawList inset;
+  int insetX = 0, insetY = 0;         // top-left corner of the inset in the picture, px
+  double tickStep = 0.0;              // s between error ticks in the main view
+};
+PathsFigure pathsFigure(const ReportInput& in);
+Image drawPathsFigure(Renderer& r, const PathsFigure& f);
 
 // Writes DIR/paths.png, DIR/error.png and DIR/error.svg; returns the PNGs with captions
 // (a FigureWriter for writeReport).
