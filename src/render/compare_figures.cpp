@@ -144,6 +144,23 @@ Marker ringAt(const Vec2& p, float size, Space space = Space::Table) {
   return r;
 }
 
+// a dot per measured sample: every dark edge first, then every fill, so where a slow ball's
+// dots crowd they merge into a band of the ball's hue instead of a band of edges
+void addSampleDots(DrawList& dl, const Track& tr, float size, const Rgba& col) {
+  for (const TrackSample& s : tr.samples) {
+    Marker edge = dot(s.p, size + 2.0f, Rgba::hex(0x0b1a2a, 0.85f));
+    edge.outline = Rgba{0, 0, 0, 0};
+    edge.outlineWidth = 0.0f;
+    dl.add(edge);
+  }
+  for (const TrackSample& s : tr.samples) {
+    Marker m = dot(s.p, size, col);
+    m.outline = Rgba{0, 0, 0, 0};
+    m.outlineWidth = 0.0f;
+    dl.add(m);
+  }
+}
+
 const BallErrors* errorsOf(const Comparison& c, const std::string& ball) {
   for (const BallErrors& be : c.balls)
     if (be.ball == ball) return &be;
@@ -255,7 +272,7 @@ DrawList insetDrawList(const ReportInput& in, const ZoomRegion& z, const Camera&
       for (size_t i = 0; i < be.t.size(); ++i)
         if (be.t[i] >= z.t0 - kPathsTune.insetTickMargin && be.t[i] <= z.t1 + kPathsTune.insetTickMargin)
           dl.add(tick(tr->positionAt(be.t[i]), be.sim[i], 1.6f));
-    for (const TrackSample& s : tr->samples) dl.add(dot(s.p, kPathsTune.insetDotSize, pathColour(be.ball, b)));
+    addSampleDots(dl, *tr, kPathsTune.insetDotSize, pathColour(be.ball, b));
   }
   const Divergence& d = *c.firstDivergence;
   const Track* tr = in.measurement->find(ball);
@@ -403,7 +420,7 @@ DrawList mainDrawList(const ReportInput& in, const std::optional<ZoomRegion>& zo
       if (std::abs(be.t[best] - tk) > 0.5 * tickStep || be.err[best] <= c.noiseFloor) continue;
       dl.add(tick(tr->positionAt(be.t[best]), be.sim[best], 2.0f));
     }
-    for (const TrackSample& s : tr->samples) dl.add(dot(s.p, kPathsTune.dotSize, col));
+    addSampleDots(dl, *tr, kPathsTune.dotSize, col);
   }
   // divergence: a cross where the measured ball was at the event blamed, a ring where it was
   // when the error passed the threshold

@@ -83,7 +83,7 @@ struct BallDraw {
   Rgba colour;                   // base colour (alpha < 1: see-through)
   Rgba markColour;               // colour of the markings on the body axes (a = 0: none)
   bool shadow = true;
-  bool outline = false;          // a ghost (e.g. a rest position): a flat see-through disc of
+  bool outline = false;          // a ghost (a start position, kGhostAlpha): a flat see-through disc of
                                  // opacity colour.a inside a solid rim of the ball's colour
 };
 
