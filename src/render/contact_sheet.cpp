@@ -70,9 +70,24 @@ std::vector<SheetTile> sheetTiles(const Shot& shot, int count, bool eventTimed, 
   if (all.empty()) return tiles;
   all.back().label = tileLabel(all.back().t - t0, what);
   if (int(all.size()) <= count) return all;
-  // more events than tiles: the first, the last and an even choice between them
-  for (int k = 0; k < count; ++k)
-    tiles.push_back(all[size_t(std::lround(double(k) * double(all.size() - 1) / std::max(1, count - 1)))]);
+  // more events than tiles: the strike and the impacts first, then the phase changes; within
+  // each an even choice (the first and the last included)
+  std::vector<SheetTile> impacts, phases;
+  for (SheetTile& tl : all) {
+    const bool impact = std::any_of(tl.kinds.begin(), tl.kinds.end(), [](EventType k) { return !isPhaseChange(k); });
+    (impact ? impacts : phases).push_back(std::move(tl));
+  }
+  auto choose = [&](const std::vector<SheetTile>& from, int n) {
+    if (n >= int(from.size())) {
+      tiles.insert(tiles.end(), from.begin(), from.end());
+      return;
+    }
+    for (int k = 0; k < n; ++k)
+      tiles.push_back(from[size_t(std::lround(double(k) * double(from.size() - 1) / std::max(1, n - 1)))]);
+  };
+  choose(impacts, count);
+  choose(phases, count - int(tiles.size()));
+  std::sort(tiles.begin(), tiles.end(), [](const SheetTile& a, const SheetTile& b) { return a.t < b.t; });
   return tiles;
 }
 
@@ -126,7 +141,8 @@ Image contactSheet(Renderer& r, const Model& model, const Shot& shot, int cueBal
     cap.text = tl.label;
     cap.space = Space::Pixel;
     cap.p = Vec2(2, 0.5 * capH);
-    cap.size = capSize;
+    // a long caption (several events at one instant) shrinks to the tile's width
+    cap.size = float(std::min(double(capSize), capSize * (tw - 6) / std::max(1.0, textWidth(tl.label, capSize))));
     cap.colour = Rgba::hex(0x1a1a1a);
     cap.vAlign = Align::Centre;
     dl.add(cap);

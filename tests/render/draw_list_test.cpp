@@ -430,6 +430,12 @@ TEST_CASE("contact sheet tiles: evenly from strike to rest, or one per impact, e
     for (EventType k : tl.kinds) slideToRoll += k == EventType::SlideToRoll;
   CHECK(slideToRoll > 0);
   CHECK(all.size() > ev.size());
+  // with too few tiles for all of them, every impact keeps its tile before any phase change
+  const std::vector<SheetTile> some = sheetTiles(shot, int(ev.size()) + 1, true, true);
+  REQUIRE(some.size() == ev.size() + 1);
+  size_t kept = 0;
+  for (const SheetTile& tl : some) kept += impacts.count(tl.t);
+  CHECK(kept == ev.size());
 }
 
 TEST_CASE("measured tracks: a dot per sample up to the time, a ring at the latest", "[render]") {

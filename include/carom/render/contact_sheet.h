@@ -32,8 +32,9 @@ std::string eventCaption(const Shot& shot, const Event& e);
 
 // The tiles of a sheet of at most `count` tiles. Evenly spaced: `count` times from the strike to
 // rest. Event-timed: the strike and every impact (with phaseEvents the phase changes too), events
-// at one instant sharing a tile; when there are more than `count`, the strike and an even choice
-// of the rest (the last one included). An event-timed sheet may have fewer tiles than `count`:
+// at one instant sharing a tile; when there are more than `count`, the strike and the impacts
+// come first (an even choice of them, the first and last included, when they alone are too
+// many), then an even choice of the phase changes in the tiles left. An event-timed sheet may have fewer tiles than `count`:
 // tiles never show an instant at which nothing happens.
 std::vector<SheetTile> sheetTiles(const Shot& shot, int count, bool eventTimed, bool phaseEvents = false);
 
