@@ -50,7 +50,7 @@ std::vector<SheetTile> sheetTiles(const Shot& shot, int count, bool eventTimed, 
   if (!eventTimed) {
     for (int k = 0; k < count; ++k) {
       const double t = count == 1 ? t1 : t0 + (t1 - t0) * k / (count - 1);
-      tiles.push_back({t, fmt("t = %.3f s", t - t0), {}});
+      tiles.push_back({t, fmt("t = %.3f s", t - t0), {}, {}});
     }
     return tiles;
   }
@@ -61,10 +61,11 @@ std::vector<SheetTile> sheetTiles(const Shot& shot, int count, bool eventTimed, 
     if (!(e.type == EventType::Strike || isImpact(e.type) || (phaseEvents && isPhaseChange(e.type)))) continue;
     if (all.empty() || e.t > all.back().t + 1e-9) {
       if (!all.empty()) all.back().label = tileLabel(all.back().t - t0, what);
-      all.push_back({e.t, "", {}});
+      all.push_back({e.t, "", {}, {}});
       what.clear();
     }
     all.back().kinds.push_back(e.type);
+    all.back().where.push_back(e.p);
     what.push_back(eventCaption(shot, e));
   }
   if (all.empty()) return tiles;
@@ -146,6 +147,15 @@ Image contactSheet(Renderer& r, const Model& model, const Shot& shot, int cueBal
     cap.colour = Rgba::hex(0x1a1a1a);
     cap.vAlign = Align::Centre;
     dl.add(cap);
+    for (const Vec2& p : tl.where) {
+      Marker ring;
+      ring.p = p;
+      ring.z = model.ball.R;
+      ring.shape = MarkerShape::Ring;
+      ring.size = std::max(16.0f, 2.4f * st.markerSize);
+      ring.fill = Rgba::hex(0xff2bd6);
+      dl.overlayMarkers.push_back(ring);
+    }
     r.render(dl, cam, tile);
     const int cx = k % opt.cols, cy = k / opt.cols;
     blit(tile, sheet, opt.gutter + cx * (tw + opt.gutter), opt.gutter + cy * (cellH + opt.gutter));
@@ -154,6 +164,7 @@ Image contactSheet(Renderer& r, const Model& model, const Shot& shot, int cueBal
   DrawList leg;
   leg.clear = Rgba::hex(0xffffff);
   float ls = std::max(13.0f, lsize * 1.2f);
+  st.legendEventRing = opt.eventTimed;
   addLegend(leg, Vec2(opt.gutter + 4, 0.5 * legendH - 0.8 * ls), shot.ids, st, ls, false, W - 2 * opt.gutter);
   Camera lc;
   lc.width = W;

@@ -377,6 +377,12 @@ double addLegend(DrawList& dl, const Vec2& topLeft, const std::vector<std::strin
   styleEntry(true, "sliding (dashed)");
   markerEntry(MarkerShape::Ring, st.markerSize, "cushion contact");
   markerEntry(MarkerShape::Diamond, st.markerSize * 1.15f, "ball-ball contact");
+  if (st.legendEventRing) {
+    place(swH + gapText + textWidth("the tile's event", size));
+    marker(MarkerShape::Ring, float(swH), Rgba::hex(0xff2bd6), Rgba{0, 0, 0, 0}, x + 0.5 * swH);
+    x += swH + gapText;
+    label("the tile's event");
+  }
   if (st.legendPositions) {
     positionEntry(true, "start (faded)");
     positionEntry(false, "rest");

@@ -120,9 +120,15 @@ TEST_CASE("an event sheet captions every tile above it with its time and event",
   for (int j = so.gutter; j < so.gutter + capH; ++j)
     for (int i = so.gutter; i < so.gutter + 240; ++i) ink += img.at(i, j)[0] < 100 && img.at(i, j)[2] < 100;
   CHECK(ink > 30);
-  // the first tile is the strike, the second the first impact
+  // the first tile is the strike, the second the last impact, each with its place
   const std::vector<SheetTile> tiles = sheetTiles(shot, 2, true);
   REQUIRE(tiles.size() == 2);
   CHECK(tiles[0].label.find("strike") != std::string::npos);
-  CHECK(tiles[1].label.find("cushion") != std::string::npos);
+  CHECK((tiles[1].label.find(" - ") != std::string::npos || tiles[1].label.find(" hits ") != std::string::npos));
+  CHECK(tiles[1].where.size() == tiles[1].kinds.size());
+  // a magenta ring circles each tile's event
+  int magenta = 0;
+  for (int j = 0; j < img.height; ++j)
+    for (int i = 0; i < img.width; ++i) magenta += img.at(i, j)[0] > 200 && img.at(i, j)[1] < 90 && img.at(i, j)[2] > 170;
+  CHECK(magenta > 40);
 }

@@ -24,6 +24,7 @@ struct SheetTile {
   double t = 0.0;      // shot time of the frame, s (Shot clock)
   std::string label;   // caption: "t = 1.39 s  white - bottom cushion", or "t = 1.390 s"
   std::vector<EventType> kinds;  // the events shown (empty for evenly spaced tiles)
+  std::vector<Vec2> where;       // centre of the ball of each event, m (circled on the tile)
 };
 
 // What an event is, in words: "strike (white)", "white - bottom cushion", "white hits yellow",
@@ -39,7 +40,8 @@ std::string eventCaption(const Shot& shot, const Event& e);
 std::vector<SheetTile> sheetTiles(const Shot& shot, int count, bool eventTimed, bool phaseEvents = false);
 
 // The sheet: tiles of sheetTiles(shot, cols x rows, ...) filled row by row (rows left empty at
-// the bottom are dropped), each with its caption above it on the page.
+// the bottom are dropped), each with its caption above it on the page; on an event tile a
+// magenta ring circles where each of its events happens.
 Image contactSheet(Renderer& r, const Model& model, const Shot& shot, int cueBall,
                    const SheetOptions& opt = {});
 

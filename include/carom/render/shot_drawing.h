@@ -38,6 +38,7 @@ struct ShotStyle {
   bool timestamp = true;            // "t = 1.234 s" in the top-left corner (frames)
   bool legendPositions = false;     // legend entries for the faded start and solid rest
                                     // positions (diagrams)
+  bool legendEventRing = false;     // legend entry for the magenta ring round a sheet tile's event
   double pathStep = 0.003;          // m between points inside a segment
 };
 
