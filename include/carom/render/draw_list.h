@@ -71,6 +71,8 @@ struct Label {
   Rgba halo{0, 0, 0, 0};  // outline of about size / 10 px (a = 0: none)
   Align hAlign = Align::Start;
   Align vAlign = Align::End;  // End: anchor on the baseline; Start: top; Centre: middle
+  bool movable = false;  // placeLabels (label_placement.h) may move it around its anchor to keep
+                         // it off the lines, markers and balls
 };
 
 // A ball drawn as a shaded sphere with markings that turn with q.
@@ -81,7 +83,7 @@ struct BallDraw {
   Rgba colour;                   // base colour (alpha < 1: see-through)
   Rgba markColour;               // colour of the markings on the body axes (a = 0: none)
   bool shadow = true;
-  bool outline = false;          // a ghost (e.g. a rest position): a flat see-through disc of
+  bool outline = false;          // a ghost (a start position, kGhostAlpha): a flat see-through disc of
                                  // opacity colour.a inside a solid rim of the ball's colour
 };
 
