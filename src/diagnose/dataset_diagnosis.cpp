@@ -109,7 +109,21 @@ struct Run {
     std::vector<FreeParam> params;
     std::vector<FitCase> cs = casesAt(idx, fromSet, &from, set, params);
     const std::vector<InitialFit> strikes = strikesOf(from, idx);
-    FitResult r = fitPhysics(cs, params, options ? *options : fo, &strikes);
+    FitOptions o = options ? *options : fo;
+    // the new members' parameters (after those of the set fitted before) are profiled
+    std::vector<FreeParam> before;
+    if (!cs.empty()) {
+      Model m = cs[0].model;
+      before = resolveFreeParams(m, withOwn(fromSet), "diagnose");
+    }
+    o.profileOnly.clear();
+    if (params.size() > 2 && before.size() < params.size())
+      for (size_t k = 0; k < params.size(); ++k) {
+        bool old = false;
+        for (const FreeParam& b : before) old = old || (b.law == params[k].law && b.index == params[k].index && b.name == params[k].name);
+        if (!old) o.profileOnly.push_back(int(k));
+      }
+    FitResult r = fitPhysics(cs, params, o, &strikes);
     d.evals += r.evals;
     return r;
   }

@@ -17,7 +17,16 @@ namespace carom::fitting {
 
 bool profile(FitProblem& pb) {
   const FitTuning& T = kFitTuning;
-  const int np = pb.np;
+  // the profiled parameters: all of them (one or two), or the ones asked for (the new member of
+  // a set, the others held at their current values on the grid)
+  std::vector<int> dims;
+  if (pb.opt.profileOnly.empty()) {
+    for (int k = 0; k < pb.np; ++k) dims.push_back(k);
+  } else {
+    for (int k : pb.opt.profileOnly)
+      if (k >= 0 && k < pb.np) dims.push_back(k);
+  }
+  const int np = int(dims.size());
   if (np < 1 || np > 2 || !pb.opt.profile || pb.opt.holdStrike) return false;
   const int grid = pb.motion ? (np == 1 ? T.profileGrid1Motion : T.profileGrid2Motion)
                              : (np == 1 ? T.profileGrid1 : T.profileGrid2);
@@ -84,8 +93,9 @@ bool profile(FitProblem& pb) {
   for (int a = 0; a < grid; ++a)
     for (int b = 0; b < (np == 2 ? grid : 1); ++b) {
       VecX q = pb.p;
-      q[0] = sb.lo[0] + (sb.hi[0] - sb.lo[0]) * (a + 0.5) / grid;
-      if (np == 2) q[1] = sb.lo[1] + (sb.hi[1] - sb.lo[1]) * (b + 0.5) / grid;
+      const int i0 = dims[0], i1 = dims[np - 1];
+      q[i0] = sb.lo[i0] + (sb.hi[i0] - sb.lo[i0]) * (a + 0.5) / grid;
+      if (np == 2) q[i1] = sb.lo[i1] + (sb.hi[i1] - sb.lo[i1]) * (b + 0.5) / grid;
       consider(q);
     }
   // then around the best point, halving the spacing each round
@@ -97,8 +107,8 @@ bool profile(FitProblem& pb) {
       for (int b = (np == 2 ? -1 : 0); b <= (np == 2 ? 1 : 0); ++b) {
         if (a == 0 && b == 0) continue;
         VecX q = centre;
-        q[0] += a * span[0];
-        if (np == 2) q[1] += b * span[1];
+        q[dims[0]] += a * span[dims[0]];
+        if (np == 2) q[dims[1]] += b * span[dims[1]];
         consider(pb.pbox.clamp(q));
       }
   }

@@ -77,6 +77,10 @@ struct FitOptions {
   // over many shots one strike's basin matters little) on the general evolver only (motion
   // effects, where each simulation costs most) or on both.
   enum class ProfileStrikes { FromScratch, RefineOnMotion, Refine };
+  // The parameters the profile runs over (indices into the free parameters, one or two; empty:
+  // all of them when there are one or two). The others stay at their values on the grid and are
+  // refitted jointly after it: a set's new member is profiled when the whole set is too large.
+  std::vector<int> profileOnly;
   ProfileStrikes profileStrikes = ProfileStrikes::FromScratch;
   InitialFitOptions initial;
 };
