@@ -16,6 +16,7 @@
 #include "carom/io/input_limits.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/formula.h"
+#include "carom/physics/rail_formula.h"
 
 namespace carom {
 namespace {
@@ -94,6 +95,29 @@ void readTable(const Reader& rd, const json& j, Scene& sc, std::string& preset) 
   if (j.contains("ball_mass")) sc.model.ball.m = rd.positive(j["ball_mass"], "table.ball_mass");
 }
 
+// the "params" (name: value) and "bounds" (name: [lo, hi]) of a law defined in the scene
+void readSceneParams(const Reader& rd, const json& e, const std::string& path, std::vector<std::string>& names,
+                     std::vector<double>& values, std::vector<std::pair<double, double>>& bounds) {
+  if (e.contains("params")) {
+    if (!e["params"].is_object()) rd.fail(path + ".params", "expected an object");
+    for (auto it = e["params"].begin(); it != e["params"].end(); ++it) {
+      names.push_back(it.key());
+      values.push_back(rd.number(it.value(), path + ".params." + it.key()));
+      bounds.push_back({-1e6, 1e6});
+    }
+  }
+  if (e.contains("bounds")) {
+    if (!e["bounds"].is_object()) rd.fail(path + ".bounds", "expected an object");
+    for (auto it = e["bounds"].begin(); it != e["bounds"].end(); ++it) {
+      auto b = rd.vec<2>(it.value(), path + ".bounds." + it.key());
+      bool found = false;
+      for (size_t k = 0; k < names.size(); ++k)
+        if (names[k] == it.key()) bounds[k] = {b[0], b[1]}, found = true;
+      if (!found) rd.fail(path + ".bounds." + it.key(), "no parameter \"" + it.key() + "\" in params");
+    }
+  }
+}
+
 ActiveLaw readLaw(const Reader& rd, const json& e, const std::string& path) {
   if (!e.is_object() || !e.contains("name")) rd.fail(path, "expected an object with a \"name\"");
   const std::string name = rd.string(e["name"], path + ".name");
@@ -108,25 +132,17 @@ ActiveLaw readLaw(const Reader& rd, const json& e, const std::string& path) {
     };
     exprs("force", spec.force);
     exprs("torque", spec.torque);
-    if (e.contains("params")) {
-      if (!e["params"].is_object()) rd.fail(path + ".params", "expected an object");
-      for (auto it = e["params"].begin(); it != e["params"].end(); ++it) {
-        spec.paramNames.push_back(it.key());
-        spec.paramValues.push_back(rd.number(it.value(), path + ".params." + it.key()));
-        spec.bounds.push_back({-1e6, 1e6});
-      }
-    }
-    if (e.contains("bounds")) {
-      if (!e["bounds"].is_object()) rd.fail(path + ".bounds", "expected an object");
-      for (auto it = e["bounds"].begin(); it != e["bounds"].end(); ++it) {
-        auto b = rd.vec<2>(it.value(), path + ".bounds." + it.key());
-        bool found = false;
-        for (size_t k = 0; k < spec.paramNames.size(); ++k)
-          if (spec.paramNames[k] == it.key()) spec.bounds[k] = {b[0], b[1]}, found = true;
-        if (!found) rd.fail(path + ".bounds." + it.key(), "no parameter \"" + it.key() + "\" in params");
-      }
-    }
+    readSceneParams(rd, e, path, spec.paramNames, spec.paramValues, spec.bounds);
     return makeFormulaLaw(spec, rd.file + ": " + path);
+  }
+  if (name == "rail_formula") {
+    // e and mu as formulas (carom/physics/rail_formula.h); either may be left to Han's
+    rd.checkKeys(e, path, {"name", "params", "bounds", "e", "mu"});
+    RailFormulaSpec spec;
+    if (e.contains("e")) spec.e = rd.string(e["e"], path + ".e");
+    if (e.contains("mu")) spec.mu = rd.string(e["mu"], path + ".mu");
+    readSceneParams(rd, e, path, spec.paramNames, spec.paramValues, spec.bounds);
+    return makeRailFormulaLaw(spec, rd.file + ": " + path);
   }
   rd.checkKeys(e, path, {"name", "params"});
   ActiveLaw a = activate(name, rd.file + ": " + path + ".name");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "carom/core/atomic_file.h"
@@ -41,21 +42,25 @@ json physicsJson(const Model& model, const json& original) {
     if (!(v == d)) params[s.name] = v;
   }
   if (!params.empty()) p["params"] = params;
-  // formula effects are taken from the scene in order (their expressions live only there)
-  std::vector<json> formulas;
+  // laws defined by expressions (formula, rail_formula) are taken from the scene in order: their
+  // expressions live only there
+  auto fromScene = [](const std::string& name) { return name == "formula" || name == "rail_formula"; };
+  std::map<std::string, std::vector<json>> written;
   if (original.is_object() && original.contains("effects") && original["effects"].is_array())
     for (const json& e : original["effects"])
-      if (e.is_object() && e.value("name", "") == "formula") formulas.push_back(e);
-  size_t nextFormula = 0;
+      if (e.is_object() && e.contains("name") && e["name"].is_string() && fromScene(e["name"].get<std::string>()))
+        written[e["name"].get<std::string>()].push_back(e);
+  std::map<std::string, size_t> next;
   json effects = json::array();
   for (const ActiveLaw& a : model.laws) {
     json e;
-    const bool formula = a.law && std::string(a.law->name) == "formula";
-    if (formula) {
-      if (nextFormula >= formulas.size()) continue;  // not from this scene: cannot be written
-      e = formulas[nextFormula++];
+    const std::string name = a.law ? a.law->name : a.label;
+    if (fromScene(name)) {
+      const std::vector<json>& list = written[name];
+      if (next[name] >= list.size()) continue;  // not from this scene: cannot be written
+      e = list[next[name]++];
     } else {
-      e["name"] = a.law ? a.law->name : a.label;
+      e["name"] = name;
     }
     json ps = json::object();
     for (size_t k = 0; k < a.info.size() && k < a.params.size(); ++k) ps[a.info[k].name] = a.params[k];

@@ -21,7 +21,7 @@ double resolveCushionContact(const Model& model, BallState& b, Cushion c) {
   const Vec2 nrm = cushionNormal(c);
   const double vn = b.v.dot(nrm);
   if (const ActiveLaw* law = model.activeImpact(LawKind::CushionImpact))
-    law->law->cushion(model.ball, model.params, law->params.data(), nrm, b);
+    law->law->cushion(model.ball, model.params, law->params.data(), law->data.get(), nrm, b);
   else
     hanCushionImpact(model, b, nrm);
   // docs/conventions.md §3: a centre still moving into the cushion keeps no normal speed

@@ -35,7 +35,7 @@ std::string knownNames() {
 // resolving and applying a law
 
 void ImpactLaw::cushion(const Vec2& n, BallState& b) const {
-  if (law) law->cushion(ball, base, params.data(), n, b);
+  if (law) law->cushion(ball, base, params.data(), nullptr, n, b);
   else hanCushionImpact(ball, base.eps, base.e_rail, base.mu_rail, b.v, b.w, n);
   // docs/conventions.md §3: a centre still moving into the cushion keeps no normal speed
   if (b.v.dot(n) > 0.0) b.v -= b.v.dot(n) * n;

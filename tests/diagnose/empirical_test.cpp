@@ -220,7 +220,7 @@ TEST_CASE("empirical: rail_quadratic at its defaults is Han's Eq. 26 / 27 law", 
       BallState a, b;
       a.v = b.v = speed * Vec2(std::sin(ang), std::cos(ang));  // towards the top cushion
       a.w = b.w = Vec3(-a.v.y() / model.ball.R, a.v.x() / model.ball.R, 3.0);
-      law->cushion(model.ball, model.params, p.data(), Vec2(0, 1), a);
+      law->cushion(model.ball, model.params, p.data(), nullptr, Vec2(0, 1), a);
       hanCushionImpact(model, b, Vec2(0, 1));
       CHECK((a.v - b.v).norm() < 1e-12);
       CHECK((a.w - b.w).norm() < 1e-9);

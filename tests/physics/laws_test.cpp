@@ -91,8 +91,8 @@ TEST_CASE("cushion impact laws never add energy and are mirror symmetric", "[phy
                 BallState m = b;
                 mirror(m, lift(t));
                 const double e0 = energy(b);
-                law->cushion(kBall, kBase, p.data(), n, b);
-                law->cushion(kBall, kBase, p.data(), n, m);
+                law->cushion(kBall, kBase, p.data(), nullptr, n, b);
+                law->cushion(kBall, kBase, p.data(), nullptr, n, m);
                 CHECK(energy(b) <= e0 * (1.0 + 1e-9) + 1e-15);
                 mirror(m, lift(t));
                 CHECK((m.v - b.v).norm() <= 1e-9 * (1.0 + b.v.norm()));
@@ -253,7 +253,7 @@ TEST_CASE("mathavan2010: frictionless it is e_e along the normal", "[physics][la
         const double a = angDeg * kDeg;
         b.v = V * Vec2(std::cos(a), std::sin(a));
         b.w = Vec3(10.0, -20.0, 30.0);
-        law->cushion(kBall, kBase, p, Vec2(1.0, 0.0), b);
+        law->cushion(kBall, kBase, p, nullptr, Vec2(1.0, 0.0), b);
         // the work of restitution is summed with the trapezoidal rule over 1000 impulse steps:
         // an error of order 1/N^2 (2.2e-6 at N = 1000)
         CHECK(b.v.x() == Approx(-ee * V * std::cos(a)).epsilon(1e-5));
@@ -269,7 +269,7 @@ TEST_CASE("mathavan2010: head-on rebound speed against e_e", "[physics][laws]") 
     const double p[] = {ee, 0.212, 0.14};
     BallState b;
     b.v = Vec2(1.0, 0.0);
-    law->cushion(kBall, kBase, p, Vec2(1.0, 0.0), b);
+    law->cushion(kBall, kBase, p, nullptr, Vec2(1.0, 0.0), b);
     // friction at the cloth and the cushion takes a little of the normal speed, and the ball
     // leaves with no sideways motion
     CHECK(b.v.y() == Approx(0.0).margin(1e-12));
@@ -288,7 +288,7 @@ TEST_CASE("mathavan2010: head-on rebound speed against e_e", "[physics][laws]") 
   const double p[] = {0.98, 0.212, 0.14};
   BallState slow;
   slow.v = Vec2(5e-4, 0.2);
-  law->cushion(kBall, kBase, p, Vec2(1.0, 0.0), slow);
+  law->cushion(kBall, kBase, p, nullptr, Vec2(1.0, 0.0), slow);
   CHECK(slow.v.x() == 0.0);
 }
 

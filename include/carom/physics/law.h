@@ -54,9 +54,11 @@ struct Law {
   // instead. Models copied from one another share `data`, so without the copy two shots run on
   // different threads would race. nullptr: `motion` only reads `data`.
   std::shared_ptr<void> (*shotData)(const void* data) = nullptr;
-  // CushionImpact: replace v, w of `b` hitting the cushion whose outward normal is n.
-  void (*cushion)(const BallSpec& ball, const PhysicsParams& base, const double* p, const Vec2& n,
-                  BallState& b) = nullptr;
+  // CushionImpact: replace v, w of `b` hitting the cushion whose outward normal is n. `data` is
+  // the law's per-scene data (rail_formula's expressions; nullptr when the law was activated
+  // without a scene, e.g. by `carom law`); the law must not write into it.
+  void (*cushion)(const BallSpec& ball, const PhysicsParams& base, const double* p, const void* data,
+                  const Vec2& n, BallState& b) = nullptr;
   // BallImpact: replace v, w of both balls at contact (b1 at p1 touching b2 at p2).
   void (*ballBall)(const BallSpec& ball, const PhysicsParams& base, const double* p, BallState& b1,
                    BallState& b2) = nullptr;

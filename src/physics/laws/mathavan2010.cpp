@@ -70,7 +70,7 @@ struct Integrator {
   }
 };
 
-void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, const Vec2& n2,
+void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, const void*, const Vec2& n2,
            BallState& b) {
   const double ee = p[0];
   const double R = ball.R;

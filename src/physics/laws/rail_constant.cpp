@@ -10,7 +10,7 @@ constexpr ParamSpec kParams[] = {
     {"mu", 0.25, "-", 0.0, 1.0, "rail friction"},
 };
 
-void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, const Vec2& n,
+void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, const void*, const Vec2& n,
            BallState& b) {
   hanCushionImpact(ball, base.eps, p[0], p[1], b.v, b.w, n);
 }

@@ -18,7 +18,7 @@ constexpr ParamSpec kParams[] = {
     {"mu2", 0.0, "1/rad^2", -2.0, 2.0, "curvature of the rail friction in the incidence angle"},
 };
 
-void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, const Vec2& n,
+void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, const void*, const Vec2& n,
            BallState& b) {
   // e from the normal approach speed of the centre, mu from the incidence from the normal,
   // both as in Han Eq. 26 / 27, clamped to [0, 1] and >= 0

@@ -1,0 +1,37 @@
+// The cushion law `rail_formula`: Han's impact (Eq. 12-23) with the rail restitution e and
+// friction mu written as formulas in the scene (muparser, no rebuild), the free form of Eq. 26
+// and 27.
+//
+// Variables: vn (normal approach speed of the centre, m/s, >= 0), vt (tangential speed of the
+// centre along the cushion, m/s, >= 0), theta (incidence from the normal, rad, atan2(vt, vn)) and
+// every named parameter of the law. Functions: those of muparser (sin cos exp sqrt abs min max
+// ...). Each formula must give a finite value in [0, 1] wherever it is evaluated; a value outside
+// is bad input (InputError naming the key), thrown at that impact.
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "carom/physics/law.h"
+
+namespace carom {
+
+struct RailFormulaSpec {
+  std::string e;   // rail restitution, -; empty: Han Eq. 26
+  std::string mu;  // rail friction, -; empty: Han Eq. 27
+  std::vector<std::string> paramNames;
+  std::vector<double> paramValues;
+  std::vector<std::pair<double, double>> bounds;  // per parameter
+};
+
+// Han Eq. 26 and 27 as rail_formula expressions (clamped as hanRailRestitution and
+// hanRailFriction clamp), the defaults of an empty `e` or `mu`.
+extern const char* const kHanRailRestitutionFormula;
+extern const char* const kHanRailFrictionFormula;
+
+// An active `rail_formula` law. Throws InputError (prefixed by `where`, the key appended) when an
+// expression does not parse, uses an unknown variable, or a parameter name clashes with a
+// variable.
+ActiveLaw makeRailFormulaLaw(const RailFormulaSpec& spec, const std::string& where);
+
+}  // namespace carom
