@@ -9,6 +9,7 @@
 #include "carom/core/error.h"
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/empirical.h"
+#include "carom/io/scene_json.h"
 #include "cli/commands.h"
 #include "cli/lists.h"
 
@@ -17,6 +18,7 @@ namespace {
 struct EmpiricalCliOptions {
   std::string scene, measured, dataset, out;
   bool fit = false;
+  bool fitStrike = false;
   int limit = 0;
   std::string shots;
 };
@@ -68,6 +70,12 @@ int runEmpirical(const EmpiricalCliOptions& o) {
 
   EmpiricalOptions eo;
   eo.fitLaws = o.fit;
+  eo.fitStrike = o.fitStrike;
+  // the scenes' strikes, where they have one: the incoming spins are carried from them
+  for (const FitCase& c : cases) {
+    const fs::path scene = o.dataset.empty() ? fs::path(o.scene) : fs::path(o.dataset) / "shots" / c.name / "scene.json";
+    eo.strikes.push_back(loadScene(scene.string()).strike);
+  }
   const EmpiricalResult r = analyseEmpirics(cases, eo);
 
   const fs::path tmp = scratchFolder(out);
@@ -84,7 +92,7 @@ int runEmpirical(const EmpiricalCliOptions& o) {
   // one screen of what the data show
   size_t nc = 0, nb = 0, nw = 0;
   for (const ShotEmpirics& s : r.shots) {
-    for (const CushionContact& k : s.cushions) nc += k.in.ok && k.out.ok;
+    for (const MeasuredCushionContact& k : s.cushions) nc += k.in.ok && k.out.ok;
     for (const BallContact& k : s.balls) nb += std::isfinite(k.throwAngle);
     nw += s.windows.size();
   }
@@ -104,7 +112,7 @@ int runEmpirical(const EmpiricalCliOptions& o) {
     std::printf("  mu(theta) = %.3f %+.3f theta %+.3f theta^2 (%d contacts; best constant %.3f)\n", L.mu[0], L.mu[1],
                 L.mu[2], L.muContacts, L.muConst);
     std::printf("  mu_ball = %.3f +- %.3f (%d contacts)\n", L.muBall, L.muBallSigma, L.muBallContacts);
-    std::printf("  outgoing cushion velocity RMS: %.3f m/s with the model's law, %.3f m/s with the fitted one\n",
+    std::printf("  outgoing cushion velocity RMS: %.3f m/s with the model's law, %.3f m/s with physics.json's\n",
                 L.rmsBefore, L.rmsAfter);
   }
   std::printf("wrote %s\n", o.out.c_str());
@@ -119,6 +127,8 @@ std::function<int()> setupEmpirical(CLI::App& sub) {
   sub.add_option("--dataset", o->dataset, "folder of shots laid out as DIR/shots/NNN/{scene.json,measured.csv}");
   sub.add_option("--out", o->out, "folder for impacts.csv, motion_field.csv, summary.json, ...")->required();
   sub.add_flag("--fit", o->fit, "fit e(v_n), mu(theta) and mu_ball to the contacts and write physics.json");
+  sub.add_flag("--fit-strike", o->fitStrike,
+               "for a scene without a strike: fit one and carry its spin along the contacts (else rolling spin)");
   sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);
   sub.add_option("--shots", o->shots, "with --dataset: these shots only (comma separated)");
   sub.footer("Rebounds, throw, deceleration and the residual acceleration over the table, measured from the "

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "carom/diagnose/empirical.h"
+#include "carom/diagnose/fit_initial.h"
 #include "carom/physics/events.h"
 
 namespace carom::empirical {
@@ -30,8 +31,10 @@ inline double medianSpacing(const Track& tr) {
 }
 
 // stage 1 (empirical_contacts.cpp): one measured contact; `all` = every detected event of the shot
-CushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
+MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
                                      const Model& model, double sigma, const EmpiricalTuning& tu);
+// the model's outgoing velocity and Han's law inverted for contact k with its incoming spin k.wIn
+void predictCushionContact(const Model& model, MeasuredCushionContact& k);
 BallContact measureBallContact(const Measurement& m, const Event& ev, const std::vector<Event>& all,
                                const std::vector<std::string>& ids, const Model& model, double sigma,
                                const EmpiricalTuning& tu);
@@ -39,5 +42,9 @@ BallContact measureBallContact(const Measurement& m, const Event& ev, const std:
 // stage 2 (empirical_motion.cpp): the free runs of one ball and the local fits of their rolling parts
 void measureFreeMotion(const Track& tr, int ball, const std::vector<Event>& all, const Model& model,
                        double sigma, const EmpiricalTuning& tu, ShotEmpirics& out);
+
+// stage 3 (empirical_spin.cpp): the fitted strike's spin carried along each ball's measured
+// contacts, replacing the rolling spin assumed at every cushion contact
+void carryStrikeSpin(const Model& model, const InitialFit& fit, ShotEmpirics& out);
 
 }  // namespace carom::empirical

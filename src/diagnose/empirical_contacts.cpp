@@ -64,17 +64,19 @@ BallState rollingBall(const Vec2& p, const Vec2& v, double R) {
   return b;
 }
 
-Vec2 hanOut(const Model& model, const Vec2& vin, double e, double mu, const Vec2& n, bool* sticking = nullptr) {
-  BallState b = rollingBall(Vec2::Zero(), vin, model.ball.R);
-  const CushionImpactInfo info = hanCushionImpact(model.ball, model.params.eps, e, mu, b.v, b.w, n);
+Vec2 hanOut(const Model& model, const Vec2& vin, const Vec3& win, double e, double mu, const Vec2& n,
+            bool* sticking = nullptr) {
+  Vec2 v = vin;
+  Vec3 w = win;
+  const CushionImpactInfo info = hanCushionImpact(model.ball, model.params.eps, e, mu, v, w, n);
   if (sticking) *sticking = info.sticking;
-  return b.v;
+  return v;
 }
 
-// the constant e and mu of Han's law that reproduce vout from vin (rolling spin): a grid, then a
+// the constant e and mu of Han's law that reproduce vout from vin (spin wIn): a grid, then a
 // shrinking pattern search
-void invertCushion(const Model& model, CushionContact& k, const Vec2& n) {
-  auto cost = [&](double e, double mu) { return (hanOut(model, k.in.v, e, mu, n) - k.out.v).squaredNorm(); };
+void invertCushion(const Model& model, MeasuredCushionContact& k, const Vec2& n) {
+  auto cost = [&](double e, double mu) { return (hanOut(model, k.in.v, k.wIn, e, mu, n) - k.out.v).squaredNorm(); };
   double be = 0.5, bm = 0.5, bc = 1e300;
   for (int i = 0; i <= 20; ++i)
     for (int j = 0; j <= 24; ++j) {
@@ -92,7 +94,7 @@ void invertCushion(const Model& model, CushionContact& k, const Vec2& n) {
     }
   k.e = be;
   bool sticking = false;
-  hanOut(model, k.in.v, be, bm, n, &sticking);
+  hanOut(model, k.in.v, k.wIn, be, bm, n, &sticking);
   k.mu = bm;
   k.muLower = sticking;
 }
@@ -108,9 +110,9 @@ void neighbours(const std::vector<Event>& ev, int ball, double t, double& prev, 
 }
 }  // namespace
 
-CushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
+MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
                                      const Model& model, double sigma, const EmpiricalTuning& tu) {
-  CushionContact k;
+  MeasuredCushionContact k;
   k.t = ev.t;
   k.ball = ev.ball;
   k.ballId = tr.ball;
@@ -150,14 +152,28 @@ CushionContact measureCushionContact(const Track& tr, const Event& ev, const std
   k.angleOut = std::atan2(k.vtOut, -k.vnOut);
   k.ratio = k.vnIn > 0 ? -k.vnOut / k.vnIn : NAN;
 
-  // the model's answer for the same incoming state, spin assumed rolling
+  // rolling spin in until carryStrikeSpin knows better
+  k.wIn = rollingBall(k.p, k.in.v, model.ball.R).w;
+  predictCushionContact(model, k);
+  return k;
+}
+
+void predictCushionContact(const Model& model, MeasuredCushionContact& k) {
+  if (!k.in.ok || !k.out.ok) return;
+  const Vec2 n = cushionNormal(k.cushion);
+  const Vec2 tHat(-n.y(), n.x());
+  const Vec2 s = k.in.v.dot(tHat) >= 0.0 ? tHat : Vec2(-tHat);
+  // the model's answer for the same incoming state
   BallState b = rollingBall(k.p, k.in.v, model.ball.R);
-  resolveCushionContact(model, b, ev.cushion);
+  b.w = k.wIn;
+  classify(model, b);
+  resolveCushionContact(model, b, k.cushion);
   k.vOutModel = b.v;
   k.ratioModel = k.vnIn > 0 ? -b.v.dot(n) / k.vnIn : NAN;
   k.angleOutModel = std::atan2(b.v.dot(s), -b.v.dot(n));
+  k.e = k.mu = NAN;
+  k.muLower = false;
   if (k.vnIn > 0.02 && k.vnOut < 0.0) invertCushion(model, k, n);
-  return k;
 }
 
 namespace {

@@ -57,7 +57,7 @@ EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Mod
   EmpiricalLaws L;
   std::vector<double> vn, e, th, mu, muBall;
   for (const ShotEmpirics& s : shots) {
-    for (const CushionContact& k : s.cushions) {
+    for (const MeasuredCushionContact& k : s.cushions) {
       if (!std::isfinite(k.e) || !k.in.ok || !k.out.ok) continue;
       vn.push_back(k.vnIn), e.push_back(k.e);
       if (!k.muLower && std::isfinite(k.mu)) th.push_back(k.angleIn), mu.push_back(k.mu);
@@ -93,15 +93,16 @@ EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Mod
   double s0 = 0.0, s1 = 0.0;
   int n = 0;
   for (const ShotEmpirics& s : shots)
-    for (const CushionContact& k : s.cushions) {
+    for (const MeasuredCushionContact& k : s.cushions) {
       if (!k.in.ok || !k.out.ok || !(k.vnIn > 0.02)) continue;
       const Vec2 nrm = cushionNormal(k.cushion);
+      // the law physics.json carries: the fitted e(v_n) with Han's Eq. 27, the contact's own
+      // incoming spin
       Vec2 v = k.in.v;
-      Vec3 w(-v.y() / model.ball.R, v.x() / model.ball.R, 0.0);
+      Vec3 w = k.wIn;
       const double eFit = std::clamp(L.e[0] + L.e[1] * k.vnIn + L.e[2] * k.vnIn * k.vnIn, 0.0, 1.0);
-      const double muFit = std::max(L.mu[0] + L.mu[1] * k.angleIn + L.mu[2] * k.angleIn * k.angleIn, 0.0);
-      hanCushionImpact(model.ball, model.params.eps, std::isfinite(eFit) ? eFit : 0.6,
-                       std::isfinite(muFit) ? muFit : 0.2, v, w, nrm);
+      hanCushionImpact(model.ball, model.params.eps, std::isfinite(eFit) ? eFit : 0.6, hanRailFriction(k.angleIn), v,
+                       w, nrm);
       s0 += (k.vOutModel - k.out.v).squaredNorm();
       s1 += (v - k.out.v).squaredNorm();
       ++n;

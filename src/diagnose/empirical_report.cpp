@@ -51,7 +51,7 @@ nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
       slip, slideT, slideMu;
   for (const ShotEmpirics& s : r.shots) {
     nc += s.cushions.size(), nb += s.balls.size(), nw += s.windows.size();
-    for (const CushionContact& k : s.cushions) {
+    for (const MeasuredCushionContact& k : s.cushions) {
       if (!k.in.ok || !k.out.ok) continue;
       ++ncOk;
       vn.push_back(k.vnIn), ratio.push_back(k.ratio), ratioModel.push_back(k.ratioModel);
@@ -69,6 +69,9 @@ nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
         slip.push_back(run.slip0), slideT.push_back(run.slideTime), slideMu.push_back(run.slideDecel / model.params.g);
   }
   j["shots"] = r.shots.size();
+  nlohmann::json spins = {{"rolling", 0}, {"scene_strike", 0}, {"fitted_strike", 0}};
+  for (const ShotEmpirics& s : r.shots) spins[spinSourceName(s.spinSource)] = spins[spinSourceName(s.spinSource)].get<int>() + 1;
+  j["incoming_spin"] = spins;  // shots by where their contacts' incoming spins come from
   j["cushion_contacts"] = {{"found", nc}, {"measured", ncOk}};
   j["ball_contacts"] = {{"found", nb}, {"measured", nbOk}};
   j["rolling_windows"] = nw;
@@ -152,11 +155,11 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
     o << "t,ball,kind,cushion,other,x,y,diamond,vin_x,vin_y,vout_x,vout_y,sigma_vin,sigma_vout,speed_in,speed_out,"
          "angle_in_deg,angle_out_deg,vn_in,vt_in,vn_out,vt_out,ratio,model_vout_x,model_vout_y,model_ratio,"
          "model_angle_out_deg,e_fit,mu_fit,mu_lower,other_vin_x,other_vin_y,other_vout_x,other_vout_y,cut_deg,"
-         "throw_deg,model_throw_deg,mu_ball,shot\n";
+         "throw_deg,model_throw_deg,mu_ball,win_x,win_y,win_z,spin,shot\n";
     for (const ShotEmpirics& s : r.shots) {
       // cushion and ball contacts merged in time order
       std::vector<std::pair<double, std::function<void()>>> rows;
-      for (const CushionContact& k : s.cushions)
+      for (const MeasuredCushionContact& k : s.cushions)
         rows.emplace_back(k.t, [&o, &k, &s] {
           const bool ok = k.in.ok && k.out.ok;
           const char* c = cushionName(k.cushion);
@@ -176,7 +179,11 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
           } else {
             o << ",,,,,,,,,,,,,,,";
           }
-          o << ",,,,,,,,," << s.name << '\n';
+          o << ",,,,,,,,,";
+          if (ok) o << num(k.wIn.x()) << ',' << num(k.wIn.y()) << ',' << num(k.wIn.z()) << ','
+                    << (k.spinFromStrike ? spinSourceName(s.spinSource) : "rolling") << ',';
+          else o << ",,,,";
+          o << s.name << '\n';
         });
       for (const BallContact& k : s.balls)
         rows.emplace_back(k.t, [&o, &k, &s] {
@@ -195,7 +202,7 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
           v2(k.objectIn);
           v2(k.objectOut);
           o << num(k.cut * kDeg) << ',' << num(k.throwAngle * kDeg) << ',' << num(k.throwModel * kDeg) << ','
-            << num(k.mu) << ',' << s.name << '\n';
+            << num(k.mu) << ",,,,," << s.name << '\n';
         });
       std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       for (auto& [t, write] : rows) write();

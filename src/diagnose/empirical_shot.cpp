@@ -1,18 +1,64 @@
 // The empirical analysis of one shot and of a set of shots (empirical.h): stage calls only.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
 #include <mutex>
 #include <thread>
 
+#include "carom/diagnose/align.h"
 #include "carom/diagnose/detect_events.h"
 #include "carom/diagnose/empirical.h"
+#include "carom/diagnose/fit_initial.h"
 #include "carom/diagnose/noise.h"
+#include "carom/physics/strike.h"
 #include "diagnose/empirical_common.h"
 
 namespace carom {
+namespace {
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
 
-ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu) {
+// the model with its cushion law replaced by Han's with this shot's measured constants (the
+// medians of the contacts' inverted e and mu), for the strike fit: a cushion law far from the
+// data's would make the fit trade the strike's spin for the rebounds it cannot give
+Model cushionsAsMeasured(const Model& model, const ShotEmpirics& s) {
+  std::vector<double> e, mu;
+  for (const MeasuredCushionContact& k : s.cushions) {
+    if (std::isfinite(k.e)) e.push_back(k.e);
+    if (std::isfinite(k.mu) && !k.muLower) mu.push_back(k.mu);
+  }
+  if (e.empty()) return model;
+  Model out = model;
+  std::erase_if(out.laws, [](const ActiveLaw& a) { return a.law->kind == LawKind::CushionImpact; });
+  ActiveLaw rail = activate("rail_constant");
+  rail.params = {median(e), mu.empty() ? rail.params[1] : std::clamp(median(mu), 0.0, 1.0)};
+  out.laws.push_back(rail);
+  return out;
+}
+// the scene's strike as the start of the spin chain: the state right after it, and the clock
+// offset that aligns the struck ball's first free run with its simulation
+InitialFit sceneStrike(const FitCase& c, const Strike& strike, double sigma, const std::vector<Event>& events) {
+  InitialFit f;
+  f.state = c.before;
+  applyStrike(c.model, strike, f.state, "shot");
+  EvolveOptions eo;
+  eo.strikeBall = strike.ball;
+  const Shot shot = simulate(c.model, f.state, eo);
+  const StrikeEstimate est = estimateStrike(c.measured, c.before.ids, sigma, &c.before);
+  const double guess = est.found ? est.t : 0.0;
+  const double end = firstRunEnd(events, strike.ball, guess, 0.5);
+  f.timeOffset = alignTime(c.model, shot, c.measured, strike.ball, guess, std::max(end - guess, 0.1));
+  f.ok = true;
+  f.ball = strike.ball;
+  return f;
+}
+}  // namespace
+
+ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu, const Strike* strike, bool fitStrike) {
   ShotEmpirics out;
   out.name = c.name;
   const Measurement& m = c.measured;
@@ -25,7 +71,7 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu) {
   for (const Event& e : events) {
     if (e.type == EventType::BallCushion) {
       if (const Track* tr = m.find(ids[size_t(e.ball)])) {
-        CushionContact k = empirical::measureCushionContact(*tr, e, events, c.model, out.sigma, tu);
+        MeasuredCushionContact k = empirical::measureCushionContact(*tr, e, events, c.model, out.sigma, tu);
         k.shot = c.name;
         out.cushions.push_back(k);
       }
@@ -33,6 +79,22 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu) {
       BallContact k = empirical::measureBallContact(m, e, events, ids, c.model, out.sigma, tu);
       k.shot = c.name;
       out.balls.push_back(k);
+    }
+  }
+  // the incoming spins (empirical_spin.cpp): the scene's strike carried along the contacts, or
+  // on request the strike fitted as `carom compare --fit-initial` fits it, with the cushions held
+  // to what this shot's contacts say
+  if (strike) {
+    empirical::carryStrikeSpin(c.model, sceneStrike(c, *strike, out.sigma, events), out);
+    out.spinSource = SpinSource::SceneStrike;
+  } else if (fitStrike) {
+    for (int pass = 0; pass < tu.strikePasses; ++pass) {
+      InitialFitOptions fo = tu.strikeFit;
+      fo.holdFirstRun = true;
+      const InitialFit fit = fitInitialState(cushionsAsMeasured(c.model, out), c.before, m, fo);
+      if (!fit.ok) break;
+      empirical::carryStrikeSpin(c.model, fit, out);
+      out.spinSource = SpinSource::FittedStrike;
     }
   }
   // free motion of every ball
@@ -54,7 +116,8 @@ EmpiricalResult analyseEmpirics(const std::vector<FitCase>& cases, const Empiric
   auto work = [&] {
     for (size_t i = next++; i < cases.size(); i = next++) {
       try {
-        r.shots[i] = measureShot(cases[i], opt.tuning);
+        const Strike* strike = i < opt.strikes.size() && opt.strikes[i] ? &*opt.strikes[i] : nullptr;
+        r.shots[i] = measureShot(cases[i], opt.tuning, strike, opt.fitStrike);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failureLock);
         if (!failure) failure = std::current_exception();

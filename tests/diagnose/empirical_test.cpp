@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "carom/diagnose/compare.h"
 #include "carom/diagnose/empirical.h"
 #include "carom/diagnose/synth.h"
 #include "carom/io/scene_json.h"
@@ -107,7 +108,7 @@ double cushionAccuracy(bool tracking) {
       const Vec2 vout = s.truth.stateAt(s.truthModel, ev.ball, ev.t).v;
       if (vin.norm() < 0.3 || vout.norm() < 0.3) continue;
       ++total;
-      for (const CushionContact& k : e.cushions) {
+      for (const MeasuredCushionContact& k : e.cushions) {
         if (k.ball != ev.ball || k.cushion != ev.cushion || std::abs(k.t - ev.t) > 0.05) continue;
         if (!k.in.ok || !k.out.ok) break;
         auto close = [](const Vec2& m, const Vec2& t) {
@@ -134,21 +135,46 @@ TEST_CASE("empirical: cushion velocities within 3 % and 2 deg on tracking-like d
   CHECK(cushionAccuracy(true) >= 0.75);
 }
 
-TEST_CASE("empirical: the fit recovers a hidden constant rail restitution", "[diagnose][empirical]") {
-  std::vector<ShotEmpirics> shots;
-  std::uint64_t seed = 11;
-  Model model;
+TEST_CASE("empirical: --fit's physics block recovers a hidden constant rail restitution and lowers compare's error",
+          "[diagnose][empirical]") {
+  // the scenes' strikes give the incoming spins (carried along the contacts); with rolling spin
+  // at every contact the same data give e = 0.92 (side spin read as restitution)
+  EmpiricalResult r;
+  std::vector<SynthCase> cases;
+  std::uint64_t seed = 1;
   for (const std::string& sc : cushionShots()) {
-    const SynthCase s = synthCase(sc, {"e_rail=0.8"}, false, seed++);
-    model = s.c.model;
-    shots.push_back(measureShot(s.c));
+    cases.push_back(synthCase(sc, {"e_rail=0.88"}, false, seed++));
+    const Strike strike = *parseScene(sc, "test.json").strike;
+    r.shots.push_back(measureShot(cases.back().c, {}, &strike));
+    CHECK(r.shots.back().spinSource == SpinSource::SceneStrike);
   }
-  const EmpiricalLaws L = fitEmpiricalLaws(shots, model);
-  REQUIRE(L.eContacts >= 15);
-  // the rolling spin assumed at every contact biases e upwards by about 0.045 here (the aim,
-  // 0.03, is not reached: docs/empirical.md)
-  CHECK(L.eConst == Approx(0.8).margin(0.06));
-  for (double vn : {0.5, 1.0, 1.5}) CHECK(L.e[0] + L.e[1] * vn + L.e[2] * vn * vn == Approx(0.8).margin(0.06));
+  const Model& model = cases.front().c.model;
+  r.laws = fitEmpiricalLaws(r.shots, model);
+  r.lawsFitted = true;
+  r.preset = model.physicsPreset;
+  REQUIRE(r.laws.eContacts >= 15);
+  CHECK(r.laws.eConst == Approx(0.88).margin(0.03));
+  const nlohmann::json block = empiricalPhysics(r);
+  const nlohmann::json& p = block["physics"]["effects"][0]["params"];
+  REQUIRE(block["physics"]["effects"][0]["name"] == "rail_quadratic");
+  for (double vn : {0.5, 1.0, 1.5}) {
+    INFO("v_n " << vn);
+    CHECK(p["e0"].get<double>() + p["e1"].get<double>() * vn + p["e2"].get<double>() * vn * vn ==
+          Approx(0.88).margin(0.03));
+  }
+  // pasted into the scenes, the block brings the simulation closer to the data (the scenes'
+  // own strikes, no fit)
+  double before = 0.0, after = 0.0;
+  for (size_t i = 0; i < 3; ++i) {
+    nlohmann::json sc = nlohmann::json::parse(cushionShots()[i]);
+    const Scene plain = parseScene(sc.dump(), "plain.json");
+    sc["physics"] = block["physics"];
+    const Scene pasted = parseScene(sc.dump(), "pasted.json");
+    before += compareScene(plain, cases[i].c.measured).comparison.rmse;
+    after += compareScene(pasted, cases[i].c.measured).comparison.rmse;
+  }
+  INFO("RMSE summed over 3 shots: " << before << " m with Han's Eq. 26, " << after << " m with the block");
+  CHECK(after < 0.5 * before);
 }
 
 TEST_CASE("empirical: the fit recovers a hidden ball-ball friction", "[diagnose][empirical]") {

@@ -14,14 +14,17 @@
 // bed) by a matched filter (empirical_field.cpp); and, on request, simple laws fitted to the
 // scatters (empirical_laws.cpp).
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "carom/diagnose/fit.h"
+#include "carom/diagnose/fit_initial.h"
 #include "carom/measure/track.h"
 #include "carom/physics/model.h"
+#include "carom/physics/strike.h"
 
 namespace carom {
 
@@ -66,13 +69,35 @@ struct EmpiricalTuning {
   std::vector<double> hotspotScales = {0.06, 0.09, 0.12, 0.18, 0.25};
   double hotspotZ = 6.0;
   int maxHotspots = 5;
+  // the strike fit behind the incoming spins (EmpiricalOptions::fitStrike): the default
+  // of `carom compare --fit-initial`, which keeps what the first free run demands
+  InitialFitOptions strikeFit;
+  // strike fits per shot: the first holds the cushions to the contacts read with rolling spin,
+  // the second to those read with the first's spins (a third changed the recovered e by
+  // less than 0.005 on the synthetic tests)
+  int strikePasses = 2;
 };
 
 struct EmpiricalOptions {
   EmpiricalTuning tuning;
+  // per case (same order; missing or empty: none), the scene's strike: its spin is carried along
+  // the ball's measured contacts (carryStrikeSpin) instead of rolling spin at every contact
+  std::vector<std::optional<Strike>> strikes;
+  // for a case without a strike: fit one (fitInitialState) and carry its spin. Off by default:
+  // on the synthetic tests the fitted side spin was too often wrong (even in sign), and the
+  // recovered e moved further from the truth (0.934 against 0.918 with rolling spin, truth 0.88)
+  bool fitStrike = false;
   bool fitLaws = false;  // fit e(v_n), mu(theta) and mu_ball to the scatters (fitEmpiricalLaws)
   int threads = 2;       // shots measured in parallel (the machine's cores)
 };
+
+// Where the incoming spin of the cushion contacts comes from.
+enum class SpinSource {
+  Rolling,       // rolling for the measured incoming velocity, no side spin
+  SceneStrike,   // the scene's strike, carried along the ball's contacts
+  FittedStrike,  // a strike fitted to the shot (EmpiricalOptions::fitStrike), carried the same way
+};
+const char* spinSourceName(SpinSource s);  // "rolling", "scene_strike", "fitted_strike"
 
 // A centre velocity measured on one side of a contact.
 struct SideVelocity {
@@ -83,7 +108,7 @@ struct SideVelocity {
 };
 
 // One cushion contact read from the data.
-struct CushionContact {
+struct MeasuredCushionContact {
   std::string shot;          // case name
   double t = 0.0;            // contact time, measurement clock, s
   int ball = -1;             // scene index
@@ -98,10 +123,15 @@ struct CushionContact {
   double angleIn = 0.0;      // incidence from the normal, rad, [0, pi/2)
   double angleOut = 0.0;     // rebound angle from the normal, rad, > 0 on the incoming side
   double ratio = 0.0;        // normal rebound ratio -vnOut / vnIn, -
-  Vec2 vOutModel = Vec2::Zero();  // the model's outgoing velocity for `in` with rolling spin
+  // the incoming spin the model is given, rad/s: with a strike (ShotEmpirics::spinSource), the
+  // strike's spin carried along the ball's measured contacts (carryStrikeSpin); else rolling
+  // for the measured `in` with no side spin
+  Vec3 wIn = Vec3::Zero();
+  bool spinFromStrike = false;  // wIn is the carried one
+  Vec2 vOutModel = Vec2::Zero();  // the model's outgoing velocity for `in` with spin wIn
   double ratioModel = 0.0, angleOutModel = 0.0;
-  // Han's cushion law inverted on this contact (incoming spin assumed rolling): the constant
-  // e and mu that give the measured outgoing velocity; muLower: sticking, mu is a lower bound
+  // Han's cushion law inverted on this contact (incoming spin wIn): the constant e and mu that
+  // give the measured outgoing velocity; muLower: sticking, mu is a lower bound
   double e = NAN, mu = NAN;
   bool muLower = false;
 };
@@ -160,7 +190,8 @@ struct RollingRun {
 struct ShotEmpirics {
   std::string name;
   double sigma = 0.0;  // position noise per axis (noise.h), m
-  std::vector<CushionContact> cushions;
+  SpinSource spinSource = SpinSource::Rolling;  // where the incoming spins come from
+  std::vector<MeasuredCushionContact> cushions;
   std::vector<BallContact> balls;
   std::vector<FreeRun> runs;
   std::vector<RollingWindow> windows;
@@ -212,7 +243,8 @@ struct EmpiricalLaws {
   double muBall = NAN, muBallSigma = NAN;  // constant ball-ball friction (ball_friction_constant)
   int muBallContacts = 0;
   double rmsBefore = 0.0, rmsAfter = 0.0;  // RMS of the outgoing cushion velocity error, m/s, with
-                                           // the model's law and with the fitted one
+                                           // the model's law and with physics.json's (the fitted
+                                           // e(v_n), Han's Eq. 27), each contact's incoming spin in
 };
 
 struct EmpiricalResult {
@@ -223,8 +255,11 @@ struct EmpiricalResult {
   std::string preset;  // physics preset of the first case (for physics.json)
 };
 
-// Measures one shot (stages: contacts, ball contacts, free motion).
-ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tuning = {});
+// Measures one shot (stages: contacts, ball contacts, the incoming spins, free motion).
+// `strike`: the scene's strike (the incoming spins are carried from it); else, with
+// `fitStrike`, a fitted one; else rolling spin at every contact.
+ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tuning = {}, const Strike* strike = nullptr,
+                         bool fitStrike = false);
 
 // Bins the rolling windows of every shot, separates the uniform part and finds hotspots.
 MotionField motionField(const std::vector<ShotEmpirics>& shots, const Model& model,
