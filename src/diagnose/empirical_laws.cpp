@@ -24,8 +24,24 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// least-squares quadratic y = c0 + c1 x + c2 x^2 with one 3-sigma clipping pass; c2 held at 0
-// when the x range is too narrow to tell a curve (under 0.3 of the mean |x|, or < 6 points)
+// least squares of y = c0 + c1 x + ... of the given order; returns the residual sum of squares
+double fitOrder(const std::vector<double>& xs, const std::vector<double>& ys, int order, double c[3]) {
+  Eigen::MatrixXd A(xs.size(), order + 1);
+  Eigen::VectorXd b(xs.size());
+  for (size_t i = 0; i < xs.size(); ++i) {
+    for (int k = 0; k <= order; ++k) A(Eigen::Index(i), k) = std::pow(xs[i], k);
+    b(Eigen::Index(i)) = ys[i];
+  }
+  const Eigen::VectorXd sol = A.colPivHouseholderQr().solve(b);
+  for (int k = 0; k < 3; ++k) c[k] = k <= order ? sol(k) : 0.0;
+  return (A * sol - b).squaredNorm();
+}
+
+// least-squares quadratic y = c0 + c1 x + c2 x^2 with one 3-sigma clipping pass. The order (0, 1
+// or 2) is the one of least BIC, n ln(RSS / n) + (order + 1) ln n: a slope or a curve the scatter
+// does not demand would bend the law where the contacts are few (the ends of the speed range);
+// orders the x range cannot tell (under 0.3 wide, or < 6 points, for a curve; under 0.1, or < 3
+// points, for a slope) are not tried
 void fitQuadratic(const std::vector<double>& x, const std::vector<double>& y, double c[3], int& used) {
   std::vector<bool> keep(x.size(), true);
   for (int pass = 0; pass < 2; ++pass) {
@@ -35,15 +51,15 @@ void fitQuadratic(const std::vector<double>& x, const std::vector<double>& y, do
     used = int(xs.size());
     if (xs.empty()) return;
     const auto [lo, hi] = std::minmax_element(xs.begin(), xs.end());
-    const int order = xs.size() >= 6 && *hi - *lo > 0.3 ? 2 : (xs.size() >= 3 && *hi - *lo > 0.1 ? 1 : 0);
-    Eigen::MatrixXd A(xs.size(), order + 1);
-    Eigen::VectorXd b(xs.size());
-    for (size_t i = 0; i < xs.size(); ++i) {
-      for (int k = 0; k <= order; ++k) A(Eigen::Index(i), k) = std::pow(xs[i], k);
-      b(Eigen::Index(i)) = ys[i];
+    const int maxOrder = xs.size() >= 6 && *hi - *lo > 0.3 ? 2 : (xs.size() >= 3 && *hi - *lo > 0.1 ? 1 : 0);
+    const double n = double(xs.size());
+    double bestBic = 1e300;
+    for (int order = 0; order <= maxOrder; ++order) {
+      double trial[3];
+      const double rss = fitOrder(xs, ys, order, trial);
+      const double bic = n * std::log(std::max(rss, 1e-300) / n) + double(order + 1) * std::log(n);
+      if (order == 0 || bic < bestBic) bestBic = bic, std::copy(trial, trial + 3, c);
     }
-    const Eigen::VectorXd sol = A.colPivHouseholderQr().solve(b);
-    for (int k = 0; k < 3; ++k) c[k] = k <= order ? sol(k) : 0.0;
     if (pass == 1) break;
     std::vector<double> res;
     for (size_t i = 0; i < x.size(); ++i) res.push_back(std::abs(y[i] - (c[0] + c[1] * x[i] + c[2] * x[i] * x[i])));

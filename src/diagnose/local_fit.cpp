@@ -94,7 +94,7 @@ double linearFit(const std::vector<TrackSample>& s, const std::vector<double>& t
 }  // namespace
 
 LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
-                        double rollDecel, bool after) {
+                        double rollDecel, bool after, double scalePenalty) {
   LocalFit best;
   best.n = int(s.size());
   if (s.size() < 3) return best;
@@ -109,7 +109,9 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   std::vector<double> switches = {0.0};
   for (size_t i = 0; i + 1 < s.size(); ++i) switches.push_back(0.5 * (std::abs(tau[i]) + std::abs(tau[i + 1])));
   switches.push_back(1e9);
-  double bestRss = 1e300, bestPhi = 0.0, bestScale = 1.0, bestSwitch = 0.0;
+  double bestRss = 1e300, bestCost = 1e300, bestPhi = 0.0, bestScale = 1.0, bestSwitch = 0.0;
+  // a cloth other than the model's must buy its place: scalePenalty noise variances of residual
+  const double price = scalePenalty * std::max(sigma, 1e-5) * std::max(sigma, 1e-5);
   std::vector<Vec2> known(s.size());
   auto trial = [&](double phi, double scale, double tauS) {
     const Vec2 aSlide = scale * slideDecel * Vec2(std::cos(phi), std::sin(phi));
@@ -118,8 +120,9 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
     for (size_t i = 0; i < s.size(); ++i) known[i] = pieceDisplacement(tau[i], tauS, aNear, aFar);
     Vec2 p, v;
     const double rss = linearFit(s, tau, known, p, v);
-    if (rss < bestRss) {
-      bestRss = rss, bestPhi = phi, bestScale = scale, bestSwitch = tauS;
+    const double cost = rss + (scale != 0.0 && scale != 1.0 ? price : 0.0);
+    if (cost < bestCost) {
+      bestCost = cost, bestRss = rss, bestPhi = phi, bestScale = scale, bestSwitch = tauS;
       best.p = p, best.v = v, best.a = aNear;
     }
   };

@@ -40,8 +40,10 @@ namespace carom {
 // |a| = slideDecel (times 0.6, 1 or 1.6, for a cloth the model may have wrong) in a direction
 // the fit chooses; rolling at rollDecel against the motion. Over a grid of directions and switch
 // times (every sample time, or none), p(tau) = p + v tau + (that acceleration integrated twice)
-// is linear in p and v; the best by least squares wins. tRef is the contact time.
+// is linear in p and v; the best by least squares wins, a slide other than the model's (0.6 or
+// 1.6) only when it lowers the residual sum of squares by more than scalePenalty sigma^2 (per
+// axis noise sigma). tRef is the contact time.
 LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
-                        double rollDecel, bool after);
+                        double rollDecel, bool after, double scalePenalty);
 
 }  // namespace carom

@@ -126,13 +126,13 @@ double cushionAccuracy(bool tracking) {
 }  // namespace
 
 TEST_CASE("empirical: cushion velocities within 3 % and 2 deg at 120 fps, 1 mm noise", "[diagnose][empirical]") {
-  // measured: 11 of 14 contacts (the aim, 90 %, is not reached: docs/empirical.md)
-  CHECK(cushionAccuracy(false) >= 0.75);
+  // measured: 12 of 14 contacts (the aim, 90 %, is not reached at 120 fps: docs/empirical.md)
+  CHECK(cushionAccuracy(false) >= 0.85);
 }
 
 TEST_CASE("empirical: cushion velocities within 3 % and 2 deg on tracking-like data", "[diagnose][empirical]") {
-  // measured: 11 of 14 contacts
-  CHECK(cushionAccuracy(true) >= 0.75);
+  // measured: 13 of 14 contacts
+  CHECK(cushionAccuracy(true) >= 0.9);
 }
 
 TEST_CASE("empirical: --fit's physics block recovers a hidden constant rail restitution and lowers compare's error",

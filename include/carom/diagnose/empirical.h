@@ -39,6 +39,12 @@ struct EmpiricalTuning {
   // samples closer than this to the contact line (m) and within one spacing of the contact
   // are left out: the ball is on the nose there, and the tracker may merge it with the rail
   double noseGuard = 0.004;
+  // the fit of a contact's side may take a sliding pull 0.6 or 1.6 times the model's mu_cloth g
+  // (a cloth the model has wrong) only when that lowers its residual sum of squares by more than
+  // this many noise variances: with the choice free, noise alone picked the wrong one and traded
+  // it for the velocity (3 of 14 contacts off by 2-5 % or 2-3 deg on the synthetic tests); 9 is a
+  // 3-sigma improvement for one extra choice
+  double clothScalePenalty = 9.0;
   // least samples on each side of a contact for a velocity (a line through 2 leaves no check)
   int minContactSamples = 3;
   // a run is cut this long after its starting contact and before its ending one, s
