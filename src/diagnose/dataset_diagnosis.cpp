@@ -106,15 +106,20 @@ struct Run {
   // shots); the cases' models of the result are returned through `fitted` when asked
   FitResult fit(const std::vector<size_t>& idx, const std::vector<std::string>& set,
                 const std::vector<std::string>& fromSet, const FitResult& from, const FitOptions* options = nullptr) {
+    // the start: `from`'s values of the members kept (a member dropped by the backward step
+    // goes back to the scenes' physics, it is not held on at its fitted value)
+    std::vector<std::string> kept;
+    for (const std::string& m : fromSet)
+      if (std::find(set.begin(), set.end(), m) != set.end()) kept.push_back(m);
     std::vector<FreeParam> params;
-    std::vector<FitCase> cs = casesAt(idx, fromSet, &from, set, params);
+    std::vector<FitCase> cs = casesAt(idx, kept, &from, set, params);
     const std::vector<InitialFit> strikes = strikesOf(from, idx);
     FitOptions o = options ? *options : fo;
     // the new members' parameters (after those of the set fitted before) are profiled
     std::vector<FreeParam> before;
     if (!cs.empty()) {
       Model m = cs[0].model;
-      before = resolveFreeParams(m, withOwn(fromSet), "diagnose");
+      before = resolveFreeParams(m, withOwn(kept), "diagnose");
     }
     o.profileOnly.clear();
     if (params.size() > 2 && before.size() < params.size())
