@@ -98,6 +98,12 @@ FitResult fitCandidate(Context& c, const std::string& name) {
   return f;
 }
 
+// two candidates' fits end about equally well: the data cannot tell them apart
+bool closeFits(const Context& c, const CandidateResult& a, const CandidateResult& b) {
+  return std::abs(a.rmseAfter - b.rmseAfter) <
+         kDiagnoseTuning.confoundedGap * std::min(a.rmseAfter, b.rmseAfter) + 0.1 * c.floor;
+}
+
 // the strike refitted at nearby values of each parameter; the fit restarted from the best
 void profileLeader(Context& c, const std::string& name, size_t candidateParams) {
   FitResult& fit = c.fits[Context::key({name})];
@@ -196,23 +202,64 @@ void rank(Context& c) {
         r0.stdErr[k] = c.base.stdErr[Eigen::Index(k)];
         r0.status[k] = c.base.status[k];
       }
+      // every candidate above the floor was fitted in the basins the baseline has now left: it
+      // is refitted from the new baseline (its strike, the candidate at its starting values), so
+      // that no candidate ends worse than the baseline it nests only because it started elsewhere
+      const Model start = c.modelAt({}, c.base);
       for (CandidateResult& r : all) {
         const double secs = r.seconds;
-        r = resultOf(c, r.name, c.fits.at(Context::key({r.name})));
+        FitResult& f = c.fits.at(Context::key({r.name}));
+        if (f.rmse > T.floorFactor * c.floor) {
+          Model m = start;
+          std::vector<std::string> names = c.own;
+          names.push_back(r.name);
+          resolveFreeParams(m, names, "diagnose");
+          FitResult g = fitFrom(c, r.name, m, c.base.cases[0].initial, c.opt.fit);
+          if (c.opt.progress)
+            std::fprintf(stderr, "diagnose: %-26s refitted from the new baseline: RMSE %.2f -> %.2f mm\n",
+                         r.name.c_str(), f.rmse * 1e3, g.rmse * 1e3);
+          if (g.rss < f.rss) f = std::move(g);
+        }
+        r = resultOf(c, r.name, f);
         r.seconds = secs;
       }
     }
   }
   std::stable_sort(all.begin(), all.end(), byEvidence);
+  // Decisive candidates that fit about equally well as the leader: which of them leads must not
+  // hang on where each fit stopped (a strike a hair off changes the RSS by more than the noise
+  // can, with thousands of residuals). Each is refitted from the other's strike, its own values
+  // kept; the better fit of each is kept and the ranking redone.
+  if (!all.empty() && all[0].decisive) {
+    bool moved = false;
+    for (size_t k = 1; k < all.size(); ++k) {
+      if (!all[k].decisive || !closeFits(c, all[0], all[k])) continue;
+      for (const auto& [who, from] : {std::pair{all[0].name, all[k].name}, std::pair{all[k].name, all[0].name}}) {
+        FitResult& f = c.fits.at(Context::key({who}));
+        const InitialFit init = c.fits.at(Context::key({from})).cases[0].initial;
+        FitResult g = fitFrom(c, who, c.modelAt({who}, f), init, c.opt.fit);
+        if (c.opt.progress)
+          std::fprintf(stderr, "diagnose: %-26s refitted from %s's strike: RMSE %.3f -> %.3f mm\n", who.c_str(),
+                       from.c_str(), f.rmse * 1e3, g.rmse * 1e3);
+        if (g.rss < f.rss) f = std::move(g), moved = true;
+      }
+    }
+    if (moved) {
+      for (CandidateResult& r : all) {
+        const double secs = r.seconds;
+        r = resultOf(c, r.name, c.fits.at(Context::key({r.name})));
+        r.seconds = secs;
+      }
+      std::stable_sort(all.begin(), all.end(), byEvidence);
+    }
+  }
   // a fit that ends worse than the baseline failed (its start was worse and it did not recover)
   for (const CandidateResult& r : all)
     (r.rmseAfter > c.base.rmse * (1.0 + T.failedFitShare) ? d.failed : d.ranking).push_back(r);
   // decisive candidates that fit about equally well as the best: the data cannot tell them apart
   if (d.ranking.size() >= 2 && d.ranking[0].decisive)
     for (size_t k = 1; k < d.ranking.size(); ++k)
-      if (d.ranking[k].decisive &&
-          std::abs(d.ranking[k].rmseAfter - d.ranking[0].rmseAfter) <
-              T.confoundedGap * std::min(d.ranking[k].rmseAfter, d.ranking[0].rmseAfter) + 0.1 * c.floor)
+      if (d.ranking[k].decisive && closeFits(c, d.ranking[0], d.ranking[k]))
         d.confounded.push_back({d.ranking[0].name, d.ranking[k].name});
 }
 
