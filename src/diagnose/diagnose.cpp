@@ -6,7 +6,9 @@
 #include <cmath>
 
 #include "carom/core/error.h"
+#include "carom/diagnose/compare.h"
 #include "carom/diagnose/tuning.h"
+#include "carom/physics/evolve.h"
 #include "carom/physics/law.h"
 #include "diagnose/diagnose_stages.h"
 
@@ -113,16 +115,38 @@ FitResult Context::fitOnce(const std::vector<std::string>& set, const std::strin
                            const FitOptions& options) {
   const FitResult& from = fits.at(startKey);
   // the start's values, the new members at their starting values
-  const std::vector<std::string> fromSet = members(startKey);
+  return fitFromModel(set, modelAt(members(startKey), from), from.cases[0].initial, options);
+}
+
+FitResult Context::fitFromModel(const std::vector<std::string>& set, const Model& model, const InitialFit& init,
+                                const FitOptions& options) {
   std::vector<FitCase> cs = {shot};
-  cs[0].model = modelAt(fromSet, from);
+  cs[0].model = model;
   std::vector<std::string> all = own;
   all.insert(all.end(), set.begin(), set.end());
   const std::vector<FreeParam> ps = resolveFreeParams(cs[0].model, all, "diagnose");
-  const std::vector<InitialFit> inits = {from.cases[0].initial};
+  const std::vector<InitialFit> inits = {init};
   FitResult f = fitPhysics(cs, ps, options, &inits);
   d.evals += f.evals;
   return f;
+}
+
+const FitResult& Context::keep(const std::vector<std::string>& set, FitResult f) {
+  const std::string k = key(set);
+  const auto hit = fits.find(k);
+  if (hit != fits.end() && hit->second.rss <= f.rss) return hit->second;
+  return fits[k] = std::move(f);
+}
+
+double rmseUnder(const Model& model, const FitCase& c, const InitialFit& f) {
+  const SampleSet ss = flattenSamples(c.measured, c.before.ids);
+  if (ss.t.empty()) return INFINITY;
+  EvolveOptions eo;
+  eo.strikeBall = f.ball;
+  eo.maxTime = c.measured.t1() - f.timeOffset + 0.05;
+  Eigen::VectorXd r;
+  positionResiduals(model, simulate(model, f.state, eo), ss, f.timeOffset, r);
+  return r.allFinite() ? std::sqrt(r.squaredNorm() / double(ss.t.size())) : INFINITY;
 }
 
 const FitResult& Context::fitSet(const std::vector<std::string>& set, const std::vector<std::string>& startKeys,

@@ -24,18 +24,6 @@
 namespace carom::diagnosis {
 namespace {
 
-// RMSE of a fitted initial state under `model` over the whole measurement
-double rmseUnder(const Model& model, const FitCase& c, const InitialFit& f) {
-  const SampleSet ss = flattenSamples(c.measured, c.before.ids);
-  if (ss.t.empty()) return INFINITY;
-  EvolveOptions eo;
-  eo.strikeBall = f.ball;
-  eo.maxTime = c.measured.t1() - f.timeOffset + 0.05;
-  Eigen::VectorXd r;
-  positionResiduals(model, simulate(model, f.state, eo), ss, f.timeOffset, r);
-  return r.allFinite() ? std::sqrt(r.squaredNorm() / double(ss.t.size())) : INFINITY;
-}
-
 // one candidate fitted from `model` (its starting values) and strike `init`
 FitResult fitFrom(Context& c, const std::string& name, const Model& model, const InitialFit& init,
                   const FitOptions& fo) {
@@ -202,14 +190,15 @@ void rank(Context& c) {
         r0.stdErr[k] = c.base.stdErr[Eigen::Index(k)];
         r0.status[k] = c.base.status[k];
       }
-      // every candidate above the floor was fitted in the basins the baseline has now left: it
-      // is refitted from the new baseline (its strike, the candidate at its starting values), so
-      // that no candidate ends worse than the baseline it nests only because it started elsewhere
+      // a candidate that does not beat the new baseline decisively was fitted in the basins the
+      // baseline has now left: it is refitted from the new baseline (its strike, the candidate at
+      // its starting values), so that no candidate loses to the baseline it nests only because it
+      // started elsewhere (a decisive one found a basin of its own and keeps it)
       const Model start = c.modelAt({}, c.base);
       for (CandidateResult& r : all) {
         const double secs = r.seconds;
         FitResult& f = c.fits.at(Context::key({r.name}));
-        if (f.rmse > T.floorFactor * c.floor) {
+        if (!c.decisive(f, c.base)) {
           Model m = start;
           std::vector<std::string> names = c.own;
           names.push_back(r.name);

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "carom/diagnose/fit_initial.h"
 #include "carom/diagnose/tuning.h"
 #include "diagnose/diagnose_stages.h"
 
@@ -88,6 +89,93 @@ bool roomLeft(const Context& c, const FitResult& f) {
   return f.rmse * f.rmse > c.floor * c.floor * (1.0 + share * share);
 }
 
+// Candidates that could join `set`, screened cheaply, best first. Which candidates: while the
+// set stays above the floor, every compatible one — an effect hidden beside another may do
+// nothing alone (its fit alone bends the strike instead: mu_cloth beside ball friction), so not
+// being decisive alone says little about what it does with the set; at the floor only the
+// decisive singles, nothing else can be visible there.
+//
+// How: a cheap joint fit with the set (one start, a short Nelder-Mead, no profile, from the
+// set's fit) and, for every parameter with a nonzero start, two probes: the strike alone refitted
+// (a short fit) with the parameter halfway from its start to each end of the search box, the set
+// held. The joint fit moves the strike only locally, and a parameter that changes the sliding
+// after the strike (mu_cloth) needs another strike before its fall of the error shows.
+struct Screened {
+  double rmse = INFINITY;  // the best the screen reached, m
+  std::string name;
+  bool probed = false;     // a probe reached it: the full fit starts from there as well
+  Model model;             // the probe's model and strike
+  InitialFit init;
+};
+
+std::vector<Screened> screen(Context& c, const std::vector<std::string>& set) {
+  const DiagnoseTuning& T = kDiagnoseTuning;
+  FitOptions cheap = c.opt.fit;
+  cheap.starts = 1;
+  cheap.globalEvals = T.screenEvals;
+  cheap.profile = false;
+  cheap.rounds = 1;
+  InitialFitOptions io = c.opt.fit.initial;
+  io.ball = c.shot.ball;
+  io.maxEvals = T.screenProbeEvals;
+  const FitResult& from = c.fits.at(Context::key(set));
+  const bool wide = from.rmse > T.floorFactor * c.floor;
+  std::vector<Screened> out;
+  for (const std::string& name : c.names) {
+    bool decisive = false;
+    for (const CandidateResult& x : c.d.ranking)
+      if (x.name == name) decisive = x.decisive;
+    if (contains(set, name) || !(wide || decisive)) continue;
+    bool ok = true;
+    for (const std::string& m : set) ok = ok && compatible(m, name);
+    if (!ok) continue;
+    std::vector<std::string> with = set;
+    with.push_back(name);
+    Screened sc;
+    sc.name = name;
+    const auto known = c.fits.find(Context::key(with));
+    sc.rmse = known != c.fits.end() ? known->second.rmse : c.fitOnce(with, Context::key(set), cheap).rmse;
+    if (known == c.fits.end()) {
+      Model base = c.modelAt(set, from);
+      for (const FreeParam& p : resolveFreeParams(base, {name}, "diagnose")) {
+        const double v = getParam(base, p);
+        if (!std::isfinite(v) || v == 0.0) continue;
+        const double w = kFitTuning.searchWidthFactor * std::abs(v);
+        for (const double end : {std::max(p.lo, v - w), std::min(p.hi, v + w)}) {
+          Model m = base;
+          setParam(m, p, 0.5 * (v + end));
+          const InitialFit g = fitInitialState(m, c.shot.before, c.shot.measured, io);
+          c.d.evals += g.evals;
+          if (!g.ok) continue;
+          const double r = rmseUnder(m, c.shot, g);
+          if (r < sc.rmse) sc.rmse = r, sc.probed = true, sc.model = m, sc.init = g;
+        }
+      }
+    }
+    out.push_back(std::move(sc));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Screened& x, const Screened& y) { return x.rmse < y.rmse; });
+  if (c.opt.progress) {
+    std::string s;
+    for (const Screened& x : out) {
+      char b[80];
+      std::snprintf(b, sizeof b, " %s %.2f%s", x.name.c_str(), x.rmse * 1e3, x.probed ? " (probe)" : "");
+      s += b;
+    }
+    std::fprintf(stderr, "diagnose: screened with %s (RMSE mm):%s\n", Context::key(set).c_str(), s.c_str());
+  }
+  return out;
+}
+
+// the set with one more member fitted fully: from the set's fit, and from the screen's probe
+const FitResult& fitWith(Context& c, const std::vector<std::string>& set, const Screened& sc) {
+  std::vector<std::string> with = set;
+  with.push_back(sc.name);
+  c.fitSet(with, {Context::key(set)});
+  if (sc.probed) c.keep(with, c.fitFromModel(with, sc.model, sc.init, c.opt.fit));
+  return c.fits.at(Context::key(with));
+}
+
 }  // namespace
 
 void search(Context& c) {
@@ -118,6 +206,27 @@ void search(Context& c) {
       if (c.decisive(f, c.fits.at(Context::key({top[a]}))) && c.decisive(f, c.fits.at(Context::key({top[b]}))))
         options.push_back({pair, c.evidence(f, c.base)});
     }
+  // the best single's partners beyond the few best singles, when it stays above the floor: the
+  // partner of a hidden pair may do nothing alone (screen above)
+  if (!d.ranking.empty() && d.ranking[0].decisive) {
+    const std::vector<std::string> best = {d.ranking[0].name};
+    const FitResult& single = c.fits.at(Context::key(best));
+    if (single.rmse > T.floorFactor * c.floor) {
+      const std::vector<Screened> partners = screen(c, best);
+      for (size_t q = 0, tried = 0; q < partners.size() && int(tried) < T.forwardCandidates; ++q) {
+        if (contains(top, partners[q].name)) continue;  // fitted as a pair of the best above
+        ++tried;
+        const std::vector<std::string> pair = {best[0], partners[q].name};
+        const FitResult& f = fitWith(c, best, partners[q]);
+        const auto other = c.fits.find(Context::key({partners[q].name}));
+        if (c.opt.progress)
+          std::fprintf(stderr, "diagnose: pair %s+%s RMSE %.2f mm, evidence %+.1f\n", best[0].c_str(),
+                       partners[q].name.c_str(), f.rmse * 1e3, c.evidence(f, c.base));
+        if (c.decisive(f, single) && (other == c.fits.end() || c.decisive(f, other->second)))
+          options.push_back({pair, c.evidence(f, c.base)});
+      }
+    }
+  }
   if (options.empty()) return;
   std::stable_sort(options.begin(), options.end(), [](const Option& x, const Option& y) { return x.evidence < y.evidence; });
   std::vector<std::string> set = options.front().set;
@@ -132,35 +241,15 @@ void search(Context& c) {
   for (int step = 0; int(set.size()) < c.opt.maxRungs && step < 2 * c.opt.maxRungs; ++step) {
     const FitResult current = c.fits.at(Context::key(set));
     if (!roomLeft(c, current)) break;
-    // screen every decisive single with the set by a cheap fit (the order of the singles alone
-    // says little about what helps once the set is in), then fit the best few fully
-    FitOptions cheap = c.opt.fit;
-    cheap.starts = 1;
-    cheap.globalEvals = T.screenEvals;
-    cheap.profile = false;
-    cheap.rounds = 1;
-    std::vector<std::pair<double, std::string>> screened;
-    for (const CandidateResult& r : d.ranking) {
-      if (!r.decisive || contains(set, r.name)) continue;
-      bool ok = true;
-      for (const std::string& m : set) ok = ok && compatible(m, r.name);
-      if (!ok) continue;
-      std::vector<std::string> with = set;
-      with.push_back(r.name);
-      const auto known = c.fits.find(Context::key(with));
-      const double rss = known != c.fits.end() ? known->second.rss : c.fitOnce(with, Context::key(set), cheap).rss;
-      screened.push_back({rss, r.name});
-    }
-    std::stable_sort(screened.begin(), screened.end(),
-                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    // screen the candidates with the set by a cheap fit (the order of the singles alone says
+    // little about what helps once the set is in), then fit the best few fully
+    const std::vector<Screened> screened = screen(c, set);
     std::string bestName;
     double bestEvidence = 0.0;
     for (size_t q = 0; q < screened.size() && int(q) < T.forwardCandidates; ++q) {
-      std::vector<std::string> with = set;
-      with.push_back(screened[q].second);
-      const FitResult& f = c.fitSet(with, {Context::key(set)});
+      const FitResult& f = fitWith(c, set, screened[q]);
       const double e = c.evidence(f, current);
-      if (c.decisive(f, current) && (bestName.empty() || e < bestEvidence)) bestName = screened[q].second, bestEvidence = e;
+      if (c.decisive(f, current) && (bestName.empty() || e < bestEvidence)) bestName = screened[q].name, bestEvidence = e;
     }
     if (bestName.empty()) break;
     std::vector<std::string> with = set;

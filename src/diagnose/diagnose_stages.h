@@ -32,6 +32,12 @@ struct Context {
                           const FitOptions* options = nullptr);
   // one fit of the set from one start (not memoised): the cheap screening of forward steps
   FitResult fitOnce(const std::vector<std::string>& set, const std::string& startKey, const FitOptions& options);
+  // one fit of the set from `model` (its values, the new members' as set there) and strike
+  // `init` (not memoised; fitSet keeps it when it is better: keep())
+  FitResult fitFromModel(const std::vector<std::string>& set, const Model& model, const InitialFit& init,
+                         const FitOptions& options);
+  // stores `f` as the fit of `set` when it is better than the one held (or none is)
+  const FitResult& keep(const std::vector<std::string>& set, FitResult f);
   // the scene's model with `set` (and the scene's own laws) at the values of `fit`
   Model modelAt(const std::vector<std::string>& set, const FitResult& fit) const;
 
@@ -44,6 +50,9 @@ struct Context {
   // decisive: the evidence passes the threshold and the fall of the RMS error is visible
   bool decisive(const FitResult& fit, const FitResult& ref) const;
 };
+
+// RMSE of a fitted initial state under `model` over the whole measurement, m
+double rmseUnder(const Model& model, const FitCase& c, const InitialFit& f);
 
 // one rule per impact kind: candidates that replace the same impact rule cannot be combined
 bool compatible(const std::string& a, const std::string& b);

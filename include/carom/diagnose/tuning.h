@@ -74,6 +74,10 @@ struct DiagnoseTuning {
   int pairCandidates = 3;
   int screenEvals = 40;
   int forwardCandidates = 2;
+  // The screen's probes refit the strike alone (the parameter moved, the set held) with this
+  // budget of simulations: the short strike fit of the profile (FitTuning::profileStrikeEvals),
+  // enough to follow the strike into the basin the moved parameter asks for.
+  int screenProbeEvals = 300;
   // Strike profile of the leading candidates: the strike refitted at these relative changes of
   // each parameter (where the event sequence hangs on a parameter, eps or e_ball, the joint fit
   // stops in a neighbouring basin a few per cent off).
