@@ -29,6 +29,26 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
+// Whether a member of a fitted set did nothing: every parameter of it did not move from its
+// default, or lies within DiagnoseTuning::inertErrors standard errors of it. The fall of the error
+// is then the strike's (the set's fit found a better strike than its subset's fit), not the
+// member's, and it must not count as evidence for the member.
+bool inert(const Context& c, const FitResult& f, const std::string& member) {
+  Model m = c.shot.model;
+  const std::vector<FreeParam> mine = resolveFreeParams(m, {member}, "diagnose");
+  for (const FreeParam& p : mine)
+    for (size_t k = 0; k < f.params.size(); ++k) {
+      if (f.params[k].law != p.law || f.params[k].index != p.index || (p.law.empty() && f.params[k].name != p.name))
+        continue;
+      if (c.statusOf(f, k) == ParamStatus::Unmoved) continue;
+      const double se = f.stdErr[Eigen::Index(k)];
+      if (std::isfinite(se) && std::abs(f.value[Eigen::Index(k)] - getParam(m, p)) <= kDiagnoseTuning.inertErrors * se)
+        continue;
+      return false;
+    }
+  return true;
+}
+
 // keys of the largest fitted subsets of `set` (at most two), to start its fit from
 std::vector<std::string> subsetStarts(const Context& c, const std::vector<std::string>& set) {
   std::vector<std::pair<size_t, std::string>> subs;
@@ -190,6 +210,19 @@ void search(Context& c) {
   std::vector<Option> options;
   for (const CandidateResult& r : d.ranking)
     if (r.decisive) options.push_back({{r.name}, r.deltaBic});
+  // a pair with one inert member is a better fit of the other alone (its strike): that single is
+  // refitted from it and, when decisive, is an option with the evidence it then has
+  auto singleFromPair = [&](const std::vector<std::string>& pair, const FitResult& f) {
+    for (size_t k = 0; k < 2; ++k) {
+      const std::string& one = pair[k];
+      if (!inert(c, f, pair[1 - k]) || inert(c, f, one)) continue;
+      const FitResult& g = c.keep({one}, c.fitFromModel({one}, c.modelAt({one}, f), f.cases[0].initial, c.opt.fit));
+      if (c.opt.progress)
+        std::fprintf(stderr, "diagnose: %s refitted from the pair with inert %s: RMSE %.2f mm\n", one.c_str(),
+                     pair[1 - k].c_str(), g.rmse * 1e3);
+      if (c.decisive(g, c.base)) options.push_back({{one}, c.evidence(g, c.base)});
+    }
+  };
   std::vector<std::string> top;
   for (const CandidateResult& r : d.ranking)
     if (r.deltaBic < 0.0 && int(top.size()) < T.pairCandidates) top.push_back(r.name);
@@ -203,8 +236,11 @@ void search(Context& c) {
       if (c.opt.progress)
         std::fprintf(stderr, "diagnose: pair %s+%s RMSE %.2f mm, evidence %+.1f\n", top[a].c_str(), top[b].c_str(),
                      f.rmse * 1e3, c.evidence(f, c.base));
-      if (c.decisive(f, c.fits.at(Context::key({top[a]}))) && c.decisive(f, c.fits.at(Context::key({top[b]}))))
+      if (c.decisive(f, c.fits.at(Context::key({top[a]}))) && c.decisive(f, c.fits.at(Context::key({top[b]}))) &&
+          !inert(c, f, top[a]) && !inert(c, f, top[b]))
         options.push_back({pair, c.evidence(f, c.base)});
+      else
+        singleFromPair(pair, f);
     }
   // the best single's partners beyond the few best singles, when it stays above the floor: the
   // partner of a hidden pair may do nothing alone (screen above)
@@ -222,8 +258,11 @@ void search(Context& c) {
         if (c.opt.progress)
           std::fprintf(stderr, "diagnose: pair %s+%s RMSE %.2f mm, evidence %+.1f\n", best[0].c_str(),
                        partners[q].name.c_str(), f.rmse * 1e3, c.evidence(f, c.base));
-        if (c.decisive(f, single) && (other == c.fits.end() || c.decisive(f, other->second)))
+        if (c.decisive(f, single) && (other == c.fits.end() || c.decisive(f, other->second)) &&
+            !inert(c, f, best[0]) && !inert(c, f, partners[q].name))
           options.push_back({pair, c.evidence(f, c.base)});
+        else
+          singleFromPair(pair, f);
       }
     }
   }
@@ -249,7 +288,8 @@ void search(Context& c) {
     for (size_t q = 0; q < screened.size() && int(q) < T.forwardCandidates; ++q) {
       const FitResult& f = fitWith(c, set, screened[q]);
       const double e = c.evidence(f, current);
-      if (c.decisive(f, current) && (bestName.empty() || e < bestEvidence)) bestName = screened[q].name, bestEvidence = e;
+      if (c.decisive(f, current) && !inert(c, f, screened[q].name) && (bestName.empty() || e < bestEvidence))
+        bestName = screened[q].name, bestEvidence = e;
     }
     if (bestName.empty()) break;
     std::vector<std::string> with = set;
@@ -260,7 +300,13 @@ void search(Context& c) {
       std::vector<std::string> without;
       for (const std::string& n : with)
         if (n != m) without.push_back(n);
-      const FitResult& fw = c.fitSet(without, subsetStarts(c, without));
+      // from its fitted subsets, and from the set's own fit with the member taken out (its
+      // strike, the others' values): a member whose parameters went back to no effect is then
+      // dropped whatever the subsets' fits reached
+      c.fitSet(without, subsetStarts(c, without));
+      const FitResult& withFit = c.fits.at(Context::key(with));
+      const FitResult& fw =
+          c.keep(without, c.fitFromModel(without, c.modelAt(without, withFit), withFit.cases[0].initial, c.opt.fit));
       if (!c.decisive(c.fits.at(Context::key(with)), fw)) {
         dropped.push_back(m);
         with = without;
