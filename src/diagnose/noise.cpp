@@ -8,12 +8,33 @@
 namespace carom {
 namespace {
 constexpr double kMedianChi2 = 0.45494;  // median of chi^2 with one degree of freedom
+// steps of a window that differ by less than this factor are one frame each (a skipped row
+// doubles a step; timestamps jitter by far less than half a frame)
+constexpr double kEvenSpacing = 1.5;
+// fewest residuals a median is read from (three windows, two axes each)
+constexpr size_t kMinResiduals = 6;
+
+// Whether the four steps of the window centred on sample i are about equal. A tracker that keeps
+// a row only when the ball moved far enough (DESIGN §7) leaves gaps where a ball is slow, and
+// the rows it keeps there were chosen by their noise (a row is kept when its noise carries it far
+// enough from the last one): their residuals overstate the noise. Windows with a gap (a skipped
+// row, a dropped frame) are left out.
+bool evenlySpaced(const std::vector<TrackSample>& s, size_t i) {
+  double lo = INFINITY, hi = 0.0;
+  for (size_t k = i - 2; k < i + 2; ++k) {
+    const double dt = s[k + 1].t - s[k].t;
+    lo = std::min(lo, dt), hi = std::max(hi, dt);
+  }
+  return lo > 0.0 && hi <= kEvenSpacing * lo;
+}
 
 // squared standardised residuals r^2 / (1 - h) of the centre sample of every 5-sample window
-void residuals(const Track& tr, double maxWindow, std::vector<double>& out) {
+// (only of evenly spaced windows when `even`)
+void residuals(const Track& tr, double maxWindow, bool even, std::vector<double>& out) {
   const auto& s = tr.samples;
   for (size_t i = 2; i + 2 < s.size(); ++i) {
     if (s[i + 2].t - s[i - 2].t > maxWindow) continue;
+    if (even && !evenlySpaced(s, i)) continue;
     Eigen::Matrix<double, 5, 3> A;
     Eigen::Matrix<double, 5, 2> P;
     const double tc = s[i].t;
@@ -40,7 +61,7 @@ void residuals(const Track& tr, double maxWindow, std::vector<double>& out) {
 NoiseEstimate fromResiduals(std::vector<double>& r) {
   NoiseEstimate e;
   e.windows = int(r.size() / 2);
-  if (r.size() < 6) return e;
+  if (r.size() < kMinResiduals) return e;
   auto mid = r.begin() + long(r.size() / 2);
   std::nth_element(r.begin(), mid, r.end());
   e.sigma = std::sqrt(*mid / kMedianChi2);
@@ -49,9 +70,19 @@ NoiseEstimate fromResiduals(std::vector<double>& r) {
 }
 }  // namespace
 
-NoiseEstimate estimateNoise(const Track& track, double maxWindow) {
+// the residuals of the evenly spaced windows, or of every window when those are too few to say
+// anything (timestamps that never repeat their step)
+std::vector<double> windowResiduals(const std::vector<const Track*>& tracks, double maxWindow) {
   std::vector<double> r;
-  residuals(track, maxWindow, r);
+  for (const Track* t : tracks) residuals(*t, maxWindow, true, r);
+  if (r.size() >= kMinResiduals) return r;
+  r.clear();
+  for (const Track* t : tracks) residuals(*t, maxWindow, false, r);
+  return r;
+}
+
+NoiseEstimate estimateNoise(const Track& track, double maxWindow) {
+  std::vector<double> r = windowResiduals({&track}, maxWindow);
   return fromResiduals(r);
 }
 
@@ -73,8 +104,9 @@ double positionGrid(const Measurement& m) {
 }
 
 NoiseEstimate estimateNoise(const Measurement& m, double maxWindow) {
-  std::vector<double> r;
-  for (const Track& t : m.tracks) residuals(t, maxWindow, r);
+  std::vector<const Track*> tracks;
+  for (const Track& t : m.tracks) tracks.push_back(&t);
+  std::vector<double> r = windowResiduals(tracks, maxWindow);
   NoiseEstimate e = fromResiduals(r);
   // rounding to a grid leaves at least its own uniform error (header)
   e.grid = positionGrid(m);

@@ -5,7 +5,10 @@
 // centre sample is pure measurement noise: Var(r) = sigma^2 (1 - h), h the hat value of that
 // sample. Windows that straddle an impact have large residuals; the median (read through the
 // median of chi^2(1), 0.455) ignores them as long as fewer than half the windows do. Windows
-// longer than maxWindow seconds (sparse or dropped samples) are skipped.
+// longer than maxWindow seconds (sparse or dropped samples) are skipped, and so are windows with a
+// gap (steps differing by more than a factor 1.5): a tracker that keeps a row only when the ball
+// moved far enough keeps, where a ball is slow, the rows its noise carried far, and their
+// residuals overstate the noise.
 //
 // Positions rounded to a grid (trackers often give whole millimetres) make most of those
 // residuals exactly zero on smooth motion, and the median then says there is no noise at all.
