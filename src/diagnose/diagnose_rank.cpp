@@ -10,6 +10,11 @@
 // with one or two parameters on the exact evolver, then get a profile of the strike: where the
 // event sequence hangs on a parameter (eps, e_ball) the joint fit stops in a neighbouring basin
 // a few per cent off.
+//
+// The baseline is then refitted from the best candidates' strikes; when it finds a better basin,
+// every candidate not decisive against it is refitted from it. Decisive candidates that fit
+// about as well as the leader are refitted from each other's strike, so the order among them does
+// not hang on where each fit stopped.
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -3,14 +3,18 @@
 // A greedy ladder (add the best single, then the best addition to it, ...) goes wrong when two
 // effects are hidden together: the best single is often a third candidate that imitates both
 // (a freed mu_cloth bending every path a little), and every later rung builds on it. So:
-//  1. first step: every decisive single, and every pair of the best few singles fitted jointly;
-//     a pair counts only when each member is needed (the pair is decisive against each single);
-//     the option with the strongest evidence against the baseline is taken;
-//  2. forward steps: each decisive single not in the set is screened by a cheap joint fit with
-//     the set (from the set's fit), the best few are fitted fully, and the best of those is added
-//     when it is decisive against the set;
-//  3. backward step after each addition: every earlier member is refitted out of the set and
-//     dropped when the set without it explains the data as well (an effect that only helped
+//  1. first step: every decisive single, every pair of the best few singles fitted jointly and,
+//     when the best single stays above the floor, the best single with the best partners of a
+//     screen (below); a pair counts only when each member is needed (the pair is decisive against
+//     each single) and neither is inert (its parameters at their defaults: the fall of the error
+//     is then the strike's); the option with the strongest evidence against the baseline is taken;
+//  2. forward steps: the candidates not in the set are screened (a cheap joint fit with the set,
+//     and probes that refit the strike with a parameter moved; every compatible candidate while
+//     the set is above the floor, the decisive singles at it), the best few are fitted fully, and
+//     the best of those is added when it is decisive against the set and not inert;
+//  3. backward step after each addition: every earlier member is refitted out of the set (from
+//     the fitted subsets and from the set's own fit with it taken out) and dropped when the set
+//     without it explains the data as well (an effect that only helped
 //     while its partner was missing, or one whose parameters went back to no effect).
 // Every fit of a set starts from fits of its subsets (never worse than them where the new
 // members' starting values change nothing) and is made once (Context::fitSet).
