@@ -3,14 +3,18 @@
 // A greedy ladder (add the best single, then the best addition to it, ...) goes wrong when two
 // effects are hidden together: the best single is often a third candidate that imitates both
 // (a freed mu_cloth bending every path a little), and every later rung builds on it. So:
-//  1. first step: every decisive single, and every pair of the best few singles fitted jointly;
-//     a pair counts only when each member is needed (the pair is decisive against each single);
-//     the option with the strongest evidence against the baseline is taken;
-//  2. forward steps: each decisive single not in the set is screened by a cheap joint fit with
-//     the set (from the set's fit), the best few are fitted fully, and the best of those is added
-//     when it is decisive against the set;
-//  3. backward step after each addition: every earlier member is refitted out of the set and
-//     dropped when the set without it explains the data as well (an effect that only helped
+//  1. first step: every decisive single, every pair of the best few singles fitted jointly and,
+//     when the best single stays above the floor, the best single with the best partners of a
+//     screen (below); a pair counts only when each member is needed (the pair is decisive against
+//     each single) and neither is inert (its parameters at their defaults: the fall of the error
+//     is then the strike's); the option with the strongest evidence against the baseline is taken;
+//  2. forward steps: the candidates not in the set are screened (a cheap joint fit with the set,
+//     and probes that refit the strike with a parameter moved; every compatible candidate while
+//     the set is above the floor, the decisive singles at it), the best few are fitted fully, and
+//     the best of those is added when it is decisive against the set and not inert;
+//  3. backward step after each addition: every earlier member is refitted out of the set (from
+//     the fitted subsets and from the set's own fit with it taken out) and dropped when the set
+//     without it explains the data as well (an effect that only helped
 //     while its partner was missing, or one whose parameters went back to no effect).
 // Every fit of a set starts from fits of its subsets (never worse than them where the new
 // members' starting values change nothing) and is made once (Context::fitSet).
@@ -18,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "carom/diagnose/fit_initial.h"
 #include "carom/diagnose/tuning.h"
 #include "diagnose/diagnose_stages.h"
 
@@ -26,6 +31,26 @@ namespace {
 
 bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+// Whether a member of a fitted set did nothing: every parameter of it did not move from its
+// default, or lies within DiagnoseTuning::inertErrors standard errors of it. The fall of the error
+// is then the strike's (the set's fit found a better strike than its subset's fit), not the
+// member's, and it must not count as evidence for the member.
+bool inert(const Context& c, const FitResult& f, const std::string& member) {
+  Model m = c.shot.model;
+  const std::vector<FreeParam> mine = resolveFreeParams(m, {member}, "diagnose");
+  for (const FreeParam& p : mine)
+    for (size_t k = 0; k < f.params.size(); ++k) {
+      if (f.params[k].law != p.law || f.params[k].index != p.index || (p.law.empty() && f.params[k].name != p.name))
+        continue;
+      if (c.statusOf(f, k) == ParamStatus::Unmoved) continue;
+      const double se = f.stdErr[Eigen::Index(k)];
+      if (std::isfinite(se) && std::abs(f.value[Eigen::Index(k)] - getParam(m, p)) <= kDiagnoseTuning.inertErrors * se)
+        continue;
+      return false;
+    }
+  return true;
 }
 
 // keys of the largest fitted subsets of `set` (at most two), to start its fit from
@@ -88,6 +113,93 @@ bool roomLeft(const Context& c, const FitResult& f) {
   return f.rmse * f.rmse > c.floor * c.floor * (1.0 + share * share);
 }
 
+// Candidates that could join `set`, screened cheaply, best first. Which candidates: while the
+// set stays above the floor, every compatible one — an effect hidden beside another may do
+// nothing alone (its fit alone bends the strike instead: mu_cloth beside ball friction), so not
+// being decisive alone says little about what it does with the set; at the floor only the
+// decisive singles, nothing else can be visible there.
+//
+// How: a cheap joint fit with the set (one start, a short Nelder-Mead, no profile, from the
+// set's fit) and, for every parameter with a nonzero start, two probes: the strike alone refitted
+// (a short fit) with the parameter halfway from its start to each end of the search box, the set
+// held. The joint fit moves the strike only locally, and a parameter that changes the sliding
+// after the strike (mu_cloth) needs another strike before its fall of the error shows.
+struct Screened {
+  double rmse = INFINITY;  // the best the screen reached, m
+  std::string name;
+  bool probed = false;     // a probe reached it: the full fit starts from there as well
+  Model model;             // the probe's model and strike
+  InitialFit init;
+};
+
+std::vector<Screened> screen(Context& c, const std::vector<std::string>& set) {
+  const DiagnoseTuning& T = kDiagnoseTuning;
+  FitOptions cheap = c.opt.fit;
+  cheap.starts = 1;
+  cheap.globalEvals = T.screenEvals;
+  cheap.profile = false;
+  cheap.rounds = 1;
+  InitialFitOptions io = c.opt.fit.initial;
+  io.ball = c.shot.ball;
+  io.maxEvals = T.screenProbeEvals;
+  const FitResult& from = c.fits.at(Context::key(set));
+  const bool wide = from.rmse > T.floorFactor * c.floor;
+  std::vector<Screened> out;
+  for (const std::string& name : c.names) {
+    bool decisive = false;
+    for (const CandidateResult& x : c.d.ranking)
+      if (x.name == name) decisive = x.decisive;
+    if (contains(set, name) || !(wide || decisive)) continue;
+    bool ok = true;
+    for (const std::string& m : set) ok = ok && compatible(m, name);
+    if (!ok) continue;
+    std::vector<std::string> with = set;
+    with.push_back(name);
+    Screened sc;
+    sc.name = name;
+    const auto known = c.fits.find(Context::key(with));
+    sc.rmse = known != c.fits.end() ? known->second.rmse : c.fitOnce(with, Context::key(set), cheap).rmse;
+    if (known == c.fits.end()) {
+      Model base = c.modelAt(set, from);
+      for (const FreeParam& p : resolveFreeParams(base, {name}, "diagnose")) {
+        const double v = getParam(base, p);
+        if (!std::isfinite(v) || v == 0.0) continue;
+        const double w = kFitTuning.searchWidthFactor * std::abs(v);
+        for (const double end : {std::max(p.lo, v - w), std::min(p.hi, v + w)}) {
+          Model m = base;
+          setParam(m, p, 0.5 * (v + end));
+          const InitialFit g = fitInitialState(m, c.shot.before, c.shot.measured, io);
+          c.d.evals += g.evals;
+          if (!g.ok) continue;
+          const double r = rmseUnder(m, c.shot, g);
+          if (r < sc.rmse) sc.rmse = r, sc.probed = true, sc.model = m, sc.init = g;
+        }
+      }
+    }
+    out.push_back(std::move(sc));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Screened& x, const Screened& y) { return x.rmse < y.rmse; });
+  if (c.opt.progress) {
+    std::string s;
+    for (const Screened& x : out) {
+      char b[80];
+      std::snprintf(b, sizeof b, " %s %.2f%s", x.name.c_str(), x.rmse * 1e3, x.probed ? " (probe)" : "");
+      s += b;
+    }
+    std::fprintf(stderr, "diagnose: screened with %s (RMSE mm):%s\n", Context::key(set).c_str(), s.c_str());
+  }
+  return out;
+}
+
+// the set with one more member fitted fully: from the set's fit, and from the screen's probe
+const FitResult& fitWith(Context& c, const std::vector<std::string>& set, const Screened& sc) {
+  std::vector<std::string> with = set;
+  with.push_back(sc.name);
+  c.fitSet(with, {Context::key(set)});
+  if (sc.probed) c.keep(with, c.fitFromModel(with, sc.model, sc.init, c.opt.fit));
+  return c.fits.at(Context::key(with));
+}
+
 }  // namespace
 
 void search(Context& c) {
@@ -102,6 +214,19 @@ void search(Context& c) {
   std::vector<Option> options;
   for (const CandidateResult& r : d.ranking)
     if (r.decisive) options.push_back({{r.name}, r.deltaBic});
+  // a pair with one inert member is a better fit of the other alone (its strike): that single is
+  // refitted from it and, when decisive, is an option with the evidence it then has
+  auto singleFromPair = [&](const std::vector<std::string>& pair, const FitResult& f) {
+    for (size_t k = 0; k < 2; ++k) {
+      const std::string& one = pair[k];
+      if (!inert(c, f, pair[1 - k]) || inert(c, f, one)) continue;
+      const FitResult& g = c.keep({one}, c.fitFromModel({one}, c.modelAt({one}, f), f.cases[0].initial, c.opt.fit));
+      if (c.opt.progress)
+        std::fprintf(stderr, "diagnose: %s refitted from the pair with inert %s: RMSE %.2f mm\n", one.c_str(),
+                     pair[1 - k].c_str(), g.rmse * 1e3);
+      if (c.decisive(g, c.base)) options.push_back({{one}, c.evidence(g, c.base)});
+    }
+  };
   std::vector<std::string> top;
   for (const CandidateResult& r : d.ranking)
     if (r.deltaBic < 0.0 && int(top.size()) < T.pairCandidates) top.push_back(r.name);
@@ -115,9 +240,36 @@ void search(Context& c) {
       if (c.opt.progress)
         std::fprintf(stderr, "diagnose: pair %s+%s RMSE %.2f mm, evidence %+.1f\n", top[a].c_str(), top[b].c_str(),
                      f.rmse * 1e3, c.evidence(f, c.base));
-      if (c.decisive(f, c.fits.at(Context::key({top[a]}))) && c.decisive(f, c.fits.at(Context::key({top[b]}))))
+      if (c.decisive(f, c.fits.at(Context::key({top[a]}))) && c.decisive(f, c.fits.at(Context::key({top[b]}))) &&
+          !inert(c, f, top[a]) && !inert(c, f, top[b]))
         options.push_back({pair, c.evidence(f, c.base)});
+      else
+        singleFromPair(pair, f);
     }
+  // the best single's partners beyond the few best singles, when it stays above the floor: the
+  // partner of a hidden pair may do nothing alone (screen above)
+  if (!d.ranking.empty() && d.ranking[0].decisive) {
+    const std::vector<std::string> best = {d.ranking[0].name};
+    const FitResult& single = c.fits.at(Context::key(best));
+    if (single.rmse > T.floorFactor * c.floor) {
+      const std::vector<Screened> partners = screen(c, best);
+      for (size_t q = 0, tried = 0; q < partners.size() && int(tried) < T.forwardCandidates; ++q) {
+        if (contains(top, partners[q].name)) continue;  // fitted as a pair of the best above
+        ++tried;
+        const std::vector<std::string> pair = {best[0], partners[q].name};
+        const FitResult& f = fitWith(c, best, partners[q]);
+        const auto other = c.fits.find(Context::key({partners[q].name}));
+        if (c.opt.progress)
+          std::fprintf(stderr, "diagnose: pair %s+%s RMSE %.2f mm, evidence %+.1f\n", best[0].c_str(),
+                       partners[q].name.c_str(), f.rmse * 1e3, c.evidence(f, c.base));
+        if (c.decisive(f, single) && (other == c.fits.end() || c.decisive(f, other->second)) &&
+            !inert(c, f, best[0]) && !inert(c, f, partners[q].name))
+          options.push_back({pair, c.evidence(f, c.base)});
+        else
+          singleFromPair(pair, f);
+      }
+    }
+  }
   if (options.empty()) return;
   std::stable_sort(options.begin(), options.end(), [](const Option& x, const Option& y) { return x.evidence < y.evidence; });
   std::vector<std::string> set = options.front().set;
@@ -132,35 +284,16 @@ void search(Context& c) {
   for (int step = 0; int(set.size()) < c.opt.maxRungs && step < 2 * c.opt.maxRungs; ++step) {
     const FitResult current = c.fits.at(Context::key(set));
     if (!roomLeft(c, current)) break;
-    // screen every decisive single with the set by a cheap fit (the order of the singles alone
-    // says little about what helps once the set is in), then fit the best few fully
-    FitOptions cheap = c.opt.fit;
-    cheap.starts = 1;
-    cheap.globalEvals = T.screenEvals;
-    cheap.profile = false;
-    cheap.rounds = 1;
-    std::vector<std::pair<double, std::string>> screened;
-    for (const CandidateResult& r : d.ranking) {
-      if (!r.decisive || contains(set, r.name)) continue;
-      bool ok = true;
-      for (const std::string& m : set) ok = ok && compatible(m, r.name);
-      if (!ok) continue;
-      std::vector<std::string> with = set;
-      with.push_back(r.name);
-      const auto known = c.fits.find(Context::key(with));
-      const double rss = known != c.fits.end() ? known->second.rss : c.fitOnce(with, Context::key(set), cheap).rss;
-      screened.push_back({rss, r.name});
-    }
-    std::stable_sort(screened.begin(), screened.end(),
-                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    // screen the candidates with the set by a cheap fit (the order of the singles alone says
+    // little about what helps once the set is in), then fit the best few fully
+    const std::vector<Screened> screened = screen(c, set);
     std::string bestName;
     double bestEvidence = 0.0;
     for (size_t q = 0; q < screened.size() && int(q) < T.forwardCandidates; ++q) {
-      std::vector<std::string> with = set;
-      with.push_back(screened[q].second);
-      const FitResult& f = c.fitSet(with, {Context::key(set)});
+      const FitResult& f = fitWith(c, set, screened[q]);
       const double e = c.evidence(f, current);
-      if (c.decisive(f, current) && (bestName.empty() || e < bestEvidence)) bestName = screened[q].second, bestEvidence = e;
+      if (c.decisive(f, current) && !inert(c, f, screened[q].name) && (bestName.empty() || e < bestEvidence))
+        bestName = screened[q].name, bestEvidence = e;
     }
     if (bestName.empty()) break;
     std::vector<std::string> with = set;
@@ -171,7 +304,13 @@ void search(Context& c) {
       std::vector<std::string> without;
       for (const std::string& n : with)
         if (n != m) without.push_back(n);
-      const FitResult& fw = c.fitSet(without, subsetStarts(c, without));
+      // from its fitted subsets, and from the set's own fit with the member taken out (its
+      // strike, the others' values): a member whose parameters went back to no effect is then
+      // dropped whatever the subsets' fits reached
+      c.fitSet(without, subsetStarts(c, without));
+      const FitResult& withFit = c.fits.at(Context::key(with));
+      const FitResult& fw =
+          c.keep(without, c.fitFromModel(without, c.modelAt(without, withFit), withFit.cases[0].initial, c.opt.fit));
       if (!c.decisive(c.fits.at(Context::key(with)), fw)) {
         dropped.push_back(m);
         with = without;
