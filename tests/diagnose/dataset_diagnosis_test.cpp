@@ -39,7 +39,7 @@ std::vector<FitCase> dataset(const std::string& hidden) {
 }
 }  // namespace
 
-TEST_CASE("dataset diagnosis: a hidden shared rail restitution is named with its value, and the held-out error falls",
+TEST_CASE("diagnose a dataset: a hidden shared rail restitution is named with its value, and the held-out error falls",
           "[diagnose][dataset]") {
   DatasetDiagnoseOptions opt;
   opt.only = {"e_rail", "M_R"};
@@ -74,7 +74,7 @@ TEST_CASE("dataset fit: the same fit.json on one thread and on three", "[diagnos
   CHECK(once(1) == once(3));
 }
 
-TEST_CASE("dataset diagnosis: shots with nothing hidden get no missing effect", "[diagnose][dataset]") {
+TEST_CASE("diagnose a dataset: shots with nothing hidden get no missing effect", "[diagnose][dataset]") {
   DatasetDiagnoseOptions opt;
   opt.only = {"e_rail", "mu_cloth"};
   opt.jobs = 2;
