@@ -13,6 +13,7 @@
 #include "carom/diagnose/synth.h"
 #include "carom/io/scene_json.h"
 #include "fixtures.h"
+#include "measured_case.h"
 
 using namespace carom;
 using carom::test::runCli;
@@ -25,18 +26,8 @@ const std::string kScene = std::string(CAROM_SOURCE_DIR) + "/scenes/han2005_thre
 // the bundled three-cushion shot measured with `hidden` switched on
 FitCase syntheticCase(const std::string& hidden, double noise = 0.001, double fps = 120.0, double drop = 0.02,
                       std::uint64_t seed = 7) {
-  Scene sc = loadScene(kScene);
-  FitCase c;
+  FitCase c = carom::test::measuredCase("han2005_three_cushion.json", hidden, seed, noise, fps, drop);
   c.name = "synthetic";
-  c.model = sc.model;  // the analysis gets the scene as written
-  c.before = sc.initial;
-  if (!hidden.empty()) applyHiddenEffects(sc.model, {parseHiddenEffect(hidden)});
-  EvolveOptions eo;
-  eo.strikeBall = sc.strike->ball;
-  const Shot shot = simulate(sc.model, sc.struck(), eo);
-  SynthOptions so;
-  so.noise = noise, so.fps = fps, so.drop = drop, so.seed = seed;
-  c.measured = synthesize(sc.model, shot, so);
   return c;
 }
 

@@ -17,28 +17,13 @@
 #include "carom/diagnose/synth.h"
 #include "carom/io/scene_json.h"
 #include "fixtures.h"
+#include "measured_case.h"
 
 using namespace carom;
 
 namespace {
-const std::string kDir = std::string(CAROM_SOURCE_DIR) + "/scenes/";
 
-// a bundled scene measured with `hidden` switched on (120 fps, 1 mm noise, 2 % drops)
-FitCase measuredCase(const std::string& scene, const std::string& hidden, std::uint64_t seed = 7) {
-  Scene sc = loadScene(kDir + scene);
-  FitCase c;
-  c.name = scene.substr(0, scene.size() - 5);
-  c.model = sc.model;
-  c.before = sc.initial;
-  if (!hidden.empty()) applyHiddenEffects(sc.model, {parseHiddenEffect(hidden)});
-  EvolveOptions eo;
-  eo.strikeBall = sc.strike->ball;
-  const Shot shot = simulate(sc.model, sc.struck(), eo);
-  SynthOptions so;
-  so.noise = 0.001, so.fps = 120.0, so.drop = 0.02, so.seed = seed;
-  c.measured = synthesize(sc.model, shot, so);
-  return c;
-}
+using carom::test::measuredCase;
 }  // namespace
 
 TEST_CASE("fit: the same input gives the same fit.json, with or without a busy machine", "[diagnose][fit]") {
