@@ -293,7 +293,14 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     LevenbergMarquardtOptions lr;
     lr.maxIterations = 10;
     lr.maxEvals = std::max(30, budget / 40);
-    xRun = levenbergMarquardt(residualsFor(firstSet, tFirst), xRun, box, lr).x;
+    // from every distinct basin result: the run's own optimum is what the guard trusts, and one
+    // start can stall in the valley of speed against follow
+    const Residuals rRun = residualsFor(firstSet, tFirst);
+    double bestRun = INFINITY;
+    for (const VecX& s0 : basinBest) {
+      const OptimizeResult o = levenbergMarquardt(rRun, s0, box, lr);
+      if (o.f < bestRun) bestRun = o.f, xRun = o.x;
+    }
     pb.first = keep;
   }
 
