@@ -309,7 +309,7 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{"diagnose_battery: the diagnosis against synthetic shots with a known hidden truth"};
   Options o;
-  app.add_option("--cases", o.cases, "number of cases (default 60)")->check(CLI::Range(1, 100000));
+  app.add_option("--cases", o.cases, "size of the battery: cases 0 to N-1 (default 60); with --first K, cases K to N-1 run")->check(CLI::Range(1, 100000));
   app.add_option("--seed", o.seed, "seed of the cases (default 1)");
   app.add_option("--first", o.first, "first case to run (resume; earlier rows come from --csv)")
       ->check(CLI::Range(0, 100000));

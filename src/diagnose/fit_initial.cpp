@@ -293,11 +293,14 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     LevenbergMarquardtOptions lr;
     lr.maxIterations = 10;
     lr.maxEvals = std::max(30, budget / 40);
-    // from every distinct basin result: the run's own optimum is what the guard trusts, and one
-    // start can stall in the valley of speed against follow
+    // for the guard, from every distinct basin result: the run's own optimum is what the guard
+    // trusts, and one start can stall in the valley of speed against follow (elsewhere the run's
+    // fit is only one more start of stage 3, from the best basin result)
     const Residuals rRun = residualsFor(firstSet, tFirst);
     double bestRun = INFINITY;
-    for (const VecX& s0 : basinBest) {
+    const std::vector<VecX> runStarts =
+        opt.holdFirstRun ? basinBest : std::vector<VecX>{basinBest.front()};
+    for (const VecX& s0 : runStarts) {
       const OptimizeResult o = levenbergMarquardt(rRun, s0, box, lr);
       if (o.f < bestRun) bestRun = o.f, xRun = o.x;
     }
