@@ -2,6 +2,8 @@
 // a fit's physics (--physics) is the one compared; a scene without a strike is refused.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -97,4 +99,18 @@ TEST_CASE("compare warns on a clock in ms and on a measurement of another scene"
   // the right scene: no warning
   const CliRun c = runCarom("compare " + scene + " " + m + " --report " + (dir / "c").string(), dir);
   CHECK(c.err.find("warning") == std::string::npos);
+}
+
+TEST_CASE("compare --fit-initial blames the first cushion when only the rail law is wrong", "[cli]") {
+  // the shipped measurement: the bundled shot with the strike and the cloth exact and a
+  // constant rail restitution hidden, so the model is right until white's first cushion
+  const std::filesystem::path dir = tempDir("compare_blames_rail");
+  const CliRun r = runCarom("compare " + sceneFile("han2005_three_cushion.json") + " " +
+                                sceneFile("han2005_three_cushion_measured.csv") + " --fit-initial --report " +
+                                (dir / "rep").string(),
+                            dir);
+  REQUIRE(r.rc == 0);
+  const nlohmann::json j = readJson(dir / "rep" / "report.json");
+  CHECK(j["first_divergence"]["event"] == "1st cushion of white (bottom)");
+  CHECK(std::abs(j["time_offset_s"].get<double>()) < 0.002);  // the data's clock starts at the strike
 }
