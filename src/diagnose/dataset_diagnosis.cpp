@@ -233,19 +233,7 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
 
   // candidates, as for one shot (the first scene's laws: every shot of a dataset shares them)
   d.candidates = candidateNames(cases[0].model, &d.notTested);
-  if (!opt.only.empty()) {
-    std::vector<std::string> keep;
-    for (const std::string& n : opt.only) {
-      if (std::find(d.candidates.begin(), d.candidates.end(), n) != d.candidates.end()) {
-        if (std::find(keep.begin(), keep.end(), n) == keep.end()) keep.push_back(n);
-        continue;
-      }
-      const std::string close = closestName(n, d.candidates);
-      throw InputError("--only", "\"" + n + "\" is not a candidate for these scenes" +
-                                     (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
-    }
-    d.candidates = keep;
-  }
+  d.candidates = diagnosis::onlyCandidates(d.candidates, opt.only, "these scenes");
   for (const ActiveLaw& a : cases[0].model.laws)
     if (!a.info.empty()) run.own.push_back(a.label);
 

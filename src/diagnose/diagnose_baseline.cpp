@@ -11,24 +11,28 @@
 
 namespace carom::diagnosis {
 
+std::vector<std::string> onlyCandidates(const std::vector<std::string>& names, const std::vector<std::string>& only,
+                                        const std::string& of) {
+  if (only.empty()) return names;
+  std::vector<std::string> keep;
+  for (const std::string& n : only) {
+    if (std::find(names.begin(), names.end(), n) != names.end()) {
+      if (std::find(keep.begin(), keep.end(), n) == keep.end()) keep.push_back(n);
+      continue;
+    }
+    const std::string close = closestName(n, names);
+    throw InputError("--only", "\"" + n + "\" is not a candidate for " + of +
+                                   (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
+  }
+  return keep;
+}
+
 void baseline(Context& c) {
   Diagnosis& d = c.d;
   d.noiseFloor = c.floor = estimateNoise(c.shot.measured).rms;
   c.names = candidateNames(c.shot.model, &d.notTested);
-  if (!c.opt.only.empty()) {
-    // every name must be a candidate of this scene: a typo is an error, not an empty search
-    std::vector<std::string> keep;
-    for (const std::string& n : c.opt.only) {
-      if (std::find(c.names.begin(), c.names.end(), n) != c.names.end()) {
-        if (std::find(keep.begin(), keep.end(), n) == keep.end()) keep.push_back(n);
-        continue;
-      }
-      const std::string close = closestName(n, c.names);
-      throw InputError("--only", "\"" + n + "\" is not a candidate for this scene" +
-                                     (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
-    }
-    c.names = keep;
-  }
+  // every name must be a candidate of this scene: a typo is an error, not an empty search
+  c.names = onlyCandidates(c.names, c.opt.only, "this scene");
 
   for (const ActiveLaw& a : c.shot.model.laws)
     if (!a.info.empty()) c.own.push_back(a.label);

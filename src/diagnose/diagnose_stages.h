@@ -54,6 +54,11 @@ struct Context {
 // RMSE of a fitted initial state under `model` over the whole measurement, m
 double rmseUnder(const Model& model, const FitCase& c, const InitialFit& f);
 
+// the candidates restricted to `only` (all when empty), in the order given; a name that is not a
+// candidate is an InputError on --only naming the closest one ("... is not a candidate for `of`")
+std::vector<std::string> onlyCandidates(const std::vector<std::string>& names, const std::vector<std::string>& only,
+                                        const std::string& of);
+
 // one rule per impact kind: candidates that replace the same impact rule cannot be combined
 bool compatible(const std::string& a, const std::string& b);
 
