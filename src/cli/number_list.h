@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "carom/core/error.h"
+#include "carom/core/parse_number.h"
 
 namespace carom::cli {
 namespace number_list_detail {
@@ -24,16 +25,6 @@ inline std::vector<std::string> splitNumbers(const std::string& line) {
   return cells;
 }
 
-// a finite number, or InputError naming the place
-inline double parseFiniteNumber(const std::string& text, const std::string& where, const std::string& what) {
-  const char* b = text.c_str();
-  char* e = nullptr;
-  const double x = std::strtod(b, &e);
-  if (text.empty() || e == b || *e != '\0')
-    throw InputError(where, what + ": not a number: \"" + text + "\"");
-  if (!std::isfinite(x)) throw InputError(where, what + ": not a finite number: \"" + text + "\"");
-  return x;
-}
 }  // namespace number_list_detail
 
 // Parses "a,b,c" or "start:stop:step" (inclusive) into numbers. Throws InputError naming `what`.

@@ -3,19 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "diagnose/empirical_common.h"
+
 namespace carom {
 namespace {
-// distance from the centre to the contact line of cushion c (>= 0 on the table side)
-double contactDistance(const Model& model, Cushion c, const Vec2& p) {
-  const double R = model.ball.R, L = model.table.length, W = model.table.width;
-  switch (c) {
-    case Cushion::Bottom: return p.y() - R;
-    case Cushion::Right: return L - R - p.x();
-    case Cushion::Top: return W - R - p.y();
-    case Cushion::Left: return p.x() - R;
-  }
-  return 0.0;
-}
+using empirical::contactDistance;
 
 // line fit over the samples with t in [t0, t1]; at least `minN` samples, widened to the nearest
 // samples on the far side when the window holds too few

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "carom/core/error.h"
+#include "carom/core/parse_number.h"
 #include "carom/table/table.h"
 
 namespace carom {
@@ -33,16 +34,6 @@ std::vector<std::string> splitCells(const std::string& line) {
   return cells;
 }
 
-// a finite number, or InputError naming the place
-double parseFinite(const std::string& text, const std::string& where, const std::string& what) {
-  const char* b = text.c_str();
-  char* e = nullptr;
-  const double x = std::strtod(b, &e);
-  if (text.empty() || e == b || *e != '\0')
-    throw InputError(where, what + ": not a number: \"" + text + "\"");
-  if (!std::isfinite(x)) throw InputError(where, what + ": not a finite number: \"" + text + "\"");
-  return x;
-}
 }  // namespace
 
 void writeSweepCsv(std::ostream& out, LawKind kind, const std::vector<SweepRow>& rows) {
@@ -100,7 +91,7 @@ std::string applyLawToStatesCsv(const ImpactLaw& law, const std::string& csv,
     if (cells.size() != header.size())
       throw InputError(here, "expected " + std::to_string(header.size()) + " cells as in the "
                              "header, got " + std::to_string(cells.size()));
-    auto get = [&](const std::string& c) { return parseFinite(cells[at[c]], here, "column " + c); };
+    auto get = [&](const std::string& c) { return parseFiniteNumber(cells[at[c]], here, "column " + c); };
 
     if (cushion) {
       const std::string& name = cells[at["cushion"]];
