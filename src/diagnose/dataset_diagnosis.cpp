@@ -58,8 +58,7 @@ struct Run {
   std::vector<size_t> subset;  // the shots the candidates are screened on
   std::vector<std::string> own;  // the scenes' own laws: fitted in every rung
   double floor = 0.0;
-  Clock::time_point start = Clock::now();
-  int fitsDone = 0;
+  Clock::time_point start = Clock::now();  // progress and the reported seconds only
 
   std::vector<std::string> withOwn(const std::vector<std::string>& set) const {
     std::vector<std::string> all = own;
@@ -165,7 +164,6 @@ struct Run {
       std::vector<size_t> train, test;
       for (size_t i = 0; i < cases.size(); ++i) (d.fold[i] == k ? test : train).push_back(i);
       if (test.empty()) continue;
-      FitResult held;
       if (nothingFree) {
         // no shared physics to train: the held-out strikes are the in-sample ones
         for (size_t i : test) r.shots[i].cueHeldOut = r.shots[i].cue, r.shots[i].allHeldOut = r.shots[i].all;
@@ -173,7 +171,7 @@ struct Run {
       }
       const FitResult trained = fit(train, r.laws, r.laws, r.fit);
       // `trained` holds the training shots only: its values are what the held-out shots get
-      held = heldOut(test, r.laws, trained);
+      const FitResult held = heldOut(test, r.laws, trained);
       for (size_t j = 0; j < test.size(); ++j) {
         r.shots[test[j]].cueHeldOut = cueRmse(held.cases[j], test[j]);
         r.shots[test[j]].allHeldOut = held.cases[j].rmse;
@@ -200,8 +198,23 @@ struct Run {
     return deltaBicEffective(f, ref) < -T.decisiveEvidence && explained >= T.minExplainedFloors * floor;
   }
 
+  static std::vector<std::pair<std::string, double>> valuesOf(const FitResult& f) {
+    std::vector<std::pair<std::string, double>> v;
+    for (size_t k = 0; k < f.params.size(); ++k) v.push_back({f.params[k].name, f.value[Eigen::Index(k)]});
+    return v;
+  }
+
+  // a candidate's numbers from its fit over every shot, against the rung's fit `ref`
+  void score(DatasetCandidate& dc, const FitResult& f, const FitResult& ref) const {
+    dc.rmseAfter = f.rmse;
+    dc.deltaBic = deltaBicEffective(f, ref);
+    dc.failed = f.rmse > ref.rmse * (1.0 + kDiagnoseTuning.failedFitShare);
+    dc.decisive = !dc.failed && decisive(f, ref);
+    dc.fullFit = true;
+    dc.params = valuesOf(f);
+  }
+
   void progress(const std::string& what) {
-    ++fitsDone;
     if (!opt.progress) return;
     const double s = std::chrono::duration<double>(Clock::now() - start).count();
     std::fprintf(stderr, "diagnose: %zu shots: %s (%.0f s)\n", cases.size(), what.c_str(), s);
@@ -212,20 +225,9 @@ struct Run {
 
 DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagnoseOptions& opt) {
   const DiagnoseTuning& T = kDiagnoseTuning;
-  Run* runp = nullptr;
-  auto score = [&](DatasetCandidate& dc, const FitResult& f, const FitResult& ref) {
-    dc.rmseAfter = f.rmse;
-    dc.deltaBic = deltaBicEffective(f, ref);
-    dc.failed = f.rmse > ref.rmse * (1.0 + T.failedFitShare);
-    dc.decisive = !dc.failed && runp->decisive(f, ref);
-    dc.params.clear();
-    for (size_t k = 0; k < f.params.size(); ++k) dc.params.push_back({f.params[k].name, f.value[Eigen::Index(k)]});
-  };
   if (cases.empty()) throw InputError("diagnose", "no shots");
   DatasetDiagnosis d;
   Run run(cases, opt, d);
-  runp = &run;
-  const auto start = Clock::now();  // reported only
   for (const FitCase& c : cases) d.shots.push_back(c.name);
   d.folds = std::clamp(opt.folds, 2, std::max(2, int(cases.size())));
   if (cases.size() < 2) throw InputError("--folds", "cross-validation needs at least 2 shots");
@@ -295,8 +297,9 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
                     rung + 1, n, todo, c.c_str(), run.subset.size(), refRmse * 1e3, f.rmse * 1e3, dc.screenBic,
                     spent / n * (todo - n));
       run.progress(buf);
-      if (run.subset.size() == cases.size()) score(dc, f, cur.fit), dc.fullFit = true;
-      else score(dc, f, f), dc.rmseAfter = NAN, dc.deltaBic = 0.0, dc.decisive = false;
+      // on every shot already (a small dataset): the screening is the full fit
+      if (run.subset.size() == cases.size()) run.score(dc, f, cur.fit);
+      else dc.rmseAfter = NAN, dc.params = Run::valuesOf(f);
       tried.push_back(std::move(dc));
       fits.push_back(std::move(f));
     }
@@ -313,8 +316,7 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
         if (!(tried[i].screenRmse < tried[i].screenRefRmse) || full >= T.forwardCandidates) continue;
         ++full;
         fits[i] = run.fit(run.allShots(), tried[i].set, set, cur.fit);
-        score(tried[i], fits[i], cur.fit);
-        tried[i].fullFit = true;
+        run.score(tried[i], fits[i], cur.fit);
         char buf[200];
         std::snprintf(buf, sizeof buf, "rung %d, full fit of %s: RMSE %.2f mm, dBIC %+.1f%s", rung + 1,
                       tried[i].name.c_str(), fits[i].rmse * 1e3, tried[i].deltaBic, tried[i].decisive ? " (decisive)" : "");
@@ -417,7 +419,7 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
     std::vector<FitCase> cs = run.casesAt(run.allShots(), set, &last.fit, set, params);
     for (size_t i = 0; i < cases.size(); ++i) cases[i].model = cs[i].model;
   }
-  d.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  d.seconds = std::chrono::duration<double>(Clock::now() - run.start).count();
   return d;
 }
 
