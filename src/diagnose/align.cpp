@@ -19,16 +19,22 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     if (it == ids.end() || tr.samples.size() < 3) continue;
     const auto& s = tr.samples;
     // first sample clearly away from the first position, and the ball keeps going: the next
-    // two samples are away too and the distance grows (a single noisy sample is no start)
+    // two samples are away too and the ball moves on (the distance grows, or the second moves
+    // clearly from the first: a cushion may turn it back; a single noisy sample is no start)
     auto dist = [&](size_t j) { return (s[j].p - s[0].p).norm(); };
-    size_t k = 1;
-    while (k + 2 < s.size() &&
-           !(dist(k) >= threshold && dist(k + 1) >= threshold && dist(k + 2) > dist(k)))
+    // a first row already away from where the scene puts the ball: it moved before the data
+    // start (its rest rows dropped, or the recording started late), from the scene's position
+    const size_t idx = size_t(it - ids.begin());
+    const bool awayAtFirst = before && (s[0].p - before->balls[idx].p).norm() >= threshold;
+    size_t k = awayAtFirst ? 0 : 1;
+    while (!awayAtFirst && k + 2 < s.size() &&
+           !(dist(k) >= threshold && dist(k + 1) >= threshold &&
+             (dist(k + 2) > dist(k) || (s[k + 2].p - s[k].p).norm() >= threshold)))
       ++k;
     if (k + 2 >= s.size()) continue;
     if (s[k].t >= bestMove) continue;
     // rest position: mean of the samples before k (within the threshold of the first)
-    Vec2 p0 = Vec2::Zero();
+    Vec2 p0 = awayAtFirst ? before->balls[idx].p : Vec2::Zero();
     for (size_t j = 0; j < k; ++j) p0 += s[j].p / double(k);
     // a ball whose second row, one spacing after the first, is already away moves from its
     // first row: it may have been struck before it, from where the scene puts it
@@ -36,9 +42,9 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     for (size_t j = 1; j < std::min<size_t>(s.size(), 12); ++j) gaps.push_back(s[j].t - s[j - 1].t);
     std::nth_element(gaps.begin(), gaps.begin() + long(gaps.size() / 2), gaps.end());
     const double spacing = std::max(gaps[gaps.size() / 2], 1e-4);
-    const bool fromFirst = k == 1 && s[1].t - s[0].t <= 1.5 * spacing;
-    if (fromFirst && before) p0 = before->balls[size_t(it - ids.begin())].p;
-    const double tRest = fromFirst ? s[0].t - spacing : s[k - 1].t;
+    const bool fromFirst = awayAtFirst || (k == 1 && s[1].t - s[0].t <= 1.5 * spacing);
+    if (fromFirst && before) p0 = before->balls[idx].p;
+    double tRest = fromFirst ? s[0].t - spacing : s[k - 1].t;
     // velocity from the first moving samples (up to 0.06 s or 4 samples)
     size_t e = k;
     // ... and only while the path runs straight on: a step that turns by more than 45 degrees
@@ -50,17 +56,36 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     while (e + 1 < s.size() && (e - k < 3 || s[e + 1].t - s[k].t <= 0.06) && s[e + 1].t - s[k].t <= 0.12 && straightOn(e)) ++e;
     Vec2 v, pk;
     if (!trackVelocity(tr, s[k].t, s[e].t, v, &pk) || v.norm() < 1e-6) {
-      if (s[k].t - s[k - 1].t <= 0.0) continue;
-      v = (s[k].p - p0) / (s[k].t - s[k - 1].t);
+      const double dt = k > 0 ? s[k].t - s[k - 1].t : spacing;
+      if (dt <= 0.0) continue;
+      v = (s[k].p - p0) / dt;
       pk = s[k].p;
     }
+    // the run from the rest position to the first moving row is straight: where the rows after
+    // it turn away from that line by more than 45 degrees, an event lies between (a cushion
+    // within a frame of the strike), the line from the rest position is the direction of the
+    // strike and the rows show a speed after that event. The ball ran the line since the last
+    // rest row (within one spacing when it moves from its first row) at least, so that speed
+    // is the guess (the strike fit's box spans half to twice it), and the strike time then
+    // hangs on the speed: t = tMove - chord / speed
+    best.chord = 0.0;
+    if (const Vec2 chord = s[k].p - p0; chord.norm() >= threshold &&
+                                        v.dot(chord) < std::cos(std::numbers::pi / 4) * v.norm() * chord.norm()) {
+      const double dt = awayAtFirst ? spacing : std::max(s[k].t - tRest, 1e-4);
+      v = chord.normalized() * std::max(v.norm(), chord.norm() / dt);
+      pk = s[k].p;
+      best.chord = chord.norm();
+    } else if (awayAtFirst) {
+      best.chord = chord.norm();
+    }
+    if (awayAtFirst) tRest = std::min(tRest, s[k].t - (s[k].p - p0).norm() / v.norm() - spacing);
     // run the line back to the rest position
     const double back = (pk - p0).dot(v.normalized()) / v.norm();
     double ts = s[k].t - back;
     ts = std::clamp(ts, tRest, s[k].t);
     bestMove = s[k].t;
     best.found = true;
-    best.ball = int(it - ids.begin());
+    best.ball = int(idx);
     best.t = ts;
     best.tRest = tRest;
     best.spacing = spacing;

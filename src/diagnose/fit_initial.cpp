@@ -1,6 +1,7 @@
 #include "carom/diagnose/fit_initial.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -55,6 +56,15 @@ struct StrikeFitTuning {
   // ... where the noise floor is taken as at least this, m: rows on a 1 mm grid leave 0.41 mm
   // even when the estimate from the data (noise.h) comes out near zero
   double guardMinFloor = 0.0005;
+  // ring of aims tried around the guess, deg apart, at these speed factors: a ball that meets a
+  // cushion or a ball within a frame or two shows its outgoing direction and speed in the first
+  // samples, not the aim (at 50 Hz a 4 m/s ball runs 8 cm between rows). Fifteen degrees keep
+  // the true aim within a quarter of the aim box of a ring point
+  double ringStep = 15.0;
+  std::array<double, 3> ringSpeeds = {0.8, 1.0, 1.3};
+  // ... or, where an event lies between the rest position and the first moving row, these shares
+  // of the time since the last rest row for the run to that row
+  std::array<double, 3> ringRunShares = {1.0, 0.5, 0.25};
   // box: aim within -+ this of the guess, deg; the clock this far before the last sample at
   // rest and after the first moving one, s
   double aimRange = 25.0, clockBefore = 0.03, clockAfter = 0.002;
@@ -244,9 +254,45 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
                               std::sqrt(kTune.basinFirstShare * double(basinSet.t.size()) /
                                         double(std::max<size_t>(1, firstSet.t.size()))));
 
+  const Objective fBasin = objective(basinSet, tBasin);
+  // stage 2a0, the direction: a ring of aims (no spin) judged on the basin window; when its best
+  // lies outside the aim box of the guess, the guess's direction was an outgoing one and the
+  // guess moves there (speed too). Unchanged when the first samples show the aim.
+  if (opt.aimRing) {
+    double bestF = INFINITY, bestAim = aim0, bestSpeed = v0, bestClock = x0[4];
+    const int nAim = int(std::lround(360.0 / kTune.ringStep));
+    for (int k = 0; k < nAim; ++k)
+      for (size_t j = 0; j < kTune.ringSpeeds.size(); ++j) {
+        VecX s0 = x0;
+        s0[0] = kTune.ringSpeeds[j] * v0, s0[1] = aim0 + kTune.ringStep * k;
+        // where an event lies between the rest position and the first moving row, the rows say
+        // nothing of the speed: the ball ran that chord in the time since its last rest row, or
+        // in a half or a quarter of it, and was struck chord / speed before the row
+        if (st.chord > 0.0 && fitOffset) {
+          const double dt = kTune.ringRunShares[j] * std::max(st.tMove - st.tRest, 1e-3);
+          s0[0] = std::clamp(st.chord / dt, box.lo[0], opt.maxSpeed);
+          s0[4] = std::clamp(st.tMove - dt, box.lo[4], box.hi[4]);
+        }
+        if (k > nAim / 2) s0[1] -= 360.0;
+        const double f = fBasin(s0);
+        if (f < bestF) bestF = f, bestAim = s0[1], bestSpeed = s0[0], bestClock = s0[4];
+      }
+    // the aim moves only out of its box (within it the screening below finds it); speed and
+    // clock move with the ring's best where they hang on each other (st.chord)
+    const bool moveAim = std::abs(bestAim - aim0) > kTune.aimRange;
+    if (moveAim || bestClock != x0[4]) {
+      if (moveAim) aim0 = bestAim;
+      v0 = bestSpeed;
+      x0[0] = v0, x0[1] = aim0, x0[4] = bestClock;
+      box.lo[0] = std::max(0.02, 0.5 * v0), box.hi[0] = std::min(opt.maxSpeed, 2.0 * v0 + 0.5);
+      box.lo[1] = aim0 - kTune.aimRange, box.hi[1] = aim0 + kTune.aimRange;
+      x0 = box.clamp(x0);
+      out.aimRecentred = moveAim;
+    }
+  }
+
   // stage 2a, screening: every start over aim, speed, tip offset and clock, judged on the basin
   // window (one short simulation each)
-  const Objective fBasin = objective(basinSet, tBasin);
   std::vector<std::pair<double, VecX>> screened;
   for (double dAim : {0.0, -kTune.aimStep, kTune.aimStep})
     for (double fSpeed : {1.0, 1.0 - kTune.speedStep, 1.0 + kTune.speedStep})

@@ -3,7 +3,9 @@
 // so that the comparison blames the first cushion, not the strike.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/fit_initial.h"
@@ -60,4 +62,38 @@ TEST_CASE("compare: with a hidden rail law the model leaves the data at the firs
     REQUIRE(run.comparison.firstDivergence);
     CHECK(run.comparison.firstDivergence->event.rfind("1st cushion of white", 0) == 0);
   }
+}
+
+TEST_CASE("fitInitialState: a cushion before the first moving row does not turn the aim", "[diagnose][fit_initial]") {
+  // white 7 cm from the left cushion, aimed into it: at 50 Hz its first moving row is already
+  // past the cushion, so the first samples show the outgoing direction, not the aim; and with
+  // its first rows lost (the track starts after the strike) the data start away from where the
+  // scene puts it
+  const double aim = GENERATE(150.0, 205.0, 120.0);
+  const bool lostRows = GENERATE(false, true);
+  char json[640];
+  std::snprintf(json, sizeof json,
+                R"({"table": {"preset": "han2005"}, "physics": {"preset": "han2005"},
+  "balls": [{"id": "white", "pos": [0.10, 0.60]}, {"id": "yellow", "pos": [1.60, 0.40]},
+            {"id": "red", "pos": [1.20, 1.00]}],
+  "shot": {"ball": "white", "speed": 3.5, "aim_deg": %.1f, "side": 0.2, "height": 0.1}})",
+                aim);
+  const Scene sc = parseScene(json, "near-cushion strike");
+  EvolveOptions eo;
+  eo.strikeBall = 0;
+  const Shot shot = simulate(sc.model, sc.struck(), eo);
+  SynthOptions so;
+  so.fps = 50.0, so.noise = 0.001, so.seed = 11, so.before = 0.1, so.strikeTime = 0.013;
+  Measurement m = synthesize(sc.model, shot, so);
+  if (lostRows) {
+    Track& w = *std::find_if(m.tracks.begin(), m.tracks.end(), [](const Track& t) { return t.ball == "white"; });
+    std::erase_if(w.samples, [](const TrackSample& s) { return s.t < 0.02; });
+  }
+  INFO("aim " << aim << (lostRows ? ", rows before the strike lost" : ""));
+  const InitialFit f = fitInitialState(sc.model, sc.initial, m);
+  REQUIRE(f.ok);
+  CHECK(std::remainder(f.strike.aimDeg - aim, 360.0) == Approx(0.0).margin(1.0));
+  CHECK(f.strike.speed == Approx(3.5).epsilon(0.03));
+  CHECK(f.timeOffset == Approx(0.013).margin(0.003));
+  CHECK(f.rmse <= 1.3 * estimateNoise(m).rms);
 }

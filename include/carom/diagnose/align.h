@@ -31,6 +31,9 @@ struct StrikeEstimate {
   Vec2 p = Vec2::Zero();     // rest position before the strike, m
   Vec2 v = Vec2::Zero();     // velocity right after the strike, m/s
   double aimDeg = 0.0;       // direction of v, deg from +x
+  // > 0 when the first row is already this far from the scene's rest position, m (the ball
+  // moved before the data start; the strike time then hangs on the speed: t = tMove - chord / v)
+  double chord = 0.0;
 };
 
 // `before` (optional): the scene's balls at rest, whose positions the strike starts from.

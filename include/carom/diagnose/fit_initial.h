@@ -14,6 +14,8 @@
 //     simulation each); from the best three Nelder-Mead finds the basin and Levenberg-Marquardt
 //     walks the narrow curved valley of speed against follow. Levenberg-Marquardt on the first
 //     run alone then gives what the run demands;
+//     Before that, a ring of 24 aims at three speeds (no spin) moves the guess when its best
+//     direction lies outside the aim box of the guess (aimRecentred);
 //  3. the fit window (`window`, by default the whole measurement): Levenberg-Marquardt from the
 //     best two basin results and the run's own fit, Nelder-Mead to step over the jumps an
 //     appearing or vanishing event makes, and Levenberg-Marquardt again;
@@ -57,6 +59,10 @@ struct InitialFitOptions {
   // the guard (stage 4): keep the strike that the struck ball's first free run demands when
   // the model explains that run and the window fit would leave it (false: the window fit stands)
   bool holdFirstRun = false;
+  // stage 2a0: a ring of aims around the guess (24 directions x 3 speeds, no spin, judged on the
+  // basin window) moves the guess when the first samples showed an outgoing direction (a ball
+  // that meets a cushion within a frame or two of the strike)
+  bool aimRing = true;
   int maxEvals = 3000;        // simulation budget (the stages share it out; a guide, not a cap)
 };
 
@@ -73,6 +79,8 @@ struct InitialFit {
   double rmseFirstRun = 0.0;  // the struck ball's RMSE over its first free run, m
   bool basinKept = false;     // the fit window would have moved the strike away from what the
                               // first free run demands; the basin (or first-run) strike stands
+  bool aimRecentred = false;  // the ring of aims moved the guess (its first samples showed an
+                              // outgoing direction, not the aim)
   int evals = 0;              // simulations run
   double seconds = 0.0;       // wall time of the fit, s
   std::string message;        // why ok is false
