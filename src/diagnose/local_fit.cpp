@@ -113,6 +113,10 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   // a cloth other than the model's must buy its place: scalePenalty noise variances of residual
   const double price = scalePenalty * std::max(sigma, 1e-5) * std::max(sigma, 1e-5);
   std::vector<Vec2> known(s.size());
+  // every trial's cost and velocity, for the profile of the velocity over direction, cloth scale
+  // and switch time (which trade with it: the straight-line error alone is several times too small)
+  std::vector<std::pair<double, Vec2>> tried;
+  tried.reserve(4800);
   auto trial = [&](double phi, double scale, double tauS) {
     const Vec2 aSlide = scale * slideDecel * Vec2(std::cos(phi), std::sin(phi));
     // after: slide near the contact, roll beyond; before: roll near the contact, slide beyond
@@ -121,6 +125,7 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
     Vec2 p, v;
     const double rss = linearFit(s, tau, known, p, v);
     const double cost = rss + (scale != 0.0 && scale != 1.0 ? price : 0.0);
+    tried.push_back({cost, v});
     if (cost < bestCost) {
       bestCost = cost, bestRss = rss, bestPhi = phi, bestScale = scale, bestSwitch = tauS;
       best.p = p, best.v = v, best.a = aNear;
@@ -139,6 +144,11 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   for (double t : tau) st += t, stt += t * t;
   const double n = double(s.size()), var = stt - st * st / n;
   best.sigmaV = var > 0 ? std::max(sigma, 1e-5) / std::sqrt(var) : 0.0;
+  // ... or the profile's, when larger: the largest move of a velocity component over the trials
+  // whose cost lies within one noise variance of the best (a change of chi^2 by 1, one sigma)
+  const double within = bestCost + std::max(sigma, 1e-5) * std::max(sigma, 1e-5);
+  for (const auto& [c, v] : tried)
+    if (c <= within) best.sigmaV = std::max(best.sigmaV, (v - best.v).cwiseAbs().maxCoeff());
   best.rms = std::sqrt(bestRss / (2.0 * n));
   best.ok = std::isfinite(best.v.x()) && std::isfinite(best.v.y());
   return best;
