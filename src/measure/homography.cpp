@@ -6,21 +6,16 @@
 #include <Eigen/Dense>
 
 #include "carom/core/error.h"
+#include "carom/core/homography.h"
 
 namespace carom {
 namespace {
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 }  // namespace
 
-Vec2 Homography::apply(const Vec2& uv) const {
-  const Eigen::Vector3d q = H * Eigen::Vector3d(uv.x(), uv.y(), 1.0);
-  return {q.x() / q.z(), q.y() / q.z()};
-}
+Vec2 Homography::apply(const Vec2& uv) const { return applyHomography(H, uv); }
 
-Vec2 Homography::inverse(const Vec2& xy) const {
-  const Eigen::Vector3d q = H.inverse() * Eigen::Vector3d(xy.x(), xy.y(), 1.0);
-  return {q.x() / q.z(), q.y() / q.z()};
-}
+Vec2 Homography::inverse(const Vec2& xy) const { return applyHomography(H.inverse(), xy); }
 
 Homography homographyFromCorners(const std::array<Vec2, 4>& c, double L, double W,
                                  const std::string& where) {
@@ -51,32 +46,13 @@ Homography homographyFromCorners(const std::array<Vec2, 4>& c, double L, double 
       throw InputError(where, "the corners do not form a convex quadrilateral in the order lower-left, "
                               "lower-right, upper-right, upper-left");
   }
-  // direct linear transform with h33 = 1: two equations per corner
-  const Vec2 t[4] = {{0.0, 0.0}, {L, 0.0}, {L, W}, {0.0, W}};
-  Eigen::Matrix<double, 8, 8> A;
-  Eigen::Matrix<double, 8, 1> b;
-  // normalise pixels for conditioning
-  Vec2 mean = Vec2::Zero();
-  for (const Vec2& p : c) mean += p / 4.0;
-  const double s = 1.0 / scale;
-  for (int i = 0; i < 4; ++i) {
-    const double u = (c[size_t(i)].x() - mean.x()) * s, v = (c[size_t(i)].y() - mean.y()) * s;
-    const double x = t[i].x(), y = t[i].y();
-    A.row(2 * i) << u, v, 1, 0, 0, 0, -u * x, -v * x;
-    A.row(2 * i + 1) << 0, 0, 0, u, v, 1, -u * y, -v * y;
-    b(2 * i) = x;
-    b(2 * i + 1) = y;
-  }
-  Eigen::Matrix<double, 8, 1> h = A.fullPivLu().solve(b);
-  Eigen::Matrix3d Hn;
-  Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
-  Eigen::Matrix3d N;  // pixel -> normalised pixel
-  N << s, 0, -s * mean.x(), 0, s, -s * mean.y(), 0, 0, 1;
+  // direct linear transform, pixels conditioned (core/homography.h)
+  const std::array<Vec2, 4> t = {Vec2(0.0, 0.0), Vec2(L, 0.0), Vec2(L, W), Vec2(0.0, W)};
   Homography out;
-  out.H = Hn * N;
+  out.H = homography4(c, t, true);
   if (!out.H.allFinite()) throw InputError(where, "degenerate corners: the homography is singular");
   for (int i = 0; i < 4; ++i)
-    if ((out.apply(c[size_t(i)]) - t[i]).norm() > 1e-6 * (L + W))
+    if ((out.apply(c[size_t(i)]) - t[size_t(i)]).norm() > 1e-6 * (L + W))
       throw InputError(where, "degenerate corners: the homography does not reproduce them");
   return out;
 }

@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "carom/core/error.h"
+#include "carom/core/homography.h"
 
 namespace carom::render {
 
@@ -111,24 +112,6 @@ Camera perspectiveCamera(const Table& table, int width, int height) {
   c.P = lookAt(eye, target, f, 0.5 * (width - 1), cy);
   c.P /= c.P.row(2).head<3>().norm();
   return c;
-}
-
-Mat3 homography4(const std::array<Vec2, 4>& src, const std::array<Vec2, 4>& dst) {
-  // DLT with h33 = 1: eight linear equations in the other eight entries
-  Eigen::Matrix<double, 8, 8> A;
-  Eigen::Matrix<double, 8, 1> rhs;
-  for (int i = 0; i < 4; ++i) {
-    const double x = src[size_t(i)].x(), y = src[size_t(i)].y();
-    const double u = dst[size_t(i)].x(), v = dst[size_t(i)].y();
-    A.row(2 * i) << x, y, 1, 0, 0, 0, -u * x, -u * y;
-    A.row(2 * i + 1) << 0, 0, 0, x, y, 1, -v * x, -v * y;
-    rhs(2 * i) = u;
-    rhs(2 * i + 1) = v;
-  }
-  Eigen::Matrix<double, 8, 1> h = A.fullPivLu().solve(rhs);
-  Mat3 H;
-  H << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
-  return H;
 }
 
 Camera cameraFromCorners(const Table& table, double z0, int width, int height,

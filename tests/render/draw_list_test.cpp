@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "carom/core/error.h"
+#include "carom/core/homography.h"
 #include "carom/physics/sample.h"
 #include "carom/render/camera.h"
 #include "carom/render/contact_sheet.h"

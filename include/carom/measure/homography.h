@@ -2,8 +2,9 @@
 //
 // A camera sees the flat bed through a projective map. Four point pairs fix it: the nose corners
 // in pixels and (0,0), (L,0), (L,W), (0,W) on the table. H is found by the direct linear
-// transform (8x8 solve with h33 = 1). Degenerate corners (two coincide, three collinear, the
+// transform (8x8 solve with h33 = 1, pixels conditioned). Degenerate corners (two coincide, three collinear, the
 // quadrilateral crosses itself or is not convex) make the map meaningless and are an InputError.
+// The solve itself is core/homography.h, shared with the renderer's video-matched cameras.
 #pragma once
 #include <array>
 #include <string>

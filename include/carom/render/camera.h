@@ -54,9 +54,6 @@ Camera perspectiveCamera(const Table& table, int width, int height);
 Camera cameraFromCorners(const Table& table, double z0, int width, int height,
                          const std::array<Vec2, 4>& cornersPx, bool pinhole = true);
 
-// The homography H with H (src_k, 1) ~ (dst_k, 1) for four point pairs (no three collinear).
-Mat3 homography4(const std::array<Vec2, 4>& src, const std::array<Vec2, 4>& dst);
-
 // Reads a camera file (docs/rendering.md): either "corners_px" (four [u, v], order as above, or
 // an object with bottom_left, bottom_right, top_right, top_left) with "image_size", or a full
 // "projection" (3 rows of 4). `z0` is the height the corners are taken at unless the file sets
