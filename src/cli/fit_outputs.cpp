@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "carom/core/atomic_file.h"
+#include "carom/core/format.h"
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/report.h"
 #include "carom/io/scene_writer.h"
@@ -16,12 +17,6 @@
 namespace carom::cli {
 namespace {
 namespace fs = std::filesystem;
-
-std::string fmt(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
 
 }  // namespace
 

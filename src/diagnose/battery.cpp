@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "carom/core/format.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/impact.h"
 
@@ -199,11 +200,6 @@ std::string sceneText(const std::string& preset, const std::array<Vec2, 3>& pos,
   return j.dump(2);
 }
 
-std::string fmtNumber(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 }  // namespace
 
 std::span<const BatteryEffect> batteryEffects() { return kEffects; }
@@ -230,7 +226,7 @@ std::string BatteryCase::hiddenSpec() const {
   for (const HiddenEffect& h : hidden) {
     if (!out.empty()) out += ";";
     std::string params;
-    for (const auto& [name, value] : h.params) params += (params.empty() ? "" : ",") + name + "=" + fmtNumber(value);
+    for (const auto& [name, value] : h.params) params += (params.empty() ? "" : ",") + name + "=" + fmtSig(value, 6);
     out += h.law.empty() ? params : h.law + ":" + params;
   }
   return out;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "carom/core/format.h"
 #include "carom/diagnose/align.h"
 #include "carom/diagnose/detect_events.h"
 #include "carom/diagnose/noise.h"
@@ -13,12 +14,6 @@
 namespace carom {
 namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
-
-std::string fmt(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
 
 bool involves(const Event& e, int b) { return e.ball == b || (e.type == EventType::BallBall && e.other == b); }
 bool isImpact(const Event& e) { return e.type == EventType::BallBall || e.type == EventType::BallCushion; }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "carom/core/atomic_file.h"
+#include "carom/core/format.h"
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/tuning.h"
 
@@ -18,13 +19,6 @@ namespace {
 using nlohmann::json;
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-std::string f(const char* fmt, double v) {
-  if (!std::isfinite(v)) return "-";
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
 
 json quartilesJson(const Quartiles& q) { return {{"q1_m", num(q.q1)}, {"median_m", num(q.median)}, {"q3_m", num(q.q3)}}; }
 
@@ -138,15 +132,15 @@ plot::Figure ladderCdfFigure(const DatasetDiagnosis& d) {
     const DatasetRung& r = d.ladder[k];
     std::vector<double> v;
     for (const ShotScore& s : r.shots) v.push_back(s.cue);
-    cdf(v, (k == 0 ? "baseline" : "+ " + r.added) + " (median " + f("%.1f", r.cue.median * 100) + " cm)",
+    cdf(v, (k == 0 ? "baseline" : "+ " + r.added) + " (median " + fmt("%.1f", r.cue.median * 100, "-") + " cm)",
         plot::SeriesStyle::Line, k);
   }
   if (d.ladder.size() > 1) {
     const DatasetRung& r = d.ladder.back();
     std::vector<double> v;
     for (const ShotScore& s : r.shots) v.push_back(s.cueHeldOut);
-    cdf(v, "last rung, held out (median " + f("%.1f", r.cueHeldOut.median * 100) + " cm)", plot::SeriesStyle::Dashed,
-        d.ladder.size() - 1);
+    cdf(v, "last rung, held out (median " + fmt("%.1f", r.cueHeldOut.median * 100, "-") + " cm)",
+        plot::SeriesStyle::Dashed, d.ladder.size() - 1);
   }
   // the 95th percentile of the worst rung sets the range: a few wild shots do not squash the rest
   if (top > 0.0) fig.x.max = top * 1.05;
@@ -182,11 +176,13 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
     o << "Verdict: `" << d.verdict << "`.\n\n";
     o << "Physics shared by every shot, each shot with its own strike; every rung refitted jointly. Evidence: the "
          "fall of the effective BIC of the joint fit (decisive below -"
-      << f("%.0f", kDiagnoseTuning.decisiveEvidence) << "); a decisive candidate is taken only when it also lowers "
+      << fmt("%.0f", kDiagnoseTuning.decisiveEvidence, "-")
+      << "); a decisive candidate is taken only when it also lowers "
       << "the held-out median cue-ball RMSE (" << d.folds << " folds over shots: shot i in name order in fold i mod "
-      << d.folds << "; held-out shots keep the trained physics and get their strikes fitted from scratch). The cue "
+      << d.folds
+      << "; held-out shots keep the trained physics and get their strikes fitted from scratch). The cue "
          "ball is the first ball to move. Noise floor "
-      << f("%.2f", d.noiseFloor * 1e3) << " mm.\n\n";
+      << fmt("%.2f", d.noiseFloor * 1e3, "-") << " mm.\n\n";
     if (!files.skipped.empty()) {
       o << "Left out (`--skip-bad`):\n\n";
       for (const std::string& s : files.skipped) o << "- " << s << "\n";
@@ -199,23 +195,25 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
       const DatasetRung& r = d.ladder[k];
       std::string params;
       for (size_t p = 0; p < r.fit.params.size(); ++p) {
-        params += (params.empty() ? "" : ", ") + r.fit.params[p].name + " = " + f("%.4g", r.fit.value[Eigen::Index(p)]);
-        if (r.fit.status[p] == ParamStatus::Free) params += " ± " + f("%.2g", r.fit.stdErr[Eigen::Index(p)]);
+        params += (params.empty() ? "" : ", ") + r.fit.params[p].name + " = " +
+            fmt("%.4g", r.fit.value[Eigen::Index(p)], "-");
+        if (r.fit.status[p] == ParamStatus::Free) params += " ± " + fmt("%.2g", r.fit.stdErr[Eigen::Index(p)], "-");
         else params += std::string(" (") + paramStatusName(r.fit.status[p]) + ")";
       }
       std::string dropped;
       for (const std::string& x : r.dropped) dropped += ", - " + x;
       o << "| " << (k == 0 ? "baseline" : "+ " + r.added + dropped) << " | " << (params.empty() ? "-" : params) << " | "
-        << f("%.1f", r.cue.median * 100) << " cm (" << f("%.1f", r.cue.q1 * 100) << " / " << f("%.1f", r.cue.q3 * 100)
-        << ") | " << f("%.1f", r.cueHeldOut.median * 100) << " cm | " << f("%.1f", r.all.median * 100) << " cm | "
-        << f("%.1f", r.allHeldOut.median * 100) << " cm | " << (k == 0 ? "-" : std::to_string(r.improved)) << " | "
-        << f("%.0f", r.fit.bic()) << " | " << (k == 0 ? "-" : f("%+.1f", r.evidence)) << " |\n";
+        << fmt("%.1f", r.cue.median * 100, "-") << " cm (" << fmt("%.1f", r.cue.q1 * 100, "-") << " / "
+        << fmt("%.1f", r.cue.q3 * 100, "-") << ") | " << fmt("%.1f", r.cueHeldOut.median * 100, "-") << " cm | "
+        << fmt("%.1f", r.all.median * 100, "-") << " cm | " << fmt("%.1f", r.allHeldOut.median * 100, "-") << " cm | "
+        << (k == 0 ? "-" : std::to_string(r.improved)) << " | " << fmt("%.0f", r.fit.bic(), "-") << " | "
+        << (k == 0 ? "-" : fmt("%+.1f", r.evidence, "-")) << " |\n";
     }
     o << "\n![share of shots against cue-ball RMSE](ladder_cdf.png)\n\n";
     if (last.fit.modelError)
-      o << "The error of the last rung is " << f("%.0f", d.noiseFloor > 0 ? last.fit.rmse / d.noiseFloor : NAN)
-        << " noise floors: standard errors are scaled x" << f("%.1f", last.fit.seScale)
-        << " for the model error (residual autocorrelation " << f("%.3f", last.fit.rho) << ").\n\n";
+      o << "The error of the last rung is " << fmt("%.0f", d.noiseFloor > 0 ? last.fit.rmse / d.noiseFloor : NAN, "-")
+        << " noise floors: standard errors are scaled x" << fmt("%.1f", last.fit.seScale, "-")
+        << " for the model error (residual autocorrelation " << fmt("%.3f", last.fit.rho, "-") << ").\n\n";
     o << "## Candidates tried at each rung\n\n";
     for (size_t k = 0; k < d.ladder.size(); ++k) {
       const DatasetRung& r = d.ladder[k];
@@ -224,11 +222,12 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
         << "| candidate | screening: RMSE (mm) | screening dBIC | every shot: RMSE (mm) | dBIC | decisive | held-out cue "
            "median |\n|---|---|---|---|---|---|---|\n";
       for (const DatasetCandidate& c : r.tried)
-        o << "| " << c.name << (c.failed ? " (failed fit)" : "") << " | " << f("%.2f", c.screenRefRmse * 1e3) << " -> "
-          << f("%.2f", c.screenRmse * 1e3) << " | " << f("%+.1f", c.screenBic) << " | "
-          << (c.fullFit ? f("%.2f", c.rmseAfter * 1e3) : "-") << " | " << (c.fullFit ? f("%+.1f", c.deltaBic) : "-")
-          << " | " << (c.fullFit ? (c.decisive ? "yes" : "no") : "-") << " | "
-          << (c.heldOutChecked ? f("%.1f", c.heldOutCueMedian * 100) + " cm" : "-") << " |\n";
+        o << "| " << c.name << (c.failed ? " (failed fit)" : "") << " | " << fmt("%.2f", c.screenRefRmse * 1e3, "-")
+          << " -> " << fmt("%.2f", c.screenRmse * 1e3, "-") << " | " << fmt("%+.1f", c.screenBic, "-") << " | "
+          << (c.fullFit ? fmt("%.2f", c.rmseAfter * 1e3, "-") : "-") << " | "
+          << (c.fullFit ? fmt("%+.1f", c.deltaBic, "-") : "-") << " | "
+          << (c.fullFit ? (c.decisive ? "yes" : "no") : "-") << " | "
+          << (c.heldOutChecked ? fmt("%.1f", c.heldOutCueMedian * 100, "-") + " cm" : "-") << " |\n";
       o << "\n";
     }
     if (!d.notTested.empty()) {
@@ -244,9 +243,9 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
     o << "---|---|\n";
     for (size_t i = 0; i < d.shots.size(); ++i) {
       o << "| " << d.shots[i] << " | " << d.cueBall[i] << " | " << d.fold[i] << " |";
-      for (const DatasetRung& r : d.ladder) o << " " << f("%.1f", r.shots[i].cue * 100) << " |";
+      for (const DatasetRung& r : d.ladder) o << " " << fmt("%.1f", r.shots[i].cue * 100, "-") << " |";
       const bool bad = std::find(worst.begin(), worst.end(), i) != worst.end();
-      o << " " << f("%.1f", last.shots[i].cueHeldOut * 100) << " | "
+      o << " " << fmt("%.1f", last.shots[i].cueHeldOut * 100, "-") << " | "
         << (bad ? "[worst](worst/" + d.shots[i] + "/report.md)" : "") << " |\n";
     }
     o << "\n`carom fit --dataset DIR --physics fit.json --params none` holds this physics on other shots.\n";

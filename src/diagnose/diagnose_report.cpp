@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "carom/core/atomic_file.h"
+#include "carom/core/format.h"
 #include "carom/diagnose/tuning.h"
 #include "carom/physics/evolve.h"
 #include "carom/plot/figure.h"
@@ -14,11 +15,6 @@ namespace fs = std::filesystem;
 
 namespace carom {
 namespace {
-std::string f(const char* fmt, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string joinLaws(const std::vector<std::string>& l) {
@@ -75,7 +71,7 @@ plot::Figure ladderFigure(const Diagnosis& d) {
   }
   if (fig.x.ticks.empty()) fig.x.ticks.push_back({0.0, "baseline"});
   fig.series.push_back(std::move(s));
-  fig.refs.push_back({plot::RefDirection::Horizontal, d.noiseFloor * 1e3, "noise floor " + f("%.2f", d.noiseFloor * 1e3) + " mm",
+  fig.refs.push_back({plot::RefDirection::Horizontal, d.noiseFloor * 1e3, "noise floor " + fmt("%.2f", d.noiseFloor * 1e3) + " mm",
                     0xd55e00, true, 1.5});
   return fig;
 }
@@ -176,8 +172,8 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
   writeFileAtomic((D / "report.md").string(), [&](std::ostream& o) {
     o << "# Diagnosis: " << sceneFile << " against " << measuredFile << "\n\n";
     o << "**" << d.sentence << "**\n\n";
-    o << "Noise floor (estimated from the data): " << f("%.2f", d.noiseFloor * 1e3) << " mm. Baseline RMSE with the "
-      << "initial state fitted: " << f("%.2f", d.baselineRmse * 1e3) << " mm.\n\n";
+    o << "Noise floor (estimated from the data): " << fmt("%.2f", d.noiseFloor * 1e3) << " mm. Baseline RMSE with the "
+      << "initial state fitted: " << fmt("%.2f", d.baselineRmse * 1e3) << " mm.\n\n";
     o << "## Where the baseline leaves the data\n\n";
     if (d.firstDivergence) o << d.firstDivergence->sentence << "\n\n";
     else o << "The baseline follows the data within the divergence threshold throughout.\n\n";
@@ -189,7 +185,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
     o << "## Ranking of the candidates\n\nEach candidate is fitted with the initial state; ΔBIC < 0 is better: "
          "N_eff ln(RSS/RSS_baseline) + Δk ln N_eff, with N_eff the number of independent residuals (the "
          "residuals' autocorrelation counted). Decisive: ΔBIC < −"
-      << f("%.0f", kDiagnoseTuning.decisiveEvidence)
+      << fmt("%.0f", kDiagnoseTuning.decisiveEvidence)
       << " and a visible fall of the error.\n\n| rank | candidate | fitted | RMSE before (mm) | RMSE after (mm) | ΔBIC "
          "| decisive |\n|---:|---|---|---:|---:|---:|:---:|\n";
     int rank = 1;
@@ -207,12 +203,12 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
         p += b;
       }
       o << "| " << rank++ << " | " << r.name << (r.isParameter ? " (parameter)" : "") << " | " << p << " | "
-        << f("%.2f", r.rmseBefore * 1e3) << " | " << f("%.2f", r.rmseAfter * 1e3) << " | " << f("%+.1f", r.deltaBic)
+        << fmt("%.2f", r.rmseBefore * 1e3) << " | " << fmt("%.2f", r.rmseAfter * 1e3) << " | " << fmt("%+.1f", r.deltaBic)
         << " | " << (r.decisive ? "yes" : "") << " |\n";
     }
     if (!d.failed.empty()) {
       o << "\nFailed fits (ended worse than the baseline, not ranked):";
-      for (const CandidateResult& r : d.failed) o << " " << r.name << " (" << f("%.2f", r.rmseAfter * 1e3) << " mm);";
+      for (const CandidateResult& r : d.failed) o << " " << r.name << " (" << fmt("%.2f", r.rmseAfter * 1e3) << " mm);";
       o << "\n";
     }
     if (!d.confounded.empty()) {
@@ -228,11 +224,11 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
          "| rung | model | RMSE (mm) | evidence | fitted |\n|---:|---|---:|---:|---|\n";
     for (size_t k = 0; k < d.ladder.size(); ++k) {
       std::string p;
-      for (const auto& [n, v] : d.ladder[k].params) p += (p.empty() ? "" : ", ") + n + " = " + f("%.4g", v);
+      for (const auto& [n, v] : d.ladder[k].params) p += (p.empty() ? "" : ", ") + n + " = " + fmt("%.4g", v);
       std::string model = joinLaws(d.ladder[k].laws);
       if (!d.ladder[k].dropped.empty()) model += " (dropped " + joinLaws(d.ladder[k].dropped) + ")";
-      o << "| " << k << " | " << model << " | " << f("%.2f", d.ladder[k].rmse * 1e3) << " | "
-        << (k ? f("%+.1f", d.ladder[k].evidence) : std::string("")) << " | " << p << " |\n";
+      o << "| " << k << " | " << model << " | " << fmt("%.2f", d.ladder[k].rmse * 1e3) << " | "
+        << (k ? fmt("%+.1f", d.ladder[k].evidence) : std::string("")) << " | " << p << " |\n";
     }
     o << "\n![RMSE per rung](" << (png ? "ladder.png" : "ladder.svg") << ")\n\n";
     if (png) o << "(also as [ladder.svg](ladder.svg))\n\n";

@@ -3,17 +3,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "carom/core/format.h"
 #include "carom/diagnose/tuning.h"
 #include "diagnose/diagnose_stages.h"
 
 namespace carom::diagnosis {
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 // "c_drag = 4.28e-03 +- 2.1e-04 1/m", or the flag instead of a meaningless error
 std::string valueText(const FreeParam& p, double v, double se, ParamStatus st) {

@@ -7,18 +7,15 @@
 #include <ostream>
 
 #include "carom/core/atomic_file.h"
+#include "carom/core/format.h"
 #include "carom/diagnose/empirical.h"
 
 namespace carom {
 namespace {
 constexpr double kDeg = 180.0 / M_PI;
 
-std::string num(double x, const char* fmt = "%.6g") {
-  if (!std::isfinite(x)) return "";
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, x);
-  return b;
-}
+// a CSV cell: six significant digits unless the column says otherwise, empty for a gap
+std::string num(double x, const char* spec = "%.6g") { return fmt(spec, x, ""); }
 
 nlohmann::json jnum(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 

@@ -9,17 +9,12 @@
 
 #include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
+#include "carom/core/format.h"
 
 namespace carom {
 using nlohmann::json;
 
 namespace {
-std::string f(const char* spec, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, spec, x);
-  return buf;
-}
-
 json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 json eventJson(const Event& e, const std::vector<std::string>& ids, double offset) {
@@ -140,31 +135,33 @@ void writeReport(const std::string& dir, const ReportInput& in, const FigureWrit
       << " physics)\n";
     o << "- measurement: `" << in.measuredFile << "` (" << in.measurement->format << ", " << c.samples << " samples, "
       << in.measurement->tracks.size() << " balls)\n";
-    o << "- clock offset: the strike is at t = " << f("%.3f", c.timeOffset) << " s of the measurement\n\n";
+    o << "- clock offset: the strike is at t = " << fmt("%.3f", c.timeOffset) << " s of the measurement\n\n";
     o << c.summary << "\n\n";
     if (c.firstDivergence) o << "**First divergence:** " << c.firstDivergence->sentence << ".\n\n";
-    else o << "**First divergence:** none — the error stays below " << f("%.1f", c.threshold * 1e3) << " mm.\n\n";
+    else o << "**First divergence:** none — the error stays below " << fmt("%.1f", c.threshold * 1e3) << " mm.\n\n";
     if (figs.empty()) o << "*No figures: " << why << ".*\n\n";
     for (const Figure& fg : figs) o << "![" << fg.caption << "](" << fg.file << ")\n\n";
     o << "## Errors per ball\n\n| ball | samples | RMSE (mm) | max (mm) | at (s) | rest error (mm) | own noise (mm) |\n"
          "|---|---:|---:|---:|---:|---:|---:|\n";
     for (const BallErrors& b : c.balls)
-      o << "| " << b.ball << " | " << b.samples << " | " << f("%.1f", b.rmse * 1e3) << " | " << f("%.1f", b.max * 1e3)
-        << " | " << f("%.2f", b.maxAt) << " | " << f("%.1f", b.restError * 1e3) << " | " << f("%.2f", b.noise * 1e3) << " |\n";
-    o << "| **all** | " << c.samples << " | **" << f("%.1f", c.rmse * 1e3) << "** | | | | " << f("%.2f", c.noiseFloor * 1e3)
-      << " |\n\n";
+      o << "| " << b.ball << " | " << b.samples << " | " << fmt("%.1f", b.rmse * 1e3) << " | "
+        << fmt("%.1f", b.max * 1e3) << " | " << fmt("%.2f", b.maxAt) << " | " << fmt("%.1f", b.restError * 1e3) << " | "
+        << fmt("%.2f", b.noise * 1e3) << " |\n";
+    o << "| **all** | " << c.samples << " | **" << fmt("%.1f", c.rmse * 1e3) << "** | | | | "
+      << fmt("%.2f", c.noiseFloor * 1e3) << " |\n\n";
     if (in.fit) {
       o << "## Initial state (fitted)\n\n";
       if (in.fit->ok) {
         const InitialFit& ft = *in.fit;
         o << "| ball | speed (m/s) | aim (deg) | side (R) | height (R) | elevation (deg) | strike at (s) | RMSE guess (mm) | RMSE fit (mm) | simulations | time (s) |\n"
              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-        o << "| " << c.ids[size_t(ft.ball)] << " | " << f("%.3f", *ft.strike.speed) << " | " << f("%.2f", ft.strike.aimDeg)
-          << " | " << f("%.3f", ft.strike.side) << " | " << f("%.3f", ft.strike.height) << " | "
-          << f("%.1f", ft.strike.elevationDeg) << " | " << f("%.3f", ft.timeOffset) << " | " << f("%.1f", ft.rmseGuess * 1e3)
-          << " | " << f("%.1f", ft.rmse * 1e3) << " | " << ft.evals << " | " << f("%.3f", ft.seconds) << " |\n\n";
+        o << "| " << c.ids[size_t(ft.ball)] << " | " << fmt("%.3f", *ft.strike.speed) << " | "
+          << fmt("%.2f", ft.strike.aimDeg) << " | " << fmt("%.3f", ft.strike.side) << " | "
+          << fmt("%.3f", ft.strike.height) << " | " << fmt("%.1f", ft.strike.elevationDeg) << " | "
+          << fmt("%.3f", ft.timeOffset) << " | " << fmt("%.1f", ft.rmseGuess * 1e3) << " | "
+          << fmt("%.1f", ft.rmse * 1e3) << " | " << ft.evals << " | " << fmt("%.3f", ft.seconds) << " |\n\n";
         if (in.rmseBeforeFit)
-          o << "RMSE with the scene's own initial state: " << f("%.1f", *in.rmseBeforeFit * 1e3) << " mm.\n\n";
+          o << "RMSE with the scene's own initial state: " << fmt("%.1f", *in.rmseBeforeFit * 1e3) << " mm.\n\n";
         o << "The side spin sign is only meaningful if the measurement's y axis is not mirrored.\n\n";
       } else {
         o << in.fit->message << "\n\n";
@@ -174,9 +171,9 @@ void writeReport(const std::string& dir, const ReportInput& in, const FigureWrit
     const State& s = *in.initial;
     for (size_t i = 0; i < s.ids.size(); ++i) {
       const BallState& b = s.balls[i];
-      o << "| " << s.ids[i] << " | " << f("%.4f", b.p.x()) << ", " << f("%.4f", b.p.y()) << " | " << f("%.3f", b.v.x())
-        << ", " << f("%.3f", b.v.y()) << " | " << f("%.2f", b.w.x()) << ", " << f("%.2f", b.w.y()) << ", "
-        << f("%.2f", b.w.z()) << " |\n";
+      o << "| " << s.ids[i] << " | " << fmt("%.4f", b.p.x()) << ", " << fmt("%.4f", b.p.y()) << " | "
+        << fmt("%.3f", b.v.x()) << ", " << fmt("%.3f", b.v.y()) << " | " << fmt("%.2f", b.w.x()) << ", "
+        << fmt("%.2f", b.w.y()) << ", " << fmt("%.2f", b.w.z()) << " |\n";
     }
     o << "\n## Three-cushion reading (cue ball " << c.ids[size_t(c.cueBall)] << ")\n\n| | cushions | balls hit | point |\n|---|---|---|---|\n";
     auto row = [&](const char* name, const ThreeCushionReading& r) {
@@ -193,28 +190,29 @@ void writeReport(const std::string& dir, const ReportInput& in, const FigureWrit
          "diamond meas. | diamond sim. | d pos (mm) | angle err (deg) | speed ratio |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const EventMatch& e : c.events) {
       const bool cush = (e.measured ? e.measured->type : e.simulated->type) == EventType::BallCushion;
-      o << "| " << e.label << " | " << (e.measured ? f("%.3f", e.measured->t) : "—") << " | "
-        << (e.simulated ? f("%.3f", e.simulated->t + c.timeOffset) : "—") << " | "
-        << (e.measured && e.simulated ? f("%+.0f", e.dt * 1e3) : "") << " | "
-        << (e.measured && cush ? f("%.2f", e.measured->diamond) : "") << " | "
-        << (e.simulated && cush ? f("%.2f", e.simulated->diamond) : "") << " | "
-        << (e.measured && e.simulated ? f("%.0f", e.dPos * 1e3) : "") << " | "
-        << (std::isfinite(e.angleErrorDeg) ? f("%+.1f", e.angleErrorDeg) : "") << " | "
-        << (std::isfinite(e.speedRatio) ? f("%.2f", e.speedRatio) : "") << " |\n";
+      o << "| " << e.label << " | " << (e.measured ? fmt("%.3f", e.measured->t) : "—") << " | "
+        << (e.simulated ? fmt("%.3f", e.simulated->t + c.timeOffset) : "—") << " | "
+        << (e.measured && e.simulated ? fmt("%+.0f", e.dt * 1e3) : "") << " | "
+        << (e.measured && cush ? fmt("%.2f", e.measured->diamond) : "") << " | "
+        << (e.simulated && cush ? fmt("%.2f", e.simulated->diamond) : "") << " | "
+        << (e.measured && e.simulated ? fmt("%.0f", e.dPos * 1e3) : "") << " | "
+        << (std::isfinite(e.angleErrorDeg) ? fmt("%+.1f", e.angleErrorDeg) : "") << " | "
+        << (std::isfinite(e.speedRatio) ? fmt("%.2f", e.speedRatio) : "") << " |\n";
     }
     o << "\nCushion angle error: outgoing angle from the cushion normal, simulated minus measured (+ = the model "
          "rebounds too wide). Ball contact: simulated direction relative to the measured one (+ = counter-clockwise).\n\n";
     o << "## Errors per segment (between each ball's simulated impacts)\n\n| ball | from | to | t0 (s) | t1 (s) | samples | RMSE (mm) |\n|---|---|---|---:|---:|---:|---:|\n";
     for (const SegmentErrors& seg : c.segments)
-      o << "| " << c.ids[size_t(seg.ball)] << " | " << seg.from << " | " << seg.to << " | " << f("%.2f", seg.t0) << " | "
-        << f("%.2f", seg.t1) << " | " << seg.samples << " | " << (seg.samples ? f("%.1f", seg.rmse * 1e3) : "—") << " |\n";
+      o << "| " << c.ids[size_t(seg.ball)] << " | " << seg.from << " | " << seg.to << " | " << fmt("%.2f", seg.t0)
+        << " | " << fmt("%.2f", seg.t1) << " | " << seg.samples << " | "
+        << (seg.samples ? fmt("%.1f", seg.rmse * 1e3) : "—") << " |\n";
     if (!in.measurement->notes.empty()) {
       o << "\n## Notes on the data\n\n";
       for (const auto& n : in.measurement->notes) o << "- " << n << "\n";
     }
     o << "\nNoise floor: RMS of the 2-D position noise, estimated from the residuals of local quadratic fits "
          "(docs/measurements.md). Divergence threshold: "
-      << f("%.1f", c.threshold * 1e3) << " mm.\n";
+      << fmt("%.1f", c.threshold * 1e3) << " mm.\n";
   });
 }
 

@@ -8,18 +8,13 @@
 #include <sstream>
 
 #include "carom/core/error.h"
+#include "carom/core/format.h"
 #include "carom/core/parse_number.h"
 #include "carom/table/table.h"
 
 namespace carom {
 namespace {
 // shortest text that reads back as the same double
-std::string num(double x) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
-
 std::string trim(const std::string& s) {
   size_t a = s.find_first_not_of(" \t\r\n"), b = s.find_last_not_of(" \t\r\n");
   return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
@@ -40,16 +35,16 @@ void writeSweepCsv(std::ostream& out, LawKind kind, const std::vector<SweepRow>&
   if (kind == LawKind::CushionImpact) {
     out << "law,speed,side,top,incidence_deg,rebound_deg,rebound_speed,vx,vy,wx,wy,wz\n";
     for (const SweepRow& r : rows)
-      out << r.law << ',' << num(r.speed) << ',' << num(r.side) << ',' << num(r.top) << ','
-          << num(r.angleDeg) << ',' << num(r.outAngleDeg) << ',' << num(r.outSpeed) << ','
-          << num(r.b1.v.x()) << ',' << num(r.b1.v.y()) << ',' << num(r.b1.w.x()) << ','
-          << num(r.b1.w.y()) << ',' << num(r.b1.w.z()) << '\n';
+      out << r.law << ',' << fmtShortest(r.speed) << ',' << fmtShortest(r.side) << ',' << fmtShortest(r.top) << ','
+          << fmtShortest(r.angleDeg) << ',' << fmtShortest(r.outAngleDeg) << ',' << fmtShortest(r.outSpeed) << ','
+          << fmtShortest(r.b1.v.x()) << ',' << fmtShortest(r.b1.v.y()) << ',' << fmtShortest(r.b1.w.x()) << ','
+          << fmtShortest(r.b1.w.y()) << ',' << fmtShortest(r.b1.w.z()) << '\n';
   } else {
     out << "law,speed,side,top,cut_deg,throw_deg,object_speed,cue_deflection_deg,cue_speed\n";
     for (const SweepRow& r : rows)
-      out << r.law << ',' << num(r.speed) << ',' << num(r.side) << ',' << num(r.top) << ','
-          << num(r.angleDeg) << ',' << num(r.outAngleDeg) << ',' << num(r.outSpeed) << ','
-          << num(r.cueDeflectionDeg) << ',' << num(r.cueSpeed) << '\n';
+      out << r.law << ',' << fmtShortest(r.speed) << ',' << fmtShortest(r.side) << ',' << fmtShortest(r.top) << ','
+          << fmtShortest(r.angleDeg) << ',' << fmtShortest(r.outAngleDeg) << ',' << fmtShortest(r.outSpeed) << ','
+          << fmtShortest(r.cueDeflectionDeg) << ',' << fmtShortest(r.cueSpeed) << '\n';
   }
 }
 
@@ -102,8 +97,9 @@ std::string applyLawToStatesCsv(const ImpactLaw& law, const std::string& csv,
       b.v = Vec2(get("vx"), get("vy"));
       b.w = Vec3(get("wx"), get("wy"), get("wz"));
       law.cushion(cushionNormal(*c), b);
-      cells[at["vx"]] = num(b.v.x()), cells[at["vy"]] = num(b.v.y());
-      cells[at["wx"]] = num(b.w.x()), cells[at["wy"]] = num(b.w.y()), cells[at["wz"]] = num(b.w.z());
+      cells[at["vx"]] = fmtShortest(b.v.x()), cells[at["vy"]] = fmtShortest(b.v.y());
+      cells[at["wx"]] = fmtShortest(b.w.x()), cells[at["wy"]] = fmtShortest(b.w.y()),
+      cells[at["wz"]] = fmtShortest(b.w.z());
     } else {
       BallState b[2];
       for (int k = 0; k < 2; ++k) {
@@ -117,9 +113,9 @@ std::string applyLawToStatesCsv(const ImpactLaw& law, const std::string& csv,
       law.ballBall(b[0], b[1]);
       for (int k = 0; k < 2; ++k) {
         const std::string s = std::to_string(k + 1);
-        cells[at["vx" + s]] = num(b[k].v.x()), cells[at["vy" + s]] = num(b[k].v.y());
-        cells[at["wx" + s]] = num(b[k].w.x()), cells[at["wy" + s]] = num(b[k].w.y());
-        cells[at["wz" + s]] = num(b[k].w.z());
+        cells[at["vx" + s]] = fmtShortest(b[k].v.x()), cells[at["vy" + s]] = fmtShortest(b[k].v.y());
+        cells[at["wx" + s]] = fmtShortest(b[k].w.x()), cells[at["wy" + s]] = fmtShortest(b[k].w.y());
+        cells[at["wz" + s]] = fmtShortest(b[k].w.z());
       }
     }
     std::string row;

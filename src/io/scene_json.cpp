@@ -13,6 +13,7 @@
 
 #include "carom/core/bounds.h"
 #include "carom/core/error.h"
+#include "carom/core/format.h"
 #include "carom/io/input_limits.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/formula.h"
@@ -23,12 +24,6 @@ namespace {
 using nlohmann::json;
 
 // " m/s" after a value in a message; nothing for a dimensionless one ("-")
-std::string fmtNumber(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
-
 // "LF" for "lf": the cue points are upper case
 std::string upper(std::string s) {
   for (char& c : s) c = char(std::toupper(static_cast<unsigned char>(c)));
@@ -221,13 +216,14 @@ void readBalls(const Reader& rd, const json& j, Scene& sc) {
     // hypot: |(1e300, 0)| is 1e300, not an overflow
     const double speed = std::hypot(s.v.x(), s.v.y()), spin = std::hypot(s.w.x(), s.w.y(), s.w.z());
     if (speed > kInputLimits.ballSpeed)
-      rd.fail(path + ".vel", "|vel| = " + fmtNumber("%.4g", speed) + " m/s is above " +
-                                 fmtNumber("%g", kInputLimits.ballSpeed) + " m/s, faster than any stroke (a unit mistake?)");
+      rd.fail(path + ".vel",
+              "|vel| = " + fmt("%.4g", speed) + " m/s is above " + fmt("%g", kInputLimits.ballSpeed) +
+                  " m/s, faster than any stroke (a unit mistake?)");
     const double wMax = kInputLimits.spinSurfaceSpeed / sc.model.ball.R;
     if (spin > wMax)
-      rd.fail(path + ".spin", "|spin| = " + fmtNumber("%.4g", spin) + " rad/s is above " + fmtNumber("%.0f", wMax) +
-                                  " rad/s (surface speed " + fmtNumber("%g", kInputLimits.spinSurfaceSpeed) +
-                                  " m/s), more than any cue strike gives (a unit mistake?)");
+      rd.fail(path + ".spin",
+              "|spin| = " + fmt("%.4g", spin) + " rad/s is above " + fmt("%.0f", wMax) + " rad/s (surface speed " +
+                  fmt("%g", kInputLimits.spinSurfaceSpeed) + " m/s), more than any cue strike gives (a unit mistake?)");
     sc.initial.ids.push_back(id);
     sc.initial.balls.push_back(s);
   }
@@ -280,18 +276,20 @@ void readShot(const Reader& rd, const json& j, Scene& sc) {
   const std::string strengthKey = std::string("shot.") + strength;
   const double value = rd.number(j[strength], strengthKey);
   if (st.speed && *st.speed > kInputLimits.ballSpeed)
-    rd.fail(strengthKey, fmtNumber("%.4g", value) + " m/s is above " + fmtNumber("%g", kInputLimits.ballSpeed) +
-                             " m/s, faster than any stroke (a unit mistake?)");
+    rd.fail(strengthKey,
+            fmt("%.4g", value) + " m/s is above " + fmt("%g", kInputLimits.ballSpeed) +
+                " m/s, faster than any stroke (a unit mistake?)");
   State s = sc.initial;
   applyStrike(sc.model, st, s, rd.file + ": shot");
   const BallState& b = s.balls[size_t(st.ball)];
   const double gives = std::hypot(b.v.x(), b.v.y());
   if (!(gives <= kInputLimits.ballSpeed))
-    rd.fail(strengthKey, fmtNumber("%.4g", value) + " gives the ball " + fmtNumber("%.4g", gives) + " m/s, above " +
-                             fmtNumber("%g", kInputLimits.ballSpeed) + " m/s, faster than any stroke (a unit mistake?)");
+    rd.fail(strengthKey,
+            fmt("%.4g", value) + " gives the ball " + fmt("%.4g", gives) + " m/s, above " +
+                fmt("%g", kInputLimits.ballSpeed) + " m/s, faster than any stroke (a unit mistake?)");
   if (!(b.w.norm() * sc.model.ball.R <= kInputLimits.spinSurfaceSpeed))
-    rd.fail(strengthKey, "the strike gives a spin of " + fmtNumber("%.4g", b.w.norm()) +
-                                                 " rad/s, more than any cue strike gives");
+    rd.fail(strengthKey,
+            "the strike gives a spin of " + fmt("%.4g", b.w.norm()) + " rad/s, more than any cue strike gives");
   sc.strike = st;
   sc.cueBall = st.ball;
 }
@@ -301,8 +299,9 @@ void readFrames(const Reader& rd, const json& j, Scene& sc) {
   if (j.contains("fps")) {
     sc.frames.fps = rd.positive(j["fps"], "frames.fps");
     if (sc.frames.fps > kInputLimits.fps)
-      rd.fail("frames.fps", fmtNumber("%g", sc.frames.fps) + " frames/s is above the limit of " +
-                                fmtNumber("%g", kInputLimits.fps) + " (docs/bad-inputs.md)");
+      rd.fail("frames.fps",
+              fmt("%g", sc.frames.fps) + " frames/s is above the limit of " + fmt("%g", kInputLimits.fps) +
+                  " (docs/bad-inputs.md)");
   }
   if (j.contains("until")) {
     const json& u = j["until"];
@@ -312,8 +311,9 @@ void readFrames(const Reader& rd, const json& j, Scene& sc) {
     } else {
       sc.frames.until = rd.positive(u, "frames.until");
       if (sc.frames.until > kInputLimits.until)
-        rd.fail("frames.until", fmtNumber("%g", sc.frames.until) + " s is beyond the simulator's " +
-                                    fmtNumber("%g", kInputLimits.until) + " s cap on a shot (a time in ms?)");
+        rd.fail("frames.until",
+                fmt("%g", sc.frames.until) + " s is beyond the simulator's " + fmt("%g", kInputLimits.until) +
+                    " s cap on a shot (a time in ms?)");
     }
   }
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "carom/core/error.h"
+#include "carom/core/format.h"
 #include "carom/core/params.h"
 #include "measure/text_table.h"
 
@@ -16,12 +17,6 @@ using namespace measure_detail;
 
 namespace {
 constexpr const char* kFormatNames[] = {"auto", "carom", "pixel", "tracker", "kinovea", "mywebsport"};
-
-std::string fmt(double x, int prec) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", prec, x);
-  return buf;
-}
 
 // rows of a "t,ball,<a>,<b>" CSV (carom and pixel); `a`, `b` are the coordinate column names
 std::vector<RawSample> readBallCsv(const std::string& text, const std::string& source, const char* a,
@@ -93,9 +88,9 @@ void writeRows(std::ostream& out, const Measurement& m, const std::function<Vec2
     for (auto& [time, s] : rows) {
       if (s) {
         const Vec2 q = map(s->p);
-        out << fmt(time, 6) << "," << t.ball << "," << fmt(q.x(), 6) << "," << fmt(q.y(), 6) << "\n";
+        out << fmtFixed(time, 6) << "," << t.ball << "," << fmtFixed(q.x(), 6) << "," << fmtFixed(q.y(), 6) << "\n";
       } else {
-        out << fmt(time, 6) << "," << t.ball << ",,\n";
+        out << fmtFixed(time, 6) << "," << t.ball << ",,\n";
       }
     }
   }
@@ -194,7 +189,7 @@ Measurement parsePixelCsv(const std::string& text, const std::string& source, co
   }
   Measurement m = buildMeasurement(std::move(rows), source, "pixel");
   m.notes.push_back("pixels mapped to the table by the homography of the four nose corners (" +
-                    fmt(opt.tableLength, 3) + " x " + fmt(opt.tableWidth, 3) + " m)");
+                    fmtFixed(opt.tableLength, 3) + " x " + fmtFixed(opt.tableWidth, 3) + " m)");
   return m;
 }
 

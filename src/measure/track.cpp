@@ -5,18 +5,10 @@
 #include <sstream>
 
 #include "carom/core/error.h"
+#include "carom/core/format.h"
 #include "carom/core/params.h"
 
 namespace carom {
-namespace {
-std::string num(double x, int prec = 4) {
-  std::ostringstream s;
-  s.precision(prec);
-  s << std::fixed << x;
-  return s.str();
-}
-}  // namespace
-
 Vec2 Track::positionAt(double t) const {
   CAROM_DEMAND(!samples.empty());
   if (t <= samples.front().t) return samples.front().p;
@@ -109,8 +101,8 @@ Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& sou
         const double d = std::hypot(r.x - q.x, r.y - q.y);
         if (d > kMaxSameTimeDistance)
           throw InputError(source + ":" + std::to_string(r.line),
-                           "ball \"" + r.ball + "\" has two different positions at t = " + num(r.t, 6) + " s, " +
-                               num(d, 3) + " m apart (lines " + std::to_string(q.line) + " and " +
+                           "ball \"" + r.ball + "\" has two different positions at t = " + fmtFixed(r.t, 6) + " s, " +
+                               fmtFixed(d, 3) + " m apart (lines " + std::to_string(q.line) + " and " +
                                std::to_string(r.line) + ")");
         ++averaged;
         maxApart = std::max(maxApart, d);
@@ -130,7 +122,7 @@ Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& sou
   if (duplicates > 0) m.notes.push_back(std::to_string(duplicates) + " duplicated rows dropped");
   if (averaged > 0)
     m.notes.push_back(std::to_string(averaged) + " times with two different positions of one ball (up to " +
-                      num(maxApart * 1e3, 1) + " mm apart, a coarse clock?): averaged");
+                      fmtMm(maxApart, 1) + " mm apart, a coarse clock?): averaged");
   if (gaps > 0) m.notes.push_back(std::to_string(gaps) + " rows with an empty or NaN position treated as gaps");
   for (const Track& t : m.tracks)
     if (t.samples.empty()) m.notes.push_back("ball \"" + t.ball + "\" has no usable sample");
@@ -171,13 +163,14 @@ void checkAgainstScene(Measurement& m, const Model& model, const std::vector<std
     }
     if (off == 0) continue;
     if (2 * off > int(t.samples.size()))
-      throw InputError(m.source, "track of ball \"" + t.ball + "\" lies outside the " + num(L, 3) + " x " +
-                                     num(W, 3) + " m table (" + std::to_string(off) + " of " +
-                                     std::to_string(t.samples.size()) +
-                                     " samples); wrong units, table preset or axis orientation?");
+      throw InputError(m.source,
+                       "track of ball \"" + t.ball + "\" lies outside the " + fmtFixed(L, 3) + " x " + fmtFixed(W, 3) +
+                           " m table (" + std::to_string(off) + " of " + std::to_string(t.samples.size()) +
+                           " samples); wrong units, table preset or axis orientation?");
     std::sort(t.gapTimes.begin(), t.gapTimes.end());
     m.notes.push_back(std::to_string(off) + " samples of \"" + t.ball +
-                      "\" lie outside the table and were treated as gaps (first at t = " + num(firstOff, 3) + " s)");
+                      "\" lie outside the table and were treated as gaps (first at t = " + fmtFixed(firstOff, 3) +
+                      " s)");
     t.samples = std::move(kept);
   }
 }

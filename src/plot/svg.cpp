@@ -3,21 +3,12 @@
 #include <sstream>
 
 #include "carom/core/atomic_file.h"
+#include "carom/core/format.h"
 #include "carom/plot/figure.h"
 #include "carom/plot/layout.h"
 
 namespace carom::plot {
 namespace {
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.2f", v);
-  std::string s = b;
-  // 12.50 -> 12.5, 3.00 -> 3
-  while (s.back() == '0') s.pop_back();
-  if (s.back() == '.') s.pop_back();
-  return s == "-0" ? "0" : s;
-}
-
 std::string hex(Colour c) {
   char b[8];
   std::snprintf(b, sizeof b, "#%06x", unsigned(c & 0xffffff));
@@ -38,21 +29,22 @@ std::string escape(const std::string& t) {
 }
 
 void line(std::ostream& o, const LaidLine& l) {
-  o << "<polyline fill='none' stroke='" << hex(l.colour) << "' stroke-width='" << num(l.width)
+  o << "<polyline fill='none' stroke='" << hex(l.colour) << "' stroke-width='" << fmtTrimmed(l.width, 2)
     << "' stroke-linejoin='round' stroke-linecap='round'";
   if (!l.dash.empty()) {
     o << " stroke-dasharray='";
-    for (size_t i = 0; i < l.dash.size(); ++i) o << (i ? "," : "") << num(l.dash[i]);
+    for (size_t i = 0; i < l.dash.size(); ++i) o << (i ? "," : "") << fmtTrimmed(l.dash[i], 2);
     o << "'";
   }
   o << " points='";
-  for (size_t i = 0; i < l.points.size(); ++i) o << (i ? " " : "") << num(l.points[i].x) << ',' << num(l.points[i].y);
+  for (size_t i = 0; i < l.points.size(); ++i)
+    o << (i ? " " : "") << fmtTrimmed(l.points[i].x, 2) << ',' << fmtTrimmed(l.points[i].y, 2);
   o << "'/>\n";
 }
 
 void marker(std::ostream& o, const LaidMarker& m) {
-  o << "<circle cx='" << num(m.centre.x) << "' cy='" << num(m.centre.y) << "' r='" << num(0.5 * m.size)
-    << "' fill='" << hex(m.colour) << "' stroke='white' stroke-width='0.8'/>\n";
+  o << "<circle cx='" << fmtTrimmed(m.centre.x, 2) << "' cy='" << fmtTrimmed(m.centre.y, 2) << "' r='"
+    << fmtTrimmed(0.5 * m.size, 2) << "' fill='" << hex(m.colour) << "' stroke='white' stroke-width='0.8'/>\n";
 }
 
 std::string svgOf(const FigureLayout& L) {
@@ -63,9 +55,10 @@ std::string svgOf(const FigureLayout& L) {
   for (const LaidLine& l : L.dataLines) line(o, l);
   for (const LaidMarker& m : L.dataMarkers) marker(o, m);
   for (const LaidRect& r : L.boxes)
-    o << "<rect x='" << num(r.x0) << "' y='" << num(r.y0) << "' width='" << num(r.x1 - r.x0) << "' height='"
-      << num(r.y1 - r.y0) << "' fill='" << hex(r.fill) << "' fill-opacity='0.92' stroke='" << hex(r.stroke)
-      << "' stroke-width='" << num(r.strokeWidth) << "' rx='3'/>\n";
+    o << "<rect x='" << fmtTrimmed(r.x0, 2) << "' y='" << fmtTrimmed(r.y0, 2) << "' width='"
+      << fmtTrimmed(r.x1 - r.x0, 2) << "' height='" << fmtTrimmed(r.y1 - r.y0, 2) << "' fill='" << hex(r.fill)
+      << "' fill-opacity='0.92' stroke='" << hex(r.stroke) << "' stroke-width='" << fmtTrimmed(r.strokeWidth, 2)
+      << "' rx='3'/>\n";
   for (const LaidLine& l : L.overLines) line(o, l);
   for (const LaidMarker& m : L.overMarkers) marker(o, m);
   for (const LaidText& t : L.texts) {
@@ -74,8 +67,8 @@ std::string svgOf(const FigureLayout& L) {
     if (t.v == VAlign::Top) y += 0.76 * t.size;
     if (t.v == VAlign::Middle) y += 0.36 * t.size;
     const char* anchor = t.h == HAlign::Start ? "start" : t.h == HAlign::Middle ? "middle" : "end";
-    o << "<text x='" << num(t.anchor.x) << "' y='" << num(y) << "' font-size='" << num(t.size * kSvgEmPerSize) << "' text-anchor='"
-      << anchor << "' fill='" << hex(t.colour) << "'";
+    o << "<text x='" << fmtTrimmed(t.anchor.x, 2) << "' y='" << fmtTrimmed(y, 2) << "' font-size='"
+      << fmtTrimmed(t.size * kSvgEmPerSize, 2) << "' text-anchor='" << anchor << "' fill='" << hex(t.colour) << "'";
     if (t.bold) o << " font-weight='bold'";
     if (t.halo) o << " stroke='white' stroke-width='3' stroke-linejoin='round' paint-order='stroke'";
     o << ">" << escape(t.text) << "</text>\n";

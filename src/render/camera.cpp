@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "carom/core/error.h"
+#include "carom/core/format.h"
 #include "carom/core/homography.h"
 
 namespace carom::render {
@@ -282,11 +283,7 @@ Camera loadCamera(const std::string& path, const Table& table, double z0) {
 }
 
 void writeCameraJson(std::ostream& out, const Camera& cam, double zBall) {
-  char buf[64];
-  auto num = [&](double v) {
-    std::snprintf(buf, sizeof buf, "%.10g", v);
-    return std::string(buf);
-  };
+  auto num = [](double v) { return fmtSig(v, 10); };
   const Mat3 H = cam.planeToPixel(zBall);
   out << "{\n  \"image_size\": [" << cam.width << ", " << cam.height << "],\n";
   out << "  \"pixel_convention\": \"u right, v down, centre of the top-left pixel at (0, 0)\",\n";

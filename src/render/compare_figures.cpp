@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "carom/core/format.h"
 #include "carom/render/camera.h"
 #include "carom/render/draw_list.h"
 #include "carom/render/figure_png.h"
@@ -18,12 +19,6 @@
 namespace carom::render {
 
 namespace {
-std::string fmt(const char* spec, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, spec, x);
-  return buf;
-}
-
 int indexOf(const std::vector<std::string>& ids, const std::string& id) {
   for (size_t i = 0; i < ids.size(); ++i)
     if (ids[i] == id) return int(i);

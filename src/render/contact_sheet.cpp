@@ -4,17 +4,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "carom/core/format.h"
 #include "carom/render/label_placement.h"
 #include "carom/render/scale_bar.h"
 
 namespace carom::render {
 namespace {
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 bool isImpact(EventType t) { return t == EventType::BallBall || t == EventType::BallCushion; }
 bool isPhaseChange(EventType t) {
   return t == EventType::SlideToRoll || t == EventType::RollToSpin || t == EventType::SpinStop ||

@@ -7,18 +7,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "carom/core/format.h"
 #include "carom/physics/three_cushion.h"
 
 namespace carom::render {
 namespace {
 const unsigned kOkabeIto[] = {0x56b4e9, 0xe69f00, 0x009e73, 0xcc79a7, 0x0072b2, 0xf0e442,
                               0xd55e00, 0x000000};
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 bool dashedPhase(Phase p) { return p == Phase::Sliding; }
 

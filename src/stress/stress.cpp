@@ -12,6 +12,7 @@
 #include <numbers>
 #include <random>
 
+#include "carom/core/format.h"
 #include "carom/physics/motion.h"
 #include "carom/physics/strike.h"
 
@@ -97,12 +98,6 @@ struct Family {
   }
   static void classifyCopy(const Model& m, BallState& b) { classify(m, b); }
 };
-
-std::string fmt(const char* f, double a) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, f, a);
-  return buf;
-}
 
 // --- the adversarial families ------------------------------------------------------------------
 
