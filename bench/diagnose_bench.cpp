@@ -15,6 +15,7 @@
 #include "carom/diagnose/fit_initial.h"
 #include "carom/diagnose/synth.h"
 #include "carom/io/scene_json.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 
 using namespace carom;
@@ -36,9 +37,7 @@ FitCase syntheticCase(const std::string& hidden) {
   c.model = sc.model;
   c.before = sc.initial;
   applyHiddenEffects(sc.model, {parseHiddenEffect(hidden)});
-  EvolveOptions eo;
-  eo.strikeBall = sc.strike->ball;
-  const Shot shot = simulate(sc.model, sc.struck(), eo);
+  const Shot shot = simulate(sc);
   SynthOptions so;
   so.noise = 0.001, so.fps = 120.0, so.drop = 0.02, so.seed = 7;
   c.measured = synthesize(sc.model, shot, so);

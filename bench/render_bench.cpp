@@ -7,6 +7,7 @@
 #include <string>
 
 #include "carom/io/scene_json.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/sample.h"
 #include "carom/render/camera.h"
 #include "carom/render/png.h"
@@ -24,9 +25,7 @@ struct Fixture {
   Camera cam;
   ShotStyle style;
   Fixture() {
-    EvolveOptions eo;
-    eo.strikeBall = sc.strike ? sc.strike->ball : -1;
-    shot = simulate(sc.model, sc.struck(), eo);
+    shot = simulate(sc);
     frames = sampleFrames(sc.model, shot, 30.0);
     cam = topDownCamera(sc.model.table, style.table.border(), 1280, 640);
   }

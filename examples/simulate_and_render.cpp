@@ -16,6 +16,7 @@
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/synth.h"
 #include "carom/io/scene_json.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/measure/formats.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/sample.h"
@@ -32,9 +33,7 @@ int main(int argc, char** argv) {
   try {
     // load and simulate: the exact evolver for the baseline, the general one when effects need it
     const carom::Scene scene = carom::loadScene(argv[1]);
-    carom::EvolveOptions eo;
-    eo.strikeBall = scene.strike ? scene.strike->ball : -1;
-    const carom::Shot shot = carom::simulate(scene.model, scene.struck(), eo);
+    const carom::Shot shot = carom::simulate(scene);
 
     // ball states at 30 frames/s, as a video would show them
     const auto frames = carom::sampleFrames(scene.model, shot, 30.0, scene.frames.until);
@@ -60,7 +59,7 @@ int main(int argc, char** argv) {
     } else {
       carom::Model tilted = scene.model;
       carom::applyHiddenEffects(tilted, {carom::parseHiddenEffect("table_slope:slope_y=6e-4")});
-      const carom::Shot truth = carom::simulate(tilted, scene.struck(), eo);
+      const carom::Shot truth = carom::simulate(scene, tilted);
       carom::SynthOptions so;
       so.noise = 0.001;
       so.fps = 50.0;

@@ -24,6 +24,7 @@
 #include "carom/diagnose/noise.h"
 #include "carom/io/input_limits.h"
 #include "carom/io/scene_json.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/measure/formats.h"
 #include "carom/physics/sample.h"
 #include "carom/physics/three_cushion.h"
@@ -68,12 +69,6 @@ void requirePng(const std::string& path) {
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext != ".png")
     throw InputError("-o", "writes PNG images only: give a .png file name (got \"" + path + "\")");
-}
-
-Shot simulateScene(const Scene& sc) {
-  EvolveOptions eo;
-  eo.strikeBall = sc.strike ? sc.strike->ball : -1;
-  return simulate(sc.model, sc.struck(), eo);
 }
 
 // the stderr progress line: overwritten in place on a terminal, every 10 % otherwise
@@ -251,7 +246,7 @@ int runRender(const RenderOptions& o) {
   if (o.out.empty() && o.video.empty()) throw UsageError("render needs --out DIR (PNG frames) or --video FILE.mp4");
   if (!o.video.empty() && std::filesystem::path(o.video).extension() != ".mp4")
     throw InputError("--video", "expected a .mp4 file name (H.264 through ffmpeg), got \"" + o.video + "\"");
-  Shot shot = simulateScene(sc);
+  Shot shot = simulate(sc);
   const double until = sc.frames.until > 0.0 ? sc.frames.until : shot.restTime - shot.startTime();
   checkFrameBudget(o.fps, until, 1.0, kInputLimits.renderFrames, "frames", "--fps");
   const std::optional<MeasuredOverlay> overlay = loadOverlay(o, sc, shot);
@@ -304,7 +299,7 @@ struct DiagramOptions {
 int runDiagram(const DiagramOptions& o) {
   requirePng(o.out);
   Scene sc = loadScene(o.scene);
-  Shot shot = simulateScene(sc);
+  Shot shot = simulate(sc);
   ShotStyle st;
   applyLabels(o.labels, st);
   Renderer r;
@@ -329,7 +324,7 @@ int runSheet(const SheetCliOptions& o) {
   Scene sc = loadScene(o.scene);
   auto [cols, rows] = parsePair(o.grid, "--grid", "COLSxROWS (e.g. 4x3)");
   if (cols * rows > 400) throw InputError("--grid", "at most 400 tiles");
-  Shot shot = simulateScene(sc);
+  Shot shot = simulate(sc);
   SheetOptions so;
   so.cols = cols;
   so.rows = rows;

@@ -7,6 +7,7 @@
 #include "carom/core/atomic_file.h"
 #include "carom/io/input_limits.h"
 #include "carom/io/scene_json.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/io/trajectory_csv.h"
 #include "carom/physics/rail_range.h"
 #include "carom/physics/sample.h"
@@ -58,9 +59,7 @@ nlohmann::json summaryJson(const std::string& scene, const Scene& sc, const Shot
 
 int runSimulate(const SimulateOptions& o) {
   Scene sc = loadScene(o.scene);
-  EvolveOptions eo;
-  eo.strikeBall = sc.strike ? sc.strike->ball : -1;
-  Shot shot = simulate(sc.model, sc.struck(), eo);  // the general evolver when effects need it
+  Shot shot = simulate(sc);  // the general evolver when effects need it
   const double fps = o.fps > 0.0 ? o.fps : sc.frames.fps;
   ThreeCushionReading r = readThreeCushion(sc.model, shot, sc.cueBall);
   const RailRangeCount rail = countRailRange(sc.model, shot);

@@ -7,6 +7,7 @@
 #include "carom/diagnose/synth.h"
 #include "carom/io/input_limits.h"
 #include "carom/io/scene_json.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/measure/formats.h"
 #include "cli/commands.h"
 
@@ -24,9 +25,7 @@ int runSynth(const SynthCliOptions& o) {
   std::vector<HiddenEffect> hidden;
   for (const std::string& spec : o.effects) hidden.push_back(parseHiddenEffect(spec));
   applyHiddenEffects(sc.model, hidden);
-  EvolveOptions eo;
-  eo.strikeBall = sc.strike ? sc.strike->ball : -1;
-  const Shot shot = simulate(sc.model, sc.struck(), eo);
+  const Shot shot = simulate(sc);
   // the size of the measurement before it is made
   checkFrameBudget(o.synth.fps, o.synth.before + shot.restTime - shot.startTime() + o.synth.after,
                    double(shot.ids.size()), kInputLimits.trajectoryRows, "measurement rows", "--fps");

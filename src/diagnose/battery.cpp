@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "carom/core/format.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/impact.h"
 
@@ -134,12 +135,6 @@ HiddenEffect drawEffect(const BatteryEffect& e, const PhysicsParams& preset, Str
   }
   h.params.push_back({e.param, v});
   return h;
-}
-
-Shot simulateStruck(const Model& model, const Scene& sc) {
-  EvolveOptions eo;
-  eo.strikeBall = sc.cueBall;
-  return simulate(model, sc.struck(), eo);
 }
 
 // the cue ball meets a cushion and another ball
@@ -298,11 +293,11 @@ BatteryCase makeBatteryCase(int index, const BatteryOptions& opt) {
     // the shot under the preset's physics must be usable too (it is the baseline's shot)
     const std::string text = sceneText(preset, pos, speed, aimDeg, side, height);
     Scene sc = parseScene(text, "battery case " + std::to_string(index));
-    const Shot base = simulateStruck(sc.model, sc);
+    const Shot base = simulate(sc);
     if (!usable(base, sc.cueBall, opt.maxShotSeconds)) continue;
     Model truth = sc.model;
     applyHiddenEffects(truth, hidden, "battery");
-    const Shot shot = effects.empty() ? base : simulateStruck(truth, sc);
+    const Shot shot = effects.empty() ? base : simulate(sc, truth);
     if (!usable(shot, sc.cueBall, opt.maxShotSeconds)) continue;
 
     // each hidden effect alone shows, and a rail constant is not Han's law in disguise
@@ -311,7 +306,7 @@ BatteryCase makeBatteryCase(int index, const BatteryOptions& opt) {
     for (size_t k = 0; k < hidden.size() && shows; ++k) {
       Model one = sc.model;
       applyHiddenEffects(one, {hidden[k]}, "battery");
-      const Shot s1 = hidden.size() == 1 ? shot : simulateStruck(one, sc);
+      const Shot s1 = hidden.size() == 1 ? shot : simulate(sc, one);
       const double d = displacement(sc.model, base, one, s1);
       least = std::min(least, d);
       if (!(d >= visible)) shows = false;

@@ -2,6 +2,7 @@
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/fit.h"
 #include "carom/diagnose/report.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 
 namespace carom {
@@ -10,9 +11,7 @@ namespace carom {
 // writes it (report.md, report.json, figures)
 void writeFitCaseReport(const std::string& dir, const FitCase& c, const CaseFit& cf, const std::string& scenePath,
                         const std::string& measuredPath, const FigureWriter& figures) {
-  EvolveOptions eo;
-  eo.strikeBall = cf.initial.ball;
-  const Shot shot = simulate(c.model, cf.initial.state, eo);
+  const Shot shot = simulateStruck(c.model, cf.initial.state, cf.initial.ball);
   CompareOptions co;
   co.timeOffset = cf.initial.timeOffset;
   co.cueBall = cf.initial.ball;

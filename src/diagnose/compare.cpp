@@ -9,6 +9,7 @@
 #include "carom/diagnose/align.h"
 #include "carom/diagnose/detect_events.h"
 #include "carom/diagnose/noise.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/motion.h"
 
 namespace carom {
@@ -393,9 +394,7 @@ CompareRun compareScene(const Scene& sc, const Measurement& m, const CompareRunO
   bool anyMotion = false;
   for (const BallState& b : s0.balls) anyMotion = anyMotion || b.v.norm() > 0.0 || b.w.norm() > 0.0;
   int struck = sc.strike ? sc.strike->ball : (anyMotion ? sc.cueBall : -1);
-  EvolveOptions eo;
-  eo.strikeBall = struck;
-  Shot shot0 = simulate(sc.model, s0, eo);
+  Shot shot0 = simulateStruck(sc.model, s0, struck);
   double off0 = opt.timeOffset ? *opt.timeOffset : (strike.found ? strike.t : m.t0());
   const int moving = struck >= 0 ? struck : (strike.found ? strike.ball : -1);
   if (!opt.timeOffset && anyMotion && moving >= 0) {
@@ -422,9 +421,7 @@ CompareRun compareScene(const Scene& sc, const Measurement& m, const CompareRunO
   fo.holdFirstRun = true;
   run.fit = fitInitialState(sc.model, sc.initial, m, fo);
   if (!run.fit->ok) return run;
-  EvolveOptions fe;
-  fe.strikeBall = run.fit->ball;
-  Shot shot = simulate(sc.model, run.fit->state, fe);
+  Shot shot = simulateStruck(sc.model, run.fit->state, run.fit->ball);
   CompareOptions cf = opt.compare;
   cf.timeOffset = run.fit->timeOffset;
   if (cf.cueBall < 0) cf.cueBall = run.fit->ball;

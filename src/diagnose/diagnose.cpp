@@ -8,6 +8,7 @@
 #include "carom/core/error.h"
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/tuning.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/law.h"
 #include "diagnose/diagnose_stages.h"
@@ -141,11 +142,9 @@ const FitResult& Context::keep(const std::vector<std::string>& set, FitResult f)
 double rmseUnder(const Model& model, const FitCase& c, const InitialFit& f) {
   const SampleSet ss = flattenSamples(c.measured, c.before.ids);
   if (ss.t.empty()) return INFINITY;
-  EvolveOptions eo;
-  eo.strikeBall = f.ball;
-  eo.maxTime = c.measured.t1() - f.timeOffset + 0.05;
   Eigen::VectorXd r;
-  positionResiduals(model, simulate(model, f.state, eo), ss, f.timeOffset, r);
+  positionResiduals(model, simulateStruck(model, f.state, f.ball, c.measured.t1() - f.timeOffset + 0.05), ss,
+                    f.timeOffset, r);
   return r.allFinite() ? std::sqrt(r.squaredNorm() / double(ss.t.size())) : INFINITY;
 }
 

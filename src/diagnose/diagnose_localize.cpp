@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include "carom/diagnose/tuning.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 #include "diagnose/diagnose_stages.h"
 
@@ -92,9 +93,7 @@ std::vector<Localized> localizeSegments(const Model& model, const Shot& shot, co
 
 void localize(Context& c) {
   const InitialFit& f = c.base.cases[0].initial;
-  EvolveOptions eo;
-  eo.strikeBall = f.ball;
-  const Shot s = simulate(c.d.baselineModel, f.state, eo);
+  const Shot s = simulateStruck(c.d.baselineModel, f.state, f.ball);
   CompareOptions co;
   co.timeOffset = f.timeOffset;
   const Comparison cmp = compareShot(c.d.baselineModel, s, c.shot.measured, co);

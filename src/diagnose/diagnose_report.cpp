@@ -8,6 +8,7 @@
 #include "carom/core/atomic_file.h"
 #include "carom/core/format.h"
 #include "carom/diagnose/tuning.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 #include "carom/plot/figure.h"
 
@@ -28,9 +29,7 @@ void writeRungReport(const std::string& dir, const Model& model, const FitResult
                      const std::string& sceneFile, const std::string& measuredFile, const FigureWriter& figures) {
   if (fit.cases.empty()) return;
   const InitialFit& init = fit.cases[0].initial;
-  EvolveOptions eo;
-  eo.strikeBall = init.ball;
-  const Shot s = simulate(model, init.state, eo);
+  const Shot s = simulateStruck(model, init.state, init.ball);
   CompareOptions co;
   co.timeOffset = init.timeOffset;
   co.cueBall = init.ball;

@@ -11,6 +11,7 @@
 #include "carom/diagnose/empirical.h"
 #include "carom/diagnose/fit_initial.h"
 #include "carom/diagnose/noise.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/strike.h"
 #include "diagnose/empirical_common.h"
 
@@ -45,9 +46,7 @@ InitialFit sceneStrike(const FitCase& c, const Strike& strike, double sigma, con
   InitialFit f;
   f.state = c.before;
   applyStrike(c.model, strike, f.state, "shot");
-  EvolveOptions eo;
-  eo.strikeBall = strike.ball;
-  const Shot shot = simulate(c.model, f.state, eo);
+  const Shot shot = simulateStruck(c.model, f.state, strike.ball);
   const StrikeEstimate est = estimateStrike(c.measured, c.before.ids, sigma, &c.before);
   const double guess = est.found ? est.t : 0.0;
   const double end = firstRunEnd(events, strike.ball, guess, 0.5);

@@ -9,6 +9,7 @@
 #include "carom/diagnose/detect_events.h"
 #include "carom/diagnose/noise.h"
 #include "carom/diagnose/optimize.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 
 namespace carom {
@@ -94,10 +95,7 @@ struct Problem {
     ++evals;
     State s = before;
     applyStrike(model, strikeOf(x), s, "fit");
-    EvolveOptions eo;
-    eo.strikeBall = ball;
-    eo.maxTime = until;
-    return simulate(model, s, eo);
+    return simulateStruck(model, s, ball, until);
   }
 
   // the first free run again, weighted: the strike must explain the ball's first free run

@@ -7,6 +7,7 @@
 #include "carom/core/error.h"
 #include "carom/core/parallel.h"
 #include "carom/diagnose/tuning.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 
 namespace carom::fitting {
@@ -132,10 +133,7 @@ void FitProblem::caseResiduals(const CaseData& d, const VecX& xs, VecX& r) {
   ++evals;
   State s = d.c->before;
   applyStrike(d.c->model, strikeOf(d.sb, xs), s, "fit");
-  EvolveOptions eo;
-  eo.strikeBall = d.sb.ball;
-  eo.maxTime = d.tEnd - xs[4] + 0.05;
-  const Shot shot = simulate(d.c->model, s, eo);
+  const Shot shot = simulateStruck(d.c->model, s, d.sb.ball, d.tEnd - xs[4] + 0.05);
   positionResiduals(d.c->model, shot, d.samples, xs[4], r);
 }
 
