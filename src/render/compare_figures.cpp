@@ -106,54 +106,23 @@ Polyline pixelLine(std::vector<Vec2> pts, Rgba colour, float width, float dash =
   return l;
 }
 
+// a dot with a dark edge; the divergence's cross and ring
 Marker dot(const Vec2& p, float size, const Rgba& fill, Space space = Space::Table) {
-  Marker m;
-  m.p = p;
-  m.space = space;
-  m.size = size;
-  m.fill = fill;
-  m.outline = Rgba::hex(0x0b1a2a, 0.85f);
-  m.outlineWidth = 1.0f;
-  return m;
+  return makeMarker(MarkerShape::Circle, p, size, fill, space, Rgba::hex(0x0b1a2a, 0.85f), 1.0f);
 }
-
 Marker crossAt(const Vec2& p, float size, Space space = Space::Table) {
-  Marker x;
-  x.p = p;
-  x.space = space;
-  x.shape = MarkerShape::Cross;
-  x.size = size;
-  x.fill = kDivergence;
-  x.outline = Rgba::hex(0x000000, 0.6f);
-  x.outlineWidth = 1.0f;
-  return x;
+  return makeMarker(MarkerShape::Cross, p, size, kDivergence, space, Rgba::hex(0x000000, 0.6f), 1.0f);
 }
-
 Marker ringAt(const Vec2& p, float size, Space space = Space::Table) {
-  Marker r;
-  r.p = p;
-  r.space = space;
-  r.shape = MarkerShape::Ring;
-  r.size = size;
-  r.fill = kDivergence;
-  return r;
+  return makeMarker(MarkerShape::Ring, p, size, kDivergence, space);
 }
 
 // a dot per measured sample: every dark edge first, then every fill, so where a slow ball's
 // dots crowd they merge into a band of the ball's hue instead of a band of edges
 void addSampleDots(DrawList& dl, const Track& tr, float size, const Rgba& col) {
-  for (const TrackSample& s : tr.samples) {
-    Marker edge = dot(s.p, size + 2.0f, Rgba::hex(0x0b1a2a, 0.85f));
-    edge.outline = Rgba{0, 0, 0, 0};
-    edge.outlineWidth = 0.0f;
-    dl.add(edge);
-  }
-  for (const TrackSample& s : tr.samples) {
-    Marker m = dot(s.p, size, col);
-    m.outline = Rgba{0, 0, 0, 0};
-    m.outlineWidth = 0.0f;
-    dl.add(m);
-  }
+  for (const TrackSample& s : tr.samples)
+    dl.add(makeMarker(MarkerShape::Circle, s.p, size + 2.0f, Rgba::hex(0x0b1a2a, 0.85f)));
+  for (const TrackSample& s : tr.samples) dl.add(makeMarker(MarkerShape::Circle, s.p, size, col));
 }
 
 const BallErrors* errorsOf(const Comparison& c, const std::string& ball) {
@@ -317,12 +286,9 @@ class PathsLegend {
   }
   void ghost(const Rgba& c) {
     cloth(30);
-    Marker m = dot(Vec2(x_ + 15, y_), 16.0f, c.withAlpha(kGhostAlpha), Space::Pixel);
-    m.outline = Rgba{0, 0, 0, 0};
-    dl_.overlayMarkers.push_back(m);
-    Marker rim = ringAt(Vec2(x_ + 15, y_), 16.0f, Space::Pixel);
-    rim.fill = c;
-    dl_.overlayMarkers.push_back(rim);
+    dl_.overlayMarkers.push_back(makeMarker(MarkerShape::Circle, Vec2(x_ + 15, y_), 16.0f, c.withAlpha(kGhostAlpha),
+                                            Space::Pixel, Rgba{0, 0, 0, 0}, 1.0f));
+    dl_.overlayMarkers.push_back(makeMarker(MarkerShape::Ring, Vec2(x_ + 15, y_), 16.0f, c, Space::Pixel));
     x_ += 38;
   }
   void marker(const Marker& m) {

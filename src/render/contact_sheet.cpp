@@ -143,12 +143,8 @@ Image contactSheet(Renderer& r, const Model& model, const Shot& shot, int cueBal
     cap.vAlign = Align::Centre;
     dl.add(cap);
     for (const Vec2& p : tl.where) {
-      Marker ring;
-      ring.p = p;
+      Marker ring = makeMarker(MarkerShape::Ring, p, std::max(16.0f, 2.4f * st.markerSize), Rgba::hex(0xff2bd6));
       ring.z = model.ball.R;
-      ring.shape = MarkerShape::Ring;
-      ring.size = std::max(16.0f, 2.4f * st.markerSize);
-      ring.fill = Rgba::hex(0xff2bd6);
       dl.overlayMarkers.push_back(ring);
     }
     r.render(dl, cam, tile);

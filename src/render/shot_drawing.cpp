@@ -145,12 +145,9 @@ void addEventMarkers(DrawList& dl, const Model& model, const Shot& shot, double 
     if (e.t > t1) break;
     if (e.type != EventType::BallCushion && e.type != EventType::BallBall) continue;
     if (e.ball < 0 || size_t(e.ball) >= shot.ids.size()) continue;
-    Marker m;
-    m.p = e.p;
-    m.size = st.markerSize;
-    m.fill = pathColour(shot.ids[size_t(e.ball)], e.ball);
-    m.outline = dark;
-    m.outlineWidth = 1.2f;
+    // the shape (ring or diamond) follows the event type
+    Marker m = makeMarker(MarkerShape::Circle, e.p, st.markerSize, pathColour(shot.ids[size_t(e.ball)], e.ball),
+                          Space::Table, dark, 1.2f);
     Label l;
     l.size = st.labelSize;
     l.colour = Rgba::hex(0xffffff);
@@ -229,25 +226,16 @@ void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std
     const TrackSample* last = nullptr;
     for (const TrackSample& s : tr.samples) {
       if (s.t > tMeas) break;
-      Marker d;
-      d.p = s.p;
+      Marker d = makeMarker(MarkerShape::Circle, s.p, std::max(3.0f, 0.3f * st.markerSize), c.withAlpha(0.8f),
+                            Space::Table, st.pathHalo, 0.75f);
       d.z = z;
-      d.shape = MarkerShape::Circle;
-      d.size = std::max(3.0f, 0.3f * st.markerSize);
-      d.fill = c.withAlpha(0.8f);
-      d.outline = st.pathHalo;
-      d.outlineWidth = 0.75f;
       dl.add(d);
       last = &s;
     }
     if (!last) continue;
     // the latest measured position: a ring the size of the ball, drawn over the trail
-    Marker ring;
-    ring.p = last->p;
+    Marker ring = makeMarker(MarkerShape::Ring, last->p, std::max(8.0f, st.markerSize), c);
     ring.z = z;
-    ring.shape = MarkerShape::Ring;
-    ring.size = std::max(8.0f, st.markerSize);
-    ring.fill = c;
     dl.add(ring);
   }
 }
@@ -303,15 +291,7 @@ double addLegend(DrawList& dl, const Vec2& topLeft, const std::vector<std::strin
     dl.overlayLines.push_back(bg);
   };
   auto marker = [&](MarkerShape shape, float msize, const Rgba& fill, const Rgba& outline, double cx) {
-    Marker m;
-    m.space = Space::Pixel;
-    m.p = Vec2(cx, y);
-    m.shape = shape;
-    m.size = msize;
-    m.fill = fill;
-    m.outline = outline;
-    m.outlineWidth = 1.2f;
-    dl.overlayMarkers.push_back(m);
+    dl.overlayMarkers.push_back(makeMarker(shape, Vec2(cx, y), msize, fill, Space::Pixel, outline, 1.2f));
   };
   // a ball: its path colour on cloth ending in a disc of the ball's own colour
   auto ballEntry = [&](const std::string& id, int index) {

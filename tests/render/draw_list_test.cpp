@@ -460,3 +460,24 @@ TEST_CASE("measured tracks: a dot per sample up to the time, a ring at the lates
   addMeasuredTracks(none, m, {"white"}, -1.0, 0.03275);
   CHECK(none.markers.empty());
 }
+
+TEST_CASE("makeMarker sets every field it is given and leaves the rest at the defaults", "[render]") {
+  const Rgba fill = Rgba::hex(0xff2bd6), edge = Rgba::hex(0x0b1a2a, 0.85f);
+  const Marker a = makeMarker(MarkerShape::Cross, Vec2(1.2, 0.4), 18.0f, fill, Space::Pixel, edge, 1.5f);
+  CHECK(a.shape == MarkerShape::Cross);
+  CHECK(a.p == Vec2(1.2, 0.4));
+  CHECK(a.size == 18.0f);
+  CHECK(a.fill.r == fill.r);
+  CHECK(a.fill.a == fill.a);
+  CHECK(a.outline.b == edge.b);
+  CHECK(a.outline.a == edge.a);
+  CHECK(a.outlineWidth == 1.5f);
+  CHECK(a.space == Space::Pixel);
+  CHECK(a.z == 0.0);
+  // no outline unless asked, on the table plane
+  const Marker b = makeMarker(MarkerShape::Ring, Vec2(0.5, 0.5), 8.0f, fill);
+  const Marker d;
+  CHECK(b.outline.a == d.outline.a);
+  CHECK(b.outlineWidth == d.outlineWidth);
+  CHECK(b.space == Space::Table);
+}

@@ -56,6 +56,22 @@ struct Marker {
   double z = 0.0;
 };
 
+// A marker of `shape`, `size` px across, at p (m on the plane at height 0 for Space::Table, px
+// for Space::Pixel; set `z` for another plane), filled (Ring, Cross: stroked) with `fill` and
+// outlined `outlineWidth` px wide in `outline` (none by default).
+inline Marker makeMarker(MarkerShape shape, const Vec2& p, float size, const Rgba& fill, Space space = Space::Table,
+                         const Rgba& outline = {0, 0, 0, 0}, float outlineWidth = 0.0f) {
+  Marker m;
+  m.p = p;
+  m.shape = shape;
+  m.size = size;
+  m.fill = fill;
+  m.outline = outline;
+  m.outlineWidth = outlineWidth;
+  m.space = space;
+  return m;
+}
+
 enum class Align { Start, Centre, End };
 
 // A line of text. In Space::Table the anchor is projected and `offset` (px) added.
