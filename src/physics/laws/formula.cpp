@@ -6,6 +6,7 @@
 #include <array>
 
 #include "carom/core/error.h"
+#include "physics/laws/formula_parser.h"
 
 namespace carom::laws {
 extern const Law formula;
@@ -31,14 +32,7 @@ const char* const kVarNames[] = {"x", "y", "vx", "vy", "wx", "wy", "wz", "speed"
 std::unique_ptr<mu::Parser> compile(const std::string& expr, Compiled& c,
                                     const std::vector<std::string>& names, const std::string& where) {
   auto p = std::make_unique<mu::Parser>();
-  try {
-    for (size_t i = 0; i < c.vars.size(); ++i) p->DefineVar(kVarNames[i], &c.vars[i]);
-    for (size_t i = 0; i < names.size(); ++i) p->DefineVar(names[i], &c.params[i]);
-    p->SetExpr(expr);
-    p->Eval();  // parse now, so errors show at load time
-  } catch (const mu::Parser::exception_type& e) {
-    throw InputError(where, "formula \"" + expr + "\": " + e.GetMsg());
-  }
+  compileFormula(*p, expr, kVarNames, c.vars.data(), names, c.params.data(), where);
   return p;
 }
 

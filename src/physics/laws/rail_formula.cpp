@@ -22,6 +22,7 @@
 
 #include "carom/core/error.h"
 #include "carom/physics/impact.h"
+#include "physics/laws/formula_parser.h"
 
 namespace carom::laws {
 extern const Law rail_formula;
@@ -56,14 +57,7 @@ std::atomic<std::uint64_t> nextSerial{1};
 // compiles `expr` into p against ev's variables; throws InputError at `where`
 void compile(mu::Parser& p, const std::string& expr, Evaluator& ev, const RailFormulaSpec& spec,
              const std::string& where) {
-  try {
-    for (size_t i = 0; i < 3; ++i) p.DefineVar(kVarNames[i], &ev.vars[i]);
-    for (size_t i = 0; i < spec.paramNames.size(); ++i) p.DefineVar(spec.paramNames[i], &ev.params[i]);
-    p.SetExpr(expr);
-    p.Eval();  // parse now, so errors show at load time
-  } catch (const mu::Parser::exception_type& x) {
-    throw InputError(where, "formula \"" + expr + "\": " + x.GetMsg());
-  }
+  compileFormula(p, expr, kVarNames, ev.vars, spec.paramNames, ev.params.data(), where);
 }
 
 std::unique_ptr<Evaluator> compileAll(const RailFormulaData& d) {
@@ -95,7 +89,7 @@ double evaluate(mu::Parser& p, const Evaluator& ev, const RailFormulaData& d, co
   try {
     x = p.Eval();
   } catch (const mu::Parser::exception_type& err) {
-    throw InputError(d.where + "." + key, "formula \"" + expr + "\": " + err.GetMsg());
+    throw formulaError(d.where + "." + key, expr, err.GetMsg());
   }
   if (!(x >= 0.0 && x <= 1.0)) {
     char buf[160];
