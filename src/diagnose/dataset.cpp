@@ -10,6 +10,7 @@
 #include "carom/core/error.h"
 #include "carom/io/scene_json.h"
 #include "carom/measure/formats.h"
+#include "diagnose/json_report.h"
 
 namespace fs = std::filesystem;
 
@@ -72,27 +73,26 @@ std::vector<FitCase> loadDataset(const std::string& dir, int limit, const std::v
 
 nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases) {
   using nlohmann::json;
-  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   json j;
   j["params"] = json::object();
   std::vector<std::string> names;
   for (size_t k = 0; k < r.params.size(); ++k) {
     const FreeParam& p = r.params[k];
     json e;
-    e["value"] = num(r.value[Eigen::Index(k)]);
-    e["stderr"] = num(r.stdErr[Eigen::Index(k)]);
+    e["value"] = jsonNumber(r.value[Eigen::Index(k)]);
+    e["stderr"] = jsonNumber(r.stdErr[Eigen::Index(k)]);
     e["unit"] = p.unit;
     e["bounds"] = {p.lo, p.hi};
     e["law"] = p.law.empty() ? json(nullptr) : json(p.law);
     if (k < r.status.size()) e["status"] = paramStatusName(r.status[k]);
-    if (k < size_t(r.start.size())) e["start"] = num(r.start[Eigen::Index(k)]);
+    if (k < size_t(r.start.size())) e["start"] = jsonNumber(r.start[Eigen::Index(k)]);
     j["params"][p.name] = e;
     names.push_back(p.name);
   }
   json corr = json::array();
   for (Eigen::Index a = 0; a < r.corr.rows(); ++a) {
     json row = json::array();
-    for (Eigen::Index b = 0; b < r.corr.cols(); ++b) row.push_back(num(r.corr(a, b)));
+    for (Eigen::Index b = 0; b < r.corr.cols(); ++b) row.push_back(jsonNumber(r.corr(a, b)));
     corr.push_back(row);
   }
   j["correlations"] = {{"names", names}, {"matrix", corr}};
@@ -102,7 +102,7 @@ nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases) {
   j["noise_floor_m"] = r.noiseFloor;
   // standard errors: Gauss-Newton, scaled by se_scale for the residuals' autocorrelation rho
   j["uncertainty"] = {{"rho", r.rho}, {"se_scale", r.seScale}, {"model_error", r.modelError}};
-  j["start_rmse_m"] = num(r.startRmse);
+  j["start_rmse_m"] = jsonNumber(r.startRmse);
   j["simulations"] = r.evals;
   j["shots"] = json::object();
   for (size_t i = 0; i < r.cases.size(); ++i) {

@@ -10,6 +10,7 @@
 #include "carom/core/format.h"
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/tuning.h"
+#include "diagnose/json_report.h"
 
 namespace fs = std::filesystem;
 
@@ -18,9 +19,8 @@ namespace {
 
 using nlohmann::json;
 
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-json quartilesJson(const Quartiles& q) { return {{"q1_m", num(q.q1)}, {"median_m", num(q.median)}, {"q3_m", num(q.q3)}}; }
+json quartilesJson(const Quartiles& q) { return {{"q1_m", jsonNumber(q.q1)}, {"median_m", jsonNumber(q.median)}, {"q3_m", jsonNumber(q.q3)}}; }
 
 std::string rungName(const DatasetRung& r) {
   if (r.laws.empty()) return "baseline";
@@ -64,7 +64,7 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
     e["params"] = json::object();
     for (size_t k = 0; k < r.fit.params.size(); ++k)
       e["params"][r.fit.params[k].name] = {{"value", r.fit.value[Eigen::Index(k)]},
-                                           {"stderr", num(r.fit.stdErr[Eigen::Index(k)])},
+                                           {"stderr", jsonNumber(r.fit.stdErr[Eigen::Index(k)])},
                                            {"unit", r.fit.params[k].unit},
                                            {"status", paramStatusName(r.fit.status[k])}};
     e["uncertainty"] = {{"rho", r.fit.rho}, {"se_scale", r.fit.seScale}, {"model_error", r.fit.modelError}};
@@ -77,8 +77,8 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
     for (const DatasetCandidate& c : r.tried) {
       json t = {{"law", c.name},          {"rmse_m", c.rmseAfter},       {"delta_bic", c.deltaBic},
                 {"decisive", c.decisive}, {"failed", c.failed},          {"held_out_checked", c.heldOutChecked},
-                {"held_out_cue_ball_median_m", num(c.heldOutCueMedian)}, {"full_fit", c.fullFit},
-                {"screening", {{"delta_bic", c.screenBic}, {"rmse_m", num(c.screenRmse)}, {"rung_rmse_m", num(c.screenRefRmse)}}}};
+                {"held_out_cue_ball_median_m", jsonNumber(c.heldOutCueMedian)}, {"full_fit", c.fullFit},
+                {"screening", {{"delta_bic", c.screenBic}, {"rmse_m", jsonNumber(c.screenRmse)}, {"rung_rmse_m", jsonNumber(c.screenRefRmse)}}}};
       t["params"] = json::object();
       for (const auto& [n, v] : c.params) t["params"][n] = v;
       e["tried"].push_back(t);
@@ -90,10 +90,10 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
     json s = {{"shot", d.shots[i]}, {"cue_ball", d.cueBall[i]}, {"fold", d.fold[i]}};
     s["rungs"] = json::array();
     for (const DatasetRung& r : d.ladder)
-      s["rungs"].push_back({{"cue_ball_rmse_m", num(r.shots[i].cue)},
-                            {"all_balls_rmse_m", num(r.shots[i].all)},
-                            {"held_out_cue_ball_rmse_m", num(r.shots[i].cueHeldOut)},
-                            {"held_out_all_balls_rmse_m", num(r.shots[i].allHeldOut)}});
+      s["rungs"].push_back({{"cue_ball_rmse_m", jsonNumber(r.shots[i].cue)},
+                            {"all_balls_rmse_m", jsonNumber(r.shots[i].all)},
+                            {"held_out_cue_ball_rmse_m", jsonNumber(r.shots[i].cueHeldOut)},
+                            {"held_out_all_balls_rmse_m", jsonNumber(r.shots[i].allHeldOut)}});
     j["per_shot"].push_back(s);
   }
   return j;
@@ -155,10 +155,10 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
   fs::create_directories(D);
   const DatasetRung& last = d.ladder.back();
   const json fit = fitJson(last.fit, cases);
-  writeFileAtomic((D / "fit.json").string(), [&](std::ostream& o) { o << fit.dump(2) << "\n"; });
+  writeJsonFile((D / "fit.json").string(), fit);
   json rj = datasetDiagnosisJson(d);
   rj["skipped"] = files.skipped;
-  writeFileAtomic((D / "report.json").string(), [&](std::ostream& o) { o << rj.dump(2) << "\n"; });
+  writeJsonFile((D / "report.json").string(), rj);
   const plot::Figure cdf = ladderCdfFigure(d);
   plot::writeSvg(cdf, (D / "ladder_cdf.svg").string());
   if (png) png(cdf, (D / "ladder_cdf.png").string());

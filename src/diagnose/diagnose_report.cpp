@@ -11,12 +11,12 @@
 #include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 #include "carom/plot/figure.h"
+#include "diagnose/json_report.h"
 
 namespace fs = std::filesystem;
 
 namespace carom {
 namespace {
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string joinLaws(const std::vector<std::string>& l) {
   if (l.empty()) return "baseline";
@@ -95,8 +95,8 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
     e["stderr"] = json::object();
     e["units"] = json::object();
     for (size_t k = 0; k < r.paramNames.size(); ++k) {
-      e["params"][r.paramNames[k]] = num(r.values[k]);
-      e["stderr"][r.paramNames[k]] = num(r.stdErr[k]);
+      e["params"][r.paramNames[k]] = jsonNumber(r.values[k]);
+      e["stderr"][r.paramNames[k]] = jsonNumber(r.stdErr[k]);
       e["units"][r.paramNames[k]] = r.units[k];
     }
     e["status"] = json::object();
@@ -125,8 +125,8 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
     e["stderr"] = json::object();
     e["status"] = json::object();
     for (size_t k = 0; k < r.params.size(); ++k) {
-      e["params"][r.params[k].first] = num(r.params[k].second);
-      if (k < r.stdErr.size()) e["stderr"][r.params[k].first] = num(r.stdErr[k]);
+      e["params"][r.params[k].first] = jsonNumber(r.params[k].second);
+      if (k < r.stdErr.size()) e["stderr"][r.params[k].first] = jsonNumber(r.stdErr[k]);
       if (k < r.status.size()) e["status"][r.params[k].first] = paramStatusName(r.status[k]);
     }
     j["ladder"].push_back(e);
@@ -158,7 +158,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
                           const FigureWriter& figures, const PlotPngWriter& png) {
   fs::create_directories(dir);
   const fs::path D(dir);
-  writeFileAtomic((D / "report.json").string(), [&](std::ostream& s) { s << diagnosisJson(d).dump(2) << "\n"; });
+  writeJsonFile((D / "report.json").string(), diagnosisJson(d));
   const plot::Figure ladder = ladderFigure(d);
   plot::writeSvg(ladder, (D / "ladder.svg").string());
   if (png) png(ladder, (D / "ladder.png").string());

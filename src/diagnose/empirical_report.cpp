@@ -9,6 +9,7 @@
 #include "carom/core/atomic_file.h"
 #include "carom/core/format.h"
 #include "carom/diagnose/empirical.h"
+#include "diagnose/json_report.h"
 
 namespace carom {
 namespace {
@@ -16,8 +17,6 @@ constexpr double kDeg = 180.0 / M_PI;
 
 // a CSV cell: six significant digits unless the column says otherwise, empty for a gap
 std::string num(double x, const char* spec = "%.6g") { return fmt(spec, x, ""); }
-
-nlohmann::json jnum(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 // medians of y (and of the model's y) in bins of x of width h: the numbers behind a scatter figure
 nlohmann::json binned(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& ym,
@@ -35,7 +34,7 @@ nlohmann::json binned(const std::vector<double>& x, const std::vector<double>& y
       return v[v.size() / 2];
     };
     out.push_back({{"x", lo + 0.5 * h}, {"n", a.size()}, {"median", med(a)},
-                   {"model_median", ym.empty() ? nlohmann::json(nullptr) : jnum(med(b))}});
+                   {"model_median", ym.empty() ? nlohmann::json(nullptr) : jsonNumber(med(b))}});
   }
   return out;
 }
@@ -108,15 +107,15 @@ nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
                              {"runs", h.runs}});
   if (r.lawsFitted) {
     const EmpiricalLaws& L = r.laws;
-    j["laws"] = {{"e", {jnum(L.e[0]), jnum(L.e[1]), jnum(L.e[2])}},
-                 {"e_constant", jnum(L.eConst)},
-                 {"e_constant_sigma", jnum(L.eConstSigma)},
+    j["laws"] = {{"e", {jsonNumber(L.e[0]), jsonNumber(L.e[1]), jsonNumber(L.e[2])}},
+                 {"e_constant", jsonNumber(L.eConst)},
+                 {"e_constant_sigma", jsonNumber(L.eConstSigma)},
                  {"e_contacts", L.eContacts},
-                 {"mu", {jnum(L.mu[0]), jnum(L.mu[1]), jnum(L.mu[2])}},
-                 {"mu_constant", jnum(L.muConst)},
+                 {"mu", {jsonNumber(L.mu[0]), jsonNumber(L.mu[1]), jsonNumber(L.mu[2])}},
+                 {"mu_constant", jsonNumber(L.muConst)},
                  {"mu_contacts", L.muContacts},
-                 {"mu_ball", jnum(L.muBall)},
-                 {"mu_ball_sigma", jnum(L.muBallSigma)},
+                 {"mu_ball", jsonNumber(L.muBall)},
+                 {"mu_ball_sigma", jsonNumber(L.muBallSigma)},
                  {"mu_ball_contacts", L.muBallContacts},
                  {"cushion_vout_rms_model", L.rmsBefore},
                  {"cushion_vout_rms_fitted", L.rmsAfter}};
@@ -228,9 +227,9 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
       o << num(b.x, "%.4f") << ',' << num(b.y, "%.4f") << ',' << (b.samples ? num(b.a.x()) : "") << ','
         << (b.samples ? num(b.a.y()) : "") << ',' << b.samples << '\n';
   });
-  writeFileAtomic(path("summary.json"), [&](std::ostream& o) { o << empiricalSummary(r, model).dump(2) << '\n'; });
+  writeJsonFile(path("summary.json"), empiricalSummary(r, model));
   if (r.lawsFitted)
-    writeFileAtomic(path("physics.json"), [&](std::ostream& o) { o << empiricalPhysics(r).dump(2) << '\n'; });
+    writeJsonFile(path("physics.json"), empiricalPhysics(r));
 }
 
 }  // namespace carom

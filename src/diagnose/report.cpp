@@ -10,13 +10,12 @@
 #include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
 #include "carom/core/format.h"
+#include "diagnose/json_report.h"
 
 namespace carom {
 using nlohmann::json;
 
 namespace {
-json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
-
 json eventJson(const Event& e, const std::vector<std::string>& ids, double offset) {
   json j = {{"t_s", e.t + offset}, {"type", eventTypeName(e.type)}, {"ball", ids[size_t(e.ball)]},
             {"x", e.p.x()}, {"y", e.p.y()}, {"speed_mps", e.speed}};
@@ -71,8 +70,8 @@ json reportJson(const ReportInput& in) {
       x["dt_s"] = e.dt;
       x["d_pos_m"] = e.dPos;
       if (e.measured->type == EventType::BallCushion) x["d_diamond"] = e.dDiamond;
-      x["angle_error_deg"] = num(e.angleErrorDeg);
-      x["speed_ratio"] = num(e.speedRatio);
+      x["angle_error_deg"] = jsonNumber(e.angleErrorDeg);
+      x["speed_ratio"] = jsonNumber(e.speedRatio);
     }
     evs.push_back(x);
   }
@@ -128,7 +127,7 @@ void writeReport(const std::string& dir, const ReportInput& in, const FigureWrit
   json j = reportJson(in);
   j["figures"] = json::array();
   for (const Figure& fg : figs) j["figures"].push_back(fg.file);
-  writeFileAtomic(dir + "/report.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+  writeJsonFile(dir + "/report.json", j);
   writeFileAtomic(dir + "/report.md", [&](std::ostream& o) {
     o << "# Model versus measurement\n\n";
     o << "- scene: `" << in.sceneFile << "` (" << in.model->table.preset << " table, " << in.model->physicsPreset
