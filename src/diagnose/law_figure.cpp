@@ -3,15 +3,14 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "carom/core/format.h"
 #include "carom/plot/ticks.h"
 
 namespace carom {
 namespace {
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", std::abs(x) < 1e-12 ? 0.0 : x);
-  return buf;
-}
+// a sweep value in a title or a legend: %g, with the rounding noise of a start:stop:step list
+// (1e-17 for 0) shown as 0
+std::string sweepValue(double x) { return fmt("%g", std::abs(x) < 1e-12 ? 0.0 : x); }
 template <class T>
 void addUnique(std::vector<T>& v, const T& x) {
   if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
@@ -54,7 +53,7 @@ plot::FigureGrid lawSweepFigure(LawKind kind, const std::vector<SweepRow>& rows)
       plot::Figure f;
       f.width = 560;
       f.height = 380;
-      if (!speeds.empty()) f.title = "V = " + fmt(speeds[si]) + " m/s";
+      if (!speeds.empty()) f.title = "V = " + sweepValue(speeds[si]) + " m/s";
       f.x = {xLabel, plot::AxisScale::Linear, xt.lo, xt.hi, {}};
       // 3 % beyond the whole ticks, so a line at the edge (no throw at all) is not hidden in the frame
       const double pad = 0.03 * (yt[q].hi - yt[q].lo);
@@ -68,7 +67,7 @@ plot::FigureGrid lawSweepFigure(LawKind kind, const std::vector<SweepRow>& rows)
             if (r.law == laws[li] && r.speed == speeds[si] && r.side == spins[ci].first && r.top == spins[ci].second)
               s.x.push_back(r.angleDeg), s.y.push_back(value(r, q));
           if (s.x.empty()) continue;
-          s.label = laws[li] + ", side " + fmt(spins[ci].first) + ", top " + fmt(spins[ci].second);
+          s.label = laws[li] + ", side " + sweepValue(spins[ci].first) + ", top " + sweepValue(spins[ci].second);
           s.colour = plot::paletteColour(ci);
           s.style = li == 0 ? plot::SeriesStyle::Line : plot::SeriesStyle::Dashed;
           s.dash = dashes[li % dashes.size()];
