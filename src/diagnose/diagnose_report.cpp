@@ -6,20 +6,17 @@
 #include <sstream>
 
 #include "carom/core/atomic_file.h"
+#include "carom/core/format.h"
 #include "carom/diagnose/tuning.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 #include "carom/plot/figure.h"
+#include "diagnose/json_report.h"
 
 namespace fs = std::filesystem;
 
 namespace carom {
 namespace {
-std::string f(const char* fmt, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string joinLaws(const std::vector<std::string>& l) {
   if (l.empty()) return "baseline";
@@ -32,9 +29,7 @@ void writeRungReport(const std::string& dir, const Model& model, const FitResult
                      const std::string& sceneFile, const std::string& measuredFile, const FigureWriter& figures) {
   if (fit.cases.empty()) return;
   const InitialFit& init = fit.cases[0].initial;
-  EvolveOptions eo;
-  eo.strikeBall = init.ball;
-  const Shot s = simulate(model, init.state, eo);
+  const Shot s = simulateStruck(model, init.state, init.ball);
   CompareOptions co;
   co.timeOffset = init.timeOffset;
   co.cueBall = init.ball;
@@ -75,7 +70,7 @@ plot::Figure ladderFigure(const Diagnosis& d) {
   }
   if (fig.x.ticks.empty()) fig.x.ticks.push_back({0.0, "baseline"});
   fig.series.push_back(std::move(s));
-  fig.refs.push_back({plot::RefDirection::Horizontal, d.noiseFloor * 1e3, "noise floor " + f("%.2f", d.noiseFloor * 1e3) + " mm",
+  fig.refs.push_back({plot::RefDirection::Horizontal, d.noiseFloor * 1e3, "noise floor " + fmt("%.2f", d.noiseFloor * 1e3) + " mm",
                     0xd55e00, true, 1.5});
   return fig;
 }
@@ -100,8 +95,8 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
     e["stderr"] = json::object();
     e["units"] = json::object();
     for (size_t k = 0; k < r.paramNames.size(); ++k) {
-      e["params"][r.paramNames[k]] = num(r.values[k]);
-      e["stderr"][r.paramNames[k]] = num(r.stdErr[k]);
+      e["params"][r.paramNames[k]] = jsonNumber(r.values[k]);
+      e["stderr"][r.paramNames[k]] = jsonNumber(r.stdErr[k]);
       e["units"][r.paramNames[k]] = r.units[k];
     }
     e["status"] = json::object();
@@ -130,8 +125,8 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
     e["stderr"] = json::object();
     e["status"] = json::object();
     for (size_t k = 0; k < r.params.size(); ++k) {
-      e["params"][r.params[k].first] = num(r.params[k].second);
-      if (k < r.stdErr.size()) e["stderr"][r.params[k].first] = num(r.stdErr[k]);
+      e["params"][r.params[k].first] = jsonNumber(r.params[k].second);
+      if (k < r.stdErr.size()) e["stderr"][r.params[k].first] = jsonNumber(r.stdErr[k]);
       if (k < r.status.size()) e["status"][r.params[k].first] = paramStatusName(r.status[k]);
     }
     j["ladder"].push_back(e);
@@ -163,7 +158,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
                           const FigureWriter& figures, const PlotPngWriter& png) {
   fs::create_directories(dir);
   const fs::path D(dir);
-  writeFileAtomic((D / "report.json").string(), [&](std::ostream& s) { s << diagnosisJson(d).dump(2) << "\n"; });
+  writeJsonFile((D / "report.json").string(), diagnosisJson(d));
   const plot::Figure ladder = ladderFigure(d);
   plot::writeSvg(ladder, (D / "ladder.svg").string());
   if (png) png(ladder, (D / "ladder.png").string());
@@ -176,8 +171,8 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
   writeFileAtomic((D / "report.md").string(), [&](std::ostream& o) {
     o << "# Diagnosis: " << sceneFile << " against " << measuredFile << "\n\n";
     o << "**" << d.sentence << "**\n\n";
-    o << "Noise floor (estimated from the data): " << f("%.2f", d.noiseFloor * 1e3) << " mm. Baseline RMSE with the "
-      << "initial state fitted: " << f("%.2f", d.baselineRmse * 1e3) << " mm.\n\n";
+    o << "Noise floor (estimated from the data): " << fmt("%.2f", d.noiseFloor * 1e3) << " mm. Baseline RMSE with the "
+      << "initial state fitted: " << fmt("%.2f", d.baselineRmse * 1e3) << " mm.\n\n";
     o << "## Where the baseline leaves the data\n\n";
     if (d.firstDivergence) o << d.firstDivergence->sentence << "\n\n";
     else o << "The baseline follows the data within the divergence threshold throughout.\n\n";
@@ -189,7 +184,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
     o << "## Ranking of the candidates\n\nEach candidate is fitted with the initial state; ΔBIC < 0 is better: "
          "N_eff ln(RSS/RSS_baseline) + Δk ln N_eff, with N_eff the number of independent residuals (the "
          "residuals' autocorrelation counted). Decisive: ΔBIC < −"
-      << f("%.0f", kDiagnoseTuning.decisiveEvidence)
+      << fmt("%.0f", kDiagnoseTuning.decisiveEvidence)
       << " and a visible fall of the error.\n\n| rank | candidate | fitted | RMSE before (mm) | RMSE after (mm) | ΔBIC "
          "| decisive |\n|---:|---|---|---:|---:|---:|:---:|\n";
     int rank = 1;
@@ -207,12 +202,12 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
         p += b;
       }
       o << "| " << rank++ << " | " << r.name << (r.isParameter ? " (parameter)" : "") << " | " << p << " | "
-        << f("%.2f", r.rmseBefore * 1e3) << " | " << f("%.2f", r.rmseAfter * 1e3) << " | " << f("%+.1f", r.deltaBic)
+        << fmt("%.2f", r.rmseBefore * 1e3) << " | " << fmt("%.2f", r.rmseAfter * 1e3) << " | " << fmt("%+.1f", r.deltaBic)
         << " | " << (r.decisive ? "yes" : "") << " |\n";
     }
     if (!d.failed.empty()) {
       o << "\nFailed fits (ended worse than the baseline, not ranked):";
-      for (const CandidateResult& r : d.failed) o << " " << r.name << " (" << f("%.2f", r.rmseAfter * 1e3) << " mm);";
+      for (const CandidateResult& r : d.failed) o << " " << r.name << " (" << fmt("%.2f", r.rmseAfter * 1e3) << " mm);";
       o << "\n";
     }
     if (!d.confounded.empty()) {
@@ -228,11 +223,11 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
          "| rung | model | RMSE (mm) | evidence | fitted |\n|---:|---|---:|---:|---|\n";
     for (size_t k = 0; k < d.ladder.size(); ++k) {
       std::string p;
-      for (const auto& [n, v] : d.ladder[k].params) p += (p.empty() ? "" : ", ") + n + " = " + f("%.4g", v);
+      for (const auto& [n, v] : d.ladder[k].params) p += (p.empty() ? "" : ", ") + n + " = " + fmt("%.4g", v);
       std::string model = joinLaws(d.ladder[k].laws);
       if (!d.ladder[k].dropped.empty()) model += " (dropped " + joinLaws(d.ladder[k].dropped) + ")";
-      o << "| " << k << " | " << model << " | " << f("%.2f", d.ladder[k].rmse * 1e3) << " | "
-        << (k ? f("%+.1f", d.ladder[k].evidence) : std::string("")) << " | " << p << " |\n";
+      o << "| " << k << " | " << model << " | " << fmt("%.2f", d.ladder[k].rmse * 1e3) << " | "
+        << (k ? fmt("%+.1f", d.ladder[k].evidence) : std::string("")) << " | " << p << " |\n";
     }
     o << "\n![RMSE per rung](" << (png ? "ladder.png" : "ladder.svg") << ")\n\n";
     if (png) o << "(also as [ladder.svg](ladder.svg))\n\n";

@@ -4,17 +4,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "carom/core/format.h"
 #include "carom/render/label_placement.h"
 #include "carom/render/scale_bar.h"
 
 namespace carom::render {
 namespace {
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 bool isImpact(EventType t) { return t == EventType::BallBall || t == EventType::BallCushion; }
 bool isPhaseChange(EventType t) {
   return t == EventType::SlideToRoll || t == EventType::RollToSpin || t == EventType::SpinStop ||
@@ -148,12 +143,8 @@ Image contactSheet(Renderer& r, const Model& model, const Shot& shot, int cueBal
     cap.vAlign = Align::Centre;
     dl.add(cap);
     for (const Vec2& p : tl.where) {
-      Marker ring;
-      ring.p = p;
+      Marker ring = makeMarker(MarkerShape::Ring, p, std::max(16.0f, 2.4f * st.markerSize), Rgba::hex(0xff2bd6));
       ring.z = model.ball.R;
-      ring.shape = MarkerShape::Ring;
-      ring.size = std::max(16.0f, 2.4f * st.markerSize);
-      ring.fill = Rgba::hex(0xff2bd6);
       dl.overlayMarkers.push_back(ring);
     }
     r.render(dl, cam, tile);
