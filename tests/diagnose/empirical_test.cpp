@@ -96,8 +96,8 @@ std::vector<std::string> cushionShots() {
 // fraction of the true cushion contacts (speeds before and after above 0.3 m/s) measured within
 // 3 % in speed and 2 deg in direction, both before and after (slower rebounds slide most of the
 // fitted stretch and are read less well: docs/empirical.md)
-double cushionAccuracy(bool tracking) {
-  int total = 0, good = 0;
+double cushionAccuracy(bool tracking, double* covered = nullptr) {
+  int total = 0, good = 0, sides = 0, within = 0;
   std::uint64_t seed = 1;
   for (const std::string& sc : cushionShots()) {
     const SynthCase s = synthCase(sc, {}, tracking, seed++);
@@ -116,11 +116,15 @@ double cushionAccuracy(bool tracking) {
           return std::abs(m.norm() / t.norm() - 1.0) < 0.03 && ang < 2.0 * kDeg;
         };
         if (close(k.in.v, vin) && close(k.out.v, vout)) ++good;
+        // each side's error against its stated uncertainty (largest component, 3 sigma)
+        for (const auto& [side, truthV] : {std::pair{k.in, vin}, std::pair{k.out, vout}})
+          ++sides, within += (side.v - truthV).cwiseAbs().maxCoeff() <= 3.0 * side.sigma;
         break;
       }
     }
   }
   REQUIRE(total >= 12);
+  if (covered) *covered = double(within) / double(std::max(sides, 1));
   return double(good) / double(total);
 }
 }  // namespace
@@ -128,6 +132,15 @@ double cushionAccuracy(bool tracking) {
 TEST_CASE("empirical: cushion velocities within 3 % and 2 deg at 120 fps, 1 mm noise", "[diagnose][empirical]") {
   // measured: 12 of 14 contacts (the aim, 90 %, is not reached at 120 fps: docs/empirical.md)
   CHECK(cushionAccuracy(false) >= 0.85);
+}
+
+TEST_CASE("empirical: a contact velocity's uncertainty covers its error", "[diagnose][empirical]") {
+  // the straight-line error alone left the out-velocity errors at 2-10 of its sigmas; the
+  // profile over slide direction, cloth scale and switch time covers them (measured at 120 fps:
+  // 26 of 28 sides within 3 sigma, the largest 3.5)
+  double covered = 0.0;
+  cushionAccuracy(false, &covered);
+  CHECK(covered >= 0.85);
 }
 
 TEST_CASE("empirical: cushion velocities within 3 % and 2 deg on tracking-like data", "[diagnose][empirical]") {
