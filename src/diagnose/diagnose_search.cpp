@@ -276,7 +276,22 @@ void search(Context& c) {
   {
     std::string added;
     for (const std::string& n : set) added += (added.empty() ? "" : "+") + n;
-    addRung(c, set, added, {}, thorough(c, set), c.base);
+    // a pair taken is checked backward too: each member refitted out of the pair's own fit (its
+    // strike, the other's value) and dropped when the other alone then explains the data as well
+    // (the pair was only better than a single fit that had stopped in a worse basin)
+    std::vector<std::string> dropped;
+    if (set.size() == 2) {
+      const FitResult pairFit = thorough(c, set);
+      for (size_t k = 0; k < 2 && set.size() == 2; ++k) {
+        const std::vector<std::string> one = {set[1 - k]};
+        const FitResult& fw = c.keep(one, c.fitFromModel(one, c.modelAt(one, pairFit), pairFit.cases[0].initial, c.opt.fit));
+        if (c.opt.progress)
+          std::fprintf(stderr, "diagnose: %s refitted from the pair without %s: RMSE %.2f mm\n", one[0].c_str(),
+                       set[k].c_str(), fw.rmse * 1e3);
+        if (!c.decisive(pairFit, fw) && c.decisive(fw, c.base)) dropped.push_back(set[k]), set = one;
+      }
+    }
+    addRung(c, set, dropped.empty() ? added : set[0], dropped, thorough(c, set), c.base);
   }
 
   // 2-3. forward steps, each followed by a backward step
