@@ -154,7 +154,7 @@ struct Evolver {
 
   void resolveTransition(int i) {
     BallState b = at(i, now);
-    auto type = static_cast<EventType>(endPhase(model, b));
+    const EventType type = endPhase(model, b);
     startSegment(i, b);
     log(type, i, -1, b.p);
   }

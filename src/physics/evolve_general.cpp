@@ -709,7 +709,7 @@ struct General {
     switch (ev.kind) {
       case Kind::PhaseEnd: {
         BallState& b = balls[size_t(ev.i)];
-        auto type = static_cast<EventType>(endPhase(model, b));
+        const EventType type = endPhase(model, b);
         release(ev.i);
         record(ev.i);
         log(type, ev.i, -1, b.p);

@@ -115,7 +115,7 @@ Phase classify(const Model& model, BallState& b) {
   return b.phase = Phase::Stationary;
 }
 
-int endPhase(const Model& model, BallState& b) {
+EventType endPhase(const Model& model, BallState& b) {
   const Phase before = b.phase;
   switch (before) {
     case Phase::Sliding:  // zero slip: rolling, or at rest if v vanished at the same instant
@@ -134,11 +134,11 @@ int endPhase(const Model& model, BallState& b) {
   }
   switch (classify(model, b)) {
     case Phase::Sliding:
-    case Phase::Rolling: return int(EventType::SlideToRoll);
-    case Phase::Spinning: return int(EventType::RollToSpin);
-    case Phase::Stationary: return int(before == Phase::Spinning ? EventType::SpinStop : EventType::Stop);
+    case Phase::Rolling: return EventType::SlideToRoll;
+    case Phase::Spinning: return EventType::RollToSpin;
+    case Phase::Stationary: return before == Phase::Spinning ? EventType::SpinStop : EventType::Stop;
   }
-  return int(EventType::Stop);
+  return EventType::Stop;
 }
 
 }  // namespace carom

@@ -47,7 +47,7 @@ TEST_CASE("time to roll is 2|u0|/(7 mu g) and the rolling speed 5/7 of a stun st
   BallState e = advance(m, b, tRoll);
   CHECK(slip(e, m.ball.R).norm() == Approx(0.0).margin(1e-12));
   CHECK(e.v.x() == Approx(5.0 / 7.0 * 2.0).epsilon(1e-12));
-  REQUIRE(endPhase(m, e) == int(EventType::SlideToRoll));
+  REQUIRE(endPhase(m, e) == EventType::SlideToRoll);
   CHECK(e.phase == Phase::Rolling);
 }
 
@@ -64,7 +64,7 @@ TEST_CASE("rolling decelerates at (5/7) M_R/(m R) and stops at v0^2/(2a)", "[phy
   BallState e = advance(m, b, 1.0 / a);
   CHECK((e.p - b.p).norm() == Approx(1.0 / (2 * a)).epsilon(1e-12));
   CHECK(e.v.norm() == Approx(0.0).margin(1e-12));
-  CHECK(endPhase(m, e) == int(EventType::Stop));
+  CHECK(endPhase(m, e) == EventType::Stop);
 }
 
 TEST_CASE("side spin decays at the constant rate 5 M_z/(2 m R^2) in every phase", "[physics]") {
@@ -76,7 +76,7 @@ TEST_CASE("side spin decays at the constant rate 5 M_z/(2 m R^2) in every phase"
   REQUIRE(b.phase == Phase::Spinning);
   CHECK(phaseDuration(m, b) == Approx(30.0 / k).epsilon(1e-12));
   CHECK(advance(m, b, 0.5).w.z() == Approx(30.0 - 0.5 * k).epsilon(1e-12));
-  CHECK(endPhase(m, b) == int(EventType::SpinStop));
+  CHECK(endPhase(m, b) == EventType::SpinStop);
   // on a moving ball wz passes zero without an event and stays zero
   BallState r;
   r.v = Vec2(1.0, 0.0);

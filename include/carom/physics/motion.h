@@ -6,6 +6,7 @@
 // (5/7) M_R/(m R) along v. Side spin wz decays at the constant rate 5 M_z/(2 m R^2) in every
 // phase (the constant-rate reading of docs/conventions.md §2).
 #pragma once
+#include "carom/physics/events.h"
 #include "carom/physics/model.h"
 #include "carom/physics/state.h"
 
@@ -27,8 +28,8 @@ BallState advance(const Model& model, const BallState& b, double dt);
 Phase classify(const Model& model, BallState& b);
 
 // Ends the current phase of a ball that has just reached phaseDuration: sets the exact end
-// state (zero slip, zero speed or zero spin), classifies the next phase and returns the event
-// (an EventType: SlideToRoll, RollToSpin, SpinStop or Stop).
-int endPhase(const Model& model, BallState& b);
+// state (zero slip, zero speed or zero spin), classifies the next phase and returns the event:
+// SlideToRoll, RollToSpin, SpinStop or Stop.
+EventType endPhase(const Model& model, BallState& b);
 
 }  // namespace carom
