@@ -11,8 +11,7 @@ namespace {
 void rollNow(const Model& model, BallState& b) {
   if (b.phase != Phase::Sliding) return;
   b.v -= 2.0 / 7.0 * slip(b, model.ball.R);
-  b.w.x() = -b.v.y() / model.ball.R;
-  b.w.y() = b.v.x() / model.ball.R;
+  setRollingSpin(b.w, b.v, model.ball.R);
   classify(model, b);
 }
 }  // namespace
@@ -77,8 +76,7 @@ BallContactOutcome resolveBallContact(const Model& model, BallState& b1, BallSta
       const Vec2 v = 0.5 * (b1.v + b2.v);
       b1.v = b2.v = v;
       for (BallState* b : {&b1, &b2}) {
-        b->w.x() = -v.y() / model.ball.R;
-        b->w.y() = v.x() / model.ball.R;
+        setRollingSpin(b->w, b->v, model.ball.R);
         classify(model, *b);
       }
     }

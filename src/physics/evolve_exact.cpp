@@ -21,10 +21,12 @@
 #include <limits>
 
 #include "carom/core/error.h"
+#include "carom/physics/contact.h"
+#include "carom/physics/cushion_geometry.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/motion.h"
 #include "carom/physics/roots.h"
-#include "carom/physics/contact.h"
+#include "carom/physics/shot_log.h"
 
 namespace carom {
 namespace {
@@ -69,11 +71,8 @@ struct Evolver {
     const BallState b = at(i, now);
     for (Cushion c : kCushions) {
       // gap to the nose line: g(t) = D - p.n - (v.n) t - (a.n) t^2 / 2
-      const Vec2 nrm = cushionNormal(c);
-      double D = (c == Cushion::Right) ? model.table.length - R
-               : (c == Cushion::Top)   ? model.table.width - R
-                                       : -R;
-      double coef[3] = {D - b.p.dot(nrm), -b.v.dot(nrm), -0.5 * tr.a.dot(nrm)};
+      const Vec2& nrm = noseNormal(c);
+      double coef[3] = {noseGap(model.table, R, c, b.p), -b.v.dot(nrm), -0.5 * tr.a.dot(nrm)};
       if (coef[1] >= 0.0 && coef[2] >= 0.0) continue;  // never closing
       double t = firstDownCrossing(coef, 2, 0.0, std::min(window, tr.tCushion - now));
       if (now + t < tr.tCushion && t <= window) {
@@ -131,25 +130,12 @@ struct Evolver {
     tr.a = centreAcceleration(model, b);
     double dur = phaseDuration(model, b);
     tr.tEnd = now + dur;
-    if (opt.recordSegments) {
-      auto& path = shot.paths[i];
-      if (!path.empty() && path.back().t0 == now) path.back().s = b;
-      else path.push_back({now, b});
-    }
+    if (opt.recordSegments) recordSegment(shot, i, now, b);
   }
 
   void log(EventType type, int ball, int other, const Vec2& p, double speed = 0.0,
            Cushion c = Cushion::Bottom) {
-    Event e;
-    e.t = now;
-    e.type = type;
-    e.ball = ball;
-    e.other = other;
-    e.p = p;
-    e.speed = speed;
-    e.cushion = c;
-    if (type == EventType::BallCushion) e.diamond = model.table.diamond(c, p);
-    shot.events.push_back(e);
+    logEvent(shot, model.table, now, type, ball, other, p, speed, c);
   }
 
   void resolveTransition(int i) {

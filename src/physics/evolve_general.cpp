@@ -13,16 +13,9 @@
 // Failure modes: a chattering contact (event cap) and a ball that never rests (time cap),
 // both counted in the shot's warnings.
 //
-// Three limits keep effects that push a ball (a slope above all) from stalling the integrator:
-//  - leaning on a cushion: a ball that reaches a cushion slower than kLeanSpeed while the
-//    effects press it on gets a plastic contact, and from then on the cushion carries the normal
-//    part of its acceleration (a frictionless support) until the push turns away; without it a
-//    ball rolled onto a cushion by a slope bounces ever lower and ever faster (Zeno);
-//  - coming to rest: a rolling ball that the cloth will hold stops once it is slower than
-//    kStopSpeed; its direction turns towards the push ever faster as the speed vanishes, so the
-//    speed never passes through zero along one direction;
-//  - a resting ball is released only by a push above M_R / R by a relative margin, so a push
-//    at the threshold cannot start and stop a ball at one instant for ever.
+// The cloth's three limits for effects that push a ball (a slope above all) — leaning on a
+// cushion, coming to rest, being held at rest — are the rules of cloth_hold.h; this loop applies
+// them where they fall (a cushion hit, a phase end, a release).
 //
 // What a step costs. Fitting runs this loop millions of times, so a step does only what it
 // must: six new right-hand sides per moving ball (the first stage is the derivative of the knot
@@ -46,20 +39,18 @@
 #include "carom/core/error.h"
 #include "carom/physics/evolve.h"
 #include "carom/physics/motion.h"
+#include "carom/physics/cloth_hold.h"
 #include "carom/physics/contact.h"
+#include "carom/physics/cushion_geometry.h"
+#include "carom/physics/shot_log.h"
 
 namespace carom {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Tuning constants of the general evolver, each with the reason for its value.
+// Tuning constants of the general evolver, each with the reason for its value (those of the
+// cloth's hold, lean and stop rules are kClothHold's, cloth_hold.h).
 struct Tuning {
-  double leanSpeed = 5e-4;   // m/s: slower cushion approaches under a push are plastic (the
-                             // skipped bounce would be shorter than about 1 um)
-  double leanRebound = 1e-6;  // m/s: an impact leaving less rebound than this under a push leans
-  double stopSpeed = 1e-6;   // m/s: a held rolling ball this slow is at rest (it rolls < 1 nm on)
-  double holdMargin = 1e-9;  // relative margin of the push over M_R / R that releases a ball, so
-                             // a push at the threshold cannot start and stop it for ever
   double slowSpeed = 0.05;   // m/s: below it the rolling resistance keeps an implicit direction
   double slowSlip = 0.5;     // m/s: below it the cloth friction keeps an implicit direction
   double rollingSlip = 1e-7;  // m/s: a sliding ball with less slip rolls now (effects can keep
@@ -84,21 +75,6 @@ struct Tuning {
                              // takes a few hundred)
 };
 constexpr Tuning kTune;
-
-unsigned bit(Cushion c) { return 1u << int(c); }
-
-// horizontal unit normals towards each cushion, indexed by Cushion
-const std::array<Vec2, 4> kNormals = {Vec2(0.0, -1.0), Vec2(1.0, 0.0), Vec2(0.0, 1.0), Vec2(-1.0, 0.0)};
-const Vec2& normalOf(Cushion c) { return kNormals[size_t(c)]; }
-
-// what of a push, velocity or acceleration the cushions a ball leans on leave: they carry the
-// part against them
-Vec2 carried(Vec2 a, unsigned leanOn) {
-  if (!leanOn) return a;
-  for (Cushion c : kCushions)
-    if (leanOn & bit(c)) a -= std::max(0.0, a.dot(normalOf(c))) * normalOf(c);
-  return a;
-}
 
 bool moving(const BallState& b) { return b.phase != Phase::Stationary; }
 
@@ -167,7 +143,7 @@ struct General {
   const GeneralOptions& gopt;
   Shot& shot;
   // constants of the shot
-  const double R, m, I, g, fmax, holdForce;
+  const double R, m, I, g, fmax;
   const double kRoll;  // 1/m + R^2/I of the rolling constraint, 1/kg
   std::vector<Effect> effectList;               // the model's motion effects, in scene order
   bool uniform = true;                          // every effect pushes the same for any state
@@ -187,8 +163,7 @@ struct General {
 
   General(const Model& mo, const EvolveOptions& o, const GeneralOptions& go, Shot& s)
       : model(mo), opt(o), gopt(go), shot(s), R(mo.ball.R), m(mo.ball.m), I(mo.ball.inertia()),
-        g(mo.params.g), fmax(mo.params.mu_cloth * mo.ball.m * mo.params.g),
-        holdForce(mo.params.M_R / mo.ball.R), kRoll(1.0 / m + R * R / I) {
+        g(mo.params.g), fmax(mo.params.mu_cloth * mo.ball.m * mo.params.g), kRoll(1.0 / m + R * R / I) {
     for (const ActiveLaw& l : model.laws) {
       if (l.law->kind != LawKind::Motion) continue;
       const void* data = l.data.get();
@@ -215,11 +190,9 @@ struct General {
     return sum;
   }
 
-  // the cloth holds a resting ball while the effects push less than M_R / R (a cushion it leans
-  // on carries the part of the push against it)
+  // the cloth holds a resting ball while the effects push less than M_R / R (cloth_hold.h)
   bool held(const BallState& b, double t, unsigned leanOn = 0) const {
-    const Vec2 F = carried(xy(effects(b, t).F), leanOn);
-    return F.norm() <= (1.0 + kTune.holdMargin) * holdForce;
+    return clothHolds(xy(effects(b, t).F), leanOn, model.params.M_R, R);
   }
 
   // Directions at the start of a step. Within a step the cloth friction, the rolling resistance
@@ -317,7 +290,7 @@ struct General {
     // follows its acceleration
     if (leanOn) {
       const Vec2 a = carried(d.a, leanOn);
-      if (a != d.a && b.phase == Phase::Rolling) d.alpha.x() = -a.y() / R, d.alpha.y() = a.x() / R;
+      if (a != d.a && b.phase == Phase::Rolling) setRollingSpin(d.alpha, a, R);
       d.a = a;
     }
     return d;
@@ -392,25 +365,11 @@ struct General {
   void project(BallState& b, unsigned leanOn) const {
     b.v = carried(b.v, leanOn);
     for (Cushion c : kCushions)
-      if (leanOn & bit(c)) onNose(b, c);
-    if (b.phase == Phase::Rolling) {
-      b.w.x() = -b.v.y() / R;
-      b.w.y() = b.v.x() / R;
-    }
+      if (leanOn & cushionBit(c)) keepOnNose(model.table, R, c, b.p);
+    if (b.phase == Phase::Rolling) setRollingSpin(b.w, b.v, R);
   }
 
   // --- events on the dense output ------------------------------------------------------------
-
-  // distance of the centre's nose line from the origin along the cushion's outward normal
-  double noseDistance(Cushion c) const {
-    return (c == Cushion::Right) ? model.table.length - R : (c == Cushion::Top) ? model.table.width - R : -R;
-  }
-  // on the nose line of c, not past it
-  void onNose(BallState& b, Cushion c) const {
-    const Vec2& nrm = normalOf(c);
-    const double over = b.p.dot(nrm) - noseDistance(c);
-    if (over > 0.0) b.p -= over * nrm;
-  }
 
   enum class Kind { None, PhaseEnd, SpinZero, CushionHit, PairHit };
   struct Found {
@@ -505,9 +464,9 @@ struct General {
                    Kind::PhaseEnd, i, -1);
         // the cloth will hold it: at rest once this slow (|v| >= |v[0]| - |v[1]| - ... bounds it)
         const double slowest = c.v[0].norm() - c.v[1].norm() - c.v[2].norm() - c.v[3].norm();
-        if (!(slowest > 2.0 * kTune.stopSpeed) && held(b0, t0, lean[size_t(i)])) {
-          if (b0.v.norm() < kTune.stopSpeed) consider(t0, Kind::PhaseEnd, i, -1);
-          else consider(firstCrossing([&](double t) { return c.vel(t).norm() - kTune.stopSpeed; }, t0, t1,
+        if (!(slowest > 2.0 * kClothHold.stopSpeed) && held(b0, t0, lean[size_t(i)])) {
+          if (b0.v.norm() < kClothHold.stopSpeed) consider(t0, Kind::PhaseEnd, i, -1);
+          else consider(firstCrossing([&](double t) { return c.vel(t).norm() - kClothHold.stopSpeed; }, t0, t1,
                                       kTune.phaseSamples),
                         Kind::PhaseEnd, i, -1);
         }
@@ -522,9 +481,9 @@ struct General {
       if (b0.phase == Phase::Spinning) continue;
       // cushions: the gap to each nose line
       for (Cushion cu : kCushions) {
-        if (lean[size_t(i)] & bit(cu)) continue;  // carried, not hit
-        const Vec2& nrm = normalOf(cu);
-        const double D = noseDistance(cu);
+        if (lean[size_t(i)] & cushionBit(cu)) continue;  // carried, not hit
+        const Vec2& nrm = noseNormal(cu);
+        const double D = noseDistance(model.table, R, cu);
         if (D - reachTowards(c, cu) > 0.0) continue;  // the gap stays open over the whole step
         auto gap = [&](double t) { return D - c.pos(t).dot(nrm); };
         const double g0 = gap(t0);
@@ -575,10 +534,7 @@ struct General {
   // --- the shot's record ---------------------------------------------------------------------
 
   void log(EventType type, int ball, int other, const Vec2& p, double speed = 0.0, Cushion c = Cushion::Bottom) {
-    Event e;
-    e.t = now; e.type = type; e.ball = ball; e.other = other; e.p = p; e.speed = speed; e.cushion = c;
-    if (type == EventType::BallCushion) e.diamond = model.table.diamond(c, p);
-    shot.events.push_back(e);
+    logEvent(shot, model.table, now, type, ball, other, p, speed, c);
   }
 
   Knot knot(int i) const {
@@ -603,17 +559,13 @@ struct General {
 
   void record(int i) {
     pushKnot(i);
-    auto& path = shot.paths[size_t(i)];
-    if (!path.empty() && path.back().t0 == now) path.back().s = balls[size_t(i)];
-    else path.push_back({now, balls[size_t(i)]});
+    recordSegment(shot, i, now, balls[size_t(i)]);
   }
 
   void release(int i) {
     // a resting ball pushed harder than the cloth holds it starts to roll
     BallState& b = balls[size_t(i)];
-    if ((b.phase == Phase::Stationary || b.phase == Phase::Spinning) && !held(b, now, lean[size_t(i)]))
-      b.phase = Phase::Rolling;
-    if (b.phase == Phase::Stationary && b.w.z() != 0.0) b.phase = Phase::Spinning;
+    releaseIfPushed(b, [&] { return held(b, now, lean[size_t(i)]); });
   }
 
   // --- the stages of the loop ----------------------------------------------------------------
@@ -647,8 +599,7 @@ struct General {
       if (!L || !moving(balls[size_t(i)])) continue;
       const Deriv free = deriv(balls[size_t(i)], now);
       for (Cushion c : kCushions)
-        if ((L & bit(c)) && (free.a.dot(normalOf(c)) < 0.0 || balls[size_t(i)].v.dot(normalOf(c)) < 0.0))
-          L &= ~bit(c);
+        if ((L & cushionBit(c)) && leavesCushion(free.a, balls[size_t(i)].v, c)) L &= ~cushionBit(c);
     }
   }
 
@@ -721,22 +672,22 @@ struct General {
         break;
       case Kind::CushionHit: {
         BallState& b = balls[size_t(ev.i)];
-        const Vec2& nrm = normalOf(ev.c);
+        const Vec2& nrm = noseNormal(ev.c);
         double vn = b.v.dot(nrm);
-        const bool slow = vn < kTune.leanSpeed && deriv(b, now).a.dot(nrm) > 0.0;
+        const bool slow = leansOnArrival(vn, deriv(b, now).a.dot(nrm));
         if (!slow) vn = resolveCushionContact(model, b, ev.c);
         // too slow to bounce, or an impact that left (almost) no rebound, while the push goes
         // on: it leans on the cushion
-        if (slow || (b.v.dot(nrm) > -kTune.leanRebound && deriv(b, now).a.dot(nrm) > 0.0)) {
+        if (slow || leansAfterImpact(b.v.dot(nrm), deriv(b, now).a.dot(nrm))) {
           b.v -= b.v.dot(nrm) * nrm;
-          lean[size_t(ev.i)] |= bit(ev.c);
+          lean[size_t(ev.i)] |= cushionBit(ev.c);
           classify(model, b);
         } else {
-          lean[size_t(ev.i)] &= ~bit(ev.c);
+          lean[size_t(ev.i)] &= ~cushionBit(ev.c);
         }
         // on the nose line (the contact is found to rounding, and a ball that leaves from
         // inside would be measured from there)
-        onNose(b, ev.c);
+        keepOnNose(model.table, R, ev.c, b.p);
         release(ev.i);
         record(ev.i);
         log(EventType::BallCushion, ev.i, -1, b.p, vn, ev.c);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "carom/physics/cushion_geometry.h"
+
 namespace carom {
 
 double hanRailRestitution(double vn) {
@@ -19,14 +21,11 @@ CushionImpactInfo hanCushionImpact(const BallSpec& ball, double eps, double eRai
                                    Vec2& v, Vec3& w, const Vec2& n2) {
   CushionImpactInfo info;
   const double R = ball.R, m = ball.m, I = ball.inertia();
-  const Vec3 n = lift(n2);
-  const Vec3 z = Vec3::UnitZ();
 
   // contact point r = R (cos theta_a n + sin theta_a z), normal n_c = r / R (Han Fig. 5)
-  const double sinA = std::clamp(eps / R, -1.0, 1.0);
-  const double cosA = std::sqrt(1.0 - sinA * sinA);
-  const Vec3 nc = cosA * n + sinA * z;
-  const Vec3 r = R * nc;
+  const CushionContactPoint contact = cushionContactPoint(R, eps, n2);
+  const Vec3& nc = contact.nc;
+  const Vec3& r = contact.r;
 
   // Han Eq. 14: compression speed c0 and slip s0 of the contact point
   const Vec3 va = lift(v) + w.cross(r);

@@ -87,8 +87,7 @@ BallState advance(const Model& model, const BallState& b, double dt) {
       out.p = b.p + b.v * dt + 0.5 * a * dt * dt;
       out.v = b.v + a * dt;
       // w_xy stays that of rolling without slip: u = 0
-      out.w.x() = -out.v.y() / R;
-      out.w.y() = out.v.x() / R;
+      setRollingSpin(out.w, out.v, R);
       break;
     }
     case Phase::Spinning:
@@ -105,8 +104,7 @@ Phase classify(const Model& model, BallState& b) {
   // no slip: snap to exact rolling the way the cloth would, with the remaining friction impulse
   // (v -= (2/7) u, then w_xy from v); setting w_xy from v alone could add energy
   b.v -= 2.0 / 7.0 * u;
-  b.w.x() = -b.v.y() / R;
-  b.w.y() = b.v.x() / R;
+  setRollingSpin(b.w, b.v, R);
   if (b.v.norm() > kTol) return b.phase = Phase::Rolling;
   b.v.setZero();
   b.w.x() = b.w.y() = 0.0;
@@ -119,8 +117,7 @@ EventType endPhase(const Model& model, BallState& b) {
   const Phase before = b.phase;
   switch (before) {
     case Phase::Sliding:  // zero slip: rolling, or at rest if v vanished at the same instant
-      b.w.x() = -b.v.y() / model.ball.R;
-      b.w.y() = b.v.x() / model.ball.R;
+      setRollingSpin(b.w, b.v, model.ball.R);
       break;
     case Phase::Rolling:  // at rest: no speed and no roll (a curved stop may leave some of both)
       b.v.setZero();

@@ -43,6 +43,14 @@ inline Vec2 slip(const BallState& b, double R) {
   return {b.v.x() - R * b.w.y(), b.v.y() + R * b.w.x()};
 }
 
+// The rolling constraint u = 0 (Han Eq. 3): sets w_x, w_y to z x v / R, the spin of a ball of
+// radius R (m) rolling without slip at v (m/s); w_z is left as it is. The same map takes a centre
+// acceleration to the spin acceleration of a ball that keeps rolling.
+inline void setRollingSpin(Vec3& w, const Vec2& v, double R) {
+  w.x() = -v.y() / R;
+  w.y() = v.x() / R;
+}
+
 // Kinetic energy of one ball (translation + rotation), J.
 double kineticEnergy(const BallState& b, double m, double I);
 

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "carom/physics/cushion_geometry.h"
 #include "carom/physics/law.h"
 #include "carom/physics/model.h"
 
@@ -74,11 +75,10 @@ void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, con
            BallState& b) {
   const double ee = p[0];
   const double R = ball.R;
-  const Vec3 n = lift(n2), z = Vec3::UnitZ();
-  const double sinT = std::clamp(base.eps / R, -1.0, 1.0);
-  const double cosT = std::sqrt(1.0 - sinT * sinT);
-  Integrator in{ball.m, ball.inertia(), p[1], p[2], 7.0 / (2.0 * ball.m), cosT * n + sinT * z,
-                R * (cosT * n + sinT * z), -R * z};
+  const CushionContactPoint contact = cushionContactPoint(R, base.eps, n2);
+  const double cosT = contact.cosA;
+  Integrator in{ball.m, ball.inertia(), p[1], p[2], 7.0 / (2.0 * ball.m), contact.nc, contact.r,
+                -R * Vec3::UnitZ()};
 
   Vec3 v = lift(b.v), w = b.w;
   const double c0 = in.normalSpeed(v);
