@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "carom/physics/impact.h"
 #include "carom/physics/motion.h"
 
 namespace carom {
@@ -17,21 +16,24 @@ void rollNow(const Model& model, BallState& b) {
 }  // namespace
 
 double resolveCushionContact(const Model& model, BallState& b, Cushion c) {
-  const Vec2 nrm = cushionNormal(c);
-  const double vn = b.v.dot(nrm);
-  if (const ActiveLaw* law = model.activeImpact(LawKind::CushionImpact))
-    law->law->cushion(model.ball, model.params, law->params.data(), law->data.get(), nrm, b);
-  else
-    hanCushionImpact(model, b, nrm);
+  const ActiveLaw& law = model.impactLaw(LawKind::CushionImpact);
+  return resolveCushionImpact(*law.law, law.params.data(), law.data.get(), model.ball, model.params,
+                              cushionNormal(c), b);
+}
+
+double resolveCushionImpact(const Law& law, const double* p, const void* data, const BallSpec& ball,
+                            const PhysicsParams& base, const Vec2& n, BallState& b) {
+  const double vn = b.v.dot(n);
+  law.cushion(ball, base, p, data, n, b);
   // docs/conventions.md §3: a centre still moving into the cushion keeps no normal speed
-  if (b.v.dot(nrm) > 0.0) b.v -= b.v.dot(nrm) * nrm;
+  if (b.v.dot(n) > 0.0) b.v -= b.v.dot(n) * n;
   // a ball left on the nose line with its cloth slip pushing into the cushion would press
   // into it without end: the rail takes the spin that drives it there (docs/physics.md)
-  if (std::abs(b.v.dot(nrm)) < 1e-12 && slip(b, model.ball.R).dot(nrm) < 0.0) {
-    const Vec3 tAxis = Vec3::UnitZ().cross(lift(nrm));
+  if (std::abs(b.v.dot(n)) < 1e-12 && slip(b, ball.R).dot(n) < 0.0) {
+    const Vec3 tAxis = Vec3::UnitZ().cross(lift(n));
     b.w -= b.w.dot(tAxis) * tAxis;
   }
-  classify(model, b);
+  classify(ball.R, b);
   return vn;
 }
 
@@ -45,10 +47,8 @@ BallContactOutcome resolveBallContact(const Model& model, BallState& b1, BallSta
   // the part of each acceleration that is not the cloth's (motion effects of the general
   // evolver); it stays the same through the impact
   const Vec2 extra1 = a1 - centreAcceleration(model, b1), extra2 = a2 - centreAcceleration(model, b2);
-  if (const ActiveLaw* law = model.activeImpact(LawKind::BallImpact))
-    law->law->ballBall(model.ball, model.params, law->params.data(), b1, b2);
-  else
-    hanBallBallImpact(model.params.e_ball, b1.p, b1.v, b2.p, b2.v);
+  const ActiveLaw& law = model.impactLaw(LawKind::BallImpact);
+  law.law->ballBall(model.ball, model.params, law.params.data(), b1, b2);
   classify(model, b1);
   classify(model, b2);
   // relative normal acceleration after the impact, > 0 when it drives the balls together

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "carom/core/error.h"
-#include "carom/physics/impact.h"
+#include "carom/physics/contact.h"
 #include "carom/table/table.h"
 
 namespace carom {
@@ -35,19 +35,13 @@ std::string knownNames() {
 // resolving and applying a law
 
 void ImpactLaw::cushion(const Vec2& n, BallState& b) const {
-  if (law) law->cushion(ball, base, params.data(), nullptr, n, b);
-  else hanCushionImpact(ball, base.eps, base.e_rail, base.mu_rail, b.v, b.w, n);
-  // docs/conventions.md §3: a centre still moving into the cushion keeps no normal speed
-  if (b.v.dot(n) > 0.0) b.v -= b.v.dot(n) * n;
+  resolveCushionImpact(*law, params.data(), nullptr, ball, base, n, b);
 }
 
-void ImpactLaw::ballBall(BallState& b1, BallState& b2) const {
-  if (law) law->ballBall(ball, base, params.data(), b1, b2);
-  else hanBallBallImpact(base.e_ball, b1.p, b1.v, b2.p, b2.v);
-}
+void ImpactLaw::ballBall(BallState& b1, BallState& b2) const { law->ballBall(ball, base, params.data(), b1, b2); }
 
 std::vector<std::string> impactLawNames() {
-  std::vector<std::string> names{"han2005", "han2005_ball"};
+  std::vector<std::string> names;
   for (const Law* l : registeredLaws())
     if (l->kind == LawKind::CushionImpact || l->kind == LawKind::BallImpact)
       names.push_back(l->name);
@@ -61,29 +55,22 @@ ImpactLaw makeImpactLaw(const std::string& name,
   out.name = name;
   out.ball = ballPreset(preset, "--table");
   out.base = physicsPreset(preset, "--table");
-  if (name == "han2005") {
-    out.kind = LawKind::CushionImpact;
-  } else if (name == "han2005_ball") {
-    out.kind = LawKind::BallImpact;
-  } else {
-    out.law = findLaw(name);
-    if (!out.law)
-      throw InputError("", "unknown impact law \"" + name + "\" (did you mean \"" +
-                               closestName(name, impactLawNames()) + "\"? known: " + knownNames() +
-                               ")");
-    if (out.law->kind != LawKind::CushionImpact && out.law->kind != LawKind::BallImpact)
-      throw InputError("", "\"" + name + "\" is a " + lawKindName(out.law->kind) +
-                               " law, not an impact law (impact laws: " + knownNames() + ")");
-    out.kind = out.law->kind;
-    for (const ParamSpec& s : out.law->params) out.params.push_back(s.defaultValue);
-  }
+  out.law = findLaw(name);
+  if (!out.law)
+    throw InputError("", "unknown impact law \"" + name + "\" (did you mean \"" +
+                             closestName(name, impactLawNames()) + "\"? known: " + knownNames() + ")");
+  if (out.law->kind != LawKind::CushionImpact && out.law->kind != LawKind::BallImpact)
+    throw InputError("", "\"" + name + "\" is a " + lawKindName(out.law->kind) +
+                             " law, not an impact law (impact laws: " + knownNames() + ")");
+  out.kind = out.law->kind;
+  for (const ParamSpec& s : out.law->params) out.params.push_back(s.defaultValue);
 
   // overrides: the law's own parameters first, then the baseline's
   for (const auto& [key, value] : overrides) {
     const std::string where = "--param " + key;
     const ParamSpec* spec = nullptr;
     double* slot = nullptr;
-    if (out.law) {
+    {
       for (size_t i = 0; i < out.law->params.size(); ++i)
         if (key == out.law->params[i].name) spec = &out.law->params[i], slot = &out.params[i];
     }
@@ -93,8 +80,7 @@ ImpactLaw makeImpactLaw(const std::string& name,
     }
     if (!slot) {
       std::vector<std::string> known;
-      if (out.law)
-        for (const ParamSpec& s : out.law->params) known.push_back(s.name);
+      for (const ParamSpec& s : out.law->params) known.push_back(s.name);
       for (const ParamSpec& s : baselineParamSpecs()) known.push_back(s.name);
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;

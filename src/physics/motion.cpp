@@ -97,8 +97,9 @@ BallState advance(const Model& model, const BallState& b, double dt) {
   return out;
 }
 
-Phase classify(const Model& model, BallState& b) {
-  const double R = model.ball.R;
+Phase classify(const Model& model, BallState& b) { return classify(model.ball.R, b); }
+
+Phase classify(double R, BallState& b) {
   const Vec2 u = slip(b, R);
   if (u.norm() > kTol) return b.phase = Phase::Sliding;
   // no slip: snap to exact rolling the way the cloth would, with the remaining friction impulse

@@ -62,4 +62,10 @@ ActiveLaw activate(const std::string& name, const std::string& where) {
   return a;
 }
 
+const ActiveLaw& defaultLaw(LawKind kind) {
+  CAROM_DEMAND(kind == LawKind::CushionImpact || kind == LawKind::BallImpact);
+  static const ActiveLaw cushion = activate("han2005"), ball = activate("han2005_ball");
+  return kind == LawKind::BallImpact ? ball : cushion;
+}
+
 }  // namespace carom

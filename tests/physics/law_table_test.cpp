@@ -224,3 +224,70 @@ TEST_CASE("carom law --sweep tabulates and plots laws side by side", "[physics][
   CHECK(test::runCli("law han2005,han2005_ball --sweep --out " + q(dir / "x.csv")) == 1);
   CHECK_FALSE(std::filesystem::exists(dir / "x.csv"));
 }
+
+TEST_CASE("carom law's cushion output is what the evolver applies at a cushion impact", "[physics][law_table][cli]") {
+  // one ball into the right cushion through the exact evolver; its state just before the first
+  // cushion event, given to `carom law` (library and CLI), must come back as the state the
+  // evolver continued with, bit for bit. The last case is a plastic hit (0.5 mm/s) with top spin:
+  // its cloth slip would press it into the cushion, so the rail takes that spin (docs/physics.md)
+  // — the rule the law table left out before.
+  struct Case {
+    const char* law;
+    const char* vel;
+    const char* spin;
+    double x;
+  };
+  const double R = 0.03275, L = 2.54;
+  const Case cases[] = {
+      {"han2005", "[1.5, 0.4]", "[-20, 30, -60]", 2.3},   // side spin against, some top
+      {"han2005", "[1.2, -0.7]", "[25, -40, 45]", 2.3},   // draw, running side
+      {"mathavan2010", "[1.5, 0.4]", "[-20, 30, -60]", 2.3},
+      {"han2005", "[0.0005, 0.2]", "[0, 60, 0]", L - R - 1e-8},  // plastic, slip into the rail
+  };
+  auto dir = test::tempDir("law_vs_evolver");
+  for (const Case& c : cases) {
+    INFO(c.law << " v " << c.vel << " w " << c.spin);
+    const std::string effects =
+        std::string(c.law) == "han2005" ? "" : std::string(R"(, "effects": [{"name": ")") + c.law + R"("}])";
+    std::ostringstream json;
+    json.precision(17);
+    json << R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [)" << c.x
+         << R"(, 0.6], "vel": )" << c.vel << R"(, "spin": )" << c.spin << R"(}],
+               "physics": {"preset": "han2005")" << effects << R"(}})";
+    const Scene sc = test::scene(json.str());
+    const Shot shot = test::run(sc);
+    const Event* hit = nullptr;
+    for (const Event& e : shot.events)
+      if (e.type == EventType::BallCushion && !hit) hit = &e;
+    REQUIRE(hit != nullptr);
+    REQUIRE(hit->cushion == Cushion::Right);
+    const BallState before = shot.stateBefore(sc.model, 0, hit->t), after = shot.stateAt(sc.model, 0, hit->t);
+
+    // the library
+    BallState b = before;
+    makeImpactLaw(c.law).cushion(cushionNormal(Cushion::Right), b);
+    CHECK(b.v == after.v);
+    CHECK(b.w == after.w);
+    CHECK(b.phase == after.phase);
+    if (c.x > 2.4) {  // the plastic case took the rail spin: no w_y, no normal speed left
+      CHECK(after.w.y() == 0.0);
+      CHECK(after.v.x() == 0.0);
+    }
+
+    // the command line, through the states CSV
+    std::ostringstream in;
+    in.precision(17);
+    in << "cushion,vx,vy,wx,wy,wz\nright," << before.v.x() << ',' << before.v.y() << ',' << before.w.x() << ','
+       << before.w.y() << ',' << before.w.z() << '\n';
+    writeText(dir / "in.csv", in.str());
+    REQUIRE(test::runCli(std::string("law ") + c.law + " --states " + q(dir / "in.csv") + " --out " +
+                         q(dir / "out.csv")) == 0);
+    const auto rows = readCsv((dir / "out.csv").string());
+    REQUIRE(rows.size() == 2);
+    CHECK(std::stod(rows[1][1]) == after.v.x());
+    CHECK(std::stod(rows[1][2]) == after.v.y());
+    CHECK(std::stod(rows[1][3]) == after.w.x());
+    CHECK(std::stod(rows[1][4]) == after.w.y());
+    CHECK(std::stod(rows[1][5]) == after.w.z());
+  }
+}

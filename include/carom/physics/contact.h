@@ -7,9 +7,20 @@
 
 namespace carom {
 
-// Ball b touches cushion c: applies the cushion law, then the plastic-grazing and
-// centre-moving-in rules, and classifies the new phase. Returns the normal approach speed.
+// Ball b touches cushion c: resolveCushionImpact with the model's cushion law
+// (Model::impactLaw). Returns the normal approach speed, m/s.
 double resolveCushionContact(const Model& model, BallState& b, Cushion c);
+
+// The one cushion resolution, of both evolvers and of `carom law` (ImpactLaw::cushion): the
+// cushion law `law` with parameter values p (in the order of law.params) and per-scene data
+// (nullptr: none) on ball b hitting the cushion whose horizontal unit normal (centre ->
+// cushion) is n, on balls `ball` with baseline values `base`; then the rules where the paper is
+// silent: a centre still moving into the cushion keeps no normal speed (docs/conventions.md §3),
+// a ball left on the nose line with its cloth slip pushing into the cushion loses the spin that
+// drives it there (docs/physics.md); then the new phase is classified. Returns the normal
+// approach speed v.n before the impact, m/s.
+double resolveCushionImpact(const Law& law, const double* p, const void* data, const BallSpec& ball,
+                            const PhysicsParams& base, const Vec2& n, BallState& b);
 
 // Below this normal approach speed a ball-ball contact that would recur at once is a push, m/s.
 inline constexpr double kPushSpeed = 1e-3;

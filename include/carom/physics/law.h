@@ -20,8 +20,8 @@ struct Strike;
 
 enum class LawKind {
   Motion,         // force and torque at the ball centre, added to the cloth's
-  CushionImpact,  // replaces the ball-cushion impact rule (Han Eq. 12-27 by default)
-  BallImpact,     // replaces the ball-ball impact rule (Han Eq. 9-11 by default)
+  CushionImpact,  // the ball-cushion impact rule (han2005, Han Eq. 12-27, by default)
+  BallImpact,     // the ball-ball impact rule (han2005_ball, Han Eq. 9-11, by default)
   Shot,           // changes how the cue strike becomes v and w
 };
 const char* lawKindName(LawKind k);  // "motion", "cushion_impact", "ball_impact", "shot"
@@ -101,5 +101,10 @@ std::vector<std::string> lawNames();
 
 // An ActiveLaw with default parameters. Throws InputError for an unknown name.
 ActiveLaw activate(const std::string& name, const std::string& where = "");
+
+// The law of an impact kind that applies when no enabled law replaces it: the registered
+// han2005 (CushionImpact) or han2005_ball (BallImpact), without per-scene data. Both read their
+// values from the baseline (PhysicsParams eps, e_rail, mu_rail, e_ball).
+const ActiveLaw& defaultLaw(LawKind kind);
 
 }  // namespace carom

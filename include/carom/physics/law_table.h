@@ -13,24 +13,25 @@
 namespace carom {
 
 // One impact law ready to apply: a registered CushionImpact or BallImpact law with parameter
-// values, or a baseline rule: `han2005` (cushion, Han Eq. 12-27 with Eq. 26/27 unless e_rail /
-// mu_rail are set) or `han2005_ball` (ball-ball, Han Eq. 11).
+// values, the defaults among them: `han2005` (cushion, Han Eq. 12-27 with Eq. 26/27 unless
+// e_rail / mu_rail are set) and `han2005_ball` (ball-ball, Han Eq. 11).
 struct ImpactLaw {
   std::string name;
   LawKind kind = LawKind::CushionImpact;  // CushionImpact or BallImpact
-  const Law* law = nullptr;               // nullptr for the baselines
+  const Law* law = nullptr;               // the registered law (never nullptr once made)
   std::vector<double> params;             // in the order of law->params
   BallSpec ball;                          // radius and mass of both balls
   PhysicsParams base;                     // baseline values (eps, e_ball, ...)
 
   // replaces v, w of `b` hitting the cushion whose horizontal unit normal (centre -> cushion) is
-  // n; afterwards the centre never moves into the cushion (docs/conventions.md §3)
+  // n, as the evolvers do at a cushion impact (resolveCushionImpact, contact.h: the law, then
+  // the rules after it, then the phase)
   void cushion(const Vec2& n, BallState& b) const;
   // replaces v, w of both balls at contact (positions b1.p, b2.p give the line of centres)
   void ballBall(BallState& b1, BallState& b2) const;
 };
 
-// Names `makeImpactLaw` accepts: han2005, han2005_ball, then every registered impact law.
+// Names `makeImpactLaw` accepts: every registered impact law (han2005 and han2005_ball first).
 std::vector<std::string> impactLawNames();
 
 // Resolves `name` on the balls and baseline values of a preset (han2005 or match), then applies

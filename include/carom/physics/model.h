@@ -44,14 +44,22 @@ struct Model {
   BallSpec ball;
   PhysicsParams params;
   std::string physicsPreset = "han2005";
-  std::vector<ActiveLaw> laws;  // laws beyond the baseline, in scene order (docs/conventions.md §5)
+  // the laws the scene turns on, in scene order (docs/conventions.md §5); an impact kind that
+  // none of them replaces keeps its default law (impactLaw)
+  std::vector<ActiveLaw> laws;
 
-  // the active law of a kind replacing a baseline rule (the last one given wins), or nullptr
+  // the law of a kind the scene turns on (the last one given wins), or nullptr
   const ActiveLaw* activeImpact(LawKind kind) const {
     const ActiveLaw* out = nullptr;
     for (const ActiveLaw& l : laws)
       if (l.law->kind == kind) out = &l;
     return out;
+  }
+  // the impact law of a kind that applies: the scene's, else the default (han2005 for
+  // CushionImpact, han2005_ball for BallImpact)
+  const ActiveLaw& impactLaw(LawKind kind) const {
+    const ActiveLaw* on = activeImpact(kind);
+    return on ? *on : defaultLaw(kind);
   }
   bool hasMotionEffects() const {
     for (const ActiveLaw& l : laws)

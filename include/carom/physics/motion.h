@@ -26,6 +26,8 @@ BallState advance(const Model& model, const BallState& b, double dt);
 // The phase a ball with this v, w is in (tolerance 1e-9 m/s, 1e-9 rad/s); snaps to exact
 // rolling when the slip is below the tolerance (v -= (2/7) u, w_xy from v: never adds energy).
 Phase classify(const Model& model, BallState& b);
+// The same for a ball of radius R, m.
+Phase classify(double R, BallState& b);
 
 // Ends the current phase of a ball that has just reached phaseDuration: sets the exact end
 // state (zero slip, zero speed or zero spin), classifies the next phase and returns the event:
