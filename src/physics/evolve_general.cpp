@@ -71,6 +71,10 @@ struct Tuning {
   double shrinkMin = 0.1;    //   largest cut after a rejected one,
   double minStep = 1e-9;     //   s: a step this short is taken whatever its error,
   double restartStep = 1e-6;  //  s: the step after an event is at least this long
+  double freeStepFactor = 5.0;  // a step in which no ball slides or holds a direction may be this
+                                // many times GeneralOptions::maxStep (0.25 s by default): its
+                                // right-hand side is smooth, so its error is the controller's
+                                // (which allows about that much on the sloped benchmark shot)
   long maxSteps = 100000;    // cap on steps, like the event cap, so nothing hangs (a whole shot
                              // takes a few hundred)
 };
@@ -495,8 +499,11 @@ struct General {
         // not positive), so it is measured from its start, and the search starts just after t0,
         // where the ball has moved out.
         auto rel = [&](double t) { return gap(t) - std::min(g0, 0.0); };
-        const double tc = firstCrossing(rel, g0 > 0.0 ? t0 : t0 + kTune.leaveOffset * (t1 - t0), t1,
-                                        kTune.cushionSamples);
+        // (a step longer than maxStep gets as many more samples, so they are never further apart:
+        // a sliding ball's curved path can dip into a cushion and out between two of them)
+        const int samples = std::max(kTune.cushionSamples,
+                                     int(std::ceil(kTune.cushionSamples * (t1 - t0) / gopt.maxStep)));
+        const double tc = firstCrossing(rel, g0 > 0.0 ? t0 : t0 + kTune.leaveOffset * (t1 - t0), t1, samples);
         if (tc < kInf && c.vel(tc).dot(nrm) > 0.0) consider(tc, Kind::CushionHit, i, -1, cu);
       }
     }
@@ -603,13 +610,25 @@ struct General {
     }
   }
 
+  // the longest step now: GeneralOptions::maxStep while a ball rolls slower than slowSpeed (it
+  // holds its direction over the step, stepRef, an error that grows with the step) or slides
+  // (longer sliding steps once ended a slide with slip left, docs/physics.md: cause not found);
+  // freeStepFactor times that otherwise
+  double longestStep() const {
+    for (const BallState& b : balls) {
+      if (b.phase == Phase::Rolling && b.v.norm() < kTune.slowSpeed) return gopt.maxStep;
+      if (b.phase == Phase::Sliding) return gopt.maxStep;
+    }
+    return kTune.freeStepFactor * gopt.maxStep;
+  }
+
   // one error-controlled step of all moving balls from the start knots k0 into next and k1;
   // returns its length
   double step(double tEnd) {
     // a resting ball's knot needs no derivative: nothing reads it
     for (int i = 0; i < n; ++i)
       k0[size_t(i)] = moving(balls[size_t(i)]) ? knotNow(i) : Knot{now, balls[size_t(i)], Vec2::Zero(), Vec3::Zero()};
-    double hh = std::min({h, gopt.maxStep, tEnd - now});
+    double hh = std::min({h, longestStep(), tEnd - now});
     Deriv endDeriv;
     for (;;) {
       double err = 0.0;

@@ -62,9 +62,9 @@ Shot evolveExact(const Model& model, const State& initial, const EvolveOptions& 
 // from several threads at once (on copies of a model, or one shared const model).
 struct GeneralOptions {
   double tol = 1e-10;   // local error tolerance (absolute, m, m/s, rad/s)
-  // longest step, s. A step that holds a ball's friction direction (rolling slower than 5 cm/s
-  // or sliding with less than 0.5 m/s of slip, docs/physics.md) has an error that grows with it
-  // (about 0.1 mm over a sloped three-cushion shot at 0.05 s)
+  // longest step that holds a ball's friction direction (rolling slower than 5 cm/s or sliding
+  // with less than 0.5 m/s of slip, docs/physics.md), s: its error grows with it (about 0.1 mm
+  // over a sloped three-cushion shot at 0.05 s); a step with no ball sliding may be 5x longer
   double maxStep = 0.05;
 };
 Shot evolveGeneral(const Model& model, const State& initial, const EvolveOptions& opt = {},
