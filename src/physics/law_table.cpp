@@ -70,10 +70,8 @@ ImpactLaw makeImpactLaw(const std::string& name,
     const std::string where = "--param " + key;
     const ParamSpec* spec = nullptr;
     double* slot = nullptr;
-    {
-      for (size_t i = 0; i < out.law->params.size(); ++i)
-        if (key == out.law->params[i].name) spec = &out.law->params[i], slot = &out.params[i];
-    }
+    for (size_t i = 0; i < out.law->params.size(); ++i)
+      if (key == out.law->params[i].name) spec = &out.law->params[i], slot = &out.params[i];
     if (!slot) {
       for (const ParamSpec& s : baselineParamSpecs())
         if (key == s.name) spec = &s, slot = paramByName(out.base, key);
