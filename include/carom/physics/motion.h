@@ -6,6 +6,7 @@
 // (5/7) M_R/(m R) along v. Side spin wz decays at the constant rate 5 M_z/(2 m R^2) in every
 // phase (the constant-rate reading of docs/conventions.md §2).
 #pragma once
+#include "carom/physics/events.h"
 #include "carom/physics/model.h"
 #include "carom/physics/state.h"
 
@@ -25,10 +26,12 @@ BallState advance(const Model& model, const BallState& b, double dt);
 // The phase a ball with this v, w is in (tolerance 1e-9 m/s, 1e-9 rad/s); snaps to exact
 // rolling when the slip is below the tolerance (v -= (2/7) u, w_xy from v: never adds energy).
 Phase classify(const Model& model, BallState& b);
+// The same for a ball of radius R, m.
+Phase classify(double R, BallState& b);
 
 // Ends the current phase of a ball that has just reached phaseDuration: sets the exact end
-// state (zero slip, zero speed or zero spin), classifies the next phase and returns the event
-// (an EventType: SlideToRoll, RollToSpin, SpinStop or Stop).
-int endPhase(const Model& model, BallState& b);
+// state (zero slip, zero speed or zero spin), classifies the next phase and returns the event:
+// SlideToRoll, RollToSpin, SpinStop or Stop.
+EventType endPhase(const Model& model, BallState& b);
 
 }  // namespace carom
