@@ -13,6 +13,12 @@ constexpr double kMedianChi2 = 0.45494;  // median of chi^2 with one degree of f
 constexpr double kEvenSpacing = 1.5;
 // fewest residuals a median is read from (three windows, two axes each)
 constexpr size_t kMinResiduals = 6;
+// on rounded positions the mean square leaves out residuals beyond this many sigmas (windows
+// on an impact, or on a slide turning to roll), sigma from the median first, then from the mean
+// square itself; a Gaussian keeps this share of its variance within three sigmas
+constexpr double kTrimSigmas = 3.0;
+constexpr double kTrimmedVariance = 0.97330;
+constexpr int kTrimPasses = 3;
 
 // Whether the four steps of the window centred on sample i are about equal. A tracker that keeps
 // a row only when the ball moved far enough (DESIGN §7) leaves gaps where a ball is slow, and
@@ -111,6 +117,24 @@ NoiseEstimate estimateNoise(const Measurement& m, double maxWindow) {
   // rounding to a grid leaves at least its own uniform error (header)
   e.grid = positionGrid(m);
   const double sigmaGrid = e.grid / std::sqrt(12.0);
+  // ... and makes the residuals discrete: their median moves in steps (a quarter of the grid
+  // spacing on 2-D RMS, up to 20 % of a 1 mm grid's floor either way), so on a grid the variance
+  // is the mean of the standardised squares instead, those beyond kTrimSigmas of the median's
+  // sigma left out as windows on an event
+  if (e.grid > 0.0 && e.windows > 0) {
+    double s = std::max(e.sigma, sigmaGrid);
+    for (int pass = 0; pass < kTrimPasses; ++pass) {
+      const double cut = kTrimSigmas * kTrimSigmas * s * s;
+      double sum = 0.0;
+      size_t n = 0;
+      for (const double x : r)
+        if (x <= cut) sum += x, ++n;
+      if (n < kMinResiduals) break;
+      s = std::sqrt(sum / double(n) / kTrimmedVariance);
+    }
+    e.sigma = s;
+    e.rms = std::sqrt(2.0) * s;
+  }
   if (e.grid > 0.0 && e.sigma < sigmaGrid) {
     e.sigma = sigmaGrid;
     e.rms = std::sqrt(2.0) * sigmaGrid;

@@ -48,9 +48,10 @@ TEST_CASE("noise floor of tracking-like rows: the error the kept rows carry", "[
       const NoiseEstimate e = estimateNoise(m);
       INFO("noise " << noise * 1e3 << " mm, seed " << seed << ": estimate " << e.rms * 1e3 << " mm, true error "
                     << truth * 1e3 << " mm");
-      // one estimate: the median of residuals of positions on 1 mm steps takes few distinct
-      // values (steps of about a quarter of a millimetre here)
-      CHECK(e.rms == Approx(truth).epsilon(0.25));
+      // one estimate: the mean square on the grid (the median of residuals of positions on 1 mm
+      // steps took few distinct values, steps of a quarter of a millimetre, and missed by up to
+      // 25 %; measured now: 0.95-1.07 of the true error)
+      CHECK(e.rms == Approx(truth).epsilon(0.10));
       sumRatio += e.rms / truth;
       ++n;
     }

@@ -14,7 +14,10 @@
 // residuals exactly zero on smooth motion, and the median then says there is no noise at all.
 // When every coordinate lies on a grid of spacing q, the rounding alone leaves a uniform error
 // of variance q^2 / 12 per axis, so sigma is at least q / sqrt(12) (2-D RMS q / sqrt(6): 0.41 mm
-// for whole millimetres).
+// for whole millimetres). On such a grid the residuals are discrete and their median moves in
+// steps, so there the variance is the mean of the standardised squares within three sigmas
+// (the windows on an impact left out; sigma from the median, then from that mean, three times,
+// corrected for the Gaussian variance beyond three sigmas).
 #pragma once
 #include "carom/measure/track.h"
 
