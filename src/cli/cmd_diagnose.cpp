@@ -68,8 +68,10 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
                 r.cueHeldOut.median * 100, r.fit.rmse * 1e3, r.fit.bic());
     for (size_t k = 0; k < r.fit.params.size(); ++k)
       std::printf("      %-24s = %-12.6g %s\n", r.fit.params[k].name.c_str(), r.fit.value[Eigen::Index(k)],
-                  r.fit.status[k] == ParamStatus::Free
-                      ? ("+- " + std::to_string(r.fit.stdErr[Eigen::Index(k)])).c_str()
+                  r.fit.status[k] == ParamStatus::Free || r.fit.status[k] == ParamStatus::OnGrid
+                      ? ("+- " + std::to_string(r.fit.stdErr[Eigen::Index(k)]) +
+                         (r.fit.status[k] == ParamStatus::OnGrid ? " (on_grid)" : ""))
+                            .c_str()
                       : (std::string("(") + paramStatusName(r.fit.status[k]) + ")").c_str());
   }
   std::printf("%s\nreport: %s/report.md (%d simulations, %.0f s)\n", d.sentence.c_str(), o.report.c_str(), d.evals,

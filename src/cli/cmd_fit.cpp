@@ -102,6 +102,10 @@ int runFit(const FitCliOptions& o) {
     else if (r.status[k] == ParamStatus::Unmoved)
       std::printf("  %-22s = %-12.6g (did not move from its start: not constrained by the data) %s\n",
                   r.params[k].name.c_str(), v, unit);
+    else if (r.status[k] == ParamStatus::OnGrid)
+      std::printf("  %-22s = %-12.6g +- %-10.3g %s (on a profile grid point: the refinement did not move it; "
+                  "standard error from the profile)\n",
+                  r.params[k].name.c_str(), v, r.stdErr[Eigen::Index(k)], unit);
     else
       std::printf("  %-22s = %-12.6g +- %-10.3g %s\n", r.params[k].name.c_str(), v, r.stdErr[Eigen::Index(k)], unit);
   }

@@ -41,7 +41,11 @@ std::string fitReportMd(const FitOutputs& out, const FitResult& r, const std::ve
     md << "| parameter | value | std. error | unit | bounds |\n|---|---|---|---|---|\n";
     for (size_t k = 0; k < r.params.size(); ++k)
       md << "| `" << r.params[k].name << "` | " << fmt("%.6g", r.value[Eigen::Index(k)]) << " | "
-         << fmt("%.3g", r.stdErr[Eigen::Index(k)]) << " | " << (r.params[k].unit.empty() ? "-" : r.params[k].unit)
+         << fmt("%.3g", r.stdErr[Eigen::Index(k)])
+         << (k >= r.status.size() || r.status[k] == ParamStatus::Free ? ""
+             : r.status[k] == ParamStatus::OnGrid ? " (on a profile grid point: the refinement did not move it)"
+                                                  : std::string(" (") + paramStatusName(r.status[k]) + ")")
+         << " | " << (r.params[k].unit.empty() ? "-" : r.params[k].unit)
          << " | " << fmt("%g", r.params[k].lo) << " .. " << fmt("%g", r.params[k].hi) << " |\n";
     md << "\n";
     for (Eigen::Index a = 0; a < r.corr.rows(); ++a)

@@ -197,8 +197,11 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
       for (size_t p = 0; p < r.fit.params.size(); ++p) {
         params += (params.empty() ? "" : ", ") + r.fit.params[p].name + " = " +
             fmt("%.4g", r.fit.value[Eigen::Index(p)], "-");
-        if (r.fit.status[p] == ParamStatus::Free) params += " ± " + fmt("%.2g", r.fit.stdErr[Eigen::Index(p)], "-");
-        else params += std::string(" (") + paramStatusName(r.fit.status[p]) + ")";
+        const ParamStatus st = r.fit.status[p];
+        if (st == ParamStatus::Free || st == ParamStatus::OnGrid)
+          params += " ± " + fmt("%.2g", r.fit.stdErr[Eigen::Index(p)], "-");
+        if (st == ParamStatus::OnGrid) params += " (on a profile grid point: the refinement did not move it)";
+        else if (st != ParamStatus::Free) params += std::string(" (") + paramStatusName(st) + ")";
       }
       std::string dropped;
       for (const std::string& x : r.dropped) dropped += ", - " + x;

@@ -193,9 +193,10 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
       for (size_t k = 0; k < r.paramNames.size(); ++k) {
         char b[160];
         const ParamStatus st = k < r.status.size() ? r.status[k] : ParamStatus::Free;
-        if (st == ParamStatus::Free)
-          std::snprintf(b, sizeof b, "%s%s = %.4g ± %.2g %s", k ? ", " : "", r.paramNames[k].c_str(), r.values[k],
-                        r.stdErr[k], r.units[k].c_str());
+        if (st == ParamStatus::Free || st == ParamStatus::OnGrid)
+          std::snprintf(b, sizeof b, "%s%s = %.4g ± %.2g %s%s", k ? ", " : "", r.paramNames[k].c_str(), r.values[k],
+                        r.stdErr[k], r.units[k].c_str(),
+                        st == ParamStatus::OnGrid ? " (on a profile grid point: the refinement did not move it)" : "");
         else
           std::snprintf(b, sizeof b, "%s%s = %.4g %s (%s)", k ? ", " : "", r.paramNames[k].c_str(), r.values[k],
                         r.units[k].c_str(), st == ParamStatus::AtBound ? "on its bound" : "did not move");

@@ -10,12 +10,15 @@
 namespace carom::diagnosis {
 namespace {
 
-// "c_drag = 4.28e-03 +- 2.1e-04 1/m", or the flag instead of a meaningless error
+// "c_drag = 4.28e-03 +- 2.1e-04 1/m", or the flag instead of a meaningless error (a value on a
+// profile grid point keeps the profile's error and says where it stands)
 std::string valueText(const FreeParam& p, double v, double se, ParamStatus st) {
   std::string s = p.name + " = " + fmt("%.4g", v);
   if (st == ParamStatus::AtBound) return s + " " + p.unit + " (on its bound)";
   if (st == ParamStatus::Unmoved) return s + " " + p.unit + " (did not move from its start)";
-  return s + (std::isfinite(se) ? " +- " + fmt("%.2g", se) : "") + " " + p.unit;
+  s += (std::isfinite(se) ? " +- " + fmt("%.2g", se) : "") + " " + p.unit;
+  if (st == ParamStatus::OnGrid) s += " (on a profile grid point: the refinement did not move it)";
+  return s;
 }
 
 }  // namespace

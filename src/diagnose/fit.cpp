@@ -16,6 +16,7 @@ const char* paramStatusName(ParamStatus s) {
     case ParamStatus::Free: return "free";
     case ParamStatus::AtBound: return "at_bound";
     case ParamStatus::Unmoved: return "unmoved";
+    case ParamStatus::OnGrid: return "on_grid";
   }
   return "free";
 }
@@ -54,6 +55,7 @@ FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& 
   if (fitting::profile(pb)) {
     res.profiled = true;
     fitting::searchWindows(pb, true);
+    pb.profiled.refined = pb.p;  // the refinement's end: did it move from the profile's point?
     const fitting::Snapshot fromProfile = pb.snapshot();
     if (fromProfile.rmse < best.rmse) best = fromProfile;
   }

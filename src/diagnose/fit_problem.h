@@ -43,6 +43,17 @@ struct Snapshot {
   std::vector<StrikeBox> sb;
 };
 
+// what the profile evaluated: the points and their RSS for the profile's standard errors, the
+// best point and where the refinement from it ended for the stall flag (fit_uncertainty.cpp)
+struct ProfileRecord {
+  std::vector<int> dims;      // the profiled physics parameters (indices), empty: no profile ran
+  VecX step;                  // spacing of the first grid, per profiled parameter (dims.size())
+  std::vector<VecX> points;   // physics at every evaluated point (np each)
+  std::vector<double> rss;    // there, every strike refitted: sum of squared residuals (x and y), m^2
+  VecX best;                  // the best point: where the refinement started (np)
+  VecX refined;               // where the refinement from it ended (np; empty: it did not run)
+};
+
 struct FitProblem {
   FitProblem(std::vector<FitCase>& cases, const std::vector<FreeParam>& params, const FitOptions& opt,
              const std::vector<InitialFit>* initial);
@@ -57,6 +68,7 @@ struct FitProblem {
   VecX p;          // current physics
   std::atomic<int> evals{0};  // simulations run (shots are simulated on opt.jobs threads)
   bool motion = false;  // the model runs on the general evolver (motion effects on)
+  ProfileRecord profiled;  // filled by profile(), refined by fitPhysics
 
   // the free part of a strike vector and back
   VecX freeStrike(const CaseData& d, const VecX& x) const;

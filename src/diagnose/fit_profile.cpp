@@ -82,14 +82,29 @@ bool profile(FitProblem& pb) {
     return n > 0.0 ? std::sqrt(ss / n) : INFINITY;
   };
 
+  // every evaluated point is kept with its RSS (the profile's standard errors, fit_uncertainty.cpp)
+  const Box& sb = pb.searchBox;
+  ProfileRecord& rec = pb.profiled;
+  rec = ProfileRecord{};
+  rec.dims = dims;
+  rec.step = VecX(np);
+  for (int k = 0; k < np; ++k) rec.step[k] = (sb.hi[dims[size_t(k)]] - sb.lo[dims[size_t(k)]]) / grid;
+  double samples = 0.0;
+  for (const CaseData& d : pb.cs) samples += double(d.allSamples);
+  auto record = [&](const VecX& q, double r) {
+    if (!std::isfinite(r)) return;
+    rec.points.push_back(q);
+    rec.rss.push_back(r * r * samples);
+  };
   std::vector<InitialFit> bestF, fs;
   double bestR = evaluate(pb.p, bestF);
   VecX bestP = pb.p;
+  record(bestP, bestR);
   auto consider = [&](const VecX& q) {
     const double r = evaluate(q, fs);
+    record(q, r);
     if (r < bestR) bestR = r, bestP = q, bestF = fs;
   };
-  const Box& sb = pb.searchBox;
   for (int a = 0; a < grid; ++a)
     for (int b = 0; b < (np == 2 ? grid : 1); ++b) {
       VecX q = pb.p;
@@ -113,6 +128,7 @@ bool profile(FitProblem& pb) {
       }
   }
   pb.p = bestP;
+  rec.best = bestP;
   for (size_t i = 0; i < pb.cs.size() && i < bestF.size(); ++i)
     if (bestF[i].ok) pb.cs[i].x = strikeVector(bestF[i]), pb.cs[i].sb = strikeBoxAround(bestF[i], pb.opt.initial);
   pb.setPhysics(pb.p);

@@ -87,7 +87,7 @@ void searchWindows(FitProblem& pb, bool wholeOnly) {
       continue;
     }
     if (first) globalSearch(pb, frac), first = false;
-    refine(pb, frac);
+    if (pb.opt.refine) refine(pb, frac);
     pb.setPhysics(pb.p);
     if (pb.opt.progress) {
       VecX r;

@@ -9,6 +9,17 @@
 // is scaled by (1 + rho) / (1 - rho). On data the model explains rho is near 0 and nothing
 // changes. A parameter on a bound or that did not move from its start gets a flag instead of a
 // meaningful standard error.
+//
+// The profile gives a second estimate, from the curvature of its RSS (each point with every
+// strike refitted) rather than from the local Jacobian. Near the best grid point the profile's
+// RSS is fitted by least squares with a parabola (one parameter) or a quadratic surface (two),
+// RSS ~ c + g.u + u^T A u in units u of the first grid's spacing, and the same scaled
+// chi-square as above, chi2 = RSS / (s^2 (1 + rho) / (1 - rho)), rises by 1 over the covariance
+// s^2 (1 + rho) / (1 - rho) A^-1 (the per-axis profile minimised over the other parameter). On
+// the residuals of long chaotic shots, which are not smooth on the scale of a Levenberg-
+// Marquardt step, every refinement step from the profile's best point is rejected and the
+// Jacobian there is one of a tiny smooth patch: its standard errors are meaninglessly small.
+// Such a parameter ends exactly on a grid point and is flagged OnGrid, with the profile's error.
 #include <algorithm>
 #include <cmath>
 
@@ -40,6 +51,65 @@ double residualRho(const std::vector<CaseData>& cs, const VecX& rAll) {
   }
   if (!(den > 0.0)) return 0.0;
   return std::clamp(num / den, 0.0, kFitTuning.maxRho);
+}
+
+// a profiled parameter at `value` equals (within `tol`) a point the profile evaluated, and the
+// refinement from the profile's best point moved it by no more than that
+bool onProfileGrid(const ProfileRecord& rec, int k, double value, double tol) {
+  if (std::find(rec.dims.begin(), rec.dims.end(), k) == rec.dims.end()) return false;
+  if (rec.refined.size() == rec.best.size() && rec.best.size() > k && std::abs(rec.refined[k] - rec.best[k]) > tol)
+    return false;
+  for (const VecX& q : rec.points)
+    if (std::abs(q[k] - value) <= tol) return true;
+  return false;
+}
+
+// the profile's standard errors (np, NaN where there is none) and the correlation of the profiled
+// pair (NaN with fewer than two) for the chi-square scale `s2` (m^2 per unit chi-square)
+struct ProfileErrors {
+  VecX se;
+  double corr = NAN;
+};
+
+ProfileErrors profileErrors(const ProfileRecord& rec, int np, double s2) {
+  const FitTuning& T = kFitTuning;
+  ProfileErrors out{VecX::Constant(np, NAN), NAN};
+  const int d = int(rec.dims.size());
+  if (d < 1 || d > 2 || rec.points.empty() || !(s2 > 0.0)) return out;
+  // monomials of the quadratic in grid units about the best point: 1, u, (v), u^2, (u v, v^2)
+  const int nc = d == 1 ? 3 : 6;
+  auto row = [&](const VecX& q) {
+    VecX u(d), m(nc);
+    for (int k = 0; k < d; ++k) u[k] = (q[rec.dims[size_t(k)]] - rec.best[rec.dims[size_t(k)]]) / rec.step[k];
+    if (d == 1) m << 1.0, u[0], u[0] * u[0];
+    else m << 1.0, u[0], u[1], u[0] * u[0], u[0] * u[1], u[1] * u[1];
+    return std::pair<VecX, VecX>{u, m};
+  };
+  for (double w = T.profileWindow; w <= T.profileMaxWindow; w *= 2.0) {
+    // the points within w grid steps of the best one (every axis)
+    std::vector<VecX> rows;
+    std::vector<double> ys;
+    for (size_t i = 0; i < rec.points.size(); ++i) {
+      const auto [u, m] = row(rec.points[i]);
+      if (u.cwiseAbs().maxCoeff() <= w * (1.0 + 1e-9)) rows.push_back(m), ys.push_back(rec.rss[i]);
+    }
+    if (int(rows.size()) <= nc) continue;
+    Eigen::MatrixXd M(Eigen::Index(rows.size()), nc);
+    VecX y(Eigen::Index(rows.size()));
+    for (size_t i = 0; i < rows.size(); ++i) M.row(Eigen::Index(i)) = rows[i].transpose(), y[Eigen::Index(i)] = ys[i];
+    const VecX c = M.colPivHouseholderQr().solve(y);
+    Eigen::MatrixXd A(d, d);
+    if (d == 1) A << c[2];
+    else A << c[3], 0.5 * c[4], 0.5 * c[4], c[5];
+    // a minimum only where the quadratic form is positive definite
+    const Eigen::LLT<Eigen::MatrixXd> llt(A);
+    if (llt.info() != Eigen::Success || !c.allFinite()) continue;
+    const Eigen::MatrixXd cov = llt.solve(Eigen::MatrixXd::Identity(d, d)) * s2;
+    for (int k = 0; k < d; ++k) out.se[rec.dims[size_t(k)]] = std::sqrt(cov(k, k)) * rec.step[k];
+    if (d == 2) out.corr = cov(0, 1) / std::sqrt(cov(0, 0) * cov(1, 1));
+    return out;
+  }
+  return out;
 }
 
 }  // namespace
@@ -101,6 +171,8 @@ void finish(FitProblem& pb, FitResult& res) {
   res.seScale = std::sqrt((1.0 + res.rho) / (1.0 - res.rho));
   res.value = pb.p;
   res.stdErr = VecX::Constant(np, NAN);
+  res.stdErrJacobian = VecX::Constant(np, NAN);
+  res.stdErrProfile = VecX::Constant(np, NAN);
   res.corr = Eigen::MatrixXd::Identity(np, np);
   res.status.assign(size_t(np), ParamStatus::Free);
   for (int k = 0; k < np; ++k) {
@@ -108,6 +180,8 @@ void finish(FitProblem& pb, FitResult& res) {
     if (std::abs(pb.p[k] - res.start[k]) <= T.unmovedShare * range) res.status[size_t(k)] = ParamStatus::Unmoved;
     else if (pb.p[k] - pb.pbox.lo[k] <= T.boundShare * range || pb.pbox.hi[k] - pb.p[k] <= T.boundShare * range)
       res.status[size_t(k)] = ParamStatus::AtBound;
+    else if (onProfileGrid(pb.profiled, k, pb.p[k], T.onGridShare * range))
+      res.status[size_t(k)] = ParamStatus::OnGrid;
   }
   if (np == 0) return;
 
@@ -152,12 +226,32 @@ void finish(FitProblem& pb, FitResult& res) {
   for (const Eigen::MatrixXd& m : reduction) S -= m;
   const double s2 = res.rss / std::max(1.0, double(N) - double(nAll));
   const Eigen::MatrixXd cov = S.completeOrthogonalDecomposition().pseudoInverse() * (s2 * res.seScale * res.seScale);
-  for (int k = 0; k < np; ++k) res.stdErr[k] = std::sqrt(std::max(0.0, cov(k, k)));
+  for (int k = 0; k < np; ++k) res.stdErrJacobian[k] = std::sqrt(std::max(0.0, cov(k, k)));
   for (int a = 0; a < np; ++a)
     for (int b = 0; b < np; ++b) {
       const double den = std::sqrt(cov(a, a) * cov(b, b));
       res.corr(a, b) = den > 0.0 ? cov(a, b) / den : (a == b ? 1.0 : 0.0);
     }
+
+  // the profile's errors on the same chi-square scale; the one to report (FitResult::stdErr): the
+  // profile's for a value on its grid and for a free one whose profile is clearly wider (a value
+  // on a bound or unmoved keeps its flag and the Jacobian's number)
+  const ProfileErrors pe = profileErrors(pb.profiled, np, s2 * res.seScale * res.seScale);
+  res.stdErrProfile = pe.se;
+  res.stdErr = res.stdErrJacobian;
+  std::vector<bool> fromProfile(size_t(np), false);
+  for (int k = 0; k < np; ++k) {
+    const double sp = pe.se[k], sj = res.stdErrJacobian[k];
+    fromProfile[size_t(k)] = res.status[size_t(k)] == ParamStatus::OnGrid ||
+                             (res.status[size_t(k)] == ParamStatus::Free && std::isfinite(sp) &&
+                              !(sp <= T.profileSeFactor * sj));
+    if (fromProfile[size_t(k)]) res.stdErr[k] = sp;
+  }
+  // the profiled pair's correlation is the profile's when both errors are
+  if (pb.profiled.dims.size() == 2 && std::isfinite(pe.corr)) {
+    const int a = pb.profiled.dims[0], b = pb.profiled.dims[1];
+    if (fromProfile[size_t(a)] && fromProfile[size_t(b)]) res.corr(a, b) = res.corr(b, a) = pe.corr;
+  }
 }
 
 }  // namespace carom::fitting

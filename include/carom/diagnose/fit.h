@@ -16,7 +16,11 @@
 //  - uncertainty: the Gauss-Newton covariance s^2 (J^T J)^-1 of the joint problem, with
 //    s^2 = RSS / (N - p), scaled by (1 + rho) / (1 - rho) for the lag-1 autocorrelation rho of
 //    the residuals (with model error the residuals are smooth curves, not independent noise);
-//    a parameter on a bound or that did not move from its start is flagged.
+//    a parameter on a bound or that did not move from its start is flagged;
+//  - a profiled parameter that ends on a point the profile evaluated, the refinement from there
+//    having not moved it (the residuals of long chaotic shots are not smooth on the scale of its
+//    steps), is flagged "on_grid" and takes its standard error from the profile's curvature; so
+//    does any profiled parameter whose profile is clearly wider than the local Jacobian says.
 // Every choice is made by the model (exact or general evolver) and by counts, never by the
 // clock: the same input gives the same result on any machine (tuning.h).
 #pragma once
@@ -71,6 +75,8 @@ struct FitOptions {
   bool progress = false;   // one line per stage on stderr
   bool holdStrike = false; // keep each shot's strike as given (only the clock offset is free)
   bool profile = true;     // 1-2 parameters: a grid with every strike refitted at each point
+  bool refine = true;      // Levenberg-Marquardt refinement in every window (false: only the global
+                           // search and the profile choose, as when the refinement rejects every step)
   int jobs = 1;            // shots simulated and fitted on this many threads (the result is the same for any)
   // How the profile judges each grid point: every strike fitted from scratch (the default), or
   // refined from the current ones by Levenberg-Marquardt (about ten times fewer simulations;
@@ -90,8 +96,10 @@ enum class ParamStatus {
   Free,     // inside its bounds and moved from its start: the standard error is a real one
   AtBound,  // ended on a bound: the optimum may lie beyond it, the standard error says nothing
   Unmoved,  // did not move from its start: the data did not constrain it (or the fit stalled)
+  OnGrid,   // ended on a point the profile evaluated and the refinement from it did not move it:
+            // the value is only as good as the grid, the standard error is the profile's
 };
-const char* paramStatusName(ParamStatus s);  // "free", "at_bound", "unmoved"
+const char* paramStatusName(ParamStatus s);  // "free", "at_bound", "unmoved", "on_grid"
 
 struct CaseFit {
   std::string name;
@@ -103,7 +111,13 @@ struct CaseFit {
 
 struct FitResult {
   std::vector<FreeParam> params;
-  Eigen::VectorXd value, stdErr;  // per parameter
+  Eigen::VectorXd value, stdErr;  // per parameter; stdErr is the one to report (see below)
+  // per parameter, the two estimates stdErr is chosen from (same unit as the value; NaN where
+  // there is none): the Gauss-Newton one of the local Jacobian, and the profile's (the half-width
+  // where the scaled chi-square of the profile's parabola rises by 1; profiled parameters only).
+  // stdErr is the profile's for an OnGrid parameter and where it exceeds the Jacobian's by
+  // FitTuning::profileSeFactor, the Jacobian's otherwise.
+  Eigen::VectorXd stdErrJacobian, stdErrProfile;
   Eigen::MatrixXd corr;           // correlations of the parameters
   double rmse = 0.0;              // all shots, balls and samples, m
   double rss = 0.0;               // sum of squared residuals (x and y), m^2

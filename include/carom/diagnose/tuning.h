@@ -38,6 +38,24 @@ struct FitTuning {
   // moved less than this share from its start "did not move": its standard error says nothing.
   double boundShare = 1e-3;
   double unmovedShare = 1e-7;
+  // A profiled value within this share of its range of a point the profile evaluated, and that
+  // the refinement from the profile's best point moved by less than it, is "on a grid point":
+  // the profile's finest spacing is 1/144 of the search box, an accepted Levenberg-Marquardt
+  // step moves far more than a millionth of the range, a rejected one not at all.
+  double onGridShare = 1e-6;
+  // Profile standard errors: a parabola (a quadratic surface for two parameters) is fitted by
+  // least squares to the profile's RSS over the points within this many first-grid steps of the
+  // best one (every halving round's points and the grid's neighbours: 11 points for one
+  // parameter, about 40 for two); where it has no positive curvature the window doubles, up to
+  // profileMaxWindow steps (the whole grid). One step is wide enough for the short strike fits'
+  // scatter of the RSS to average out and narrow enough for the parabola to be local.
+  double profileWindow = 1.0;
+  double profileMaxWindow = 8.0;
+  // The profile's standard error replaces the Jacobian's of a moved parameter when it is this
+  // many times larger: on a smooth problem both measure the same curvature and agree within the
+  // scatter the short strike fits give the profile's RSS (tens of per cent); a factor of two and
+  // more means the local Jacobian does not see the landscape the profile walked over.
+  double profileSeFactor = 2.0;
   // Residual autocorrelation: lag-1 correlation of consecutive residuals of one ball, pooled,
   // clamped to [0, maxRho]. With model error the residuals are smooth curves (rho near 1) and
   // the number of independent residuals is N (1 - rho) / (1 + rho), not N. 0.999 keeps at least
