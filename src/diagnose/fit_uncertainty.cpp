@@ -15,7 +15,8 @@
 // RSS is fitted by least squares with a parabola (one parameter) or a quadratic surface (two),
 // RSS ~ c + g.u + u^T A u in units u of the first grid's spacing, and the same scaled
 // chi-square as above, chi2 = RSS / (s^2 (1 + rho) / (1 - rho)), rises by 1 over the covariance
-// s^2 (1 + rho) / (1 - rho) A^-1 (the per-axis profile minimised over the other parameter). On
+// s^2 (1 + rho) / (1 - rho) A^-1 (the per-axis profile minimised over the other parameter); for
+// a value on a grid point the offset of the quadratic's minimum from it is added in quadrature. On
 // the residuals of long chaotic shots, which are not smooth on the scale of a Levenberg-
 // Marquardt step, every refinement step from the profile's best point is rejected and the
 // Jacobian there is one of a tiny smooth patch: its standard errors are meaninglessly small.
@@ -64,16 +65,17 @@ bool onProfileGrid(const ProfileRecord& rec, int k, double value, double tol) {
   return false;
 }
 
-// the profile's standard errors (np, NaN where there is none) and the correlation of the profiled
-// pair (NaN with fewer than two) for the chi-square scale `s2` (m^2 per unit chi-square)
+// what the profile's quadratic says for the chi-square scale `s2` (m^2 per unit chi-square), per
+// physics parameter (np, NaN where there is none): the standard error from its curvature and
+// where its minimum lies; the correlation of the profiled pair (NaN with fewer than two)
 struct ProfileErrors {
-  VecX se;
+  VecX se, minimum;
   double corr = NAN;
 };
 
 ProfileErrors profileErrors(const ProfileRecord& rec, int np, double s2) {
   const FitTuning& T = kFitTuning;
-  ProfileErrors out{VecX::Constant(np, NAN), NAN};
+  ProfileErrors out{VecX::Constant(np, NAN), VecX::Constant(np, NAN), NAN};
   const int d = int(rec.dims.size());
   if (d < 1 || d > 2 || rec.points.empty() || !(s2 > 0.0)) return out;
   // monomials of the quadratic in grid units about the best point: 1, u, (v), u^2, (u v, v^2)
@@ -105,7 +107,14 @@ ProfileErrors profileErrors(const ProfileRecord& rec, int np, double s2) {
     const Eigen::LLT<Eigen::MatrixXd> llt(A);
     if (llt.info() != Eigen::Success || !c.allFinite()) continue;
     const Eigen::MatrixXd cov = llt.solve(Eigen::MatrixXd::Identity(d, d)) * s2;
-    for (int k = 0; k < d; ++k) out.se[rec.dims[size_t(k)]] = std::sqrt(cov(k, k)) * rec.step[k];
+    // the quadratic's minimum u* = -A^-1 g / 2, kept within the window
+    const VecX g = d == 1 ? VecX(c.segment(1, 1)) : VecX(c.segment(1, 2));
+    const VecX vertex = (-0.5 * llt.solve(g)).cwiseMax(-w).cwiseMin(w);
+    for (int k = 0; k < d; ++k) {
+      const int i = rec.dims[size_t(k)];
+      out.se[i] = std::sqrt(cov(k, k)) * rec.step[k];
+      out.minimum[i] = rec.best[i] + vertex[k] * rec.step[k];
+    }
     if (d == 2) out.corr = cov(0, 1) / std::sqrt(cov(0, 0) * cov(1, 1));
     return out;
   }
@@ -236,16 +245,23 @@ void finish(FitProblem& pb, FitResult& res) {
   // the profile's errors on the same chi-square scale; the one to report (FitResult::stdErr): the
   // profile's for a value on its grid and for a free one whose profile is clearly wider (a value
   // on a bound or unmoved keeps its flag and the Jacobian's number)
+  // An on-grid value is the grid point, not the quadratic's minimum: their offset is added in
+  // quadrature (on precise data the grid, not the noise, limits what the value says).
   const ProfileErrors pe = profileErrors(pb.profiled, np, s2 * res.seScale * res.seScale);
   res.stdErrProfile = pe.se;
   res.stdErr = res.stdErrJacobian;
   std::vector<bool> fromProfile(size_t(np), false);
   for (int k = 0; k < np; ++k) {
     const double sp = pe.se[k], sj = res.stdErrJacobian[k];
-    fromProfile[size_t(k)] = res.status[size_t(k)] == ParamStatus::OnGrid ||
-                             (res.status[size_t(k)] == ParamStatus::Free && std::isfinite(sp) &&
-                              !(sp <= T.profileSeFactor * sj));
-    if (fromProfile[size_t(k)]) res.stdErr[k] = sp;
+    if (res.status[size_t(k)] == ParamStatus::OnGrid) {
+      const double off = pb.p[k] - pe.minimum[k];
+      res.stdErrProfile[k] = std::sqrt(sp * sp + off * off);
+      fromProfile[size_t(k)] = true;
+    } else {
+      fromProfile[size_t(k)] =
+          res.status[size_t(k)] == ParamStatus::Free && std::isfinite(sp) && !(sp <= T.profileSeFactor * sj);
+    }
+    if (fromProfile[size_t(k)]) res.stdErr[k] = res.stdErrProfile[k];
   }
   // the profiled pair's correlation is the profile's when both errors are
   if (pb.profiled.dims.size() == 2 && std::isfinite(pe.corr)) {

@@ -114,7 +114,8 @@ struct FitResult {
   Eigen::VectorXd value, stdErr;  // per parameter; stdErr is the one to report (see below)
   // per parameter, the two estimates stdErr is chosen from (same unit as the value; NaN where
   // there is none): the Gauss-Newton one of the local Jacobian, and the profile's (the half-width
-  // where the scaled chi-square of the profile's parabola rises by 1; profiled parameters only).
+  // where the scaled chi-square of the profile's parabola rises by 1; profiled parameters only;
+  // for an OnGrid value with the grid point's offset from the parabola's minimum in quadrature).
   // stdErr is the profile's for an OnGrid parameter and where it exceeds the Jacobian's by
   // FitTuning::profileSeFactor, the Jacobian's otherwise.
   Eigen::VectorXd stdErrJacobian, stdErrProfile;
