@@ -37,7 +37,7 @@ FitCase syntheticCase(const std::string& hidden) {
   c.model = sc.model;
   c.before = sc.initial;
   applyHiddenEffects(sc.model, {parseHiddenEffect(hidden)});
-  const Shot shot = simulate(sc);
+  const Simulation shot = simulate(sc);
   SynthOptions so;
   so.noise = 0.001, so.fps = 120.0, so.drop = 0.02, so.seed = 7;
   c.measured = synthesize(sc.model, shot, so);
@@ -56,7 +56,7 @@ static void BM_GeneralEvolverShot(benchmark::State& st) {
   const State s0 = sc.struck();
   size_t events = 0;
   for (auto _ : st) {
-    Shot shot = simulate(sc.model, s0);
+    Simulation shot = simulate(sc.model, s0);
     events = shot.events.size();
     benchmark::DoNotOptimize(shot.restTime);
   }

@@ -23,7 +23,7 @@ static void BM_ThreeCushionShot(benchmark::State& st) {
   opt.recordSegments = false;
   size_t events = 0;
   for (auto _ : st) {
-    Shot shot = evolveExact(sc.model, s0, opt);
+    Simulation shot = evolveExact(sc.model, s0, opt);
     events = shot.events.size();
     benchmark::DoNotOptimize(shot.restTime);
   }
@@ -36,7 +36,7 @@ static void BM_ThreeCushionShotWithPaths(benchmark::State& st) {
   const Scene& sc = threeCushionScene();
   const State s0 = sc.struck();
   for (auto _ : st) {
-    Shot shot = evolveExact(sc.model, s0);
+    Simulation shot = evolveExact(sc.model, s0);
     benchmark::DoNotOptimize(shot.restTime);
   }
 }

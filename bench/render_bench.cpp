@@ -20,7 +20,7 @@ using namespace carom::render;
 namespace {
 struct Fixture {
   Scene sc = loadScene(std::string(CAROM_SOURCE_DIR) + "/scenes/han2005_three_cushion.json");
-  Shot shot;
+  Simulation shot;
   std::vector<Frame> frames;
   Camera cam;
   ShotStyle style;

@@ -90,7 +90,7 @@ static void BM_StrikeFitRealShots(benchmark::State& st) {
       io.holdFirstRun = !std::getenv("CAROM_STRIKE_NO_HOLD");
       const InitialFit f = fitInitialState(c.model, c.before, c.measured, io);
       if (!f.ok) continue;
-      const Shot shot = simulateStruck(c.model, f.state, f.ball);
+      const Simulation shot = simulateStruck(c.model, f.state, f.ball);
       const SampleSet all = flattenSamples(c.measured, c.before.ids);
       std::vector<double> w(c.before.ids.size(), 0.0);
       w[size_t(f.ball)] = 1.0;

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   try {
     // load and simulate: the exact evolver for the baseline, the general one when effects need it
     const carom::Scene scene = carom::loadScene(argv[1]);
-    const carom::Shot shot = carom::simulate(scene);
+    const carom::Simulation shot = carom::simulate(scene);
 
     // ball states at 30 frames/s, as a video would show them
     const auto frames = carom::sampleFrames(scene.model, shot, 30.0, scene.frames.until);
@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
     } else {
       carom::Model tilted = scene.model;
       carom::applyHiddenEffects(tilted, {carom::parseHiddenEffect("table_slope:slope_y=6e-4")});
-      const carom::Shot truth = carom::simulate(scene, tilted);
+      const carom::Simulation truth = carom::simulate(scene, tilted);
       carom::SynthOptions so;
       so.noise = 0.001;
       so.fps = 50.0;

@@ -11,7 +11,7 @@ namespace carom::test {
 
 inline Scene scene(const std::string& json) { return parseScene(json, "test.json"); }
 
-inline Shot run(const Scene& sc, EvolveOptions opt = {}) {
+inline Simulation run(const Scene& sc, EvolveOptions opt = {}) {
   opt.strikeBall = sc.strike ? sc.strike->ball : -1;
   return evolveExact(sc.model, sc.struck(), opt);
 }

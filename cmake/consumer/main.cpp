@@ -11,7 +11,7 @@ int main() {
     "balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "yellow", "pos": [1.9, 0.95]}],
     "shot": {"ball": "white", "speed": 1.5, "aim_deg": 20, "cue_point": "C"}
   })");
-  const carom::Shot shot = carom::simulate(sc.model, sc.struck());
+  const carom::Simulation shot = carom::simulate(sc.model, sc.struck());
   std::printf("%zu events, rest at %.3f s\n", shot.events.size(), shot.restTime);
   return shot.events.empty() || !(shot.restTime > 0.0);
 }

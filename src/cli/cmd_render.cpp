@@ -107,7 +107,7 @@ std::string spaced(const std::string& list) {
   return out;
 }
 
-std::string caption(const std::string& scene, const Scene& sc, const Shot& shot) {
+std::string caption(const std::string& scene, const Scene& sc, const Simulation& shot) {
   ThreeCushionReading r = readThreeCushion(sc.model, shot, sc.cueBall);
   std::string hit;
   for (int b : r.ballsHit) hit += (hit.empty() ? "" : ", ") + shot.ids[size_t(b)];
@@ -191,7 +191,7 @@ struct MeasuredOverlay {
   Measurement m;
   double offset = 0.0;
 };
-std::optional<MeasuredOverlay> loadOverlay(const RenderOptions& o, const Scene& sc, const Shot& shot) {
+std::optional<MeasuredOverlay> loadOverlay(const RenderOptions& o, const Scene& sc, const Simulation& shot) {
   if (o.measured.empty()) return std::nullopt;
   ReadOptions ro;
   ro.tableLength = sc.model.table.length;
@@ -246,7 +246,7 @@ int runRender(const RenderOptions& o) {
   if (o.out.empty() && o.video.empty()) throw UsageError("render needs --out DIR (PNG frames) or --video FILE.mp4");
   if (!o.video.empty() && std::filesystem::path(o.video).extension() != ".mp4")
     throw InputError("--video", "expected a .mp4 file name (H.264 through ffmpeg), got \"" + o.video + "\"");
-  Shot shot = simulate(sc);
+  Simulation shot = simulate(sc);
   const double until = sc.frames.until > 0.0 ? sc.frames.until : shot.restTime - shot.startTime();
   checkFrameBudget(o.fps, until, 1.0, kInputLimits.renderFrames, "frames", "--fps");
   const std::optional<MeasuredOverlay> overlay = loadOverlay(o, sc, shot);
@@ -299,7 +299,7 @@ struct DiagramOptions {
 int runDiagram(const DiagramOptions& o) {
   requirePng(o.out);
   Scene sc = loadScene(o.scene);
-  Shot shot = simulate(sc);
+  Simulation shot = simulate(sc);
   ShotStyle st;
   applyLabels(o.labels, st);
   Renderer r;
@@ -324,7 +324,7 @@ int runSheet(const SheetCliOptions& o) {
   Scene sc = loadScene(o.scene);
   auto [cols, rows] = parsePair(o.grid, "--grid", "COLSxROWS (e.g. 4x3)");
   if (cols * rows > 400) throw InputError("--grid", "at most 400 tiles");
-  Shot shot = simulate(sc);
+  Simulation shot = simulate(sc);
   SheetOptions so;
   so.cols = cols;
   so.rows = rows;

@@ -25,7 +25,7 @@ struct SimulateOptions {
 };
 
 // the summary as JSON (docs/conventions.md lists the keys)
-nlohmann::json summaryJson(const std::string& scene, const Scene& sc, const Shot& shot, const ThreeCushionReading& r,
+nlohmann::json summaryJson(const std::string& scene, const Scene& sc, const Simulation& shot, const ThreeCushionReading& r,
                            const RailRangeCount& rail, int impacts) {
   using nlohmann::json;
   json j;
@@ -59,7 +59,7 @@ nlohmann::json summaryJson(const std::string& scene, const Scene& sc, const Shot
 
 int runSimulate(const SimulateOptions& o) {
   Scene sc = loadScene(o.scene);
-  Shot shot = simulate(sc);  // the general evolver when effects need it
+  Simulation shot = simulate(sc);  // the general evolver when effects need it
   const double fps = o.fps > 0.0 ? o.fps : sc.frames.fps;
   ThreeCushionReading r = readThreeCushion(sc.model, shot, sc.cueBall);
   const RailRangeCount rail = countRailRange(sc.model, shot);

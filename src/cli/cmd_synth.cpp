@@ -25,7 +25,7 @@ int runSynth(const SynthCliOptions& o) {
   std::vector<HiddenEffect> hidden;
   for (const std::string& spec : o.effects) hidden.push_back(parseHiddenEffect(spec));
   applyHiddenEffects(sc.model, hidden);
-  const Shot shot = simulate(sc);
+  const Simulation shot = simulate(sc);
   // the size of the measurement before it is made
   checkFrameBudget(o.synth.fps, o.synth.before + shot.restTime - shot.startTime() + o.synth.after,
                    double(shot.ids.size()), kInputLimits.trajectoryRows, "measurement rows", "--fps");

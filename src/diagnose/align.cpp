@@ -104,7 +104,7 @@ double firstRunEnd(const std::vector<Event>& measured, int ball, double tStrike,
   return tStrike + cap;
 }
 
-double alignTime(const Model& model, const Shot& shot, const Measurement& m, int ball, double guess, double window,
+double alignTime(const Model& model, const Simulation& shot, const Measurement& m, int ball, double guess, double window,
                  double range) {
   const Track* tr = m.find(shot.ids[size_t(ball)]);
   if (!tr || tr->samples.size() < 2) return guess;

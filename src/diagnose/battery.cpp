@@ -138,7 +138,7 @@ HiddenEffect drawEffect(const BatteryEffect& e, const PhysicsParams& preset, Str
 }
 
 // the cue ball meets a cushion and another ball
-bool nonTrivial(const Shot& s, int cue) {
+bool nonTrivial(const Simulation& s, int cue) {
   bool cushion = false, ball = false;
   for (const Event& e : s.events) {
     if (e.type == EventType::BallCushion && e.ball == cue) cushion = true;
@@ -147,12 +147,12 @@ bool nonTrivial(const Shot& s, int cue) {
   return cushion && ball;
 }
 
-bool usable(const Shot& s, int cue, double maxSeconds) {
+bool usable(const Simulation& s, int cue, double maxSeconds) {
   return s.final.warnings.total() == 0 && nonTrivial(s, cue) && s.restTime - s.startTime() <= maxSeconds;
 }
 
 // RMS displacement between two shots of the same balls, over every ball, until both rest
-double displacement(const Model& ma, const Shot& a, const Model& mb, const Shot& b) {
+double displacement(const Model& ma, const Simulation& a, const Model& mb, const Simulation& b) {
   const double t0 = a.startTime(), t1 = std::max(a.restTime, b.restTime);
   double ss = 0.0;
   size_t n = 0;
@@ -166,7 +166,7 @@ double displacement(const Model& ma, const Shot& a, const Model& mb, const Shot&
 
 // mean distance of a constant rail restitution or friction to Han's Eq. 26 / 27 over the
 // cushion impacts of `shot` (under the preset's physics)
-double railGap(const std::string& param, double value, const Model& model, const Shot& shot) {
+double railGap(const std::string& param, double value, const Model& model, const Simulation& shot) {
   double sum = 0.0;
   int n = 0;
   for (const Event& e : shot.events) {
@@ -293,11 +293,11 @@ BatteryCase makeBatteryCase(int index, const BatteryOptions& opt) {
     // the shot under the preset's physics must be usable too (it is the baseline's shot)
     const std::string text = sceneText(preset, pos, speed, aimDeg, side, height);
     Scene sc = parseScene(text, "battery case " + std::to_string(index));
-    const Shot base = simulate(sc);
+    const Simulation base = simulate(sc);
     if (!usable(base, sc.cueBall, opt.maxShotSeconds)) continue;
     Model truth = sc.model;
     applyHiddenEffects(truth, hidden, "battery");
-    const Shot shot = effects.empty() ? base : simulate(sc, truth);
+    const Simulation shot = effects.empty() ? base : simulate(sc, truth);
     if (!usable(shot, sc.cueBall, opt.maxShotSeconds)) continue;
 
     // each hidden effect alone shows, and a rail constant is not Han's law in disguise
@@ -306,7 +306,7 @@ BatteryCase makeBatteryCase(int index, const BatteryOptions& opt) {
     for (size_t k = 0; k < hidden.size() && shows; ++k) {
       Model one = sc.model;
       applyHiddenEffects(one, {hidden[k]}, "battery");
-      const Shot s1 = hidden.size() == 1 ? shot : simulate(sc, one);
+      const Simulation s1 = hidden.size() == 1 ? shot : simulate(sc, one);
       const double d = displacement(sc.model, base, one, s1);
       least = std::min(least, d);
       if (!(d >= visible)) shows = false;

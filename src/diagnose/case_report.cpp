@@ -11,7 +11,7 @@ namespace carom {
 // writes it (report.md, report.json, figures)
 void writeFitCaseReport(const std::string& dir, const FitCase& c, const CaseFit& cf, const std::string& scenePath,
                         const std::string& measuredPath, const FigureWriter& figures) {
-  const Shot shot = simulateStruck(c.model, cf.initial.state, cf.initial.ball);
+  const Simulation shot = simulateStruck(c.model, cf.initial.state, cf.initial.ball);
   CompareOptions co;
   co.timeOffset = cf.initial.timeOffset;
   co.cueBall = cf.initial.ball;

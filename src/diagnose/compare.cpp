@@ -41,12 +41,12 @@ std::vector<std::string> eventLabels(const std::vector<Event>& evs, const std::v
 }
 
 // the simulated centre of `ball` at measurement time t
-Vec2 simAt(const Model& model, const Shot& shot, int ball, double t, double offset) {
+Vec2 simAt(const Model& model, const Simulation& shot, int ball, double t, double offset) {
   return shot.stateAt(model, ball, t - offset).p;
 }
 
 // mean velocity of the simulation over [t0, t1] (measurement clock)
-Vec2 simVelocity(const Model& model, const Shot& shot, int ball, double t0, double t1, double offset) {
+Vec2 simVelocity(const Model& model, const Simulation& shot, int ball, double t0, double t1, double offset) {
   return (simAt(model, shot, ball, t1, offset) - simAt(model, shot, ball, t0, offset)) / (t1 - t0);
 }
 
@@ -79,7 +79,7 @@ SampleSet flattenSamples(const Measurement& m, const std::vector<std::string>& i
   return s;
 }
 
-void positionResiduals(const Model& model, const Shot& shot, const SampleSet& s, double timeOffset,
+void positionResiduals(const Model& model, const Simulation& shot, const SampleSet& s, double timeOffset,
                        Eigen::VectorXd& r, const std::vector<double>& ballWeight) {
   r.resize(Eigen::Index(2 * s.t.size()));
   const size_t nb = s.begin.size() - 1;
@@ -101,7 +101,7 @@ void positionResiduals(const Model& model, const Shot& shot, const SampleSet& s,
   }
 }
 
-Comparison compareShot(const Model& model, const Shot& shot, const Measurement& m, const CompareOptions& opt) {
+Comparison compareShot(const Model& model, const Simulation& shot, const Measurement& m, const CompareOptions& opt) {
   Comparison c;
   c.ids = shot.ids;
   c.timeOffset = opt.timeOffset;
@@ -359,7 +359,7 @@ Comparison compareShot(const Model& model, const Shot& shot, const Measurement& 
   }
 
   // three-cushion readings, measured and simulated
-  Shot measuredShot;
+  Simulation measuredShot;
   measuredShot.ids = shot.ids;
   measuredShot.events = c.measuredEvents;
   c.measuredReading = readThreeCushion(model, measuredShot, c.cueBall);
@@ -394,7 +394,7 @@ CompareRun compareScene(const Scene& sc, const Measurement& m, const CompareRunO
   bool anyMotion = false;
   for (const BallState& b : s0.balls) anyMotion = anyMotion || b.v.norm() > 0.0 || b.w.norm() > 0.0;
   int struck = sc.strike ? sc.strike->ball : (anyMotion ? sc.cueBall : -1);
-  Shot shot0 = simulateStruck(sc.model, s0, struck);
+  Simulation shot0 = simulateStruck(sc.model, s0, struck);
   double off0 = opt.timeOffset ? *opt.timeOffset : (strike.found ? strike.t : m.t0());
   const int moving = struck >= 0 ? struck : (strike.found ? strike.ball : -1);
   if (!opt.timeOffset && anyMotion && moving >= 0) {
@@ -421,7 +421,7 @@ CompareRun compareScene(const Scene& sc, const Measurement& m, const CompareRunO
   fo.holdFirstRun = true;
   run.fit = fitInitialState(sc.model, sc.initial, m, fo);
   if (!run.fit->ok) return run;
-  Shot shot = simulateStruck(sc.model, run.fit->state, run.fit->ball);
+  Simulation shot = simulateStruck(sc.model, run.fit->state, run.fit->ball);
   CompareOptions cf = opt.compare;
   cf.timeOffset = run.fit->timeOffset;
   if (cf.cueBall < 0) cf.cueBall = run.fit->ball;

@@ -50,7 +50,7 @@ std::vector<std::string> candidateNames(const Model& model, std::vector<std::str
                                                                   "(carom empirical --fit), not fitted by the diagnosis");
       continue;
     }
-    if (l->kind == LawKind::Shot) {
+    if (l->kind == LawKind::CueStrike) {
       if (notTested)
         notTested->push_back(std::string(l->name) + ": a deflection at the cue is absorbed by the fitted aim");
       continue;

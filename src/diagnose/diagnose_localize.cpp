@@ -17,7 +17,7 @@ namespace carom::diagnosis {
 namespace {
 
 // along/cross split, growth and place of the error in each segment that leaves the floor
-std::vector<Localized> localizeSegments(const Model& model, const Shot& shot, const Comparison& c,
+std::vector<Localized> localizeSegments(const Model& model, const Simulation& shot, const Comparison& c,
                                 const Measurement& m, double threshold) {
   std::vector<Localized> out;
   for (const SegmentErrors& sg : c.segments) {
@@ -93,7 +93,7 @@ std::vector<Localized> localizeSegments(const Model& model, const Shot& shot, co
 
 void localize(Context& c) {
   const InitialFit& f = c.base.cases[0].initial;
-  const Shot s = simulateStruck(c.d.baselineModel, f.state, f.ball);
+  const Simulation s = simulateStruck(c.d.baselineModel, f.state, f.ball);
   CompareOptions co;
   co.timeOffset = f.timeOffset;
   const Comparison cmp = compareShot(c.d.baselineModel, s, c.shot.measured, co);

@@ -29,7 +29,7 @@ void writeRungReport(const std::string& dir, const Model& model, const FitResult
                      const std::string& sceneFile, const std::string& measuredFile, const FigureWriter& figures) {
   if (fit.cases.empty()) return;
   const InitialFit& init = fit.cases[0].initial;
-  const Shot s = simulateStruck(model, init.state, init.ball);
+  const Simulation s = simulateStruck(model, init.state, init.ball);
   CompareOptions co;
   co.timeOffset = init.timeOffset;
   co.cueBall = init.ball;

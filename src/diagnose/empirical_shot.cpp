@@ -46,7 +46,7 @@ InitialFit sceneStrike(const FitCase& c, const Strike& strike, double sigma, con
   InitialFit f;
   f.state = c.before;
   applyStrike(c.model, strike, f.state, "shot");
-  const Shot shot = simulateStruck(c.model, f.state, strike.ball);
+  const Simulation shot = simulateStruck(c.model, f.state, strike.ball);
   const StrikeEstimate est = estimateStrike(c.measured, c.before.ids, sigma, &c.before);
   const double guess = est.found ? est.t : 0.0;
   const double end = firstRunEnd(events, strike.ball, guess, 0.5);

@@ -101,7 +101,7 @@ struct Problem {
   }
   double offsetOf(const VecX& x) const { return fitOffset ? x[4] : fixedOffset; }
 
-  Shot simulateFor(const VecX& x, double until) {
+  Simulation simulateFor(const VecX& x, double until) {
     ++evals;
     State s = before;
     applyStrike(model, strikeOf(x), s, "fit");
@@ -116,7 +116,7 @@ struct Problem {
 
   // residuals over `set` (measured times up to tEnd), the first run appended with its weight
   void residuals(const VecX& x, const SampleSet& set, double tEnd, VecX& r) {
-    const Shot shot = simulateFor(x, tEnd - offsetOf(x) + kTune.simMargin);
+    const Simulation shot = simulateFor(x, tEnd - offsetOf(x) + kTune.simMargin);
     positionResiduals(model, shot, set, offsetOf(x), r);
     if (!first || first->t.empty()) return;
     positionResiduals(model, shot, *first, offsetOf(x), rFirst);

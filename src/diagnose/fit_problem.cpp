@@ -133,7 +133,7 @@ void FitProblem::caseResiduals(const CaseData& d, const VecX& xs, VecX& r) {
   ++evals;
   State s = d.c->before;
   applyStrike(d.c->model, strikeOf(d.sb, xs), s, "fit");
-  const Shot shot = simulateStruck(d.c->model, s, d.sb.ball, d.tEnd - xs[4] + 0.05);
+  const Simulation shot = simulateStruck(d.c->model, s, d.sb.ball, d.tEnd - xs[4] + 0.05);
   positionResiduals(d.c->model, shot, d.samples, xs[4], r);
 }
 

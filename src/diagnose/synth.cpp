@@ -105,7 +105,7 @@ void applyHiddenEffects(Model& model, const std::vector<HiddenEffect>& effects, 
                                    "\" both replace the " + lawKindName(model.laws[i].law->kind) + " rule");
 }
 
-Measurement synthesize(const Model& model, const Shot& shot, const SynthOptions& opt) {
+Measurement synthesize(const Model& model, const Simulation& shot, const SynthOptions& opt) {
   CAROM_DEMAND(opt.fps > 0.0 && opt.noise >= 0.0 && opt.drop >= 0.0 && opt.drop < 1.0 && opt.round >= 0.0 &&
                opt.minMove >= 0.0);
   std::mt19937_64 rng(opt.seed);

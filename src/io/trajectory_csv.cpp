@@ -19,7 +19,7 @@ void writeTrajectoryCsv(std::ostream& out, const std::vector<std::string>& ids,
     }
 }
 
-void writeEventsCsv(std::ostream& out, const Shot& shot) {
+void writeEventsCsv(std::ostream& out, const Simulation& shot) {
   out << "t,type,ball,other,x,y,diamond\n";
   for (const Event& e : shot.events) {
     out << fmtSig(e.t, 10) << ',' << eventTypeName(e.type) << ',' << shot.ids[size_t(e.ball)] << ',';

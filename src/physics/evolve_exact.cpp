@@ -35,7 +35,7 @@ constexpr double kTouch = 1e-12;     // centres this close to 2R count as touchi
 constexpr double kZeroSpeed = 1e-12;  // a normal speed this small between touching balls is zero, m/s
 
 // the current segment of one ball and its cached predictions
-struct Track {
+struct BallTimeline {
   double t0 = 0.0;
   BallState s;
   Vec2 a = Vec2::Zero();
@@ -47,8 +47,8 @@ struct Track {
 struct Evolver {
   const Model& model;
   const EvolveOptions& opt;
-  Shot& shot;
-  std::vector<Track> tracks;
+  Simulation& shot;
+  std::vector<BallTimeline> tracks;
   std::vector<double> pairTime;  // n x n, upper triangle used
   int n = 0;
   double now = 0.0;
@@ -63,7 +63,7 @@ struct Evolver {
   // --- predictions -------------------------------------------------------------------------
 
   void predictCushion(int i) {
-    Track& tr = tracks[i];
+    BallTimeline& tr = tracks[i];
     tr.tCushion = kInf;
     if (tr.s.phase == Phase::Spinning || tr.s.phase == Phase::Stationary) return;
     const double R = model.ball.R;
@@ -86,7 +86,7 @@ struct Evolver {
   void predictPair(int i, int j) {
     double& out = pair(i, j);
     out = kInf;
-    const Track &ti = tracks[i], &tj = tracks[j];
+    const BallTimeline &ti = tracks[i], &tj = tracks[j];
     const bool iStill = ti.s.phase == Phase::Spinning || ti.s.phase == Phase::Stationary;
     const bool jStill = tj.s.phase == Phase::Spinning || tj.s.phase == Phase::Stationary;
     if (iStill && jStill) return;
@@ -124,7 +124,7 @@ struct Evolver {
   // --- segments and events -----------------------------------------------------------------
 
   void startSegment(int i, const BallState& b) {
-    Track& tr = tracks[i];
+    BallTimeline& tr = tracks[i];
     tr.t0 = now;
     tr.s = b;
     tr.a = centreAcceleration(model, b);
@@ -163,7 +163,7 @@ struct Evolver {
   }
 
   bool allAtRest() const {
-    for (const Track& tr : tracks)
+    for (const BallTimeline& tr : tracks)
       if (tr.s.phase != Phase::Stationary) return false;
     return true;
   }
@@ -175,7 +175,7 @@ struct Evolver {
   void run(const State& initial) {
     n = int(initial.balls.size());
     now = initial.t;
-    tracks.assign(size_t(n), Track{});
+    tracks.assign(size_t(n), BallTimeline{});
     pairTime.assign(size_t(n * n), kInf);
     shot.ids = initial.ids;
     shot.paths.assign(size_t(n), {});
@@ -238,15 +238,15 @@ struct Evolver {
 
 }  // namespace
 
-Shot evolveExact(const Model& model, const State& initial, const EvolveOptions& opt) {
+Simulation evolveExact(const Model& model, const State& initial, const EvolveOptions& opt) {
   validatePlacement(model, initial, "");
-  Shot shot;
+  Simulation shot;
   Evolver ev{model, opt, shot, {}, {}, 0, 0.0};
   ev.run(initial);
   return shot;
 }
 
-Shot simulate(const Model& model, const State& initial, const EvolveOptions& opt) {
+Simulation simulate(const Model& model, const State& initial, const EvolveOptions& opt) {
   if (model.hasMotionEffects()) return evolveGeneral(model, initial, opt);
   return evolveExact(model, initial, opt);
 }
@@ -273,7 +273,7 @@ BallState fromKnots(const std::vector<Knot>& ks, double t, bool before) {
 }
 }  // namespace
 
-BallState Shot::stateAt(const Model& model, int i, double t) const {
+BallState Simulation::stateAt(const Model& model, int i, double t) const {
   if (!knots.empty()) return fromKnots(knots[size_t(i)], t, false);
   const auto& path = paths[size_t(i)];
   CAROM_DEMAND(!path.empty());
@@ -283,7 +283,7 @@ BallState Shot::stateAt(const Model& model, int i, double t) const {
   return advance(model, it->s, std::max(0.0, t - it->t0));
 }
 
-BallState Shot::stateBefore(const Model& model, int i, double t) const {
+BallState Simulation::stateBefore(const Model& model, int i, double t) const {
   if (!knots.empty()) return fromKnots(knots[size_t(i)], t, true);
   const auto& path = paths[size_t(i)];
   CAROM_DEMAND(!path.empty());

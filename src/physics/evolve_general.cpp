@@ -145,7 +145,7 @@ struct General {
   const Model& model;
   const EvolveOptions& opt;
   const GeneralOptions& gopt;
-  Shot& shot;
+  Simulation& shot;
   // constants of the shot
   const double R, m, I, g, fmax;
   const double kRoll;  // 1/m + R^2/I of the rolling constraint, 1/kg
@@ -165,7 +165,7 @@ struct General {
   std::vector<Cubic> dense;       // the same as cubics
   std::vector<unsigned> knotLean;  // per ball: the leaning of its last knot
 
-  General(const Model& mo, const EvolveOptions& o, const GeneralOptions& go, Shot& s)
+  General(const Model& mo, const EvolveOptions& o, const GeneralOptions& go, Simulation& s)
       : model(mo), opt(o), gopt(go), shot(s), R(mo.ball.R), m(mo.ball.m), I(mo.ball.inertia()),
         g(mo.params.g), fmax(mo.params.mu_cloth * mo.ball.m * mo.params.g), kRoll(1.0 / m + R * R / I) {
     for (const ActiveLaw& l : model.laws) {
@@ -772,10 +772,10 @@ struct General {
 
 }  // namespace
 
-Shot evolveGeneral(const Model& model, const State& initial, const EvolveOptions& opt,
+Simulation evolveGeneral(const Model& model, const State& initial, const EvolveOptions& opt,
                    const GeneralOptions& gopt) {
   validatePlacement(model, initial, "");
-  Shot shot;
+  Simulation shot;
   General g(model, opt, gopt, shot);
   g.run(initial);
   return shot;

@@ -5,7 +5,7 @@
 
 namespace carom {
 
-RailRangeCount countRailRange(const Model& model, const Shot& shot, const RailLawRange& range) {
+RailRangeCount countRailRange(const Model& model, const Simulation& shot, const RailLawRange& range) {
   RailRangeCount c;
   c.eq26 = model.impactLaw(LawKind::CushionImpact).law == findLaw("han2005") && std::isnan(model.params.e_rail);
   for (const Event& e : shot.events) {

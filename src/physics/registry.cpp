@@ -25,7 +25,7 @@ const char* lawKindName(LawKind k) {
     case LawKind::Motion: return "motion";
     case LawKind::CushionImpact: return "cushion_impact";
     case LawKind::BallImpact: return "ball_impact";
-    case LawKind::Shot: return "shot";
+    case LawKind::CueStrike: return "shot";
   }
   return "?";
 }

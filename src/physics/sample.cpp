@@ -13,7 +13,7 @@ Quat rotate(const Quat& q, const Vec3& w, double dt) {
 }
 }  // namespace
 
-std::vector<Frame> sampleFrames(const Model& model, const Shot& shot, double fps, double until) {
+std::vector<Frame> sampleFrames(const Model& model, const Simulation& shot, double fps, double until) {
   std::vector<Frame> frames;
   if (!(fps > 0.0) || shot.paths.empty()) return frames;
   const double t0 = shot.startTime();

@@ -2,7 +2,7 @@
 
 namespace carom {
 
-void logEvent(Shot& shot, const Table& table, double t, EventType type, int ball, int other, const Vec2& p,
+void logEvent(Simulation& shot, const Table& table, double t, EventType type, int ball, int other, const Vec2& p,
               double speed, Cushion c) {
   Event e;
   e.t = t;
@@ -16,7 +16,7 @@ void logEvent(Shot& shot, const Table& table, double t, EventType type, int ball
   shot.events.push_back(e);
 }
 
-void recordSegment(Shot& shot, int i, double t, const BallState& b) {
+void recordSegment(Simulation& shot, int i, double t, const BallState& b) {
   auto& path = shot.paths[size_t(i)];
   if (!path.empty() && path.back().t0 == t) path.back().s = b;
   else path.push_back({t, b});

@@ -55,7 +55,7 @@ void applyStrike(const Model& model, const Strike& st, State& state, const std::
   b.v = xy(P * f) / m;
   b.w = r.cross(P * f) / I;
   for (const ActiveLaw& law : model.laws)
-    if (law.law->kind == LawKind::Shot) law.law->shot(model, st, law.params.data(), b);
+    if (law.law->kind == LawKind::CueStrike) law.law->shot(model, st, law.params.data(), b);
   classify(model, b);
 }
 

@@ -8,7 +8,7 @@ namespace {
 // Farthest the ball's centre comes away from the line it touched the rail on (through `touch`,
 // the centre at the first contact) between t0 and t1: the path is read at every segment start
 // and at 64 evenly spaced times per gap, which resolves a rebound's arc to well under a mm.
-double farthestFromRail(const Model& model, const Shot& shot, int ball, Cushion c, const Vec2& touch, double t0,
+double farthestFromRail(const Model& model, const Simulation& shot, int ball, Cushion c, const Vec2& touch, double t0,
                         double t1) {
   const Vec2 n = cushionNormal(c);
   auto away = [&](double t) { return (touch - shot.stateAt(model, ball, t).p).dot(n); };
@@ -21,7 +21,7 @@ double farthestFromRail(const Model& model, const Shot& shot, int ball, Cushion 
   return far;
 }
 
-bool hasPath(const Shot& shot, int ball) {
+bool hasPath(const Simulation& shot, int ball) {
   const size_t b = size_t(ball);
   return (b < shot.paths.size() && !shot.paths[b].empty()) || (b < shot.knots.size() && !shot.knots[b].empty());
 }
@@ -36,7 +36,7 @@ std::string ThreeCushionReading::cushionSequence() const {
   return s;
 }
 
-ThreeCushionReading readThreeCushion(const Model& model, const Shot& shot, int cueBall,
+ThreeCushionReading readThreeCushion(const Model& model, const Simulation& shot, int cueBall,
                                      const ThreeCushionRules& rules) {
   ThreeCushionReading r;
   r.cueBall = cueBall;

@@ -134,7 +134,7 @@ const BallErrors* errorsOf(const Comparison& c, const std::string& ball) {
 // the simulated path of ball b on the measurement clock up to the end of the comparison
 Polyline simulatedLine(const ReportInput& in, const BallErrors& be, int b, float width) {
   const Model& model = *in.model;
-  const Shot& shot = *in.shot;
+  const Simulation& shot = *in.shot;
   Polyline sim;
   const double tEnd = std::max(shot.restTime, be.t.empty() ? 0.0 : be.t.back() - in.comparison->timeOffset);
   for (double t = 0.0; t <= tEnd + 1e-9; t += 0.004) sim.points.push_back(shot.stateAt(model, b, t).p);
@@ -322,7 +322,7 @@ class PathsLegend {
 // the legend beneath the table; returns its bottom, px
 double addPathsLegend(DrawList& dl, const ReportInput& in, const Vec2& topLeft, double tickStep, bool inset) {
   const Comparison& c = *in.comparison;
-  const Shot& shot = *in.shot;
+  const Simulation& shot = *in.shot;
   PathsLegend lg(dl, topLeft + Vec2(0, 0.5 * PathsLegend::kRow), TableStyle{});
   for (const BallErrors& be : c.balls) {
     const Rgba col = pathColour(be.ball, indexOf(shot.ids, be.ball));
@@ -361,7 +361,7 @@ double addPathsLegend(DrawList& dl, const ReportInput& in, const Vec2& topLeft, 
 DrawList mainDrawList(const ReportInput& in, const std::optional<ZoomRegion>& zoom, double tickStep) {
   const Model& model = *in.model;
   const Comparison& c = *in.comparison;
-  const Shot& shot = *in.shot;
+  const Simulation& shot = *in.shot;
   DrawList dl = tableDrawList(model);
   dl.clear = Rgba::hex(0xffffff);
   std::vector<BallState> start;

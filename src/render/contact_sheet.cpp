@@ -24,7 +24,7 @@ std::string tileLabel(double t, const std::vector<std::string>& what) {
 }
 }  // namespace
 
-std::string eventCaption(const Shot& shot, const Event& e) {
+std::string eventCaption(const Simulation& shot, const Event& e) {
   auto id = [&](int b) { return b >= 0 && size_t(b) < shot.ids.size() ? shot.ids[size_t(b)] : std::string("?"); };
   switch (e.type) {
     case EventType::Strike: return "strike (" + id(e.ball) + ")";
@@ -38,7 +38,7 @@ std::string eventCaption(const Shot& shot, const Event& e) {
   return eventTypeName(e.type);
 }
 
-std::vector<SheetTile> sheetTiles(const Shot& shot, int count, bool eventTimed, bool phaseEvents) {
+std::vector<SheetTile> sheetTiles(const Simulation& shot, int count, bool eventTimed, bool phaseEvents) {
   std::vector<SheetTile> tiles;
   if (count <= 0 || shot.paths.empty()) return tiles;
   const double t0 = shot.paths.front().front().t0, t1 = std::max(shot.restTime, t0);
@@ -87,7 +87,7 @@ std::vector<SheetTile> sheetTiles(const Shot& shot, int count, bool eventTimed, 
   return tiles;
 }
 
-Image contactSheet(Renderer& r, const Model& model, const Shot& shot, int cueBall,
+Image contactSheet(Renderer& r, const Model& model, const Simulation& shot, int cueBall,
                    const SheetOptions& opt) {
   const std::vector<SheetTile> tiles = sheetTiles(shot, opt.cols * opt.rows, opt.eventTimed, opt.phaseEvents);
   const int n = int(tiles.size());
@@ -166,7 +166,7 @@ Image contactSheet(Renderer& r, const Model& model, const Shot& shot, int cueBal
   return sheet;
 }
 
-DiagramFigure diagramFigure(const Model& model, const Shot& shot, int cueBall, int width,
+DiagramFigure diagramFigure(const Model& model, const Simulation& shot, int cueBall, int width,
                             const std::string& caption, const ShotStyle& style) {
   ShotStyle st = style;
   const double scale = width / 1600.0;
@@ -216,7 +216,7 @@ DiagramFigure diagramFigure(const Model& model, const Shot& shot, int cueBall, i
   return {cam, std::move(dl)};
 }
 
-Image shotDiagram(Renderer& r, const Model& model, const Shot& shot, int cueBall, int width,
+Image shotDiagram(Renderer& r, const Model& model, const Simulation& shot, int cueBall, int width,
                   const std::string& caption, const ShotStyle& style) {
   const DiagramFigure f = diagramFigure(model, shot, cueBall, width, caption, style);
   return r.render(f.list, f.camera);

@@ -25,7 +25,7 @@ std::string framePatternName(const std::string& pattern, size_t frame) {
   return buf;
 }
 
-FrameSequenceResult writeFrameSequence(const Model& model, const Shot& shot, const std::vector<Frame>& frames,
+FrameSequenceResult writeFrameSequence(const Model& model, const Simulation& shot, const std::vector<Frame>& frames,
                                        int cueBall, const Camera& cam, const FrameSequenceOptions& opt) {
   const std::string& bgPath = opt.background;
   const bool numbered = isFramePattern(bgPath);

@@ -85,7 +85,7 @@ void OverlayBuilder::polygon(const Vec2& c, const std::vector<Vec2>& unit, float
     tri(c, c + R * unit[k], c + R * unit[(k + 1) % n], col, 0, ap + 1.0f, ap + 1.0f, ap);
 }
 
-void OverlayBuilder::stroke(const std::vector<Vec2>& in, const Stroke& st, float extra,
+void OverlayBuilder::stroke(const std::vector<Vec2>& in, const LineStyle& st, float extra,
                             const Rgba* colour) {
   const Rgba col = colour ? *colour : st.colour;
   const float hw = 0.5f * st.width + extra;  // half width, px

@@ -32,7 +32,7 @@ class OverlayBuilder {
 
   Vec2 toPixel(const Vec2& p, Space space, double z) const;
   // a stroked polyline (points already in pixels); round caps and joins, mitres where mild
-  void stroke(const std::vector<Vec2>& px, const Stroke& st, float extra = 0.0f,
+  void stroke(const std::vector<Vec2>& px, const LineStyle& st, float extra = 0.0f,
               const Rgba* colour = nullptr);
   void polyline(const Polyline& l, bool halo);
   void marker(const Marker& m);

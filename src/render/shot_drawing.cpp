@@ -17,8 +17,8 @@ const unsigned kOkabeIto[] = {0x56b4e9, 0xe69f00, 0x009e73, 0xcc79a7, 0x0072b2, 
 
 bool dashedPhase(Phase p) { return p == Phase::Sliding; }
 
-Stroke pathStroke(const ShotStyle& st, const Rgba& col, bool dashed) {
-  Stroke s;
+LineStyle pathStroke(const ShotStyle& st, const Rgba& col, bool dashed) {
+  LineStyle s;
   s.colour = col;
   s.width = st.pathWidth;
   s.dash = dashed ? st.dash : 0.0f;
@@ -75,7 +75,7 @@ void addBalls(DrawList& dl, const Model& model, const std::vector<std::string>& 
   }
 }
 
-void addShotPaths(DrawList& dl, const Model& model, const Shot& shot, double t1,
+void addShotPaths(DrawList& dl, const Model& model, const Simulation& shot, double t1,
                   const ShotStyle& st) {
   if (!st.paths) return;
   for (size_t i = 0; i < shot.paths.size(); ++i) {
@@ -137,7 +137,7 @@ void addSampledPaths(DrawList& dl, const std::vector<std::string>& ids,
   }
 }
 
-void addEventMarkers(DrawList& dl, const Model& model, const Shot& shot, double t1, int cueBall,
+void addEventMarkers(DrawList& dl, const Model& model, const Simulation& shot, double t1, int cueBall,
                      const ShotStyle& st) {
   if (!st.events) return;
   const Rgba dark = Rgba::hex(0x0b1a2a, 0.9f);
@@ -206,7 +206,7 @@ void addTimestamp(DrawList& dl, double t, const ShotStyle& st) {
 }
 }  // namespace
 
-DrawList frameDrawList(const Model& model, const Shot& shot, const Frame& frame, int cueBall,
+DrawList frameDrawList(const Model& model, const Simulation& shot, const Frame& frame, int cueBall,
                        const ShotStyle& st) {
   DrawList dl = tableDrawList(model, st.table);
   addShotPaths(dl, model, shot, frame.t, st);
@@ -240,7 +240,7 @@ void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std
   }
 }
 
-DrawList diagramDrawList(const Model& model, const Shot& shot, int cueBall, const ShotStyle& st) {
+DrawList diagramDrawList(const Model& model, const Simulation& shot, int cueBall, const ShotStyle& st) {
   DrawList dl = tableDrawList(model, st.table);
   dl.clear = Rgba::hex(0xffffff);
   // start positions faded beneath, rest positions solid on top: the last frame of the shot with

@@ -17,7 +17,7 @@ struct Window {
   Vec2 a;
 };
 
-std::vector<Window> windows(const Model& m, const Shot& shot, int i) {
+std::vector<Window> windows(const Model& m, const Simulation& shot, int i) {
   std::vector<Window> out;
   const auto& path = shot.paths[size_t(i)];
   for (size_t k = 0; k < path.size(); ++k) {
@@ -42,7 +42,7 @@ double totalEnergy(const Model& model, const State& s) {
   return e;
 }
 
-StressOutcome checkShotExact(const Model& m, const Shot& shot) {
+StressOutcome checkShotExact(const Model& m, const Simulation& shot) {
   StressOutcome o;
   o.warnings = shot.final.warnings;
   o.events = int(shot.events.size());

@@ -571,7 +571,7 @@ std::vector<StressCase> adversarialStressCases(uint64_t seed, int copy) {
 StressOutcome runStressCase(const StressCase& c, const EvolveOptions& opt) {
   EvolveOptions o = opt;
   o.strikeBall = c.strikeBall;
-  Shot shot = simulate(c.model, c.initial, o);
+  Simulation shot = simulate(c.model, c.initial, o);
   return checkShotExact(c.model, shot);
 }
 

@@ -19,7 +19,7 @@ TEST_CASE("simulate --json holds the summary: events, cushions with diamonds, hi
   const nlohmann::json j = readJson(dir / "s.json");
   // the same shot through the library
   const Scene sc = loadScene(scene);
-  const Shot shot = test::run(sc);
+  const Simulation shot = test::run(sc);
   const ThreeCushionReading rd = readThreeCushion(sc.model, shot, sc.cueBall);
   CHECK(j["events"] == shot.events.size());
   CHECK(j["rest_time_s"].get<double>() == Approx(shot.restTime).margin(1e-12));

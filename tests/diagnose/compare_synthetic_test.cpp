@@ -37,7 +37,7 @@ struct Synth {
 // What a tracker would give for the shot of `truth`: frames from before the strike to rest,
 // Gaussian noise, dropped frames, gaps, and a clock that does not start at the strike.
 Measurement synthesize(const Scene& truth, const Synth& o) {
-  const Shot shot = test::run(truth);
+  const Simulation shot = test::run(truth);
   const auto frames = sampleFrames(truth.model, shot, o.fps);
   std::mt19937 rng(o.seed);
   std::normal_distribution<double> noise(0.0, o.sigma);
@@ -169,10 +169,10 @@ TEST_CASE("a perturbed parameter diverges at the event where it first acts", "[d
     ro.timeOffset = o.shift;  // the strike is known: only the physics differs
     CompareRun run = compareScene(base, m, ro);
     // the truth's own events, on the measurement clock
-    const Shot shot = test::run(truth);
+    const Simulation shot = test::run(truth);
     return std::make_pair(run, shot);
   };
-  auto firstOf = [](const Shot& shot, EventType type, int ball) {
+  auto firstOf = [](const Simulation& shot, EventType type, int ball) {
     for (const Event& e : shot.events)
       if (e.type == type && (e.ball == ball || e.other == ball)) return e;
     FAIL("no such event");

@@ -42,7 +42,7 @@ TEST_CASE("synth: noise, frame rate and drops are what was asked for", "[diagnos
   const Scene sc = loadScene(kScene);
   EvolveOptions eo;
   eo.strikeBall = 0;
-  const Shot shot = simulate(sc.model, sc.struck(), eo);
+  const Simulation shot = simulate(sc.model, sc.struck(), eo);
   SynthOptions so;
   so.noise = 0.002;
   so.fps = 240.0;

@@ -53,7 +53,7 @@ void trackingLike(Measurement& m) {
 
 struct SynthCase {
   FitCase c;
-  Shot truth;
+  Simulation truth;
   Model truthModel;
 };
 

@@ -46,7 +46,7 @@ TEST_CASE("compare: with a hidden rail law the model leaves the data at the firs
   applyHiddenEffects(truth.model, {parseHiddenEffect("rail_constant:e=0.8,mu=0.1")});
   EvolveOptions eo;
   eo.strikeBall = truth.strike->ball;
-  const Shot shot = simulate(truth.model, truth.struck(), eo);
+  const Simulation shot = simulate(truth.model, truth.struck(), eo);
   SynthOptions so;
   so.noise = 0.001, so.fps = 120.0, so.drop = 0.02, so.seed = 7;
   const Measurement m = synthesize(truth.model, shot, so);
@@ -81,7 +81,7 @@ TEST_CASE("fitInitialState: a cushion before the first moving row does not turn 
   const Scene sc = parseScene(json, "near-cushion strike");
   EvolveOptions eo;
   eo.strikeBall = 0;
-  const Shot shot = simulate(sc.model, sc.struck(), eo);
+  const Simulation shot = simulate(sc.model, sc.struck(), eo);
   SynthOptions so;
   so.fps = 50.0, so.noise = 0.001, so.seed = 11, so.before = 0.1, so.strikeTime = 0.013;
   Measurement m = synthesize(sc.model, shot, so);

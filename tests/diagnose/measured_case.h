@@ -21,7 +21,7 @@ inline FitCase measuredCase(const std::string& scene, const std::string& hidden,
   if (!hidden.empty()) applyHiddenEffects(sc.model, {parseHiddenEffect(hidden)});
   EvolveOptions eo;
   eo.strikeBall = sc.strike->ball;
-  const Shot shot = simulate(sc.model, sc.struck(), eo);
+  const Simulation shot = simulate(sc.model, sc.struck(), eo);
   SynthOptions so;
   so.noise = noise, so.fps = fps, so.drop = drop, so.seed = seed;
   c.measured = synthesize(sc.model, shot, so);

@@ -22,7 +22,7 @@ const char* kTwoRails = R"({
 })";
 
 // RMS of the 2-D error of the measurement against the shot it was made from, m
-double trueError(const Shot& shot, const Measurement& m, const Model& model) {
+double trueError(const Simulation& shot, const Measurement& m, const Model& model) {
   const SampleSet ss = flattenSamples(m, shot.ids);
   Eigen::VectorXd r;
   positionResiduals(model, shot, ss, 0.0, r);
@@ -32,7 +32,7 @@ double trueError(const Shot& shot, const Measurement& m, const Model& model) {
 
 TEST_CASE("noise floor of tracking-like rows: the error the kept rows carry", "[diagnose][noise]") {
   const Scene sc = test::scene(kTwoRails);
-  const Shot shot = test::run(sc);
+  const Simulation shot = test::run(sc);
   double sumRatio = 0.0;
   int n = 0;
   for (const double noise : {0.8e-3, 1.5e-3, 2.0e-3})

@@ -63,7 +63,7 @@ inline StrikeCase makeStrikeCase(std::uint64_t seed, bool match, Sampling sampli
   c.scene = parseScene(json, c.name);
   EvolveOptions eo;
   eo.strikeBall = 0;
-  const Shot shot = simulate(c.scene.model, c.scene.struck(), eo);
+  const Simulation shot = simulate(c.scene.model, c.scene.struck(), eo);
   SynthOptions so;
   so.seed = seed;
   c.strikeTime = uniform(-0.5, 0.5);

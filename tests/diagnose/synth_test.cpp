@@ -24,7 +24,7 @@ bool onGrid(double c, double grid) { return std::abs(c / grid - std::round(c / g
 
 TEST_CASE("synth: rounding and a minimum move make tracking-like rows", "[diagnose][synth]") {
   const Scene sc = test::scene(kAlongTheRail);
-  const Shot shot = test::run(sc);
+  const Simulation shot = test::run(sc);
   const double noise = GENERATE(0.0, 0.001);
   SynthOptions so;
   so.noise = noise;
@@ -63,7 +63,7 @@ TEST_CASE("synth: rounding and a minimum move make tracking-like rows", "[diagno
 
 TEST_CASE("synth: without rounding and minimum move every frame is kept", "[diagnose][synth]") {
   const Scene sc = test::scene(kAlongTheRail);
-  const Shot shot = test::run(sc);
+  const Simulation shot = test::run(sc);
   SynthOptions so;
   so.fps = 50.0;
   const Measurement m = synthesize(sc.model, shot, so);
@@ -75,7 +75,7 @@ TEST_CASE("synth: without rounding and minimum move every frame is kept", "[diag
 
 TEST_CASE("noise floor of rounded positions: at least the grid's own error", "[diagnose][synth]") {
   const Scene sc = test::scene(kAlongTheRail);
-  const Shot shot = test::run(sc);
+  const Simulation shot = test::run(sc);
   SynthOptions so;
   so.noise = 0.0;  // nothing but the rounding
   so.fps = 50.0;

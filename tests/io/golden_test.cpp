@@ -57,7 +57,7 @@ TEST_CASE("golden: bundled scenes give the recorded event and trajectory CSVs", 
     Scene sc = loadScene(std::string(CAROM_SOURCE_DIR) + "/scenes/" + g.scene);
     EvolveOptions eo;
     eo.strikeBall = sc.strike ? sc.strike->ball : -1;
-    Shot shot = simulate(sc.model, sc.struck(), eo);
+    Simulation shot = simulate(sc.model, sc.struck(), eo);
     std::ostringstream events, trajectory;
     writeEventsCsv(events, shot);
     writeTrajectoryCsv(trajectory, shot.ids, sampleFrames(sc.model, shot, kFps, sc.frames.until));

@@ -11,7 +11,7 @@ namespace {
 const char* kStruck = R"({"balls":[{"id":"white","pos":[0.6,0.4]},{"id":"yellow","pos":[1.9,0.95]},
   {"id":"red","pos":[0.95,0.32]}],"shot":{"ball":"white","speed":2.0,"aim_deg":30,"cue_point":"RF"}})";
 
-void checkSame(const Shot& a, const Shot& b) {
+void checkSame(const Simulation& a, const Simulation& b) {
   REQUIRE(a.events.size() == b.events.size());
   for (size_t k = 0; k < a.events.size(); ++k) {
     CHECK(a.events[k].type == b.events[k].type);
@@ -26,8 +26,8 @@ TEST_CASE("simulate(scene) is the strike applied, a strike event, then simulate"
   const Scene sc = test::scene(kStruck);
   EvolveOptions eo;
   eo.strikeBall = sc.strike->ball;
-  const Shot byHand = simulate(sc.model, sc.struck(), eo);
-  const Shot shot = simulate(sc);
+  const Simulation byHand = simulate(sc.model, sc.struck(), eo);
+  const Simulation shot = simulate(sc);
   REQUIRE(!shot.events.empty());
   CHECK(shot.events.front().type == EventType::Strike);
   CHECK(shot.events.front().ball == sc.strike->ball);
@@ -39,11 +39,11 @@ TEST_CASE("simulate(scene) is the strike applied, a strike event, then simulate"
 TEST_CASE("simulate(scene): no strike event without a strike, the time cap honoured", "[io]") {
   const Scene sc = test::scene(R"({"balls":[{"id":"white","pos":[0.6,0.4],"vel":[1.0,0.3]},
     {"id":"red","pos":[1.9,0.95]}]})");
-  const Shot shot = simulate(sc);
+  const Simulation shot = simulate(sc);
   for (const Event& e : shot.events) CHECK(e.type != EventType::Strike);
   CHECK(shot.restTime > 1.0);
   CHECK(shot.final.warnings.timeCap == 0);
-  const Shot capped = simulateStruck(sc.model, sc.initial, -1, 0.5);
+  const Simulation capped = simulateStruck(sc.model, sc.initial, -1, 0.5);
   CHECK(capped.final.warnings.timeCap == 1);
 }
 
@@ -51,7 +51,7 @@ TEST_CASE("simulate(scene, model) runs the scene's strike under another model", 
   const Scene sc = test::scene(kStruck);
   Model other = sc.model;
   other.params.mu_cloth = 0.2;  // another cloth: the same strike, another shot
-  const Shot a = simulate(sc), b = simulate(sc, other);
+  const Simulation a = simulate(sc), b = simulate(sc, other);
   EvolveOptions eo;
   eo.strikeBall = sc.strike->ball;
   checkSame(b, simulate(other, sc.struck(), eo));

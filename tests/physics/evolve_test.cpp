@@ -21,7 +21,7 @@ const char* kThree = R"({
   "shot": {"ball": "white", "speed": 2.5, "aim_deg": 30, "cue_point": "RF"}
 })";
 
-void requireClean(const Model& m, const Shot& shot) {
+void requireClean(const Model& m, const Simulation& shot) {
   StressOutcome r = checkShotExact(m, shot);
   CHECK(r.maxOverlap < 1e-9);
   CHECK(r.maxOffTable < 1e-9);
@@ -50,7 +50,7 @@ Cushion mirrorCushion(Cushion c, bool mx, bool my) {
 
 TEST_CASE("a three-cushion shot keeps every invariant and ends", "[physics]") {
   Scene sc = test::scene(kThree);
-  Shot shot = test::run(sc);
+  Simulation shot = test::run(sc);
   REQUIRE(shot.events.size() > 5);
   CHECK(shot.events.front().type == EventType::Strike);
   requireClean(sc.model, shot);
@@ -60,9 +60,9 @@ TEST_CASE("a three-cushion shot keeps every invariant and ends", "[physics]") {
 TEST_CASE("mirror images across both axes give mirrored shots", "[physics]") {
   Scene sc = test::scene(kThree);
   State s0 = sc.struck();
-  Shot base = evolveExact(sc.model, s0);
+  Simulation base = evolveExact(sc.model, s0);
   for (auto [mx, my] : {std::pair{true, false}, {false, true}, {true, true}}) {
-    Shot m = evolveExact(sc.model, mirrored(sc.model, s0, mx, my));
+    Simulation m = evolveExact(sc.model, mirrored(sc.model, s0, mx, my));
     REQUIRE(m.events.size() == base.events.size());
     for (size_t k = 0; k < base.events.size(); ++k) {
       const Event &a = base.events[k], &b = m.events[k];
@@ -81,7 +81,7 @@ TEST_CASE("mirror images across both axes give mirrored shots", "[physics]") {
 TEST_CASE("same input gives the same output, bit for bit", "[physics]") {
   Scene sc = test::scene(kThree);
   auto csv = [&] {
-    Shot s = test::run(sc);
+    Simulation s = test::run(sc);
     std::ostringstream o;
     writeEventsCsv(o, s);
     writeTrajectoryCsv(o, s.ids, sampleFrames(sc.model, s, 100.0));
@@ -95,13 +95,13 @@ TEST_CASE("same input gives the same output, bit for bit", "[physics]") {
 TEST_CASE("fixed-rate samples equal the evolver's state stopped at the same instant", "[physics]") {
   Scene sc = test::scene(kThree);
   State s0 = sc.struck();
-  Shot shot = evolveExact(sc.model, s0);
+  Simulation shot = evolveExact(sc.model, s0);
   auto frames = sampleFrames(sc.model, shot, 7.0);  // an odd rate: frames fall between events
   REQUIRE(frames.size() > 10);
   for (size_t k = 1; k < frames.size(); k += 3) {
     EvolveOptions o;
     o.maxTime = frames[k].t;
-    Shot cut = evolveExact(sc.model, s0, o);
+    Simulation cut = evolveExact(sc.model, s0, o);
     if (cut.final.warnings.timeCap == 0) continue;  // already at rest
     for (size_t i = 0; i < frames[k].balls.size(); ++i) {
       CHECK((cut.final.balls[i].p - frames[k].balls[i].p).norm() < 1e-9);
@@ -115,7 +115,7 @@ TEST_CASE("fixed-rate samples equal the evolver's state stopped at the same inst
 
 TEST_CASE("a rolling ball turns its markings by distance / R", "[physics]") {
   Scene sc = test::scene(R"({"balls":[{"id":"white","pos":[0.5,0.6],"vel":[1.0,0],"spin":[0,30.534351145038165,0]}]})");
-  Shot shot = test::run(sc);
+  Simulation shot = test::run(sc);
   auto frames = sampleFrames(sc.model, shot, 100.0, 0.3);
   const BallState& b = frames.back().balls[0];
   double dist = b.p.x() - 0.5;
@@ -129,7 +129,7 @@ TEST_CASE("degenerate contacts: cradle, corner, parallel rolling, touching at re
   SECTION("a row of touching balls passes the motion along") {
     Scene sc = test::scene(R"({"balls":[{"id":"a","pos":[0.5,0.6],"vel":[1.5,0]},
       {"id":"b","pos":[1.0,0.6]},{"id":"c","pos":[1.0655,0.6]},{"id":"d","pos":[1.131,0.6]}]})");
-    Shot shot = test::run(sc);
+    Simulation shot = test::run(sc);
     requireClean(sc.model, shot);
     int bb = 0;
     for (const Event& e : shot.events) bb += e.type == EventType::BallBall;
@@ -143,7 +143,7 @@ TEST_CASE("degenerate contacts: cradle, corner, parallel rolling, touching at re
     Scene sc = test::scene(R"({"balls":[{"id":"a","pos":[2.0,0.8],"vel":[2.0,1.8]}]})");
     // aim at the corner (L-R, W-R) exactly
     sc.initial.balls[0].v = 2.0 * (Vec2(2.54 - 0.03275, 1.27 - 0.03275) - Vec2(2.0, 0.8)).normalized();
-    Shot shot = test::run(sc);
+    Simulation shot = test::run(sc);
     requireClean(sc.model, shot);
     int cushions = 0;
     for (const Event& e : shot.events) cushions += e.type == EventType::BallCushion;
@@ -152,19 +152,19 @@ TEST_CASE("degenerate contacts: cradle, corner, parallel rolling, touching at re
   SECTION("two balls rolling side by side at the same speed never touch") {
     Scene sc = test::scene(R"({"balls":[{"id":"a","pos":[0.3,0.5],"vel":[1.0,0],"spin":[0,30.534351145038165,0]},
       {"id":"b","pos":[0.3,0.5655],"vel":[1.0,0],"spin":[0,30.534351145038165,0]}]})");
-    Shot shot = test::run(sc);
+    Simulation shot = test::run(sc);
     requireClean(sc.model, shot);
     for (const Event& e : shot.events) CHECK(e.type != EventType::BallBall);
   }
   SECTION("balls touching at rest stay at rest") {
     Scene sc = test::scene(R"({"balls":[{"id":"a","pos":[0.5,0.5]},{"id":"b","pos":[0.5655,0.5]}]})");
-    Shot shot = test::run(sc);
+    Simulation shot = test::run(sc);
     CHECK(shot.events.empty());
     CHECK(shot.restTime == 0.0);
   }
   SECTION("a ball grazing a cushion at a tiny angle runs along it") {
     Scene sc = test::scene(R"({"balls":[{"id":"a","pos":[0.3,0.0335],"vel":[2.0,-0.0005]}]})");
-    Shot shot = test::run(sc);
+    Simulation shot = test::run(sc);
     requireClean(sc.model, shot);
   }
 }
@@ -203,7 +203,7 @@ TEST_CASE("randomized sweep: thousands of shots keep every invariant", "[physics
     st.height = r * std::sin(a);
     st.elevationDeg = U(rng) < 0.2 ? 30.0 * U(rng) : 0.0;
     sc.strike = st;
-    Shot shot = test::run(sc);
+    Simulation shot = test::run(sc);
     StressOutcome rep = checkShotExact(sc.model, shot);
     worstOverlap = std::max(worstOverlap, rep.maxOverlap);
     worstOff = std::max(worstOff, rep.maxOffTable);
@@ -258,7 +258,7 @@ TEST_CASE("shots on two threads at once give the serial results bit for bit", "[
     applyStrike(m, *sc.strike, s0, "test");
     EvolveOptions eo;
     eo.strikeBall = 0;
-    const Shot shot = simulate(m, s0, eo);
+    const Simulation shot = simulate(m, s0, eo);
     Outcome o;
     for (const Event& e : shot.events) o.times.push_back(e.t);
     for (const BallState& b : shot.final.balls) o.finals.insert(o.finals.end(), {b.p.x(), b.p.y()});

@@ -36,7 +36,7 @@ std::atomic<long> gAllocations{0};
 namespace {
 // largest centre distance between two shots of the same scene over [0, tEnd], checked at the
 // events of both and on a fine grid
-double maxPathGap(const Model& model, const Shot& a, const Shot& b, double tEnd) {
+double maxPathGap(const Model& model, const Simulation& a, const Simulation& b, double tEnd) {
   double gap = 0.0;
   for (size_t i = 0; i < a.ids.size(); ++i)
     for (int k = 0; k <= 4000; ++k) {
@@ -68,8 +68,8 @@ TEST_CASE("the general evolver agrees with the exact one on the baseline to 1e-6
     const Scene sc = scene(threeBalls(speed(rng), aim(rng), cues[k % 6], k % 2 ? "match" : "han2005"));
     EvolveOptions opt;
     opt.strikeBall = 0;
-    const Shot exact = evolveExact(sc.model, sc.struck(), opt);
-    const Shot general = evolveGeneral(sc.model, sc.struck(), opt);
+    const Simulation exact = evolveExact(sc.model, sc.struck(), opt);
+    const Simulation general = evolveGeneral(sc.model, sc.struck(), opt);
     INFO("shot " << k << ": " << exact.events.size() << " events, rest " << exact.restTime);
     // the same events, in the same order, at the same times
     REQUIRE(general.events.size() == exact.events.size());
@@ -94,7 +94,7 @@ TEST_CASE("simulate() keeps the exact evolver for the baseline and switches for 
   CHECK_FALSE(sc.model.hasMotionEffects());
   sc.model.laws.push_back(activate("table_slope"));
   CHECK(sc.model.hasMotionEffects());
-  const Shot s = simulate(sc.model, sc.struck());
+  const Simulation s = simulate(sc.model, sc.struck());
   CHECK_FALSE(s.knots.empty());  // dense output only comes from the general evolver
 }
 
@@ -109,7 +109,7 @@ TEST_CASE("a ball rolling down a sloped bed accelerates by 5/7 g sin(alpha)", "[
   const double R = sc.model.ball.R;
   sc.initial.balls[0].w = Vec3(0.0, 0.5 / R, 0.0);
   sc.initial.balls[0].phase = Phase::Rolling;
-  const Shot s = simulate(sc.model, sc.initial);
+  const Simulation s = simulate(sc.model, sc.initial);
   const double a = 5.0 / 7.0 * sc.model.params.g * std::sin(0.004);
   for (double t : {0.2, 0.6, 1.0}) {
     const BallState b = s.stateAt(sc.model, 0, t);
@@ -131,7 +131,7 @@ TEST_CASE("a resting ball on a slope stays put while static friction can hold it
                 "effects": [{"name": "table_slope", "params": {"slope_y": 0.0001}}]}})");
   const double pull = sc.model.ball.m * sc.model.params.g * std::sin(0.0001) * sc.model.ball.R;
   REQUIRE(pull < sc.model.params.M_R);
-  const Shot s = simulate(sc.model, sc.initial);
+  const Simulation s = simulate(sc.model, sc.initial);
   CHECK((s.final.balls[0].p - Vec2(1.0, 0.6)).norm() == 0.0);
 }
 
@@ -148,7 +148,7 @@ TEST_CASE("a push just above the hold threshold starts a ball from rest along th
   slope.params = {alpha / std::sqrt(2.0), alpha / std::sqrt(2.0)};  // slope_x, slope_y
   sc.model.laws.push_back(slope);
   const Model& m = sc.model;
-  const Shot s = simulate(m, sc.initial);
+  const Simulation s = simulate(m, sc.initial);
   const double a = 5.0 / 7.0 * (m.ball.m * m.params.g * alpha - m.params.M_R / m.ball.R) / m.ball.m;
   for (double t : {0.5, 2.0, 5.0}) {
     const BallState b = s.stateAt(m, 0, t);
@@ -178,7 +178,7 @@ TEST_CASE("a ball a slope presses on a cushion leans on it instead of bouncing f
   const double R = m.ball.R;
   sc.initial.balls[0].w = Vec3(-0.3 / R, 0.4 / R, 0.0);
   sc.initial.balls[0].phase = Phase::Rolling;
-  const Shot s = simulate(m, sc.initial);
+  const Simulation s = simulate(m, sc.initial);
   CHECK(s.final.warnings.total() == 0);
   CHECK(s.events.size() < 40);
   const double top = m.table.width - R;
@@ -215,7 +215,7 @@ TEST_CASE("on sloped beds nothing leaves the table and no ball passes into anoth
     applyStrike(sc.model, st, s0, "test");
     EvolveOptions eo;
     eo.strikeBall = 0;
-    const Shot shot = simulate(sc.model, s0, eo);
+    const Simulation shot = simulate(sc.model, s0, eo);
     INFO("slope " << c.sx << ", " << c.sy << ", speed " << c.speed << ", aim " << c.aim);
     CHECK(shot.final.warnings.total() == 0);
     const Model& m = sc.model;
@@ -246,8 +246,8 @@ TEST_CASE("air drag only takes energy and shortens the roll", "[physics][general
   ActiveLaw l = activate("air_drag");
   l.params[0] = 0.05;
   drag.model.laws.push_back(l);
-  const Shot a = simulate(base.model, base.struck());
-  const Shot b = simulate(drag.model, drag.struck());
+  const Simulation a = simulate(base.model, base.struck());
+  const Simulation b = simulate(drag.model, drag.struck());
   REQUIRE_FALSE(b.knots.empty());
   // kinetic energy of the struck ball never rises between events
   double last = INFINITY;
@@ -284,8 +284,8 @@ TEST_CASE("a formula effect equal to a built-in law gives the same shot", "[phys
     "physics": {"preset": "han2005", "effects": [{"name": "formula",
       "params": {"ax": 0.0005, "ay": -0.0003},
       "force": ["m*g*sin(ax)", "m*g*sin(ay)", "0"], "torque": ["0", "0", "0"]}]}})J");
-  const Shot a = simulate(builtin.model, builtin.struck());
-  const Shot b = simulate(formula.model, formula.struck());
+  const Simulation a = simulate(builtin.model, builtin.struck());
+  const Simulation b = simulate(formula.model, formula.struck());
   REQUIRE(a.events.size() == b.events.size());
   CHECK(maxPathGap(builtin.model, a, b, a.restTime) < 1e-6);
 }
@@ -303,7 +303,7 @@ TEST_CASE("the general evolver allocates per shot, not per step", "[physics][gen
     GeneralOptions go;
     go.maxStep = maxStep;
     const long before = gAllocations.load();
-    const Shot shot = evolveGeneral(sc.model, s0, {}, go);
+    const Simulation shot = evolveGeneral(sc.model, s0, {}, go);
     const long count = gAllocations.load() - before;
     knots = 0;
     for (const auto& k : shot.knots) knots += long(k.size());

@@ -255,7 +255,7 @@ TEST_CASE("carom law's cushion output is what the evolver applies at a cushion i
          << R"(, 0.6], "vel": )" << c.vel << R"(, "spin": )" << c.spin << R"(}],
                "physics": {"preset": "han2005")" << effects << R"(}})";
     const Scene sc = test::scene(json.str());
-    const Shot shot = test::run(sc);
+    const Simulation shot = test::run(sc);
     const Event* hit = nullptr;
     for (const Event& e : shot.events)
       if (e.type == EventType::BallCushion && !hit) hit = &e;

@@ -25,7 +25,7 @@ Event hit(double t, int a, int b) {
 
 TEST_CASE("a point needs both object balls and three cushions before the second", "[physics]") {
   Model m = test::scene(R"({"balls":[{"id":"white","pos":[1,0.6]}]})").model;
-  Shot shot;
+  Simulation shot;
   shot.ids = {"white", "yellow", "red"};
   shot.events = {hit(0.1, 0, 1), cushion(0.5, 0, Cushion::Top, {0.9525, 1.27 - 0.03275}),
                  cushion(0.9, 0, Cushion::Right, {2.54 - 0.03275, 0.635}),
@@ -54,7 +54,7 @@ TEST_CASE("re-contacts of a rail the ball never left count as one cushion", "[ph
   // the cue ball touches the bottom rail three times within 37 ms; between the contacts its
   // path (a ball at rest, so the closed form keeps it exactly there) is `gap` from the rail
   auto reading = [&](double gap) {
-    Shot shot;
+    Simulation shot;
     shot.ids = {"white", "yellow", "red"};
     auto at = [&](double t, double y) {
       Segment s;
@@ -78,7 +78,7 @@ TEST_CASE("re-contacts of a rail the ball never left count as one cushion", "[ph
   CHECK(reading(rules.railLeaveDistance * 0.9).cushions.size() == 2);
   CHECK(reading(rules.railLeaveDistance * 1.1).cushionSequence() == "bottom,bottom,bottom,top");
   // events without paths (detected in a measurement) keep every contact
-  Shot bare;
+  Simulation bare;
   bare.ids = {"white", "yellow", "red"};
   bare.events = {cushion(0.1, 0, Cushion::Bottom, {1.0, R}), cushion(0.12, 0, Cushion::Bottom, {1.0, R})};
   CHECK(readThreeCushion(m, bare, 0).cushions.size() == 2);
@@ -89,7 +89,7 @@ TEST_CASE("a slow ball grazing the bottom rail is read as one contact", "[physic
   // it touches the rail more than once while it runs along it
   Scene sc = test::scene(R"({"balls":[{"id":"white","pos":[0.5,0.0335]},{"id":"yellow","pos":[2.2,1.0]},
     {"id":"red","pos":[2.3,0.4]}], "shot":{"ball":"white","speed":0.3,"aim_deg":-1,"side":-0.4,"height":0}})");
-  Shot shot = test::run(sc);
+  Simulation shot = test::run(sc);
   std::vector<double> bottom;
   for (const Event& e : shot.events)
     if (e.type == EventType::BallCushion && e.ball == 0 && e.cushion == Cushion::Bottom) bottom.push_back(e.t);
@@ -112,7 +112,7 @@ TEST_CASE("every bundled scene parses, runs to rest and keeps the invariants", "
     if (f.path().extension() != ".json") continue;
     INFO(f.path().string());
     Scene sc = loadScene(f.path().string());
-    Shot shot = test::run(sc);
+    Simulation shot = test::run(sc);
     StressOutcome rep = checkShotExact(sc.model, shot);
     CHECK(rep.maxOverlap < 1e-9);
     CHECK(rep.maxOffTable < 1e-9);

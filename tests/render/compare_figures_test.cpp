@@ -142,7 +142,7 @@ const char* kShotScene = R"({
 // simulation from its first cushion on at 8 cm/s (the hidden truth the figure must show)
 struct Case {
   Scene scene = test::scene(kShotScene);
-  Shot shot;
+  Simulation shot;
   Measurement m;
   Comparison c;
   double tCushion = 0.0;

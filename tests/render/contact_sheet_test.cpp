@@ -43,7 +43,7 @@ Eigen::Vector3d meanColour(const Image& img, int i0, int j0, int i1, int j1) {
 
 TEST_CASE("the diagram has a metre scale bar, a legend for its discs, and labels clear of the paths", "[render]") {
   Scene sc = test::scene(kThreeCushion);
-  Shot shot = test::run(sc);
+  Simulation shot = test::run(sc);
   const DiagramFigure f = diagramFigure(sc.model, shot, sc.cueBall, 1600, "caption");
   // the scale: "0.5 m" (or "1 m") and a bar that long at the table's scale
   const double ppm = pixelsPerMetre(f.camera, Vec2(1.0, 0.6));
@@ -73,7 +73,7 @@ TEST_CASE("the diagram has a metre scale bar, a legend for its discs, and labels
 TEST_CASE("diagram pixels: the scale bar is drawn, a ball's legend swatch differs from a line style's",
           "[render][gl]") {
   Scene sc = test::scene(kThreeCushion);
-  Shot shot = test::run(sc);
+  Simulation shot = test::run(sc);
   const DiagramFigure f = diagramFigure(sc.model, shot, sc.cueBall, 1000, "");
   const Image img = renderer().render(f.list, f.camera);
   // the bar: dark pixels along its middle
@@ -106,7 +106,7 @@ TEST_CASE("diagram pixels: the scale bar is drawn, a ball's legend swatch differ
 
 TEST_CASE("an event sheet captions every tile above it with its time and event", "[render][gl]") {
   Scene sc = test::scene(kThreeCushion);
-  Shot shot = test::run(sc);
+  Simulation shot = test::run(sc);
   SheetOptions so;
   so.cols = 2;
   so.rows = 1;

@@ -122,7 +122,7 @@ TEST_CASE("the table mesh covers the bed exactly up to the nose lines", "[render
 
 TEST_CASE("paths follow the shot, dashed while sliding and solid while rolling", "[render]") {
   Scene sc = test::scene(kThreeCushion);
-  Shot shot = test::run(sc);
+  Simulation shot = test::run(sc);
   DrawList dl = tableDrawList(sc.model);
   ShotStyle st;
   addShotPaths(dl, sc.model, shot, shot.restTime, st);
@@ -163,7 +163,7 @@ TEST_CASE("paths follow the shot, dashed while sliding and solid while rolling",
 
 TEST_CASE("sampled paths split by phase like the exact ones", "[render]") {
   Scene sc = test::scene(kThreeCushion);
-  Shot shot = test::run(sc);
+  Simulation shot = test::run(sc);
   std::vector<Frame> frames = sampleFrames(sc.model, shot, 100.0);
   DrawList dl;
   addSampledPaths(dl, shot.ids, frames, frames.size() - 1);
@@ -185,7 +185,7 @@ TEST_CASE("sampled paths split by phase like the exact ones", "[render]") {
 
 TEST_CASE("event markers: one per impact up to the frame time, labels with diamonds", "[render]") {
   Scene sc = test::scene(kThreeCushion);
-  Shot shot = test::run(sc);
+  Simulation shot = test::run(sc);
   size_t impacts = 0, cueCushions = 0;
   for (const Event& e : shot.events) {
     if (e.type == EventType::BallCushion || e.type == EventType::BallBall) ++impacts;
@@ -234,7 +234,7 @@ TEST_CASE("event markers: one per impact up to the frame time, labels with diamo
 
 TEST_CASE("frame and diagram draw lists hold the balls where the shot has them", "[render]") {
   Scene sc = test::scene(kThreeCushion);
-  Shot shot = test::run(sc);
+  Simulation shot = test::run(sc);
   std::vector<Frame> frames = sampleFrames(sc.model, shot, 30.0);
   const Frame& f = frames[frames.size() / 2];
   DrawList dl = frameDrawList(sc.model, shot, f, sc.cueBall);
@@ -378,7 +378,7 @@ TEST_CASE("camera files: corners by name or in order, and errors naming the key"
 
 TEST_CASE("contact sheet tiles: evenly from strike to rest, or one per impact, each captioned", "[render]") {
   Scene sc = test::scene(kThreeCushion);
-  Shot shot = test::run(sc);
+  Simulation shot = test::run(sc);
   const std::vector<SheetTile> even = sheetTiles(shot, 12, false);
   REQUIRE(even.size() == 12);
   CHECK(even.front().t == Approx(shot.startTime()));

@@ -18,7 +18,7 @@ TEST_CASE("a frame sequence writes one PNG per frame, onto backgrounds when give
   const Scene sc = test::scene(R"({"table":{"preset":"han2005"},
     "balls":[{"id":"white","pos":[0.6,0.4],"vel":[0.6,0.2]},{"id":"yellow","pos":[1.9,0.95]}],
     "frames":{"fps":10,"until":0.3}})");
-  const Shot shot = test::run(sc);
+  const Simulation shot = test::run(sc);
   const std::vector<Frame> frames = sampleFrames(sc.model, shot, 10.0, 0.3);
   REQUIRE(frames.size() == 4);
   const Camera cam = topDownCamera(sc.model.table, 0.16, 160, 90);

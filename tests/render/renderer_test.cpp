@@ -340,7 +340,7 @@ TEST_CASE("output is identical run to run", "[render][gl]") {
     "balls": [ {"id": "white", "pos": [0.60, 0.40]}, {"id": "yellow", "pos": [1.90, 0.95]},
                {"id": "red", "pos": [0.95, 0.32]} ],
     "shot": {"ball": "white", "stroke_force": 600, "aim_deg": 327, "cue_point": "LF"}})");
-  const Shot shot = test::run(sc);
+  const Simulation shot = test::run(sc);
   const std::vector<Frame> frames = sampleFrames(sc.model, shot, 10.0);
   const Frame& f = frames[frames.size() / 3];
   const DrawList dl = frameDrawList(sc.model, shot, f, sc.cueBall);
@@ -392,7 +392,7 @@ TEST_CASE("carom render writes numbered frames and camera.json", "[render][gl][c
   REQUIRE(test::runCli("render " + scene + " --out " + (dir / "b").string() +
                        " --fps 2 --size 320x160") == 0);
   const Scene sc = loadScene(scene);
-  const Shot shot = test::run(sc);
+  const Simulation shot = test::run(sc);
   const size_t n = sampleFrames(sc.model, shot, 2.0).size();
   size_t pngs = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir / "a")) {

@@ -19,8 +19,8 @@ Model hanModel() {
 }
 
 // a shot whose balls move on given segments only (no evolver): what a broken evolver would give
-Shot handMade(const Model& m, const std::vector<BallState>& balls, double restTime) {
-  Shot s;
+Simulation handMade(const Model& m, const std::vector<BallState>& balls, double restTime) {
+  Simulation s;
   for (size_t i = 0; i < balls.size(); ++i) {
     s.ids.push_back("b" + std::to_string(i));
     BallState b = balls[i];
@@ -59,23 +59,23 @@ TEST_CASE("the exact checker finds a pass-through between samples", "[stress]") 
   Model m = hanModel();
   // two balls crossing head on with no collision: overlap 2R at the crossing, whatever the
   // sampling would have seen
-  Shot s = handMade(m, {rollingBall(m, {0.5, 0.6}, {2.0, 0.0}), rollingBall(m, {1.5, 0.6}, {-2.0, 0.0})}, 0.5);
+  Simulation s = handMade(m, {rollingBall(m, {0.5, 0.6}, {2.0, 0.0}), rollingBall(m, {1.5, 0.6}, {-2.0, 0.0})}, 0.5);
   StressOutcome o = checkShotExact(m, s);
   CHECK(o.maxOverlap == Approx(2 * m.ball.R).margin(1e-6));
   CHECK(o.overlap());
   // a grazing pass-through 1e-6 m deep between the balls' paths
-  Shot g = handMade(m, {rollingBall(m, {0.5, 0.6}, {2.0, 0.0}), rollingBall(m, {1.0, 0.6 + 2 * m.ball.R - 1e-6}, {0, 0})}, 0.5);
+  Simulation g = handMade(m, {rollingBall(m, {0.5, 0.6}, {2.0, 0.0}), rollingBall(m, {1.0, 0.6 + 2 * m.ball.R - 1e-6}, {0, 0})}, 0.5);
   CHECK(checkShotExact(m, g).maxOverlap == Approx(1e-6).margin(1e-12));
 }
 
 TEST_CASE("the exact checker finds a ball through a cushion", "[stress]") {
   Model m = hanModel();
-  Shot s = handMade(m, {rollingBall(m, {2.0, 0.6}, {3.0, 0.0})}, 0.5);
+  Simulation s = handMade(m, {rollingBall(m, {2.0, 0.6}, {3.0, 0.0})}, 0.5);
   StressOutcome o = checkShotExact(m, s);
   CHECK(o.offTable());
   CHECK(o.maxOffTable > 0.5);
   // and stays quiet on a real shot
-  Shot ok = simulate(m, [&] {
+  Simulation ok = simulate(m, [&] {
     State st;
     st.ids = {"a"};
     st.balls = {rollingBall(m, {2.0, 0.6}, {3.0, 0.0})};

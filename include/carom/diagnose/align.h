@@ -47,7 +47,7 @@ double firstRunEnd(const std::vector<Event>& measured, int ball, double tStrike,
 // The offset (measurement time of simulated t = 0) that minimises the position error of
 // `ball` over [guess, guess + window] of measured time, searched within guess +- range (pass
 // window = firstRunEnd() - guess to keep the ball's first event out of it).
-double alignTime(const Model& model, const Shot& shot, const Measurement& m, int ball, double guess,
+double alignTime(const Model& model, const Simulation& shot, const Measurement& m, int ball, double guess,
                  double window = 0.5, double range = 0.1);
 
 }  // namespace carom

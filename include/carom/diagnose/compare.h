@@ -1,6 +1,6 @@
 // Model versus measurement: errors per ball, per segment, per event; the first divergence.
 //
-// The simulation is evaluated exactly (Shot::stateAt) at every measured time, shifted by the
+// The simulation is evaluated exactly (Simulation::stateAt) at every measured time, shifted by the
 // clock offset (measurement time of simulated t = 0, the strike). Before the strike every ball
 // sits where the initial state puts it.
 //
@@ -96,7 +96,7 @@ struct Comparison {
 
 // Compares a simulated shot with a measurement whose tracks all name balls of shot.ids
 // (checkAgainstScene). Never throws on a poor match.
-Comparison compareShot(const Model& model, const Shot& shot, const Measurement& m,
+Comparison compareShot(const Model& model, const Simulation& shot, const Measurement& m,
                        const CompareOptions& opt = {});
 
 // The whole comparison of a scene with a measurement, as `carom compare` runs it:
@@ -115,7 +115,7 @@ struct CompareRunOptions {
 
 struct CompareRun {
   State initial;                      // state right after the strike, what was simulated
-  Shot shot;                          // that simulation (times from the strike, t = 0)
+  Simulation shot;                          // that simulation (times from the strike, t = 0)
   Comparison comparison;
   std::optional<InitialFit> fit;      // when fitInitial
   double rmseScene = NAN;             // RMSE with the scene's own initial state, m
@@ -136,7 +136,7 @@ SampleSet flattenSamples(const Measurement& m, const std::vector<std::string>& i
 
 // Position errors of every sample of `s` against `shot` (offset as in CompareOptions), written
 // as 2 residuals per sample (x, y) into r; ballWeight (per scene ball, empty = all 1) scales them.
-void positionResiduals(const Model& model, const Shot& shot, const SampleSet& s, double timeOffset,
+void positionResiduals(const Model& model, const Simulation& shot, const SampleSet& s, double timeOffset,
                        Eigen::VectorXd& r, const std::vector<double>& ballWeight = {});
 
 // Label helpers: "1st", "2nd", ...; an event in words.

@@ -21,7 +21,7 @@
 //    floor and no candidate passes it.
 // Two decisive candidates whose fits end about equally well are reported as confounded.
 //
-// Shot effects (cue squirt) are not candidates when the initial state is fitted: the fitted
+// Cue-strike effects (cue squirt) are not candidates when the initial state is fitted: the fitted
 // aim absorbs any deflection at the cue, so they cannot be told apart from the data; the report
 // says so.
 #pragma once

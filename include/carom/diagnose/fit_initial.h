@@ -4,7 +4,7 @@
 // they are fitted as a Strike (speed, aim, side and height tip offsets, optionally elevation)
 // together with the clock offset, so that the comparison afterwards is about the physics, not
 // the cue. The objective is the sum of squared centre errors of every ball at the measured times
-// (Shot::stateAt via positionResiduals, no frame sampling).
+// (Simulation::stateAt via positionResiduals, no frame sampling).
 //  1. a first guess from the data: strike time, direction and speed of the first moving samples
 //     (align.h; a ball that moves from its first row may have been struck before it);
 //  2. the basin window: the struck ball's first free run (strike to just before its first

@@ -22,7 +22,7 @@ struct ReportInput {
   std::string sceneFile;
   std::string measuredFile;
   const Model* model = nullptr;
-  const Shot* shot = nullptr;            // the simulation compared
+  const Simulation* shot = nullptr;            // the simulation compared
   const Measurement* measurement = nullptr;
   const Comparison* comparison = nullptr;
   const State* initial = nullptr;        // state right after the strike (what was simulated)

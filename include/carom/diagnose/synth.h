@@ -46,6 +46,6 @@ void applyHiddenEffects(Model& model, const std::vector<HiddenEffect>& effects,
 // strikeTime - before to strikeTime + restTime + after on the measurement clock. Like a tracker
 // that reports a ball only when it moved, `round` then puts each noisy position on a grid and
 // `minMove` thins each ball's rows (measured on the rounded positions, from its last kept row).
-Measurement synthesize(const Model& model, const Shot& shot, const SynthOptions& opt);
+Measurement synthesize(const Model& model, const Simulation& shot, const SynthOptions& opt);
 
 }  // namespace carom

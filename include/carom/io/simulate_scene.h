@@ -9,15 +9,15 @@ namespace carom {
 // The shot from `afterStrike` (the state right after a cue strike, or any start state) with a
 // `strike` event logged for ball `strikeBall` (-1: none), run until every ball rests or until
 // `maxTime` (s, simulated time; the EvolveOptions default otherwise). Other caps as EvolveOptions.
-Shot simulateStruck(const Model& model, const State& afterStrike, int strikeBall,
+Simulation simulateStruck(const Model& model, const State& afterStrike, int strikeBall,
                     double maxTime = EvolveOptions{}.maxTime);
 
 // The scene's shot: its strike applied (Scene::struck), the struck ball's `strike` event logged
 // (none when the scene has no strike).
-Shot simulate(const Scene& scene);
+Simulation simulate(const Scene& scene);
 
 // The same start, its strike applied under the scene's own model, run under `model` instead: the
 // scene with hidden effects switched on, or with fitted physics.
-Shot simulate(const Scene& scene, const Model& model);
+Simulation simulate(const Scene& scene, const Model& model);
 
 }  // namespace carom

@@ -13,6 +13,6 @@ namespace carom {
 void writeTrajectoryCsv(std::ostream& out, const std::vector<std::string>& ids,
                         const std::vector<Frame>& frames);
 // t,type,ball,other,x,y,diamond — one row per event.
-void writeEventsCsv(std::ostream& out, const Shot& shot);
+void writeEventsCsv(std::ostream& out, const Simulation& shot);
 
 }  // namespace carom

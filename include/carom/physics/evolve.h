@@ -35,7 +35,7 @@ struct Knot {
 BallState hermite(const Knot& k0, const Knot& k1, double t);
 
 // A simulated shot: every event, every ball's path as segments, and the final state.
-struct Shot {
+struct Simulation {
   std::vector<std::string> ids;
   std::vector<Event> events;                 // in time order, starting with the strike
   std::vector<std::vector<Segment>> paths;   // per ball, in time order (phase pieces)
@@ -54,7 +54,7 @@ struct Shot {
 // Runs the shot from `initial` (time initial.t; the caller applies any cue strike first) until
 // every ball rests or a cap is hit. Throws InputError when the initial state is invalid
 // (a ball off the table or overlapping another).
-Shot evolveExact(const Model& model, const State& initial, const EvolveOptions& opt = {});
+Simulation evolveExact(const Model& model, const State& initial, const EvolveOptions& opt = {});
 
 // The general evolver (docs/conventions.md §4): adaptive Dormand-Prince 5(4) integration of the equations
 // of docs/conventions.md §2 with every active motion effect, events located on the dense output by sampling
@@ -67,13 +67,13 @@ struct GeneralOptions {
   // over a sloped three-cushion shot at 0.05 s); a step with no ball sliding may be 5x longer
   double maxStep = 0.05;
 };
-Shot evolveGeneral(const Model& model, const State& initial, const EvolveOptions& opt = {},
+Simulation evolveGeneral(const Model& model, const State& initial, const EvolveOptions& opt = {},
                    const GeneralOptions& gopt = {});
 
 // Runs the shot with the evolver the model needs: the exact one when every active law has a
 // closed form (the baseline), the general one otherwise. Use this unless you need a specific one.
 // Keeps no state outside its arguments: shots may run on several threads at once.
-Shot simulate(const Model& model, const State& initial, const EvolveOptions& opt = {});
+Simulation simulate(const Model& model, const State& initial, const EvolveOptions& opt = {});
 
 // Checks that every ball lies on the table and no two overlap; throws InputError naming the
 // ball(s). `where` prefixes the message (the scene file).

@@ -22,7 +22,7 @@ enum class LawKind {
   Motion,         // force and torque at the ball centre, added to the cloth's
   CushionImpact,  // the ball-cushion impact rule (han2005, Han Eq. 12-27, by default)
   BallImpact,     // the ball-ball impact rule (han2005_ball, Han Eq. 9-11, by default)
-  Shot,           // changes how the cue strike becomes v and w
+  CueStrike,      // changes how the cue strike becomes v and w
 };
 const char* lawKindName(LawKind k);  // "motion", "cushion_impact", "ball_impact", "shot"
 
@@ -62,7 +62,7 @@ struct Law {
   // BallImpact: replace v, w of both balls at contact (b1 at p1 touching b2 at p2).
   void (*ballBall)(const BallSpec& ball, const PhysicsParams& base, const double* p, BallState& b1,
                    BallState& b2) = nullptr;
-  // Shot: adjust the just-struck ball (squirt, swerve) given the strike.
+  // CueStrike: adjust the just-struck ball (squirt, swerve) given the strike.
   void (*shot)(const Model& model, const Strike& strike, const double* p, BallState& b) = nullptr;
   bool dissipative = true;  // Motion: never adds kinetic energy (checked over the registry)
   // Motion: the wrench is the same for every ball state and time (a slope); the general

@@ -29,7 +29,7 @@ struct RailRangeCount {
   double fastest = 0.0;   // largest normal approach speed of any cushion impact, m/s
 };
 
-RailRangeCount countRailRange(const Model& model, const Shot& shot, const RailLawRange& range = {});
+RailRangeCount countRailRange(const Model& model, const Simulation& shot, const RailLawRange& range = {});
 
 // The names a user can turn to when impacts lie above the range (for messages):
 // "rail_constant, mathavan2010, or constant e_rail / mu_rail".

@@ -46,7 +46,7 @@ struct ThreeCushionReading {
   std::string cushionSequence() const;  // e.g. "right,top,left"
 };
 
-ThreeCushionReading readThreeCushion(const Model& model, const Shot& shot, int cueBall,
+ThreeCushionReading readThreeCushion(const Model& model, const Simulation& shot, int cueBall,
                                      const ThreeCushionRules& rules = {});
 
 }  // namespace carom

@@ -21,7 +21,7 @@ struct SheetOptions {
 
 // One tile of a sheet.
 struct SheetTile {
-  double t = 0.0;      // shot time of the frame, s (Shot clock)
+  double t = 0.0;      // shot time of the frame, s (Simulation clock)
   std::string label;   // caption: "t = 1.39 s  white - bottom cushion", or "t = 1.390 s"
   std::vector<EventType> kinds;  // the events shown (empty for evenly spaced tiles)
   std::vector<Vec2> where;       // centre of the ball of each event, m (circled on the tile)
@@ -29,7 +29,7 @@ struct SheetTile {
 
 // What an event is, in words: "strike (white)", "white - bottom cushion", "white hits yellow",
 // "white slide → roll", "white roll → spin", "white stops spinning", "white stops".
-std::string eventCaption(const Shot& shot, const Event& e);
+std::string eventCaption(const Simulation& shot, const Event& e);
 
 // The tiles of a sheet of at most `count` tiles. Evenly spaced: `count` times from the strike to
 // rest. Event-timed: the strike and every impact (with phaseEvents the phase changes too), events
@@ -37,12 +37,12 @@ std::string eventCaption(const Shot& shot, const Event& e);
 // come first (an even choice of them, the first and last included, when they alone are too
 // many), then an even choice of the phase changes in the tiles left. An event-timed sheet may have fewer tiles than `count`:
 // tiles never show an instant at which nothing happens.
-std::vector<SheetTile> sheetTiles(const Shot& shot, int count, bool eventTimed, bool phaseEvents = false);
+std::vector<SheetTile> sheetTiles(const Simulation& shot, int count, bool eventTimed, bool phaseEvents = false);
 
 // The sheet: tiles of sheetTiles(shot, cols x rows, ...) filled row by row (rows left empty at
 // the bottom are dropped), each with its caption above it on the page; on an event tile a
 // magenta ring circles where each of its events happens.
-Image contactSheet(Renderer& r, const Model& model, const Shot& shot, int cueBall,
+Image contactSheet(Renderer& r, const Model& model, const Simulation& shot, int cueBall,
                    const SheetOptions& opt = {});
 
 // The whole shot in one figure, `width` px wide: the diagram of diagramDrawList on a white
@@ -52,10 +52,10 @@ struct DiagramFigure {
   Camera camera;  // the whole picture
   DrawList list;
 };
-DiagramFigure diagramFigure(const Model& model, const Shot& shot, int cueBall, int width,
+DiagramFigure diagramFigure(const Model& model, const Simulation& shot, int cueBall, int width,
                             const std::string& caption, const ShotStyle& style = {});
 // diagramFigure rendered
-Image shotDiagram(Renderer& r, const Model& model, const Shot& shot, int cueBall, int width,
+Image shotDiagram(Renderer& r, const Model& model, const Simulation& shot, int cueBall, int width,
                   const std::string& caption, const ShotStyle& style = {});
 
 }  // namespace carom::render

@@ -27,7 +27,7 @@ struct Rgba {
 enum class Space { Table, Pixel };
 
 // How a line is stroked. Widths and dash lengths are in pixels whatever the Space.
-struct Stroke {
+struct LineStyle {
   Rgba colour;
   float width = 2.0f;  // px
   float dash = 0.0f;   // px drawn, 0 = solid
@@ -38,7 +38,7 @@ struct Stroke {
 
 struct Polyline {
   std::vector<Vec2> points;
-  Stroke stroke;
+  LineStyle stroke;
   Space space = Space::Table;
   double z = 0.0;  // height of the plane the points lie in (Space::Table), m
 };

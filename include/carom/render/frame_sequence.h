@@ -44,7 +44,7 @@ struct FrameSequenceResult {
 
 // Renders and writes every frame. Throws InputError naming the background when one does not
 // have the camera's image size or cannot be read.
-FrameSequenceResult writeFrameSequence(const Model& model, const Shot& shot, const std::vector<Frame>& frames,
+FrameSequenceResult writeFrameSequence(const Model& model, const Simulation& shot, const std::vector<Frame>& frames,
                                        int cueBall, const Camera& cam, const FrameSequenceOptions& opt);
 
 }  // namespace carom::render

@@ -51,7 +51,7 @@ void addBalls(DrawList& dl, const Model& model, const std::vector<std::string>& 
 
 // Every ball's path from the shot's start to time t1 (s), from the exact segments, one polyline
 // per run of sliding (dashed) or rolling (solid) motion.
-void addShotPaths(DrawList& dl, const Model& model, const Shot& shot, double t1,
+void addShotPaths(DrawList& dl, const Model& model, const Simulation& shot, double t1,
                   const ShotStyle& style = {});
 
 // The same from samples alone (e.g. a trajectory CSV): frames [0, upTo], split by each sample's
@@ -61,11 +61,11 @@ void addSampledPaths(DrawList& dl, const std::vector<std::string>& ids,
 
 // Markers (and labels) of the impacts up to time t1: rings at ball-cushion contacts, diamonds at
 // ball-ball contacts, both in the moving ball's path colour.
-void addEventMarkers(DrawList& dl, const Model& model, const Shot& shot, double t1, int cueBall,
+void addEventMarkers(DrawList& dl, const Model& model, const Simulation& shot, double t1, int cueBall,
                      const ShotStyle& style = {});
 
 // One video frame: table, paths and markers so far, balls at `frame`, the time stamp.
-DrawList frameDrawList(const Model& model, const Shot& shot, const Frame& frame, int cueBall,
+DrawList frameDrawList(const Model& model, const Simulation& shot, const Frame& frame, int cueBall,
                        const ShotStyle& style = {});
 
 // Measured tracks beside the simulation (render --measured): per measured ball, the samples up
@@ -78,7 +78,7 @@ void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std
 
 // The classic diagram: faded balls at the start, solid balls at rest, full paths, every impact
 // (marker labels movable, for placeLabels).
-DrawList diagramDrawList(const Model& model, const Shot& shot, int cueBall,
+DrawList diagramDrawList(const Model& model, const Simulation& shot, int cueBall,
                          const ShotStyle& style = {});
 
 // A legend in pixel space starting at `topLeft`: one entry per ball (its path colour on cloth

@@ -6,7 +6,7 @@
 // (the exact evolver's closed forms), so the smallest ball-ball distance on that window is the
 // minimum of a quartic (at an end or a root of its derivative) and the deepest cushion
 // penetration the extremum of a quadratic. Energy can only rise at an event, so it is compared
-// at the left and right limits of every segment start. The check reads Shot::paths as
+// at the left and right limits of every segment start. The check reads Simulation::paths as
 // closed-form segments: it is for shots of the exact evolver (the baseline).
 #pragma once
 #include <algorithm>
@@ -45,7 +45,7 @@ struct StressOutcome {
 };
 
 // Exact invariant check of a finished shot (see the top of this file).
-StressOutcome checkShotExact(const Model& model, const Shot& shot);
+StressOutcome checkShotExact(const Model& model, const Simulation& shot);
 
 // Total kinetic energy of a state, J.
 double totalEnergy(const Model& model, const State& s);
