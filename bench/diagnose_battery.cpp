@@ -103,9 +103,9 @@ void writeRow(std::ostream& o, const Row& r) {
   for (const ParamRecovery& p : s.recovery)
     rec += (rec.empty() ? "" : ";") + p.name + ":" + fmt("%.6g", p.hidden) + ":" + fmt("%.6g", p.fitted);
   o << s.index << ',' << batteryKindName(s.kind) << ',' << r.preset << ',' << quoted(r.hidden) << ','
-    << join(s.expected, "+") << ',' << r.fps << ',' << fmt("%.3f", r.noise * 1e3) << ',' << fmt("%.4f", r.drop)
-    << ',' << (r.tracking ? 1 : 0) << ',' << fmt("%.2f", r.shotSeconds) << ',' << fmt("%.1f", r.visibility * 1e3)
-    << ',' << quoted(s.verdict) << ',' << join(s.named, "+") << ',' << batteryOutcomeName(s.outcome) << ','
+    << join(s.expected, "+") << ',' << r.fps << ',' << fmt("%.3f", r.noise * 1e3) << ',' << fmt("%.4f", r.drop) << ','
+    << (r.tracking ? 1 : 0) << ',' << fmt("%.2f", r.shotSeconds) << ',' << fmt("%.1f", r.visibility * 1e3) << ','
+    << quoted(s.verdict) << ',' << join(s.named, "+") << ',' << batteryOutcomeName(s.outcome) << ','
     << fmt("%.3f", s.noiseFloor * 1e3) << ',' << fmt("%.3f", s.baselineRmse * 1e3) << ','
     << fmt("%.3f", s.finalRmse * 1e3) << ',' << quoted(rec) << ',' << fmt("%.1f", s.seconds) << '\n';
 }
@@ -128,8 +128,7 @@ double number(const std::string& s, const std::string& where) {
     size_t used = 0;
     const double v = std::stod(s, &used);
     if (used == s.size()) return v;
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   if (s == "nan" || s == "-nan") return NAN;
   throw InputError(where, "\"" + s + "\" is not a number");
 }
@@ -223,10 +222,11 @@ void printSummary(const std::vector<Row>& rows, int seed) {
   std::printf("outcomes:");
   for (const auto& [o, k] : s.outcomes) std::printf(" %s %d;", batteryOutcomeName(o), k);
   const double within = s.recovered ? double(s.within) / s.recovered : 0.0;
-  std::printf("\nparameters of right answers:       %d/%d within %.0f %% (%.0f %%), median relative error %.1f %%"
-              "  target >= %.0f %%: %s\n",
-              s.within, s.recovered, 100 * s.tolerance, 100 * within, 100 * s.medianRelError, 100 * kTargets.within,
-              verdictOf(within, kTargets.within));
+  std::printf(
+      "\nparameters of right answers:       %d/%d within %.0f %% (%.0f %%), median relative error %.1f %%"
+      "  target >= %.0f %%: %s\n",
+      s.within, s.recovered, 100 * s.tolerance, 100 * within, 100 * s.medianRelError, 100 * kTargets.within,
+      verdictOf(within, kTargets.within));
   double total = 0;
   for (const Row& r : rows) total += r.score.seconds;
   std::printf("diagnosis time: %.0f s in all, %.1f s per case\n", total, rows.empty() ? 0.0 : total / rows.size());
@@ -309,7 +309,9 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{"diagnose_battery: the diagnosis against synthetic shots with a known hidden truth"};
   Options o;
-  app.add_option("--cases", o.cases, "size of the battery: cases 0 to N-1 (default 60); with --first K, cases K to N-1 run")->check(CLI::Range(1, 100000));
+  app.add_option("--cases", o.cases,
+                 "size of the battery: cases 0 to N-1 (default 60); with --first K, cases K to N-1 run")
+      ->check(CLI::Range(1, 100000));
   app.add_option("--seed", o.seed, "seed of the cases (default 1)");
   app.add_option("--first", o.first, "first case to run (resume; earlier rows come from --csv)")
       ->check(CLI::Range(0, 100000));

@@ -94,7 +94,6 @@ static void BM_RenderShotToPngs(benchmark::State& st) {
   st.counters["frames_per_s"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
   st.counters["frames"] = double(f.frames.size());
 }
-BENCHMARK(BM_RenderShotToPngs)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()
-    ->Iterations(3);
+BENCHMARK(BM_RenderShotToPngs)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 BENCHMARK_MAIN();

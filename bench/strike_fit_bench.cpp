@@ -41,8 +41,8 @@ static void BM_StrikeFitSweep(benchmark::State& st) {
       const test::StrikeCase c = test::makeStrikeCase(std::uint64_t(i + 1), i % 2 == 1, sampling);
       const InitialFit f = fitInitialState(c.scene.model, c.scene.initial, c.measured);
       // rounding to 1 mm alone leaves 1 mm / sqrt(6) (2-D RMS); the estimate scatters around it
-      const double floor = std::max(estimateNoise(c.measured).rms,
-                                    sampling == test::Sampling::Tracking ? 0.001 / std::sqrt(6.0) : 0.0);
+      const double floor =
+          std::max(estimateNoise(c.measured).rms, sampling == test::Sampling::Tracking ? 0.001 / std::sqrt(6.0) : 0.0);
       ratio.push_back(f.rmse / floor);
       dtMs.push_back(std::abs(f.timeOffset - c.strikeTime) * 1e3);
       evals += f.evals, maxEvals = std::max(maxEvals, double(f.evals));
@@ -101,8 +101,9 @@ static void BM_StrikeFitRealShots(benchmark::State& st) {
       seconds.push_back(f.seconds);
       evals += f.evals;
       if (verbose)
-        std::fprintf(stderr, "%s cue %.1f cm strike at %.3f s sims %d first run %.2f mm (to %.2f s) floor %.2f mm%s\n", c.name.c_str(), cue.back() * 100.0,
-                     f.timeOffset, f.evals, f.rmseFirstRun * 1e3, f.firstRunEnd, estimateNoise(c.measured).rms * 1e3, f.basinKept ? " (basin kept)" : "");
+        std::fprintf(stderr, "%s cue %.1f cm strike at %.3f s sims %d first run %.2f mm (to %.2f s) floor %.2f mm%s\n",
+                     c.name.c_str(), cue.back() * 100.0, f.timeOffset, f.evals, f.rmseFirstRun * 1e3, f.firstRunEnd,
+                     estimateNoise(c.measured).rms * 1e3, f.basinKept ? " (basin kept)" : "");
     }
   }
   auto quantile = [](std::vector<double> v, double q) {

@@ -37,15 +37,14 @@ int main(int argc, char** argv) {
 
     // ball states at 30 frames/s, as a video would show them
     const auto frames = carom::sampleFrames(scene.model, shot, 30.0, scene.frames.until);
-    std::printf("simulated %zu events, rest at %.3f s, %zu frames at 30 fps\n", shot.events.size(),
-                shot.restTime, frames.size());
+    std::printf("simulated %zu events, rest at %.3f s, %zu frames at 30 fps\n", shot.events.size(), shot.restTime,
+                frames.size());
 
     // one frame, half-way to rest, seen from above
     namespace render = carom::render;
     const carom::Frame& frame = frames[frames.size() / 2];
     const render::DrawList dl = render::frameDrawList(scene.model, shot, frame, scene.cueBall);
-    const render::Camera cam =
-        render::topDownCamera(scene.model.table, render::TableStyle{}.border(), 800, 420);
+    const render::Camera cam = render::topDownCamera(scene.model.table, render::TableStyle{}.border(), 800, 420);
     render::Renderer renderer;
     const std::filesystem::path out = argv[2];
     std::filesystem::create_directories(out);
@@ -69,8 +68,8 @@ int main(int argc, char** argv) {
 
     // the comparison, as `carom compare` runs it (clock aligned, scene's own strike)
     const carom::CompareRun run = carom::compareScene(scene, measured);
-    std::printf("RMSE %.1f mm over %d samples (noise floor %.1f mm)\n",
-                1e3 * run.comparison.rmse, run.comparison.samples, 1e3 * run.comparison.noiseFloor);
+    std::printf("RMSE %.1f mm over %d samples (noise floor %.1f mm)\n", 1e3 * run.comparison.rmse,
+                run.comparison.samples, 1e3 * run.comparison.noiseFloor);
     std::printf("%s\n", run.comparison.summary.c_str());
     return 0;
   } catch (const carom::InputError& e) {

@@ -32,8 +32,9 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
   std::vector<std::string> skipped;
   std::vector<FitCase> cases = loadDataset(o.dataset, o.limit, splitList(o.shots), o.skipBad ? &skipped : nullptr);
   for (const std::string& s : skipped) std::fprintf(stderr, "carom: left out %s\n", s.c_str());
-  if (cases.size() < 2) throw InputError(o.dataset, "a dataset diagnosis needs at least 2 shots (found " +
-                                                        std::to_string(cases.size()) + ")");
+  if (cases.size() < 2)
+    throw InputError(o.dataset,
+                     "a dataset diagnosis needs at least 2 shots (found " + std::to_string(cases.size()) + ")");
   if (o.folds > int(cases.size()))
     throw InputError("--folds", std::to_string(o.folds) + " folds for " + std::to_string(cases.size()) + " shots");
   DatasetDiagnoseOptions opt;
@@ -106,7 +107,8 @@ int runDiagnose(const DiagnoseCliOptions& o) {
                 d.ranking[k].decisive ? "  decisive" : "");
   for (const CandidateResult& r : d.failed)
     std::printf("  failed fit: %s (ended at %.2f mm, worse than the baseline)\n", r.name.c_str(), r.rmseAfter * 1e3);
-  for (const auto& [a, b] : d.confounded) std::printf("confounded: %s and %s fit the data about equally\n", a.c_str(), b.c_str());
+  for (const auto& [a, b] : d.confounded)
+    std::printf("confounded: %s and %s fit the data about equally\n", a.c_str(), b.c_str());
   std::printf("ladder:");
   for (const Rung& r : d.ladder) {
     std::string dropped;
@@ -123,29 +125,35 @@ std::function<int()> setupDiagnose(CLI::App& sub) {
   auto o = std::make_shared<DiagnoseCliOptions>();
   sub.add_option("scene", o->scene, "scene file (JSON)");
   sub.add_option("measured", o->measured, "measurement file (any format compare reads)");
-  sub.add_option("--dataset", o->dataset, "a folder of shots DIR/shots/NNN/{scene.json,measured.csv}: physics shared "
-                                          "by all shots, each with its own strike, cross-validated over shots");
+  sub.add_option("--dataset", o->dataset,
+                 "a folder of shots DIR/shots/NNN/{scene.json,measured.csv}: physics shared "
+                 "by all shots, each with its own strike, cross-validated over shots");
   sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);
   sub.add_option("--shots", o->shots, "with --dataset: these shots only (comma separated)");
   sub.add_option("--folds", o->folds, "with --dataset: cross-validation folds over shots (default 2)")
       ->check(CLI::Range(2, 1000));
-  sub.add_option("--jobs", o->jobs, "threads that simulate and fit the shots (default: every core; the result is "
-                                    "the same for any number)")
+  sub.add_option("--jobs", o->jobs,
+                 "threads that simulate and fit the shots (default: every core; the result is "
+                 "the same for any number)")
       ->check(CLI::PositiveNumber);
-  sub.add_flag("--skip-bad", o->skipBad, "with --dataset: leave out shots that fail to load (listed in the report) "
-                                         "instead of stopping");
+  sub.add_flag("--skip-bad", o->skipBad,
+               "with --dataset: leave out shots that fail to load (listed in the report) "
+               "instead of stopping");
   sub.add_flag("--elevation", o->elevation, "fit the cue elevation of every strike too (masse, swerve)");
-  sub.add_option("--report", o->report, "folder for report.md, report.json, ladder.svg, baseline/ and final/ (with --dataset: fit.json, "
+  sub.add_option("--report", o->report,
+                 "folder for report.md, report.json, ladder.svg, baseline/ and final/ (with --dataset: fit.json, "
                  "report.json, report.md, ladder_cdf.png and worst/NNN/)")
       ->required();
-  sub.add_option("--only", o->only, "candidates to try, comma separated (default: every law not on and the "
-                                    "parameters mu_cloth, M_R, M_z, e_ball, eps)");
+  sub.add_option("--only", o->only,
+                 "candidates to try, comma separated (default: every law not on and the "
+                 "parameters mu_cloth, M_R, M_z, e_ball, eps)");
   sub.add_option("--rungs", o->rungs, "most candidates the ladder adds (default 3)")->check(CLI::PositiveNumber);
   sub.add_flag("-q,--quiet", o->quiet, "no progress on stderr");
-  sub.footer("Fits the initial state, then every candidate with it, ranks them by BIC and climbs the ladder "
-             "baseline -> + best -> ... until nothing helps. The last line of output is the verdict: "
-             "\"most likely missing: NAME[+NAME]\", \"no missing effect\" (the data are explained) or \"no candidate "
-             "explains the error (RMSE X mm, N noise floors)\" (docs/diagnosis.md).");
+  sub.footer(
+      "Fits the initial state, then every candidate with it, ranks them by BIC and climbs the ladder "
+      "baseline -> + best -> ... until nothing helps. The last line of output is the verdict: "
+      "\"most likely missing: NAME[+NAME]\", \"no missing effect\" (the data are explained) or \"no candidate "
+      "explains the error (RMSE X mm, N noise floors)\" (docs/diagnosis.md).");
   return [o] { return runDiagnose(*o); };
 }
 

@@ -73,7 +73,8 @@ int runEmpirical(const EmpiricalCliOptions& o) {
   eo.fitStrike = o.fitStrike;
   // the scenes' strikes, where they have one: the incoming spins are carried from them
   for (const FitCase& c : cases) {
-    const fs::path scene = o.dataset.empty() ? fs::path(o.scene) : fs::path(o.dataset) / "shots" / c.name / "scene.json";
+    const fs::path scene =
+        o.dataset.empty() ? fs::path(o.scene) : fs::path(o.dataset) / "shots" / c.name / "scene.json";
     eo.strikes.push_back(loadScene(scene.string()).strike);
   }
   const EmpiricalResult r = analyseEmpirics(cases, eo);
@@ -131,8 +132,9 @@ std::function<int()> setupEmpirical(CLI::App& sub) {
                "for a scene without a strike: fit one and carry its spin along the contacts (else rolling spin)");
   sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);
   sub.add_option("--shots", o->shots, "with --dataset: these shots only (comma separated)");
-  sub.footer("Rebounds, throw, deceleration and the residual acceleration over the table, measured from the "
-             "tracks with the model's prediction beside them (docs/empirical.md).");
+  sub.footer(
+      "Rebounds, throw, deceleration and the residual acceleration over the table, measured from the "
+      "tracks with the model's prediction beside them (docs/empirical.md).");
   return [o] { return runEmpirical(*o); };
 }
 

@@ -60,7 +60,8 @@ int runFit(const FitCliOptions& o) {
     cases.push_back(loadFitCase(o.scene, o.measured));
   }
   for (const FitCase& c : cases)
-    for (const std::string& w : plausibilityWarnings(c.measured, c.before)) std::fprintf(stderr, "carom: warning: %s\n", w.c_str());
+    for (const std::string& w : plausibilityWarnings(c.measured, c.before))
+      std::fprintf(stderr, "carom: warning: %s\n", w.c_str());
   // fixed physics of an earlier fit
   std::vector<std::string> fixed;
   if (!o.physics.empty())
@@ -98,21 +99,23 @@ int runFit(const FitCliOptions& o) {
     const double v = r.value[Eigen::Index(k)];
     const char* unit = r.params[k].unit.c_str();
     if (r.status[k] == ParamStatus::AtBound)
-      std::printf("  %-22s = %-12.6g (on its bound: the optimum may lie beyond) %s\n", r.params[k].name.c_str(), v, unit);
+      std::printf("  %-22s = %-12.6g (on its bound: the optimum may lie beyond) %s\n", r.params[k].name.c_str(), v,
+                  unit);
     else if (r.status[k] == ParamStatus::Unmoved)
       std::printf("  %-22s = %-12.6g (did not move from its start: not constrained by the data) %s\n",
                   r.params[k].name.c_str(), v, unit);
     else if (r.status[k] == ParamStatus::OnGrid)
-      std::printf("  %-22s = %-12.6g +- %-10.3g %s (on a profile grid point: the refinement did not move it; "
-                  "standard error from the profile)\n",
-                  r.params[k].name.c_str(), v, r.stdErr[Eigen::Index(k)], unit);
-    else
-      std::printf("  %-22s = %-12.6g +- %-10.3g %s\n", r.params[k].name.c_str(), v, r.stdErr[Eigen::Index(k)], unit);
+      std::printf(
+          "  %-22s = %-12.6g +- %-10.3g %s (on a profile grid point: the refinement did not move it; "
+          "standard error from the profile)\n",
+          r.params[k].name.c_str(), v, r.stdErr[Eigen::Index(k)], unit);
+    else std::printf("  %-22s = %-12.6g +- %-10.3g %s\n", r.params[k].name.c_str(), v, r.stdErr[Eigen::Index(k)], unit);
   }
   if (r.modelError && !r.params.empty())
-    std::printf("  the error is %.1f noise floors: standard errors scaled x%.1f for the model error "
-                "(residual autocorrelation %.3f)\n",
-                r.noiseFloor > 0 ? r.rmse / r.noiseFloor : INFINITY, r.seScale, r.rho);
+    std::printf(
+        "  the error is %.1f noise floors: standard errors scaled x%.1f for the model error "
+        "(residual autocorrelation %.3f)\n",
+        r.noiseFloor > 0 ? r.rmse / r.noiseFloor : INFINITY, r.seScale, r.rho);
   for (Eigen::Index a = 0; a < r.corr.rows(); ++a)
     for (Eigen::Index b = a + 1; b < r.corr.cols(); ++b)
       if (std::abs(r.corr(a, b)) > 0.8)
@@ -157,7 +160,8 @@ int runFit(const FitCliOptions& o) {
     }
     const std::vector<std::string> scenes = writeFitOutputs(fo2, r, cases);
     if (!o.out.empty()) std::printf("wrote %s/report.md and %zu shot report(s)\n", o.out.c_str(), r.cases.size());
-    if (!scenes.empty()) std::printf("wrote %zu scene(s) with the fitted strike to %s\n", scenes.size(), o.writeScenes.c_str());
+    if (!scenes.empty())
+      std::printf("wrote %zu scene(s) with the fitted strike to %s\n", scenes.size(), o.writeScenes.c_str());
   }
   return 0;
 }
@@ -167,32 +171,39 @@ std::function<int()> setupFit(CLI::App& sub) {
   auto o = std::make_shared<FitCliOptions>();
   sub.add_option("scene", o->scene, "scene file (JSON)");
   sub.add_option("measured", o->measured, "measurement file (any format compare reads)");
-  sub.add_option("--dataset", o->dataset, "folder of shots laid out as DIR/shots/NNN/{scene.json,measured.csv}: "
-                                          "shared physics, per-shot initial states");
+  sub.add_option("--dataset", o->dataset,
+                 "folder of shots laid out as DIR/shots/NNN/{scene.json,measured.csv}: "
+                 "shared physics, per-shot initial states");
   sub.add_option("--params", o->params,
                  "free parameters, comma separated: baseline (mu_cloth, M_R, M_z, e_ball, eps, ...), "
                  "a law's (slope_y or table_slope.slope_y; a law not on is turned on) or a law name "
                  "(all its parameters). Default: mu_cloth,M_R,M_z,e_ball and every parameter of the "
                  "laws the scene turns on; \"none\": initial states only");
-  sub.add_flag("--initial", o->initial, "fit the initial state (strike and clock offset) as well; without it a "
-                                        "single shot keeps the scene's strike (always on with --dataset)");
+  sub.add_flag("--initial", o->initial,
+               "fit the initial state (strike and clock offset) as well; without it a "
+               "single shot keeps the scene's strike (always on with --dataset)");
   sub.add_flag("--elevation", o->elevation, "fit the cue elevation of every strike too (masse, swerve)");
-  sub.add_option("--physics", o->physics, "fit.json of an earlier fit: its parameters are set and held "
-                                          "(only initial states, and any --params, are fitted)");
+  sub.add_option("--physics", o->physics,
+                 "fit.json of an earlier fit: its parameters are set and held "
+                 "(only initial states, and any --params, are fitted)");
   sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);
   sub.add_option("--shots", o->shots, "with --dataset: these shots only (comma separated)");
-  sub.add_option("--jobs", o->jobs, "threads that simulate and fit the shots (default: every core; the result "
-                                   "is the same for any number)")
+  sub.add_option("--jobs", o->jobs,
+                 "threads that simulate and fit the shots (default: every core; the result "
+                 "is the same for any number)")
       ->check(CLI::PositiveNumber);
   sub.add_option("--starts", o->starts, "starts of the global search (default 3)")->check(CLI::PositiveNumber);
-  sub.add_option("--out", o->out, "folder for fit.json, report.md (the fit) and shots/NAME/ (each shot's "
-                                  "comparison report under the fitted physics)");
-  sub.add_option("--write-scenes", o->writeScenes, "folder for NAME.json: each shot's scene with its fitted strike "
-                                                   "and the fitted physics (to simulate, draw, render or compare it)");
+  sub.add_option("--out", o->out,
+                 "folder for fit.json, report.md (the fit) and shots/NAME/ (each shot's "
+                 "comparison report under the fitted physics)");
+  sub.add_option("--write-scenes", o->writeScenes,
+                 "folder for NAME.json: each shot's scene with its fitted strike "
+                 "and the fitted physics (to simulate, draw, render or compare it)");
   sub.add_flag("-q,--quiet", o->quiet, "no progress on stderr");
-  sub.footer("Bounded Nelder-Mead from several starts, then Levenberg-Marquardt over physics and initial "
-             "states; standard errors and correlations from the Gauss-Newton covariance "
-             "(docs/diagnosis.md).");
+  sub.footer(
+      "Bounded Nelder-Mead from several starts, then Levenberg-Marquardt over physics and initial "
+      "states; standard errors and correlations from the Gauss-Newton covariance "
+      "(docs/diagnosis.md).");
   return [o] { return runFit(*o); };
 }
 

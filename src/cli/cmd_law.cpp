@@ -61,8 +61,7 @@ std::vector<std::pair<std::string, double>> parseParams(const std::vector<std::s
   std::vector<std::pair<std::string, double>> out;
   for (const std::string& s : kv) {
     const size_t eq = s.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw InputError("--param " + s, "expected key=value");
+    if (eq == std::string::npos || eq == 0) throw InputError("--param " + s, "expected key=value");
     std::vector<double> v = parseNumberList(s.substr(eq + 1), "--param " + s);
     if (v.size() != 1) throw InputError("--param " + s, "expected one number");
     out.emplace_back(s.substr(0, eq), v[0]);
@@ -85,8 +84,8 @@ int runLaw(const LawOptions& o) {
     text << in.rdbuf();
     const std::string result = applyLawToStatesCsv(law, text.str(), o.states);
     writeFileAtomic(o.out, [&](std::ostream& s) { s << result; });
-    std::printf("law:    %s (%s table)\nstates: %s -> %s\n", law.name.c_str(), o.table.c_str(),
-                o.states.c_str(), o.out.c_str());
+    std::printf("law:    %s (%s table)\nstates: %s -> %s\n", law.name.c_str(), o.table.c_str(), o.states.c_str(),
+                o.out.c_str());
     return 0;
   }
 
@@ -134,23 +133,22 @@ std::function<int()> setupLaw(CLI::App& sub) {
                  "vx1,vy1,wx1,wy1,wz1,vx2,vy2,wx2,wy2,wz2,x1,y1,x2,y2 (ball-ball laws)");
   sub.add_option("--out", o->out, "output CSV (sweep table, or post-impact states); required with --sweep, --states");
   sub.add_option("--plot", o->plot, "SVG figure of the sweep (and a PNG of it beside, same name, .png)");
-  sub.add_option("--speed", o->speeds, "approach speeds, m/s: list a,b,c or start:stop:step")
-      ->capture_default_str();
-  sub.add_option("--angles", o->angles, "incidence angles from the normal (cushion) or cut "
-                                        "angles (ball-ball), deg")
+  sub.add_option("--speed", o->speeds, "approach speeds, m/s: list a,b,c or start:stop:step")->capture_default_str();
+  sub.add_option("--angles", o->angles,
+                 "incidence angles from the normal (cushion) or cut "
+                 "angles (ball-ball), deg")
       ->capture_default_str();
   sub.add_option("--spins", o->spins, "side spins in units of V/R (+: running / outside English)")
       ->capture_default_str();
-  sub.add_option("--top", o->tops, "top spins in units of V/R (1: rolling, < 0: draw)")
-      ->capture_default_str();
+  sub.add_option("--top", o->tops, "top spins in units of V/R (1: rolling, < 0: draw)")->capture_default_str();
   sub.add_option("--param", o->params, "law or baseline parameter, key=value (repeatable)");
-  sub.add_option("--table", o->table, "preset of balls and cushion height: han2005 or match")
-      ->capture_default_str();
-  sub.footer("Sweep rows: cushion laws hit the right cushion with v = V (cos a, sin a) and report "
-             "the rebound angle from the normal and the rebound speed; ball-ball laws send ball 1 "
-             "into ball 2 at rest and report the object ball's throw and the cue ball's "
-             "deflection (docs/laws.md).\nStates: columns are found by header name; other columns "
-             "pass through. A bad row fails with its line number and writes nothing.");
+  sub.add_option("--table", o->table, "preset of balls and cushion height: han2005 or match")->capture_default_str();
+  sub.footer(
+      "Sweep rows: cushion laws hit the right cushion with v = V (cos a, sin a) and report "
+      "the rebound angle from the normal and the rebound speed; ball-ball laws send ball 1 "
+      "into ball 2 at rest and report the object ball's throw and the cue ball's "
+      "deflection (docs/laws.md).\nStates: columns are found by header name; other columns "
+      "pass through. A bad row fails with its line number and writes nothing.");
   return [o] { return runLaw(*o); };
 }
 

@@ -45,8 +45,8 @@ std::pair<int, int> parsePair(const std::string& s, const char* flag,
                               const char* form = "WxH with positive integers (e.g. 1280x640)") {
   int a = 0, b = 0;
   char x = 0, extra = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X') ||
-      a <= 0 || b <= 0 || a > 16384 || b > 16384)
+  if (std::sscanf(s.c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X') || a <= 0 || b <= 0 ||
+      a > 16384 || b > 16384)
     throw InputError(flag, std::string("expected ") + form + ", got \"" + s + "\"");
   return {a, b};
 }
@@ -67,8 +67,7 @@ const char* kLabelsHelp =
 void requirePng(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".png")
-    throw InputError("-o", "writes PNG images only: give a .png file name (got \"" + path + "\")");
+  if (ext != ".png") throw InputError("-o", "writes PNG images only: give a .png file name (got \"" + path + "\")");
 }
 
 // the stderr progress line: overwritten in place on a terminal, every 10 % otherwise
@@ -85,8 +84,8 @@ class Progress {
       lastDecile_ = done * 10 / total_;
     }
     lastShown_ = el;
-    std::fprintf(stderr, "%scarom render: %zu/%zu frames, %.1f frames/s%s", tty_ ? "\r" : "",
-                 done, total_, el > 0 ? double(done) / el : 0.0, tty_ && !last ? "" : "\n");
+    std::fprintf(stderr, "%scarom render: %zu/%zu frames, %.1f frames/s%s", tty_ ? "\r" : "", done, total_,
+                 el > 0 ? double(done) / el : 0.0, tty_ && !last ? "" : "\n");
     std::fflush(stderr);
   }
   double seconds() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
@@ -111,10 +110,9 @@ std::string caption(const std::string& scene, const Scene& sc, const Simulation&
   ThreeCushionReading r = readThreeCushion(sc.model, shot, sc.cueBall);
   std::string hit;
   for (int b : r.ballsHit) hit += (hit.empty() ? "" : ", ") + shot.ids[size_t(b)];
-  std::string s = std::filesystem::path(scene).filename().string() + "  ·  cue ball " +
-                  shot.ids[size_t(sc.cueBall)] + "  ·  cushions: " +
-                  (r.cushions.empty() ? "none" : spaced(r.cushionSequence())) + "  ·  hit: " +
-                  (hit.empty() ? "none" : hit) + "  ·  " + (r.scored ? "point" : "no point");
+  std::string s = std::filesystem::path(scene).filename().string() + "  ·  cue ball " + shot.ids[size_t(sc.cueBall)] +
+      "  ·  cushions: " + (r.cushions.empty() ? "none" : spaced(r.cushionSequence())) +
+      "  ·  hit: " + (hit.empty() ? "none" : hit) + "  ·  " + (r.scored ? "point" : "no point");
   char buf[64];
   std::snprintf(buf, sizeof buf, "  ·  rest at %.2f s", shot.restTime - shot.events.front().t);
   return s + buf;
@@ -136,8 +134,9 @@ class VideoPipe {
  public:
   VideoPipe(const std::string& path, int w, int h, double fps) : path_(path), tmp_(tempName(path)) {
     if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0)
-      throw InputError("--video", "ffmpeg not found on PATH: install it (scripts/setup.sh does, Debian package "
-                                  "ffmpeg) or write PNG frames with --out");
+      throw InputError("--video",
+                       "ffmpeg not found on PATH: install it (scripts/setup.sh does, Debian package "
+                       "ffmpeg) or write PNG frames with --out");
     // yuv420p (what players expect) needs even sizes: pad by one pixel when odd
     std::string quoted = "'";
     for (char c : tmp_) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -225,8 +224,8 @@ int runRender(const RenderOptions& o) {
   if (fileCamera) {
     cam = loadCamera(o.camera, sc.model.table, zBall);
     if (sizeGiven && (cam.width != w || cam.height != h))
-      throw InputError("--size", "conflicts with image_size in " + o.camera +
-                                     " (the corner pixels belong to that size)");
+      throw InputError("--size",
+                       "conflicts with image_size in " + o.camera + " (the corner pixels belong to that size)");
   }
   const std::string bgPath = !o.background.empty() ? o.background : cam.background;
   if (isFramePattern(bgPath) && !validFramePattern(bgPath))
@@ -254,7 +253,8 @@ int runRender(const RenderOptions& o) {
   if (frames.empty()) throw InputError(o.scene, "the shot produced no frames");
 
   std::unique_ptr<VideoPipe> video;
-  if (!o.video.empty()) video = std::make_unique<VideoPipe>(o.video, o.sideBySide ? 2 * cam.width : cam.width, cam.height, o.fps);
+  if (!o.video.empty())
+    video = std::make_unique<VideoPipe>(o.video, o.sideBySide ? 2 * cam.width : cam.width, cam.height, o.fps);
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     writeFileAtomic(o.out + "/camera.json", [&](std::ostream& s) { writeCameraJson(s, cam, zBall); });
@@ -285,7 +285,8 @@ int runRender(const RenderOptions& o) {
     std::printf("wrote %zu frames (%dx%d, %g fps, %s camera) and camera.json to %s in %.2f s\n", frames.size(), outW,
                 cam.height, o.fps, cam.kind.c_str(), o.out.c_str(), progress.seconds());
   if (video)
-    std::printf("wrote %s (%zu frames, %dx%d, %g fps, H.264)\n", o.video.c_str(), frames.size(), outW, cam.height, o.fps);
+    std::printf("wrote %s (%zu frames, %dx%d, %g fps, H.264)\n", o.video.c_str(), frames.size(), outW, cam.height,
+                o.fps);
   return 0;
 }
 
@@ -303,8 +304,7 @@ int runDiagram(const DiagramOptions& o) {
   ShotStyle st;
   applyLabels(o.labels, st);
   Renderer r;
-  Image img = shotDiagram(r, sc.model, shot, sc.cueBall, o.width,
-                          o.noCaption ? "" : caption(o.scene, sc, shot), st);
+  Image img = shotDiagram(r, sc.model, shot, sc.cueBall, o.width, o.noCaption ? "" : caption(o.scene, sc, shot), st);
   writePng(o.out, img);
   std::printf("wrote %s (%dx%d)\n", o.out.c_str(), img.width, img.height);
   return 0;
@@ -345,30 +345,31 @@ std::function<int()> setupRender(CLI::App& sub) {
   auto o = std::make_shared<RenderOptions>();
   sub.add_option("scene", o->scene, "scene file (JSON, docs/conventions.md)")->required();
   sub.add_option("--out", o->out, "output folder for frame_000001.png ... and camera.json");
-  sub.add_option("--video", o->video, "write the frames as an H.264 video (FILE.mp4) through ffmpeg; "
-                                      "with or without --out");
-  sub.add_option("--measured", o->measured, "measured tracks (any format compare reads) drawn beside the "
-                                            "simulation: a dotted trail and a ring at the latest sample per ball");
-  sub.add_option("--measured-offset", o->measuredOffset, "with --measured: measurement time of the strike, s "
-                                                         "(default: estimated from the data, as compare does)");
-  sub.add_option("--fps", o->fps, "frames per second of the sequence (default 30)")
-      ->check(CLI::Range(0.1, 10000.0));
+  sub.add_option("--video", o->video,
+                 "write the frames as an H.264 video (FILE.mp4) through ffmpeg; "
+                 "with or without --out");
+  sub.add_option("--measured", o->measured,
+                 "measured tracks (any format compare reads) drawn beside the "
+                 "simulation: a dotted trail and a ring at the latest sample per ball");
+  sub.add_option("--measured-offset", o->measuredOffset,
+                 "with --measured: measurement time of the strike, s "
+                 "(default: estimated from the data, as compare does)");
+  sub.add_option("--fps", o->fps, "frames per second of the sequence (default 30)")->check(CLI::Range(0.1, 10000.0));
   sub.add_option("--size", o->size, "image size WxH in pixels (default 1280x640)");
   sub.add_option("--camera", o->camera,
                  "top (orthographic, default), persp, or a camera file with the four "
                  "cushion-nose corners in pixels (docs/rendering.md)");
-  sub.add_option("--background", o->background,
-                 "image (e.g. a video frame) to draw onto instead of the table");
-  sub.add_option("--threads", o->threads, "PNG encoder threads (default 2)")
-      ->check(CLI::Range(1, 16));
+  sub.add_option("--background", o->background, "image (e.g. a video frame) to draw onto instead of the table");
+  sub.add_option("--threads", o->threads, "PNG encoder threads (default 2)")->check(CLI::Range(1, 16));
   sub.add_flag("--side-by-side", o->sideBySide,
                "with a background: the video frame on the left, the simulation from the same "
                "camera on the right (default: the simulation drawn onto the frame)");
   sub.add_option("--labels", o->labels, kLabelsHelp);
-  sub.footer("One frame per sample, paths growing as the shot goes. camera.json gives the image "
-             "size and table_to_pixel, the 3x3 matrix from (x, y, 1) in table metres at "
-             "ball-centre height to pixels (u right, v down). Files are written under a "
-             "temporary name and renamed when complete.");
+  sub.footer(
+      "One frame per sample, paths growing as the shot goes. camera.json gives the image "
+      "size and table_to_pixel, the 3x3 matrix from (x, y, 1) in table metres at "
+      "ball-centre height to pixels (u right, v down). Files are written under a "
+      "temporary name and renamed when complete.");
   return [o] { return runRender(*o); };
 }
 
@@ -376,14 +377,14 @@ std::function<int()> setupDiagram(CLI::App& sub) {
   auto o = std::make_shared<DiagramOptions>();
   sub.add_option("scene", o->scene, "scene file (JSON)")->required();
   sub.add_option("-o,--out", o->out, "output PNG (.png)")->required();
-  sub.add_option("--width", o->width, "image width in pixels (default 1600)")
-      ->check(CLI::Range(400, 8000));
+  sub.add_option("--width", o->width, "image width in pixels (default 1600)")->check(CLI::Range(400, 8000));
   sub.add_flag("--no-caption", o->noCaption, "leave out the caption line");
   sub.add_option("--labels", o->labels, kLabelsHelp);
-  sub.footer("Start positions faded, rest positions solid, full paths (dashed while sliding, "
-             "solid while rolling), ball-cushion contacts as rings with the cue ball's diamond "
-             "readings, ball-ball contacts as diamonds, labels kept off the paths, a legend and a "
-             "metre scale bar.");
+  sub.footer(
+      "Start positions faded, rest positions solid, full paths (dashed while sliding, "
+      "solid while rolling), ball-cushion contacts as rings with the cue ball's diamond "
+      "readings, ball-ball contacts as diamonds, labels kept off the paths, a legend and a "
+      "metre scale bar.");
   return [o] { return runDiagram(*o); };
 }
 
@@ -394,15 +395,19 @@ std::function<int()> setupSheet(CLI::App& sub) {
   sub.add_option("--grid", o->grid, "columns x rows (default 4x3)");
   sub.add_option("--tile-width", o->tileWidth, "width of one tile in pixels (default 480)")
       ->check(CLI::Range(120, 4000));
-  sub.add_flag("--events", o->events, "tiles at the strike and the impacts (ball-ball, ball-cushion) instead "
-                                      "of evenly spaced in time; each tile's caption names its event");
-  sub.add_flag("--phases", o->phases, "with --events: tiles at the phase changes too (slide_to_roll, "
-                                      "roll_to_spin, spin_stop, stop)");
-  sub.add_option("--labels", o->labels, "text at the event markers: none (default), diamonds, "
-                                        "time or both");
-  sub.footer("Every tile is captioned with its time since the strike (and with --events the event it "
-             "shows, e.g. \"t = 1.39 s  white - bottom cushion\"); an event sheet has as many tiles as "
-             "events, at most the grid.");
+  sub.add_flag("--events", o->events,
+               "tiles at the strike and the impacts (ball-ball, ball-cushion) instead "
+               "of evenly spaced in time; each tile's caption names its event");
+  sub.add_flag("--phases", o->phases,
+               "with --events: tiles at the phase changes too (slide_to_roll, "
+               "roll_to_spin, spin_stop, stop)");
+  sub.add_option("--labels", o->labels,
+                 "text at the event markers: none (default), diamonds, "
+                 "time or both");
+  sub.footer(
+      "Every tile is captioned with its time since the strike (and with --events the event it "
+      "shows, e.g. \"t = 1.39 s  white - bottom cushion\"); an event sheet has as many tiles as "
+      "events, at most the grid.");
   return [o] { return runSheet(*o); };
 }
 

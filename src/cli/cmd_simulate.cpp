@@ -25,8 +25,8 @@ struct SimulateOptions {
 };
 
 // the summary as JSON (docs/conventions.md lists the keys)
-nlohmann::json summaryJson(const std::string& scene, const Scene& sc, const Simulation& shot, const ThreeCushionReading& r,
-                           const RailRangeCount& rail, int impacts) {
+nlohmann::json summaryJson(const std::string& scene, const Scene& sc, const Simulation& shot,
+                           const ThreeCushionReading& r, const RailRangeCount& rail, int impacts) {
   using nlohmann::json;
   json j;
   j["scene"] = scene;
@@ -38,8 +38,12 @@ nlohmann::json summaryJson(const std::string& scene, const Scene& sc, const Simu
   j["cue_ball"] = shot.ids[size_t(sc.cueBall)];
   json cushions = json::array();
   for (const CushionContact& c : r.cushions)
-    cushions.push_back({{"t_s", c.t}, {"cushion", cushionName(c.cushion)}, {"x_m", c.p.x()}, {"y_m", c.p.y()},
-                        {"along_m", c.along}, {"diamond", c.diamond}});
+    cushions.push_back({{"t_s", c.t},
+                        {"cushion", cushionName(c.cushion)},
+                        {"x_m", c.p.x()},
+                        {"y_m", c.p.y()},
+                        {"along_m", c.along},
+                        {"diamond", c.diamond}});
   j["cushions"] = cushions;
   j["merged_rail_recontacts"] = r.mergedContacts;
   json hit = json::array();
@@ -49,10 +53,13 @@ nlohmann::json summaryJson(const std::string& scene, const Scene& sc, const Simu
   j["cushions_before_second"] = r.cushionsBeforeSecond;
   j["point"] = shot.ids.size() >= 3 ? json(r.scored) : json(nullptr);
   const RailLawRange range;
-  j["rail_law"] = {{"eq26", rail.eq26}, {"range_m_per_s", {range.vLow, range.vHigh}}, {"impacts", rail.impacts},
-                   {"below_range", rail.below}, {"above_range", rail.above}, {"fastest_m_per_s", rail.fastest}};
+  j["rail_law"] = {{"eq26", rail.eq26},         {"range_m_per_s", {range.vLow, range.vHigh}},
+                   {"impacts", rail.impacts},   {"below_range", rail.below},
+                   {"above_range", rail.above}, {"fastest_m_per_s", rail.fastest}};
   const Warnings& w = shot.final.warnings;
-  j["warnings"] = {{"event_cap", w.eventCap}, {"time_cap", w.timeCap}, {"non_finite", w.nonFinite},
+  j["warnings"] = {{"event_cap", w.eventCap},
+                   {"time_cap", w.timeCap},
+                   {"non_finite", w.nonFinite},
                    {"overlap_fixed", w.overlapFixed}};
   return j;
 }
@@ -64,8 +71,7 @@ int runSimulate(const SimulateOptions& o) {
   ThreeCushionReading r = readThreeCushion(sc.model, shot, sc.cueBall);
   const RailRangeCount rail = countRailRange(sc.model, shot);
   int impacts = 0;
-  for (const Event& e : shot.events)
-    impacts += e.type == EventType::BallBall || e.type == EventType::BallCushion;
+  for (const Event& e : shot.events) impacts += e.type == EventType::BallBall || e.type == EventType::BallCushion;
 
   if (!o.out.empty()) {
     // the size of the trajectory before it is sampled
@@ -75,10 +81,10 @@ int runSimulate(const SimulateOptions& o) {
     auto frames = sampleFrames(sc.model, shot, fps, sc.frames.until);
     writeFileAtomic(o.out, [&](std::ostream& s) { writeTrajectoryCsv(s, shot.ids, frames); });
   }
-  if (!o.events.empty())
-    writeFileAtomic(o.events, [&](std::ostream& s) { writeEventsCsv(s, shot); });
+  if (!o.events.empty()) writeFileAtomic(o.events, [&](std::ostream& s) { writeEventsCsv(s, shot); });
   if (!o.json.empty())
-    writeFileAtomic(o.json, [&](std::ostream& s) { s << summaryJson(o.scene, sc, shot, r, rail, impacts).dump(2) << "\n"; });
+    writeFileAtomic(o.json,
+                    [&](std::ostream& s) { s << summaryJson(o.scene, sc, shot, r, rail, impacts).dump(2) << "\n"; });
 
   // summary
   std::printf("scene:     %s (%s table, %s physics)\n", o.scene.c_str(), sc.model.table.preset.c_str(),
@@ -88,24 +94,23 @@ int runSimulate(const SimulateOptions& o) {
   std::printf("cue ball:  %s, cushions: %s\n", shot.ids[size_t(sc.cueBall)].c_str(),
               r.cushions.empty() ? "none" : r.cushionSequence().c_str());
   for (const auto& c : r.cushions)
-    std::printf("           %.3f s  %-6s at %.3f m = %.2f diamonds\n", c.t, cushionName(c.cushion),
-                c.along, c.diamond);
+    std::printf("           %.3f s  %-6s at %.3f m = %.2f diamonds\n", c.t, cushionName(c.cushion), c.along, c.diamond);
   std::string hit;
   for (int b : r.ballsHit) hit += (hit.empty() ? "" : ",") + shot.ids[size_t(b)];
   std::printf("balls hit: %s\n", hit.empty() ? "none" : hit.c_str());
   if (shot.ids.size() >= 3)
     std::printf("point:     %s (%d cushions before the second ball)\n", r.scored ? "yes" : "no",
                 r.cushionsBeforeSecond);
-  else if (!r.ballsHit.empty())
-    std::printf("first hit: after %d cushions\n", r.cushionsBeforeSecond);
+  else if (!r.ballsHit.empty()) std::printf("first hit: after %d cushions\n", r.cushionsBeforeSecond);
   if (r.mergedContacts > 0)
     std::printf("           (%d re-contacts of a rail the ball never left counted with the contact before)\n",
                 r.mergedContacts);
   const RailLawRange range;
   if (rail.eq26 && rail.below + rail.above > 0)
-    std::printf("rail law:  Eq. 26 outside %.2f-%.2f m/s (where it gives Han's measured e = 0.6-0.95) at %d of %d "
-                "cushion impacts (%d slower, %d faster; fastest %.2f m/s)\n",
-                range.vLow, range.vHigh, rail.below + rail.above, rail.impacts, rail.below, rail.above, rail.fastest);
+    std::printf(
+        "rail law:  Eq. 26 outside %.2f-%.2f m/s (where it gives Han's measured e = 0.6-0.95) at %d of %d "
+        "cushion impacts (%d slower, %d faster; fastest %.2f m/s)\n",
+        range.vLow, range.vHigh, rail.below + rail.above, rail.impacts, rail.below, rail.above, rail.fastest);
   if (rail.above > 0)
     std::fprintf(stderr,
                  "carom: warning: %d cushion impact(s) above %.2f m/s normal speed, where Han's Eq. 26 falls "
@@ -113,8 +118,8 @@ int runSimulate(const SimulateOptions& o) {
                  rail.above, range.vHigh, railLawAlternatives());
   const Warnings& w = shot.final.warnings;
   if (w.total() > 0)
-    std::fprintf(stderr, "carom: warning: %d event cap, %d time cap, %d non-finite, %d overlaps fixed\n",
-                 w.eventCap, w.timeCap, w.nonFinite, w.overlapFixed);
+    std::fprintf(stderr, "carom: warning: %d event cap, %d time cap, %d non-finite, %d overlaps fixed\n", w.eventCap,
+                 w.timeCap, w.nonFinite, w.overlapFixed);
   return 0;
 }
 }  // namespace
@@ -122,17 +127,20 @@ int runSimulate(const SimulateOptions& o) {
 std::function<int()> setupSimulate(CLI::App& sub) {
   auto o = std::make_shared<SimulateOptions>();
   sub.add_option("scene", o->scene, "scene file (JSON, docs/conventions.md)")->required();
-  sub.add_option("--fps", o->fps, "sampling rate of the trajectory CSV, frames per second "
-                                  "(default: the scene's frames.fps, else 600)")
+  sub.add_option("--fps", o->fps,
+                 "sampling rate of the trajectory CSV, frames per second "
+                 "(default: the scene's frames.fps, else 600)")
       ->check(CLI::PositiveNumber);
   sub.add_option("--out", o->out, "trajectory CSV: t,ball,x,y,vx,vy,wx,wy,wz,phase");
   sub.add_option("--events", o->events, "event CSV: t,type,ball,other,x,y,diamond");
-  sub.add_option("--json", o->json, "the summary as JSON: events, cushion sequence with diamonds, balls hit, "
-                                    "the point, rest time, rail-law range, warnings (docs/conventions.md)");
-  sub.footer("Prints the number of events, the rest time, the cue ball's cushion sequence with "
-             "diamond readings, the balls it hit and whether the three-cushion point was made, and how many "
-             "cushion impacts lie outside the speeds where Han's Eq. 26 was measured.\n"
-             "Output files are written under a temporary name and renamed when complete.");
+  sub.add_option("--json", o->json,
+                 "the summary as JSON: events, cushion sequence with diamonds, balls hit, "
+                 "the point, rest time, rail-law range, warnings (docs/conventions.md)");
+  sub.footer(
+      "Prints the number of events, the rest time, the cue ball's cushion sequence with "
+      "diamond readings, the balls it hit and whether the three-cushion point was made, and how many "
+      "cushion impacts lie outside the speeds where Han's Eq. 26 was measured.\n"
+      "Output files are written under a temporary name and renamed when complete.");
   return [o] { return runSimulate(*o); };
 }
 

@@ -20,8 +20,8 @@ struct StressCliOptions {
 };
 
 void printRow(const std::string& name, const StressCounts& c) {
-  std::printf("%-14s %8ld %9ld %8ld %8ld %8ld %8ld %8ld %8ld %8ld\n", name.c_str(), c.shots, c.events,
-              c.overlaps, c.offTable, c.energyGain, c.notEnded, c.nonFinite, c.warnings, c.rejected);
+  std::printf("%-14s %8ld %9ld %8ld %8ld %8ld %8ld %8ld %8ld %8ld\n", name.c_str(), c.shots, c.events, c.overlaps,
+              c.offTable, c.energyGain, c.notEnded, c.nonFinite, c.warnings, c.rejected);
 }
 
 int runStressCmd(const StressCliOptions& o) {
@@ -33,24 +33,23 @@ int runStressCmd(const StressCliOptions& o) {
   so.evolve.maxEvents = o.maxEvents;
   StressReport rep = runStress(so);
 
-  std::printf("%-14s %8s %9s %8s %8s %8s %8s %8s %8s %8s\n", "family", "shots", "events", "overlap",
-              "off", "energy", "no_end", "nan", "warning", "rejected");
+  std::printf("%-14s %8s %9s %8s %8s %8s %8s %8s %8s %8s\n", "family", "shots", "events", "overlap", "off", "energy",
+              "no_end", "nan", "warning", "rejected");
   for (const auto& f : rep.families) printRow(f.family, f.counts);
   printRow("total", rep.total);
   std::printf("worst: overlap %.3g m, off table %.3g m, energy gain %.3g J\n", rep.total.worstOverlap,
               rep.total.worstOffTable, rep.total.worstEnergyGain);
-  std::printf("thresholds: overlap > %g m, off table > %g m, energy gain > %g x max(1 J, E0)\n",
-              kStressOverlap, kStressOffTable, kStressEnergy);
+  std::printf("thresholds: overlap > %g m, off table > %g m, energy gain > %g x max(1 J, E0)\n", kStressOverlap,
+              kStressOffTable, kStressEnergy);
   std::printf("seed %llu, %.1f s\n", static_cast<unsigned long long>(o.seed), rep.seconds);
 
   for (size_t k = 0; k < rep.failures.size(); ++k) {
     const StressCase& c = rep.failures[k];
     const StressOutcome& r = rep.failureOutcomes[k];
     std::printf("FAIL %s %d/%d: %s: overlap %.3g m, off %.3g m, gain %.3g J, %s%s, warnings %d/%d/%d/%d%s%s\n",
-                c.family.c_str(), c.copy, c.index, c.label.c_str(), r.maxOverlap, r.maxOffTable,
-                r.maxEnergyGain, r.ended ? "ended" : "did not end", r.nonFinite ? ", NaN" : "",
-                r.warnings.eventCap, r.warnings.timeCap, r.warnings.nonFinite, r.warnings.overlapFixed,
-                r.rejected ? ", rejected: " : "", r.error.c_str());
+                c.family.c_str(), c.copy, c.index, c.label.c_str(), r.maxOverlap, r.maxOffTable, r.maxEnergyGain,
+                r.ended ? "ended" : "did not end", r.nonFinite ? ", NaN" : "", r.warnings.eventCap, r.warnings.timeCap,
+                r.warnings.nonFinite, r.warnings.overlapFixed, r.rejected ? ", rejected: " : "", r.error.c_str());
     if (!o.saveFailures.empty()) {
       std::filesystem::create_directories(o.saveFailures);
       const std::string path =
@@ -64,8 +63,7 @@ int runStressCmd(const StressCliOptions& o) {
 
 std::function<int()> setupStress(CLI::App& sub) {
   auto o = std::make_shared<StressCliOptions>();
-  sub.add_option("--shots", o->shots, "random shots (both presets, speeds up to 8 m/s)")
-      ->check(kNonNegative);
+  sub.add_option("--shots", o->shots, "random shots (both presets, speeds up to 8 m/s)")->check(kNonNegative);
   sub.add_option("--seed", o->seed, "seed of the random shots and the adversarial jitter");
   sub.add_flag("--adversarial", o->adversarial,
                "also run the adversarial set (corners, parallel rolling, clusters, cradles, "
@@ -75,10 +73,11 @@ std::function<int()> setupStress(CLI::App& sub) {
   sub.add_option("--max-events", o->maxEvents, "event cap per shot")->check(kPositive);
   sub.add_option("--save-failures", o->saveFailures,
                  "write each failing case as a scene file DIR/<family>_<index>.json");
-  sub.footer("Counts shots with: an overlap deeper than 1e-9 m, a ball off the table by more "
-             "than 1e-9 m, a rise of kinetic energy, no end (event or time cap), NaN, any warning.\n"
-             "Overlap and off-table are checked exactly over every segment of every path.\n"
-             "Exit status 0 when every count is zero, 1 otherwise.");
+  sub.footer(
+      "Counts shots with: an overlap deeper than 1e-9 m, a ball off the table by more "
+      "than 1e-9 m, a rise of kinetic energy, no end (event or time cap), NaN, any warning.\n"
+      "Overlap and off-table are checked exactly over every segment of every path.\n"
+      "Exit status 0 when every count is zero, 1 otherwise.");
   return [o] { return runStressCmd(*o); };
 }
 

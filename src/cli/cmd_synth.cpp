@@ -45,8 +45,7 @@ std::function<int()> setupSynth(CLI::App& sub) {
                  "parameters; PARAM=value sets a baseline parameter (e.g. e_ball=0.85)");
   sub.add_option("--noise", o->synth.noise, "RMS of the 2-D position noise, m (each axis gets noise/sqrt(2))")
       ->check(CLI::NonNegativeNumber);
-  sub.add_option("--fps", o->synth.fps, "frame rate of the measurement, 1/s (default 120)")
-      ->check(CLI::PositiveNumber);
+  sub.add_option("--fps", o->synth.fps, "frame rate of the measurement, 1/s (default 120)")->check(CLI::PositiveNumber);
   sub.add_option("--drop", o->synth.drop, "probability that a ball is missing from a frame (0..1)")
       ->check(CLI::Range(0.0, 0.99));
   sub.add_option("--seed", o->synth.seed, "seed of the noise and the drops (default 1)");
@@ -61,11 +60,12 @@ std::function<int()> setupSynth(CLI::App& sub) {
                  "e.g. 0.002; its first and last rows are always kept (default 0: off)")
       ->check(CLI::NonNegativeNumber);
   sub.add_option("-o,--out", o->out, "measurement CSV to write: t,ball,x,y")->required();
-  sub.footer("Simulates the scene with the hidden effects switched on (the scene file itself is not "
-             "changed), samples every ball at the frame rate from the strike until 0.3 s after rest, "
-             "adds Gaussian noise and drops frames; --round and --min-move then make it look like a tracker "
-             "that rounds positions and reports a ball only when it moved. The analysis is not told what was hidden.\n"
-             "Laws: carom law --list. The file is written under a temporary name and renamed.");
+  sub.footer(
+      "Simulates the scene with the hidden effects switched on (the scene file itself is not "
+      "changed), samples every ball at the frame rate from the strike until 0.3 s after rest, "
+      "adds Gaussian noise and drops frames; --round and --min-move then make it look like a tracker "
+      "that rounds positions and reports a ball only when it moved. The analysis is not told what was hidden.\n"
+      "Laws: carom law --list. The file is written under a temporary name and renamed.");
   return [o] { return runSynth(*o); };
 }
 

@@ -31,7 +31,7 @@ std::function<int()> setupSynth(CLI::App& sub);
 std::function<int()> setupFit(CLI::App& sub);
 std::function<int()> setupDiagnose(CLI::App& sub);
 std::function<int()> setupEmpirical(CLI::App& sub);
-std::function<int()> setupRender(CLI::App& sub);   // cmd_render.cpp (with CAROM_HAVE_RENDER)
+std::function<int()> setupRender(CLI::App& sub);  // cmd_render.cpp (with CAROM_HAVE_RENDER)
 std::function<int()> setupDiagram(CLI::App& sub);
 std::function<int()> setupSheet(CLI::App& sub);
 

@@ -43,22 +43,23 @@ std::string fitReportMd(const FitOutputs& out, const FitResult& r, const std::ve
       md << "| `" << r.params[k].name << "` | " << fmt("%.6g", r.value[Eigen::Index(k)]) << " | "
          << fmt("%.3g", r.stdErr[Eigen::Index(k)])
          << (k >= r.status.size() || r.status[k] == ParamStatus::Free ? ""
-             : r.status[k] == ParamStatus::OnGrid ? " (on a profile grid point: the refinement did not move it)"
-                                                  : std::string(" (") + paramStatusName(r.status[k]) + ")")
-         << " | " << (r.params[k].unit.empty() ? "-" : r.params[k].unit)
-         << " | " << fmt("%g", r.params[k].lo) << " .. " << fmt("%g", r.params[k].hi) << " |\n";
+                 : r.status[k] == ParamStatus::OnGrid ? " (on a profile grid point: the refinement did not move it)"
+                                                      : std::string(" (") + paramStatusName(r.status[k]) + ")")
+         << " | " << (r.params[k].unit.empty() ? "-" : r.params[k].unit) << " | " << fmt("%g", r.params[k].lo) << " .. "
+         << fmt("%g", r.params[k].hi) << " |\n";
     md << "\n";
     for (Eigen::Index a = 0; a < r.corr.rows(); ++a)
       for (Eigen::Index b = a + 1; b < r.corr.cols(); ++b)
         if (std::abs(r.corr(a, b)) > 0.8)
-          md << "Strongly correlated: `" << r.params[size_t(a)].name << "` and `" << r.params[size_t(b)].name
-             << "` (" << fmt("%.2f", r.corr(a, b)) << ").\n\n";
+          md << "Strongly correlated: `" << r.params[size_t(a)].name << "` and `" << r.params[size_t(b)].name << "` ("
+             << fmt("%.2f", r.corr(a, b)) << ").\n\n";
   }
   md << "Each shot's comparison under the fitted physics and its fitted strike:\n\n";
-  md << "| shot | RMSE (mm) | samples | struck ball | speed (m/s) | aim (deg) | side (R) | height (R) | strike at (s) | "
+  md << "| shot | RMSE (mm) | samples | struck ball | speed (m/s) | aim (deg) | side (R) | height (R) | strike at (s) "
+        "| "
         "report |"
-     << (scenes.empty() ? "" : " scene |") << "\n|---|---|---|---|---|---|---|---|---|---|" << (scenes.empty() ? "" : "---|")
-     << "\n";
+     << (scenes.empty() ? "" : " scene |") << "\n|---|---|---|---|---|---|---|---|---|---|"
+     << (scenes.empty() ? "" : "---|") << "\n";
   for (size_t i = 0; i < r.cases.size(); ++i) {
     const CaseFit& cf = r.cases[i];
     const InitialFit& f = cf.initial;
@@ -91,7 +92,8 @@ std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult&
       if (r.cases[i].initial.ok)
         writeFitCaseReport((fs::path(out.reportDir) / "shots" / r.cases[i].name).string(), cases[i], r.cases[i],
                            out.scenePaths[i], out.measuredPaths[i], compareFigures());
-    const std::string md = fitReportMd(out, r, cases, scenes.size() == r.cases.size() ? scenes : std::vector<std::string>{});
+    const std::string md =
+        fitReportMd(out, r, cases, scenes.size() == r.cases.size() ? scenes : std::vector<std::string>{});
     writeFileAtomic((fs::path(out.reportDir) / "report.md").string(), [&](std::ostream& s) { s << md; });
   }
   return scenes;

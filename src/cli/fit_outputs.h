@@ -11,11 +11,11 @@
 namespace carom::cli {
 
 struct FitOutputs {
-  std::string reportDir;               // "" = no report
-  std::string scenesDir;               // "" = no scenes
-  std::vector<std::string> scenePaths; // scene file of each case, in case order
+  std::string reportDir;                // "" = no report
+  std::string scenesDir;                // "" = no scenes
+  std::vector<std::string> scenePaths;  // scene file of each case, in case order
   std::vector<std::string> measuredPaths;
-  std::string physicsFile;             // --physics of the fit, "" if none (named in the report)
+  std::string physicsFile;  // --physics of the fit, "" if none (named in the report)
 };
 
 // The renderer's comparison figures (none when carom is built without it).

@@ -34,8 +34,9 @@ const Command kCommands[] = {
 
 int main(int argc, char** argv) {
   using namespace carom::cli;
-  CLI::App app{"carom: carom and three-cushion billiards physics (Han 2005), rendering and "
-               "model-versus-measurement analysis"};
+  CLI::App app{
+      "carom: carom and three-cushion billiards physics (Han 2005), rendering and "
+      "model-versus-measurement analysis"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("carom ") + kVersion);
   std::function<int()> run;

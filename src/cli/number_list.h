@@ -37,12 +37,10 @@ inline std::vector<double> parseNumberList(const std::string& text, const std::s
     std::string part;
     std::istringstream s(t);
     while (std::getline(s, part, ':')) parts.push_back(trimNumber(part));
-    if (parts.size() != 3)
-      throw InputError(what, "expected start:stop:step, got \"" + text + "\"");
+    if (parts.size() != 3) throw InputError(what, "expected start:stop:step, got \"" + text + "\"");
     const double a = parseFiniteNumber(parts[0], what, "start"), b = parseFiniteNumber(parts[1], what, "stop"),
                  st = parseFiniteNumber(parts[2], what, "step");
-    if (!(st > 0.0) || b < a)
-      throw InputError(what, "need stop >= start and step > 0 in \"" + text + "\"");
+    if (!(st > 0.0) || b < a) throw InputError(what, "need stop >= start and step > 0 in \"" + text + "\"");
     const long n = std::lround(std::floor((b - a) / st + 1e-9));
     if (n > 100000) throw InputError(what, "too many values in \"" + text + "\"");
     for (long i = 0; i <= n; ++i) out.push_back(a + double(i) * st);

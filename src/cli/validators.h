@@ -18,8 +18,7 @@ inline CLI::Validator numberCheck(bool strict) {
         } catch (const std::exception&) {
           used = 0;
         }
-        if (used != s.size() || s.empty() || !std::isfinite(x))
-          return "expected a number, got \"" + s + "\"";
+        if (used != s.size() || s.empty() || !std::isfinite(x)) return "expected a number, got \"" + s + "\"";
         if (strict ? !(x > 0.0) : !(x >= 0.0))
           return std::string("must be ") + (strict ? "> 0" : ">= 0") + ", got " + s;
         return {};

@@ -34,9 +34,8 @@ void writeFileAtomic(const std::string& path, const std::function<void(std::ostr
 }
 
 void writeBytesAtomic(const std::string& path, const void* data, size_t size) {
-  writeFileAtomic(path, [&](std::ostream& out) {
-    out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-  });
+  writeFileAtomic(
+      path, [&](std::ostream& out) { out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size)); });
 }
 
 }  // namespace carom

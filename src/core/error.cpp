@@ -4,7 +4,6 @@
 
 namespace carom {
 void demandFailed(const char* cond, const char* file, int line) {
-  throw InternalError(std::string("internal error: ") + cond + " failed at " + file + ":" +
-                      std::to_string(line));
+  throw InternalError(std::string("internal error: ") + cond + " failed at " + file + ":" + std::to_string(line));
 }
 }  // namespace carom

@@ -6,8 +6,7 @@
 
 namespace carom {
 
-Eigen::Matrix3d homography4(const std::array<Vec2, 4>& src, const std::array<Vec2, 4>& dst,
-                            bool conditionSource) {
+Eigen::Matrix3d homography4(const std::array<Vec2, 4>& src, const std::array<Vec2, 4>& dst, bool conditionSource) {
   // the conditioning: src -> (src - mean) / scale, scale the largest pairwise distance
   Eigen::Matrix3d N = Eigen::Matrix3d::Identity();
   std::array<Vec2, 4> p = src;

@@ -25,7 +25,10 @@ std::string closestName(std::string_view name, const std::vector<std::string>& k
   int bestD = 1 << 30;
   for (const auto& k : known) {
     int d = editDistance(name, k);
-    if (d < bestD) { bestD = d; best = k; }
+    if (d < bestD) {
+      bestD = d;
+      best = k;
+    }
   }
   return best;
 }

@@ -51,9 +51,12 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     // from the chord so far is an event (a cushion right after the strike)
     auto straightOn = [&](size_t j) {
       const Vec2 chord = s[j].p - s[k].p, step = s[j + 1].p - s[j].p;
-      return j == k || chord.norm() < threshold || step.dot(chord) > std::cos(std::numbers::pi / 4) * step.norm() * chord.norm();
+      return j == k || chord.norm() < threshold ||
+          step.dot(chord) > std::cos(std::numbers::pi / 4) * step.norm() * chord.norm();
     };
-    while (e + 1 < s.size() && (e - k < 3 || s[e + 1].t - s[k].t <= 0.06) && s[e + 1].t - s[k].t <= 0.12 && straightOn(e)) ++e;
+    while (e + 1 < s.size() && (e - k < 3 || s[e + 1].t - s[k].t <= 0.06) && s[e + 1].t - s[k].t <= 0.12 &&
+           straightOn(e))
+      ++e;
     Vec2 v, pk;
     if (!trackVelocity(tr, s[k].t, s[e].t, v, &pk) || v.norm() < 1e-6) {
       const double dt = k > 0 ? s[k].t - s[k - 1].t : spacing;
@@ -69,8 +72,8 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     // is the guess (the strike fit's box spans half to twice it), and the strike time then
     // hangs on the speed: t = tMove - chord / speed
     best.chord = 0.0;
-    if (const Vec2 chord = s[k].p - p0; chord.norm() >= threshold &&
-                                        v.dot(chord) < std::cos(std::numbers::pi / 4) * v.norm() * chord.norm()) {
+    if (const Vec2 chord = s[k].p - p0;
+        chord.norm() >= threshold && v.dot(chord) < std::cos(std::numbers::pi / 4) * v.norm() * chord.norm()) {
       const double dt = awayAtFirst ? spacing : std::max(s[k].t - tRest, 1e-4);
       v = chord.normalized() * std::max(v.norm(), chord.norm() / dt);
       pk = s[k].p;
@@ -104,8 +107,8 @@ double firstRunEnd(const std::vector<Event>& measured, int ball, double tStrike,
   return tStrike + cap;
 }
 
-double alignTime(const Model& model, const Simulation& shot, const Measurement& m, int ball, double guess, double window,
-                 double range) {
+double alignTime(const Model& model, const Simulation& shot, const Measurement& m, int ball, double guess,
+                 double window, double range) {
   const Track* tr = m.find(shot.ids[size_t(ball)]);
   if (!tr || tr->samples.size() < 2) return guess;
   std::vector<TrackSample> win;

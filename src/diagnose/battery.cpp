@@ -31,7 +31,7 @@ struct BatteryTuning {
   // sampling: common camera rates from webcams to high-speed, tracker noise 0.5-2 mm (2-D RMS),
   // up to 5 % of the positions lost
   std::array<double, 7> fps = {50.0, 60.0, 100.0, 120.0, 240.0, 300.0, 600.0};  // 1/s
-  double noiseLo = 0.5e-3, noiseHi = 2.0e-3;  // m
+  double noiseLo = 0.5e-3, noiseHi = 2.0e-3;                                    // m
   double dropHi = 0.05;
   double strikeTimeHi = 2.0;  // s: the measurement clock starts anywhere before the strike
   // tracking-like sampling (docs/diagnosis.md): 50 Hz, 1 mm rounding, a row after 2 mm of motion
@@ -39,8 +39,8 @@ struct BatteryTuning {
   // a hidden effect alone must move the balls by this RMS (over the shot, every ball) against
   // the preset's physics with the same strike: 5 mm, and 3 noise floors; less may be absorbed
   // by the fitted strike, and the case would test the noise instead of the diagnosis
-  double visibleAbs = 5e-3;    // m
-  double visibleNoise = 3.0;   // noise floors
+  double visibleAbs = 5e-3;      // m
+  double visibleNoise = 3.0;     // noise floors
   double visibilityStep = 0.02;  // s between compared positions
 };
 constexpr BatteryTuning kTune{};
@@ -390,7 +390,8 @@ CaseScore scoreVerdict(const BatteryCase& c, const std::string& verdict,
 }
 
 CaseScore scoreCase(const BatteryCase& c, const Diagnosis& d) {
-  CaseScore s = scoreVerdict(c, d.verdict, d.ladder.empty() ? std::vector<std::pair<std::string, double>>{} : d.ladder.back().params);
+  CaseScore s = scoreVerdict(c, d.verdict,
+                             d.ladder.empty() ? std::vector<std::pair<std::string, double>>{} : d.ladder.back().params);
   s.noiseFloor = d.noiseFloor;
   s.baselineRmse = d.baselineRmse;
   s.finalRmse = d.ladder.empty() ? d.baselineRmse : d.ladder.back().rmse;
@@ -409,8 +410,9 @@ BatterySummary summarizeBattery(const std::vector<CaseScore>& scores, double tol
   s.tolerance = tolerance;
   std::vector<double> errors;
   for (const CaseScore& c : scores) {
-    BatterySummary::Share& share =
-        c.kind == BatteryKind::Control ? s.controls : c.kind == BatteryKind::Single ? s.singles : s.pairs;
+    BatterySummary::Share& share = c.kind == BatteryKind::Control ? s.controls
+        : c.kind == BatteryKind::Single                           ? s.singles
+                                                                  : s.pairs;
     ++share.cases;
     share.right += c.outcome == BatteryOutcome::Right;
     s.falsePositives += c.outcome == BatteryOutcome::FalsePositive;
@@ -420,8 +422,7 @@ BatterySummary summarizeBattery(const std::vector<CaseScore>& scores, double tol
       std::sort(v.begin(), v.end());
       return v;
     };
-    const std::string named =
-        c.outcome == BatteryOutcome::NoCandidate ? "no candidate" : batteryLabel(sorted(c.named));
+    const std::string named = c.outcome == BatteryOutcome::NoCandidate ? "no candidate" : batteryLabel(sorted(c.named));
     ++s.confusion[batteryLabel(sorted(c.expected))][named];
     for (const ParamRecovery& r : c.recovery) {
       ++s.recovered;

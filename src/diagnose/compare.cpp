@@ -30,7 +30,8 @@ std::vector<std::string> eventLabels(const std::vector<Event>& evs, const std::v
       out.push_back(ordinal(k) + " cushion of " + ids[size_t(e.ball)] + " (" + cushionName(e.cushion) + ")");
     } else if (e.type == EventType::BallBall) {
       const int k = ++contacts[size_t(std::min(e.ball, e.other))][size_t(std::max(e.ball, e.other))];
-      out.push_back(ids[size_t(e.ball)] + " hits " + ids[size_t(e.other)] + (k > 1 ? " (" + ordinal(k) + " time)" : ""));
+      out.push_back(ids[size_t(e.ball)] + " hits " + ids[size_t(e.other)] +
+                    (k > 1 ? " (" + ordinal(k) + " time)" : ""));
     } else if (e.type == EventType::Strike) {
       out.push_back("strike of " + ids[size_t(std::max(e.ball, 0))]);
     } else {
@@ -93,7 +94,7 @@ void positionResiduals(const Model& model, const Simulation& shot, const SampleS
       const Segment& seg = path[k];
       // the general evolver's shots carry dense output: its segments are not closed-form pieces
       const Vec2 p = !shot.knots.empty() ? shot.stateAt(model, int(b), tau).p
-                     : tau <= seg.t0     ? seg.s.p
+          : tau <= seg.t0                ? seg.s.p
                                          : advance(model, seg.s, tau - seg.t0).p;
       r[Eigen::Index(2 * i)] = w * (p.x() - s.p[i].x());
       r[Eigen::Index(2 * i + 1)] = w * (p.y() - s.p[i].y());
@@ -162,7 +163,10 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
     if (isImpact(e)) simEvents.push_back(e);
   const auto mLabels = eventLabels(c.measuredEvents, shot.ids);
   const auto sLabels = eventLabels(simEvents, shot.ids);
-  struct Cand { size_t i, j; double dt; };
+  struct Cand {
+    size_t i, j;
+    double dt;
+  };
   std::vector<Cand> cands;
   for (size_t i = 0; i < c.measuredEvents.size(); ++i)
     for (size_t j = 0; j < simEvents.size(); ++j) {
@@ -229,7 +233,8 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
     Vec2 vm, vs;
     const int b = e.measured->type == EventType::BallBall ? e.simulated->other : e.simulated->ball;
     if (!outgoing(e.simulated->ball, e.measured->t, e.simulated->t + off, vm, vs)) {
-      if (e.measured->type != EventType::BallBall || !outgoing(b, e.measured->t, e.simulated->t + off, vm, vs)) continue;
+      if (e.measured->type != EventType::BallBall || !outgoing(b, e.measured->t, e.simulated->t + off, vm, vs))
+        continue;
     }
     if (e.measured->type == EventType::BallCushion) {
       const Vec2 in = -cushionNormal(e.measured->cushion);
@@ -269,7 +274,10 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
   }
 
   // first divergence
-  struct Hit { double t, tOk; int ball; };
+  struct Hit {
+    double t, tOk;
+    int ball;
+  };
   std::optional<Hit> first;
   for (const BallErrors& be : c.balls) {
     const int b = indexOf(be.ball);
@@ -289,7 +297,10 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
       const double ok = std::min(c.threshold, std::max(1.5 * c.noiseFloor, 0.5 * c.threshold));
       double tOk = be.t.front();
       for (size_t j = i + 1; j-- > 0;)
-        if (be.err[j] <= ok) { tOk = be.t[j]; break; }
+        if (be.err[j] <= ok) {
+          tOk = be.t[j];
+          break;
+        }
       if (!first || be.t[i] < first->t) first = Hit{be.t[i], tOk, b};
       break;
     }
@@ -302,7 +313,8 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
     // candidate events of that ball: strike (cue ball) and every impact involving it
     double spacing = 0.02;
     for (const BallErrors& be : c.balls)
-      if (indexOf(be.ball) == d.ball && be.t.size() > 1) spacing = (be.t.back() - be.t.front()) / double(be.t.size() - 1);
+      if (indexOf(be.ball) == d.ball && be.t.size() > 1)
+        spacing = (be.t.back() - be.t.front()) / double(be.t.size() - 1);
     const double limit = first->tOk + 2.0 * spacing;
     int pick = -2;  // -1: strike
     double pickT = -INFINITY;
@@ -323,7 +335,8 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
     // what differs right after that event
     std::string after;
     Vec2 vm, vs;
-    const double tSim = pick >= 0 && c.events[size_t(pick)].simulated ? c.events[size_t(pick)].simulated->t + off : pickT;
+    const double tSim =
+        pick >= 0 && c.events[size_t(pick)].simulated ? c.events[size_t(pick)].simulated->t + off : pickT;
     const bool haveMotion = outgoing(d.ball, pickT, tSim, vm, vs);
     if (pick >= 0 && !c.events[size_t(pick)].simulated) {
       after = "; the simulated shot has no such event";
@@ -340,7 +353,7 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
       } else {
         ang = signedAngle(vm, vs);
         what = id + " leaves " + fmt("%.1f", std::abs(ang)) + " deg " + (ang > 0 ? "counter-clockwise" : "clockwise") +
-               " of the measured direction";
+            " of the measured direction";
       }
       const double ratio = vs.norm() / vm.norm();
       if (std::abs(ratio - 1.0) >= 0.05)
@@ -349,12 +362,12 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
     }
     if (pick == -1)
       d.sentence = "the model leaves the data right after the strike of " + id + " at t = " + fmt("%.2f", pickT) +
-                   " s" + after + " (the error passes " + fmt("%.1f", c.threshold * 1e3) + " mm at t = " +
-                   fmt("%.2f", d.t) + " s)";
+          " s" + after + " (the error passes " + fmt("%.1f", c.threshold * 1e3) + " mm at t = " + fmt("%.2f", d.t) +
+          " s)";
     else
       d.sentence = "the model follows the data until the " + d.event + " at t = " + fmt("%.2f", pickT) + " s" + after +
-                   " (the error of " + id + " passes " + fmt("%.1f", c.threshold * 1e3) + " mm at t = " +
-                   fmt("%.2f", d.t) + " s)";
+          " (the error of " + id + " passes " + fmt("%.1f", c.threshold * 1e3) + " mm at t = " + fmt("%.2f", d.t) +
+          " s)";
     c.firstDivergence = d;
   }
 
@@ -368,15 +381,17 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
 
   // summary
   const std::string cue = shot.ids[size_t(c.cueBall)];
-  auto seq = [](const ThreeCushionReading& r) { return r.cushions.empty() ? std::string("none") : r.cushionSequence(); };
+  auto seq = [](const ThreeCushionReading& r) {
+    return r.cushions.empty() ? std::string("none") : r.cushionSequence();
+  };
   c.summary = "Position RMSE " + fmt("%.1f", c.rmse * 1e3) + " mm over " + std::to_string(c.balls.size()) + " balls (" +
-              std::to_string(c.samples) + " samples); noise floor " + fmt("%.2f", c.noiseFloor * 1e3) + " mm. Cue ball " +
-              cue + ": measured cushions " + seq(c.measuredReading) + (c.measuredReading.scored ? " (point)" : " (no point)") +
-              ", simulated " + seq(c.simulatedReading) + (c.simulatedReading.scored ? " (point)" : " (no point)") + ". " +
-              (c.firstDivergence ? std::string(1, char(std::toupper(c.firstDivergence->sentence[0]))) +
-                                       c.firstDivergence->sentence.substr(1) + "."
-                                 : "The model stays within " + fmt("%.1f", c.threshold * 1e3) +
-                                       " mm of the data (the divergence threshold) to the end.");
+      std::to_string(c.samples) + " samples); noise floor " + fmt("%.2f", c.noiseFloor * 1e3) + " mm. Cue ball " + cue +
+      ": measured cushions " + seq(c.measuredReading) + (c.measuredReading.scored ? " (point)" : " (no point)") +
+      ", simulated " + seq(c.simulatedReading) + (c.simulatedReading.scored ? " (point)" : " (no point)") + ". " +
+      (c.firstDivergence ? std::string(1, char(std::toupper(c.firstDivergence->sentence[0]))) +
+               c.firstDivergence->sentence.substr(1) + "."
+                         : "The model stays within " + fmt("%.1f", c.threshold * 1e3) +
+               " mm of the data (the divergence threshold) to the end.");
   return c;
 }
 

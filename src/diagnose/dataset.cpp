@@ -39,7 +39,8 @@ FitCase loadFitCase(const std::string& scenePath, const std::string& measuredPat
 std::vector<FitCase> loadDataset(const std::string& dir, int limit, const std::vector<std::string>& only,
                                  std::vector<std::string>* skipped) {
   const fs::path shots = fs::path(dir) / "shots";
-  if (!fs::is_directory(shots)) throw InputError(dir, "no shots/ folder (expected DIR/shots/NNN/{scene.json,measured.csv})");
+  if (!fs::is_directory(shots))
+    throw InputError(dir, "no shots/ folder (expected DIR/shots/NNN/{scene.json,measured.csv})");
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(shots))
     if (e.is_directory()) names.push_back(e.path().filename().string());
@@ -116,9 +117,8 @@ nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases) {
     json init = json::object();
     for (size_t b = 0; b < f.state.balls.size(); ++b) {
       const BallState& st = f.state.balls[b];
-      init[f.state.ids[b]] = {{"pos", {st.p.x(), st.p.y()}},
-                              {"vel", {st.v.x(), st.v.y()}},
-                              {"spin", {st.w.x(), st.w.y(), st.w.z()}}};
+      init[f.state.ids[b]] = {
+          {"pos", {st.p.x(), st.p.y()}}, {"vel", {st.v.x(), st.v.y()}}, {"spin", {st.w.x(), st.w.y(), st.w.z()}}};
     }
     s["initial_state"] = init;
     s["strike"] = {{"ball", i < cases.size() ? cases[i].before.ids[size_t(f.ball)] : std::to_string(f.ball)},
@@ -163,7 +163,8 @@ std::vector<InitialFit> readFitStrikes(const std::string& path, const std::vecto
     const auto& st = s["strike"];
     for (const char* k : {"speed", "aim_deg", "side", "height", "elevation_deg"})
       if (!st.contains(k) || !st[k].is_number()) throw InputError(path, where + ".strike." + k + ": expected a number");
-    if (!st.contains("ball") || !st["ball"].is_string()) throw InputError(path, where + ".strike.ball: expected a ball id");
+    if (!st.contains("ball") || !st["ball"].is_string())
+      throw InputError(path, where + ".strike.ball: expected a ball id");
     const std::string id = st["ball"].get<std::string>();
     int ball = -1;
     for (size_t b = 0; b < c.before.ids.size(); ++b)

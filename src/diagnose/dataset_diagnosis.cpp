@@ -55,7 +55,7 @@ struct Run {
   const DatasetDiagnoseOptions& opt;
   DatasetDiagnosis& d;
   FitOptions fo;
-  std::vector<size_t> subset;  // the shots the candidates are screened on
+  std::vector<size_t> subset;    // the shots the candidates are screened on
   std::vector<std::string> own;  // the scenes' own laws: fitted in every rung
   double floor = 0.0;
   Clock::time_point start = Clock::now();  // progress and the reported seconds only
@@ -124,7 +124,8 @@ struct Run {
     if (params.size() > 2 && before.size() < params.size())
       for (size_t k = 0; k < params.size(); ++k) {
         bool old = false;
-        for (const FreeParam& b : before) old = old || (b.law == params[k].law && b.index == params[k].index && b.name == params[k].name);
+        for (const FreeParam& b : before)
+          old = old || (b.law == params[k].law && b.index == params[k].index && b.name == params[k].name);
         if (!old) o.profileOnly.push_back(int(k));
       }
     FitResult r = fitPhysics(cs, params, o, &strikes);
@@ -319,7 +320,8 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
         run.score(tried[i], fits[i], cur.fit);
         char buf[200];
         std::snprintf(buf, sizeof buf, "rung %d, full fit of %s: RMSE %.2f mm, dBIC %+.1f%s", rung + 1,
-                      tried[i].name.c_str(), fits[i].rmse * 1e3, tried[i].deltaBic, tried[i].decisive ? " (decisive)" : "");
+                      tried[i].name.c_str(), fits[i].rmse * 1e3, tried[i].deltaBic,
+                      tried[i].decisive ? " (decisive)" : "");
         run.progress(buf);
       }
     }
@@ -403,14 +405,15 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
     }
   } else {
     d.verdict = "most likely missing: " + joined(set);
-    std::snprintf(buf, sizeof buf,
-                  "%s over the %zu shots: median cue-ball RMSE %.1f -> %.1f cm in sample, %.1f -> %.1f cm held out "
-                  "(%d folds)%s.",
-                  joined(set).c_str(), cases.size(), base.cue.median * 100, last.cue.median * 100,
-                  base.cueHeldOut.median * 100, last.cueHeldOut.median * 100, d.folds,
-                  last.fit.rmse > T.floorFactor * d.noiseFloor
-                      ? (", it explains part: " + std::to_string(int(std::lround(floors))) + " noise floors remain").c_str()
-                      : "");
+    std::snprintf(
+        buf, sizeof buf,
+        "%s over the %zu shots: median cue-ball RMSE %.1f -> %.1f cm in sample, %.1f -> %.1f cm held out "
+        "(%d folds)%s.",
+        joined(set).c_str(), cases.size(), base.cue.median * 100, last.cue.median * 100, base.cueHeldOut.median * 100,
+        last.cueHeldOut.median * 100, d.folds,
+        last.fit.rmse > T.floorFactor * d.noiseFloor
+            ? (", it explains part: " + std::to_string(int(std::lround(floors))) + " noise floors remain").c_str()
+            : "");
   }
   d.sentence = buf;
   // the cases get the final physics and strikes

@@ -19,8 +19,9 @@ namespace {
 
 using nlohmann::json;
 
-
-json quartilesJson(const Quartiles& q) { return {{"q1_m", jsonNumber(q.q1)}, {"median_m", jsonNumber(q.median)}, {"q3_m", jsonNumber(q.q3)}}; }
+json quartilesJson(const Quartiles& q) {
+  return {{"q1_m", jsonNumber(q.q1)}, {"median_m", jsonNumber(q.median)}, {"q3_m", jsonNumber(q.q3)}};
+}
 
 std::string rungName(const DatasetRung& r) {
   if (r.laws.empty()) return "baseline";
@@ -34,7 +35,8 @@ std::vector<size_t> worstFirst(const DatasetDiagnosis& d) {
   const DatasetRung& last = d.ladder.back();
   std::vector<size_t> order(last.shots.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return last.shots[a].cue > last.shots[b].cue; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return last.shots[a].cue > last.shots[b].cue; });
   return order;
 }
 
@@ -75,10 +77,18 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
     e["shots_improved"] = r.improved;
     e["tried"] = json::array();
     for (const DatasetCandidate& c : r.tried) {
-      json t = {{"law", c.name},          {"rmse_m", c.rmseAfter},       {"delta_bic", c.deltaBic},
-                {"decisive", c.decisive}, {"failed", c.failed},          {"held_out_checked", c.heldOutChecked},
-                {"held_out_cue_ball_median_m", jsonNumber(c.heldOutCueMedian)}, {"full_fit", c.fullFit},
-                {"screening", {{"delta_bic", c.screenBic}, {"rmse_m", jsonNumber(c.screenRmse)}, {"rung_rmse_m", jsonNumber(c.screenRefRmse)}}}};
+      json t = {{"law", c.name},
+                {"rmse_m", c.rmseAfter},
+                {"delta_bic", c.deltaBic},
+                {"decisive", c.decisive},
+                {"failed", c.failed},
+                {"held_out_checked", c.heldOutChecked},
+                {"held_out_cue_ball_median_m", jsonNumber(c.heldOutCueMedian)},
+                {"full_fit", c.fullFit},
+                {"screening",
+                 {{"delta_bic", c.screenBic},
+                  {"rmse_m", jsonNumber(c.screenRmse)},
+                  {"rung_rmse_m", jsonNumber(c.screenRefRmse)}}}};
       t["params"] = json::object();
       for (const auto& [n, v] : c.params) t["params"][n] = v;
       e["tried"].push_back(t);
@@ -150,7 +160,8 @@ plot::Figure ladderCdfFigure(const DatasetDiagnosis& d) {
 }
 
 void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis& d, const std::vector<FitCase>& cases,
-                                 const DatasetReportFiles& files, const FigureWriter& figures, const PlotPngWriter& png) {
+                                 const DatasetReportFiles& files, const FigureWriter& figures,
+                                 const PlotPngWriter& png) {
   const fs::path D(dir);
   fs::create_directories(D);
   const DatasetRung& last = d.ladder.back();
@@ -222,7 +233,8 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
       const DatasetRung& r = d.ladder[k];
       if (r.tried.empty()) continue;
       o << "From " << rungName(r) << " (screened on a subset of shots, the best fitted over every shot):\n\n"
-        << "| candidate | screening: RMSE (mm) | screening dBIC | every shot: RMSE (mm) | dBIC | decisive | held-out cue "
+        << "| candidate | screening: RMSE (mm) | screening dBIC | every shot: RMSE (mm) | dBIC | decisive | held-out "
+           "cue "
            "median |\n|---|---|---|---|---|---|---|\n";
       for (const DatasetCandidate& c : r.tried)
         o << "| " << c.name << (c.failed ? " (failed fit)" : "") << " | " << fmt("%.2f", c.screenRefRmse * 1e3, "-")

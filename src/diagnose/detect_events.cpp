@@ -135,8 +135,8 @@ std::vector<Event> detectEvents(const Measurement& m, const Model& model, const 
         if (d > margin || vnIn < vmin || vnOut > -vmin) continue;
         // contact time: incoming line reaches the contact line; outgoing line left it
         const double dIn = contactDistance(model, c, pin), dOut = contactDistance(model, c, pout);
-        const double tIn = s[i].t + dIn / vnIn;      // d falls at rate vnIn
-        const double tOut = s[i].t + dOut / vnOut;   // vnOut < 0: back-extrapolated
+        const double tIn = s[i].t + dIn / vnIn;     // d falls at rate vnIn
+        const double tOut = s[i].t + dOut / vnOut;  // vnOut < 0: back-extrapolated
         double tc = 0.5 * (tIn + tOut);
         tc = std::clamp(tc, i > 0 ? s[i - 1].t : s[i].t - dt, i + 1 < s.size() ? s[i + 1].t : s[i].t + dt);
         if (tc - lastT < Wc) continue;  // the same contact seen twice
@@ -165,14 +165,15 @@ std::vector<Event> detectEvents(const Measurement& m, const Model& model, const 
       // distances at the union of both sample times inside the common span
       std::vector<double> ts;
       const double lo = std::max(A.t0(), B.t0()), hi = std::min(A.t1(), B.t1());
-      for (const auto& x : A.samples) if (x.t >= lo && x.t <= hi) ts.push_back(x.t);
-      for (const auto& x : B.samples) if (x.t >= lo && x.t <= hi) ts.push_back(x.t);
+      for (const auto& x : A.samples)
+        if (x.t >= lo && x.t <= hi) ts.push_back(x.t);
+      for (const auto& x : B.samples)
+        if (x.t >= lo && x.t <= hi) ts.push_back(x.t);
       std::sort(ts.begin(), ts.end());
       ts.erase(std::unique(ts.begin(), ts.end()), ts.end());
       std::vector<double> D(ts.size());
       const double hA = medianSpacing(A), hB = medianSpacing(B);
-      for (size_t k = 0; k < ts.size(); ++k)
-        D[k] = (heldPosition(A, ts[k], hA) - heldPosition(B, ts[k], hB)).norm();
+      for (size_t k = 0; k < ts.size(); ++k) D[k] = (heldPosition(A, ts[k], hA) - heldPosition(B, ts[k], hB)).norm();
       double lastT = -1e9;
       for (size_t k = 0; k < ts.size(); ++k) {
         const double dPrev = k > 0 ? D[k - 1] : 1e9, dNext = k + 1 < ts.size() ? D[k + 1] : 1e9;

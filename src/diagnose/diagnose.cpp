@@ -46,8 +46,10 @@ std::vector<std::string> candidateNames(const Model& model, std::vector<std::str
     if (lawIsOn(model, l)) continue;
     if (l->params.empty()) continue;  // formula effects are the user's own
     if (!l->candidate) {
-      if (notTested) notTested->push_back(std::string(l->name) + ": a law for coefficients measured from the data "
-                                                                  "(carom empirical --fit), not fitted by the diagnosis");
+      if (notTested)
+        notTested->push_back(std::string(l->name) +
+                             ": a law for coefficients measured from the data "
+                             "(carom empirical --fit), not fitted by the diagnosis");
       continue;
     }
     if (l->kind == LawKind::CueStrike) {
@@ -177,11 +179,10 @@ ParamStatus Context::statusOf(const FitResult& fit, size_t k) const {
   try {
     for (const FreeParam& q : resolveFreeParams(m, name, "diagnose"))
       if (q.law == p.law && q.index == p.index) def = getParam(m, q);
-  } catch (const InputError&) {
-  }
+  } catch (const InputError&) {}
   const double v = fit.value[Eigen::Index(k)];
   return std::isfinite(def) && std::abs(v - def) <= kFitTuning.unmovedShare * (p.hi - p.lo) ? ParamStatus::Unmoved
-                                                                                              : ParamStatus::Free;
+                                                                                            : ParamStatus::Free;
 }
 
 double Context::evidence(const FitResult& fit, const FitResult& ref) const { return deltaBicEffective(fit, ref); }
@@ -199,7 +200,7 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   Diagnosis d;
   diagnosis::Context c(shot, opt, d);
   diagnosis::baseline(c);
-  diagnosis::rank(c);      // may refit the baseline from a better strike basin
+  diagnosis::rank(c);  // may refit the baseline from a better strike basin
   diagnosis::localize(c);
   diagnosis::search(c);
   diagnosis::verdict(c);

@@ -21,8 +21,9 @@ std::vector<std::string> onlyCandidates(const std::vector<std::string>& names, c
       continue;
     }
     const std::string close = closestName(n, names);
-    throw InputError("--only", "\"" + n + "\" is not a candidate for " + of +
-                                   (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
+    throw InputError(
+        "--only",
+        "\"" + n + "\" is not a candidate for " + of + (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
   }
   return keep;
 }

@@ -18,7 +18,7 @@ namespace {
 
 // along/cross split, growth and place of the error in each segment that leaves the floor
 std::vector<Localized> localizeSegments(const Model& model, const Simulation& shot, const Comparison& c,
-                                const Measurement& m, double threshold) {
+                                        const Measurement& m, double threshold) {
   std::vector<Localized> out;
   for (const SegmentErrors& sg : c.segments) {
     if (sg.samples < 4 || sg.rmse <= threshold) continue;
@@ -80,7 +80,9 @@ std::vector<Localized> localizeSegments(const Model& model, const Simulation& sh
                   "%s, %s -> %s (t = %.2f-%.2f s): RMSE %.1f mm (%s: along %.1f, across %.1f mm), %s%s, "
                   "centred near (%.2f, %.2f) m",
                   L.ball.c_str(), L.from.c_str(), L.to.c_str(), L.t0, L.t1, L.rmse * 1e3,
-                  L.alongRms > 2.0 * L.crossRms ? "along-track" : L.crossRms > 2.0 * L.alongRms ? "cross-track" : "mixed",
+                  L.alongRms > 2.0 * L.crossRms       ? "along-track"
+                      : L.crossRms > 2.0 * L.alongRms ? "cross-track"
+                                                      : "mixed",
                   L.alongRms * 1e3, L.crossRms * 1e3, L.growth.c_str(),
                   L.slidingShare > 0.8 ? ", only while sliding" : "", L.centroid.x(), L.centroid.y());
     L.character = b;

@@ -52,7 +52,8 @@ CandidateResult resultOf(const Context& c, const std::string& name, const FitRes
   const std::vector<FreeParam> own = resolveFreeParams(m, {name}, "diagnose");
   for (const FreeParam& p : own)
     for (size_t k = 0; k < f.params.size(); ++k)
-      if (f.params[k].law == p.law && f.params[k].index == p.index && (p.law.empty() ? f.params[k].name == p.name : true)) {
+      if (f.params[k].law == p.law && f.params[k].index == p.index &&
+          (p.law.empty() ? f.params[k].name == p.name : true)) {
         r.paramNames.push_back(p.name);
         r.values.push_back(f.value[Eigen::Index(k)]);
         r.stdErr.push_back(f.stdErr[Eigen::Index(k)]);
@@ -94,7 +95,7 @@ FitResult fitCandidate(Context& c, const std::string& name) {
 // two candidates' fits end about equally well: the data cannot tell them apart
 bool closeFits(const Context& c, const CandidateResult& a, const CandidateResult& b) {
   return std::abs(a.rmseAfter - b.rmseAfter) <
-         kDiagnoseTuning.confoundedGap * std::min(a.rmseAfter, b.rmseAfter) + 0.1 * c.floor;
+      kDiagnoseTuning.confoundedGap * std::min(a.rmseAfter, b.rmseAfter) + 0.1 * c.floor;
 }
 
 // the strike refitted at nearby values of each parameter; the fit restarted from the best

@@ -66,12 +66,16 @@ plot::Figure ladderFigure(const Diagnosis& d) {
   for (size_t k = 0; k < d.ladder.size(); ++k) {
     s.x.push_back(double(k));
     s.y.push_back(d.ladder[k].rmse * 1e3);
-    fig.x.ticks.push_back({double(k), k == 0 ? "baseline" : "+ " + (d.ladder[k].added.empty() && !d.ladder[k].laws.empty() ? d.ladder[k].laws.back() : d.ladder[k].added)});
+    fig.x.ticks.push_back({double(k),
+                           k == 0 ? "baseline"
+                                  : "+ " +
+                                   (d.ladder[k].added.empty() && !d.ladder[k].laws.empty() ? d.ladder[k].laws.back()
+                                                                                           : d.ladder[k].added)});
   }
   if (fig.x.ticks.empty()) fig.x.ticks.push_back({0.0, "baseline"});
   fig.series.push_back(std::move(s));
-  fig.refs.push_back({plot::RefDirection::Horizontal, d.noiseFloor * 1e3, "noise floor " + fmt("%.2f", d.noiseFloor * 1e3) + " mm",
-                    0xd55e00, true, 1.5});
+  fig.refs.push_back({plot::RefDirection::Horizontal, d.noiseFloor * 1e3,
+                      "noise floor " + fmt("%.2f", d.noiseFloor * 1e3) + " mm", 0xd55e00, true, 1.5});
   return fig;
 }
 
@@ -134,17 +138,28 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
   json loc;
   if (d.firstDivergence) {
     const Divergence& v = *d.firstDivergence;
-    loc["first_divergence"] = {{"t", v.t}, {"ball", v.ball >= 0 ? json(v.ball) : json(nullptr)},
-                               {"event", v.event}, {"event_t", v.eventTime}, {"sentence", v.sentence}};
+    loc["first_divergence"] = {{"t", v.t},
+                               {"ball", v.ball >= 0 ? json(v.ball) : json(nullptr)},
+                               {"event", v.event},
+                               {"event_t", v.eventTime},
+                               {"sentence", v.sentence}};
   } else {
     loc["first_divergence"] = nullptr;
   }
   loc["segments"] = json::array();
   for (const Localized& l : d.localization)
-    loc["segments"].push_back({{"ball", l.ball}, {"from", l.from}, {"to", l.to}, {"t0", l.t0}, {"t1", l.t1},
-                               {"rmse_m", l.rmse}, {"along_rms_m", l.alongRms}, {"cross_rms_m", l.crossRms},
-                               {"growth", l.growth}, {"sliding_share", l.slidingShare},
-                               {"centroid", {l.centroid.x(), l.centroid.y()}}, {"character", l.character}});
+    loc["segments"].push_back({{"ball", l.ball},
+                               {"from", l.from},
+                               {"to", l.to},
+                               {"t0", l.t0},
+                               {"t1", l.t1},
+                               {"rmse_m", l.rmse},
+                               {"along_rms_m", l.alongRms},
+                               {"cross_rms_m", l.crossRms},
+                               {"growth", l.growth},
+                               {"sliding_share", l.slidingShare},
+                               {"centroid", {l.centroid.x(), l.centroid.y()}},
+                               {"character", l.character}});
   j["localization"] = loc;
   j["confounded"] = json::array();
   for (const auto& [a, b] : d.confounded) j["confounded"].push_back({a, b});
@@ -153,9 +168,8 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
   return j;
 }
 
-void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot,
-                          const std::string& sceneFile, const std::string& measuredFile,
-                          const FigureWriter& figures, const PlotPngWriter& png) {
+void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot, const std::string& sceneFile,
+                          const std::string& measuredFile, const FigureWriter& figures, const PlotPngWriter& png) {
   fs::create_directories(dir);
   const fs::path D(dir);
   writeJsonFile((D / "report.json").string(), diagnosisJson(d));
@@ -164,7 +178,8 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
   if (png) png(ladder, (D / "ladder.png").string());
   // the comparison of the first and the last rung
   if (!d.rungFits.empty()) {
-    writeRungReport((D / "baseline").string(), d.baselineModel, d.rungFits.front(), shot, sceneFile, measuredFile, figures);
+    writeRungReport((D / "baseline").string(), d.baselineModel, d.rungFits.front(), shot, sceneFile, measuredFile,
+                    figures);
     if (d.rungFits.size() > 1)
       writeRungReport((D / "final").string(), d.finalModel, d.rungFits.back(), shot, sceneFile, measuredFile, figures);
   }
@@ -177,7 +192,8 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
     if (d.firstDivergence) o << d.firstDivergence->sentence << "\n\n";
     else o << "The baseline follows the data within the divergence threshold throughout.\n\n";
     if (!d.localization.empty()) {
-      o << "Segments whose error is above " << "the noise floor:\n\n";
+      o << "Segments whose error is above "
+        << "the noise floor:\n\n";
       for (const Localized& l : d.localization) o << "- " << l.character << "\n";
       o << "\n";
     }
@@ -203,8 +219,8 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
         p += b;
       }
       o << "| " << rank++ << " | " << r.name << (r.isParameter ? " (parameter)" : "") << " | " << p << " | "
-        << fmt("%.2f", r.rmseBefore * 1e3) << " | " << fmt("%.2f", r.rmseAfter * 1e3) << " | " << fmt("%+.1f", r.deltaBic)
-        << " | " << (r.decisive ? "yes" : "") << " |\n";
+        << fmt("%.2f", r.rmseBefore * 1e3) << " | " << fmt("%.2f", r.rmseAfter * 1e3) << " | "
+        << fmt("%+.1f", r.deltaBic) << " | " << (r.decisive ? "yes" : "") << " |\n";
     }
     if (!d.failed.empty()) {
       o << "\nFailed fits (ended worse than the baseline, not ranked):";

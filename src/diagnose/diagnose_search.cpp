@@ -89,8 +89,8 @@ void addRung(Context& c, const std::vector<std::string>& set, const std::string&
   if (c.opt.progress) {
     std::string s;
     for (const std::string& n : set) s += (s.empty() ? "" : "+") + n;
-    std::fprintf(stderr, "diagnose: rung %zu: %s, RMSE %.2f mm (evidence %+.1f)\n", c.d.ladder.size() - 1,
-                 s.c_str(), f.rmse * 1e3, r.evidence);
+    std::fprintf(stderr, "diagnose: rung %zu: %s, RMSE %.2f mm (evidence %+.1f)\n", c.d.ladder.size() - 1, s.c_str(),
+                 f.rmse * 1e3, r.evidence);
   }
 }
 
@@ -127,8 +127,8 @@ bool roomLeft(const Context& c, const FitResult& f) {
 struct Screened {
   double rmse = INFINITY;  // the best the screen reached, m
   std::string name;
-  bool probed = false;     // a probe reached it: the full fit starts from there as well
-  Model model;             // the probe's model and strike
+  bool probed = false;  // a probe reached it: the full fit starts from there as well
+  Model model;          // the probe's model and strike
   InitialFit init;
 };
 
@@ -243,8 +243,7 @@ void search(Context& c) {
       if (c.decisive(f, c.fits.at(Context::key({top[a]}))) && c.decisive(f, c.fits.at(Context::key({top[b]}))) &&
           !inert(c, f, top[a]) && !inert(c, f, top[b]))
         options.push_back({pair, c.evidence(f, c.base)});
-      else
-        singleFromPair(pair, f);
+      else singleFromPair(pair, f);
     }
   // the best single's partners beyond the few best singles, when it stays above the floor: the
   // partner of a hidden pair may do nothing alone (screen above)
@@ -262,16 +261,16 @@ void search(Context& c) {
         if (c.opt.progress)
           std::fprintf(stderr, "diagnose: pair %s+%s RMSE %.2f mm, evidence %+.1f\n", best[0].c_str(),
                        partners[q].name.c_str(), f.rmse * 1e3, c.evidence(f, c.base));
-        if (c.decisive(f, single) && (other == c.fits.end() || c.decisive(f, other->second)) &&
-            !inert(c, f, best[0]) && !inert(c, f, partners[q].name))
+        if (c.decisive(f, single) && (other == c.fits.end() || c.decisive(f, other->second)) && !inert(c, f, best[0]) &&
+            !inert(c, f, partners[q].name))
           options.push_back({pair, c.evidence(f, c.base)});
-        else
-          singleFromPair(pair, f);
+        else singleFromPair(pair, f);
       }
     }
   }
   if (options.empty()) return;
-  std::stable_sort(options.begin(), options.end(), [](const Option& x, const Option& y) { return x.evidence < y.evidence; });
+  std::stable_sort(options.begin(), options.end(),
+                   [](const Option& x, const Option& y) { return x.evidence < y.evidence; });
   std::vector<std::string> set = options.front().set;
   {
     std::string added;
@@ -284,7 +283,8 @@ void search(Context& c) {
       const FitResult pairFit = thorough(c, set);
       for (size_t k = 0; k < 2 && set.size() == 2; ++k) {
         const std::vector<std::string> one = {set[1 - k]};
-        const FitResult& fw = c.keep(one, c.fitFromModel(one, c.modelAt(one, pairFit), pairFit.cases[0].initial, c.opt.fit));
+        const FitResult& fw =
+            c.keep(one, c.fitFromModel(one, c.modelAt(one, pairFit), pairFit.cases[0].initial, c.opt.fit));
         if (c.opt.progress)
           std::fprintf(stderr, "diagnose: %s refitted from the pair without %s: RMSE %.2f mm\n", one[0].c_str(),
                        set[k].c_str(), fw.rmse * 1e3);

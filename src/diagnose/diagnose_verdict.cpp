@@ -47,8 +47,8 @@ void verdict(Context& c) {
                     floors);
       d.verdict = b;
       d.sentence = d.verdict +
-                   ": something is missing that no candidate covers; see the localization below and the "
-                   "baseline's comparison report";
+          ": something is missing that no candidate covers; see the localization below and the "
+          "baseline's comparison report";
     }
     return;
   }
@@ -61,9 +61,10 @@ void verdict(Context& c) {
   const std::vector<FreeParam> mine = resolveFreeParams(m, d.chosen, "diagnose");
   for (const FreeParam& p : mine)
     for (size_t k = 0; k < fit.params.size(); ++k)
-      if (fit.params[k].law == p.law && fit.params[k].index == p.index && (p.law.empty() ? fit.params[k].name == p.name : true))
+      if (fit.params[k].law == p.law && fit.params[k].index == p.index &&
+          (p.law.empty() ? fit.params[k].name == p.name : true))
         detail += (detail.empty() ? "" : ", ") +
-                  valueText(fit.params[k], fit.value[Eigen::Index(k)], fit.stdErr[Eigen::Index(k)], c.statusOf(fit, k));
+            valueText(fit.params[k], fit.value[Eigen::Index(k)], fit.stdErr[Eigen::Index(k)], c.statusOf(fit, k));
   d.smallButDecisive = c.base.rmse <= atFloor;
   double evidence = 0.0;
   for (size_t k = 1; k < d.ladder.size(); ++k) evidence += d.ladder[k].evidence;

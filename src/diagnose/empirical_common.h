@@ -32,7 +32,7 @@ inline double medianSpacing(const Track& tr) {
 
 // stage 1 (empirical_contacts.cpp): one measured contact; `all` = every detected event of the shot
 MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
-                                     const Model& model, double sigma, const EmpiricalTuning& tu);
+                                             const Model& model, double sigma, const EmpiricalTuning& tu);
 // the model's outgoing velocity and Han's law inverted for contact k with its incoming spin k.wIn
 void predictCushionContact(const Model& model, MeasuredCushionContact& k);
 BallContact measureBallContact(const Measurement& m, const Event& ev, const std::vector<Event>& all,
@@ -40,8 +40,8 @@ BallContact measureBallContact(const Measurement& m, const Event& ev, const std:
                                const EmpiricalTuning& tu);
 
 // stage 2 (empirical_motion.cpp): the free runs of one ball and the local fits of their rolling parts
-void measureFreeMotion(const Track& tr, int ball, const std::vector<Event>& all, const Model& model,
-                       double sigma, const EmpiricalTuning& tu, ShotEmpirics& out);
+void measureFreeMotion(const Track& tr, int ball, const std::vector<Event>& all, const Model& model, double sigma,
+                       const EmpiricalTuning& tu, ShotEmpirics& out);
 
 // stage 3 (empirical_spin.cpp): the fitted strike's spin carried along each ball's measured
 // contacts, replacing the rolling spin assumed at every cushion contact

@@ -16,11 +16,11 @@
 
 #include "carom/diagnose/detect_events.h"
 #include "carom/diagnose/empirical.h"
+#include "carom/physics/contact.h"
 #include "carom/physics/impact.h"
 #include "carom/physics/motion.h"
 #include "diagnose/empirical_common.h"
 #include "diagnose/local_fit.h"
-#include "carom/physics/contact.h"
 
 namespace carom::empirical {
 namespace {
@@ -41,11 +41,11 @@ SideVelocity sideVelocity(const Track& tr, double lo, double hi, double tc, doub
   SideVelocity sv;
   std::vector<TrackSample> sel;
   const auto& s = tr.samples;
-  for (auto it = std::lower_bound(s.begin(), s.end(), lo, [](const TrackSample& a, double x) { return a.t < x; });
+  for (auto it = std::lower_bound(s.begin(), s.end(), lo, [](const TrackSample&a, double x) { return a.t < x; });
        it != s.end() && it->t <= hi; ++it)
     if (!nose || offTheNose(*it, nose)) sel.push_back(*it);
-  const LocalFit f = fitContactSide(sel, tc, sigma, model.slideDecel(), model.rollDecel(), lo >= tc - 1e-6,
-                                    tu.clothScalePenalty);
+  const LocalFit f =
+      fitContactSide(sel, tc, sigma, model.slideDecel(), model.rollDecel(), lo >= tc - 1e-6, tu.clothScalePenalty);
   if (fitOut) *fitOut = f;
   if (!f.ok || f.n < tu.minContactSamples) return sv;
   sv.ok = true;
@@ -60,7 +60,7 @@ BallState rollingBall(const Vec2& p, const Vec2& v, double R) {
   BallState b;
   b.p = p;
   b.v = v;
-  b.w = Vec3(-v.y() / R, v.x() / R, 0.0);
+  setRollingSpin(b.w, v, R);
   b.phase = v.norm() > 0 ? Phase::Rolling : Phase::Stationary;
   return b;
 }
@@ -112,7 +112,7 @@ void neighbours(const std::vector<Event>& ev, int ball, double t, double& prev, 
 }  // namespace
 
 MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
-                                     const Model& model, double sigma, const EmpiricalTuning& tu) {
+                                             const Model& model, double sigma, const EmpiricalTuning& tu) {
   MeasuredCushionContact k;
   k.t = ev.t;
   k.ball = ev.ball;
@@ -218,12 +218,12 @@ BallContact measureBallContact(const Measurement& m, const Event& ev, const std:
       in.ok = true, in.v = Vec2::Zero(), in.sigma = sigma / std::max(spacing, 1e-3), in.samples = 1;
       p = (it - 1)->p;
     } else {
-      in = sideVelocity(tr, std::max(ev.t - tu.contactWindow, prev + tu.contactGuard), ev.t - 1e-9, ev.t, sigma,
-                        model, tu, nullptr, &fin);
+      in = sideVelocity(tr, std::max(ev.t - tu.contactWindow, prev + tu.contactGuard), ev.t - 1e-9, ev.t, sigma, model,
+                        tu, nullptr, &fin);
       p = fin.p;
     }
-    out = sideVelocity(tr, ev.t + 1e-9, std::min(ev.t + tu.contactWindow, next - tu.contactGuard), ev.t, sigma,
-                       model, tu, nullptr);
+    out = sideVelocity(tr, ev.t + 1e-9, std::min(ev.t + tu.contactWindow, next - tu.contactGuard), ev.t, sigma, model,
+                       tu, nullptr);
   };
   sides(*ts, k.striker, k.strikerIn, k.strikerOut, k.pStriker);
   sides(*to, k.object, k.objectIn, k.objectOut, k.pObject);
@@ -254,7 +254,8 @@ BallContact measureBallContact(const Measurement& m, const Event& ev, const std:
     double a = std::max(best - 0.01, 0.0), b = std::min(best + 0.01, 0.3);
     for (int it = 0; it < 30; ++it) {
       const double m1 = a + 0.382 * (b - a), m2 = a + 0.618 * (b - a);
-      if (cost(m1) < cost(m2)) b = m2; else a = m1;
+      if (cost(m1) < cost(m2)) b = m2;
+      else a = m1;
     }
     k.mu = 0.5 * (a + b);
   }

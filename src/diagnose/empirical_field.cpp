@@ -38,13 +38,13 @@ Vec2 kernel(const Vec2& p, const Vec2& c, double s) {
 
 // a rolling run prepared for the filter
 struct FilterRun {
-  std::vector<double> tau;       // sample times from t0, s
-  Eigen::MatrixXd Q;             // n x 3 orthonormal basis of (1, tau, tau^2 / 2)
-  Eigen::MatrixXd r;             // n x 2 residuals, the quadratic and the hotspots so far taken off
-  Vec2 p, v, a;                  // the fitted path
-  Vec2 lo, hi;                   // bounding box of the path, m
-  Vec2 a0, b;                    // the fitted path's first and last position, m
-  double bend = 0.0;             // largest distance of the fitted path from that segment, m
+  std::vector<double> tau;  // sample times from t0, s
+  Eigen::MatrixXd Q;        // n x 3 orthonormal basis of (1, tau, tau^2 / 2)
+  Eigen::MatrixXd r;        // n x 2 residuals, the quadratic and the hotspots so far taken off
+  Vec2 p, v, a;             // the fitted path
+  Vec2 lo, hi;              // bounding box of the path, m
+  Vec2 a0, b;               // the fitted path's first and last position, m
+  double bend = 0.0;        // largest distance of the fitted path from that segment, m
 };
 
 FilterRun prepare(const RollingRun& rr) {

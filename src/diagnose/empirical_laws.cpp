@@ -117,8 +117,8 @@ EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Mod
       Vec2 v = k.in.v;
       Vec3 w = k.wIn;
       const double eFit = std::clamp(L.e[0] + L.e[1] * k.vnIn + L.e[2] * k.vnIn * k.vnIn, 0.0, 1.0);
-      hanCushionImpact(model.ball, model.params.eps, std::isfinite(eFit) ? eFit : 0.6, hanRailFriction(k.angleIn), v,
-                       w, nrm);
+      hanCushionImpact(model.ball, model.params.eps, std::isfinite(eFit) ? eFit : 0.6, hanRailFriction(k.angleIn), v, w,
+                       nrm);
       s0 += (k.vOutModel - k.out.v).squaredNorm();
       s1 += (v - k.out.v).squaredNorm();
       ++n;

@@ -36,14 +36,14 @@ double rss(const std::vector<TrackSample>& s, size_t a, size_t b, const LocalFit
 Vec2 rollingAccel(const Model& model, const Vec2& v) {
   BallState b;
   b.v = v;
-  b.w = Vec3(-v.y() / model.ball.R, v.x() / model.ball.R, 0.0);
+  setRollingSpin(b.w, v, model.ball.R);
   b.phase = v.norm() > 0 ? Phase::Rolling : Phase::Stationary;
   return centreAcceleration(model, b);
 }
 
 // one run: its sliding part and the windows of its rolling part
-void measureRun(std::vector<TrackSample> s, int ball, const Model& model, double sigma,
-                const EmpiricalTuning& tu, ShotEmpirics& out) {
+void measureRun(std::vector<TrackSample> s, int ball, const Model& model, double sigma, const EmpiricalTuning& tu,
+                ShotEmpirics& out) {
   // a ball at rest at either end (before its strike, after it stopped) is no part of the run
   const double still = 4.0 * sigma + 0.002;
   size_t first = 0, last = s.size();

@@ -33,7 +33,9 @@ nlohmann::json binned(const std::vector<double>& x, const std::vector<double>& y
       std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
       return v[v.size() / 2];
     };
-    out.push_back({{"x", lo + 0.5 * h}, {"n", a.size()}, {"median", med(a)},
+    out.push_back({{"x", lo + 0.5 * h},
+                   {"n", a.size()},
+                   {"median", med(a)},
                    {"model_median", ym.empty() ? nlohmann::json(nullptr) : jsonNumber(med(b))}});
   }
   return out;
@@ -43,8 +45,8 @@ nlohmann::json binned(const std::vector<double>& x, const std::vector<double>& y
 nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
   nlohmann::json j;
   size_t nc = 0, ncOk = 0, nb = 0, nbOk = 0, nw = 0;
-  std::vector<double> vn, ratio, ratioModel, ain, aout, aoutModel, cut, thr, thrModel, speed, decel, decelModel,
-      slip, slideT, slideMu;
+  std::vector<double> vn, ratio, ratioModel, ain, aout, aoutModel, cut, thr, thrModel, speed, decel, decelModel, slip,
+      slideT, slideMu;
   for (const ShotEmpirics& s : r.shots) {
     nc += s.cushions.size(), nb += s.balls.size(), nw += s.windows.size();
     for (const MeasuredCushionContact& k : s.cushions) {
@@ -66,7 +68,8 @@ nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
   }
   j["shots"] = r.shots.size();
   nlohmann::json spins = {{"rolling", 0}, {"scene_strike", 0}, {"fitted_strike", 0}};
-  for (const ShotEmpirics& s : r.shots) spins[spinSourceName(s.spinSource)] = spins[spinSourceName(s.spinSource)].get<int>() + 1;
+  for (const ShotEmpirics& s : r.shots)
+    spins[spinSourceName(s.spinSource)] = spins[spinSourceName(s.spinSource)].get<int>() + 1;
   j["incoming_spin"] = spins;  // shots by where their contacts' incoming spins come from
   j["cushion_contacts"] = {{"found", nc}, {"measured", ncOk}};
   j["ball_contacts"] = {{"found", nb}, {"measured", nbOk}};
@@ -80,13 +83,14 @@ nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
   if (!slideMu.empty()) {
     std::vector<double> v = slideMu;
     std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
-    j["cloth"] = {{"sliding_runs", v.size()}, {"mu_cloth_median", v[v.size() / 2]},
-                  {"model_mu_cloth", model.params.mu_cloth}};
+    j["cloth"] = {
+        {"sliding_runs", v.size()}, {"mu_cloth_median", v[v.size() / 2]}, {"model_mu_cloth", model.params.mu_cloth}};
   }
   if (!decel.empty()) {
     std::vector<double> v = decel;
     std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
-    j["rolling"] = {{"windows", v.size()}, {"deceleration_median", v[v.size() / 2]},
+    j["rolling"] = {{"windows", v.size()},
+                    {"deceleration_median", v[v.size() / 2]},
                     {"model_deceleration", model.rollDecel()},
                     {"M_R_median", v[v.size() / 2] * 7.0 / 5.0 * model.ball.m * model.ball.R}};
   }
@@ -97,13 +101,20 @@ nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
                 {"uniform_accel", {f.uniform.x(), f.uniform.y()}},
                 {"uniform_accel_sigma", f.uniformSigma.x()},
                 {"position_rms", f.positionRms}};
-  j["slope"] = {{"slope_x", f.slopeX}, {"slope_y", f.slopeY}, {"sigma", f.slopeSigma},
+  j["slope"] = {{"slope_x", f.slopeX},
+                {"slope_y", f.slopeY},
+                {"sigma", f.slopeSigma},
                 {"direction_deg", std::atan2(f.slopeY, f.slopeX) * kDeg},
                 {"magnitude", std::hypot(f.slopeX, f.slopeY)}};
   j["hotspots"] = nlohmann::json::array();
   for (const Hotspot& h : f.hotspots)
-    j["hotspots"].push_back({{"x", h.x}, {"y", h.y}, {"magnitude", h.magnitude}, {"scale", h.scale},
-                             {"kind", h.dip ? "dip" : "bump"}, {"depth", h.depth}, {"z", h.z},
+    j["hotspots"].push_back({{"x", h.x},
+                             {"y", h.y},
+                             {"magnitude", h.magnitude},
+                             {"scale", h.scale},
+                             {"kind", h.dip ? "dip" : "bump"},
+                             {"depth", h.depth},
+                             {"z", h.z},
                              {"runs", h.runs}});
   if (r.lawsFitted) {
     const EmpiricalLaws& L = r.laws;
@@ -170,14 +181,15 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
             o << num(k.in.v.norm()) << ',' << num(k.out.v.norm()) << ',' << num(k.angleIn * kDeg) << ','
               << num(k.angleOut * kDeg) << ',' << num(k.vnIn) << ',' << num(k.vtIn) << ',' << num(k.vnOut) << ','
               << num(k.vtOut) << ',' << num(k.ratio) << ',' << num(k.vOutModel.x()) << ',' << num(k.vOutModel.y())
-              << ',' << num(k.ratioModel) << ',' << num(k.angleOutModel * kDeg) << ',' << num(k.e) << ','
-              << num(k.mu) << ',' << (k.muLower ? 1 : 0);
+              << ',' << num(k.ratioModel) << ',' << num(k.angleOutModel * kDeg) << ',' << num(k.e) << ',' << num(k.mu)
+              << ',' << (k.muLower ? 1 : 0);
           } else {
             o << ",,,,,,,,,,,,,,,";
           }
           o << ",,,,,,,,,";
-          if (ok) o << num(k.wIn.x()) << ',' << num(k.wIn.y()) << ',' << num(k.wIn.z()) << ','
-                    << (k.spinFromStrike ? spinSourceName(s.spinSource) : "rolling") << ',';
+          if (ok)
+            o << num(k.wIn.x()) << ',' << num(k.wIn.y()) << ',' << num(k.wIn.z()) << ','
+              << (k.spinFromStrike ? spinSourceName(s.spinSource) : "rolling") << ',';
           else o << ",,,,";
           o << s.name << '\n';
         });
@@ -228,8 +240,7 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
         << (b.samples ? num(b.a.y()) : "") << ',' << b.samples << '\n';
   });
   writeJsonFile(path("summary.json"), empiricalSummary(r, model));
-  if (r.lawsFitted)
-    writeJsonFile(path("physics.json"), empiricalPhysics(r));
+  if (r.lawsFitted) writeJsonFile(path("physics.json"), empiricalPhysics(r));
 }
 
 }  // namespace carom

@@ -98,7 +98,8 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu, const Stri
   }
   // free motion of every ball
   for (size_t b = 0; b < ids.size(); ++b)
-    if (const Track* tr = m.find(ids[b])) empirical::measureFreeMotion(*tr, int(b), events, c.model, out.sigma, tu, out);
+    if (const Track* tr = m.find(ids[b]))
+      empirical::measureFreeMotion(*tr, int(b), events, c.model, out.sigma, tu, out);
   return out;
 }
 

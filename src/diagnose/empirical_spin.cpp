@@ -56,7 +56,11 @@ BallState coast(const Model& model, BallState b, double dt) {
   return b;
 }
 
-Vec3 rollingSpin(const Vec2& v, double R) { return Vec3(-v.y() / R, v.x() / R, 0.0); }
+Vec3 rollingSpin(const Vec2& v, double R) {
+  Vec3 w = Vec3::Zero();
+  setRollingSpin(w, v, R);
+  return w;
+}
 
 // b's spin put onto the velocity v: rolling for v, plus b's spin beyond rolling turned by the
 // angle from b.v to v (the slip keeps its angle to the motion), side spin unchanged

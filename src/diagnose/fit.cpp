@@ -34,7 +34,7 @@ double FitResult::effectiveResiduals() const {
 double deltaBicEffective(const FitResult& fit, const FitResult& reference) {
   const double n = fit.effectiveResiduals();
   return n * std::log(std::max(fit.rss, 1e-300) / std::max(reference.rss, 1e-300)) +
-         double(fit.dof - reference.dof) * std::log(n);
+      double(fit.dof - reference.dof) * std::log(n);
 }
 
 FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& params, const FitOptions& opt,

@@ -177,7 +177,8 @@ std::vector<VecX> bestDistinct(std::vector<std::pair<double, VecX>> pts, const B
 }
 }  // namespace
 
-InitialFit fitInitialState(const Model& model, const State& before, const Measurement& m, const InitialFitOptions& opt) {
+InitialFit fitInitialState(const Model& model, const State& before, const Measurement& m,
+                           const InitialFitOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
   InitialFit out;
   const NoiseEstimate noise = estimateNoise(m);
@@ -191,13 +192,15 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
   // stage 1, first guess: strike time, direction and speed from the first moving samples; the
   // speed right after the strike is a little above what the first samples show (sliding friction)
   const bool fitOffset = opt.fitTimeOffset && !opt.timeOffset;
-  double t0 = opt.timeOffset ? *opt.timeOffset : st.t, aim0 = st.aimDeg, v0 = std::max(st.v.norm() + model.slideDecel() * 0.03, 0.05);
+  double t0 = opt.timeOffset ? *opt.timeOffset : st.t, aim0 = st.aimDeg,
+         v0 = std::max(st.v.norm() + model.slideDecel() * 0.03, 0.05);
   const double spacing = st.spacing;
   if (opt.ball >= 0 && opt.ball != st.ball) {
     // a ball other than the first mover: use its own first motion
     const Track* tr = m.find(before.ids[size_t(opt.ball)]);
     Vec2 v;
-    if (tr && trackVelocity(*tr, tr->t0(), tr->t0() + 0.1, v)) aim0 = std::atan2(v.y(), v.x()) * 57.29577951308232, v0 = v.norm();
+    if (tr && trackVelocity(*tr, tr->t0(), tr->t0() + 0.1, v))
+      aim0 = std::atan2(v.y(), v.x()) * 57.29577951308232, v0 = v.norm();
   }
   Problem pb{model, before, out.ball, opt.fitElevation, opt.maxOffset, t0, fitOffset, 0, nullptr, 3.0, VecX()};
   const int n = opt.fitElevation ? 6 : 5;
@@ -219,8 +222,9 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
   const double tEvent1 = nthEventOf(evs, out.ball, t0 + kTune.firstRunGap, 1);
   const double tEvent2 = nthEventOf(evs, out.ball, t0 + kTune.firstRunGap, 2);
   const double tFirst = firstRunEnd(evs, out.ball, t0, kTune.basinMax, kTune.firstRunGap);
-  const double tBasin = std::min({std::max((std::isfinite(tEvent2) ? tEvent2 : tEvent1) + kTune.basinTail, t0 + kTune.basinMin),
-                                  t0 + kTune.basinMax, m.t1()});
+  const double tBasin =
+      std::min({std::max((std::isfinite(tEvent2) ? tEvent2 : tEvent1) + kTune.basinTail, t0 + kTune.basinMin),
+                t0 + kTune.basinMax, m.t1()});
   auto through = [&](int nth, double cap) {
     const double te = nthEventOf(evs, out.ball, t0, nth);
     return std::min({std::isfinite(te) ? std::max(te + 0.25, t0 + 0.4) : t0 + cap, t0 + cap, m.t1()});
@@ -248,9 +252,9 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
   const int budget = std::max(opt.maxEvals, 300);
 
   if (pb.first)
-    pb.firstWeight = std::max(opt.firstSegmentWeight,
-                              std::sqrt(kTune.basinFirstShare * double(basinSet.t.size()) /
-                                        double(std::max<size_t>(1, firstSet.t.size()))));
+    pb.firstWeight = std::max(
+        opt.firstSegmentWeight,
+        std::sqrt(kTune.basinFirstShare * double(basinSet.t.size()) / double(std::max<size_t>(1, firstSet.t.size()))));
 
   const Objective fBasin = objective(basinSet, tBasin);
   // stage 2a0, the direction: a ring of aims (no spin) judged on the basin window; when its best
@@ -342,8 +346,7 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     // fit is only one more start of stage 3, from the best basin result)
     const Residuals rRun = residualsFor(firstSet, tFirst);
     double bestRun = INFINITY;
-    const std::vector<VecX> runStarts =
-        opt.holdFirstRun ? basinBest : std::vector<VecX>{basinBest.front()};
+    const std::vector<VecX> runStarts = opt.holdFirstRun ? basinBest : std::vector<VecX>{basinBest.front()};
     for (const VecX& s0 : runStarts) {
       const OptimizeResult o = levenbergMarquardt(rRun, s0, box, lr);
       if (o.f < bestRun) bestRun = o.f, xRun = o.x;
@@ -393,9 +396,9 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     auto runOk = [&](const VecX& x) { return pb.rmse(x, firstSet, tFirst) <= limit; };
     if (runOwn <= kTune.guardFloors * floor && !runOk(best.x)) {
       out.basinKept = true;
-      pb.firstWeight = std::max(opt.firstSegmentWeight,
-                                std::sqrt(kTune.guardFirstShare * double(fullSet.t.size()) /
-                                          double(std::max<size_t>(1, firstSet.t.size()))));
+      pb.firstWeight = std::max(
+          opt.firstSegmentWeight,
+          std::sqrt(kTune.guardFirstShare * double(fullSet.t.size()) / double(std::max<size_t>(1, firstSet.t.size()))));
       std::vector<VecX> held = {xRun};
       for (const VecX& x : {xRun, best.x}) held.push_back(levenbergMarquardt(rFull, x, box, lm).x);
       held.insert(held.end(), basinBest.begin(), basinBest.end());

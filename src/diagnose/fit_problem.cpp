@@ -58,9 +58,10 @@ FitProblem::FitProblem(std::vector<FitCase>& cases, const std::vector<FreeParam>
   for (FitCase& c : cases)
     for (const FreeParam& fp : params)
       if (!std::isfinite(getParam(c.model, fp)))
-        setParam(c.model, fp, fp.name == "mu_rail" ? T.railFrictionStart
-                              : fp.name == "e_rail" ? T.railRestitutionStart
-                                                    : 0.5 * (fp.lo + fp.hi));
+        setParam(c.model, fp,
+                 fp.name == "mu_rail"      ? T.railFrictionStart
+                     : fp.name == "e_rail" ? T.railRestitutionStart
+                                           : 0.5 * (fp.lo + fp.hi));
   motion = !cases.empty() && cases[0].model.hasMotionEffects();
 
   // initial states under the starting physics (shots in parallel, each into its own slot)

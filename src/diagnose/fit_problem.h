@@ -27,7 +27,7 @@ StrikeBox strikeBoxAround(const InitialFit& f, const InitialFitOptions& o);
 
 struct CaseData {
   FitCase* c = nullptr;
-  SampleSet samples;  // the current window's samples
+  SampleSet samples;      // the current window's samples
   size_t allSamples = 0;  // samples over the whole measurement
   StrikeBox sb;
   VecX x;             // current strike vector
@@ -46,12 +46,12 @@ struct Snapshot {
 // what the profile evaluated: the points and their RSS for the profile's standard errors, the
 // best point and where the refinement from it ended for the stall flag (fit_uncertainty.cpp)
 struct ProfileRecord {
-  std::vector<int> dims;      // the profiled physics parameters (indices), empty: no profile ran
-  VecX step;                  // spacing of the first grid, per profiled parameter (dims.size())
-  std::vector<VecX> points;   // physics at every evaluated point (np each)
-  std::vector<double> rss;    // there, every strike refitted: sum of squared residuals (x and y), m^2
-  VecX best;                  // the best point: where the refinement started (np)
-  VecX refined;               // where the refinement from it ended (np; empty: it did not run)
+  std::vector<int> dims;     // the profiled physics parameters (indices), empty: no profile ran
+  VecX step;                 // spacing of the first grid, per profiled parameter (dims.size())
+  std::vector<VecX> points;  // physics at every evaluated point (np each)
+  std::vector<double> rss;   // there, every strike refitted: sum of squared residuals (x and y), m^2
+  VecX best;                 // the best point: where the refinement started (np)
+  VecX refined;              // where the refinement from it ended (np; empty: it did not run)
 };
 
 struct FitProblem {
@@ -61,14 +61,14 @@ struct FitProblem {
   std::vector<CaseData> cs;
   std::vector<FreeParam> params;
   const FitOptions& opt;
-  int np = 0;      // free physics parameters
-  int ns = 0;      // free strike numbers per shot
-  Box pbox;        // validity bounds of the physics
-  Box searchBox;   // plausible range around the start (global search and profile)
-  VecX p;          // current physics
+  int np = 0;                 // free physics parameters
+  int ns = 0;                 // free strike numbers per shot
+  Box pbox;                   // validity bounds of the physics
+  Box searchBox;              // plausible range around the start (global search and profile)
+  VecX p;                     // current physics
   std::atomic<int> evals{0};  // simulations run (shots are simulated on opt.jobs threads)
-  bool motion = false;  // the model runs on the general evolver (motion effects on)
-  ProfileRecord profiled;  // filled by profile(), refined by fitPhysics
+  bool motion = false;        // the model runs on the general evolver (motion effects on)
+  ProfileRecord profiled;     // filled by profile(), refined by fitPhysics
 
   // the free part of a strike vector and back
   VecX freeStrike(const CaseData& d, const VecX& x) const;

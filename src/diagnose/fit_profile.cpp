@@ -6,8 +6,8 @@
 // evolver than on the general one (motion effects), where each simulation costs more; which one
 // runs is a property of the model, so the same input always takes the same path.
 #include <cmath>
-#include <vector>
 #include <cstdio>
+#include <vector>
 
 #include "carom/core/parallel.h"
 #include "carom/diagnose/tuning.h"
@@ -28,12 +28,12 @@ bool profile(FitProblem& pb) {
   }
   const int np = int(dims.size());
   if (np < 1 || np > 2 || !pb.opt.profile || pb.opt.holdStrike) return false;
-  const int grid = pb.motion ? (np == 1 ? T.profileGrid1Motion : T.profileGrid2Motion)
-                             : (np == 1 ? T.profileGrid1 : T.profileGrid2);
+  const int grid =
+      pb.motion ? (np == 1 ? T.profileGrid1Motion : T.profileGrid2Motion) : (np == 1 ? T.profileGrid1 : T.profileGrid2);
   const int rounds = pb.motion ? T.profileRoundsMotion : T.profileRounds;
   const int strikeEvals = pb.motion ? T.profileStrikeEvalsMotion : T.profileStrikeEvals;
   const bool refineOnly = pb.opt.profileStrikes == FitOptions::ProfileStrikes::Refine ||
-                          (pb.motion && pb.opt.profileStrikes == FitOptions::ProfileStrikes::RefineOnMotion);
+      (pb.motion && pb.opt.profileStrikes == FitOptions::ProfileStrikes::RefineOnMotion);
 
   // every shot's strike from scratch at physics q; the RMSE over all shots (each shot's samples
   // counted once)

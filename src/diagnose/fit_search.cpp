@@ -58,8 +58,7 @@ void refine(FitProblem& pb, double frac) {
     LevenbergMarquardtOptions lo;
     lo.maxIterations = frac < 1.0 ? 8 : 20;
     lo.maxEvals = 25 * (np + ns);
-    const OptimizeResult o =
-        levenbergMarquardt([&](const VecX& x, VecX& r) { pb.jointResiduals(x, r); }, x0, jb, lo);
+    const OptimizeResult o = levenbergMarquardt([&](const VecX& x, VecX& r) { pb.jointResiduals(x, r); }, x0, jb, lo);
     pb.p = o.x.head(np);
     d.x = pb.fullStrike(d, o.x.tail(ns));
     return;

@@ -189,8 +189,7 @@ void finish(FitProblem& pb, FitResult& res) {
     if (std::abs(pb.p[k] - res.start[k]) <= T.unmovedShare * range) res.status[size_t(k)] = ParamStatus::Unmoved;
     else if (pb.p[k] - pb.pbox.lo[k] <= T.boundShare * range || pb.pbox.hi[k] - pb.p[k] <= T.boundShare * range)
       res.status[size_t(k)] = ParamStatus::AtBound;
-    else if (onProfileGrid(pb.profiled, k, pb.p[k], T.onGridShare * range))
-      res.status[size_t(k)] = ParamStatus::OnGrid;
+    else if (onProfileGrid(pb.profiled, k, pb.p[k], T.onGridShare * range)) res.status[size_t(k)] = ParamStatus::OnGrid;
   }
   if (np == 0) return;
 
@@ -213,7 +212,8 @@ void finish(FitProblem& pb, FitResult& res) {
   pb.setPhysics(pb.p);
   std::vector<Eigen::Index> at(size_t(nc) + 1, 0);
   for (int c = 0; c < nc; ++c) at[size_t(c) + 1] = at[size_t(c)] + Eigen::Index(2 * pb.cs[size_t(c)].samples.t.size());
-  std::vector<Eigen::MatrixXd> reduction(static_cast<size_t>(nc), Eigen::MatrixXd());  // (Jp_c^T Js_c) (Js_c^T Js_c)^+ (Js_c^T Jp_c)
+  std::vector<Eigen::MatrixXd> reduction(static_cast<size_t>(nc),
+                                         Eigen::MatrixXd());  // (Jp_c^T Js_c) (Js_c^T Js_c)^+ (Js_c^T Jp_c)
   parallelFor(size_t(nc), pb.opt.jobs, [&](size_t c) {
     CaseData& d = pb.cs[c];
     const Eigen::Index len = Eigen::Index(2 * d.samples.t.size());

@@ -28,8 +28,7 @@ std::vector<std::string> defaultFreeParams(const Model& model) {
   return names;
 }
 
-std::vector<FreeParam> resolveFreeParams(Model& model, const std::vector<std::string>& names,
-                                         const std::string& what) {
+std::vector<FreeParam> resolveFreeParams(Model& model, const std::vector<std::string>& names, const std::string& what) {
   std::vector<FreeParam> out;
   auto baseline = [&](const std::string& n) -> bool {
     for (const ParamSpec& s : baselineParamSpecs())
@@ -93,8 +92,8 @@ std::vector<FreeParam> resolveFreeParams(Model& model, const std::vector<std::st
         for (const ParamSpec& s : l->params) all.push_back(s.name);
       }
       const std::string close = closestName(n, all);
-      throw InputError(what, "unknown parameter \"" + n + "\"" +
-                                 (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
+      throw InputError(what,
+                       "unknown parameter \"" + n + "\"" + (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
     }
   }
   // names as reported: bare unless two parameters share one

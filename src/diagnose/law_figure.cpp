@@ -46,7 +46,7 @@ plot::FigureGrid lawSweepFigure(LawKind kind, const std::vector<SweepRow>& rows)
 
   plot::FigureGrid g;
   g.title = std::string(cushion ? "cushion" : "ball-ball") + " impact: colour = spin (side, top in units of V/R), " +
-            "line = law";
+      "line = law";
   g.columns = 2;
   for (size_t si = 0; si < std::max<size_t>(speeds.size(), 1); ++si)
     for (int q = 0; q < 2; ++q) {

@@ -7,8 +7,7 @@
 
 namespace carom {
 
-LocalFit fitLocal(const std::vector<TrackSample>& s, double tRef, double sigma, const Vec2& aPrior,
-                  double aSigma) {
+LocalFit fitLocal(const std::vector<TrackSample>& s, double tRef, double sigma, const Vec2& aPrior, double aSigma) {
   LocalFit f;
   f.n = int(s.size());
   if (s.size() < 2) return f;
@@ -49,8 +48,8 @@ LocalFit fitLocal(const std::vector<TrackSample>& s, double tRef, double sigma, 
   return f;
 }
 
-LocalFit fitLocal(const Track& tr, double t0, double t1, double tRef, double sigma, const Vec2& aPrior,
-                  double aSigma, bool (*keep)(const TrackSample&, const void*), const void* ctx) {
+LocalFit fitLocal(const Track& tr, double t0, double t1, double tRef, double sigma, const Vec2& aPrior, double aSigma,
+                  bool (*keep)(const TrackSample&, const void*), const void* ctx) {
   const auto& s = tr.samples;
   auto lo = std::lower_bound(s.begin(), s.end(), t0, [](const TrackSample& a, double x) { return a.t < x; });
   std::vector<TrackSample> sel;

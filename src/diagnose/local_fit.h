@@ -16,19 +16,17 @@ namespace carom {
 struct LocalFit {
   bool ok = false;
   Vec2 p = Vec2::Zero(), v = Vec2::Zero(), a = Vec2::Zero();  // at tRef: m, m/s, m/s^2
-  double sigmaP = 0.0, sigmaV = 0.0, sigmaA = 0.0;  // 1-sigma per component
-  int n = 0;              // samples used
-  double rms = 0.0;       // RMS residual per component, m
+  double sigmaP = 0.0, sigmaV = 0.0, sigmaA = 0.0;            // 1-sigma per component
+  int n = 0;                                                  // samples used
+  double rms = 0.0;                                           // RMS residual per component, m
 };
 
 // Samples with t in [t0, t1] for which `keep` (if given) is true.
-LocalFit fitLocal(const Track& tr, double t0, double t1, double tRef, double sigma,
-                  const Vec2& aPrior, double aSigma,
+LocalFit fitLocal(const Track& tr, double t0, double t1, double tRef, double sigma, const Vec2& aPrior, double aSigma,
                   bool (*keep)(const TrackSample&, const void*) = nullptr, const void* ctx = nullptr);
 
 // The same over explicit samples.
-LocalFit fitLocal(const std::vector<TrackSample>& s, double tRef, double sigma, const Vec2& aPrior,
-                  double aSigma);
+LocalFit fitLocal(const std::vector<TrackSample>& s, double tRef, double sigma, const Vec2& aPrior, double aSigma);
 
 }  // namespace carom
 

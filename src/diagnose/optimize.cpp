@@ -14,8 +14,8 @@ double finiteOrInf(double v) { return std::isfinite(v) ? v : std::numeric_limits
 
 // one Nelder-Mead run from x0 with a simplex of edge `step` (per coordinate), at most `budget`
 // evaluations; returns the best vertex
-OptimizeResult nelderMeadRun(const Objective& f, const VecX& x0, const Box& box, const VecX& step,
-                             int budget, const NelderMeadOptions& opt) {
+OptimizeResult nelderMeadRun(const Objective& f, const VecX& x0, const Box& box, const VecX& step, int budget,
+                             const NelderMeadOptions& opt) {
   const int n = box.size();
   // adaptive coefficients (Gao & Han 2012); the classic ones for n <= 2
   const double alpha = 1.0;
@@ -24,7 +24,10 @@ OptimizeResult nelderMeadRun(const Objective& f, const VecX& x0, const Box& box,
   const double delta = n > 2 ? 1.0 - 1.0 / n : 0.5;
   const VecX range = box.range();
   int evals = 0;
-  auto eval = [&](const VecX& x) { ++evals; return finiteOrInf(f(x)); };
+  auto eval = [&](const VecX& x) {
+    ++evals;
+    return finiteOrInf(f(x));
+  };
 
   // initial simplex: x0 and one step along each axis (inwards at an upper bound)
   std::vector<VecX> xs(size_t(n + 1), box.clamp(x0));
@@ -51,7 +54,10 @@ OptimizeResult nelderMeadRun(const Objective& f, const VecX& x0, const Box& box,
       converged = true;
       break;
     }
-    if (size < 1e-3 * opt.xTol) { converged = true; break; }  // collapsed on a flat or infinite region
+    if (size < 1e-3 * opt.xTol) {
+      converged = true;
+      break;
+    }  // collapsed on a flat or infinite region
     VecX centroid = VecX::Zero(n);
     for (int i = 0; i < n; ++i) centroid += xs[size_t(order[size_t(i)])] / double(n);
     const VecX xr = box.clamp(centroid + alpha * (centroid - xs[size_t(worst)]));
@@ -188,7 +194,10 @@ OptimizeResult levenbergMarquardt(const Residuals& res, const VecX& x0, const Bo
       }
       lambda *= 4.0;
     }
-    if (!stepped) { converged = true; break; }
+    if (!stepped) {
+      converged = true;
+      break;
+    }
     if (converged) break;
   }
   OptimizeResult out;

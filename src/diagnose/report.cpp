@@ -17,8 +17,8 @@ using nlohmann::json;
 
 namespace {
 json eventJson(const Event& e, const std::vector<std::string>& ids, double offset) {
-  json j = {{"t_s", e.t + offset}, {"type", eventTypeName(e.type)}, {"ball", ids[size_t(e.ball)]},
-            {"x", e.p.x()}, {"y", e.p.y()}, {"speed_mps", e.speed}};
+  json j = {{"t_s", e.t + offset}, {"type", eventTypeName(e.type)}, {"ball", ids[size_t(e.ball)]}, {"x", e.p.x()},
+            {"y", e.p.y()},        {"speed_mps", e.speed}};
   if (offset != 0.0) j["t_sim_s"] = e.t;
   if (e.type == EventType::BallCushion) j["cushion"] = cushionName(e.cushion), j["diamond"] = e.diamond;
   if (e.type == EventType::BallBall) j["other"] = ids[size_t(e.other)];
@@ -32,8 +32,11 @@ json readingJson(const ThreeCushionReading& r, const std::vector<std::string>& i
     cs.push_back({{"t_s", c.t + offset}, {"cushion", cushionName(c.cushion)}, {"diamond", c.diamond}});
   json hit = json::array();
   for (int b : r.ballsHit) hit.push_back(ids[size_t(b)]);
-  return {{"sequence", r.cushionSequence()}, {"cushions", cs}, {"balls_hit", hit},
-          {"cushions_before_second", r.cushionsBeforeSecond}, {"scored", r.scored}};
+  return {{"sequence", r.cushionSequence()},
+          {"cushions", cs},
+          {"balls_hit", hit},
+          {"cushions_before_second", r.cushionsBeforeSecond},
+          {"scored", r.scored}};
 }
 
 }  // namespace
@@ -54,12 +57,18 @@ json reportJson(const ReportInput& in) {
   j["divergence_threshold_m"] = c.threshold;
   j["balls"] = json::object();
   for (const BallErrors& b : c.balls)
-    j["balls"][b.ball] = {{"rmse_m", b.rmse}, {"max_m", b.max}, {"max_at_s", b.maxAt}, {"rest_error_m", b.restError},
+    j["balls"][b.ball] = {{"rmse_m", b.rmse},     {"max_m", b.max},
+                          {"max_at_s", b.maxAt},  {"rest_error_m", b.restError},
                           {"samples", b.samples}, {"noise_floor_m", b.noise}};
   json segs = json::array();
   for (const SegmentErrors& s : c.segments)
-    segs.push_back({{"ball", c.ids[size_t(s.ball)]}, {"t0_s", s.t0}, {"t1_s", s.t1}, {"from", s.from}, {"to", s.to},
-                    {"samples", s.samples}, {"rmse_m", s.rmse}});
+    segs.push_back({{"ball", c.ids[size_t(s.ball)]},
+                    {"t0_s", s.t0},
+                    {"t1_s", s.t1},
+                    {"from", s.from},
+                    {"to", s.to},
+                    {"samples", s.samples},
+                    {"rmse_m", s.rmse}});
   j["segments"] = segs;
   json evs = json::array();
   for (const EventMatch& e : c.events) {
@@ -78,8 +87,11 @@ json reportJson(const ReportInput& in) {
   j["events"] = evs;
   if (c.firstDivergence) {
     const Divergence& d = *c.firstDivergence;
-    j["first_divergence"] = {{"t", d.t}, {"ball", c.ids[size_t(d.ball)]}, {"event", d.event},
-                             {"event_t", d.eventTime}, {"sentence", d.sentence}};
+    j["first_divergence"] = {{"t", d.t},
+                             {"ball", c.ids[size_t(d.ball)]},
+                             {"event", d.event},
+                             {"event_t", d.eventTime},
+                             {"sentence", d.sentence}};
   } else {
     j["first_divergence"] = nullptr;
   }
@@ -97,10 +109,18 @@ json reportJson(const ReportInput& in) {
   j["initial_state"] = init;
   if (in.fit && in.fit->ok) {
     const InitialFit& ft = *in.fit;
-    j["fit"] = {{"ball", c.ids[size_t(ft.ball)]}, {"speed_mps", *ft.strike.speed}, {"aim_deg", ft.strike.aimDeg},
-                {"side", ft.strike.side}, {"height", ft.strike.height}, {"elevation_deg", ft.strike.elevationDeg},
-                {"time_offset_s", ft.timeOffset}, {"rmse_guess_m", ft.rmseGuess}, {"rmse_m", ft.rmse},
-                {"evals", ft.evals}, {"seconds", ft.seconds}, {"used", in.usedFit}};
+    j["fit"] = {{"ball", c.ids[size_t(ft.ball)]},
+                {"speed_mps", *ft.strike.speed},
+                {"aim_deg", ft.strike.aimDeg},
+                {"side", ft.strike.side},
+                {"height", ft.strike.height},
+                {"elevation_deg", ft.strike.elevationDeg},
+                {"time_offset_s", ft.timeOffset},
+                {"rmse_guess_m", ft.rmseGuess},
+                {"rmse_m", ft.rmse},
+                {"evals", ft.evals},
+                {"seconds", ft.seconds},
+                {"used", in.usedFit}};
   } else if (in.fit) {
     j["fit"] = {{"error", in.fit->message}};
   } else {
@@ -152,7 +172,8 @@ void writeReport(const std::string& dir, const ReportInput& in, const FigureWrit
       o << "## Initial state (fitted)\n\n";
       if (in.fit->ok) {
         const InitialFit& ft = *in.fit;
-        o << "| ball | speed (m/s) | aim (deg) | side (R) | height (R) | elevation (deg) | strike at (s) | RMSE guess (mm) | RMSE fit (mm) | simulations | time (s) |\n"
+        o << "| ball | speed (m/s) | aim (deg) | side (R) | height (R) | elevation (deg) | strike at (s) | RMSE guess "
+             "(mm) | RMSE fit (mm) | simulations | time (s) |\n"
              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
         o << "| " << c.ids[size_t(ft.ball)] << " | " << fmt("%.3f", *ft.strike.speed) << " | "
           << fmt("%.2f", ft.strike.aimDeg) << " | " << fmt("%.3f", ft.strike.side) << " | "
@@ -166,7 +187,8 @@ void writeReport(const std::string& dir, const ReportInput& in, const FigureWrit
         o << in.fit->message << "\n\n";
       }
     }
-    o << "State right after the strike (what was simulated):\n\n| ball | pos (m) | vel (m/s) | spin (rad/s) |\n|---|---|---|---|\n";
+    o << "State right after the strike (what was simulated):\n\n| ball | pos (m) | vel (m/s) | spin (rad/s) "
+         "|\n|---|---|---|---|\n";
     const State& s = *in.initial;
     for (size_t i = 0; i < s.ids.size(); ++i) {
       const BallState& b = s.balls[i];
@@ -174,19 +196,21 @@ void writeReport(const std::string& dir, const ReportInput& in, const FigureWrit
         << fmt("%.3f", b.v.x()) << ", " << fmt("%.3f", b.v.y()) << " | " << fmt("%.2f", b.w.x()) << ", "
         << fmt("%.2f", b.w.y()) << ", " << fmt("%.2f", b.w.z()) << " |\n";
     }
-    o << "\n## Three-cushion reading (cue ball " << c.ids[size_t(c.cueBall)] << ")\n\n| | cushions | balls hit | point |\n|---|---|---|---|\n";
+    o << "\n## Three-cushion reading (cue ball " << c.ids[size_t(c.cueBall)]
+      << ")\n\n| | cushions | balls hit | point |\n|---|---|---|---|\n";
     auto row = [&](const char* name, const ThreeCushionReading& r) {
       std::string hit;
       for (int b : r.ballsHit) hit += (hit.empty() ? "" : ", ") + c.ids[size_t(b)];
-      o << "| " << name << " | " << (r.cushions.empty() ? "none" : r.cushionSequence()) << " | " << (hit.empty() ? "none" : hit)
-        << " | " << (r.scored ? "yes" : "no") << " |\n";
+      o << "| " << name << " | " << (r.cushions.empty() ? "none" : r.cushionSequence()) << " | "
+        << (hit.empty() ? "none" : hit) << " | " << (r.scored ? "yes" : "no") << " |\n";
     };
     row("measured", c.measuredReading);
     row("simulated", c.simulatedReading);
     o << "\nCushion sequence " << (c.sequenceMatches ? "matches" : "differs") << "; outcome "
       << (c.measuredReading.scored == c.simulatedReading.scored ? "matches" : "differs") << ".\n\n";
     o << "## Events (measured in the data vs simulated)\n\n| event | measured t (s) | simulated t (s) | dt (ms) | "
-         "diamond meas. | diamond sim. | d pos (mm) | angle err (deg) | speed ratio |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+         "diamond meas. | diamond sim. | d pos (mm) | angle err (deg) | speed ratio "
+         "|\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const EventMatch& e : c.events) {
       const bool cush = (e.measured ? e.measured->type : e.simulated->type) == EventType::BallCushion;
       o << "| " << e.label << " | " << (e.measured ? fmt("%.3f", e.measured->t) : "—") << " | "
@@ -199,8 +223,10 @@ void writeReport(const std::string& dir, const ReportInput& in, const FigureWrit
         << (std::isfinite(e.speedRatio) ? fmt("%.2f", e.speedRatio) : "") << " |\n";
     }
     o << "\nCushion angle error: outgoing angle from the cushion normal, simulated minus measured (+ = the model "
-         "rebounds too wide). Ball contact: simulated direction relative to the measured one (+ = counter-clockwise).\n\n";
-    o << "## Errors per segment (between each ball's simulated impacts)\n\n| ball | from | to | t0 (s) | t1 (s) | samples | RMSE (mm) |\n|---|---|---|---:|---:|---:|---:|\n";
+         "rebounds too wide). Ball contact: simulated direction relative to the measured one (+ = "
+         "counter-clockwise).\n\n";
+    o << "## Errors per segment (between each ball's simulated impacts)\n\n| ball | from | to | t0 (s) | t1 (s) | "
+         "samples | RMSE (mm) |\n|---|---|---|---:|---:|---:|---:|\n";
     for (const SegmentErrors& seg : c.segments)
       o << "| " << c.ids[size_t(seg.ball)] << " | " << seg.from << " | " << seg.to << " | " << fmt("%.2f", seg.t0)
         << " | " << fmt("%.2f", seg.t1) << " | " << seg.samples << " | "

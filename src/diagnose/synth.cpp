@@ -63,8 +63,8 @@ void applyHiddenEffects(Model& model, const std::vector<HiddenEffect>& effects, 
           std::vector<std::string> names;
           for (const ParamSpec& s : baselineParamSpecs()) names.push_back(s.name);
           const std::string close = closestName(name, names);
-          throw InputError(what, "unknown parameter \"" + name + "\"" +
-                                     (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
+          throw InputError(
+              what, "unknown parameter \"" + name + "\"" + (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
         }
         // the bounds a scene's physics.params must keep
         for (const ParamSpec& s : baselineParamSpecs())
@@ -91,8 +91,9 @@ void applyHiddenEffects(Model& model, const std::vector<HiddenEffect>& effects, 
         std::vector<std::string> names;
         for (const ParamInfo& pi : law->info) names.push_back(pi.name);
         const std::string close = closestName(name, names);
-        throw InputError(what, "law \"" + e.law + "\" has no parameter \"" + name + "\"" +
-                                   (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
+        throw InputError(what,
+                         "law \"" + e.law + "\" has no parameter \"" + name + "\"" +
+                             (close.empty() ? "" : " (did you mean \"" + close + "\"?)"));
       }
     }
   }
@@ -101,8 +102,9 @@ void applyHiddenEffects(Model& model, const std::vector<HiddenEffect>& effects, 
     for (size_t j = i + 1; j < model.laws.size(); ++j)
       if (model.laws[i].law && model.laws[j].law && model.laws[i].law->kind == model.laws[j].law->kind &&
           (model.laws[i].law->kind == LawKind::CushionImpact || model.laws[i].law->kind == LawKind::BallImpact))
-        throw InputError(what, "laws \"" + model.laws[i].label + "\" and \"" + model.laws[j].label +
-                                   "\" both replace the " + lawKindName(model.laws[i].law->kind) + " rule");
+        throw InputError(what,
+                         "laws \"" + model.laws[i].label + "\" and \"" + model.laws[j].label + "\" both replace the " +
+                             lawKindName(model.laws[i].law->kind) + " rule");
 }
 
 Measurement synthesize(const Model& model, const Simulation& shot, const SynthOptions& opt) {
@@ -138,8 +140,7 @@ Measurement synthesize(const Model& model, const Simulation& shot, const SynthOp
   for (const std::vector<RawSample>& ball : rows) {
     for (size_t k = 0; k < ball.size(); ++k) {
       const bool ends = k == 0 || k + 1 == ball.size();
-      if (!ends && opt.minMove > 0.0 &&
-          std::hypot(ball[k].x - kept.back().x, ball[k].y - kept.back().y) < opt.minMove)
+      if (!ends && opt.minMove > 0.0 && std::hypot(ball[k].x - kept.back().x, ball[k].y - kept.back().y) < opt.minMove)
         continue;
       kept.push_back(ball[k]);
     }

@@ -48,13 +48,12 @@ void writeSweepCsv(std::ostream& out, LawKind kind, const std::vector<SweepRow>&
   }
 }
 
-std::string applyLawToStatesCsv(const ImpactLaw& law, const std::string& csv,
-                                const std::string& where) {
+std::string applyLawToStatesCsv(const ImpactLaw& law, const std::string& csv, const std::string& where) {
   const bool cushion = law.kind == LawKind::CushionImpact;
-  const std::vector<std::string> cols =
-      cushion ? std::vector<std::string>{"cushion", "vx", "vy", "wx", "wy", "wz"}
-              : std::vector<std::string>{"vx1", "vy1", "wx1", "wy1", "wz1", "vx2", "vy2",
-                                         "wx2", "wy2", "wz2", "x1",  "y1",  "x2",  "y2"};
+  const std::vector<std::string> cols = cushion
+      ? std::vector<std::string>{"cushion", "vx", "vy", "wx", "wy", "wz"}
+      : std::vector<std::string>{"vx1", "vy1", "wx1", "wy1", "wz1", "vx2", "vy2",
+                                 "wx2", "wy2", "wz2", "x1",  "y1",  "x2",  "y2"};
   std::istringstream in(csv);
   std::string line, out;
   int lineNo = 0;
@@ -76,23 +75,25 @@ std::string applyLawToStatesCsv(const ImpactLaw& law, const std::string& csv,
         if (!at.count(c)) {
           std::string need;
           for (const auto& k : cols) need += (need.empty() ? "" : ",") + k;
-          throw InputError(here, "missing column \"" + c + "\" (a " +
-                                     std::string(cushion ? "cushion" : "ball-ball") +
-                                     " law needs " + need + ")");
+          throw InputError(here,
+                           "missing column \"" + c + "\" (a " + std::string(cushion ? "cushion" : "ball-ball") +
+                               " law needs " + need + ")");
         }
       out += line + "\n";
       continue;
     }
     if (cells.size() != header.size())
-      throw InputError(here, "expected " + std::to_string(header.size()) + " cells as in the "
-                             "header, got " + std::to_string(cells.size()));
+      throw InputError(here,
+                       "expected " + std::to_string(header.size()) +
+                           " cells as in the "
+                           "header, got " +
+                           std::to_string(cells.size()));
     auto get = [&](const std::string& c) { return parseFiniteNumber(cells[at[c]], here, "column " + c); };
 
     if (cushion) {
       const std::string& name = cells[at["cushion"]];
       auto c = cushionFromName(name);
-      if (!c)
-        throw InputError(here, "unknown cushion \"" + name + "\" (known: bottom, right, top, left)");
+      if (!c) throw InputError(here, "unknown cushion \"" + name + "\" (known: bottom, right, top, left)");
       BallState b;
       b.v = Vec2(get("vx"), get("vy"));
       b.w = Vec3(get("wx"), get("wy"), get("wz"));

@@ -43,8 +43,8 @@ struct Reader {
       bool ok = false;
       for (const auto& a : allowed) ok = ok || a == it.key();
       if (!ok)
-        fail(join(path, it.key()), "unknown key \"" + it.key() + "\" (did you mean \"" +
-                                       closestName(it.key(), allowed) + "\"?)");
+        fail(join(path, it.key()),
+             "unknown key \"" + it.key() + "\" (did you mean \"" + closestName(it.key(), allowed) + "\"?)");
     }
   }
 
@@ -84,8 +84,10 @@ void readTable(const Reader& rd, const json& j, Scene& sc, std::string& preset) 
   preset = j.contains("preset") ? rd.string(j["preset"], "table.preset") : "han2005";
   sc.model.table = tablePreset(preset, rd.file + ": table.preset");
   sc.model.ball = ballPreset(preset, rd.file + ": table.preset");
-  if (j.contains("length")) sc.model.table.length = rd.positive(j["length"], "table.length"), sc.model.table.preset = "custom";
-  if (j.contains("width")) sc.model.table.width = rd.positive(j["width"], "table.width"), sc.model.table.preset = "custom";
+  if (j.contains("length"))
+    sc.model.table.length = rd.positive(j["length"], "table.length"), sc.model.table.preset = "custom";
+  if (j.contains("width"))
+    sc.model.table.width = rd.positive(j["width"], "table.width"), sc.model.table.preset = "custom";
   if (j.contains("ball_radius")) sc.model.ball.R = rd.positive(j["ball_radius"], "table.ball_radius");
   if (j.contains("ball_mass")) sc.model.ball.m = rd.positive(j["ball_mass"], "table.ball_mass");
 }
@@ -123,7 +125,8 @@ ActiveLaw readLaw(const Reader& rd, const json& e, const std::string& path) {
       if (!e.contains(key)) return;
       const json& a = e[key];
       if (!a.is_array()) rd.fail(path + "." + key, "expected an array of expressions");
-      for (size_t k = 0; k < a.size(); ++k) out.push_back(rd.string(a[k], path + "." + key + "[" + std::to_string(k) + "]"));
+      for (size_t k = 0; k < a.size(); ++k)
+        out.push_back(rd.string(a[k], path + "." + key + "[" + std::to_string(k) + "]"));
     };
     exprs("force", spec.force);
     exprs("torque", spec.torque);
@@ -151,9 +154,10 @@ ActiveLaw readLaw(const Reader& rd, const json& e, const std::string& path) {
       size_t k = 0;
       while (k < names.size() && names[k] != it.key()) ++k;
       if (k == names.size())
-        rd.fail(kp, names.empty() ? "\"" + name + "\" takes no parameters"
-                                  : "unknown parameter \"" + it.key() + "\" of \"" + name + "\" (did you mean \"" +
-                                        closestName(it.key(), names) + "\"?)");
+        rd.fail(kp,
+                names.empty() ? "\"" + name + "\" takes no parameters"
+                              : "unknown parameter \"" + it.key() + "\" of \"" + name + "\" (did you mean \"" +
+                        closestName(it.key(), names) + "\"?)");
       double x = rd.number(it.value(), kp);
       checkBounds(x, a.info[k].lo, a.info[k].hi, a.info[k].unit, rd.file + ": " + kp);
       a.params[k] = x;
@@ -176,8 +180,8 @@ void readPhysics(const Reader& rd, const json& j, Scene& sc, const std::string& 
       const std::string path = "physics.params." + it.key();
       double* dst = paramByName(sc.model.params, it.key());
       if (!dst)
-        rd.fail(path, "unknown parameter \"" + it.key() + "\" (did you mean \"" +
-                          closestName(it.key(), names) + "\"?)");
+        rd.fail(path,
+                "unknown parameter \"" + it.key() + "\" (did you mean \"" + closestName(it.key(), names) + "\"?)");
       double x = rd.number(it.value(), path);
       for (const ParamSpec& s : baselineParamSpecs())
         if (it.key() == s.name) checkBounds(x, s.lo, s.hi, s.unit, rd.file + ": " + path);
@@ -189,11 +193,13 @@ void readPhysics(const Reader& rd, const json& j, Scene& sc, const std::string& 
   if (j.contains("effects")) {
     const json& e = j["effects"];
     if (!e.is_array()) rd.fail("physics.effects", "expected an array");
-    for (size_t i = 0; i < e.size(); ++i) sc.model.laws.push_back(readLaw(rd, e[i], "physics.effects[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < e.size(); ++i)
+      sc.model.laws.push_back(readLaw(rd, e[i], "physics.effects[" + std::to_string(i) + "]"));
     for (size_t i = 0; i < sc.model.laws.size(); ++i)
       for (size_t k = 0; k < i; ++k)
         if (sc.model.laws[i].law == sc.model.laws[k].law && sc.model.laws[i].law->kind != LawKind::Motion)
-          rd.fail("physics.effects[" + std::to_string(i) + "]", "\"" + std::string(sc.model.laws[i].law->name) + "\" is given twice");
+          rd.fail("physics.effects[" + std::to_string(i) + "]",
+                  "\"" + std::string(sc.model.laws[i].law->name) + "\" is given twice");
   }
 }
 
@@ -230,8 +236,9 @@ void readBalls(const Reader& rd, const json& j, Scene& sc) {
 }
 
 void readShot(const Reader& rd, const json& j, Scene& sc) {
-  rd.checkKeys(j, "shot", {"ball", "speed", "cue_speed", "impulse", "stroke_force", "aim_deg",
-                           "cue_point", "stroke", "side", "height", "elevation_deg"});
+  rd.checkKeys(j, "shot",
+               {"ball", "speed", "cue_speed", "impulse", "stroke_force", "aim_deg", "cue_point", "stroke", "side",
+                "height", "elevation_deg"});
   Strike st;
   if (!j.contains("ball")) rd.fail("shot", "missing required key \"ball\"");
   std::string id = rd.string(j["ball"], "shot.ball");
@@ -254,8 +261,9 @@ void readShot(const Reader& rd, const json& j, Scene& sc) {
       rd.fail("shot.cue_point", "give either \"cue_point\" or \"side\"/\"height\", not both");
     std::string cp = rd.string(j["cue_point"], "shot.cue_point");
     if (!cuePointOffset(cp, st.side, st.height))
-      rd.fail("shot.cue_point", "unknown cue point \"" + cp + "\" (known: C L R F D LF LD RF RD; did you mean \"" +
-                                    closestName(upper(cp), {"C", "L", "R", "F", "D", "LF", "LD", "RF", "RD"}) + "\"?)");
+      rd.fail("shot.cue_point",
+              "unknown cue point \"" + cp + "\" (known: C L R F D LF LD RF RD; did you mean \"" +
+                  closestName(upper(cp), {"C", "L", "R", "F", "D", "LF", "LD", "RF", "RD"}) + "\"?)");
   }
   if (j.contains("side")) st.side = rd.number(j["side"], "shot.side");
   if (j.contains("height")) st.height = rd.number(j["height"], "shot.height");
@@ -263,16 +271,17 @@ void readShot(const Reader& rd, const json& j, Scene& sc) {
     std::string m = rd.string(j["stroke"], "shot.stroke");
     if (m == "follow") st.height += 0.25;
     else if (m == "draw") st.height -= 0.25;
-    else if (m != "normal")
-      rd.fail("shot.stroke", "unknown stroke method \"" + m + "\" (known: normal, draw, follow)");
+    else if (m != "normal") rd.fail("shot.stroke", "unknown stroke method \"" + m + "\" (known: normal, draw, follow)");
   }
   if (!(st.side * st.side + st.height * st.height < 1.0))
     rd.fail("shot", "tip offset (side, height) lies outside the ball");
   if (st.elevationDeg < 0.0 || st.elevationDeg >= 90.0)
     rd.fail("shot.elevation_deg", "cue elevation must be in [0, 90) degrees");
   // the ball speed and spin the strike gives, against the limits of a real stroke
-  const char* strength = j.contains("speed") ? "speed" : j.contains("cue_speed") ? "cue_speed"
-                         : j.contains("impulse") ? "impulse" : "stroke_force";
+  const char* strength = j.contains("speed") ? "speed"
+      : j.contains("cue_speed")              ? "cue_speed"
+      : j.contains("impulse")                ? "impulse"
+                                             : "stroke_force";
   const std::string strengthKey = std::string("shot.") + strength;
   const double value = rd.number(j[strength], strengthKey);
   if (st.speed && *st.speed > kInputLimits.ballSpeed)
@@ -361,7 +370,10 @@ Scene parseScene(const std::string& text, const std::string& source) {
   else {
     sc.cueBall = 0;
     for (size_t i = 0; i < sc.initial.balls.size(); ++i)
-      if (sc.initial.balls[i].v.norm() > 0.0 || sc.initial.balls[i].w.norm() > 0.0) { sc.cueBall = int(i); break; }
+      if (sc.initial.balls[i].v.norm() > 0.0 || sc.initial.balls[i].w.norm() > 0.0) {
+        sc.cueBall = int(i);
+        break;
+      }
   }
   if (j.contains("frames")) readFrames(rd, j["frames"], sc);
   if (sc.frames.until > 0.0)

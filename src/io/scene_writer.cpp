@@ -25,8 +25,9 @@ json shotJson(const Model& model, const std::vector<std::string>& ids, const Str
     applyStrike(model, strike, s, "shot");
     speed = s.balls[size_t(strike.ball)].v.norm();
   }
-  return {{"ball", ids[size_t(strike.ball)]}, {"speed", speed},      {"aim_deg", strike.aimDeg},
-          {"side", strike.side},              {"height", strike.height}, {"elevation_deg", strike.elevationDeg}};
+  return {{"ball", ids[size_t(strike.ball)]}, {"speed", speed},
+          {"aim_deg", strike.aimDeg},         {"side", strike.side},
+          {"height", strike.height},          {"elevation_deg", strike.elevationDeg}};
 }
 
 // physics: preset, the parameters that differ from it, the laws in model order

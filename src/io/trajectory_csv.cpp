@@ -7,8 +7,7 @@
 namespace carom {
 
 // every number with 10 significant digits (0.1 nm on the table, far below any measurement)
-void writeTrajectoryCsv(std::ostream& out, const std::vector<std::string>& ids,
-                        const std::vector<Frame>& frames) {
+void writeTrajectoryCsv(std::ostream& out, const std::vector<std::string>& ids, const std::vector<Frame>& frames) {
   out << "t,ball,x,y,vx,vy,wx,wy,wz,phase\n";
   for (const Frame& f : frames)
     for (size_t i = 0; i < f.balls.size(); ++i) {

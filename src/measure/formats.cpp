@@ -19,8 +19,7 @@ namespace {
 constexpr const char* kFormatNames[] = {"auto", "carom", "pixel", "tracker", "kinovea", "mywebsport"};
 
 // rows of a "t,ball,<a>,<b>" CSV (carom and pixel); `a`, `b` are the coordinate column names
-std::vector<RawSample> readBallCsv(const std::string& text, const std::string& source, const char* a,
-                                   const char* b) {
+std::vector<RawSample> readBallCsv(const std::string& text, const std::string& source, const char* a, const char* b) {
   const auto lines = splitLines(text);
   size_t k = 0;
   while (k < lines.size() && (trim(lines[k]).empty() || trim(lines[k])[0] == '#')) ++k;
@@ -37,8 +36,8 @@ std::vector<RawSample> readBallCsv(const std::string& text, const std::string& s
   }
   const std::string where = source + ":" + std::to_string(k + 1);
   if (ct < 0 || cb < 0 || ca < 0 || cc < 0)
-    throw InputError(where, "header must name the columns t, ball, " + std::string(a) + ", " + b +
-                                " (got \"" + lines[k] + "\")");
+    throw InputError(
+        where, "header must name the columns t, ball, " + std::string(a) + ", " + b + " (got \"" + lines[k] + "\")");
   const int need = std::max({ct, cb, ca, cc}) + 1;
   std::vector<RawSample> rows;
   for (size_t i = k + 1; i < lines.size(); ++i) {
@@ -52,8 +51,10 @@ std::vector<RawSample> readBallCsv(const std::string& text, const std::string& s
     r.line = int(i + 1);
     r.ball = f[size_t(cb)];
     if (!parseCell(f[size_t(ct)], r.t)) throw InputError(at, "time \"" + f[size_t(ct)] + "\" is not a number");
-    if (!parseCell(f[size_t(ca)], r.x)) throw InputError(at, std::string(a) + " \"" + f[size_t(ca)] + "\" is not a number");
-    if (!parseCell(f[size_t(cc)], r.y)) throw InputError(at, std::string(b) + " \"" + f[size_t(cc)] + "\" is not a number");
+    if (!parseCell(f[size_t(ca)], r.x))
+      throw InputError(at, std::string(a) + " \"" + f[size_t(ca)] + "\" is not a number");
+    if (!parseCell(f[size_t(cc)], r.y))
+      throw InputError(at, std::string(b) + " \"" + f[size_t(cc)] + "\" is not a number");
     if (!std::isfinite(r.x) || !std::isfinite(r.y)) r.x = r.y = NAN;
     rows.push_back(r);
   }
@@ -66,14 +67,17 @@ std::optional<std::array<Vec2, 4>> cornersFromFile(const std::string& text, cons
   for (size_t i = 0; i < lines.size(); ++i) {
     const std::string l = lower(trim(lines[i]));
     if (l.rfind("#", 0) != 0 || l.find("corners_px") == std::string::npos) continue;
-    std::string rest = lines[i].substr(lines[i].find(':') == std::string::npos ? lines[i].size() : lines[i].find(':') + 1);
-    for (char& c : rest) if (c == ',' || c == ';' || c == '\t') c = ' ';
+    std::string rest =
+        lines[i].substr(lines[i].find(':') == std::string::npos ? lines[i].size() : lines[i].find(':') + 1);
+    for (char& c : rest)
+      if (c == ',' || c == ';' || c == '\t') c = ' ';
     std::istringstream s(rest);
     std::array<Vec2, 4> c;
     for (int k = 0; k < 4; ++k)
       if (!(s >> c[size_t(k)].x() >> c[size_t(k)].y()))
-        throw InputError(source + ":" + std::to_string(i + 1), "corners_px needs 8 numbers: u v of the lower-left, "
-                                                               "lower-right, upper-right and upper-left nose corners");
+        throw InputError(source + ":" + std::to_string(i + 1),
+                         "corners_px needs 8 numbers: u v of the lower-left, "
+                         "lower-right, upper-right and upper-left nose corners");
     return c;
   }
   return std::nullopt;
@@ -102,9 +106,11 @@ const char* measureFormatName(MeasureFormat f) { return kFormatNames[int(f)]; }
 MeasureFormat measureFormatFromName(const std::string& name) {
   for (int i = 0; i < 6; ++i)
     if (lower(name) == kFormatNames[i]) return MeasureFormat(i);
-  throw InputError("--format", "unknown measurement format \"" + name + "\" (known: auto, carom, pixel, tracker, "
-                               "kinovea, mywebsport; did you mean \"" +
-                                   closestName(name, {"auto", "carom", "pixel", "tracker", "kinovea", "mywebsport"}) + "\"?)");
+  throw InputError("--format",
+                   "unknown measurement format \"" + name +
+                       "\" (known: auto, carom, pixel, tracker, "
+                       "kinovea, mywebsport; did you mean \"" +
+                       closestName(name, {"auto", "carom", "pixel", "tracker", "kinovea", "mywebsport"}) + "\"?)");
 }
 
 MeasureFormat detectMeasureFormat(const std::string& text, const std::string& source) {
@@ -135,18 +141,22 @@ MeasureFormat detectMeasureFormat(const std::string& text, const std::string& so
     bool timeCol = false, xCol = false;
     for (const auto& x : h) {
       timeCol = timeCol || x.rfind("time", 0) == 0;
-      xCol = xCol || x == "x" || x.rfind("x (", 0) == 0 || x.find(" x") != std::string::npos || x.find("/x") != std::string::npos;
+      xCol = xCol || x == "x" || x.rfind("x (", 0) == 0 || x.find(" x") != std::string::npos ||
+          x.find("/x") != std::string::npos;
     }
     // a t,x,y header as the first line: carom's format without its ball column (a Tracker
     // export would name its track on the line above)
     if (i == 0 && (has("t") || has("time")) && has("x") && has("y") && !has("ball"))
-      throw InputError(source, "the header \"" + trim(content[i]) + "\" has no ball column: add one (t,ball,x,y with "
-                               "the scene's ball ids), or give --format tracker for a one-ball Tracker export");
+      throw InputError(source,
+                       "the header \"" + trim(content[i]) +
+                           "\" has no ball column: add one (t,ball,x,y with "
+                           "the scene's ball ids), or give --format tracker for a one-ball Tracker export");
     if (timeCol && xCol) return MeasureFormat::Kinovea;
     if (!h.empty() && (h[0] == "t" || h[0].rfind("t (", 0) == 0) && has("x")) return MeasureFormat::Tracker;
   }
-  throw InputError(source, "cannot tell the measurement format (expected a t,ball,x,y or t,ball,u,v header, a "
-                           "Tracker or Kinovea export or MyWebSport JSON); give --format");
+  throw InputError(source,
+                   "cannot tell the measurement format (expected a t,ball,x,y or t,ball,u,v header, a "
+                   "Tracker or Kinovea export or MyWebSport JSON); give --format");
 }
 
 Measurement parseMeasurement(const std::string& text, const std::string& source, const ReadOptions& opt) {
@@ -177,8 +187,9 @@ Measurement parseCaromCsv(const std::string& text, const std::string& source) {
 Measurement parsePixelCsv(const std::string& text, const std::string& source, const ReadOptions& opt) {
   auto corners = opt.cornersPx ? opt.cornersPx : cornersFromFile(text, source);
   if (!corners)
-    throw InputError(source, "pixel tracks need the four cushion-nose corners in pixels (--corners u0,v0,u1,v1,u2,v2,u3,v3 "
-                             "or a \"# corners_px: ...\" line)");
+    throw InputError(source,
+                     "pixel tracks need the four cushion-nose corners in pixels (--corners u0,v0,u1,v1,u2,v2,u3,v3 "
+                     "or a \"# corners_px: ...\" line)");
   const Homography h = homographyFromCorners(*corners, opt.tableLength, opt.tableWidth, source + ": corners");
   auto rows = readBallCsv(text, source, "u", "v");
   for (RawSample& r : rows) {

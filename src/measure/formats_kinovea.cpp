@@ -25,7 +25,7 @@ using namespace measure_detail;
 namespace {
 struct Column {
   enum Kind { Time, X, Y, Other } kind = Other;
-  std::string name;   // trajectory name ("" when the header has none)
+  std::string name;    // trajectory name ("" when the header has none)
   double scale = 1.0;  // to SI
   bool timecode = false;
 };
@@ -69,8 +69,9 @@ Column classify(const std::string& cell, const std::string& where) {
   else if (unit == "cm") c.scale = 1e-2;
   else if (unit == "mm") c.scale = 1e-3;
   else if (unit == "px" || unit == "pixels")
-    throw InputError(where, "Kinovea coordinates are in pixels: calibrate the table in Kinovea or export t,ball,u,v "
-                            "and use --format pixel with --corners");
+    throw InputError(where,
+                     "Kinovea coordinates are in pixels: calibrate the table in Kinovea or export t,ball,u,v "
+                     "and use --format pixel with --corners");
   else throw InputError(where, "unknown length unit \"" + unit + "\" in column \"" + cell + "\"");
   return c;
 }
@@ -109,7 +110,10 @@ Measurement parseKinoveaCsv(const std::string& text, const std::string& source) 
   int blocks = 0;
   while (k < lines.size()) {
     const std::string l = trim(lines[k]);
-    if (l.empty()) { ++k; continue; }
+    if (l.empty()) {
+      ++k;
+      continue;
+    }
     const char delim = guessDelimiter(lines[k]);
     auto f = splitFields(lines[k], delim);
     std::vector<Column> cols;
@@ -117,7 +121,7 @@ Measurement parseKinoveaCsv(const std::string& text, const std::string& source) 
     try {
       for (const auto& cell : f) cols.push_back(classify(cell, source + ":" + std::to_string(k + 1)));
       isHeader = !cols.empty() && cols[0].kind == Column::Time &&
-                 std::any_of(cols.begin(), cols.end(), [](const Column& c) { return c.kind == Column::X; });
+          std::any_of(cols.begin(), cols.end(), [](const Column& c) { return c.kind == Column::X; });
     } catch (const InputError&) {
       if (f.size() > 1) throw;
     }
@@ -127,7 +131,10 @@ Measurement parseKinoveaCsv(const std::string& text, const std::string& source) 
       if (t[0] == '#') t = trim(t.substr(1));
       const std::string lt = lower(t);
       for (const char* p : {"trajectory:", "trajectory", "track:", "name:"})
-        if (lt.rfind(p, 0) == 0) { t = trim(t.substr(std::string(p).size())); break; }
+        if (lt.rfind(p, 0) == 0) {
+          t = trim(t.substr(std::string(p).size()));
+          break;
+        }
       if (f.size() == 1 || l[0] == '#') title = t;
       ++k;
       continue;
@@ -148,13 +155,15 @@ Measurement parseKinoveaCsv(const std::string& text, const std::string& source) 
       const std::string at = source + ":" + std::to_string(k + 1);
       if (!isNumber(v[0], decimalComma) && v[0].find(':') == std::string::npos) break;  // next title
       double t;
-      if (!parseTime(v[0], cols[0], decimalComma, t)) throw InputError(at, "time \"" + v[0] + "\" is not a number or timecode");
+      if (!parseTime(v[0], cols[0], decimalComma, t))
+        throw InputError(at, "time \"" + v[0] + "\" is not a number or timecode");
       for (size_t c = 0; c < cols.size(); ++c) {
         if (cols[c].kind != Column::X) continue;
         size_t cy = c + 1;
         while (cy < cols.size() && !(cols[cy].kind == Column::Y && cols[cy].name == cols[c].name)) ++cy;
         if (cy == cols.size())
-          throw InputError(source + ":" + std::to_string(headerLine + 1), "no Y column for trajectory \"" + cols[c].name + "\"");
+          throw InputError(source + ":" + std::to_string(headerLine + 1),
+                           "no Y column for trajectory \"" + cols[c].name + "\"");
         RawSample r;
         r.line = int(k + 1);
         r.t = t;

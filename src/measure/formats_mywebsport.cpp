@@ -42,15 +42,14 @@ Measurement parseMyWebSportJson(const std::string& text, const std::string& sour
     throw InputError(source, std::string("malformed JSON: ") + e.what());
   }
   // collect the entries with tracking
-  json wrapped;  // a bare DataSets array, wrapped as an entry
+  json wrapped;                                              // a bare DataSets array, wrapped as an entry
   std::vector<std::pair<std::string, const json*>> entries;  // (id, DataSets)
   auto addEntry = [&](const json& e) {
     if (!e.is_object()) return;
     const json* ds = nullptr;
     if (e.contains("PathTracking") && e["PathTracking"].is_object() && e["PathTracking"].contains("DataSets"))
       ds = &e["PathTracking"]["DataSets"];
-    else if (e.contains("DataSets"))
-      ds = &e["DataSets"];
+    else if (e.contains("DataSets")) ds = &e["DataSets"];
     if (ds && ds->is_array() && !ds->empty())
       entries.push_back({e.contains("PathTrackingId") ? idString(e["PathTrackingId"]) : "", ds});
   };
@@ -79,8 +78,9 @@ Measurement parseMyWebSportJson(const std::string& text, const std::string& sour
     for (size_t i = 0; i < entries.size(); ++i)
       if (entries[i].first == opt.shotId) pick = i;
     if (pick == entries.size())
-      throw InputError(source, "no entry with PathTrackingId " + opt.shotId + " (" + std::to_string(entries.size()) +
-                                   " entries with tracking, first " + entries[0].first + ")");
+      throw InputError(source,
+                       "no entry with PathTrackingId " + opt.shotId + " (" + std::to_string(entries.size()) +
+                           " entries with tracking, first " + entries[0].first + ")");
   }
   const json& ds = *entries[pick].second;
   std::vector<RawSample> rows;
@@ -90,8 +90,8 @@ Measurement parseMyWebSportJson(const std::string& text, const std::string& sour
     if (!d.is_object() || !d.contains("Coords") || !d["Coords"].is_array())
       throw InputError(where, "expected an object with a Coords array");
     std::string name = d.contains("BallColor") && d["BallColor"].is_number_integer()
-                           ? ballName(d["BallColor"].get<int>())
-                           : ballName(int(b) + 1);
+        ? ballName(d["BallColor"].get<int>())
+        : ballName(int(b) + 1);
     const json& cs = d["Coords"];
     for (size_t i = 0; i < cs.size(); ++i) {
       const json& c = cs[i];

@@ -21,7 +21,9 @@ using namespace measure_detail;
 Measurement parseTrackerText(const std::string& text, const std::string& source) {
   const auto lines = splitLines(text);
   size_t k = 0;
-  auto skipBlank = [&] { while (k < lines.size() && trim(lines[k]).empty()) ++k; };
+  auto skipBlank = [&] {
+    while (k < lines.size() && trim(lines[k]).empty()) ++k;
+  };
   skipBlank();
   if (k == lines.size()) throw InputError(source, "empty Tracker export");
   std::vector<std::string> names;  // per column index, "" where none
@@ -31,7 +33,9 @@ Measurement parseTrackerText(const std::string& text, const std::string& source)
     ++k;
     skipBlank();
     if (k == lines.size()) throw InputError(source, "Tracker #multi export without a track-name line");
-    names = splitFields(lines[k], guessDelimiter(lines[k]) == ',' && lines[k].find('\t') != std::string::npos ? '\t' : guessDelimiter(lines[k]));
+    names = splitFields(
+        lines[k],
+        guessDelimiter(lines[k]) == ',' && lines[k].find('\t') != std::string::npos ? '\t' : guessDelimiter(lines[k]));
     ++k;
   } else {
     // a single-field line before the header is the track name
@@ -49,10 +53,14 @@ Measurement parseTrackerText(const std::string& text, const std::string& source)
   const auto header = splitFields(lines[k], delim);
   const size_t headerLine = k;
   if (header.empty() || (lower(header[0]) != "t" && lower(header[0]).rfind("t (", 0) != 0))
-    throw InputError(source + ":" + std::to_string(k + 1), "Tracker header must start with the time column \"t\" (got \"" + lines[k] + "\")");
+    throw InputError(source + ":" + std::to_string(k + 1),
+                     "Tracker header must start with the time column \"t\" (got \"" + lines[k] + "\")");
   if (multi) names = splitFields(lines[headerLine - 1], delim);
   // (x, y) pairs and their track names
-  struct Pair { size_t cx, cy; std::string name; };
+  struct Pair {
+    size_t cx, cy;
+    std::string name;
+  };
   std::vector<Pair> pairs;
   const std::string stem = std::filesystem::path(source).stem().string();
   for (size_t c = 1; c < header.size(); ++c) {
@@ -62,22 +70,28 @@ Measurement parseTrackerText(const std::string& text, const std::string& source)
            lower(header[cy]) != "x")
       ++cy;
     if (cy >= header.size() || lower(header[cy]) == "x")
-      throw InputError(source + ":" + std::to_string(headerLine + 1), "x column " + std::to_string(c + 1) + " has no matching y column");
+      throw InputError(source + ":" + std::to_string(headerLine + 1),
+                       "x column " + std::to_string(c + 1) + " has no matching y column");
     std::string name;
     if (multi) {
       for (size_t j = std::min(c, names.size() ? names.size() - 1 : 0) + 1; j-- > 0;)
-        if (j < names.size() && !names[j].empty()) { name = names[j]; break; }
+        if (j < names.size() && !names[j].empty()) {
+          name = names[j];
+          break;
+        }
     } else if (!names.empty()) {
       name = names[0];
     }
     if (name.empty()) name = stem.empty() ? "mass A" : stem;
     pairs.push_back({c, cy, name});
   }
-  if (pairs.empty()) throw InputError(source + ":" + std::to_string(headerLine + 1), "Tracker header has no x, y columns");
+  if (pairs.empty())
+    throw InputError(source + ":" + std::to_string(headerLine + 1), "Tracker header has no x, y columns");
   std::set<std::string> seen;
   for (const Pair& p : pairs)
     if (!seen.insert(p.name).second)
-      throw InputError(source + ":" + std::to_string(headerLine + 1), "two column pairs belong to track \"" + p.name + "\"");
+      throw InputError(source + ":" + std::to_string(headerLine + 1),
+                       "two column pairs belong to track \"" + p.name + "\"");
   std::vector<RawSample> rows;
   for (size_t i = headerLine + 1; i < lines.size(); ++i) {
     if (trim(lines[i]).empty()) continue;

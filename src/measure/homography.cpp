@@ -17,13 +17,13 @@ Vec2 Homography::apply(const Vec2& uv) const { return applyHomography(H, uv); }
 
 Vec2 Homography::inverse(const Vec2& xy) const { return applyHomography(H.inverse(), xy); }
 
-Homography homographyFromCorners(const std::array<Vec2, 4>& c, double L, double W,
-                                 const std::string& where) {
+Homography homographyFromCorners(const std::array<Vec2, 4>& c, double L, double W, const std::string& where) {
   static const char* kNames[] = {"lower-left", "lower-right", "upper-right", "upper-left"};
   // degenerate corners: non-finite, coincident, three collinear, crossing or non-convex
   double scale = 0.0;
   for (int i = 0; i < 4; ++i) {
-    if (!c[size_t(i)].allFinite()) throw InputError(where, std::string(kNames[i]) + " corner is not a finite pixel position");
+    if (!c[size_t(i)].allFinite())
+      throw InputError(where, std::string(kNames[i]) + " corner is not a finite pixel position");
     for (int j = 0; j < i; ++j) scale = std::max(scale, (c[size_t(i)] - c[size_t(j)]).norm());
   }
   if (!(scale > 0.0)) throw InputError(where, "the four corners coincide: cannot map pixels to the table");
@@ -43,8 +43,9 @@ Homography homographyFromCorners(const std::array<Vec2, 4>& c, double L, double 
     }
     if (sign == 0.0) sign = turn;
     else if (sign * turn < 0.0)
-      throw InputError(where, "the corners do not form a convex quadrilateral in the order lower-left, "
-                              "lower-right, upper-right, upper-left");
+      throw InputError(where,
+                       "the corners do not form a convex quadrilateral in the order lower-left, "
+                       "lower-right, upper-right, upper-left");
   }
   // direct linear transform, pixels conditioned (core/homography.h)
   const std::array<Vec2, 4> t = {Vec2(0.0, 0.0), Vec2(L, 0.0), Vec2(L, W), Vec2(0.0, W)};

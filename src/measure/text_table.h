@@ -9,12 +9,11 @@ namespace carom::measure_detail {
 
 inline std::string trim(const std::string& s) {
   size_t a = 0, b = s.size();
-  while (a < b && (s[a] == ' ' || s[a] == '\t' || s[a] == '\r' || s[a] == '\n' || s[a] == '"' ||
-                   s[a] == '\xef' || s[a] == '\xbb' || s[a] == '\xbf'))
+  while (a < b &&
+         (s[a] == ' ' || s[a] == '\t' || s[a] == '\r' || s[a] == '\n' || s[a] == '"' || s[a] == '\xef' ||
+          s[a] == '\xbb' || s[a] == '\xbf'))
     ++a;
-  while (b > a && (s[b - 1] == ' ' || s[b - 1] == '\t' || s[b - 1] == '\r' || s[b - 1] == '\n' ||
-                   s[b - 1] == '"'))
-    --b;
+  while (b > a && (s[b - 1] == ' ' || s[b - 1] == '\t' || s[b - 1] == '\r' || s[b - 1] == '\n' || s[b - 1] == '"')) --b;
   return s.substr(a, b - a);
 }
 
@@ -72,7 +71,8 @@ inline bool parseCell(std::string s, double& x, bool decimalComma = false) {
     return true;
   }
   if (decimalComma)
-    for (char& c : s) if (c == ',') c = '.';
+    for (char& c : s)
+      if (c == ',') c = '.';
   char* end = nullptr;
   x = std::strtod(s.c_str(), &end);
   if (end == s.c_str()) return false;

@@ -13,8 +13,7 @@ Vec2 Track::positionAt(double t) const {
   CAROM_DEMAND(!samples.empty());
   if (t <= samples.front().t) return samples.front().p;
   if (t >= samples.back().t) return samples.back().p;
-  auto it = std::upper_bound(samples.begin(), samples.end(), t,
-                             [](double x, const TrackSample& s) { return x < s.t; });
+  auto it = std::upper_bound(samples.begin(), samples.end(), t, [](double x, const TrackSample& s) { return x < s.t; });
   const TrackSample& b = *it;
   const TrackSample& a = *(it - 1);
   const double f = (t - a.t) / (b.t - a.t);
@@ -53,8 +52,7 @@ size_t Measurement::sampleCount() const {
   return n;
 }
 
-Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& source,
-                             const std::string& format) {
+Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& source, const std::string& format) {
   Measurement m;
   m.source = source;
   m.format = format;
@@ -118,7 +116,8 @@ Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& sou
       }
     }
   }
-  if (unsorted > 0) m.notes.push_back("rows were not in time order (" + std::to_string(unsorted) + " out of order); sorted per ball");
+  if (unsorted > 0)
+    m.notes.push_back("rows were not in time order (" + std::to_string(unsorted) + " out of order); sorted per ball");
   if (duplicates > 0) m.notes.push_back(std::to_string(duplicates) + " duplicated rows dropped");
   if (averaged > 0)
     m.notes.push_back(std::to_string(averaged) + " times with two different positions of one ball (up to " +
@@ -129,16 +128,15 @@ Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& sou
   return m;
 }
 
-void checkAgainstScene(Measurement& m, const Model& model, const std::vector<std::string>& ids,
-                       double tolerance) {
+void checkAgainstScene(Measurement& m, const Model& model, const std::vector<std::string>& ids, double tolerance) {
   // unknown ids
   for (const Track& t : m.tracks) {
     if (std::find(ids.begin(), ids.end(), t.ball) != ids.end()) continue;
     std::string known;
     for (const auto& id : ids) known += (known.empty() ? "" : ", ") + id;
-    throw InputError(m.source, "unknown ball id \"" + t.ball + "\" (the scene has " + known +
-                                   "; did you mean \"" + closestName(t.ball, ids) +
-                                   "\"? --rename maps names)");
+    throw InputError(m.source,
+                     "unknown ball id \"" + t.ball + "\" (the scene has " + known + "; did you mean \"" +
+                         closestName(t.ball, ids) + "\"? --rename maps names)");
   }
   // scene balls the tracker never saw are not compared: say so
   for (const auto& id : ids) {
@@ -152,8 +150,8 @@ void checkAgainstScene(Measurement& m, const Model& model, const std::vector<std
     int off = 0;
     double firstOff = 0.0;
     for (const TrackSample& s : t.samples) {
-      const bool out = s.p.x() < -tolerance || s.p.x() > L + tolerance || s.p.y() < -tolerance ||
-                       s.p.y() > W + tolerance;
+      const bool out =
+          s.p.x() < -tolerance || s.p.x() > L + tolerance || s.p.y() < -tolerance || s.p.y() > W + tolerance;
       if (out) {
         if (off++ == 0) firstOff = s.t;
         t.gapTimes.push_back(s.t);

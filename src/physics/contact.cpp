@@ -17,8 +17,8 @@ void rollNow(const Model& model, BallState& b) {
 
 double resolveCushionContact(const Model& model, BallState& b, Cushion c) {
   const ActiveLaw& law = model.impactLaw(LawKind::CushionImpact);
-  return resolveCushionImpact(*law.law, law.params.data(), law.data.get(), model.ball, model.params,
-                              cushionNormal(c), b);
+  return resolveCushionImpact(*law.law, law.params.data(), law.data.get(), model.ball, model.params, cushionNormal(c),
+                              b);
 }
 
 double resolveCushionImpact(const Law& law, const double* p, const void* data, const BallSpec& ball,
@@ -37,8 +37,8 @@ double resolveCushionImpact(const Law& law, const double* p, const void* data, c
   return vn;
 }
 
-BallContactOutcome resolveBallContact(const Model& model, BallState& b1, BallState& b2,
-                                      const Vec2& a1, const Vec2& a2) {
+BallContactOutcome resolveBallContact(const Model& model, BallState& b1, BallState& b2, const Vec2& a1,
+                                      const Vec2& a2) {
   const Vec2 nrm = (b2.p - b1.p).normalized();
   BallContactOutcome out;
   // striker: the larger approach speed along the line of centres

@@ -31,7 +31,7 @@
 namespace carom {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kTouch = 1e-12;     // centres this close to 2R count as touching, m
+constexpr double kTouch = 1e-12;      // centres this close to 2R count as touching, m
 constexpr double kZeroSpeed = 1e-12;  // a normal speed this small between touching balls is zero, m/s
 
 // the current segment of one ball and its cached predictions
@@ -39,8 +39,8 @@ struct BallTimeline {
   double t0 = 0.0;
   BallState s;
   Vec2 a = Vec2::Zero();
-  double tEnd = kInf;           // end of the phase (transition time)
-  double tCushion = kInf;       // next cushion contact
+  double tEnd = kInf;      // end of the phase (transition time)
+  double tCushion = kInf;  // next cushion contact
   Cushion cushion = Cushion::Bottom;
 };
 
@@ -56,9 +56,7 @@ struct Evolver {
   double& pair(int i, int j) { return pairTime[size_t(std::min(i, j) * n + std::max(i, j))]; }
 
   // state of ball i at time t within its current segment
-  BallState at(int i, double t) const {
-    return advance(model, tracks[i].s, t - tracks[i].t0);
-  }
+  BallState at(int i, double t) const { return advance(model, tracks[i].s, t - tracks[i].t0); }
 
   // --- predictions -------------------------------------------------------------------------
 
@@ -101,8 +99,8 @@ struct Evolver {
       if (dist - twoR > reach * (1.0 + 1e-12) + 1e-12) return;
     }
     // |d + dv t + da t^2/2|^2 - (2R)^2, a quartic in t
-    double c[5] = {d.squaredNorm() - twoR * twoR, 2.0 * d.dot(dv), dv.squaredNorm() + d.dot(da),
-                   dv.dot(da), 0.25 * da.squaredNorm()};
+    double c[5] = {d.squaredNorm() - twoR * twoR, 2.0 * d.dot(dv), dv.squaredNorm() + d.dot(da), dv.dot(da),
+                   0.25 * da.squaredNorm()};
     // touching with a normal speed at rounding level (after a push the normal speeds are equal):
     // the speed is zero, so that the curvature decides whether the contact goes on (a closing
     // pair is a contact now, an opening one is not) instead of the sign of a rounding error
@@ -133,8 +131,7 @@ struct Evolver {
     if (opt.recordSegments) recordSegment(shot, i, now, b);
   }
 
-  void log(EventType type, int ball, int other, const Vec2& p, double speed = 0.0,
-           Cushion c = Cushion::Bottom) {
+  void log(EventType type, int ball, int other, const Vec2& p, double speed = 0.0, Cushion c = Cushion::Bottom) {
     logEvent(shot, model.table, now, type, ball, other, p, speed, c);
   }
 
@@ -168,9 +165,7 @@ struct Evolver {
     return true;
   }
 
-  bool finiteState(const BallState& b) const {
-    return b.p.allFinite() && b.v.allFinite() && b.w.allFinite();
-  }
+  bool finiteState(const BallState& b) const { return b.p.allFinite() && b.v.allFinite() && b.w.allFinite(); }
 
   void run(const State& initial) {
     n = int(initial.balls.size());
@@ -198,14 +193,27 @@ struct Evolver {
       double tMin = kInf;
       int bi = -1, bj = -1;
       for (int i = 0; i < n; ++i) {
-        if (tracks[i].tEnd < tMin) { tMin = tracks[i].tEnd; kind = Transition; bi = i; }
+        if (tracks[i].tEnd < tMin) {
+          tMin = tracks[i].tEnd;
+          kind = Transition;
+          bi = i;
+        }
       }
       for (int i = 0; i < n; ++i) {
-        if (tracks[i].tCushion < tMin) { tMin = tracks[i].tCushion; kind = CushionHit; bi = i; }
+        if (tracks[i].tCushion < tMin) {
+          tMin = tracks[i].tCushion;
+          kind = CushionHit;
+          bi = i;
+        }
       }
       for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j)
-          if (pair(i, j) < tMin) { tMin = pair(i, j); kind = PairHit; bi = i; bj = j; }
+          if (pair(i, j) < tMin) {
+            tMin = pair(i, j);
+            kind = PairHit;
+            bi = i;
+            bj = j;
+          }
 
       if (kind == None || tMin > initial.t + opt.maxTime) {
         ++shot.final.warnings.timeCap;
@@ -218,9 +226,19 @@ struct Evolver {
       }
       now = std::max(now, tMin);
       switch (kind) {
-        case Transition: resolveTransition(bi); repredict(bi); break;
-        case CushionHit: resolveCushion(bi); repredict(bi); break;
-        case PairHit: resolvePair(bi, bj); repredict(bi); repredict(bj); break;
+        case Transition:
+          resolveTransition(bi);
+          repredict(bi);
+          break;
+        case CushionHit:
+          resolveCushion(bi);
+          repredict(bi);
+          break;
+        case PairHit:
+          resolvePair(bi, bj);
+          repredict(bi);
+          repredict(bj);
+          break;
         case None: break;
       }
       if (!finiteState(tracks[size_t(bi)].s) || (bj >= 0 && !finiteState(tracks[size_t(bj)].s))) {
@@ -277,8 +295,7 @@ BallState Simulation::stateAt(const Model& model, int i, double t) const {
   if (!knots.empty()) return fromKnots(knots[size_t(i)], t, false);
   const auto& path = paths[size_t(i)];
   CAROM_DEMAND(!path.empty());
-  auto it = std::upper_bound(path.begin(), path.end(), t,
-                             [](double x, const Segment& s) { return x < s.t0; });
+  auto it = std::upper_bound(path.begin(), path.end(), t, [](double x, const Segment& s) { return x < s.t0; });
   if (it != path.begin()) --it;
   return advance(model, it->s, std::max(0.0, t - it->t0));
 }
@@ -287,8 +304,7 @@ BallState Simulation::stateBefore(const Model& model, int i, double t) const {
   if (!knots.empty()) return fromKnots(knots[size_t(i)], t, true);
   const auto& path = paths[size_t(i)];
   CAROM_DEMAND(!path.empty());
-  auto it = std::lower_bound(path.begin(), path.end(), t,
-                             [](const Segment& s, double x) { return s.t0 < x; });
+  auto it = std::lower_bound(path.begin(), path.end(), t, [](const Segment& s, double x) { return s.t0 < x; });
   if (it != path.begin()) --it;
   return advance(model, it->s, std::max(0.0, t - it->t0));
 }
@@ -302,8 +318,8 @@ void validatePlacement(const Model& model, const State& s, const std::string& wh
     if (!b.p.allFinite() || !b.v.allFinite() || !b.w.allFinite())
       fail("ball \"" + s.ids[i] + "\" has a non-finite position, velocity or spin");
     if (b.p.x() < R - tol || b.p.x() > L - R + tol || b.p.y() < R - tol || b.p.y() > W - R + tol)
-      fail("ball \"" + s.ids[i] + "\" at (" + std::to_string(b.p.x()) + ", " +
-           std::to_string(b.p.y()) + ") is off the table (centre must lie in [R, L-R] x [R, W-R])");
+      fail("ball \"" + s.ids[i] + "\" at (" + std::to_string(b.p.x()) + ", " + std::to_string(b.p.y()) +
+           ") is off the table (centre must lie in [R, L-R] x [R, W-R])");
     for (size_t j = 0; j < i; ++j)
       if ((b.p - s.balls[j].p).norm() < 2.0 * R - tol)
         fail("balls \"" + s.ids[j] + "\" and \"" + s.ids[i] + "\" overlap (centres " +

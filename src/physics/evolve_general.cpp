@@ -37,11 +37,11 @@
 #include <memory>
 
 #include "carom/core/error.h"
-#include "carom/physics/evolve.h"
-#include "carom/physics/motion.h"
 #include "carom/physics/cloth_hold.h"
 #include "carom/physics/contact.h"
 #include "carom/physics/cushion_geometry.h"
+#include "carom/physics/evolve.h"
+#include "carom/physics/motion.h"
 #include "carom/physics/shot_log.h"
 
 namespace carom {
@@ -51,32 +51,32 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Tuning constants of the general evolver, each with the reason for its value (those of the
 // cloth's hold, lean and stop rules are kClothHold's, cloth_hold.h).
 struct Tuning {
-  double slowSpeed = 0.05;   // m/s: below it the rolling resistance keeps an implicit direction
-  double slowSlip = 0.5;     // m/s: below it the cloth friction keeps an implicit direction
-  double rollingSlip = 1e-7;  // m/s: a sliding ball with less slip rolls now (effects can keep
-                              // such a slip from crossing zero along its start direction)
-  double bisectRel = 1e-14;  // relative width at which a root's bracket is narrow enough (a few
-                             // ulps of t)
-  int bisectMax = 200;       // cap on its narrowing steps (never reached: bisection alone would
-                             // need about 50)
-  int phaseSamples = 4;      // samples of a slip or speed over a step: one zero crossing at most
-  int spinSamples = 2;       // samples of wz over a step: wz is monotone within a step
-  int cushionSamples = 8;    // samples of a cushion gap: a push may bring a ball back in-step
-  int pairSamplesMin = 16;   // samples of a pair's distance, at least
-  int pairSamplesMax = 4096;  // and at most (R/4 of relative travel apart in between)
-  double leaveOffset = 1e-9;  // fraction of the step after t0 where a search starts for a ball
-                              // that starts on a contact (it has moved out by then)
-  double safety = 0.9;       // step-size controller: safety factor,
-  double growMax = 5.0;      //   largest growth of the step after an accepted one,
-  double shrinkMin = 0.1;    //   largest cut after a rejected one,
-  double minStep = 1e-9;     //   s: a step this short is taken whatever its error,
-  double restartStep = 1e-6;  //  s: the step after an event is at least this long
+  double slowSpeed = 0.05;      // m/s: below it the rolling resistance keeps an implicit direction
+  double slowSlip = 0.5;        // m/s: below it the cloth friction keeps an implicit direction
+  double rollingSlip = 1e-7;    // m/s: a sliding ball with less slip rolls now (effects can keep
+                                // such a slip from crossing zero along its start direction)
+  double bisectRel = 1e-14;     // relative width at which a root's bracket is narrow enough (a few
+                                // ulps of t)
+  int bisectMax = 200;          // cap on its narrowing steps (never reached: bisection alone would
+                                // need about 50)
+  int phaseSamples = 4;         // samples of a slip or speed over a step: one zero crossing at most
+  int spinSamples = 2;          // samples of wz over a step: wz is monotone within a step
+  int cushionSamples = 8;       // samples of a cushion gap: a push may bring a ball back in-step
+  int pairSamplesMin = 16;      // samples of a pair's distance, at least
+  int pairSamplesMax = 4096;    // and at most (R/4 of relative travel apart in between)
+  double leaveOffset = 1e-9;    // fraction of the step after t0 where a search starts for a ball
+                                // that starts on a contact (it has moved out by then)
+  double safety = 0.9;          // step-size controller: safety factor,
+  double growMax = 5.0;         //   largest growth of the step after an accepted one,
+  double shrinkMin = 0.1;       //   largest cut after a rejected one,
+  double minStep = 1e-9;        //   s: a step this short is taken whatever its error,
+  double restartStep = 1e-6;    //  s: the step after an event is at least this long
   double freeStepFactor = 5.0;  // a step in which no ball slides or holds a direction may be this
                                 // many times GeneralOptions::maxStep (0.25 s by default): its
                                 // right-hand side is smooth, so its error is the controller's
                                 // (which allows about that much on the sloped benchmark shot)
-  long maxSteps = 100000;    // cap on steps, like the event cap, so nothing hangs (a whole shot
-                             // takes a few hundred)
+  long maxSteps = 100000;       // cap on steps, like the event cap, so nothing hangs (a whole shot
+                                // takes a few hundred)
 };
 constexpr Tuning kTune;
 
@@ -135,7 +135,9 @@ struct Cubic {
   }
   double s(double t) const { return h > 0.0 ? (t - t0) / h : 1.0; }
   template <class V>
-  static V eval(const std::array<V, 4>& c, double s) { return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]; }
+  static V eval(const std::array<V, 4>& c, double s) {
+    return ((c[3] * s + c[2]) * s + c[1]) * s + c[0];
+  }
   Vec2 pos(double t) const { return eval(p, s(t)); }
   Vec2 vel(double t) const { return eval(v, s(t)); }
   Vec3 spin(double t) const { return eval(w, s(t)); }
@@ -148,11 +150,11 @@ struct General {
   Simulation& shot;
   // constants of the shot
   const double R, m, I, g, fmax;
-  const double kRoll;  // 1/m + R^2/I of the rolling constraint, 1/kg
-  std::vector<Effect> effectList;               // the model's motion effects, in scene order
-  bool uniform = true;                          // every effect pushes the same for any state
-  Wrench uniformPush;                           // their sum then, N and N m
-  std::vector<std::shared_ptr<void>> ownData;   // the shot's copies of the laws' data
+  const double kRoll;                          // 1/m + R^2/I of the rolling constraint, 1/kg
+  std::vector<Effect> effectList;              // the model's motion effects, in scene order
+  bool uniform = true;                         // every effect pushes the same for any state
+  Wrench uniformPush;                          // their sum then, N and N m
+  std::vector<std::shared_ptr<void>> ownData;  // the shot's copies of the laws' data
   // state
   std::vector<BallState> balls;
   std::vector<unsigned> lean;  // per ball: the cushions it leans on (bits of Cushion)
@@ -160,14 +162,22 @@ struct General {
   double now = 0.0;
   double h = 1e-3;
   // buffers of one step, sized once per shot
-  std::vector<BallState> next;    // end of the step
-  std::vector<Knot> k0, k1;       // dense output knots at both ends
-  std::vector<Cubic> dense;       // the same as cubics
+  std::vector<BallState> next;     // end of the step
+  std::vector<Knot> k0, k1;        // dense output knots at both ends
+  std::vector<Cubic> dense;        // the same as cubics
   std::vector<unsigned> knotLean;  // per ball: the leaning of its last knot
 
   General(const Model& mo, const EvolveOptions& o, const GeneralOptions& go, Simulation& s)
-      : model(mo), opt(o), gopt(go), shot(s), R(mo.ball.R), m(mo.ball.m), I(mo.ball.inertia()),
-        g(mo.params.g), fmax(mo.params.mu_cloth * mo.ball.m * mo.params.g), kRoll(1.0 / m + R * R / I) {
+      : model(mo),
+        opt(o),
+        gopt(go),
+        shot(s),
+        R(mo.ball.R),
+        m(mo.ball.m),
+        I(mo.ball.inertia()),
+        g(mo.params.g),
+        fmax(mo.params.mu_cloth * mo.ball.m * mo.params.g),
+        kRoll(1.0 / m + R * R / I) {
     for (const ActiveLaw& l : model.laws) {
       if (l.law->kind != LawKind::Motion) continue;
       const void* data = l.data.get();
@@ -212,9 +222,9 @@ struct General {
   // The same holds for the cloth friction of a sliding ball below slowSlip: an effect turns a
   // small slip at a rate of (its push / slip); the implicit direction costs about 0.01 mm.
   struct StepRef {
-    Vec2 dir = Vec2::Zero();  // direction of motion of a rolling ball
-    bool frozen = false;      // the rolling resistance keeps `dir` over the step
-    double wzSign = 0.0;      // sign of wz
+    Vec2 dir = Vec2::Zero();      // direction of motion of a rolling ball
+    bool frozen = false;          // the rolling resistance keeps `dir` over the step
+    double wzSign = 0.0;          // sign of wz
     Vec2 slipDir = Vec2::Zero();  // direction of the slip of a sliding ball
     bool slipFrozen = false;      // the cloth friction keeps `slipDir` over the step
   };
@@ -243,7 +253,7 @@ struct General {
   // rolling under the effects `e` and the rolling resistance against `dir` (zero: none): the
   // cloth force is whatever keeps du/dt = 0, (1/m + R^2/I) f = ..., diagonal for a sphere
   Deriv rolling(const Wrench& e, const Vec2& dir) const {
-    const Vec3 rc(0.0, 0.0, -R);  // centre -> cloth contact
+    const Vec3 rc(0.0, 0.0, -R);                                           // centre -> cloth contact
     const Vec3 T = e.T - model.params.M_R * Vec3(-dir.y(), dir.x(), 0.0);  // Han Eq. 7/8
     const double k = kRoll;
     const Vec3 f((R * T.y() / I - e.F.x() / m) / k, -(e.F.y() / m + R * T.x() / I) / k, 0.0);
@@ -278,9 +288,7 @@ struct General {
         break;
       }
       case Phase::Spinning:
-      case Phase::Stationary:
-        d.alpha.z() = e.T.z() / I;
-        break;
+      case Phase::Stationary: d.alpha.z() = e.T.z() / I; break;
     }
     // spin friction M_z (Han Eq. 1, 5); static once wz is zero
     const double Tz = e.T.z(), M_z = model.params.M_z;
@@ -316,8 +324,7 @@ struct General {
 
   // o = b + h sum_i c[i] k[i] in p, v and w (phase and orientation those of b)
   template <size_t N>
-  static void combine(BallState& o, const BallState& b, double hh, const std::array<double, N>& c,
-                      const Stage* k) {
+  static void combine(BallState& o, const BallState& b, double hh, const std::array<double, N>& c, const Stage* k) {
     o.phase = b.phase;
     o.p = b.p, o.v = b.v, o.w = b.w;
     for (size_t i = 0; i < N; ++i) {
@@ -332,8 +339,8 @@ struct General {
   // advances ball b by step hh from time t into `out` and returns the error estimate; `start`
   // is the knot at (t, b): its derivative is the first stage unless the step freezes a
   // direction; `end` receives the derivative at the step's end (the seventh stage)
-  double rkStep(const BallState& b, double t, double hh, BallState& out, unsigned leanOn,
-                const Knot& start, Deriv& end) const {
+  double rkStep(const BallState& b, double t, double hh, BallState& out, unsigned leanOn, const Knot& start,
+                Deriv& end) const {
     const StepRef ref = stepRef(b, t, hh, leanOn);
     auto f = [&](const BallState& x, double tt) { return this->f(x, tt, &ref, leanOn); };
     std::array<Stage, 7> k;
@@ -360,7 +367,8 @@ struct General {
     constexpr double e[7] = {71.0 / 57600, 0.0, -71.0 / 16695, 71.0 / 1920, -17253.0 / 339200, 22.0 / 525, -1.0 / 40};
     Vec2 ep = Vec2::Zero(), ev = Vec2::Zero();
     Vec3 ew = Vec3::Zero();
-    for (int i = 0; i < 7; ++i) ep += e[i] * k[size_t(i)].dp, ev += e[i] * k[size_t(i)].dv, ew += e[i] * k[size_t(i)].dw;
+    for (int i = 0; i < 7; ++i)
+      ep += e[i] * k[size_t(i)].dp, ev += e[i] * k[size_t(i)].dv, ew += e[i] * k[size_t(i)].dw;
     return hh * std::max({ep.cwiseAbs().maxCoeff(), ev.cwiseAbs().maxCoeff(), R * ew.cwiseAbs().maxCoeff()});
   }
 
@@ -448,7 +456,10 @@ struct General {
       const Cubic& c = dense[size_t(i)];
       // phase ends: slip, speed or spin through zero along their direction at the step start
       if (b0.phase == Phase::Sliding) {
-        if (slip(b0, R).norm() < kTune.rollingSlip) { consider(t0, Kind::PhaseEnd, i, -1); continue; }
+        if (slip(b0, R).norm() < kTune.rollingSlip) {
+          consider(t0, Kind::PhaseEnd, i, -1);
+          continue;
+        }
         const Vec2 u0 = slip(b0, R).normalized();
         std::array<double, 4> along;
         for (size_t k = 0; k < 4; ++k)
@@ -470,9 +481,10 @@ struct General {
         const double slowest = c.v[0].norm() - c.v[1].norm() - c.v[2].norm() - c.v[3].norm();
         if (!(slowest > 2.0 * kClothHold.stopSpeed) && held(b0, t0, lean[size_t(i)])) {
           if (b0.v.norm() < kClothHold.stopSpeed) consider(t0, Kind::PhaseEnd, i, -1);
-          else consider(firstCrossing([&](double t) { return c.vel(t).norm() - kClothHold.stopSpeed; }, t0, t1,
-                                      kTune.phaseSamples),
-                        Kind::PhaseEnd, i, -1);
+          else
+            consider(firstCrossing([&](double t) { return c.vel(t).norm() - kClothHold.stopSpeed; }, t0, t1,
+                                   kTune.phaseSamples),
+                     Kind::PhaseEnd, i, -1);
         }
       }
       if (b0.w.z() != 0.0) {
@@ -491,7 +503,10 @@ struct General {
         if (D - reachTowards(c, cu) > 0.0) continue;  // the gap stays open over the whole step
         auto gap = [&](double t) { return D - c.pos(t).dot(nrm); };
         const double g0 = gap(t0);
-        if (g0 <= 0.0 && b0.v.dot(nrm) > 0.0) { consider(t0, Kind::CushionHit, i, -1, cu); continue; }
+        if (g0 <= 0.0 && b0.v.dot(nrm) > 0.0) {
+          consider(t0, Kind::CushionHit, i, -1, cu);
+          continue;
+        }
         // a crossing counts only while the ball approaches the cushion: a ball that slides
         // along the nose after a plastic contact (normal speed exactly zero) has no new hit
         // A ball leaving the nose that a push brings back within the step: its gap starts at
@@ -501,8 +516,8 @@ struct General {
         auto rel = [&](double t) { return gap(t) - std::min(g0, 0.0); };
         // (a step longer than maxStep gets as many more samples, so they are never further apart:
         // a sliding ball's curved path can dip into a cushion and out between two of them)
-        const int samples = std::max(kTune.cushionSamples,
-                                     int(std::ceil(kTune.cushionSamples * (t1 - t0) / gopt.maxStep)));
+        const int samples =
+            std::max(kTune.cushionSamples, int(std::ceil(kTune.cushionSamples * (t1 - t0) / gopt.maxStep)));
         const double tc = firstCrossing(rel, g0 > 0.0 ? t0 : t0 + kTune.leaveOffset * (t1 - t0), t1, samples);
         if (tc < kInf && c.vel(tc).dot(nrm) > 0.0) consider(tc, Kind::CushionHit, i, -1, cu);
       }
@@ -522,13 +537,16 @@ struct General {
         auto dist2 = [&](double t) { return Cubic::eval(d, ca.s(t)).squaredNorm() - twoR * twoR; };
         const Vec2 d0 = b0.p - a0.p;
         const double q0 = dist2(t0);
-        if (q0 <= 0.0 && (a0.v - b0.v).dot(d0) > 0.0) { consider(t0, Kind::PairHit, i, j); continue; }
+        if (q0 <= 0.0 && (a0.v - b0.v).dot(d0) > 0.0) {
+          consider(t0, Kind::PairHit, i, j);
+          continue;
+        }
         // samples at most R/4 of relative travel apart: a graze deeper than about R/256
         // (0.1 mm) cannot fall between two of them
-        const double relTravel = ((k1[size_t(j)].s.p - b0.p) - (k1[size_t(i)].s.p - a0.p)).norm() +
-                                 (b0.v - a0.v).norm() * (t1 - t0);
-        const int samples = std::clamp(int(std::ceil(relTravel / (0.25 * R))), kTune.pairSamplesMin,
-                                       kTune.pairSamplesMax);
+        const double relTravel =
+            ((k1[size_t(j)].s.p - b0.p) - (k1[size_t(i)].s.p - a0.p)).norm() + (b0.v - a0.v).norm() * (t1 - t0);
+        const int samples =
+            std::clamp(int(std::ceil(relTravel / (0.25 * R))), kTune.pairSamplesMin, kTune.pairSamplesMax);
         auto relDist2 = [&](double t) { return dist2(t) - std::min(q0, 0.0); };  // as at a cushion
         const double tc = firstCrossing(relDist2, q0 > 0.0 ? t0 : t0 + kTune.leaveOffset * (t1 - t0), t1, samples);
         if (tc < kInf) {  // only an approach is a contact (as at a cushion)
@@ -596,7 +614,8 @@ struct General {
       release(i);
       record(i);
     }
-    if (opt.strikeBall >= 0 && opt.strikeBall < n) log(EventType::Strike, opt.strikeBall, -1, balls[size_t(opt.strikeBall)].p);
+    if (opt.strikeBall >= 0 && opt.strikeBall < n)
+      log(EventType::Strike, opt.strikeBall, -1, balls[size_t(opt.strikeBall)].p);
   }
 
   // a ball leaves a cushion it leans on once the push turns away or it moves off
@@ -635,9 +654,12 @@ struct General {
       for (int i = 0; i < n; ++i) {
         Knot& e = k1[size_t(i)];
         e.t = now + hh;
-        if (!moving(balls[size_t(i)])) { next[size_t(i)] = balls[size_t(i)]; continue; }
-        err = std::max(err, rkStep(balls[size_t(i)], now, hh, next[size_t(i)], lean[size_t(i)], k0[size_t(i)],
-                                   endDeriv));
+        if (!moving(balls[size_t(i)])) {
+          next[size_t(i)] = balls[size_t(i)];
+          continue;
+        }
+        err =
+            std::max(err, rkStep(balls[size_t(i)], now, hh, next[size_t(i)], lean[size_t(i)], k0[size_t(i)], endDeriv));
         e.a = endDeriv.a, e.alpha = endDeriv.alpha;
       }
       if (err <= gopt.tol || hh < kTune.minStep) {
@@ -715,8 +737,8 @@ struct General {
       case Kind::PairHit: {
         BallState &a = balls[size_t(ev.i)], &b = balls[size_t(ev.j)];
         const Vec2 aa = deriv(a, now, nullptr, lean[size_t(ev.i)]).a, ab = deriv(b, now, nullptr, lean[size_t(ev.j)]).a;
-        BallContactOutcome o = resolveBallContact(model, a, b, moving(a) ? aa : Vec2::Zero(),
-                                                  moving(b) ? ab : Vec2::Zero());
+        BallContactOutcome o =
+            resolveBallContact(model, a, b, moving(a) ? aa : Vec2::Zero(), moving(b) ? ab : Vec2::Zero());
         lean[size_t(ev.i)] = lean[size_t(ev.j)] = 0u;  // a hit may drive a ball into its cushion
         release(ev.i);
         release(ev.j);
@@ -738,8 +760,14 @@ struct General {
     long steps = 0;
     const double tEnd = initial.t + opt.maxTime;
     while (std::any_of(balls.begin(), balls.end(), moving)) {
-      if (now >= tEnd) { ++shot.final.warnings.timeCap; break; }
-      if (++steps > kTune.maxSteps || events > opt.maxEvents) { ++shot.final.warnings.eventCap; break; }
+      if (now >= tEnd) {
+        ++shot.final.warnings.timeCap;
+        break;
+      }
+      if (++steps > kTune.maxSteps || events > opt.maxEvents) {
+        ++shot.final.warnings.eventCap;
+        break;
+      }
       leaveCushions();
       const double t1 = now + step(tEnd);
       const Found ev = findEvent(now, t1);
@@ -759,7 +787,10 @@ struct General {
       h = std::max(h, kTune.restartStep);
       bool finite = true;
       for (const BallState& b : balls) finite = finite && b.p.allFinite() && b.v.allFinite() && b.w.allFinite();
-      if (!finite) { ++shot.final.warnings.nonFinite; break; }
+      if (!finite) {
+        ++shot.final.warnings.nonFinite;
+        break;
+      }
     }
     shot.restTime = now;
     shot.final.t = now;
@@ -773,7 +804,7 @@ struct General {
 }  // namespace
 
 Simulation evolveGeneral(const Model& model, const State& initial, const EvolveOptions& opt,
-                   const GeneralOptions& gopt) {
+                         const GeneralOptions& gopt) {
   validatePlacement(model, initial, "");
   Simulation shot;
   General g(model, opt, gopt, shot);

@@ -17,8 +17,8 @@ double hanRailFriction(double incidence) {
   return std::max(0.471 - 0.241 * incidence, 0.0);
 }
 
-CushionImpactInfo hanCushionImpact(const BallSpec& ball, double eps, double eRail, double muRail,
-                                   Vec2& v, Vec3& w, const Vec2& n2) {
+CushionImpactInfo hanCushionImpact(const BallSpec& ball, double eps, double eRail, double muRail, Vec2& v, Vec3& w,
+                                   const Vec2& n2) {
   CushionImpactInfo info;
   const double R = ball.R, m = ball.m, I = ball.inertia();
 
@@ -43,8 +43,8 @@ CushionImpactInfo hanCushionImpact(const BallSpec& ball, double eps, double eRai
 
   // Han Eq. 16-20: normal impulse, and the tangential impulse that stops the slip or slides
   const double A = 7.0 / (2.0 * m), B = 1.0 / m;
-  info.Pn = (1.0 + info.e) * c0 / B;                        // Eq. 17
-  info.sticking = info.mu * info.Pn >= slipSpeed / A;      // Eq. 20 with mu (docs/conventions.md §3)
+  info.Pn = (1.0 + info.e) * c0 / B;                            // Eq. 17
+  info.sticking = info.mu * info.Pn >= slipSpeed / A;           // Eq. 20 with mu (docs/conventions.md §3)
   info.Pt = info.sticking ? slipSpeed / A : info.mu * info.Pn;  // Eq. 18 / 19
   Vec3 J = -info.Pn * nc;
   if (slipSpeed > 0.0) J -= info.Pt * s0 / slipSpeed;
@@ -60,8 +60,7 @@ CushionImpactInfo hanCushionImpact(const BallSpec& ball, double eps, double eRai
 }
 
 CushionImpactInfo hanCushionImpact(const Model& model, BallState& b, const Vec2& n) {
-  return hanCushionImpact(model.ball, model.params.eps, model.params.e_rail, model.params.mu_rail,
-                          b.v, b.w, n);
+  return hanCushionImpact(model.ball, model.params.eps, model.params.e_rail, model.params.mu_rail, b.v, b.w, n);
 }
 
 double hanBallBallImpact(double e, const Vec2& p1, Vec2& v1, const Vec2& p2, Vec2& v2) {

@@ -43,13 +43,11 @@ void ImpactLaw::ballBall(BallState& b1, BallState& b2) const { law->ballBall(bal
 std::vector<std::string> impactLawNames() {
   std::vector<std::string> names;
   for (const Law* l : registeredLaws())
-    if (l->kind == LawKind::CushionImpact || l->kind == LawKind::BallImpact)
-      names.push_back(l->name);
+    if (l->kind == LawKind::CushionImpact || l->kind == LawKind::BallImpact) names.push_back(l->name);
   return names;
 }
 
-ImpactLaw makeImpactLaw(const std::string& name,
-                        const std::vector<std::pair<std::string, double>>& overrides,
+ImpactLaw makeImpactLaw(const std::string& name, const std::vector<std::pair<std::string, double>>& overrides,
                         const std::string& preset) {
   ImpactLaw out;
   out.name = name;
@@ -57,11 +55,13 @@ ImpactLaw makeImpactLaw(const std::string& name,
   out.base = physicsPreset(preset, "--table");
   out.law = findLaw(name);
   if (!out.law)
-    throw InputError("", "unknown impact law \"" + name + "\" (did you mean \"" +
-                             closestName(name, impactLawNames()) + "\"? known: " + knownNames() + ")");
+    throw InputError("",
+                     "unknown impact law \"" + name + "\" (did you mean \"" + closestName(name, impactLawNames()) +
+                         "\"? known: " + knownNames() + ")");
   if (out.law->kind != LawKind::CushionImpact && out.law->kind != LawKind::BallImpact)
-    throw InputError("", "\"" + name + "\" is a " + lawKindName(out.law->kind) +
-                             " law, not an impact law (impact laws: " + knownNames() + ")");
+    throw InputError("",
+                     "\"" + name + "\" is a " + lawKindName(out.law->kind) +
+                         " law, not an impact law (impact laws: " + knownNames() + ")");
   out.kind = out.law->kind;
   for (const ParamSpec& s : out.law->params) out.params.push_back(s.defaultValue);
 
@@ -82,12 +82,14 @@ ImpactLaw makeImpactLaw(const std::string& name,
       for (const ParamSpec& s : baselineParamSpecs()) known.push_back(s.name);
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw InputError(where, "unknown parameter for " + name + " (did you mean \"" +
-                                  closestName(key, known) + "\"? known: " + list + ")");
+      throw InputError(
+          where,
+          "unknown parameter for " + name + " (did you mean \"" + closestName(key, known) + "\"? known: " + list + ")");
     }
     if (!std::isfinite(value) || value < spec->lo || value > spec->hi)
-      throw InputError(where, "value " + num(value) + " outside the bounds [" + num(spec->lo) +
-                                  ", " + num(spec->hi) + "] " + spec->unit);
+      throw InputError(
+          where,
+          "value " + num(value) + " outside the bounds [" + num(spec->lo) + ", " + num(spec->hi) + "] " + spec->unit);
     *slot = value;
   }
   return out;
@@ -108,8 +110,9 @@ std::vector<SweepRow> sweepLaws(const std::vector<ImpactLaw>& laws, const SweepG
   if (laws.empty()) return rows;
   for (const ImpactLaw& l : laws)
     if (l.kind != laws.front().kind)
-      throw InputError("", "cannot sweep " + laws.front().name + " and " + l.name +
-                               " together: one is a cushion law, the other a ball-ball law");
+      throw InputError("",
+                       "cannot sweep " + laws.front().name + " and " + l.name +
+                           " together: one is a cushion law, the other a ball-ball law");
   for (const ImpactLaw& l : laws)
     for (double V : grid.speeds)
       for (double top : grid.tops)
@@ -137,8 +140,7 @@ std::vector<SweepRow> sweepLaws(const std::vector<ImpactLaw>& laws, const SweepG
               r.outAngleDeg = std::atan2(r.b2.v.y(), r.b2.v.x()) / kDeg;
               r.outSpeed = r.b2.v.norm();
               const Vec2& u = r.b1.v;
-              r.cueDeflectionDeg =
-                  std::atan2(v0.x() * u.y() - v0.y() * u.x(), v0.dot(u)) / kDeg;
+              r.cueDeflectionDeg = std::atan2(v0.x() * u.y() - v0.y() * u.x(), v0.dot(u)) / kDeg;
               r.cueSpeed = u.norm();
             }
             rows.push_back(r);

@@ -54,8 +54,9 @@ namespace {
 void checkPreset(const std::string& name, const std::string& where) {
   for (const auto& n : presetNames())
     if (n == name) return;
-  throw InputError(where, "unknown preset \"" + name + "\" (known: han2005, match; did you mean \"" +
-                              closestName(name, presetNames()) + "\"?)");
+  throw InputError(where,
+                   "unknown preset \"" + name + "\" (known: han2005, match; did you mean \"" +
+                       closestName(name, presetNames()) + "\"?)");
 }
 }  // namespace
 
@@ -63,8 +64,13 @@ Table tablePreset(const std::string& name, const std::string& where) {
   checkPreset(name, where);
   Table t;
   t.preset = name;
-  if (name == "match") { t.length = 2.84; t.width = 1.42; }
-  else { t.length = 2.54; t.width = 1.27; }
+  if (name == "match") {
+    t.length = 2.84;
+    t.width = 1.42;
+  } else {
+    t.length = 2.54;
+    t.width = 1.27;
+  }
   return t;
 }
 

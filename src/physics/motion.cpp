@@ -31,8 +31,7 @@ Vec2 centreAcceleration(const Model& model, const BallState& b) {
       return s > 0.0 ? Vec2(-model.rollDecel() * b.v / s) : Vec2::Zero();
     }
     case Phase::Spinning:
-    case Phase::Stationary:
-      return Vec2::Zero();
+    case Phase::Stationary: return Vec2::Zero();
   }
   return Vec2::Zero();
 }
@@ -52,8 +51,7 @@ double phaseDuration(const Model& model, const BallState& b) {
       double k = model.spinDecel();
       return k > 0.0 ? std::abs(b.w.z()) / k : kInf;
     }
-    case Phase::Stationary:
-      return kInf;
+    case Phase::Stationary: return kInf;
   }
   return kInf;
 }
@@ -91,8 +89,7 @@ BallState advance(const Model& model, const BallState& b, double dt) {
       break;
     }
     case Phase::Spinning:
-    case Phase::Stationary:
-      break;
+    case Phase::Stationary: break;
   }
   return out;
 }
@@ -124,11 +121,8 @@ EventType endPhase(const Model& model, BallState& b) {
       b.v.setZero();
       b.w.x() = b.w.y() = 0.0;
       break;
-    case Phase::Spinning:
-      b.w.z() = 0.0;
-      break;
-    case Phase::Stationary:
-      break;
+    case Phase::Spinning: b.w.z() = 0.0; break;
+    case Phase::Stationary: break;
   }
   switch (classify(model, b)) {
     case Phase::Sliding:

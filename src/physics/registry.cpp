@@ -49,8 +49,9 @@ ActiveLaw activate(const std::string& name, const std::string& where) {
   if (!law) {
     std::string known;
     for (const auto& n : lawNames()) known += (known.empty() ? "" : ", ") + n;
-    throw InputError(where, "unknown law \"" + name + "\" (did you mean \"" +
-                                closestName(name, lawNames()) + "\"? known: " + known + ")");
+    throw InputError(
+        where,
+        "unknown law \"" + name + "\" (did you mean \"" + closestName(name, lawNames()) + "\"? known: " + known + ")");
   }
   ActiveLaw a;
   a.law = law;

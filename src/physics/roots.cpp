@@ -18,8 +18,7 @@ void derivative(const double* c, int deg, double* d) {
 
 // root of a monotone polynomial on [lo, hi] with p(lo), p(hi) of opposite signs (or one zero):
 // Newton steps, falling back to bisection whenever a step leaves the bracket
-double solveBracketed(const double* c, const double* d, int deg, double lo, double hi,
-                      double plo) {
+double solveBracketed(const double* c, const double* d, int deg, double lo, double hi, double plo) {
   double x = 0.5 * (lo + hi);
   for (int it = 0; it < 100; ++it) {
     double px = polyEval(c, deg, x);
@@ -66,7 +65,10 @@ int polyRootsIn(const double* c, int deg, double a, double b, double* roots) {
   if (deg == 0 || !(a <= b)) return 0;
   if (deg == 1) {
     double t = -c[0] / c[1];
-    if (t >= a && t <= b) { roots[0] = t; return 1; }
+    if (t >= a && t <= b) {
+      roots[0] = t;
+      return 1;
+    }
     return 0;
   }
   double xs[6], d[4] = {0, 0, 0, 0};
@@ -78,8 +80,10 @@ int polyRootsIn(const double* c, int deg, double a, double b, double* roots) {
     double phi = polyEval(c, deg, xs[i + 1]);
     double r;
     bool found = false;
-    if (plo == 0.0) { r = xs[i]; found = true; }
-    else if ((plo > 0.0) != (phi > 0.0) && phi != 0.0) {
+    if (plo == 0.0) {
+      r = xs[i];
+      found = true;
+    } else if ((plo > 0.0) != (phi > 0.0) && phi != 0.0) {
       r = solveBracketed(c, d, deg, xs[i], xs[i + 1], plo);
       found = true;
     }

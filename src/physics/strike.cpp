@@ -18,12 +18,18 @@ namespace carom {
 
 bool cuePointOffset(const std::string& name, double& side, double& height) {
   const double a = 0.5, d = 0.5 * std::numbers::sqrt2 / 2.0;  // 0.5 R on the axes and at 45 deg
-  struct Point { const char* name; double side, height; };
-  static const Point kPoints[] = {
-      {"C", 0, 0},  {"R", a, 0},   {"L", -a, 0},  {"F", 0, a},  {"D", 0, -a},
-      {"RF", d, d}, {"LF", -d, d}, {"RD", d, -d}, {"LD", -d, -d}};
+  struct Point {
+    const char* name;
+    double side, height;
+  };
+  static const Point kPoints[] = {{"C", 0, 0},  {"R", a, 0},   {"L", -a, 0},  {"F", 0, a},   {"D", 0, -a},
+                                  {"RF", d, d}, {"LF", -d, d}, {"RD", d, -d}, {"LD", -d, -d}};
   for (const Point& p : kPoints)
-    if (name == p.name) { side = p.side; height = p.height; return true; }
+    if (name == p.name) {
+      side = p.side;
+      height = p.height;
+      return true;
+    }
   return false;
 }
 
@@ -46,8 +52,7 @@ void applyStrike(const Model& model, const Strike& st, State& state, const std::
   else if (st.impulse) P = *st.impulse;
   else if (st.cueSpeed) {
     const double M = model.params.cue_mass;
-    P = (1.0 + model.params.e_tip) * *st.cueSpeed /
-        (1.0 / M + 1.0 / m + r.cross(f).squaredNorm() / I);
+    P = (1.0 + model.params.e_tip) * *st.cueSpeed / (1.0 / M + 1.0 / m + r.cross(f).squaredNorm() / I);
   }
   if (!(P >= 0.0) || !std::isfinite(P)) throw InputError(where, "strike speed must be a finite number >= 0");
 

@@ -52,8 +52,8 @@ ThreeCushionReading readThreeCushion(const Model& model, const Simulation& shot,
           continue;
         }
       }
-      r.cushions.push_back({e.t, e.cushion, e.p, model.table.alongRail(e.cushion, e.p),
-                            model.table.diamond(e.cushion, e.p)});
+      r.cushions.push_back(
+          {e.t, e.cushion, e.p, model.table.alongRail(e.cushion, e.p), model.table.diamond(e.cushion, e.p)});
     } else if (e.type == EventType::BallBall && (e.ball == cueBall || e.other == cueBall)) {
       int obj = e.ball == cueBall ? e.other : e.ball;
       if (std::find(r.ballsHit.begin(), r.ballsHit.end(), obj) == r.ballsHit.end()) {
@@ -65,8 +65,8 @@ ThreeCushionReading readThreeCushion(const Model& model, const Simulation& shot,
   // cushions before the second object ball (all of them when it was never reached)
   const size_t decisive = nObject >= 2 ? 1 : 0;  // the ball that completes the shot
   const double tSecond = r.ballsHit.size() > decisive ? r.ballsHitTimes[decisive] : 1e300;
-  r.cushionsBeforeSecond = int(std::count_if(r.cushions.begin(), r.cushions.end(),
-                                             [&](const CushionContact& c) { return c.t < tSecond; }));
+  r.cushionsBeforeSecond =
+      int(std::count_if(r.cushions.begin(), r.cushions.end(), [&](const CushionContact& c) { return c.t < tSecond; }));
   r.scored = nObject >= 2 && r.ballsHit.size() >= 2 && r.cushionsBeforeSecond >= 3;
   return r;
 }

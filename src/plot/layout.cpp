@@ -16,18 +16,18 @@ namespace carom::plot {
 namespace {
 // proportions of a panel, in px or as multiples of the tick text size
 struct LayoutTuning {
-  double tick = 5.0;          // major tick length, px (minor: 3): visible at print size, short
-                              // enough not to read as data
-  double pad = 8.0;           // tick label to tick, px: the labels do not touch the frame
-  double edge = 10.0;         // outer margin, px: nothing is cut when the figure is cropped
-  double titleScale = 1.25;   // title size / tick size: a title reads as a heading
-  double labelScale = 1.08;   // axis label size / tick size: a touch above the numbers
-  double refScale = 0.92;     // reference-line label size / tick size: many event labels fit
-                              // and stay secondary to the data
-  double rowScale = 1.45;     // text row height / text size: rows of labels do not touch
-  double swatch = 26.0;       // legend sample line, px: long enough to show a dash pattern
-  double sampleStep = 3.0;    // spacing of the points counted along a line, px: below a text
-                              // height, so a line crossing a label is always seen
+  double tick = 5.0;         // major tick length, px (minor: 3): visible at print size, short
+                             // enough not to read as data
+  double pad = 8.0;          // tick label to tick, px: the labels do not touch the frame
+  double edge = 10.0;        // outer margin, px: nothing is cut when the figure is cropped
+  double titleScale = 1.25;  // title size / tick size: a title reads as a heading
+  double labelScale = 1.08;  // axis label size / tick size: a touch above the numbers
+  double refScale = 0.92;    // reference-line label size / tick size: many event labels fit
+                             // and stay secondary to the data
+  double rowScale = 1.45;    // text row height / text size: rows of labels do not touch
+  double swatch = 26.0;      // legend sample line, px: long enough to show a dash pattern
+  double sampleStep = 3.0;   // spacing of the points counted along a line, px: below a text
+                             // height, so a line crossing a label is always seen
   // frame and ink near black, grid light, so grid lines never compete with data lines
   Colour frame = 0x444444, grid = 0xe4e4e4, minorGrid = 0xf2f2f2, ink = 0x1a1a1a;
 };
@@ -94,8 +94,8 @@ struct Panel {
   const TextMeasure& measure;
   double ox, oy;  // top-left corner of the panel in the figure, px
   FigureLayout& out;
-  std::vector<Box> placed;   // labels and the legend, which nothing may cover
-  std::vector<Px> points;    // data points, px, which labels should not cover
+  std::vector<Box> placed;  // labels and the legend, which nothing may cover
+  std::vector<Px> points;   // data points, px, which labels should not cover
 
   double fs() const { return fig.fontSize; }
 
@@ -256,8 +256,12 @@ void Panel::run(LegendPlace place, const std::vector<Colour>& colours) {
   }
   const double legendTop = top - double(aboveRows.size()) * rowH(fs()) - (aboveRows.empty() ? 0.0 : 4.0);
   if (!f.y.label.empty()) {
-    text({f.y.label, {mx.p0 - kTune.tick - yLabelW - kTune.pad + 2.0, top + 0.8 * labelFs}, labelFs, kTune.ink,
-          HAlign::Start, VAlign::Baseline});
+    text({f.y.label,
+          {mx.p0 - kTune.tick - yLabelW - kTune.pad + 2.0, top + 0.8 * labelFs},
+          labelFs,
+          kTune.ink,
+          HAlign::Start,
+          VAlign::Baseline});
     top += rowH(labelFs);
   }
   top += double(stripRows) * refRow + (stripRows ? 4.0 : 0.0);
@@ -353,13 +357,13 @@ void Panel::run(LegendPlace place, const std::vector<Colour>& colours) {
   }
 
   // frame and ticks
-  out.overLines.push_back({{{area.x0, area.y0}, {area.x1, area.y0}, {area.x1, area.y1}, {area.x0, area.y1},
-                            {area.x0, area.y0}},
-                           kTune.frame, 1.0, {}});
-  for (double v : yt.minor)
-    out.overLines.push_back({{{area.x0 - 3.0, my(v)}, {area.x0, my(v)}}, kTune.frame, 1.0, {}});
-  for (double v : xt.minor)
-    out.overLines.push_back({{{mx(v), area.y1}, {mx(v), area.y1 + 3.0}}, kTune.frame, 1.0, {}});
+  out.overLines.push_back(
+      {{{area.x0, area.y0}, {area.x1, area.y0}, {area.x1, area.y1}, {area.x0, area.y1}, {area.x0, area.y0}},
+       kTune.frame,
+       1.0,
+       {}});
+  for (double v : yt.minor) out.overLines.push_back({{{area.x0 - 3.0, my(v)}, {area.x0, my(v)}}, kTune.frame, 1.0, {}});
+  for (double v : xt.minor) out.overLines.push_back({{{mx(v), area.y1}, {mx(v), area.y1 + 3.0}}, kTune.frame, 1.0, {}});
   for (size_t k = 0; k < yt.major.size(); ++k) {
     const double y = my(yt.major[k]);
     out.overLines.push_back({{{area.x0 - kTune.tick, y}, {area.x0, y}}, kTune.frame, 1.0, {}});
@@ -371,15 +375,19 @@ void Panel::run(LegendPlace place, const std::vector<Colour>& colours) {
     text({xt.labels[k], {x, area.y1 + kTune.tick + 3.0}, fs(), kTune.ink, HAlign::Middle, VAlign::Top});
   }
   if (!f.x.label.empty())
-    text({f.x.label, {0.5 * (area.x0 + area.x1), oy + H - kTune.edge}, labelFs, kTune.ink, HAlign::Middle,
+    text({f.x.label,
+          {0.5 * (area.x0 + area.x1), oy + H - kTune.edge},
+          labelFs,
+          kTune.ink,
+          HAlign::Middle,
           VAlign::Baseline});
 
   // event labels in their strip, each with a leader from the data area up to it
   for (VLabel& v : vlabels) {
     v.t.anchor.y += area.y0 - 4.0;
     const double x = mx(v.ref->value);
-    out.overLines.push_back({{{x, area.y0}, {x, area.y0 - 4.0 - double(v.row) * refRow - 0.2 * refFs}},
-                             v.ref->colour, 1.0, {}});
+    out.overLines.push_back(
+        {{{x, area.y0}, {x, area.y0 - 4.0 - double(v.row) * refRow - 0.2 * refFs}}, v.ref->colour, 1.0, {}});
     text(v.t, true);
   }
 
@@ -408,8 +416,8 @@ void Panel::run(LegendPlace place, const std::vector<Colour>& colours) {
     Box b = corner(place == LegendPlace::Auto ? LegendPlace::TopRight : place);
     if (place == LegendPlace::Auto) {
       int best = -1;
-      for (LegendPlace p : {LegendPlace::TopRight, LegendPlace::TopLeft, LegendPlace::BottomRight,
-                            LegendPlace::BottomLeft}) {
+      for (LegendPlace p :
+           {LegendPlace::TopRight, LegendPlace::TopLeft, LegendPlace::BottomRight, LegendPlace::BottomLeft}) {
         const Box c = corner(p);
         const int n = covered(c) + (onPlaced(c) ? 1000000 : 0);
         if (best < 0 || n < best) best = n, b = c;
@@ -446,8 +454,8 @@ void Panel::run(LegendPlace place, const std::vector<Colour>& colours) {
     int order = 0;
     for (int side = 0; side < 2; ++side)
       for (int k = 0; k < 5; ++k, ++order) {
-        LaidText t{r.label, {xs_[k], side == 0 ? y - 3.0 : y + 3.0}, refFs, r.colour, hs[k],
-                   side == 0 ? VAlign::Baseline : VAlign::Top, false, true};
+        LaidText t{r.label, {xs_[k], side == 0 ? y - 3.0 : y + 3.0},    refFs, r.colour,
+                   hs[k],   side == 0 ? VAlign::Baseline : VAlign::Top, false, true};
         const Box b = textBox(t, measure);
         double score = 10.0 * covered(b) + 0.01 * order;
         if (onPlaced(b)) score += 1e6;
@@ -521,8 +529,14 @@ FigureLayout layoutFigure(const FigureGrid& grid, const TextMeasure& measure) {
     out.xTicks = part.xTicks, out.yTicks = part.yTicks;
   }
   if (!grid.title.empty())
-    out.texts.push_back({grid.title, {0.5 * out.width, kTune.edge}, kTune.titleScale * fs, kTune.ink, HAlign::Middle,
-                         VAlign::Top, true, false});
+    out.texts.push_back({grid.title,
+                         {0.5 * out.width, kTune.edge},
+                         kTune.titleScale * fs,
+                         kTune.ink,
+                         HAlign::Middle,
+                         VAlign::Top,
+                         true,
+                         false});
   return out;
 }
 

@@ -130,8 +130,7 @@ AxisTicks axisTicks(const Axis& axis, const std::vector<double>& values, int* dr
     lo = std::min(lo, v), hi = std::max(hi, v);
   }
   if (dropped) *dropped = nDropped;
-  if (axis.ticks.empty())
-    return log ? logTicks(lo, hi, axis.min, axis.max) : linearTicks(lo, hi, axis.min, axis.max);
+  if (axis.ticks.empty()) return log ? logTicks(lo, hi, axis.min, axis.max) : linearTicks(lo, hi, axis.min, axis.max);
 
   // hand-placed ticks: the range covers them and the data, half a spacing to spare
   AxisTicks t;

@@ -50,8 +50,7 @@ Eigen::Vector4d Camera::eye() const {
   return {d.x(), d.y(), d.z(), 0.0};
 }
 
-Camera topDownCamera(const Table& table, double border, int width, int height, int x0, int y0,
-                     int w, int h) {
+Camera topDownCamera(const Table& table, double border, int width, int height, int x0, int y0, int w, int h) {
   if (w <= 0) w = width, h = height, x0 = 0, y0 = 0;
   Camera c;
   c.width = width;
@@ -61,7 +60,7 @@ Camera topDownCamera(const Table& table, double border, int width, int height, i
   // centre of the region in the pixel-centre convention (top-left pixel centre at 0, 0)
   const double uc = x0 - 0.5 + 0.5 * w, vc = y0 - 0.5 + 0.5 * h;
   c.P << s, 0, 0, uc - s * 0.5 * table.length,  //
-      0, -s, 0, vc + s * 0.5 * table.width,       //
+      0, -s, 0, vc + s * 0.5 * table.width,     //
       0, 0, 0, 1;
   return c;
 }
@@ -115,8 +114,8 @@ Camera perspectiveCamera(const Table& table, int width, int height) {
   return c;
 }
 
-Camera cameraFromCorners(const Table& table, double z0, int width, int height,
-                         const std::array<Vec2, 4>& px, bool pinhole) {
+Camera cameraFromCorners(const Table& table, double z0, int width, int height, const std::array<Vec2, 4>& px,
+                         bool pinhole) {
   if (width <= 0 || height <= 0) throw InputError("camera", "image size must be positive");
   // the corners must form a convex quadrilateral, in either orientation
   double sign = 0;
@@ -124,12 +123,13 @@ Camera cameraFromCorners(const Table& table, double z0, int width, int height,
     Vec2 a = px[size_t((i + 1) % 4)] - px[size_t(i)], b = px[size_t((i + 2) % 4)] - px[size_t((i + 1) % 4)];
     double cr = a.x() * b.y() - a.y() * b.x();
     if (cr == 0 || (sign != 0 && (cr > 0) != (sign > 0)))
-      throw InputError("camera", "the four corner pixels do not form a convex quadrilateral "
-                                 "(order: (0,0), (L,0), (L,W), (0,W))");
+      throw InputError("camera",
+                       "the four corner pixels do not form a convex quadrilateral "
+                       "(order: (0,0), (L,0), (L,W), (0,W))");
     sign = cr;
   }
-  const std::array<Vec2, 4> tablePts = {Vec2(0, 0), Vec2(table.length, 0),
-                                        Vec2(table.length, table.width), Vec2(0, table.width)};
+  const std::array<Vec2, 4> tablePts = {Vec2(0, 0), Vec2(table.length, 0), Vec2(table.length, table.width),
+                                        Vec2(0, table.width)};
   Mat3 H = homography4(tablePts, px);
   // w must be positive over the table (points in front of the camera)
   if ((H * Vec3(0.5 * table.length, 0.5 * table.width, 1.0)).z() < 0) H = -H;
@@ -141,7 +141,7 @@ Camera cameraFromCorners(const Table& table, double z0, int width, int height,
   Vec3 zcol = Vec3::Zero();
   // perspective strength: relative change of w across the table
   const double persp = (std::abs(H(2, 0)) * table.length + std::abs(H(2, 1)) * table.width) /
-                       std::abs((H * Vec3(0.5 * table.length, 0.5 * table.width, 1)).z());
+      std::abs((H * Vec3(0.5 * table.length, 0.5 * table.width, 1)).z());
   if (pinhole && persp > 1e-3) {
     const double cx = 0.5 * (width - 1), cy = 0.5 * (height - 1);
     Mat3 T;
@@ -185,8 +185,7 @@ Vec2 readPoint(const json& j, const std::string& where) {
 }
 }  // namespace
 
-Camera parseCamera(const std::string& text, const std::string& source, const Table& table,
-                   double z0) {
+Camera parseCamera(const std::string& text, const std::string& source, const Table& table, double z0) {
   json j;
   try {
     j = json::parse(text);
@@ -196,8 +195,7 @@ Camera parseCamera(const std::string& text, const std::string& source, const Tab
   if (!j.is_object()) throw InputError(source, "a camera file is a JSON object");
   auto where = [&](const std::string& key) { return source + ": " + key; };
   int w = 0, h = 0;
-  if (!j.contains("image_size"))
-    throw InputError(source, "missing key image_size ([width, height] in pixels)");
+  if (!j.contains("image_size")) throw InputError(source, "missing key image_size ([width, height] in pixels)");
   {
     const json& s = j["image_size"];
     if (!s.is_array() || s.size() != 2 || !s[0].is_number_integer() || !s[1].is_number_integer() ||
@@ -209,14 +207,12 @@ Camera parseCamera(const std::string& text, const std::string& source, const Tab
   Camera cam;
   if (j.contains("projection")) {
     const json& p = j["projection"];
-    if (!p.is_array() || p.size() != 3)
-      throw InputError(where("projection"), "expected 3 rows of 4 numbers");
+    if (!p.is_array() || p.size() != 3) throw InputError(where("projection"), "expected 3 rows of 4 numbers");
     for (int r = 0; r < 3; ++r) {
       if (!p[size_t(r)].is_array() || p[size_t(r)].size() != 4)
         throw InputError(where("projection"), "expected 3 rows of 4 numbers");
       for (int k = 0; k < 4; ++k) {
-        if (!p[size_t(r)][size_t(k)].is_number())
-          throw InputError(where("projection"), "expected numbers");
+        if (!p[size_t(r)][size_t(k)].is_number()) throw InputError(where("projection"), "expected numbers");
         cam.P(r, k) = p[size_t(r)][size_t(k)].get<double>();
       }
     }
@@ -224,14 +220,12 @@ Camera parseCamera(const std::string& text, const std::string& source, const Tab
     cam.height = h;
     cam.kind = "matrix";
     cam.perspective = cam.P.row(2).head<3>().norm() > 1e-12 * cam.P.row(2).norm();
-    if ((cam.P * Eigen::Vector4d(0.5 * table.length, 0.5 * table.width, 0, 1)).z() < 0)
-      cam.P = -cam.P;
+    if ((cam.P * Eigen::Vector4d(0.5 * table.length, 0.5 * table.width, 0, 1)).z() < 0) cam.P = -cam.P;
   } else if (j.contains("corners_px")) {
     const json& c = j["corners_px"];
     std::array<Vec2, 4> px;
     if (c.is_array()) {
-      if (c.size() != 4)
-        throw InputError(where("corners_px"), "expected four [u, v]: (0,0), (L,0), (L,W), (0,W)");
+      if (c.size() != 4) throw InputError(where("corners_px"), "expected four [u, v]: (0,0), (L,0), (L,W), (0,W)");
       for (size_t k = 0; k < 4; ++k) px[k] = readPoint(c[k], where("corners_px[" + std::to_string(k) + "]"));
     } else if (c.is_object()) {
       const char* names[4] = {"bottom_left", "bottom_right", "top_right", "top_left"};
@@ -249,8 +243,7 @@ Camera parseCamera(const std::string& text, const std::string& source, const Tab
     bool pinhole = true;
     if (j.contains("model")) {
       std::string m = j["model"].is_string() ? j["model"].get<std::string>() : "";
-      if (m != "pinhole" && m != "plane")
-        throw InputError(where("model"), "expected \"pinhole\" or \"plane\"");
+      if (m != "pinhole" && m != "plane") throw InputError(where("model"), "expected \"pinhole\" or \"plane\"");
       pinhole = m == "pinhole";
     }
     try {
@@ -290,14 +283,14 @@ void writeCameraJson(std::ostream& out, const Camera& cam, double zBall) {
   out << "  \"ball_centre_height\": " << num(zBall) << ",\n";
   out << "  \"table_to_pixel\": [";
   for (int r = 0; r < 3; ++r)
-    out << (r ? ",\n                     [" : "[") << num(H(r, 0)) << ", " << num(H(r, 1)) << ", "
-        << num(H(r, 2)) << "]";
+    out << (r ? ",\n                     [" : "[") << num(H(r, 0)) << ", " << num(H(r, 1)) << ", " << num(H(r, 2))
+        << "]";
   out << "],\n  \"projection\": [";
   for (int r = 0; r < 3; ++r)
     out << (r ? ",\n                 [" : "[") << num(cam.P(r, 0)) << ", " << num(cam.P(r, 1)) << ", "
         << num(cam.P(r, 2)) << ", " << num(cam.P(r, 3)) << "]";
-  out << "],\n  \"kind\": \"" << cam.kind << "\",\n  \"perspective\": "
-      << (cam.perspective ? "true" : "false") << "\n}\n";
+  out << "],\n  \"kind\": \"" << cam.kind << "\",\n  \"perspective\": " << (cam.perspective ? "true" : "false")
+      << "\n}\n";
 }
 
 }  // namespace carom::render

@@ -57,7 +57,7 @@ struct PathsFigureTuning {
   float insetSimWidth = 3.0f;  // px
   // error ticks: one every tickStep of measurement time after the strike, the step doubled
   // (1-2-5) until a ball has at most maxTicks, so a long shot is not a hedge of ticks
-  double tickStep = 0.5;       // s
+  double tickStep = 0.5;  // s
   int maxTicks = 14;
   // the inset follows the diverging ball from the event blamed until its error reaches
   // zoomErrorFactor thresholds (then the miss is some 10-20 px in the inset), at most
@@ -67,20 +67,20 @@ struct PathsFigureTuning {
   // ... but at least this many samples after it, so a fast ball (5 cm between 60 Hz samples)
   // still shows the direction of its miss and not one dot
   int zoomMinSamples = 4;
-  double zoomMinSpan = 0.08;   // m: a few ball diameters, so the inset never zooms into noise
-  double zoomMaxSpan = 0.6;    // m: past this the inset would barely magnify
+  double zoomMinSpan = 0.08;                // m: a few ball diameters, so the inset never zooms into noise
+  double zoomMaxSpan = 0.6;                 // m: past this the inset would barely magnify
   int insetWidth = 620, insetHeight = 380;  // px
-  double insetTickMargin = 0.2;  // s: the inset's ticks run this long before and after its window
-  double zoomPad = 0.15;       // fraction of the span added around the points shown
+  double insetTickMargin = 0.2;             // s: the inset's ticks run this long before and after its window
+  double zoomPad = 0.15;                    // fraction of the span added around the points shown
 };
 constexpr PathsFigureTuning kPathsTune{};
 
 const Rgba kInk = Rgba::hex(0x1a1a1a);
-constexpr int kInsetTitle = 32;  // px above the inset for its title
-const Rgba kTick = Rgba::hex(0x000000);                // error ticks
-const Rgba kFrame = Rgba::hex(0x111111);               // the inset's frame, on the table and round the inset
-const Rgba kDivergence = Rgba::hex(0xff2bd6);          // cross and ring
-const Rgba kEdge = Rgba::hex(0x0b1a2a, 0.55f);         // dark edge of light lines and dots
+constexpr int kInsetTitle = 32;                 // px above the inset for its title
+const Rgba kTick = Rgba::hex(0x000000);         // error ticks
+const Rgba kFrame = Rgba::hex(0x111111);        // the inset's frame, on the table and round the inset
+const Rgba kDivergence = Rgba::hex(0xff2bd6);   // cross and ring
+const Rgba kEdge = Rgba::hex(0x0b1a2a, 0.55f);  // dark edge of light lines and dots
 
 Label pixelLabel(const std::string& text, Vec2 p, float size, Rgba colour, Align h = Align::Start,
                  Align v = Align::End) {
@@ -175,7 +175,8 @@ std::optional<ZoomRegion> zoomRegion(const ReportInput& in, double aspect) {
   for (size_t i = 0; i < be->t.size(); ++i) {
     if (be->t[i] < d.t) continue;
     tB = be->t[i];
-    const bool grown = be->err[i] >= kPathsTune.zoomErrorFactor * c.threshold || be->t[i] >= d.t + kPathsTune.zoomLookahead;
+    const bool grown =
+        be->err[i] >= kPathsTune.zoomErrorFactor * c.threshold || be->t[i] >= d.t + kPathsTune.zoomLookahead;
     if (++after >= kPathsTune.zoomMinSamples && grown) break;
   }
   Vec2 lo(1e9, 1e9), hi(-1e9, -1e9);
@@ -213,7 +214,7 @@ Camera zoomCamera(const Vec2& lo, const Vec2& hi, int w, int h) {
   cam.kind = "top";
   const double s = w / (hi.x() - lo.x());
   cam.P << s, 0, 0, -0.5 - s * lo.x(),  //
-      0, -s, 0, -0.5 + s * hi.y(),        //
+      0, -s, 0, -0.5 + s * hi.y(),      //
       0, 0, 0, 1;
   return cam;
 }
@@ -244,8 +245,8 @@ DrawList insetDrawList(const ReportInput& in, const ZoomRegion& z, const Camera&
   dl.add(ringAt(tr->positionAt(d.t), 24.0f));
   // the frame, the magnification and what is shown, the scale
   const double W = cam.width, H = cam.height;
-  dl.overlayLines.push_back(
-      pixelLine({Vec2(1.5, 1.5), Vec2(W - 1.5, 1.5), Vec2(W - 1.5, H - 1.5), Vec2(1.5, H - 1.5), Vec2(1.5, 1.5)}, kFrame, 3.0f));
+  dl.overlayLines.push_back(pixelLine(
+      {Vec2(1.5, 1.5), Vec2(W - 1.5, 1.5), Vec2(W - 1.5, H - 1.5), Vec2(1.5, H - 1.5), Vec2(1.5, 1.5)}, kFrame, 3.0f));
   addScaleBar(dl, cam, z.lo, Vec2(16, H - 16), 0.3 * W, Rgba::hex(0xffffff), Rgba::hex(0x000000, 0.85f), 15.0f);
   return dl;
 }
@@ -254,7 +255,8 @@ DrawList insetDrawList(const ReportInput& in, const ZoomRegion& z, const Camera&
 // light (a white dot vanishes on the page)
 class PathsLegend {
  public:
-  PathsLegend(DrawList& dl, const Vec2& topLeft, const TableStyle& table) : dl_(dl), x0_(topLeft.x()), y_(topLeft.y()), x_(x0_), table_(table) {}
+  PathsLegend(DrawList& dl, const Vec2& topLeft, const TableStyle& table)
+      : dl_(dl), x0_(topLeft.x()), y_(topLeft.y()), x_(x0_), table_(table) {}
   void newRow() { x_ = x0_, y_ += kRow; }
   // a piece of cloth w px wide at the pen
   void cloth(double w) {
@@ -263,7 +265,8 @@ class PathsLegend {
   }
   void dots(const Rgba& c) {
     cloth(52);
-    for (int k = 0; k < 3; ++k) dl_.overlayMarkers.push_back(dot(Vec2(x_ + 12 + 14 * k, y_), kPathsTune.dotSize, c, Space::Pixel));
+    for (int k = 0; k < 3; ++k)
+      dl_.overlayMarkers.push_back(dot(Vec2(x_ + 12 + 14 * k, y_), kPathsTune.dotSize, c, Space::Pixel));
     x_ += 60;
   }
   void line(const Rgba& c) {
@@ -299,8 +302,8 @@ class PathsLegend {
     x_ += 30;
   }
   void frame() {
-    dl_.overlayLines.push_back(pixelLine({Vec2(x_ + 2, y_ - 8), Vec2(x_ + 34, y_ - 8), Vec2(x_ + 34, y_ + 8), Vec2(x_ + 2, y_ + 8),
-                                          Vec2(x_ + 2, y_ - 8)},
+    dl_.overlayLines.push_back(pixelLine({Vec2(x_ + 2, y_ - 8), Vec2(x_ + 34, y_ - 8), Vec2(x_ + 34, y_ + 8),
+                                          Vec2(x_ + 2, y_ + 8), Vec2(x_ + 2, y_ - 8)},
                                          kFrame, 2.0f));
     x_ += 44;
   }
@@ -351,8 +354,8 @@ double addPathsLegend(DrawList& dl, const ReportInput& in, const Vec2& topLeft, 
     lg.text("framed: the region of the zoomed inset");
     lg.newRow();
   }
-  lg.text("RMSE " + fmt("%.1f", c.rmse * 1e3) + " mm, noise floor " + fmt("%.2f", c.noiseFloor * 1e3) + " mm, clock offset " +
-          fmt("%.3f", c.timeOffset) + " s");
+  lg.text("RMSE " + fmt("%.1f", c.rmse * 1e3) + " mm, noise floor " + fmt("%.2f", c.noiseFloor * 1e3) +
+          " mm, clock offset " + fmt("%.3f", c.timeOffset) + " s");
   return lg.bottom();
 }
 
@@ -442,8 +445,8 @@ PathsFigure pathsFigure(const ReportInput& in) {
     // its title on the page above it: the magnification and what it shows
     const Comparison& c = *in.comparison;
     const double zoom = pixelsPerMetre(f.insetCamera, f.zoom->lo) / pixelsPerMetre(f.camera, f.zoom->lo);
-    f.main.add(pixelLabel("zoom \u00d7" + fmt("%.0f", zoom) + " on the first divergence: " + c.ids[size_t(f.zoom->ball)] +
-                              " after " + c.firstDivergence->event,
+    f.main.add(pixelLabel("zoom \u00d7" + fmt("%.0f", zoom) + " on the first divergence: " +
+                              c.ids[size_t(f.zoom->ball)] + " after " + c.firstDivergence->event,
                           Vec2(f.insetX, f.insetY - 8), 15.0f, kInk, Align::Start, Align::End));
   }
   return f;
@@ -496,7 +499,8 @@ plot::Figure errorFigure(const Comparison& c) {
     f.refs.push_back({plot::RefDirection::Vertical, t, e.label + side, both ? 0x888888u : 0xe0569au, true, 1.0});
   }
   if (dv)
-    f.refs.push_back({plot::RefDirection::Vertical, dv->eventTime, "diverges after: " + dv->event, 0xc0009c, false, 2.5});
+    f.refs.push_back(
+        {plot::RefDirection::Vertical, dv->eventTime, "diverges after: " + dv->event, 0xc0009c, false, 2.5});
   return f;
 }
 
@@ -505,16 +509,18 @@ std::vector<carom::Figure> drawCompareFigures(const std::string& dir, const Repo
   std::vector<carom::Figure> out;
   {
     writePng(dir + "/paths.png", drawPathsFigure(r, pathsFigure(in)));
-    out.push_back({"paths.png", "measured samples (dots) and simulated paths (lines) in each ball's colour, error ticks "
-                                "joining them at equal times, faded discs at the start positions, the divergence marked "
-                                "and zoomed in an inset"});
+    out.push_back({"paths.png",
+                   "measured samples (dots) and simulated paths (lines) in each ball's colour, error ticks "
+                   "joining them at equal times, faded discs at the start positions, the divergence marked "
+                   "and zoomed in an inset"});
   }
   {
     const plot::Figure f = errorFigure(*in.comparison);
     writeFigurePng(r, f, dir + "/error.png");
     plot::writeSvg(f, dir + "/error.svg");
-    out.push_back({"error.png", "error against time per ball (log scale), every event labelled, the noise floor and "
-                                "the divergence threshold (also error.svg)"});
+    out.push_back({"error.png",
+                   "error against time per ball (log scale), every event labelled, the noise floor and "
+                   "the divergence threshold (also error.svg)"});
   }
   return out;
 }

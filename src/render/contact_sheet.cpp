@@ -12,8 +12,7 @@ namespace carom::render {
 namespace {
 bool isImpact(EventType t) { return t == EventType::BallBall || t == EventType::BallCushion; }
 bool isPhaseChange(EventType t) {
-  return t == EventType::SlideToRoll || t == EventType::RollToSpin || t == EventType::SpinStop ||
-         t == EventType::Stop;
+  return t == EventType::SlideToRoll || t == EventType::RollToSpin || t == EventType::SpinStop || t == EventType::Stop;
 }
 
 // a time stamp and the captions of the events at that instant
@@ -87,15 +86,13 @@ std::vector<SheetTile> sheetTiles(const Simulation& shot, int count, bool eventT
   return tiles;
 }
 
-Image contactSheet(Renderer& r, const Model& model, const Simulation& shot, int cueBall,
-                   const SheetOptions& opt) {
+Image contactSheet(Renderer& r, const Model& model, const Simulation& shot, int cueBall, const SheetOptions& opt) {
   const std::vector<SheetTile> tiles = sheetTiles(shot, opt.cols * opt.rows, opt.eventTimed, opt.phaseEvents);
   const int n = int(tiles.size());
   const int rows = std::max(1, (n + opt.cols - 1) / opt.cols);
   const double border = opt.style.table.border();
   const int tw = opt.tileWidth;
-  const int th = int(std::lround(tw * (model.table.width + 2 * border) /
-                                 (model.table.length + 2 * border)));
+  const int th = int(std::lround(tw * (model.table.width + 2 * border) / (model.table.length + 2 * border)));
   const float lsize = std::max(12.0f, float(tw) / 36.0f);
   ShotStyle st = opt.style;
   st.labelSize = lsize;
@@ -122,8 +119,8 @@ Image contactSheet(Renderer& r, const Model& model, const Simulation& shot, int 
   Image tile;
   for (int k = 0; k < n; ++k) {
     const SheetTile& tl = tiles[size_t(k)];
-    size_t fi = frames.empty() ? 0 : size_t(std::clamp(std::floor((tl.t - t0) * fps + 1e-9),
-                                                       0.0, double(frames.size() - 1)));
+    size_t fi =
+        frames.empty() ? 0 : size_t(std::clamp(std::floor((tl.t - t0) * fps + 1e-9), 0.0, double(frames.size() - 1)));
     Frame f = frames.empty() ? Frame{} : frames[fi];
     f.t = tl.t;
     for (size_t i = 0; i < f.balls.size(); ++i) {
@@ -178,8 +175,8 @@ DiagramFigure diagramFigure(const Model& model, const Simulation& shot, int cueB
   st.legendPositions = true;
   const double border = st.table.border();
   const int margin = int(std::lround(16 * scale));
-  const int tableH = int(std::lround((width - 2 * margin) * (model.table.width + 2 * border) /
-                                     (model.table.length + 2 * border)));
+  const int tableH =
+      int(std::lround((width - 2 * margin) * (model.table.width + 2 * border) / (model.table.length + 2 * border)));
   const float ls = float(std::max(12.0, 18.0 * scale));
   // the legend may take two rows on a narrow picture: measure it on a scratch list first
   DrawList probe;
@@ -188,8 +185,7 @@ DiagramFigure diagramFigure(const Model& model, const Simulation& shot, int cueB
   const int H = margin + tableH + int(std::lround(legendH)) + captionH + margin / 2;
   Camera cam = topDownCamera(model.table, border, width, H, margin, margin, width - 2 * margin, tableH);
   DrawList dl = diagramDrawList(model, shot, cueBall, st);
-  addLegend(dl, Vec2(margin + 2, margin + tableH + 0.35 * ls), shot.ids, st, ls, false,
-            width - 2 * margin);
+  addLegend(dl, Vec2(margin + 2, margin + tableH + 0.35 * ls), shot.ids, st, ls, false, width - 2 * margin);
   const double rowY = margin + tableH + legendH + 0.5 * captionH;
   if (!caption.empty()) {
     Label l;

@@ -52,9 +52,8 @@ std::vector<uint32_t> charset() {
   std::vector<uint32_t> cs;
   for (uint32_t c = 32; c < 127; ++c) cs.push_back(c);
   for (uint32_t c = 0xa0; c <= 0xff; ++c) cs.push_back(c);
-  for (uint32_t c : {0x2013u, 0x2014u, 0x2022u, 0x2032u, 0x2033u, 0x2192u, 0x2212u, 0x2248u,
-                     0x25a0u, 0x25c6u, 0x25cbu, 0x25cfu, 0x03b1u, 0x03b2u, 0x03b5u, 0x03bcu,
-                     0x03c9u, 0x0394u})
+  for (uint32_t c : {0x2013u, 0x2014u, 0x2022u, 0x2032u, 0x2033u, 0x2192u, 0x2212u, 0x2248u, 0x25a0u, 0x25c6u, 0x25cbu,
+                     0x25cfu, 0x03b1u, 0x03b2u, 0x03b5u, 0x03bcu, 0x03c9u, 0x0394u})
     cs.push_back(c);
   std::sort(cs.begin(), cs.end());
   return cs;
@@ -117,8 +116,8 @@ const FontAtlas& fontAtlas(float size, bool bold) {
   a->ascent = float(asc) * scale;
   a->descent = float(desc) * scale;
   a->chars.resize(pc.size() * sizeof(stbtt_packedchar));
-  std::copy(reinterpret_cast<const uint8_t*>(pc.data()),
-            reinterpret_cast<const uint8_t*>(pc.data()) + a->chars.size(), a->chars.begin());
+  std::copy(reinterpret_cast<const uint8_t*>(pc.data()), reinterpret_cast<const uint8_t*>(pc.data()) + a->chars.size(),
+            a->chars.begin());
   auto& slot = cache[{key, bold}];
   slot = std::move(a);
   return *slot;
@@ -143,7 +142,8 @@ double textWidth(const std::string& text, float size, bool bold) {
   double w = 0;
   for (uint32_t cp : decodeUtf8(text)) {
     auto it = std::lower_bound(a.codepoints.begin(), a.codepoints.end(), cp);
-    if (it == a.codepoints.end() || *it != cp) it = std::lower_bound(a.codepoints.begin(), a.codepoints.end(), uint32_t('?'));
+    if (it == a.codepoints.end() || *it != cp)
+      it = std::lower_bound(a.codepoints.begin(), a.codepoints.end(), uint32_t('?'));
     w += pc[it - a.codepoints.begin()].xadvance;
   }
   return w;

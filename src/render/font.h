@@ -17,10 +17,10 @@ struct FontAtlas {
   std::vector<uint8_t> alpha;  // (height x width) coverage
   float size = 0;              // em size, px
   bool bold = false;
-  float ascent = 0, descent = 0;  // px above / below (negative) the baseline
-  int serial = 0;              // unique per atlas, for texture caches
+  float ascent = 0, descent = 0;     // px above / below (negative) the baseline
+  int serial = 0;                    // unique per atlas, for texture caches
   std::vector<uint32_t> codepoints;  // sorted, with `chars` in the same order
-  std::vector<uint8_t> chars;  // stbtt_packedchar records, opaque here
+  std::vector<uint8_t> chars;        // stbtt_packedchar records, opaque here
 
   // quads of `text` (UTF-8) with the baseline starting at (x, y), in pixels
   std::vector<GlyphQuad> layout(const std::string& text, float x, float y) const;

@@ -57,7 +57,8 @@ Obstacles obstacles(const DrawList& dl, const Camera& cam) {
   for (const Polyline& l : dl.overlayLines) addLine(o, cam, l);
   for (const auto* ms : {&dl.markers, &dl.overlayMarkers})
     for (const Marker& m : *ms)
-      o.discs.push_back({toPixel(cam, m.p, m.space, m.z), 0.5 * m.size + (m.outline.a > 0 ? m.outlineWidth : 0.0) + 1.0});
+      o.discs.push_back(
+          {toPixel(cam, m.p, m.space, m.z), 0.5 * m.size + (m.outline.a > 0 ? m.outlineWidth : 0.0) + 1.0});
   for (const BallDraw& b : dl.balls) {
     const Vec2 c = cam.project(Vec3(b.p.x(), b.p.y(), b.R));
     const Vec2 e = cam.project(Vec3(b.p.x() + b.R, b.p.y(), b.R));
@@ -108,7 +109,10 @@ PixelBox labelBox(const Label& l, const Camera& cam) {
   const double w = textWidth(l.text, l.size, l.bold);
   // the renderer's pen: as OverlayBuilder::label places it
   const double x = a.x() - (l.hAlign == Align::Centre ? 0.5 * w : l.hAlign == Align::End ? w : 0.0);
-  const double base = a.y() + (l.vAlign == Align::Start ? 0.76 * l.size : l.vAlign == Align::Centre ? 0.36 * l.size : 0.0);
+  const double base = a.y() +
+      (l.vAlign == Align::Start        ? 0.76 * l.size
+           : l.vAlign == Align::Centre ? 0.36 * l.size
+                                       : 0.0);
   const double h = l.halo.a > 0 ? std::max(1.0, l.size / 11.0) : 0.0;
   return {x - h, base - 0.78 * l.size - h, x + w + h, base + 0.24 * l.size + h};
 }

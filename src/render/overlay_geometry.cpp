@@ -36,19 +36,16 @@ std::vector<OverlayVertex>& OverlayBuilder::textured(const FontAtlas* atlas) {
 
 std::vector<OverlayVertex>& OverlayBuilder::plain() { return textured(nullptr); }
 
-void OverlayBuilder::tri(const Vec2& a, const Vec2& b, const Vec2& c, const Rgba& col, float ea,
-                         float eb, float ec, float half, float da, float db, float dc, float dash,
-                         float gap) {
+void OverlayBuilder::tri(const Vec2& a, const Vec2& b, const Vec2& c, const Rgba& col, float ea, float eb, float ec,
+                         float half, float da, float db, float dc, float dash, float gap) {
   auto& v = plain();
   auto put = [&](const Vec2& p, float e, float d) {
-    v.push_back({float(p.x()), float(p.y()), 0, 0, {col.r, col.g, col.b, col.a}, d, dash, gap, e,
-                 half});
+    v.push_back({float(p.x()), float(p.y()), 0, 0, {col.r, col.g, col.b, col.a}, d, dash, gap, e, half});
   };
   put(a, ea, da), put(b, eb, db), put(c, ec, dc);
 }
 
-void OverlayBuilder::disc(const Vec2& c, float r, const Rgba& col, float dist, float dash,
-                          float gap) {
+void OverlayBuilder::disc(const Vec2& c, float r, const Rgba& col, float dist, float dash, float gap) {
   if (r <= 0) return;
   const float R = r + 1.0f;  // one pixel more, faded by the shader
   const int n = std::clamp(int(2 * kPi * R / 1.5), 12, 96);
@@ -75,18 +72,15 @@ void OverlayBuilder::ring(const Vec2& c, float r0, float r1, const Rgba& col) {
   }
 }
 
-void OverlayBuilder::polygon(const Vec2& c, const std::vector<Vec2>& unit, float r,
-                             const Rgba& col) {
+void OverlayBuilder::polygon(const Vec2& c, const std::vector<Vec2>& unit, float r, const Rgba& col) {
   // a regular polygon of circumradius r: fade over the pixel outside its sides
   const size_t n = unit.size();
   const float ap = r * float(std::cos(kPi / double(n)));
   const float R = (ap + 1.0f) / float(std::cos(kPi / double(n)));
-  for (size_t k = 0; k < n; ++k)
-    tri(c, c + R * unit[k], c + R * unit[(k + 1) % n], col, 0, ap + 1.0f, ap + 1.0f, ap);
+  for (size_t k = 0; k < n; ++k) tri(c, c + R * unit[k], c + R * unit[(k + 1) % n], col, 0, ap + 1.0f, ap + 1.0f, ap);
 }
 
-void OverlayBuilder::stroke(const std::vector<Vec2>& in, const LineStyle& st, float extra,
-                            const Rgba* colour) {
+void OverlayBuilder::stroke(const std::vector<Vec2>& in, const LineStyle& st, float extra, const Rgba* colour) {
   const Rgba col = colour ? *colour : st.colour;
   const float hw = 0.5f * st.width + extra;  // half width, px
   const float hx = hw + 1.0f;                // half width of the geometry, px
@@ -95,8 +89,7 @@ void OverlayBuilder::stroke(const std::vector<Vec2>& in, const LineStyle& st, fl
   std::vector<Vec2>& p = pts_;
   p.clear();
   for (const Vec2& q : in)
-    if (std::isfinite(q.x()) && std::isfinite(q.y()) && (p.empty() || (q - p.back()).norm() > 0.25))
-      p.push_back(q);
+    if (std::isfinite(q.x()) && std::isfinite(q.y()) && (p.empty() || (q - p.back()).norm() > 0.25)) p.push_back(q);
   if (in.size() >= 2 && p.size() == 1 && std::isfinite(in.back().x())) p.push_back(in.back());
   if (p.size() < 2) {
     if (p.size() == 1) disc(p[0], hw, col);
@@ -238,8 +231,7 @@ void OverlayBuilder::label(const Label& l) {
   Vec2 a = toPixel(l.p, l.space, l.z) + l.offset;
   const double w = textWidth(l.text, l.size, l.bold);
   double x = a.x() - (l.hAlign == Align::Centre ? 0.5 * w : l.hAlign == Align::End ? w : 0.0);
-  double y = a.y() + (l.vAlign == Align::Start ? 0.76 * l.size
-                      : l.vAlign == Align::Centre ? 0.36 * l.size : 0.0);
+  double y = a.y() + (l.vAlign == Align::Start ? 0.76 * l.size : l.vAlign == Align::Centre ? 0.36 * l.size : 0.0);
   // whole pixels for the pen; the atlas's pixel edges sit at integers, ours at half-integers
   x = std::round(x);
   y = std::round(y);

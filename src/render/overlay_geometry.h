@@ -9,11 +9,11 @@
 namespace carom::render {
 
 struct OverlayVertex {
-  float x, y;         // px
-  float s, t;         // texture coordinates
+  float x, y;  // px
+  float s, t;  // texture coordinates
   float rgba[4];
   float dist, dash, gap;  // px along the line; dash 0 = solid
-  float edge, half;   // px from the middle of the shape, and its half width (0: no edge fade)
+  float edge, half;       // px from the middle of the shape, and its half width (0: no edge fade)
 };
 
 // A run of triangles drawn with one texture (atlas == nullptr: plain colour).
@@ -32,8 +32,7 @@ class OverlayBuilder {
 
   Vec2 toPixel(const Vec2& p, Space space, double z) const;
   // a stroked polyline (points already in pixels); round caps and joins, mitres where mild
-  void stroke(const std::vector<Vec2>& px, const LineStyle& st, float extra = 0.0f,
-              const Rgba* colour = nullptr);
+  void stroke(const std::vector<Vec2>& px, const LineStyle& st, float extra = 0.0f, const Rgba* colour = nullptr);
   void polyline(const Polyline& l, bool halo);
   void marker(const Marker& m);
   // a soft radial shadow on the plane at height z around table point c, radius r (m)
@@ -52,17 +51,16 @@ class OverlayBuilder {
  private:
   // a triangle; e* are the vertices' distances from the middle of the shape and `half` its
   // half width (0: no fade), d* distances along a dashed line
-  void tri(const Vec2& a, const Vec2& b, const Vec2& c, const Rgba& col, float ea = 0,
-           float eb = 0, float ec = 0, float half = 0, float da = 0, float db = 0, float dc = 0,
-           float dash = 0, float gap = 0);
+  void tri(const Vec2& a, const Vec2& b, const Vec2& c, const Rgba& col, float ea = 0, float eb = 0, float ec = 0,
+           float half = 0, float da = 0, float db = 0, float dc = 0, float dash = 0, float gap = 0);
   void ring(const Vec2& c, float r0, float r1, const Rgba& col);
   void polygon(const Vec2& c, const std::vector<Vec2>& unit, float r, const Rgba& col);
   std::vector<OverlayVertex>& plain();
   std::vector<OverlayVertex>& textured(const FontAtlas* atlas);
   const Camera* cam_;
   std::vector<OverlayBatch> batches_;
-  size_t cur_ = 0;  // the batch being filled
-  std::vector<Vec2> pts_;   // scratch for stroke()
+  size_t cur_ = 0;         // the batch being filled
+  std::vector<Vec2> pts_;  // scratch for stroke()
   std::vector<float> dist_;
 };
 

@@ -45,8 +45,7 @@ const FilterSetting kFilterSetting;
 std::vector<uint8_t> encodePng(const Image& img) {
   std::vector<uint8_t> out;
   out.reserve(img.rgb.size() / 4);
-  if (!stbi_write_png_to_func(append, &out, img.width, img.height, 3, img.rgb.data(),
-                              img.width * 3))
+  if (!stbi_write_png_to_func(append, &out, img.width, img.height, 3, img.rgb.data(), img.width * 3))
     throw std::runtime_error("PNG encoding failed");
   return out;
 }

@@ -68,8 +68,7 @@ std::string tableKey(const DrawList& dl, const Camera& cam, int samples) {
 bool ballQuad(const Camera& cam, const BallDraw& b, float q[12]) {
   double u0 = 1e30, v0 = 1e30, u1 = -1e30, v1 = -1e30;
   for (int k = 0; k < 8; ++k) {
-    const Vec3 X(b.p.x() + ((k & 1) ? b.R : -b.R), b.p.y() + ((k & 2) ? b.R : -b.R),
-                 b.R + ((k & 4) ? b.R : -b.R));
+    const Vec3 X(b.p.x() + ((k & 1) ? b.R : -b.R), b.p.y() + ((k & 2) ? b.R : -b.R), b.R + ((k & 4) ? b.R : -b.R));
     const Eigen::Vector3d h = cam.P * X.homogeneous();
     if (!(h.z() > 0)) return false;  // behind the camera
     u0 = std::min(u0, h.x() / h.z()), u1 = std::max(u1, h.x() / h.z());
@@ -157,8 +156,8 @@ struct Renderer::Impl {
     GLint maxSize = 0;
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxSize);
     if (w > maxSize || h > maxSize)
-      throw std::runtime_error("image " + std::to_string(w) + "x" + std::to_string(h) +
-                               " exceeds the GL limit of " + std::to_string(maxSize));
+      throw std::runtime_error("image " + std::to_string(w) + "x" + std::to_string(h) + " exceeds the GL limit of " +
+                               std::to_string(maxSize));
     target(fbo, colour, 1, w, h);
     target(tableFbo, tableColour, 1, w, h);
     fbW = w;
@@ -171,8 +170,7 @@ struct Renderer::Impl {
     GLuint t;
     glGenTextures(1, &t);
     glBindTexture(GL_TEXTURE_2D, t);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, a.width, a.height, 0, GL_RED, GL_UNSIGNED_BYTE,
-                 a.alpha.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, a.width, a.height, 0, GL_RED, GL_UNSIGNED_BYTE, a.alpha.data());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -236,8 +234,7 @@ struct Renderer::Impl {
     if (bgImage != held || !bgTexture) {
       if (!bgTexture) glGenTextures(1, &bgTexture);
       glBindTexture(GL_TEXTURE_2D, bgTexture);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.width, img.height, 0, GL_RGB, GL_UNSIGNED_BYTE,
-                   img.rgb.data());
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.width, img.height, 0, GL_RGB, GL_UNSIGNED_BYTE, img.rgb.data());
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -248,9 +245,7 @@ struct Renderer::Impl {
     const float x0 = -0.5f, y0 = -0.5f, x1 = float(w) - 0.5f, y1 = float(h) - 0.5f;
     OverlayBuilder b(noCamera);
     std::vector<OverlayVertex>& v = b.vertices();
-    auto put = [&](float x, float y, float s, float t) {
-      v.push_back({x, y, s, t, {1, 1, 1, 1}, 0, 0, 0, 0, 0});
-    };
+    auto put = [&](float x, float y, float s, float t) { v.push_back({x, y, s, t, {1, 1, 1, 1}, 0, 0, 0, 0, 0}); };
     put(x0, y0, 0, 0), put(x1, y0, 1, 0), put(x1, y1, 1, 1);
     put(x0, y0, 0, 0), put(x1, y1, 1, 1), put(x0, y1, 0, 1);
     glDisable(GL_BLEND);
@@ -275,12 +270,10 @@ struct Renderer::Impl {
     std::vector<MeshVertex> mesh = tableMesh(t);
     glUseProgram(tableProg);
     glUniformMatrix4fv(glGetUniformLocation(tableProg, "uClip"), 1, GL_TRUE, clip);
-    glUniform3f(glGetUniformLocation(tableProg, "uLight"), float(kLight.x()), float(kLight.y()),
-                float(kLight.z()));
+    glUniform3f(glGetUniformLocation(tableProg, "uLight"), float(kLight.x()), float(kLight.y()), float(kLight.z()));
     glUniform1f(glGetUniformLocation(tableProg, "uAmbient"), 0.45f);
     glBindBuffer(GL_ARRAY_BUFFER, meshVbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.size() * sizeof(MeshVertex)), mesh.data(),
-                 GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.size() * sizeof(MeshVertex)), mesh.data(), GL_STATIC_DRAW);
     const GLsizei stride = sizeof(MeshVertex);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(MeshVertex, pos));
@@ -331,9 +324,7 @@ struct Renderer::Impl {
     std::vector<const BallDraw*> order;
     for (const BallDraw& b : dl.balls) order.push_back(&b);
     if (cam.perspective) {
-      auto depth = [&](const BallDraw* b) {
-        return cam.P.row(2).dot(Eigen::Vector4d(b->p.x(), b->p.y(), b->R, 1.0));
-      };
+      auto depth = [&](const BallDraw* b) { return cam.P.row(2).dot(Eigen::Vector4d(b->p.x(), b->p.y(), b->R, 1.0)); };
       std::stable_sort(order.begin(), order.end(),
                        [&](const BallDraw* a, const BallDraw* b) { return depth(a) > depth(b); });
     }
@@ -351,16 +342,13 @@ struct Renderer::Impl {
     glUniform2f(loc("uSize"), float(w), float(h));
     for (int r = 0; r < 3; ++r) {
       const char* names[3] = {"uP0", "uP1", "uP2"};
-      glUniform4f(loc(names[r]), float(cam.P(r, 0)), float(cam.P(r, 1)), float(cam.P(r, 2)),
-                  float(cam.P(r, 3)));
+      glUniform4f(loc(names[r]), float(cam.P(r, 0)), float(cam.P(r, 1)), float(cam.P(r, 2)), float(cam.P(r, 3)));
     }
     glUniform3f(loc("uLight"), float(kLight.x()), float(kLight.y()), float(kLight.z()));
     Rgba bounce = dl.table ? dl.table->style.cloth : Rgba{0.5f, 0.5f, 0.5f, 1};
-    glUniform3f(loc("uBounce"), 0.6f * toLinear(bounce.r), 0.6f * toLinear(bounce.g),
-                0.6f * toLinear(bounce.b));
+    glUniform3f(loc("uBounce"), 0.6f * toLinear(bounce.r), 0.6f * toLinear(bounce.g), 0.6f * toLinear(bounce.b));
     glBindBuffer(GL_ARRAY_BUFFER, ballVbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(float)), quads.data(),
-                 GL_STREAM_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(float)), quads.data(), GL_STREAM_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     for (size_t k = 0; k < drawn.size(); ++k) {
@@ -411,8 +399,8 @@ struct Renderer::Impl {
     if (dl.table && (dl.table->visible || dl.table->noseOnly)) {
       const TableDraw& t = *dl.table;
       Polyline nose;
-      nose.points = {Vec2(0, 0), Vec2(t.table.length, 0), Vec2(t.table.length, t.table.width),
-                     Vec2(0, t.table.width), Vec2(0, 0), Vec2(t.table.length, 0)};
+      nose.points = {Vec2(0, 0), Vec2(t.table.length, 0), Vec2(t.table.length, t.table.width), Vec2(0, t.table.width),
+                     Vec2(0, 0), Vec2(t.table.length, 0)};
       nose.z = t.noseHeight;
       nose.stroke.colour = t.style.noseLine;
       nose.stroke.width = t.style.noseLineWidth;
@@ -458,9 +446,7 @@ struct Renderer::Impl {
 Renderer::Renderer(const RendererOptions& opt) : impl_(std::make_unique<Impl>(opt)) {}
 Renderer::~Renderer() = default;
 
-void Renderer::render(const DrawList& dl, const Camera& cam, Image& out) {
-  impl_->render(dl, cam, out);
-}
+void Renderer::render(const DrawList& dl, const Camera& cam, Image& out) { impl_->render(dl, cam, out); }
 
 Image Renderer::render(const DrawList& dl, const Camera& cam) {
   Image img;

@@ -26,8 +26,8 @@ double pixelsPerMetre(const Camera& cam, const Vec2& at, double z) {
   return (b - a).norm() / 0.01;
 }
 
-ScaleBar addScaleBar(DrawList& dl, const Camera& cam, const Vec2& at, const Vec2& leftPx, double maxPx,
-                     const Rgba& ink, const Rgba& halo, float textSize) {
+ScaleBar addScaleBar(DrawList& dl, const Camera& cam, const Vec2& at, const Vec2& leftPx, double maxPx, const Rgba& ink,
+                     const Rgba& halo, float textSize) {
   ScaleBar bar;
   const double ppm = pixelsPerMetre(cam, at);
   if (!(ppm > 0.0) || !(maxPx > 0.0)) return bar;

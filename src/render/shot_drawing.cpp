@@ -12,8 +12,7 @@
 
 namespace carom::render {
 namespace {
-const unsigned kOkabeIto[] = {0x56b4e9, 0xe69f00, 0x009e73, 0xcc79a7, 0x0072b2, 0xf0e442,
-                              0xd55e00, 0x000000};
+const unsigned kOkabeIto[] = {0x56b4e9, 0xe69f00, 0x009e73, 0xcc79a7, 0x0072b2, 0xf0e442, 0xd55e00, 0x000000};
 
 bool dashedPhase(Phase p) { return p == Phase::Sliding; }
 
@@ -75,8 +74,7 @@ void addBalls(DrawList& dl, const Model& model, const std::vector<std::string>& 
   }
 }
 
-void addShotPaths(DrawList& dl, const Model& model, const Simulation& shot, double t1,
-                  const ShotStyle& st) {
+void addShotPaths(DrawList& dl, const Model& model, const Simulation& shot, double t1, const ShotStyle& st) {
   if (!st.paths) return;
   for (size_t i = 0; i < shot.paths.size(); ++i) {
     const auto& segs = shot.paths[i];
@@ -104,15 +102,14 @@ void addShotPaths(DrawList& dl, const Model& model, const Simulation& shot, doub
       // points at most pathStep apart (the speed only falls within a segment)
       const double len = sg.s.v.norm() * (tEnd - sg.t0);
       const int n = std::clamp(int(std::ceil(len / st.pathStep)), 1, 4000);
-      for (int s = 1; s <= n; ++s)
-        run.points.push_back(shot.stateAt(model, int(i), sg.t0 + (tEnd - sg.t0) * s / n).p);
+      for (int s = 1; s <= n; ++s) run.points.push_back(shot.stateAt(model, int(i), sg.t0 + (tEnd - sg.t0) * s / n).p);
     }
     flush();
   }
 }
 
-void addSampledPaths(DrawList& dl, const std::vector<std::string>& ids,
-                     const std::vector<Frame>& frames, size_t upTo, const ShotStyle& st) {
+void addSampledPaths(DrawList& dl, const std::vector<std::string>& ids, const std::vector<Frame>& frames, size_t upTo,
+                     const ShotStyle& st) {
   if (!st.paths || frames.empty()) return;
   upTo = std::min(upTo, frames.size() - 1);
   for (size_t i = 0; i < ids.size(); ++i) {
@@ -216,8 +213,8 @@ DrawList frameDrawList(const Model& model, const Simulation& shot, const Frame& 
   return dl;
 }
 
-void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std::string>& ids, double tMeas,
-                       double z, const ShotStyle& st) {
+void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std::string>& ids, double tMeas, double z,
+                       const ShotStyle& st) {
   for (const Track& tr : m.tracks) {
     const auto it = std::find(ids.begin(), ids.end(), tr.ball);
     if (it == ids.end() || tr.empty() || tr.t0() > tMeas) continue;
@@ -254,16 +251,16 @@ DrawList diagramDrawList(const Model& model, const Simulation& shot, int cueBall
   return dl;
 }
 
-double addLegend(DrawList& dl, const Vec2& topLeft, const std::vector<std::string>& ids,
-                 const ShotStyle& st, float size, bool darkBg, double maxWidth) {
+double addLegend(DrawList& dl, const Vec2& topLeft, const std::vector<std::string>& ids, const ShotStyle& st,
+                 float size, bool darkBg, double maxWidth) {
   const Rgba text = darkBg ? Rgba::hex(0xffffff) : Rgba::hex(0x1a1a1a);
   // line styles and markers are drawn in the text's ink on the page, so no style sample can be
   // taken for a ball's path colour (a white line on cloth is the white ball, nothing else)
   const Rgba ink = text;
   const Rgba rim = Rgba::hex(0x0b1a2a, 0.9f);
-  const double pad = 0.35 * size;              // cloth around a symbol, px
-  const double swH = 1.25 * size;              // height of the cloth piece, px
-  const double lineLen = 2.6 * size;           // length of a line sample, px
+  const double pad = 0.35 * size;     // cloth around a symbol, px
+  const double swH = 1.25 * size;     // height of the cloth piece, px
+  const double lineLen = 2.6 * size;  // length of a line sample, px
   const double gapText = 0.45 * size, gapItem = 1.3 * size, lineH = 1.75 * size;
   double x = topLeft.x(), y = topLeft.y() + 0.5 * lineH;
   auto place = [&](double w) {
@@ -368,8 +365,7 @@ double addLegend(DrawList& dl, const Vec2& topLeft, const std::vector<std::strin
   };
   if (st.cushionLabels)
     note(st.timeLabels ? "numbers: diamonds, s after the strike" : "numbers: cue-ball contacts in diamonds");
-  else if (st.timeLabels)
-    note("numbers: s after the strike");
+  else if (st.timeLabels) note("numbers: s after the strike");
   return y + 0.5 * lineH - topLeft.y();
 }
 

@@ -5,14 +5,13 @@
 namespace carom::render {
 namespace {
 void put(std::vector<MeshVertex>& out, const Vec3& p, const Vec3& n, const Rgba& c) {
-  out.push_back({{float(p.x()), float(p.y()), float(p.z())},
-                 {float(n.x()), float(n.y()), float(n.z())},
-                 {c.r, c.g, c.b, c.a}});
+  out.push_back(
+      {{float(p.x()), float(p.y()), float(p.z())}, {float(n.x()), float(n.y()), float(n.z())}, {c.r, c.g, c.b, c.a}});
 }
 
 // quad a b c d (in order around its edge) facing the side of `hint`
-void quad(std::vector<MeshVertex>& out, Vec3 a, Vec3 b, Vec3 c, Vec3 d, Rgba ca, Rgba cb, Rgba cc,
-          Rgba cd, const Vec3& hint) {
+void quad(std::vector<MeshVertex>& out, Vec3 a, Vec3 b, Vec3 c, Vec3 d, Rgba ca, Rgba cb, Rgba cc, Rgba cd,
+          const Vec3& hint) {
   Vec3 n = (b - a).cross(c - a);
   if (n.dot(hint) < 0) {
     std::swap(b, d);
@@ -24,8 +23,8 @@ void quad(std::vector<MeshVertex>& out, Vec3 a, Vec3 b, Vec3 c, Vec3 d, Rgba ca,
   put(out, a, n, ca), put(out, c, n, cc), put(out, d, n, cd);
 }
 
-void quad(std::vector<MeshVertex>& out, const Vec3& a, const Vec3& b, const Vec3& c,
-          const Vec3& d, const Rgba& col, const Vec3& hint) {
+void quad(std::vector<MeshVertex>& out, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Rgba& col,
+          const Vec3& hint) {
   quad(out, a, b, c, d, col, col, col, col, hint);
 }
 
@@ -33,8 +32,7 @@ Rgba scaled(const Rgba& c, float k) { return {c.r * k, c.g * k, c.b * k, c.a}; }
 
 // the rectangle of the nose lines grown by `off` (m), corners counter-clockwise from (0, 0)
 std::array<Vec2, 4> rect(const Table& t, double off) {
-  return {Vec2(-off, -off), Vec2(t.length + off, -off), Vec2(t.length + off, t.width + off),
-          Vec2(-off, t.width + off)};
+  return {Vec2(-off, -off), Vec2(t.length + off, -off), Vec2(t.length + off, t.width + off), Vec2(-off, t.width + off)};
 }
 }  // namespace
 
@@ -66,8 +64,8 @@ std::vector<MeshVertex> tableMesh(const TableDraw& t) {
   const Rgba dark = scaled(s.cloth, 0.80f);
   for (int k = 0; k < 4; ++k) {
     int k1 = (k + 1) % 4;
-    quad(m, lift(nose[size_t(k)]), lift(nose[size_t(k1)]), lift(inner[size_t(k1)]),
-         lift(inner[size_t(k)]), dark, dark, s.cloth, s.cloth, up);
+    quad(m, lift(nose[size_t(k)]), lift(nose[size_t(k1)]), lift(inner[size_t(k1)]), lift(inner[size_t(k)]), dark, dark,
+         s.cloth, s.cloth, up);
   }
 
   // cushions: top from the nose up to the rail, face from the nose back down to the bed
@@ -76,10 +74,10 @@ std::vector<MeshVertex> tableMesh(const TableDraw& t) {
     size_t a = size_t(k), b = size_t((k + 1) % 4);
     Vec2 inward = (mid - 0.5 * (nose[a] + nose[b]));
     Vec3 out = -lift(inward.normalized());
-    quad(m, lift(nose[a], hn), lift(nose[b], hn), lift(outer[b], hr), lift(outer[a], hr),
-         s.cushion, s.cushion, scaled(s.cushion, 0.93f), scaled(s.cushion, 0.93f), up);
-    quad(m, lift(nose[a], hn), lift(nose[b], hn), lift(base[b], 0.0), lift(base[a], 0.0),
-         scaled(s.cushion, 0.7f), -out - up);
+    quad(m, lift(nose[a], hn), lift(nose[b], hn), lift(outer[b], hr), lift(outer[a], hr), s.cushion, s.cushion,
+         scaled(s.cushion, 0.93f), scaled(s.cushion, 0.93f), up);
+    quad(m, lift(nose[a], hn), lift(nose[b], hn), lift(base[b], 0.0), lift(base[a], 0.0), scaled(s.cushion, 0.7f),
+         -out - up);
   }
 
   // rails: a dark joint at the cushion, the wooden top, the outer apron
@@ -87,12 +85,10 @@ std::vector<MeshVertex> tableMesh(const TableDraw& t) {
   for (int k = 0; k < 4; ++k) {
     size_t a = size_t(k), b = size_t((k + 1) % 4);
     Vec3 out = -lift((mid - 0.5 * (nose[a] + nose[b])).normalized());
-    quad(m, lift(outer[a], hr), lift(outer[b], hr), lift(joint[b], hr), lift(joint[a], hr),
-         s.railEdge, up);
-    quad(m, lift(joint[a], hr), lift(joint[b], hr), lift(rail[b], hr), lift(rail[a], hr),
-         s.rail, s.rail, scaled(s.rail, 0.82f), scaled(s.rail, 0.82f), up);
-    quad(m, lift(rail[a], hr), lift(rail[b], hr), lift(rail[b], -0.10), lift(rail[a], -0.10),
-         s.railEdge, out);
+    quad(m, lift(outer[a], hr), lift(outer[b], hr), lift(joint[b], hr), lift(joint[a], hr), s.railEdge, up);
+    quad(m, lift(joint[a], hr), lift(joint[b], hr), lift(rail[b], hr), lift(rail[a], hr), s.rail, s.rail,
+         scaled(s.rail, 0.82f), scaled(s.rail, 0.82f), up);
+    quad(m, lift(rail[a], hr), lift(rail[b], hr), lift(rail[b], -0.10), lift(rail[a], -0.10), s.railEdge, out);
   }
 
   // diamonds: rhombi along the rail

@@ -57,7 +57,10 @@ StressOutcome checkShotExact(const Model& m, const Simulation& shot) {
   // non-finite numbers and cushions: per window, each coordinate is a parabola
   for (const auto& ws : win) {
     for (const Window& w : ws) {
-      if (!finite(w.s) || !std::isfinite(w.t1)) { o.nonFinite = true; continue; }
+      if (!finite(w.s) || !std::isfinite(w.t1)) {
+        o.nonFinite = true;
+        continue;
+      }
       const double h = w.t1 - w.t0;
       for (int ax = 0; ax < 2; ++ax) {
         const double x0 = w.s.p[ax], v = w.s.v[ax], a = w.a[ax];
@@ -129,7 +132,10 @@ StressOutcome checkShotExact(const Model& m, const Simulation& shot) {
   double prev = energyAt(times.front(), false);
   for (size_t k = 1; k < times.size(); ++k) {
     const double l = energyAt(times[k], true), r = energyAt(times[k], false);
-    if (!std::isfinite(l) || !std::isfinite(r)) { o.nonFinite = true; continue; }
+    if (!std::isfinite(l) || !std::isfinite(r)) {
+      o.nonFinite = true;
+      continue;
+    }
     o.maxEnergyGain = std::max({o.maxEnergyGain, l - prev, r - l});
     prev = r;
   }

@@ -52,7 +52,8 @@ BallState rolling(const Model& m, const Vec2& p, const Vec2& v, double wz = 0.0)
   BallState b;
   b.p = p;
   b.v = v;
-  b.w = Vec3(-v.y() / m.ball.R, v.x() / m.ball.R, wz);
+  b.w.z() = wz;
+  setRollingSpin(b.w, v, m.ball.R);
   classify(m, b);
   return b;
 }
@@ -114,7 +115,8 @@ void cornerCases(Family& f, Rng& rng, bool jitter) {
         Vec2 from(0.5 * L, 0.5 * W);
         if (jitter) from += Vec2(rng.u(-0.3, 0.3), rng.u(-0.2, 0.2));
         Vec2 v = s * (corners[c] - from).normalized();
-        f.add(m, {rolling(m, from, v)}, std::string(preset) + " corner " + std::to_string(c) + " rolling" + fmt(" %.2f m/s", s));
+        f.add(m, {rolling(m, from, v)},
+              std::string(preset) + " corner " + std::to_string(c) + " rolling" + fmt(" %.2f m/s", s));
         f.add(m, {sliding(m, from, v, Vec3(0, 0, 0))}, std::string(preset) + " corner stun" + fmt(" %.2f m/s", s));
         f.add(m, {sliding(m, from, v, Vec3(0, 0, (jitter ? rng.u(-1, 1) : 1.0) * 80.0))},
               std::string(preset) + " corner side spin" + fmt(" %.2f m/s", s));
@@ -125,7 +127,8 @@ void cornerCases(Family& f, Rng& rng, bool jitter) {
         f.add(m, {rolling(m, onRail, s * (corners[c] - onRail).normalized())},
               "corner along the rail, on the nose line" + fmt(" %.2f m/s", s));
         // already in the corner, pushing into both cushions
-        f.add(m, {sliding(m, corners[c], 0.01 * s * in, Vec3(0, 0, 0))}, "in the corner, pressing" + fmt(" %.3f m/s", 0.01 * s));
+        f.add(m, {sliding(m, corners[c], 0.01 * s * in, Vec3(0, 0, 0))},
+              "in the corner, pressing" + fmt(" %.3f m/s", 0.01 * s));
         // a second ball waiting in the corner: corner plus ball contact together
         Vec2 wait = corners[c] - 2.0 * R * in;
         f.add(m, {rolling(m, wait - 0.5 * in, s * in), still(wait), still(Vec2(0.5 * L, 0.5 * W))},
@@ -158,8 +161,9 @@ void parallelCases(Family& f, Rng& rng, bool jitter) {
           f.add(m, {rolling(m, p0, speed * d), rolling(m, p0 + (2 * R + gap) * d, speed * d)},
                 "nose to tail rolling" + fmt(" gap %.0e", gap));
           // three in a row side by side
-          f.add(m, {rolling(m, p0, speed * d), rolling(m, p0 + (2 * R + gap) * side, speed * d),
-                    rolling(m, p0 - (2 * R + gap) * side, speed * d)},
+          f.add(m,
+                {rolling(m, p0, speed * d), rolling(m, p0 + (2 * R + gap) * side, speed * d),
+                 rolling(m, p0 - (2 * R + gap) * side, speed * d)},
                 "three abreast" + fmt(" gap %.0e", gap));
           // almost the same speed: a slow overtaking graze
           f.add(m, {rolling(m, p0, speed * d), rolling(m, p0 + 0.1 * d + (2 * R + gap) * side, (speed - 0.01) * d)},
@@ -207,14 +211,15 @@ void clusterCases(Family& f, Rng& rng, bool jitter) {
       const double s = jitter ? speed * rng.u(0.8, 1.2) : speed;
       f.add(m, {rolling(m, Vec2(0.5, R), Vec2(s, 0)), still(Vec2(1.2, R)), still(Vec2(1.2 + 2 * R, R))},
             "frozen pair on the rail, hit along it");
-      f.add(m, {rolling(m, Vec2(1.2, 0.5), Vec2(0, -s)), still(Vec2(1.2, R))},
-            "ball frozen on the rail, hit into it");
-      f.add(m, {rolling(m, Vec2(1.0, 0.5), s * (Vec2(1.2, R + 2 * R * 0.0) - Vec2(1.0, 0.5)).normalized()),
-                still(Vec2(1.2, R)), still(Vec2(1.2 - 2 * R, R))},
+      f.add(m, {rolling(m, Vec2(1.2, 0.5), Vec2(0, -s)), still(Vec2(1.2, R))}, "ball frozen on the rail, hit into it");
+      f.add(m,
+            {rolling(m, Vec2(1.0, 0.5), s * (Vec2(1.2, R + 2 * R * 0.0) - Vec2(1.0, 0.5)).normalized()),
+             still(Vec2(1.2, R)), still(Vec2(1.2 - 2 * R, R))},
             "into a frozen pair on the rail at an angle");
       // a ball pinned between a cushion and another ball (corner pocket of three)
-      f.add(m, {rolling(m, Vec2(L - 0.6, W - R - 0.3), s * Vec2(1, 1).normalized()), still(Vec2(L - R, W - R)),
-                still(Vec2(L - 3 * R, W - R)), still(Vec2(L - R, W - 3 * R))},
+      f.add(m,
+            {rolling(m, Vec2(L - 0.6, W - R - 0.3), s * Vec2(1, 1).normalized()), still(Vec2(L - R, W - R)),
+             still(Vec2(L - 3 * R, W - R)), still(Vec2(L - R, W - 3 * R))},
             "cluster in a corner");
       // a tight square of four
       std::vector<BallState> sq = {rolling(m, c - Vec2(0.7, 0.01), Vec2(s, 0))};
@@ -304,8 +309,8 @@ void grazeCushionCases(Family& f, Rng& rng, bool jitter) {
           Vec2 p = (c == 0) ? Vec2(0.8, R) : (c == 1) ? Vec2(L - R, 0.4) : (c == 2) ? Vec2(1.6, W - R) : Vec2(R, 0.9);
           for (double sign : {1.0, -1.0}) {
             Vec2 v = s * t + sign * vn * n;
-            f.add(m, {rolling(m, p, v)}, std::string("on the nose line of ") + cushionName(kCushions[size_t(c)]) +
-                                             fmt(" vn %.0e", sign * vn));
+            f.add(m, {rolling(m, p, v)},
+                  std::string("on the nose line of ") + cushionName(kCushions[size_t(c)]) + fmt(" vn %.0e", sign * vn));
             // spin that drives the contact into the cushion (running english), and away from it
             f.add(m, {sliding(m, p, v, Vec3(-n.y(), n.x(), 40.0 / 30.0) * 30.0)},
                   "on the nose line, spin into the rail");
@@ -346,8 +351,9 @@ void simultaneousCases(Family& f, Rng& rng, bool jitter) {
       }
       // two balls head on (mirror symmetric), and four balls into the centre
       f.add(m, {rolling(m, c - Vec2(0.4, 0), Vec2(s, 0)), rolling(m, c + Vec2(0.4, 0), Vec2(-s, 0))}, "head on");
-      f.add(m, {rolling(m, c - Vec2(0.4, 0), Vec2(s, 0)), rolling(m, c + Vec2(0.4, 0), Vec2(-s, 0)),
-                rolling(m, c - Vec2(0, 0.4), Vec2(0, s)), rolling(m, c + Vec2(0, 0.4), Vec2(0, -s))},
+      f.add(m,
+            {rolling(m, c - Vec2(0.4, 0), Vec2(s, 0)), rolling(m, c + Vec2(0.4, 0), Vec2(-s, 0)),
+             rolling(m, c - Vec2(0, 0.4), Vec2(0, s)), rolling(m, c + Vec2(0, 0.4), Vec2(0, -s))},
             "four into the centre");
       // two balls hitting opposite cushions at once, and the same cushion at once
       f.add(m, {rolling(m, Vec2(0.5, 0.5 * W), Vec2(0, s)), rolling(m, Vec2(1.5, 0.5 * W), Vec2(0, -s))},
@@ -390,7 +396,8 @@ void tunnelCases(Family& f, Rng& rng, bool jitter) {
         f.add(m, {rolling(m, Vec2(L - 0.3, R + off), Vec2(s, 0))}, "along the nose line into the corner");
         // on the nose line with a tiny normal speed into the cushion
         for (double vn : {1e-300, 1e-17, 1e-12, 1e-8}) {
-          f.add(m, {rolling(m, Vec2(0.3, R + off), Vec2(s, -vn))}, "tiny normal speed into the rail" + fmt(" %.0e", vn));
+          f.add(m, {rolling(m, Vec2(0.3, R + off), Vec2(s, -vn))},
+                "tiny normal speed into the rail" + fmt(" %.0e", vn));
           f.add(m, {sliding(m, Vec2(L - R + off, 0.3), Vec2(vn, s), Vec3(0, -60, 0))}, "heavy spin into the rail");
         }
       }
@@ -501,11 +508,16 @@ struct FamilyDef {
   void (*make)(Family&, Rng&, bool);
 };
 const FamilyDef kFamilies[] = {
-    {"corner", cornerCases},         {"parallel", parallelCases},
-    {"cluster", clusterCases},       {"cradle", cradleCases},
-    {"graze_ball", grazeBallCases},  {"graze_cushion", grazeCushionCases},
-    {"simultaneous", simultaneousCases}, {"tunnel", tunnelCases},
-    {"slow", slowCases},             {"fast", fastCases},
+    {"corner", cornerCases},
+    {"parallel", parallelCases},
+    {"cluster", clusterCases},
+    {"cradle", cradleCases},
+    {"graze_ball", grazeBallCases},
+    {"graze_cushion", grazeCushionCases},
+    {"simultaneous", simultaneousCases},
+    {"tunnel", tunnelCases},
+    {"slow", slowCases},
+    {"fast", fastCases},
     {"spin", spinCases},
 };
 
@@ -535,7 +547,10 @@ StressCase randomStressCase(uint64_t seed, long k) {
       Vec2 p(R + rng.u() * (L - 2 * R), R + rng.u() * (W - 2 * R));
       bool ok = true;
       for (const BallState& b : c.initial.balls) ok = ok && (p - b.p).norm() >= 2 * R;
-      if (ok) { c.initial.balls.push_back(still(p)); break; }
+      if (ok) {
+        c.initial.balls.push_back(still(p));
+        break;
+      }
     }
   }
   // any ball, any aim, speed up to 8 m/s, any tip offset inside the ball, elevation up to 85
@@ -551,9 +566,8 @@ StressCase randomStressCase(uint64_t seed, long k) {
   applyStrike(c.model, st, c.initial);
   c.strikeBall = st.ball;
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%s, %s at %.2f m/s, aim %.1f deg, tip (%.2f, %.2f), elevation %.1f deg",
-                preset, c.initial.ids[size_t(st.ball)].c_str(), *st.speed, st.aimDeg, st.side,
-                st.height, st.elevationDeg);
+  std::snprintf(buf, sizeof buf, "%s, %s at %.2f m/s, aim %.1f deg, tip (%.2f, %.2f), elevation %.1f deg", preset,
+                c.initial.ids[size_t(st.ball)].c_str(), *st.speed, st.aimDeg, st.side, st.height, st.elevationDeg);
   c.label = buf;
   return c;
 }
@@ -641,8 +655,8 @@ StressReport runStress(const StressOptions& opt) {
 }
 
 std::string stressCaseJson(const StressCase& c) {
-  std::string s = "{\n  \"description\": \"stress case " + c.family + " " + std::to_string(c.copy) +
-                  "/" + std::to_string(c.index) + ": " + c.label + "\",\n";
+  std::string s = "{\n  \"description\": \"stress case " + c.family + " " + std::to_string(c.copy) + "/" +
+      std::to_string(c.index) + ": " + c.label + "\",\n";
   s += "  \"table\": {\"preset\": \"" + c.model.table.preset + "\"},\n";
   s += "  \"physics\": {\"preset\": \"" + c.model.physicsPreset + "\"},\n  \"balls\": [\n";
   char buf[512];
@@ -651,8 +665,8 @@ std::string stressCaseJson(const StressCase& c) {
     std::snprintf(buf, sizeof buf,
                   "    {\"id\": \"%s\", \"pos\": [%.17g, %.17g], \"vel\": [%.17g, %.17g], "
                   "\"spin\": [%.17g, %.17g, %.17g]}%s\n",
-                  c.initial.ids[i].c_str(), b.p.x(), b.p.y(), b.v.x(), b.v.y(), b.w.x(), b.w.y(),
-                  b.w.z(), i + 1 < c.initial.balls.size() ? "," : "");
+                  c.initial.ids[i].c_str(), b.p.x(), b.p.y(), b.v.x(), b.v.y(), b.w.x(), b.w.y(), b.w.z(),
+                  i + 1 < c.initial.balls.size() ? "," : "");
     s += buf;
   }
   s += "  ]\n}\n";

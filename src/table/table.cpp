@@ -33,8 +33,7 @@ double Table::alongRail(Cushion c, const Vec2& p) const {
 }
 
 double Table::diamond(Cushion c, const Vec2& p) const {
-  return (c == Cushion::Bottom || c == Cushion::Top) ? p.x() / (length / 8.0)
-                                                     : p.y() / (width / 4.0);
+  return (c == Cushion::Bottom || c == Cushion::Top) ? p.x() / (length / 8.0) : p.y() / (width / 4.0);
 }
 
 Vec2 Table::diamondPoint(Cushion c, double diamonds) const {

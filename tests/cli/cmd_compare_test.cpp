@@ -15,8 +15,8 @@ namespace {
 // a synthetic measurement of the bundled three-cushion shot with a livelier ball-ball impact hidden
 std::string synthMeasurement(const std::filesystem::path& dir, const std::string& hidden = "") {
   const std::string m = (dir / "measured.csv").string();
-  const CliRun r = runCarom("synth " + sceneFile("han2005_three_cushion.json") + hidden +
-                             " --noise 0.001 --fps 60 --seed 5 -o " + m, dir);
+  const CliRun r = runCarom(
+      "synth " + sceneFile("han2005_three_cushion.json") + hidden + " --noise 0.001 --fps 60 --seed 5 -o " + m, dir);
   REQUIRE(r.rc == 0);
   return m;
 }
@@ -26,8 +26,9 @@ TEST_CASE("compare --write-scene keeps the fitted strike: the scene reproduces t
   const auto dir = tempDir("cli_compare_write");
   const std::string m = synthMeasurement(dir);
   const std::string fitted = (dir / "fitted.json").string();
-  const CliRun a = runCarom("compare " + sceneFile("han2005_three_cushion.json") + " " + m + " --fit-initial --report " +
-                             (dir / "r1").string() + " --write-scene " + fitted, dir);
+  const CliRun a = runCarom("compare " + sceneFile("han2005_three_cushion.json") + " " + m +
+                                " --fit-initial --report " + (dir / "r1").string() + " --write-scene " + fitted,
+                            dir);
   INFO(a.err);
   REQUIRE(a.rc == 0);
   const nlohmann::json r1 = readJson(dir / "r1" / "report.json");
@@ -39,7 +40,8 @@ TEST_CASE("compare --write-scene keeps the fitted strike: the scene reproduces t
   // compared again at the fit's clock offset, without any fitting: the same error
   char off[64];
   std::snprintf(off, sizeof off, "%.17g", r1["time_offset_s"].get<double>());
-  const CliRun b = runCarom("compare " + fitted + " " + m + " --time-offset " + off + " --report " + (dir / "r2").string(), dir);
+  const CliRun b =
+      runCarom("compare " + fitted + " " + m + " --time-offset " + off + " --report " + (dir / "r2").string(), dir);
   REQUIRE(b.rc == 0);
   const nlohmann::json r2 = readJson(dir / "r2" / "report.json");
   CHECK(r2["rmse_m"].get<double>() == Approx(r1["rmse_m"].get<double>()).epsilon(1e-9));
@@ -54,9 +56,9 @@ TEST_CASE("compare --physics sets a fit.json's parameters on the scene's model",
   std::ofstream(dir / "fit.json") << R"({"params": {"e_rail": {"value": 0.75, "unit": "-"}}})";
   const std::string scene = sceneFile("han2005_three_cushion.json");
   const CliRun base = runCarom("compare " + scene + " " + m + " --report " + (dir / "base").string(), dir);
-  const CliRun told = runCarom("compare " + scene + " " + m + " --physics " + (dir / "fit.json").string() + " --report " +
-                                (dir / "told").string(),
-                            dir);
+  const CliRun told = runCarom("compare " + scene + " " + m + " --physics " + (dir / "fit.json").string() +
+                                   " --report " + (dir / "told").string(),
+                               dir);
   REQUIRE(base.rc == 0);
   REQUIRE(told.rc == 0);
   const double rmseBase = readJson(dir / "base" / "report.json")["rmse_m"].get<double>();
@@ -85,14 +87,17 @@ TEST_CASE("compare warns on a clock in ms and on a measurement of another scene"
     }
   }
   std::ofstream(dir / "ms.csv") << ms;
-  const CliRun a = runCarom("compare " + scene + " " + (dir / "ms.csv").string() + " --report " + (dir / "a").string(), dir);
+  const CliRun a =
+      runCarom("compare " + scene + " " + (dir / "ms.csv").string() + " --report " + (dir / "a").string(), dir);
   CHECK(a.rc == 0);
   CHECK(a.err.find("carom: warning:") != std::string::npos);
   CHECK(a.err.find("in ms") != std::string::npos);
   // the measurement against a scene with its balls elsewhere
-  std::ofstream(dir / "other.json") << R"({"balls": [{"id": "white", "pos": [1.5, 0.9]}, {"id": "red", "pos": [0.5, 1.0]}],
+  std::ofstream(dir / "other.json")
+      << R"({"balls": [{"id": "white", "pos": [1.5, 0.9]}, {"id": "red", "pos": [0.5, 1.0]}],
     "shot": {"ball": "white", "speed": 2, "aim_deg": 180}})";
-  const CliRun b = runCarom("compare " + (dir / "other.json").string() + " " + m + " --report " + (dir / "b").string(), dir);
+  const CliRun b =
+      runCarom("compare " + (dir / "other.json").string() + " " + m + " --report " + (dir / "b").string(), dir);
   INFO(b.err);
   CHECK(b.rc == 0);
   CHECK(b.err.find("far from their scene positions") != std::string::npos);

@@ -59,9 +59,8 @@ TEST_CASE("diagnose --dataset --skip-bad: goes on, lists the shot left out, writ
   addShot(data, "002", "han2005_two_cushion.json", dir);
   fs::create_directories(data / "shots" / "003");  // empty shot folder
   const fs::path out = dir / "out";
-  const CliRun r = runCarom("diagnose --dataset " + data.string() + " --skip-bad --only e_rail --report " +
-                                out.string() + " -q",
-                            dir);
+  const CliRun r = runCarom(
+      "diagnose --dataset " + data.string() + " --skip-bad --only e_rail --report " + out.string() + " -q", dir);
   INFO(r.err);
   REQUIRE(r.rc == 0);
   const std::string last = r.out.substr(r.out.rfind('\n', r.out.size() - 2) + 1);

@@ -15,8 +15,8 @@ TEST_CASE("fit --out writes report.md and the shot's comparison; --write-scenes 
   // hidden: a slower cloth; fitted with the scene's own strike held
   REQUIRE(runCarom("synth " + scene + " --effect mu_cloth=0.08 --noise 0.001 --fps 60 --seed 2 -o " + m, dir).rc == 0);
   const CliRun r = runCarom("fit " + scene + " " + m + " --params mu_cloth -q --out " + (dir / "fit").string() +
-                             " --write-scenes " + (dir / "scenes").string(),
-                         dir);
+                                " --write-scenes " + (dir / "scenes").string(),
+                            dir);
   INFO(r.out << r.err);
   REQUIRE(r.rc == 0);
   const nlohmann::json fit = readJson(dir / "fit" / "fit.json");
@@ -37,8 +37,8 @@ TEST_CASE("fit --out writes report.md and the shot's comparison; --write-scenes 
   CHECK(s["physics"]["params"]["mu_cloth"].get<double>() == fit["params"]["mu_cloth"]["value"].get<double>());
   char off[64];
   std::snprintf(off, sizeof off, "%.17g", shot["time_offset_s"].get<double>());
-  const CliRun c = runCarom("compare " + written.string() + " " + m + " --time-offset " + off + " --report " +
-                             (dir / "again").string(), dir);
+  const CliRun c = runCarom(
+      "compare " + written.string() + " " + m + " --time-offset " + off + " --report " + (dir / "again").string(), dir);
   REQUIRE(c.rc == 0);
   CHECK(readJson(dir / "again" / "report.json")["rmse_m"].get<double>() ==
         Approx(shot["rmse_m"].get<double>()).epsilon(1e-6));

@@ -17,7 +17,8 @@ TEST_CASE("carom law --list names every law, its kind and every parameter with u
     CHECK(r.out.find(std::string(l->name) + " (" + lawKindName(l->kind) + ")") != std::string::npos);
     for (const ParamSpec& p : l->params) CHECK(r.out.find(std::string("    ") + p.name + " ") != std::string::npos);
   }
-  for (const ParamSpec& p : baselineParamSpecs()) CHECK(r.out.find(std::string("    ") + p.name + " ") != std::string::npos);
+  for (const ParamSpec& p : baselineParamSpecs())
+    CHECK(r.out.find(std::string("    ") + p.name + " ") != std::string::npos);
   // the synth help that points here
   CHECK(runCarom("synth --help", dir).out.find("carom law --list") != std::string::npos);
 }

@@ -16,7 +16,7 @@ TEST_CASE("render --video writes an MP4 through ffmpeg, or says in one line that
   const std::string args = "render " + scene + " --fps 10 --size 320x160 --measured " + m + " --video ";
   // without ffmpeg on PATH: exit 1, one line, no file
   const std::string noPath = "PATH=/nonexistent " + std::string(CAROM_BINARY) + " " + args + (dir / "a.mp4").string() +
-                             " >/dev/null 2>" + (dir / "err.txt").string();
+      " >/dev/null 2>" + (dir / "err.txt").string();
   const int rc = std::system(noPath.c_str());
   const std::string err = slurp((dir / "err.txt").string());
   INFO(err);
@@ -32,7 +32,8 @@ TEST_CASE("render --video writes an MP4 through ffmpeg, or says in one line that
   const std::string mp4 = slurp((dir / "b.mp4").string());
   REQUIRE(mp4.size() > 1000);
   CHECK(mp4.substr(4, 4) == "ftyp");
-  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+  for (const auto& e : fs::directory_iterator(dir))
+    CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
   // any other container is refused
   CHECK(runCarom(args + (dir / "c.avi").string(), dir).rc == 1);
 }

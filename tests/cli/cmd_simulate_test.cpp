@@ -41,11 +41,14 @@ TEST_CASE("simulate --json holds the summary: events, cushions with diamonds, hi
 TEST_CASE("a power shot into the rail is warned about, with the alternatives named", "[cli][physics]") {
   const auto dir = tempDir("cli_sim_power");
   // 7 m/s straight into the right rail: Eq. 26 gives e = 0 there
-  auto write = [&](const std::string& name, const std::string& physics) {
-    std::ofstream((dir / name).string()) << R"({"balls": [{"id": "white", "pos": [1.0, 0.6]}, {"id": "red", "pos": [0.5, 1.0]}],
-      "shot": {"ball": "white", "speed": 7, "aim_deg": 0, "cue_point": "C"}, "physics": )" << physics << "}";
-    return (dir / name).string();
-  };
+  auto write =
+      [&](const std::string& name, const std::string& physics) {
+        std::ofstream((dir / name).string())
+            << R"({"balls": [{"id": "white", "pos": [1.0, 0.6]}, {"id": "red", "pos": [0.5, 1.0]}],
+      "shot": {"ball": "white", "speed": 7, "aim_deg": 0, "cue_point": "C"}, "physics": )"
+            << physics << "}";
+        return (dir / name).string();
+      };
   const CliRun hard = runCarom("simulate " + write("power.json", "{}") + " --json " + (dir / "p.json").string(), dir);
   REQUIRE(hard.rc == 0);
   INFO(hard.err);

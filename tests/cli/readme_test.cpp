@@ -59,7 +59,7 @@ int runReadme(const std::string& name, const std::vector<std::string>& picks) {
     if (slow || !picked || (!render && (sub == "render" || sub == "diagram" || sub == "sheet"))) continue;
     if (!ffmpeg && c.find("--video") != std::string::npos) continue;
     const std::string run = "cd " + dir.string() + " && " + std::string(CAROM_BINARY) + c.substr(11) + " >" +
-                            (dir / "stdout.txt").string() + " 2>" + (dir / "stderr.txt").string();
+        (dir / "stdout.txt").string() + " 2>" + (dir / "stderr.txt").string();
     const int rc = std::system(run.c_str());
     INFO(c << "\n" << slurp((dir / "stderr.txt").string()));
     CHECK(WEXITSTATUS(rc) == 0);
@@ -86,7 +86,8 @@ TEST_CASE("the README's simulate, law and picture commands run as written", "[cl
 }
 
 TEST_CASE("the README's compare example runs as written on the shipped measurement", "[cli][readme]") {
-  CHECK(runReadme("compare", {"carom compare scenes/han2005_three_cushion.json scenes/han2005_three_cushion_measured.csv"}) == 1);
+  CHECK(runReadme("compare",
+                  {"carom compare scenes/han2005_three_cushion.json scenes/han2005_three_cushion_measured.csv"}) == 1);
 }
 
 TEST_CASE("the README's fit and held-physics compare run as written", "[cli][readme]") {

@@ -10,8 +10,8 @@ using namespace carom;
 
 namespace {
 // a known projective map (a tilted camera) and its image of a point
-const Eigen::Matrix3d kTruth = (Eigen::Matrix3d() << 480.0, 60.0, 200.0, -15.0, -410.0, 760.0,
-                                0.02, 0.09, 1.0).finished();
+const Eigen::Matrix3d kTruth =
+    (Eigen::Matrix3d() << 480.0, 60.0, 200.0, -15.0, -410.0, 760.0, 0.02, 0.09, 1.0).finished();
 Vec2 truth(const Vec2& p) {
   const Eigen::Vector3d q = kTruth * Eigen::Vector3d(p.x(), p.y(), 1.0);
   return {q.x() / q.z(), q.y() / q.z()};

@@ -39,7 +39,7 @@ TEST_CASE("diagnose battery: every effect's range lies in its parameter's bounds
       REQUIRE(law != nullptr);
       CHECK(std::string(e.name) == e.law);
       for (const char* p : std::string(e.param) == "slope" ? std::vector<const char*>{"slope_x", "slope_y"}
-                                                            : std::vector<const char*>{e.param}) {
+                                                           : std::vector<const char*>{e.param}) {
         const ParamSpec* s = specOf(*law, p);
         REQUIRE(s != nullptr);
         bounds.push_back({s->lo, s->hi});
@@ -81,7 +81,8 @@ TEST_CASE("diagnose battery: the mix has the kinds a run needs", "[diagnose][bat
   CHECK(first[2] == 1);
 }
 
-TEST_CASE("diagnose battery: cases are reproducible from seed and index, non-trivial and in range", "[diagnose][battery]") {
+TEST_CASE("diagnose battery: cases are reproducible from seed and index, non-trivial and in range",
+          "[diagnose][battery]") {
   const BatteryOptions o = subsetOptions();
   std::set<std::string> singles;
   for (int i : {0, 1, 2, 3}) {
@@ -166,8 +167,8 @@ TEST_CASE("diagnose battery: the scorer classifies verdicts against the hidden s
   CHECK(p.recovery[0].relError == Approx(0.5));
   CHECK(p.recovery[1].relError == Approx(0.0).margin(1e-12));
 
-  const BatterySummary sum = summarizeBattery({scoreVerdict(control, "no missing effect", {}),
-                                               scoreVerdict(control, "most likely missing: eps", {}), s, p});
+  const BatterySummary sum = summarizeBattery(
+      {scoreVerdict(control, "no missing effect", {}), scoreVerdict(control, "most likely missing: eps", {}), s, p});
   CHECK(sum.controls.cases == 2);
   CHECK(sum.controls.right == 1);
   CHECK(sum.falsePositives == 1);
@@ -175,7 +176,7 @@ TEST_CASE("diagnose battery: the scorer classifies verdicts against the hidden s
   CHECK(sum.singles.right == 1);
   CHECK(sum.pairs.right == 1);
   CHECK(sum.recovered == 3);
-  CHECK(sum.within == 2);                     // 0.1 and 0.0 within 15 %, 0.5 not
+  CHECK(sum.within == 2);  // 0.1 and 0.0 within 15 %, 0.5 not
   CHECK(sum.medianRelError == Approx(0.1));
   CHECK(sum.confusion.at("none").at("eps") == 1);
   CHECK(sum.confusion.at("M_R+e_ball").at("M_R+e_ball") == 1);  // names sorted in a label

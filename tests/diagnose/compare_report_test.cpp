@@ -57,8 +57,8 @@ TEST_CASE("carom compare writes report.md, report.json and the figures", "[diagn
   const fs::path m = measured(dir, 120.0);
   write(dir / "blank.json", kBlank);
   const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
-  REQUIRE(test::runCli("compare " + (dir / "blank.json").string() + " " + m.string() + " --fit-initial --fit-window -1 --report " +
-                           (dir / "rep").string(),
+  REQUIRE(test::runCli("compare " + (dir / "blank.json").string() + " " + m.string() +
+                           " --fit-initial --fit-window -1 --report " + (dir / "rep").string(),
                        out, err) == 0);
   for (const char* f : {"report.md", "report.json"}) CHECK(fs::exists(dir / "rep" / f));
   const json j = readJson(dir / "rep" / "report.json");
@@ -97,17 +97,19 @@ TEST_CASE("carom compare writes report.md, report.json and the figures", "[diagn
   CHECK(md.find("noise floor") != std::string::npos);
   // figures: drawn when carom has the renderer, else the report says why there are none
   if (!fs::exists(dir / "rep" / "paths.png")) CHECK(md.find("without the renderer") != std::string::npos);
-  else for (const char* f : {"error.png", "error.svg"}) CHECK(fs::exists(dir / "rep" / f));
+  else
+    for (const char* f : {"error.png", "error.svg"}) CHECK(fs::exists(dir / "rep" / f));
 }
 
 TEST_CASE("a perturbed model is reported as diverging, with exit code 0", "[diagnose][cli]") {
   const fs::path dir = test::tempDir("compare_diverge");
   const fs::path m = measured(dir, 60.0);
-  write(dir / "bouncy.json", std::string(kScene).replace(std::string(kScene).find("\"preset\": \"match\"}}"),
-                                                          std::string("\"preset\": \"match\"}}").size(),
-                                                          "\"preset\": \"match\", \"params\": {\"e_rail\": 0.9}}}"));
-  REQUIRE(test::runCli("compare " + (dir / "bouncy.json").string() + " " + m.string() + " --time-offset 0.25 --report " +
-                       (dir / "rep").string()) == 0);
+  write(dir / "bouncy.json",
+        std::string(kScene).replace(std::string(kScene).find("\"preset\": \"match\"}}"),
+                                    std::string("\"preset\": \"match\"}}").size(),
+                                    "\"preset\": \"match\", \"params\": {\"e_rail\": 0.9}}}"));
+  REQUIRE(test::runCli("compare " + (dir / "bouncy.json").string() + " " + m.string() +
+                       " --time-offset 0.25 --report " + (dir / "rep").string()) == 0);
   const json j = readJson(dir / "rep" / "report.json");
   REQUIRE(j["first_divergence"].is_object());
   CHECK(j["first_divergence"]["event"].get<std::string>().find("1st cushion of white") == 0);
@@ -122,9 +124,9 @@ TEST_CASE("bad measurement input: a clear error or a reported gap, never a crash
   const std::string scene = (dir / "scene.json").string();
   auto run = [&](const std::string& csv, const std::string& extra = "") {
     write(dir / "m.csv", csv);
-    const int rc = test::runCli("compare " + scene + " " + (dir / "m.csv").string() + " " + extra + " --report " +
-                                    (dir / "rep").string(),
-                                (dir / "out.txt").string(), (dir / "err.txt").string());
+    const int rc = test::runCli(
+        "compare " + scene + " " + (dir / "m.csv").string() + " " + extra + " --report " + (dir / "rep").string(),
+        (dir / "out.txt").string(), (dir / "err.txt").string());
     return std::make_pair(rc, test::slurp((dir / "err.txt").string()));
   };
   auto [rc1, e1] = run("t,ball,x,y\n0,white,0.45,1.05\n0,pink,1,1\n");
@@ -141,8 +143,9 @@ TEST_CASE("bad measurement input: a clear error or a reported gap, never a crash
   CHECK(e4.find("no usable") != std::string::npos);
   // unsorted rows, duplicates and a ball never seen: the comparison runs and says so
   fs::remove_all(dir / "rep");
-  auto [rc5, e5] = run("t,ball,x,y\n0.2,white,0.45,1.05\n0,white,0.45,1.05\n0,white,0.45,1.05\n0.1,red,1.55,1.2\n"
-                       "0.3,red,NaN,\n0.1,white,0.45,1.05\n");
+  auto [rc5, e5] =
+      run("t,ball,x,y\n0.2,white,0.45,1.05\n0,white,0.45,1.05\n0,white,0.45,1.05\n0.1,red,1.55,1.2\n"
+          "0.3,red,NaN,\n0.1,white,0.45,1.05\n");
   CHECK(rc5 == 0);
   const json j = readJson(dir / "rep" / "report.json");
   std::string notes;

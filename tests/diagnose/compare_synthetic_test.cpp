@@ -22,8 +22,10 @@ std::string sceneJson(const std::string& params = "", const std::string& cuePoin
   return R"({"table": {"preset": "match"},
     "balls": [{"id": "white", "pos": [0.45, 1.05]}, {"id": "red", "pos": [1.55, 1.20]},
               {"id": "yellow", "pos": [2.40, 0.30]}],
-    "shot": {"ball": "white", "stroke_force": 400, "aim_deg": 37, "cue_point": ")" + cuePoint + R"("},
-    "physics": {"preset": "match", "params": {)" + params + R"(}}})";
+    "shot": {"ball": "white", "stroke_force": 400, "aim_deg": 37, "cue_point": ")" +
+      cuePoint + R"("},
+    "physics": {"preset": "match", "params": {)" +
+      params + R"(}}})";
 }
 
 struct Synth {
@@ -64,8 +66,7 @@ Measurement synthesize(const Scene& truth, const Synth& o) {
 }
 }  // namespace
 
-TEST_CASE("the RMSE equals the noise when the model matches (60, 120, 600 fps, dropped frames)",
-          "[diagnose]") {
+TEST_CASE("the RMSE equals the noise when the model matches (60, 120, 600 fps, dropped frames)", "[diagnose]") {
   const Scene sc = test::scene(sceneJson());
   const double sigma = 0.001, noise2d = std::sqrt(2.0) * sigma;
   for (double fps : {60.0, 120.0, 600.0}) {
@@ -134,7 +135,7 @@ TEST_CASE("fitting the initial state brings an unknown strike down to the noise"
     INFO("rmse " << c.rmse * 1e3 << " mm, in the window " << run.fit->rmse * 1e3 << " mm, fit " << run.fit->seconds
                  << " s, " << run.fit->evals << " simulations");
     CHECK(std::abs(run.fit->rmse / noise2d - 1.0) < 0.10);  // within the fitted window
-    CHECK(c.rmse < 2.5 * noise2d);                            // small spin errors grow later
+    CHECK(c.rmse < 2.5 * noise2d);                          // small spin errors grow later
     CHECK(std::abs(c.timeOffset - o.shift) < 2e-3);
     CHECK((run.initial.balls[0].v - want.v).norm() < 0.05 * want.v.norm());
     CHECK(c.sequenceMatches);
@@ -198,8 +199,8 @@ TEST_CASE("a perturbed parameter diverges at the event where it first acts", "[d
     const Divergence& d = *c.firstDivergence;
     INFO(d.sentence);
     const Event contact = firstOf(truth, EventType::BallBall, 0);
-    CHECK(d.event == std::string(model.initial.ids[size_t(contact.ball)]) + " hits " +
-                         model.initial.ids[size_t(contact.other)]);
+    CHECK(d.event ==
+          std::string(model.initial.ids[size_t(contact.ball)]) + " hits " + model.initial.ids[size_t(contact.other)]);
     CHECK(std::abs(d.eventTime - (contact.t + 0.3137)) < 0.02);
   }
   SECTION("cloth friction acts from the strike on (a draw shot slides long)") {

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "carom/diagnose/dataset_diagnosis.h"
 #include "carom/diagnose/dataset.h"
+#include "carom/diagnose/dataset_diagnosis.h"
 #include "carom/diagnose/dataset_diagnosis_report.h"
 #include "carom/diagnose/synth.h"
 #include "carom/io/scene_json.h"
@@ -16,8 +16,10 @@ using namespace carom;
 
 namespace {
 std::vector<FitCase> dataset(const std::string& hidden) {
-  return {carom::test::measuredCase("han2005_one_cushion.json", hidden, 11), carom::test::measuredCase("han2005_two_cushion.json", hidden, 12),
-          carom::test::measuredCase("han2005_three_cushion.json", hidden, 13), carom::test::measuredCase("han2005_carom.json", hidden, 14)};
+  return {carom::test::measuredCase("han2005_one_cushion.json", hidden, 11),
+          carom::test::measuredCase("han2005_two_cushion.json", hidden, 12),
+          carom::test::measuredCase("han2005_three_cushion.json", hidden, 13),
+          carom::test::measuredCase("han2005_carom.json", hidden, 14)};
 }
 }  // namespace
 
@@ -40,7 +42,6 @@ TEST_CASE("diagnose a dataset: a hidden shared rail restitution is named with it
   CHECK(a.fold == std::vector<int>{0, 1, 0, 1});
   // M_R was tried and not taken: nothing spurious beside the truth
   CHECK(a.set == std::vector<std::string>{"e_rail"});
-
 }
 
 TEST_CASE("dataset fit: the same fit.json on one thread and on three", "[diagnose][dataset]") {

@@ -18,8 +18,7 @@ const char* kTable = R"({
   "balls": [{"id": "white", "pos": [0.5, 0.7]}, {"id": "yellow", "pos": [1.0, 0.7]}]
 })";
 
-Track sampled(const std::string& ball, const std::function<Vec2(double)>& p, double t1,
-              double fps = 100.0) {
+Track sampled(const std::string& ball, const std::function<Vec2(double)>& p, double t1, double fps = 100.0) {
   Track tr;
   tr.ball = ball;
   for (int k = 0; k / fps <= t1 + 1e-12; ++k) tr.samples.push_back({k / fps, p(k / fps)});
@@ -27,8 +26,7 @@ Track sampled(const std::string& ball, const std::function<Vec2(double)>& p, dou
 }
 }  // namespace
 
-TEST_CASE("detect events: a cushion contact at its time, place and diamond",
-          "[diagnose][detect_events]") {
+TEST_CASE("detect events: a cushion contact at its time, place and diamond", "[diagnose][detect_events]") {
   const Scene sc = test::scene(kTable);
   const double R = sc.model.ball.R, L = sc.model.table.length, W = sc.model.table.width;
   // in at (1, 0.2) m/s from (2.0, 0.4) towards the right cushion, out at (-0.6, 0.2) m/s
@@ -36,9 +34,8 @@ TEST_CASE("detect events: a cushion contact at its time, place and diamond",
   const double tc = (L - R - p0.x()) / vin.x();  // centre reaches the contact line x = L - R
   const Vec2 pc = p0 + vin * tc;
   Measurement m;
-  m.tracks.push_back(sampled("white", [&](double t) {
-    return t < tc ? Vec2(p0 + vin * t) : Vec2(pc + vout * (t - tc));
-  }, 1.0));
+  m.tracks.push_back(sampled(
+      "white", [&](double t) { return t < tc ? Vec2(p0 + vin * t) : Vec2(pc + vout * (t - tc)); }, 1.0));
   REQUIRE(std::fmod(tc, 0.01) > 1e-3);  // the contact falls between samples
 
   auto events = detectEvents(m, sc.model, {"white", "yellow"}, 0.0);
@@ -54,8 +51,7 @@ TEST_CASE("detect events: a cushion contact at its time, place and diamond",
   CHECK(e.speed == Approx(vin.x()).margin(1e-9));
 }
 
-TEST_CASE("detect events: both cushions of a corner and the bottom cushion",
-          "[diagnose][detect_events]") {
+TEST_CASE("detect events: both cushions of a corner and the bottom cushion", "[diagnose][detect_events]") {
   const Scene sc = test::scene(kTable);
   const double R = sc.model.ball.R;
   // towards the bottom cushion at (0.5, -1) m/s, back up at (0.5, 0.7) m/s
@@ -63,9 +59,8 @@ TEST_CASE("detect events: both cushions of a corner and the bottom cushion",
   const double tc = (p0.y() - R) / -vin.y();
   const Vec2 pc = p0 + vin * tc;
   Measurement m;
-  m.tracks.push_back(sampled("yellow", [&](double t) {
-    return t < tc ? Vec2(p0 + vin * t) : Vec2(pc + vout * (t - tc));
-  }, 1.2));
+  m.tracks.push_back(sampled(
+      "yellow", [&](double t) { return t < tc ? Vec2(p0 + vin * t) : Vec2(pc + vout * (t - tc)); }, 1.2));
   auto events = detectEvents(m, sc.model, {"white", "yellow"}, 0.0);
   REQUIRE(events.size() == 1);
   CHECK(events[0].cushion == Cushion::Bottom);
@@ -84,8 +79,10 @@ TEST_CASE("detect events: a head-on ball-ball contact, striker first", "[diagnos
   const Vec2 pa0(0.5, 0.7), pb0(1.0, 0.7), v(1.0, 0.0);
   const double tc = (pb0.x() - 2.0 * R - pa0.x()) / v.x();
   Measurement m;
-  m.tracks.push_back(sampled("white", [&](double t) { return Vec2(pa0 + v * std::min(t, tc)); }, 1.0));
-  m.tracks.push_back(sampled("yellow", [&](double t) { return Vec2(pb0 + v * std::max(t - tc, 0.0)); }, 1.0));
+  m.tracks.push_back(sampled(
+      "white", [&](double t) { return Vec2(pa0 + v * std::min(t, tc)); }, 1.0));
+  m.tracks.push_back(sampled(
+      "yellow", [&](double t) { return Vec2(pb0 + v * std::max(t - tc, 0.0)); }, 1.0));
   REQUIRE(std::fmod(tc, 0.01) > 1e-3);
 
   auto events = detectEvents(m, sc.model, {"white", "yellow"}, 0.0);
@@ -103,12 +100,14 @@ TEST_CASE("detect events: a head-on ball-ball contact, striker first", "[diagnos
 TEST_CASE("detect events: a straight roll past everything gives none", "[diagnose][detect_events]") {
   const Scene sc = test::scene(kTable);
   Measurement m;
-  m.tracks.push_back(sampled("white", [](double t) { return Vec2(0.5 + 1.2 * t, 0.7); }, 1.0));
+  m.tracks.push_back(sampled(
+      "white", [](double t) { return Vec2(0.5 + 1.2 * t, 0.7); }, 1.0));
   CHECK(detectEvents(m, sc.model, {"white", "yellow"}, 0.0).empty());
 }
 
 TEST_CASE("detect events: trackVelocity is the slope of a straight track", "[diagnose][detect_events]") {
-  const Track tr = sampled("white", [](double t) { return Vec2(0.3 + 0.8 * t, 0.2 - 0.4 * t); }, 1.0);
+  const Track tr = sampled(
+      "white", [](double t) { return Vec2(0.3 + 0.8 * t, 0.2 - 0.4 * t); }, 1.0);
   Vec2 v, p;
   REQUIRE(trackVelocity(tr, 0.2, 0.6, v, &p));
   CHECK(v.x() == Approx(0.8).margin(1e-12));

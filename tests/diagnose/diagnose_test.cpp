@@ -151,10 +151,8 @@ TEST_CASE("diagnose finds each hidden impact law", "[diagnose][slow]") {
 
 TEST_CASE("diagnose names a wrong baseline parameter", "[diagnose][slow]") {
   const Hidden cases[] = {
-      {"e_ball=0.85", "e_ball", "e_ball", 0.85},
-      {"mu_cloth=0.08", "mu_cloth", "mu_cloth", 0.08},
-      {"M_z=6e-4", "M_z", "M_z", 6e-4},
-      {"M_R=6e-4", "M_R", "M_R", 6e-4},
+      {"e_ball=0.85", "e_ball", "e_ball", 0.85}, {"mu_cloth=0.08", "mu_cloth", "mu_cloth", 0.08},
+      {"M_z=6e-4", "M_z", "M_z", 6e-4},          {"M_R=6e-4", "M_R", "M_R", 6e-4},
       {"eps=0.012", "eps", "eps", 0.012},
   };
   for (const Hidden& h : cases) checkFound(h);
@@ -163,7 +161,8 @@ TEST_CASE("diagnose names a wrong baseline parameter", "[diagnose][slow]") {
 TEST_CASE("carom synth, fit and diagnose through the CLI", "[diagnose][cli][slow]") {
   const auto dir = tempDir("diagnose_cli");
   const std::string csv = (dir / "m.csv").string();
-  REQUIRE(runCli("synth " + kScene + " --effect table_slope:slope_y=6e-4 --noise 0.001 --fps 120 --drop 0.02 --seed 4 -o " + csv) == 0);
+  REQUIRE(runCli("synth " + kScene +
+                 " --effect table_slope:slope_y=6e-4 --noise 0.001 --fps 120 --drop 0.02 --seed 4 -o " + csv) == 0);
   REQUIRE(std::filesystem::exists(csv));
   const std::string out = (dir / "out.txt").string();
   REQUIRE(runCli("diagnose " + kScene + " " + csv + " --report " + (dir / "rep").string() + " -q", out) == 0);
@@ -173,7 +172,8 @@ TEST_CASE("carom synth, fit and diagnose through the CLI", "[diagnose][cli][slow
   const nlohmann::json j = nlohmann::json::parse(slurp((dir / "rep" / "report.json").string()));
   for (const char* key : {"verdict", "ranking", "ladder", "localization"}) CHECK(j.contains(key));
   CHECK(j["ranking"][0]["law"] == "table_slope");
-  for (const char* key : {"law", "params", "rmse_before_m", "rmse_after_m", "delta_bic"}) CHECK(j["ranking"][0].contains(key));
+  for (const char* key : {"law", "params", "rmse_before_m", "rmse_after_m", "delta_bic"})
+    CHECK(j["ranking"][0].contains(key));
   CHECK(j["ladder"][0]["laws"].empty());
   CHECK(j["ladder"].back()["rmse_m"].get<double>() < 1.5e-3);
   CHECK(std::filesystem::exists(dir / "rep" / "report.md"));
@@ -194,7 +194,8 @@ TEST_CASE("carom synth, fit and diagnose through the CLI", "[diagnose][cli][slow
   CHECK(h["params"]["slope_y"]["value"].get<double>() == f["params"]["slope_y"]["value"].get<double>());
   // bad input: an unknown effect is one line and no file
   const std::string err = (dir / "err.txt").string();
-  CHECK(runCli("synth " + kScene + " --effect table_slop:slope_y=1 -o " + (dir / "bad.csv").string(), "/dev/null", err) != 0);
+  CHECK(runCli("synth " + kScene + " --effect table_slop:slope_y=1 -o " + (dir / "bad.csv").string(), "/dev/null",
+               err) != 0);
   CHECK_FALSE(std::filesystem::exists(dir / "bad.csv"));
   CHECK(slurp(err).find("did you mean \"table_slope\"") != std::string::npos);
 }

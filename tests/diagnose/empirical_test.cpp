@@ -24,7 +24,7 @@ constexpr double kDeg = M_PI / 180.0;
 // a scene on the han2005 table: `balls` and `shot` are JSON fragments, `effects` the physics effects
 std::string sceneText(const std::string& balls, const std::string& shot, const std::string& effects = "") {
   return R"({"table": {"preset": "han2005"}, "balls": [)" + balls + "]" + (shot.empty() ? "" : ", \"shot\": " + shot) +
-         R"(, "physics": {"preset": "han2005")" + (effects.empty() ? "" : ", \"effects\": [" + effects + "]") + "}}";
+      R"(, "physics": {"preset": "han2005")" + (effects.empty() ? "" : ", \"effects\": [" + effects + "]") + "}}";
 }
 
 // the ball at p rolling with velocity v (w from the rolling condition, Han Eq. 3)
@@ -58,8 +58,8 @@ struct SynthCase {
 };
 
 // the analysis gets `scene` as written; the data come from `truthScene` (or scene with `hidden`)
-SynthCase synthCase(const std::string& scene, const std::vector<std::string>& hidden, bool tracking,
-                    std::uint64_t seed, const std::string& truthScene = "") {
+SynthCase synthCase(const std::string& scene, const std::vector<std::string>& hidden, bool tracking, std::uint64_t seed,
+                    const std::string& truthScene = "") {
   SynthCase out;
   const Scene sc = parseScene(scene, "test.json");
   Scene truth = parseScene(truthScene.empty() ? scene : truthScene, "truth.json");
@@ -85,11 +85,16 @@ SynthCase synthCase(const std::string& scene, const std::vector<std::string>& hi
 // single-ball shots with many cushion contacts at various speeds and angles
 std::vector<std::string> cushionShots() {
   return {
-      sceneText(R"({"id": "white", "pos": [0.60, 0.40]})", R"({"ball": "white", "speed": 2.2, "aim_deg": 30, "cue_point": "C"})"),
-      sceneText(R"({"id": "white", "pos": [1.80, 0.30]})", R"({"ball": "white", "speed": 2.8, "aim_deg": 117, "cue_point": "F"})"),
-      sceneText(R"({"id": "white", "pos": [1.20, 0.90]})", R"({"ball": "white", "speed": 1.6, "aim_deg": 250, "cue_point": "D"})"),
-      sceneText(R"({"id": "white", "pos": [0.40, 1.00]})", R"({"ball": "white", "speed": 3.2, "aim_deg": -15, "cue_point": "RF"})"),
-      sceneText(R"({"id": "white", "pos": [2.10, 0.70]})", R"({"ball": "white", "speed": 2.0, "aim_deg": 160, "cue_point": "L"})"),
+      sceneText(R"({"id": "white", "pos": [0.60, 0.40]})",
+                R"({"ball": "white", "speed": 2.2, "aim_deg": 30, "cue_point": "C"})"),
+      sceneText(R"({"id": "white", "pos": [1.80, 0.30]})",
+                R"({"ball": "white", "speed": 2.8, "aim_deg": 117, "cue_point": "F"})"),
+      sceneText(R"({"id": "white", "pos": [1.20, 0.90]})",
+                R"({"ball": "white", "speed": 1.6, "aim_deg": 250, "cue_point": "D"})"),
+      sceneText(R"({"id": "white", "pos": [0.40, 1.00]})",
+                R"({"ball": "white", "speed": 3.2, "aim_deg": -15, "cue_point": "RF"})"),
+      sceneText(R"({"id": "white", "pos": [2.10, 0.70]})",
+                R"({"ball": "white", "speed": 2.0, "aim_deg": 160, "cue_point": "L"})"),
   };
 }
 
@@ -234,8 +239,8 @@ TEST_CASE("empirical: a hidden dip in the bed is the first hotspot", "[diagnose]
   std::vector<ShotEmpirics> shots;
   Model model;
   std::uint64_t seed = 41;
-  const double v[][4] = {{0.4, 0.50, 0.9, 0.05}, {2.3, 0.70, -0.8, -0.12}, {1.5, 0.15, 0.1, 0.8},
-                         {1.8, 1.10, -0.15, -0.9}, {0.6, 1.00, 0.85, -0.4}, {2.4, 0.20, -0.9, 0.3}};
+  const double v[][4] = {{0.4, 0.50, 0.9, 0.05},   {2.3, 0.70, -0.8, -0.12}, {1.5, 0.15, 0.1, 0.8},
+                         {1.8, 1.10, -0.15, -0.9}, {0.6, 1.00, 0.85, -0.4},  {2.4, 0.20, -0.9, 0.3}};
   for (const auto& b : v) {
     const std::string balls = rollingBall("white", b[0], b[1], b[2], b[3]);
     const SynthCase s = synthCase(sceneText(balls, ""), {}, false, seed++, sceneText(balls, "", dip));
@@ -275,8 +280,8 @@ TEST_CASE("empirical: bad input is one line, exit 1, and no output folder", "[di
     std::fclose(f);
   }
   const std::string out = (dir / "out").string(), err = (dir / "err.txt").string();
-  CHECK(carom::test::runCli("empirical " + scene + " " + (dir / "missing.csv").string() + " --out " + out,
-                            "/dev/null", err) == 1);
+  CHECK(carom::test::runCli("empirical " + scene + " " + (dir / "missing.csv").string() + " --out " + out, "/dev/null",
+                            err) == 1);
   const std::string msg = carom::test::slurp(err);
   CHECK(msg.find("missing.csv") != std::string::npos);
   CHECK(std::count(msg.begin(), msg.end(), '\n') == 1);
@@ -300,6 +305,7 @@ TEST_CASE("empirical: the command writes its files and a physics block a scene a
   REQUIRE(parsed.model.find("rail_quadratic"));
   // no temporary folder is left next to OUT
   int left = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) left += e.path().filename().string().find(".tmp-") != std::string::npos;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    left += e.path().filename().string().find(".tmp-") != std::string::npos;
   CHECK(left == 0);
 }

@@ -33,13 +33,13 @@ TEST_CASE("fitInitialState: random strikes with nothing hidden reach the noise f
   CHECK(f.ball == 0);
   // rounding to 1 mm alone leaves 1 mm / sqrt(6) = 0.41 mm (2-D RMS); on such rows the estimate
   // of the floor scatters around that
-  const double floor = std::max(estimateNoise(c.measured).rms, sampling == Sampling::Tracking ? 0.001 / std::sqrt(6.0) : 0.0);
+  const double floor =
+      std::max(estimateNoise(c.measured).rms, sampling == Sampling::Tracking ? 0.001 / std::sqrt(6.0) : 0.0);
   CHECK(f.rmse <= 1.3 * floor);
   CHECK(f.timeOffset == Approx(c.strikeTime).margin(0.004));
 }
 
-TEST_CASE("compare: with a hidden rail law the model leaves the data at the first cushion",
-          "[diagnose][fit_initial]") {
+TEST_CASE("compare: with a hidden rail law the model leaves the data at the first cushion", "[diagnose][fit_initial]") {
   // the strike and the cloth are exact up to white's first cushion; the cushion law is not
   const Scene sc = loadScene(std::string(CAROM_SOURCE_DIR) + "/scenes/han2005_three_cushion.json");
   Scene truth = sc;
@@ -50,7 +50,11 @@ TEST_CASE("compare: with a hidden rail law the model leaves the data at the firs
   SynthOptions so;
   so.noise = 0.001, so.fps = 120.0, so.drop = 0.02, so.seed = 7;
   const Measurement m = synthesize(truth.model, shot, so);
-  struct Way { const char* name; bool fit; std::optional<double> offset; };
+  struct Way {
+    const char* name;
+    bool fit;
+    std::optional<double> offset;
+  };
   for (const Way& w : {Way{"scene's strike, offset aligned", false, {}}, Way{"fitted strike and offset", true, {}},
                        Way{"fitted strike, offset 0", true, 0.0}}) {
     INFO(w.name);

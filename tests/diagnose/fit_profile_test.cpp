@@ -64,7 +64,8 @@ TEST_CASE("fit: two parameters stalled on the profile's grid both get the surfac
   CHECK(std::abs(r.corr(0, 1)) <= 1.0);
 }
 
-TEST_CASE("fit: a smooth fit the refinement moves keeps its flag and its Gauss-Newton error", "[diagnose][fit][profile]") {
+TEST_CASE("fit: a smooth fit the refinement moves keeps its flag and its Gauss-Newton error",
+          "[diagnose][fit][profile]") {
   std::vector<FitCase> cs = {measuredCase("han2005_two_cushion.json", "M_R=6e-4")};
   const std::vector<FreeParam> ps = resolveFreeParams(cs[0].model, {"M_R"});
   const FitResult r = fitPhysics(cs, ps);

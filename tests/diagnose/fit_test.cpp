@@ -47,8 +47,7 @@ TEST_CASE("fit: the same input gives the same fit.json, with or without a busy m
   CHECK(quiet.find("\"seconds\"") == std::string::npos);  // nothing in fit.json depends on the clock
 }
 
-TEST_CASE("fit: holding a dataset fit's physics reproduces its error from the strikes it stored",
-          "[diagnose][fit]") {
+TEST_CASE("fit: holding a dataset fit's physics reproduces its error from the strikes it stored", "[diagnose][fit]") {
   // two shots sharing a hidden constant rail restitution
   std::vector<FitCase> cs = {measuredCase("han2005_two_cushion.json", "e_rail=0.85", 3),
                              measuredCase("han2005_one_cushion.json", "e_rail=0.85", 4)};
@@ -77,8 +76,7 @@ TEST_CASE("fit: holding a dataset fit's physics reproduces its error from the st
   CHECK(h.startRmse == Approx(r.rmse).epsilon(0.01));  // the stored strikes alone give the error back
 }
 
-TEST_CASE("fit: a value on its bound is flagged, and model error scales the standard errors",
-          "[diagnose][fit]") {
+TEST_CASE("fit: a value on its bound is flagged, and model error scales the standard errors", "[diagnose][fit]") {
   std::vector<FitCase> cs = {measuredCase("han2005_two_cushion.json", "M_R=8e-4")};
   std::vector<FreeParam> ps = resolveFreeParams(cs[0].model, {"M_R"});
   ps[0].hi = 5e-4;  // the truth lies beyond the bound

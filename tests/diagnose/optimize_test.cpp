@@ -22,9 +22,7 @@ VecX vec(std::initializer_list<double> v) {
 }
 
 // Rosenbrock: minimum 0 at (1, 1), at the end of a curved narrow valley
-double rosenbrock(const VecX& x) {
-  return 100.0 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1.0 - x[0], 2);
-}
+double rosenbrock(const VecX& x) { return 100.0 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1.0 - x[0], 2); }
 }  // namespace
 
 TEST_CASE("optimize: Nelder-Mead follows Rosenbrock's valley to (1, 1)", "[diagnose][optimize]") {
@@ -55,8 +53,7 @@ TEST_CASE("optimize: Nelder-Mead multi-start keeps the best start", "[diagnose][
   CHECK(r.f < 1e-8);
 }
 
-TEST_CASE("optimize: an optimum on the boundary is found at the active bound",
-          "[diagnose][optimize]") {
+TEST_CASE("optimize: an optimum on the boundary is found at the active bound", "[diagnose][optimize]") {
   // (x - 3)^2 + (y + 1)^2 in [0, 2] x [0, 2]: the unconstrained minimum (3, -1) lies outside,
   // the constrained one at the corner (2, 0) with f = 2
   const Box b = box(vec({0, 0}), vec({2, 2}));
@@ -84,8 +81,7 @@ TEST_CASE("optimize: an optimum on the boundary is found at the active bound",
   CHECK(lm.x[1] == Approx(0.0).margin(1e-9));
 }
 
-TEST_CASE("optimize: Levenberg-Marquardt solves exactly-solvable least squares",
-          "[diagnose][optimize]") {
+TEST_CASE("optimize: Levenberg-Marquardt solves exactly-solvable least squares", "[diagnose][optimize]") {
   // a straight line through exact data: y = 0.5 - 2 t recovered exactly, residual 0
   const std::vector<double> ts{0.0, 0.25, 0.5, 0.75, 1.0, 1.5};
   auto line = [&](const VecX& x, VecX& out) {

@@ -29,9 +29,9 @@ inline const char* samplingName(Sampling s) {
 }
 
 struct StrikeCase {
-  std::string name;      // "match 50 fps seed 3"
-  Scene scene;           // the truth: balls, table, physics and the strike
-  Measurement measured;  // what the analysis gets
+  std::string name;         // "match 50 fps seed 3"
+  Scene scene;              // the truth: balls, table, physics and the strike
+  Measurement measured;     // what the analysis gets
   double strikeTime = 0.0;  // measurement time of the strike, s
 };
 
@@ -56,8 +56,8 @@ inline StrikeCase makeStrikeCase(std::uint64_t seed, bool match, Sampling sampli
   "balls": [{"id": "white", "pos": [%.4f, %.4f]}, {"id": "yellow", "pos": [%.4f, %.4f]},
             {"id": "red", "pos": [%.4f, %.4f]}],
   "shot": {"ball": "white", "speed": %.4f, "aim_deg": %.3f, "side": %.4f, "height": %.4f}})",
-                match ? "match" : "han2005", match ? "match" : "han2005", p[0][0], p[0][1], p[1][0], p[1][1],
-                p[2][0], p[2][1], speed, aim, r * std::cos(phi), r * std::sin(phi));
+                match ? "match" : "han2005", match ? "match" : "han2005", p[0][0], p[0][1], p[1][0], p[1][1], p[2][0],
+                p[2][1], speed, aim, r * std::cos(phi), r * std::sin(phi));
   StrikeCase c;
   c.name = std::string(match ? "match " : "han2005 ") + samplingName(sampling) + " seed " + std::to_string(seed);
   c.scene = parseScene(json, c.name);

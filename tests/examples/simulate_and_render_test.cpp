@@ -9,13 +9,12 @@
 
 TEST_CASE("the simulate_and_render example runs end to end", "[examples][gl]") {
   // the example is built beside the carom binary
-  const std::filesystem::path exe =
-      std::filesystem::path(CAROM_BINARY).parent_path() / "simulate_and_render";
+  const std::filesystem::path exe = std::filesystem::path(CAROM_BINARY).parent_path() / "simulate_and_render";
   REQUIRE(std::filesystem::exists(exe));
   const auto dir = carom::test::tempDir("example");
   const std::string scene = std::string(CAROM_SOURCE_DIR) + "/scenes/han2005_three_cushion.json";
-  const std::string cmd = exe.string() + " " + scene + " " + dir.string() + " >" +
-                          (dir / "out.txt").string() + " 2>" + (dir / "err.txt").string();
+  const std::string cmd = exe.string() + " " + scene + " " + dir.string() + " >" + (dir / "out.txt").string() + " 2>" +
+      (dir / "err.txt").string();
   REQUIRE(std::system(cmd.c_str()) == 0);
   const std::string png = carom::test::slurp((dir / "frame.png").string());
   REQUIRE(png.size() > 8);

@@ -3,7 +3,6 @@
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  return carom::fuzz::guarded(data, size, [](const std::string& text) {
-    (void)carom::parseMeasurement(text, "fuzz.txt");
-  });
+  return carom::fuzz::guarded(data, size,
+                              [](const std::string& text) { (void)carom::parseMeasurement(text, "fuzz.txt"); });
 }

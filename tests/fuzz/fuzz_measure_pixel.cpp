@@ -5,7 +5,6 @@
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  return carom::fuzz::guarded(data, size, [](const std::string& text) {
-    (void)carom::parsePixelCsv(text, "fuzz.csv", carom::ReadOptions{});
-  });
+  return carom::fuzz::guarded(
+      data, size, [](const std::string& text) { (void)carom::parsePixelCsv(text, "fuzz.csv", carom::ReadOptions{}); });
 }

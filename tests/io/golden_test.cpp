@@ -36,8 +36,8 @@ std::string hex(std::uint64_t h) {
 }
 
 struct Golden {
-  const char* scene;        // file in scenes/
-  std::uint64_t events;     // hash of the event CSV
+  const char* scene;         // file in scenes/
+  std::uint64_t events;      // hash of the event CSV
   std::uint64_t trajectory;  // hash of the trajectory CSV at kFps
 };
 

@@ -39,16 +39,17 @@ TEST_CASE("presets and parameter overrides", "[io]") {
 TEST_CASE("Han's cue points give the spin signs of docs/conventions.md §6", "[io][shot]") {
   auto struck = [](const std::string& cp, const std::string& stroke = "normal") {
     Scene s = test::scene(R"({"balls":[{"id":"white","pos":[1,0.6]}],
-      "shot":{"ball":"white","speed":2,"aim_deg":0,"cue_point":")" + cp + R"(","stroke":")" + stroke + R"("}})");
+      "shot":{"ball":"white","speed":2,"aim_deg":0,"cue_point":")" +
+                          cp + R"(","stroke":")" + stroke + R"("}})");
     return s.struck().balls[0];
   };
   BallState c = struck("C");
   CHECK(c.v.x() == Approx(2.0));
   CHECK(c.w.norm() == Approx(0.0).margin(1e-12));
-  CHECK(struck("R").w.z() > 0);   // right side: counter-clockwise from above
+  CHECK(struck("R").w.z() > 0);  // right side: counter-clockwise from above
   CHECK(struck("L").w.z() < 0);
-  CHECK(struck("F").w.y() > 0);   // follow along +x: topspin
-  CHECK(struck("D").w.y() < 0);   // draw
+  CHECK(struck("F").w.y() > 0);  // follow along +x: topspin
+  CHECK(struck("D").w.y() < 0);  // draw
   CHECK(struck("RF").w.z() > 0);
   CHECK(struck("RF").w.y() > 0);
   CHECK(struck("LD").w.z() < 0);
@@ -66,7 +67,8 @@ TEST_CASE("Han's cue points give the spin signs of docs/conventions.md §6", "[i
 TEST_CASE("stroke force, impulse and cue speed set the ball speed", "[io][shot]") {
   auto speedOf = [](const std::string& key) {
     Scene s = test::scene(R"({"balls":[{"id":"white","pos":[1,0.6]}],
-      "shot":{"ball":"white",)" + key + R"(,"aim_deg":90}})");
+      "shot":{"ball":"white",)" +
+                          key + R"(,"aim_deg":90}})");
     return s.struck().balls[0].v;
   };
   CHECK(speedOf(R"("impulse":0.46)").y() == Approx(2.0));
@@ -77,7 +79,8 @@ TEST_CASE("stroke force, impulse and cue speed set the ball speed", "[io][shot]"
 }
 
 TEST_CASE("bad scenes give one clear line naming the file and key", "[io]") {
-  CHECK_THAT(errorOf("{\"balls\": [ {\"id\": \"w\" \n }"), Catch::Contains("s.json:2") && Catch::Contains("malformed JSON"));
+  CHECK_THAT(errorOf("{\"balls\": [ {\"id\": \"w\" \n }"),
+             Catch::Contains("s.json:2") && Catch::Contains("malformed JSON"));
   CHECK_THAT(errorOf(R"({"balls":[{"id":"w","pos":[1,0.5]}],"physcs":{}})"),
              Catch::Contains("physcs") && Catch::Contains("did you mean \"physics\""));
   CHECK_THAT(errorOf(R"({"balls":[{"id":"w","pos":[1,0.5],"spinn":[0,0,0]}]})"),
@@ -96,8 +99,7 @@ TEST_CASE("bad scenes give one clear line naming the file and key", "[io]") {
              Catch::Contains("shot.cue_point") && Catch::Contains("unknown cue point"));
   CHECK_THAT(errorOf(R"({"balls":[{"id":"w","pos":[1,0.5]}],"shot":{"ball":"x","speed":1}})"),
              Catch::Contains("shot.ball"));
-  CHECK_THAT(errorOf(R"({"balls":[{"id":"w","pos":[1,0.5]}],"shot":{"ball":"w"}})"),
-             Catch::Contains("exactly one of"));
+  CHECK_THAT(errorOf(R"({"balls":[{"id":"w","pos":[1,0.5]}],"shot":{"ball":"w"}})"), Catch::Contains("exactly one of"));
   CHECK_THAT(errorOf(R"({"balls":[{"id":"w","pos":[1,0.5]},{"id":"w","pos":[2,0.5]}]})"),
              Catch::Contains("duplicate ball id"));
   CHECK_THAT(errorOf(R"({"balls":[{"id":"w","pos":[1,"a"]}]})"), Catch::Contains("balls[0].pos[1]"));

@@ -32,8 +32,8 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 // a small measurement with two balls, a gap and irregular times
 Measurement sample() {
   std::vector<RawSample> rows = {
-      {0.000, "white", 0.50, 0.40, 1},  {0.010, "white", 0.52, 0.41, 2},  {0.025, "white", 0.55, 0.425, 3},
-      {0.040, "white", NAN, NAN, 4},    {0.050, "white", 0.60, 0.45, 5},  {0.000, "yellow", 2.00, 1.00, 6},
+      {0.000, "white", 0.50, 0.40, 1},  {0.010, "white", 0.52, 0.41, 2},    {0.025, "white", 0.55, 0.425, 3},
+      {0.040, "white", NAN, NAN, 4},    {0.050, "white", 0.60, 0.45, 5},    {0.000, "yellow", 2.00, 1.00, 6},
       {0.020, "yellow", 2.00, 1.00, 7}, {0.050, "yellow", 1.999, 1.001, 8},
   };
   return buildMeasurement(rows, "sample", "test");
@@ -152,7 +152,8 @@ TEST_CASE("Kinovea export: blocks with units and the wide layout", "[measure]") 
   CHECK(a.find("white")->samples[1].p.x() == Approx(0.525));
   CHECK(a.find("red")->samples[0].p.y() == Approx(0.70));
 
-  const std::string wide = "Time (s),white X (mm),white Y (mm),red X (mm),red Y (mm)\n0,500,400,1000,700\n0.5,600,450,,\n";
+  const std::string wide =
+      "Time (s),white X (mm),white Y (mm),red X (mm),red Y (mm)\n0,500,400,1000,700\n0.5,600,450,,\n";
   Measurement b = parseMeasurement(wide, "k.csv");
   CHECK(b.format == "kinovea");
   REQUIRE(b.find("white"));
@@ -262,7 +263,8 @@ TEST_CASE("bad measurement input gives clear errors", "[measure]") {
 }
 
 TEST_CASE("a measurement against the scene: unknown ids and tracks off the table", "[measure]") {
-  Scene sc = test::scene(R"({"table":{"preset":"match"},"balls":[{"id":"white","pos":[0.5,0.4]},{"id":"red","pos":[1,0.7]}]})");
+  Scene sc = test::scene(
+      R"({"table":{"preset":"match"},"balls":[{"id":"white","pos":[0.5,0.4]},{"id":"red","pos":[1,0.7]}]})");
   auto check = [&](const std::string& text) {
     Measurement m = parseMeasurement(text, "m.csv");
     checkAgainstScene(m, sc.model, sc.initial.ids);

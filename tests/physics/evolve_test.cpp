@@ -191,7 +191,10 @@ TEST_CASE("randomized sweep: thousands of shots keep every invariant", "[physics
         Vec2 p(R + U(rng) * (L - 2 * R), R + U(rng) * (W - 2 * R));
         bool ok = true;
         for (size_t j = 0; j < i; ++j) ok = ok && (p - sc.initial.balls[j].p).norm() >= 2 * R;
-        if (ok) { sc.initial.balls[i].p = p; break; }
+        if (ok) {
+          sc.initial.balls[i].p = p;
+          break;
+        }
       }
     }
     Strike st;

@@ -12,7 +12,8 @@ namespace {
 std::string messageOf(const std::string& effect) {
   try {
     test::scene(R"({"balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "red", "pos": [1.9, 0.95]}],
-      "physics": {"preset": "han2005", "effects": [)" + effect + "]}}");
+      "physics": {"preset": "han2005", "effects": [)" +
+                effect + "]}}");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -21,8 +22,7 @@ std::string messageOf(const std::string& effect) {
 }  // namespace
 
 TEST_CASE("a formula that does not parse: key, then formula \"<text>\": the parser's reason", "[physics][laws]") {
-  const std::string motion =
-      messageOf(R"({"name": "formula", "force": ["0.1*vx", "k*vy"], "params": {"c": 1}})");
+  const std::string motion = messageOf(R"({"name": "formula", "force": ["0.1*vx", "k*vy"], "params": {"c": 1}})");
   const std::string rail = messageOf(R"({"name": "rail_formula", "e": "0.9 - c*", "params": {"c": 1}})");
   INFO(motion);
   INFO(rail);

@@ -59,8 +59,7 @@ std::string threeBalls(double speed, double aim, const char* cue, const char* pr
 }
 }  // namespace
 
-TEST_CASE("the general evolver agrees with the exact one on the baseline to 1e-6 m",
-          "[physics][general]") {
+TEST_CASE("the general evolver agrees with the exact one on the baseline to 1e-6 m", "[physics][general]") {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> aim(0.0, 360.0), speed(0.8, 5.0);
   const char* cues[] = {"C", "RF", "LD", "F", "D", "R"};
@@ -79,8 +78,9 @@ TEST_CASE("the general evolver agrees with the exact one on the baseline to 1e-6
       // a grazing contact's time is ill-conditioned (dt = dx / v_n): there only the path counts
       bool grazing = false;  // this event, or one within 10 ms after a grazing contact
       for (size_t q = 0; q <= e; ++q)
-        grazing = grazing || (exact.events[q].type == EventType::BallCushion && exact.events[q].speed < 0.05 &&
-                              exact.events[e].t - exact.events[q].t < 0.01);
+        grazing = grazing ||
+            (exact.events[q].type == EventType::BallCushion && exact.events[q].speed < 0.05 &&
+             exact.events[e].t - exact.events[q].t < 0.01);
       CHECK(general.events[e].t == Approx(exact.events[e].t).margin(grazing ? 1e-3 : 1e-6));
     }
     CHECK(general.restTime == Approx(exact.restTime).margin(1e-5));
@@ -88,8 +88,7 @@ TEST_CASE("the general evolver agrees with the exact one on the baseline to 1e-6
   }
 }
 
-TEST_CASE("simulate() keeps the exact evolver for the baseline and switches for motion effects",
-          "[physics][general]") {
+TEST_CASE("simulate() keeps the exact evolver for the baseline and switches for motion effects", "[physics][general]") {
   Scene sc = scene(threeBalls(3.0, 30.0, "C"));
   CHECK_FALSE(sc.model.hasMotionEffects());
   sc.model.laws.push_back(activate("table_slope"));
@@ -120,8 +119,7 @@ TEST_CASE("a ball rolling down a sloped bed accelerates by 5/7 g sin(alpha)", "[
   }
 }
 
-TEST_CASE("a resting ball on a slope stays put while static friction can hold it",
-          "[physics][general]") {
+TEST_CASE("a resting ball on a slope stays put while static friction can hold it", "[physics][general]") {
   // the hold rule (docs/conventions.md §2): a ball at rest stays at rest while the pull, m g sin(alpha) R,
   // is below the rolling resistance moment M_R
   Scene sc = scene(R"({
@@ -135,8 +133,7 @@ TEST_CASE("a resting ball on a slope stays put while static friction can hold it
   CHECK((s.final.balls[0].p - Vec2(1.0, 0.6)).norm() == 0.0);
 }
 
-TEST_CASE("a push just above the hold threshold starts a ball from rest along the push",
-          "[physics][general]") {
+TEST_CASE("a push just above the hold threshold starts a ball from rest along the push", "[physics][general]") {
   // pull m g alpha above M_R / R by 1 %: the ball rolls off along the fall line at
   // a = (5/7) (m g alpha - M_R / R) / m (near zero speed the resistance's direction is stiff)
   Scene sc = scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1.27, 0.635]}],
@@ -165,8 +162,7 @@ TEST_CASE("a push just above the hold threshold starts a ball from rest along th
   CHECK(f.p.x() > 1.27 + (m.table.width - m.ball.R - 0.635));
 }
 
-TEST_CASE("a ball a slope presses on a cushion leans on it instead of bouncing for ever",
-          "[physics][general]") {
+TEST_CASE("a ball a slope presses on a cushion leans on it instead of bouncing for ever", "[physics][general]") {
   // rolled slowly up to the top cushion with the bed falling towards it: without a resting
   // contact it would bounce ever lower and faster (Zeno); it must lean, roll along the nose
   // and stop there, never through it
@@ -189,8 +185,7 @@ TEST_CASE("a ball a slope presses on a cushion leans on it instead of bouncing f
   CHECK(s.final.balls[0].p.x() > 1.0);  // it rolled on along the cushion
 }
 
-TEST_CASE("on sloped beds nothing leaves the table and no ball passes into another",
-          "[physics][general]") {
+TEST_CASE("on sloped beds nothing leaves the table and no ball passes into another", "[physics][general]") {
   // random strikes on beds tilted below the hold threshold, and two shots that once let a ball
   // through a cushion: a push bringing it back within one step (from 68 nm inside the nose),
   // and an impact that left no rebound under the push

@@ -30,8 +30,8 @@ TEST_CASE("a head-on spinless cushion hit follows Han Eq. 24", "[physics]") {
       b.v = speed * n;
       CushionImpactInfo info = hanCushionImpact(m, b, n);
       const double e = 0.39 + 0.257 * speed - 0.044 * speed * speed;
-      const double factor = (1 + e) * std::cos(thetaA) * std::cos(thetaA) +
-                            2.0 / 7.0 * std::sin(thetaA) * std::sin(thetaA);
+      const double factor =
+          (1 + e) * std::cos(thetaA) * std::cos(thetaA) + 2.0 / 7.0 * std::sin(thetaA) * std::sin(thetaA);
       CHECK(info.e == Approx(e));
       CHECK(info.sticking);
       CHECK(b.v.dot(n) == Approx(speed - speed * factor).epsilon(1e-12));

@@ -15,9 +15,7 @@
 using namespace carom;
 
 namespace {
-void writeText(const std::filesystem::path& p, const std::string& s) {
-  std::ofstream(p) << s;
-}
+void writeText(const std::filesystem::path& p, const std::string& s) { std::ofstream(p) << s; }
 
 std::vector<std::vector<std::string>> readCsv(const std::string& path) {
   std::vector<std::vector<std::string>> rows;
@@ -94,7 +92,8 @@ TEST_CASE("carom law --states applies han2005 row by row (docs/conventions.md §
   // the last row leaves the cushion: unchanged
   CHECK(std::stod(rows[5][2]) == -1.0);
   // --table match: the match balls and cushion height
-  REQUIRE(test::runCli("law han2005 --table match --states " + q(dir / "in.csv") + " --out " + q(dir / "match.csv")) == 0);
+  REQUIRE(test::runCli("law han2005 --table match --states " + q(dir / "in.csv") + " --out " + q(dir / "match.csv")) ==
+          0);
   Vec2 v(0.4, 1.7);
   Vec3 w(-20, 5, 30);
   hanCushionImpact(BallSpec{0.03075, 0.210}, 0.00625, NAN, NAN, v, w, cushionNormal(Cushion::Top));
@@ -110,8 +109,8 @@ TEST_CASE("carom law --states applies ball-ball laws", "[physics][law_table][cli
   s.precision(17);
   s << "vx1,vy1,wx1,wy1,wz1,vx2,vy2,wx2,wy2,wz2,x1,y1,x2,y2,tag\n";
   s << "1.0,0.5,-15,30,20,0,0,0,0,0,1.0,0.6," << 1.0 + 2 * R << ",0.6,x\n";
-  s << "0.8,-0.3,0,0,0,-0.2,0.1,3,4,5,0.5,0.5," << 0.5 + 2 * R * std::cos(0.4) << ","
-    << 0.5 + 2 * R * std::sin(0.4) << ",y\n";
+  s << "0.8,-0.3,0,0,0,-0.2,0.1,3,4,5,0.5,0.5," << 0.5 + 2 * R * std::cos(0.4) << "," << 0.5 + 2 * R * std::sin(0.4)
+    << ",y\n";
   writeText(dir / "in.csv", s.str());
   for (const char* name : {"han2005_ball", "ball_friction_constant", "ball_friction_alciatore"}) {
     INFO(name);
@@ -183,11 +182,13 @@ TEST_CASE("carom law --states rejects bad rows and writes nothing", "[physics][l
 TEST_CASE("carom law --sweep tabulates and plots laws side by side", "[physics][law_table][cli]") {
   auto dir = test::tempDir("law_sweep");
   REQUIRE(test::runCli("law han2005,mathavan2010 --sweep --speed 0.5,1,2 --angles 0:85:5 "
-                       "--spins -1,0,1 --out " + q(dir / "c.csv") + " --plot " + q(dir / "c.svg")) == 0);
+                       "--spins -1,0,1 --out " +
+                       q(dir / "c.csv") + " --plot " + q(dir / "c.svg")) == 0);
   auto rows = readCsv((dir / "c.csv").string());
   REQUIRE(rows.size() == 1 + 2 * 3 * 3 * 18);
-  CHECK(rows[0] == std::vector<std::string>{"law", "speed", "side", "top", "incidence_deg", "rebound_deg",
-                                            "rebound_speed", "vx", "vy", "wx", "wy", "wz"});
+  CHECK(rows[0] ==
+        std::vector<std::string>{"law", "speed", "side", "top", "incidence_deg", "rebound_deg", "rebound_speed", "vx",
+                                 "vy", "wx", "wy", "wz"});
   CHECK(rows[1][0] == "han2005");
   CHECK(rows.back()[0] == "mathavan2010");
   // the spinless head-on han2005 row at 1 m/s: docs/conventions.md §3's 0.50 m/s, straight back
@@ -206,19 +207,19 @@ TEST_CASE("carom law --sweep tabulates and plots laws side by side", "[physics][
 
   // ball-ball: throw and cue deflection against the cut angle
   REQUIRE(test::runCli("law han2005_ball,ball_friction_constant,ball_friction_alciatore --sweep "
-                       "--speed 1 --angles 0,30,60 --spins 0 --top 0,1 --out " + q(dir / "b.csv") +
-                       " --plot " + q(dir / "b.svg")) == 0);
+                       "--speed 1 --angles 0,30,60 --spins 0 --top 0,1 --out " +
+                       q(dir / "b.csv") + " --plot " + q(dir / "b.svg")) == 0);
   rows = readCsv((dir / "b.csv").string());
   REQUIRE(rows.size() == 1 + 3 * 2 * 3);
-  CHECK(rows[0] == std::vector<std::string>{"law", "speed", "side", "top", "cut_deg", "throw_deg",
-                                            "object_speed", "cue_deflection_deg", "cue_speed"});
+  CHECK(rows[0] ==
+        std::vector<std::string>{"law", "speed", "side", "top", "cut_deg", "throw_deg", "object_speed",
+                                 "cue_deflection_deg", "cue_speed"});
   for (const auto& r : std::vector(rows.begin() + 1, rows.end())) {
     const double cut = std::stod(r[4]), throwDeg = std::stod(r[5]);
     if (r[0] == "han2005_ball" || cut == 0.0) CHECK(throwDeg == Approx(0.0).margin(1e-12));
     else CHECK((throwDeg > 1.0 && throwDeg < 5.0));
     // a stun cut without friction sends the cue ball along the tangent line (e close to 1)
-    if (r[0] == "han2005_ball" && r[3] == "0" && cut > 0.0)
-      CHECK(std::stod(r[7]) == Approx(90.0 - cut).margin(1.0));
+    if (r[0] == "han2005_ball" && r[3] == "0" && cut > 0.0) CHECK(std::stod(r[7]) == Approx(90.0 - cut).margin(1.0));
   }
   // mixing kinds is refused
   CHECK(test::runCli("law han2005,han2005_ball --sweep --out " + q(dir / "x.csv")) == 1);
@@ -239,8 +240,8 @@ TEST_CASE("carom law's cushion output is what the evolver applies at a cushion i
   };
   const double R = 0.03275, L = 2.54;
   const Case cases[] = {
-      {"han2005", "[1.5, 0.4]", "[-20, 30, -60]", 2.3},   // side spin against, some top
-      {"han2005", "[1.2, -0.7]", "[25, -40, 45]", 2.3},   // draw, running side
+      {"han2005", "[1.5, 0.4]", "[-20, 30, -60]", 2.3},  // side spin against, some top
+      {"han2005", "[1.2, -0.7]", "[25, -40, 45]", 2.3},  // draw, running side
       {"mathavan2010", "[1.5, 0.4]", "[-20, 30, -60]", 2.3},
       {"han2005", "[0.0005, 0.2]", "[0, 60, 0]", L - R - 1e-8},  // plastic, slip into the rail
   };
@@ -251,9 +252,10 @@ TEST_CASE("carom law's cushion output is what the evolver applies at a cushion i
         std::string(c.law) == "han2005" ? "" : std::string(R"(, "effects": [{"name": ")") + c.law + R"("}])";
     std::ostringstream json;
     json.precision(17);
-    json << R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [)" << c.x
-         << R"(, 0.6], "vel": )" << c.vel << R"(, "spin": )" << c.spin << R"(}],
-               "physics": {"preset": "han2005")" << effects << R"(}})";
+    json << R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [)" << c.x << R"(, 0.6], "vel": )"
+         << c.vel << R"(, "spin": )" << c.spin << R"(}],
+               "physics": {"preset": "han2005")"
+         << effects << R"(}})";
     const Scene sc = test::scene(json.str());
     const Simulation shot = test::run(sc);
     const Event* hit = nullptr;

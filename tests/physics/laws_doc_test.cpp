@@ -98,8 +98,7 @@ void checkParams(const Page& page, const std::string& section, std::span<const P
 }
 }  // namespace
 
-TEST_CASE("docs/laws.md lists every registered law and parameter as the code has them",
-          "[physics][laws][docs]") {
+TEST_CASE("docs/laws.md lists every registered law and parameter as the code has them", "[physics][laws][docs]") {
   const std::string text = test::slurp(std::string(CAROM_SOURCE_DIR) + "/docs/laws.md");
   REQUIRE(!text.empty());
   const Page page = readPage(text);

@@ -17,8 +17,8 @@
 using namespace carom;
 
 namespace {
-const BallSpec kBall{};           // han2005 balls
-const PhysicsParams kBase{};      // han2005 baseline values
+const BallSpec kBall{};       // han2005 balls
+const PhysicsParams kBase{};  // han2005 baseline values
 constexpr double kDeg = M_PI / 180.0;
 
 std::vector<const Law*> lawsOfKind(LawKind kind) {
@@ -140,8 +140,7 @@ TEST_CASE("ball impact laws never add energy and are mirror symmetric", "[physic
   }
 }
 
-TEST_CASE("ball impact laws conserve the pair's momentum; head-on spinless hits have no throw",
-          "[physics][laws]") {
+TEST_CASE("ball impact laws conserve the pair's momentum; head-on spinless hits have no throw", "[physics][laws]") {
   for (const Law* law : lawsOfKind(LawKind::BallImpact)) {
     INFO(law->name);
     const std::vector<double> p = defaults(*law);
@@ -183,8 +182,7 @@ TEST_CASE("ball friction with zero mu is Han Eq. 11", "[physics][laws]") {
       }
 }
 
-TEST_CASE("a cut shot with friction throws the object ball by the closed-form angle",
-          "[physics][laws]") {
+TEST_CASE("a cut shot with friction throws the object ball by the closed-form angle", "[physics][laws]") {
   // tan(throw) = Pt_y / Pn with Pn = (1 + e) m V cos(cut) / 2, Pt = min(mu Pn, m |s0| / 7) and
   // the contact slip s0 = (V sin(cut), -top V cos(cut)) (tangential, vertical), docs/laws.md
   auto closedForm = [](double V, double cutDeg, double top, double mu) {
@@ -221,8 +219,7 @@ TEST_CASE("a cut shot with friction throws the object ball by the closed-form an
   // a small cut sticks: throw = atan(2 tan(cut) / (7 (1 + e)))
   auto [s1, s2] = cutShot(1.0, 5.0);
   constant->ballBall(kBall, kBase, pc.data(), s1, s2);
-  CHECK(std::atan2(s2.v.y(), s2.v.x()) ==
-        Approx(std::atan(2.0 * std::tan(5.0 * kDeg) / (7.0 * (1.0 + kBase.e_ball)))));
+  CHECK(std::atan2(s2.v.y(), s2.v.x()) == Approx(std::atan(2.0 * std::tan(5.0 * kDeg) / (7.0 * (1.0 + kBase.e_ball)))));
   // a rolling cue ball throws less than a stun one (the slip is partly vertical)
   CHECK(closedForm(1.0, 30.0, 1.0, 0.06) < closedForm(1.0, 30.0, 0.0, 0.06));
 }
@@ -317,8 +314,10 @@ TEST_CASE("running side spin widens the rebound angle", "[physics][laws]") {
   }
 }
 
-TEST_CASE("motion laws: zero parameters give zero wrench; dissipative ones have no positive power; uniform ones ignore the state",
-          "[physics][laws]") {
+TEST_CASE(
+    "motion laws: zero parameters give zero wrench; dissipative ones have no positive power; uniform ones ignore the "
+    "state",
+    "[physics][laws]") {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (const Law* law : lawsOfKind(LawKind::Motion)) {

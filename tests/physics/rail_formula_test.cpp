@@ -32,7 +32,7 @@ std::string shotScene(const std::string& rail) {
     "balls": [{"id": "white", "pos": [0.6, 0.4]}, {"id": "yellow", "pos": [1.9, 0.95]}, {"id": "red", "pos": [0.95, 0.32]}],
     "shot": {"ball": "white", "speed": 2.4, "aim_deg": 25, "cue_point": "RF"},
     "physics": {"preset": "han2005", "effects": [)" +
-         rail + "]}}";
+      rail + "]}}";
 }
 
 const ActiveLaw& railOf(const Scene& sc) {
@@ -54,7 +54,9 @@ void overStates(F&& f) {
       }
 }
 
-void apply(const ActiveLaw& a, BallState& b) { a.law->cushion(kBall, kBase, a.params.data(), a.data.get(), Vec2(0, 1), b); }
+void apply(const ActiveLaw& a, BallState& b) {
+  a.law->cushion(kBall, kBase, a.params.data(), a.data.get(), Vec2(0, 1), b);
+}
 }  // namespace
 
 TEST_CASE("rail_formula: Han's formulas, and no formula at all, are Han's Eq. 26 / 27 law", "[physics][laws]") {
@@ -75,7 +77,8 @@ TEST_CASE("rail_formula: Han's formulas, and no formula at all, are Han's Eq. 26
   });
 }
 
-TEST_CASE("rail_formula: constants and named parameters spell out rail_constant and rail_quadratic", "[physics][laws]") {
+TEST_CASE("rail_formula: constants and named parameters spell out rail_constant and rail_quadratic",
+          "[physics][laws]") {
   const Scene constant = test::scene(shotScene(R"({"name": "rail_formula", "e": "0.82", "mu": "0.17"})"));
   const Scene quad = test::scene(shotScene(
       R"({"name": "rail_formula", "params": {"a": 0.7, "b": 0.12, "c": -0.03, "m0": 0.3, "m1": -0.1},
@@ -119,7 +122,8 @@ TEST_CASE("rail_formula: a bad formula is bad input naming its key", "[physics][
     return std::string("no error");
   };
   CHECK(message(R"({"name": "rail_formula", "e": "0.9 - 0.1*"})").find("physics.effects[0].e:") != std::string::npos);
-  CHECK(message(R"({"name": "rail_formula", "mu": "0.2 + k*theta"})").find("physics.effects[0].mu:") != std::string::npos);
+  CHECK(message(R"({"name": "rail_formula", "mu": "0.2 + k*theta"})").find("physics.effects[0].mu:") !=
+        std::string::npos);
   CHECK(message(R"({"name": "rail_formula", "params": {"vn": 1}, "e": "vn"})").find("physics.effects[0].params.vn") !=
         std::string::npos);
   CHECK(message(R"({"name": "rail_formula", "e": 0.8})").find("physics.effects[0].e: expected a string") !=

@@ -43,8 +43,8 @@ TEST_CASE("strike: Han's nine cue points sit at 0.5 R with the conventions' sign
     const char* name;
     int side, height;  // sign of each offset
   };
-  const Expected points[] = {{"C", 0, 0},   {"R", 1, 0},   {"L", -1, 0},  {"F", 0, 1},  {"D", 0, -1},
-                             {"RF", 1, 1},  {"LF", -1, 1}, {"RD", 1, -1}, {"LD", -1, -1}};
+  const Expected points[] = {{"C", 0, 0},  {"R", 1, 0},   {"L", -1, 0},  {"F", 0, 1},   {"D", 0, -1},
+                             {"RF", 1, 1}, {"LF", -1, 1}, {"RD", 1, -1}, {"LD", -1, -1}};
   const double R = test::scene(kOneBall).model.ball.R;
   for (const Expected& p : points) {
     INFO(p.name);
@@ -140,8 +140,8 @@ TEST_CASE("strike: follow and draw strokes move the tip 0.25 R", "[physics][stri
   auto heightOf = [](const std::string& point, const std::string& stroke) {
     const Scene sc = test::scene(R"({"table": {"preset": "han2005"},
       "balls": [{"id": "white", "pos": [1.0, 0.6]}],
-      "shot": {"ball": "white", "speed": 1, "aim_deg": 0, "cue_point": ")" + point +
-                                 R"(", "stroke": ")" + stroke + R"("}})");
+      "shot": {"ball": "white", "speed": 1, "aim_deg": 0, "cue_point": ")" +
+                                 point + R"(", "stroke": ")" + stroke + R"("}})");
     return sc.strike->height;
   };
   CHECK(heightOf("F", "normal") == Approx(0.5));

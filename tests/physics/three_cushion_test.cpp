@@ -13,12 +13,19 @@ using namespace carom;
 namespace {
 Event cushion(double t, int ball, Cushion c, Vec2 p) {
   Event e;
-  e.t = t; e.type = EventType::BallCushion; e.ball = ball; e.cushion = c; e.p = p;
+  e.t = t;
+  e.type = EventType::BallCushion;
+  e.ball = ball;
+  e.cushion = c;
+  e.p = p;
   return e;
 }
 Event hit(double t, int a, int b) {
   Event e;
-  e.t = t; e.type = EventType::BallBall; e.ball = a; e.other = b;
+  e.t = t;
+  e.type = EventType::BallBall;
+  e.ball = a;
+  e.other = b;
   return e;
 }
 }  // namespace
@@ -27,17 +34,19 @@ TEST_CASE("a point needs both object balls and three cushions before the second"
   Model m = test::scene(R"({"balls":[{"id":"white","pos":[1,0.6]}]})").model;
   Simulation shot;
   shot.ids = {"white", "yellow", "red"};
-  shot.events = {hit(0.1, 0, 1), cushion(0.5, 0, Cushion::Top, {0.9525, 1.27 - 0.03275}),
+  shot.events = {hit(0.1, 0, 1),
+                 cushion(0.5, 0, Cushion::Top, {0.9525, 1.27 - 0.03275}),
                  cushion(0.9, 0, Cushion::Right, {2.54 - 0.03275, 0.635}),
                  hit(1.0, 2, 1),  // object balls touching each other do not count
-                 cushion(1.3, 0, Cushion::Bottom, {1.27, 0.03275}), hit(1.6, 2, 0)};
+                 cushion(1.3, 0, Cushion::Bottom, {1.27, 0.03275}),
+                 hit(1.6, 2, 0)};
   ThreeCushionReading r = readThreeCushion(m, shot, 0);
   CHECK(r.cushionSequence() == "top,right,bottom");
   CHECK(r.ballsHit == std::vector<int>{1, 2});
   CHECK(r.cushionsBeforeSecond == 3);
   CHECK(r.scored);
-  CHECK(r.cushions[0].diamond == Approx(3.0));   // x = 3 L/8
-  CHECK(r.cushions[1].diamond == Approx(2.0));   // y = W/2 = 2 W/4
+  CHECK(r.cushions[0].diamond == Approx(3.0));  // x = 3 L/8
+  CHECK(r.cushions[1].diamond == Approx(2.0));  // y = W/2 = 2 W/4
   CHECK(r.cushions[2].along == Approx(1.27));
 
   // only two cushions before the second ball: no point
@@ -62,8 +71,8 @@ TEST_CASE("re-contacts of a rail the ball never left count as one cushion", "[ph
       s.s.p = {1.0, y};
       return s;
     };
-    shot.paths = {{at(0.0, 0.5), at(0.100, R), at(0.101, R + gap), at(0.137, R), at(0.138, 0.5)},
-                  {at(0.0, 0.9)}, {at(0.0, 1.0)}};
+    shot.paths = {
+        {at(0.0, 0.5), at(0.100, R), at(0.101, R + gap), at(0.137, R), at(0.138, 0.5)}, {at(0.0, 0.9)}, {at(0.0, 1.0)}};
     shot.events = {cushion(0.100, 0, Cushion::Bottom, {1.0, R}), cushion(0.118, 0, Cushion::Bottom, {1.0, R}),
                    cushion(0.137, 0, Cushion::Bottom, {1.0, R}), cushion(0.5, 0, Cushion::Top, {1.0, 1.27 - R})};
     return readThreeCushion(m, shot, 0);
@@ -97,7 +106,8 @@ TEST_CASE("a slow ball grazing the bottom rail is read as one contact", "[physic
   // between them the ball stays within the merge distance of the rail (read at 1 ms steps)
   const double R = sc.model.ball.R;
   double far = 0.0;
-  for (double t = bottom.front(); t <= bottom.back(); t += 1e-3) far = std::max(far, shot.stateAt(sc.model, 0, t).p.y() - R);
+  for (double t = bottom.front(); t <= bottom.back(); t += 1e-3)
+    far = std::max(far, shot.stateAt(sc.model, 0, t).p.y() - R);
   CHECK(far < ThreeCushionRules{}.railLeaveDistance);
   const ThreeCushionReading r = readThreeCushion(sc.model, shot, 0);
   CHECK(r.mergedContacts == int(bottom.size()) - 1);

@@ -122,7 +122,8 @@ TEST_CASE("a horizontal reference label avoids the data", "[plot]") {
   f.series = {s};
   f.refs.push_back({RefDirection::Horizontal, 1.5, "noise floor", 0x1a7a1f, true, 1.5});
   const FigureLayout L = layoutFigure(f);
-  const auto it = std::find_if(L.texts.begin(), L.texts.end(), [](const LaidText& t) { return t.text == "noise floor"; });
+  const auto it =
+      std::find_if(L.texts.begin(), L.texts.end(), [](const LaidText& t) { return t.text == "noise floor"; });
   REQUIRE(it != L.texts.end());
   const Box b = boxOf(*it);
   // no data point of the line inside the label

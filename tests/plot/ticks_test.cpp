@@ -24,8 +24,8 @@ bool oneTwoFive(double s) {
 }  // namespace
 
 TEST_CASE("linear ticks are 1-2-5 steps that cover the data", "[plot]") {
-  for (auto [lo, hi] : {std::pair{0.0, 1.0}, {0.013, 0.087}, {-3.2, 7.9}, {120.0, 4567.0}, {-0.5, -0.1},
-                        {0.0, 300.0}, {1e-6, 3e-6}}) {
+  for (auto [lo, hi] :
+       {std::pair{0.0, 1.0}, {0.013, 0.087}, {-3.2, 7.9}, {120.0, 4567.0}, {-0.5, -0.1}, {0.0, 300.0}, {1e-6, 3e-6}}) {
     const AxisTicks t = linearTicks(lo, hi);
     const double s = stepOf(t);
     INFO(lo << " .. " << hi << " step " << s);

@@ -116,7 +116,8 @@ TEST_CASE("the error figure's noise-floor label covers no data point and every e
   // the label's box, as the layout measures it
   const double w = plot::estimateTextWidth(floor->text, floor->size, floor->bold);
   const double x0 = floor->h == plot::HAlign::Start ? floor->anchor.x
-                    : floor->h == plot::HAlign::End ? floor->anchor.x - w : floor->anchor.x - 0.5 * w;
+      : floor->h == plot::HAlign::End               ? floor->anchor.x - w
+                                                    : floor->anchor.x - 0.5 * w;
   const double y1 = floor->anchor.y + 0.25 * floor->size, y0 = y1 - floor->size;
   auto inside = [&](const plot::Px& p) { return p.x > x0 && p.x < x0 + w && p.y > y0 && p.y < y1; };
   // series points: the markers and the vertices of the coloured series lines
@@ -201,7 +202,8 @@ TEST_CASE("paths.png: measured samples as dots, simulated as lines, error ticks,
   size_t solid = 0, dashed = 0;
   float simWidth = 0;
   for (const render::Polyline& l : f.main.lines)
-    if (same(l.stroke.colour, white) && l.points.size() > 10) (l.stroke.dash > 0 ? dashed : solid) += 1, simWidth = l.stroke.width;
+    if (same(l.stroke.colour, white) && l.points.size() > 10)
+      (l.stroke.dash > 0 ? dashed : solid) += 1, simWidth = l.stroke.width;
   CHECK(solid == 1);
   CHECK(dashed == 0);
   CHECK(dotSize >= 2.5f * simWidth);
@@ -211,7 +213,8 @@ TEST_CASE("paths.png: measured samples as dots, simulated as lines, error ticks,
   for (const render::Polyline& l : f.main.lines) {
     if (l.points.size() != 2) continue;
     for (size_t i = 0; i < be.t.size(); ++i)
-      if ((l.points[0] - k.m.tracks[0].positionAt(be.t[i])).norm() < 1e-12 && (l.points[1] - be.sim[i]).norm() < 1e-12) {
+      if ((l.points[0] - k.m.tracks[0].positionAt(be.t[i])).norm() < 1e-12 &&
+          (l.points[1] - be.sim[i]).norm() < 1e-12) {
         ++ticks;
         CHECK((l.points[1] - l.points[0]).norm() == Approx(be.err[i]).epsilon(1e-9));
         CHECK(be.err[i] > k.c.noiseFloor);
@@ -247,7 +250,8 @@ TEST_CASE("paths.png: measured samples as dots, simulated as lines, error ticks,
   CHECK(has(f.main, "zoom \u00d7"));
   bool scale = false;
   for (const render::Label& l : f.inset.labels)
-    scale |= l.text.size() > 2 && (l.text.substr(l.text.size() - 2) == " m" || l.text.substr(l.text.size() - 3) == " cm");
+    scale |=
+        l.text.size() > 2 && (l.text.substr(l.text.size() - 2) == " m" || l.text.substr(l.text.size() - 3) == " cm");
   CHECK(scale);
   bool frame = false;
   for (const render::Polyline& l : f.inset.overlayLines) frame |= l.points.size() == 5;
@@ -257,8 +261,7 @@ TEST_CASE("paths.png: measured samples as dots, simulated as lines, error ticks,
   CHECK(f.insetY + f.insetCamera.height <= f.camera.height);
 }
 
-TEST_CASE("paths.png pixels: a measured dot where the sample is, the inset's frame and its dots",
-          "[render][gl]") {
+TEST_CASE("paths.png pixels: a measured dot where the sample is, the inset's frame and its dots", "[render][gl]") {
   const Case k = divergingCase();
   const render::PathsFigure f = render::pathsFigure(k.in());
   static render::Renderer r;

@@ -129,6 +129,7 @@ TEST_CASE("an event sheet captions every tile above it with its time and event",
   // a magenta ring circles each tile's event
   int magenta = 0;
   for (int j = 0; j < img.height; ++j)
-    for (int i = 0; i < img.width; ++i) magenta += img.at(i, j)[0] > 200 && img.at(i, j)[1] < 90 && img.at(i, j)[2] > 170;
+    for (int i = 0; i < img.width; ++i)
+      magenta += img.at(i, j)[0] > 200 && img.at(i, j)[1] < 90 && img.at(i, j)[2] > 170;
   CHECK(magenta > 40);
 }

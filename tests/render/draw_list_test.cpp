@@ -64,8 +64,8 @@ Vec2 projectP(const Mat34& P, const Vec3& X) {
 
 TEST_CASE("diamonds sit at kL/8 and kW/4 on every rail, for both presets", "[render]") {
   for (const char* preset : {"han2005", "match"}) {
-    Scene sc = test::scene(std::string(R"({"table":{"preset":")") + preset +
-                           R"("},"balls":[{"id":"white","pos":[1,0.6]}]})");
+    Scene sc =
+        test::scene(std::string(R"({"table":{"preset":")") + preset + R"("},"balls":[{"id":"white","pos":[1,0.6]}]})");
     const DrawList dl = tableDrawList(sc.model);
     REQUIRE(dl.table);
     const TableDraw& t = *dl.table;
@@ -76,15 +76,15 @@ TEST_CASE("diamonds sit at kL/8 and kW/4 on every rail, for both presets", "[ren
     REQUIRE(d.size() == 20);
     const double off = t.style.diamondOffset();
     for (int k = 1; k <= 7; ++k) {
-      CHECK(d[size_t(k - 1)].x() == Approx(k * L / 8).margin(1e-4));    // bottom
+      CHECK(d[size_t(k - 1)].x() == Approx(k * L / 8).margin(1e-4));  // bottom
       CHECK(d[size_t(k - 1)].y() == Approx(-off).margin(1e-4));
-      CHECK(d[size_t(9 + k)].x() == Approx(k * L / 8).margin(1e-4));    // top
+      CHECK(d[size_t(9 + k)].x() == Approx(k * L / 8).margin(1e-4));  // top
       CHECK(d[size_t(9 + k)].y() == Approx(W + off).margin(1e-4));
     }
     for (int k = 1; k <= 3; ++k) {
-      CHECK(d[size_t(6 + k)].y() == Approx(k * W / 4).margin(1e-4));    // right
+      CHECK(d[size_t(6 + k)].y() == Approx(k * W / 4).margin(1e-4));  // right
       CHECK(d[size_t(6 + k)].x() == Approx(L + off).margin(1e-4));
-      CHECK(d[size_t(16 + k)].y() == Approx(k * W / 4).margin(1e-4));   // left
+      CHECK(d[size_t(16 + k)].y() == Approx(k * W / 4).margin(1e-4));  // left
       CHECK(d[size_t(16 + k)].x() == Approx(-off).margin(1e-4));
     }
     // the cushion nose stands at R + eps above the cloth, the rails above it
@@ -103,8 +103,7 @@ TEST_CASE("the table mesh covers the bed exactly up to the nose lines", "[render
   for (size_t k = 0; k < m.size(); k += 3) {
     if (m[k].pos[2] != 0 || m[k + 1].pos[2] != 0 || m[k + 2].pos[2] != 0) continue;
     if (m[k].normal[2] < 0.99f) continue;
-    const Vec2 a(m[k].pos[0], m[k].pos[1]), b(m[k + 1].pos[0], m[k + 1].pos[1]),
-        c(m[k + 2].pos[0], m[k + 2].pos[1]);
+    const Vec2 a(m[k].pos[0], m[k].pos[1]), b(m[k + 1].pos[0], m[k + 1].pos[1]), c(m[k + 2].pos[0], m[k + 2].pos[1]);
     const double cr = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
     CHECK(cr > 0);  // counter-clockwise seen from above
     area += 0.5 * cr;
@@ -134,16 +133,15 @@ TEST_CASE("paths follow the shot, dashed while sliding and solid while rolling",
     const Rgba col = pathColour(shot.ids[i], int(i));
     std::vector<const Polyline*> mine;
     for (const Polyline& l : dl.lines)
-      if (l.stroke.colour.r == col.r && l.stroke.colour.g == col.g && l.stroke.colour.b == col.b)
-        mine.push_back(&l);
+      if (l.stroke.colour.r == col.r && l.stroke.colour.g == col.g && l.stroke.colour.b == col.b) mine.push_back(&l);
     for (int k = 1; k < 200; ++k) {
       const double t = shot.startTime() + (shot.restTime - shot.startTime()) * k / 200.0;
       const BallState s = shot.stateAt(sc.model, int(i), t);
       if (s.phase != Phase::Sliding && s.phase != Phase::Rolling) continue;
       double dSlide = 1e9, dRoll = 1e9;
       for (const Polyline* l : mine)
-        (l->stroke.dash > 0 ? dSlide : dRoll) = std::min(l->stroke.dash > 0 ? dSlide : dRoll,
-                                                         distanceTo(l->points, s.p));
+        (l->stroke.dash > 0 ? dSlide : dRoll) =
+            std::min(l->stroke.dash > 0 ? dSlide : dRoll, distanceTo(l->points, s.p));
       INFO(shot.ids[i] << " at t = " << t << " " << phaseName(s.phase));
       // within 1 mm of the right kind of line
       CHECK(std::min(dSlide, dRoll) < 1e-3);
@@ -268,14 +266,11 @@ TEST_CASE("path colours stay apart for colour-blind readers", "[render]") {
   auto simulate = [&](const Rgba& c, bool protan) {
     const double r = lin(c.r), g = lin(c.g), b = lin(c.b);
     Eigen::Vector3d out;
-    if (protan)
-      out << 0.11238 * r + 0.88762 * g, 0.11238 * r + 0.88762 * g, 0.00401 * r - 0.00401 * g + b;
-    else
-      out << 0.29275 * r + 0.70725 * g, 0.29275 * r + 0.70725 * g, -0.02234 * r + 0.02234 * g + b;
+    if (protan) out << 0.11238 * r + 0.88762 * g, 0.11238 * r + 0.88762 * g, 0.00401 * r - 0.00401 * g + b;
+    else out << 0.29275 * r + 0.70725 * g, 0.29275 * r + 0.70725 * g, -0.02234 * r + 0.02234 * g + b;
     return out;
   };
-  std::vector<Rgba> cols = {pathColour("white", 0), pathColour("yellow", 1), pathColour("red", 2),
-                            TableStyle{}.cloth};
+  std::vector<Rgba> cols = {pathColour("white", 0), pathColour("yellow", 1), pathColour("red", 2), TableStyle{}.cloth};
   for (bool protan : {true, false})
     for (size_t a = 0; a < cols.size(); ++a)
       for (size_t b = a + 1; b < cols.size(); ++b) {
@@ -329,8 +324,7 @@ TEST_CASE("a camera from four corners recovers the pinhole camera that saw them"
   }
   // points off the corner plane (the cloth, a ball top, the rail) land where the true camera
   // puts them
-  for (const Vec3& X : {Vec3(0.7, 0.3, 0.0), Vec3(2.2, 1.1, 0.0615), Vec3(1.4, -0.1, 0.04),
-                        Vec3(2.9, 1.5, 0.1)}) {
+  for (const Vec3& X : {Vec3(0.7, 0.3, 0.0), Vec3(2.2, 1.1, 0.0615), Vec3(1.4, -0.1, 0.04), Vec3(2.9, 1.5, 0.1)}) {
     INFO(X.transpose());
     CHECK((c.project(X) - projectP(P, X)).norm() < 0.05);
   }
@@ -353,10 +347,12 @@ TEST_CASE("camera files: corners by name or in order, and errors naming the key"
   Table t;
   t.length = 2.84, t.width = 1.42;
   const Camera a = parseCamera(R"({"image_size":[800,450],
-      "corners_px":[[60,400],[740,400],[700,80],[100,80]]})", "cam.json", t, 0.03075);
+      "corners_px":[[60,400],[740,400],[700,80],[100,80]]})",
+                               "cam.json", t, 0.03075);
   const Camera b = parseCamera(R"({"image_size":[800,450],
       "corners_px":{"bottom_left":[60,400],"bottom_right":[740,400],"top_right":[700,80],
-                    "top_left":[100,80]}})", "cam.json", t, 0.03075);
+                    "top_left":[100,80]}})",
+                               "cam.json", t, 0.03075);
   CHECK(a.width == 800);
   CHECK(a.height == 450);
   CHECK((a.P - b.P).norm() < 1e-12);
@@ -369,10 +365,8 @@ TEST_CASE("camera files: corners by name or in order, and errors naming the key"
     }
     return std::string();
   };
-  CHECK_THAT(err(R"({"corners_px":[[60,400],[740,400],[700,80],[100,80]]})"),
-             Catch::Contains("image_size"));
-  CHECK_THAT(err(R"({"image_size":[800,450],"corners_px":[[60,400],[740,400]]})"),
-             Catch::Contains("corners_px"));
+  CHECK_THAT(err(R"({"corners_px":[[60,400],[740,400],[700,80],[100,80]]})"), Catch::Contains("image_size"));
+  CHECK_THAT(err(R"({"image_size":[800,450],"corners_px":[[60,400],[740,400]]})"), Catch::Contains("corners_px"));
   CHECK_THAT(err(R"({"image_size":[800,450]})"), Catch::Contains("corners_px"));
 }
 
@@ -389,7 +383,8 @@ TEST_CASE("contact sheet tiles: evenly from strike to rest, or one per impact, e
   // the instants of the strike and the impacts, and of the phase changes
   std::set<double> impacts, phases;
   for (const Event& e : shot.events) {
-    if (e.type == EventType::BallBall || e.type == EventType::BallCushion || e.type == EventType::Strike) impacts.insert(e.t);
+    if (e.type == EventType::BallBall || e.type == EventType::BallCushion || e.type == EventType::Strike)
+      impacts.insert(e.t);
     if (e.type == EventType::SlideToRoll || e.type == EventType::Stop) phases.insert(e.t);
   }
   REQUIRE(impacts.size() < 40);

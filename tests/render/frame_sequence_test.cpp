@@ -33,7 +33,8 @@ TEST_CASE("a frame sequence writes one PNG per frame, onto backgrounds when give
   CHECK(validFramePattern("bg_%03d.png"));
   CHECK_FALSE(validFramePattern("bg_%s.png"));
   CHECK(framePatternName("bg_%03d.png", 7) == "bg_007.png");
-  for (int k = 1; k <= 4; ++k) writePng((dir / framePatternName("bg_%03d.png", size_t(k))).string(), Image(160, 90, 40));
+  for (int k = 1; k <= 4; ++k)
+    writePng((dir / framePatternName("bg_%03d.png", size_t(k))).string(), Image(160, 90, 40));
   const auto out = test::tempDir("frame_sequence_sbs");
   o.outDir = out.string();
   o.background = (dir / "bg_%03d.png").string();

@@ -52,8 +52,8 @@ TEST_CASE("box and line tests: a line through a box touches it, one beside it do
 TEST_CASE("placeLabels moves a label off a line and leaves a clear one where it is", "[render]") {
   const Camera cam = pixelCamera(400, 300);
   DrawList dl;
-  dl.add(line({Vec2(0, 150), Vec2(400, 150)}, 3.0f));       // right through the first label
-  dl.add(line({Vec2(200, 0), Vec2(200, 300)}, 3.0f));       // and a crossing one
+  dl.add(line({Vec2(0, 150), Vec2(400, 150)}, 3.0f));  // right through the first label
+  dl.add(line({Vec2(200, 0), Vec2(200, 300)}, 3.0f));  // and a crossing one
   dl.add(label("3.7", Vec2(200, 150), true));
   dl.add(label("fixed", Vec2(60, 60), false));
   dl.add(label("clear", Vec2(300, 60), true));

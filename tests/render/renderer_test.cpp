@@ -24,9 +24,7 @@ Renderer& renderer() {
   return r;
 }
 
-Scene matchScene() {
-  return test::scene(R"({"table":{"preset":"match"},"balls":[{"id":"white","pos":[1,0.6]}]})");
-}
+Scene matchScene() { return test::scene(R"({"table":{"preset":"match"},"balls":[{"id":"white","pos":[1,0.6]}]})"); }
 
 struct Blob {
   double n = 0;
@@ -95,8 +93,7 @@ TEST_CASE("a ball's pixel centroid is the projection of its centre, top-down", "
     const Image img = renderer().render(loneBall(p, R), cam);
     const Blob b = centroid(img, notGreen);
     const Vec2 want = applyH(cam.planeToPixel(R), p);
-    INFO("ball at " << p.transpose() << ": centroid " << b.c.transpose() << ", projected "
-                    << want.transpose());
+    INFO("ball at " << p.transpose() << ": centroid " << b.c.transpose() << ", projected " << want.transpose());
     CHECK((b.c - want).norm() < 1.0);
     // and the disc has the ball's size (edge pixels count in full: allow a one-pixel ring)
     const double r = s * R;
@@ -105,8 +102,7 @@ TEST_CASE("a ball's pixel centroid is the projection of its centre, top-down", "
   }
 }
 
-TEST_CASE("a ball's pixel centroid is the projection of its centre, corner-matched camera",
-          "[render][gl]") {
+TEST_CASE("a ball's pixel centroid is the projection of its centre, corner-matched camera", "[render][gl]") {
   const Scene sc = matchScene();
   const double R = sc.model.ball.R, L = sc.model.table.length, W = sc.model.table.width;
   const int w = 480, h = 270;
@@ -116,24 +112,22 @@ TEST_CASE("a ball's pixel centroid is the projection of its centre, corner-match
     const Vec3 q = P * X.homogeneous();
     return Vec2(q.x() / q.z(), q.y() / q.z());
   };
-  std::array<Vec2, 4> px = {proj(Vec3(0, 0, R)), proj(Vec3(L, 0, R)), proj(Vec3(L, W, R)),
-                            proj(Vec3(0, W, R))};
+  std::array<Vec2, 4> px = {proj(Vec3(0, 0, R)), proj(Vec3(L, 0, R)), proj(Vec3(L, W, R)), proj(Vec3(0, W, R))};
   const Camera cam = cameraFromCorners(sc.model.table, R, w, h, px);
   REQUIRE(cam.perspective);
   for (const Vec2& p : {Vec2(0.4, 0.3), Vec2(1.42, 0.71), Vec2(2.6, 1.25)}) {
     const Image img = renderer().render(loneBall(p, R), cam);
     const Blob b = centroid(img, notGreen);
     const Vec2 want = applyH(cam.planeToPixel(R), p);
-    INFO("ball at " << p.transpose() << ": centroid " << b.c.transpose() << ", camera.json map "
-                    << want.transpose() << ", true camera " << proj(lift(p, R)).transpose());
+    INFO("ball at " << p.transpose() << ": centroid " << b.c.transpose() << ", camera.json map " << want.transpose()
+                    << ", true camera " << proj(lift(p, R)).transpose());
     REQUIRE(b.n > 20);
     CHECK((b.c - want).norm() < 1.0);
     CHECK((b.c - proj(lift(p, R))).norm() < 1.0);
   }
 }
 
-TEST_CASE("drawn onto a video frame: the frame shows through, the ball lands on its pixel",
-          "[render][gl]") {
+TEST_CASE("drawn onto a video frame: the frame shows through, the ball lands on its pixel", "[render][gl]") {
   const Scene sc = matchScene();
   const double R = sc.model.ball.R, L = sc.model.table.length, W = sc.model.table.width;
   const int w = 320, h = 180;
@@ -142,9 +136,8 @@ TEST_CASE("drawn onto a video frame: the frame shows through, the ball lands on 
     const Vec3 q = P * X.homogeneous();
     return Vec2(q.x() / q.z(), q.y() / q.z());
   };
-  const Camera cam = cameraFromCorners(sc.model.table, R, w, h,
-                                       {proj(Vec3(0, 0, R)), proj(Vec3(L, 0, R)),
-                                        proj(Vec3(L, W, R)), proj(Vec3(0, W, R))});
+  const Camera cam = cameraFromCorners(
+      sc.model.table, R, w, h, {proj(Vec3(0, 0, R)), proj(Vec3(L, 0, R)), proj(Vec3(L, W, R)), proj(Vec3(0, W, R))});
   // a stand-in video frame: a flat grey with a darker left half
   auto frame = std::make_shared<Image>(w, h, uint8_t(90));
   for (int j = 0; j < h; ++j)
@@ -176,8 +169,8 @@ TEST_CASE("drawn onto a video frame: the frame shows through, the ball lands on 
 
 TEST_CASE("the diamonds are found where they belong", "[render][gl]") {
   for (const char* preset : {"match", "han2005"}) {
-    const Scene sc = test::scene(std::string(R"({"table":{"preset":")") + preset +
-                                 R"("},"balls":[{"id":"white","pos":[1,0.6]}]})");
+    const Scene sc =
+        test::scene(std::string(R"({"table":{"preset":")") + preset + R"("},"balls":[{"id":"white","pos":[1,0.6]}]})");
     const DrawList dl = tableDrawList(sc.model);
     const Camera cam = topDownCamera(sc.model.table, dl.table->style.border(), 960, 480);
     const Image img = renderer().render(dl, cam);
@@ -199,8 +192,7 @@ TEST_CASE("the diamonds are found where they belong", "[render][gl]") {
       Blob b;
       for (int j = int(c.y() - half); j <= int(c.y() + half); ++j)
         for (int i = int(c.x() - half); i <= int(c.x() + half); ++i)
-          if (i >= 0 && j >= 0 && i < img.width && j < img.height && onRail(i, j) &&
-              inlay(img.at(i, j))) {
+          if (i >= 0 && j >= 0 && i < img.width && j < img.height && onRail(i, j) && inlay(img.at(i, j))) {
             b.n += 1;
             b.c += Vec2(i, j);
           }
@@ -213,8 +205,8 @@ TEST_CASE("the diamonds are found where they belong", "[render][gl]") {
       const Vec2 c = cam.project(d);
       // search the whole stretch of rail between the neighbouring diamonds
       const Blob b = blob(c, halfBox);
-      INFO(preset << " diamond at " << d.transpose() << ": found " << b.n << " px at "
-                  << b.c.transpose() << ", expected " << c.transpose());
+      INFO(preset << " diamond at " << d.transpose() << ": found " << b.n << " px at " << b.c.transpose()
+                  << ", expected " << c.transpose());
       CHECK(b.n >= 4);
       CHECK((b.c - c).norm() < 0.5);
       found += b.n >= 4;
@@ -252,8 +244,7 @@ TEST_CASE("the cloth colour fills the bed", "[render][gl]") {
       }
       if (p.x() < 0.04 || p.x() > L - 0.04 || p.y() < 0.04 || p.y() > W - 0.04) continue;
       ++bed;
-      exact += std::abs(q[0] - want[0]) <= 1 && std::abs(q[1] - want[1]) <= 1 &&
-               std::abs(q[2] - want[2]) <= 1;
+      exact += std::abs(q[0] - want[0]) <= 1 && std::abs(q[1] - want[1]) <= 1 && std::abs(q[2] - want[2]) <= 1;
     }
   CHECK(bed > 100000);
   CHECK(exact == bed);
@@ -387,10 +378,8 @@ TEST_CASE("the renderer draws into a GL context the caller made current", "[rend
 TEST_CASE("carom render writes numbered frames and camera.json", "[render][gl][cli]") {
   const auto dir = test::tempDir("render_cli");
   const std::string scene = std::string(CAROM_SOURCE_DIR) + "/scenes/han2005_three_cushion.json";
-  REQUIRE(test::runCli("render " + scene + " --out " + (dir / "a").string() +
-                       " --fps 2 --size 320x160") == 0);
-  REQUIRE(test::runCli("render " + scene + " --out " + (dir / "b").string() +
-                       " --fps 2 --size 320x160") == 0);
+  REQUIRE(test::runCli("render " + scene + " --out " + (dir / "a").string() + " --fps 2 --size 320x160") == 0);
+  REQUIRE(test::runCli("render " + scene + " --out " + (dir / "b").string() + " --fps 2 --size 320x160") == 0);
   const Scene sc = loadScene(scene);
   const Simulation shot = test::run(sc);
   const size_t n = sampleFrames(sc.model, shot, 2.0).size();

@@ -46,10 +46,10 @@ std::string describe(const StressReport& r) {
   for (size_t k = 0; k < r.failures.size(); ++k) {
     const StressCase& c = r.failures[k];
     const StressOutcome& o = r.failureOutcomes[k];
-    s += c.family + " " + std::to_string(c.copy) + "/" + std::to_string(c.index) + " (" + c.label +
-         "): overlap " + std::to_string(o.maxOverlap) + ", off " + std::to_string(o.maxOffTable) +
-         ", warnings " + std::to_string(o.warnings.total()) + (o.ended ? "" : ", did not end") +
-         (o.rejected ? ", rejected: " + o.error : "") + "\n";
+    s += c.family + " " + std::to_string(c.copy) + "/" + std::to_string(c.index) + " (" + c.label + "): overlap " +
+        std::to_string(o.maxOverlap) + ", off " + std::to_string(o.maxOffTable) + ", warnings " +
+        std::to_string(o.warnings.total()) + (o.ended ? "" : ", did not end") +
+        (o.rejected ? ", rejected: " + o.error : "") + "\n";
   }
   return s;
 }
@@ -64,7 +64,8 @@ TEST_CASE("the exact checker finds a pass-through between samples", "[stress]") 
   CHECK(o.maxOverlap == Approx(2 * m.ball.R).margin(1e-6));
   CHECK(o.overlap());
   // a grazing pass-through 1e-6 m deep between the balls' paths
-  Simulation g = handMade(m, {rollingBall(m, {0.5, 0.6}, {2.0, 0.0}), rollingBall(m, {1.0, 0.6 + 2 * m.ball.R - 1e-6}, {0, 0})}, 0.5);
+  Simulation g = handMade(
+      m, {rollingBall(m, {0.5, 0.6}, {2.0, 0.0}), rollingBall(m, {1.0, 0.6 + 2 * m.ball.R - 1e-6}, {0, 0})}, 0.5);
   CHECK(checkShotExact(m, g).maxOverlap == Approx(1e-6).margin(1e-12));
 }
 

@@ -26,8 +26,10 @@ class InternalError : public std::logic_error {
 
 }  // namespace carom
 
-#define CAROM_DEMAND(cond) \
-  do { if (!(cond)) ::carom::demandFailed(#cond, __FILE__, __LINE__); } while (0)
+#define CAROM_DEMAND(cond)                                         \
+  do {                                                             \
+    if (!(cond)) ::carom::demandFailed(#cond, __FILE__, __LINE__); \
+  } while (0)
 #ifdef NDEBUG
 #define CAROM_ASSERT(cond) ((void)0)
 #else

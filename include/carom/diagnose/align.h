@@ -21,16 +21,16 @@ namespace carom {
 
 struct StrikeEstimate {
   bool found = false;
-  int ball = -1;             // index into the scene ids
-  double t = 0.0;            // strike time on the measurement clock, s
-  double tRest = 0.0;        // latest time the ball is known to be at rest before it, s (the
-                             // last rest sample; one spacing before the first row when the
-                             // ball moves from it)
-  double spacing = 0.02;     // median time between the cue ball's samples, s
-  double tMove = 0.0;        // time of the first moving sample, s
-  Vec2 p = Vec2::Zero();     // rest position before the strike, m
-  Vec2 v = Vec2::Zero();     // velocity right after the strike, m/s
-  double aimDeg = 0.0;       // direction of v, deg from +x
+  int ball = -1;          // index into the scene ids
+  double t = 0.0;         // strike time on the measurement clock, s
+  double tRest = 0.0;     // latest time the ball is known to be at rest before it, s (the
+                          // last rest sample; one spacing before the first row when the
+                          // ball moves from it)
+  double spacing = 0.02;  // median time between the cue ball's samples, s
+  double tMove = 0.0;     // time of the first moving sample, s
+  Vec2 p = Vec2::Zero();  // rest position before the strike, m
+  Vec2 v = Vec2::Zero();  // velocity right after the strike, m/s
+  double aimDeg = 0.0;    // direction of v, deg from +x
   // > 0 when the first row is already this far from the scene's rest position, m (the ball
   // moved before the data start; the strike time then hangs on the speed: t = tMove - chord / v)
   double chord = 0.0;

@@ -35,13 +35,13 @@ namespace carom {
 
 // One effect the battery can hide, with a realistic range for its value.
 struct BatteryEffect {
-  const char* name;    // the name a right verdict gives: the law name, or the baseline parameter
-  const char* law;     // law turned on, or "" for a baseline parameter
-  const char* param;   // parameter set; for table_slope "slope_x" and/or "slope_y" are drawn
-  double lo, hi;       // range of the hidden value (table_slope: of |slope| per axis), its unit
-  double margin;       // a baseline parameter's value stays this far from the preset's default
-                       // (its unit; 0 for laws, which the preset does not have)
-  bool motion;         // a motion or cloth effect (else an impact): pairs take one of each
+  const char* name;   // the name a right verdict gives: the law name, or the baseline parameter
+  const char* law;    // law turned on, or "" for a baseline parameter
+  const char* param;  // parameter set; for table_slope "slope_x" and/or "slope_y" are drawn
+  double lo, hi;      // range of the hidden value (table_slope: of |slope| per axis), its unit
+  double margin;      // a baseline parameter's value stays this far from the preset's default
+                      // (its unit; 0 for laws, which the preset does not have)
+  bool motion;        // a motion or cloth effect (else an impact): pairs take one of each
 };
 
 // The effects, in the order singles cycle through them.
@@ -69,17 +69,17 @@ struct BatteryCase {
   int index = 0;
   std::uint64_t seed = 0;
   BatteryKind kind = BatteryKind::Control;
-  std::string sceneJson;                // the scene as the analysis gets it (preset physics)
-  Scene scene;                          // sceneJson parsed
-  std::vector<HiddenEffect> hidden;     // the truth (empty for a control)
-  std::vector<std::string> expected;    // names a right verdict gives, in hidden's order
-  SynthOptions sampling;                // frame rate, noise, drops, seed of the measurement
-  bool tracking = false;                // tracking-like sampling (round 1 mm, min move 2 mm)
-  double shotSeconds = 0.0;             // time from the strike to rest of the true shot, s
-  double visibility = 0.0;              // smallest RMS displacement one hidden effect alone
-                                        // causes with the same strike, m (0 for a control)
-  int draws = 0;                        // draws made to find a non-trivial shot
-  Measurement measured;                 // the synthetic measurement
+  std::string sceneJson;              // the scene as the analysis gets it (preset physics)
+  Scene scene;                        // sceneJson parsed
+  std::vector<HiddenEffect> hidden;   // the truth (empty for a control)
+  std::vector<std::string> expected;  // names a right verdict gives, in hidden's order
+  SynthOptions sampling;              // frame rate, noise, drops, seed of the measurement
+  bool tracking = false;              // tracking-like sampling (round 1 mm, min move 2 mm)
+  double shotSeconds = 0.0;           // time from the strike to rest of the true shot, s
+  double visibility = 0.0;            // smallest RMS displacement one hidden effect alone
+                                      // causes with the same strike, m (0 for a control)
+  int draws = 0;                      // draws made to find a non-trivial shot
+  Measurement measured;               // the synthetic measurement
 
   // "table_slope:slope_x=0.0003;e_ball=0.91" (the hidden truth as `carom synth --effect` specs)
   std::string hiddenSpec() const;
@@ -108,7 +108,7 @@ struct CaseScore {
   std::vector<std::string> named;     // names in the verdict
   std::string verdict;
   BatteryOutcome outcome = BatteryOutcome::Wrong;
-  std::vector<ParamRecovery> recovery;  // right answers only
+  std::vector<ParamRecovery> recovery;                           // right answers only
   double noiseFloor = 0.0, baselineRmse = 0.0, finalRmse = 0.0;  // m
   double seconds = 0.0;                                          // of the diagnosis, s
 };
@@ -130,15 +130,15 @@ struct BatterySummary {
     double share() const { return cases ? double(right) / cases : 0.0; }
   };
   Share singles, pairs, controls;
-  int falsePositives = 0;        // controls with something named
+  int falsePositives = 0;  // controls with something named
   std::map<BatteryOutcome, int> outcomes;
   // hidden label ("none", "e_ball", "e_ball+table_slope") -> named label ("none",
   // "no candidate", "rail_constant", ...) -> cases; a label's names are sorted
   std::map<std::string, std::map<std::string, int>> confusion;
-  int recovered = 0;             // hidden parameters of right answers
-  int within = 0;                // ... within `tolerance`
-  double tolerance = 0.15;       // relative
-  double medianRelError = 0.0;   // of those parameters
+  int recovered = 0;            // hidden parameters of right answers
+  int within = 0;               // ... within `tolerance`
+  double tolerance = 0.15;      // relative
+  double medianRelError = 0.0;  // of those parameters
   double falsePositiveRate() const { return controls.cases ? double(falsePositives) / controls.cases : 0.0; }
 };
 

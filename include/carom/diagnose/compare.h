@@ -50,7 +50,7 @@ struct SegmentErrors {
   double t0 = 0.0, t1 = 0.0;  // measurement times, s
   std::string from, to;       // labels of the bounding events ("strike", "1st cushion (top)", "rest")
   int samples = 0;
-  double rmse = 0.0;          // m (0 when no samples)
+  double rmse = 0.0;  // m (0 when no samples)
 };
 
 // A measured event and the simulated one matched to it (either may be missing).
@@ -67,31 +67,31 @@ struct EventMatch {
 };
 
 struct Divergence {
-  double t = 0.0;            // measurement time at which the error left the noise floor, s
+  double t = 0.0;  // measurement time at which the error left the noise floor, s
   int ball = -1;
-  std::string event;         // label of the event blamed ("2nd cushion of white (top)")
-  double eventTime = 0.0;    // its measurement time, s
-  int match = -1;            // index into Comparison::events, -1 for the strike
-  std::string sentence;      // "the model follows the data until ...; from there ..."
+  std::string event;       // label of the event blamed ("2nd cushion of white (top)")
+  double eventTime = 0.0;  // its measurement time, s
+  int match = -1;          // index into Comparison::events, -1 for the strike
+  std::string sentence;    // "the model follows the data until ...; from there ..."
 };
 
 struct Comparison {
   std::vector<std::string> ids;
   double timeOffset = 0.0;
-  double noiseFloor = 0.0;   // 2-D RMS noise estimated from the data, m
-  double noiseSigma = 0.0;   // per-axis, m
-  double threshold = 0.0;    // divergence threshold, m
+  double noiseFloor = 0.0;  // 2-D RMS noise estimated from the data, m
+  double noiseSigma = 0.0;  // per-axis, m
+  double threshold = 0.0;   // divergence threshold, m
   int samples = 0;
-  double rmse = 0.0;         // over all balls and samples, m
-  std::vector<BallErrors> balls;          // one per measured track
+  double rmse = 0.0;              // over all balls and samples, m
+  std::vector<BallErrors> balls;  // one per measured track
   std::vector<SegmentErrors> segments;
-  std::vector<Event> measuredEvents;      // detected in the data (measurement clock)
-  std::vector<EventMatch> events;         // matched pairs and the unmatched, in time order
+  std::vector<Event> measuredEvents;  // detected in the data (measurement clock)
+  std::vector<EventMatch> events;     // matched pairs and the unmatched, in time order
   std::optional<Divergence> firstDivergence;
   int cueBall = -1;
   ThreeCushionReading measuredReading, simulatedReading;
-  bool sequenceMatches = false;           // cue-ball cushion sequence identical
-  std::string summary;                    // one paragraph in words
+  bool sequenceMatches = false;  // cue-ball cushion sequence identical
+  std::string summary;           // one paragraph in words
 };
 
 // Compares a simulated shot with a measurement whose tracks all name balls of shot.ids
@@ -108,31 +108,30 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
 // `m` must have passed checkAgainstScene(). Never throws on a poor match.
 struct CompareRunOptions {
   bool fitInitial = false;
-  InitialFitOptions fit;              // used when fitInitial (fit.ball: -1 = first mover)
-  std::optional<double> timeOffset;   // measurement time of the strike, s (else estimated)
-  CompareOptions compare;             // timeOffset and cueBall are filled in by the run
+  InitialFitOptions fit;             // used when fitInitial (fit.ball: -1 = first mover)
+  std::optional<double> timeOffset;  // measurement time of the strike, s (else estimated)
+  CompareOptions compare;            // timeOffset and cueBall are filled in by the run
 };
 
 struct CompareRun {
-  State initial;                      // state right after the strike, what was simulated
-  Simulation shot;                          // that simulation (times from the strike, t = 0)
+  State initial;    // state right after the strike, what was simulated
+  Simulation shot;  // that simulation (times from the strike, t = 0)
   Comparison comparison;
-  std::optional<InitialFit> fit;      // when fitInitial
-  double rmseScene = NAN;             // RMSE with the scene's own initial state, m
-  bool usedFit = false;               // the fitted state was the one compared
+  std::optional<InitialFit> fit;  // when fitInitial
+  double rmseScene = NAN;         // RMSE with the scene's own initial state, m
+  bool usedFit = false;           // the fitted state was the one compared
 };
 
 CompareRun compareScene(const Scene& scene, const Measurement& m, const CompareRunOptions& opt = {});
 
 // The measured samples flattened for fast repeated error evaluation (fits).
 struct SampleSet {
-  std::vector<int> ball;       // scene ball index per sample
-  std::vector<double> t;       // measurement time, s (sorted within each ball)
-  std::vector<Vec2> p;         // measured centre, m
-  std::vector<size_t> begin;   // per scene ball: first sample index (size ids + 1)
+  std::vector<int> ball;      // scene ball index per sample
+  std::vector<double> t;      // measurement time, s (sorted within each ball)
+  std::vector<Vec2> p;        // measured centre, m
+  std::vector<size_t> begin;  // per scene ball: first sample index (size ids + 1)
 };
-SampleSet flattenSamples(const Measurement& m, const std::vector<std::string>& ids,
-                         double tMax = INFINITY);
+SampleSet flattenSamples(const Measurement& m, const std::vector<std::string>& ids, double tMax = INFINITY);
 
 // Position errors of every sample of `s` against `shot` (offset as in CompareOptions), written
 // as 2 residuals per sample (x, y) into r; ballWeight (per scene ball, empty = all 1) scales them.

@@ -30,12 +30,12 @@
 namespace carom {
 
 struct DatasetDiagnoseOptions {
-  int folds = 2;      // cross-validation folds over shots (>= 2, at most the number of shots)
-  int maxRungs = 3;   // most candidates the verdict may name
-  int jobs = 1;       // threads
-  bool progress = false;  // one line per fit on stderr, with an estimate of the time left
+  int folds = 2;                  // cross-validation folds over shots (>= 2, at most the number of shots)
+  int maxRungs = 3;               // most candidates the verdict may name
+  int jobs = 1;                   // threads
+  bool progress = false;          // one line per fit on stderr, with an estimate of the time left
   std::vector<std::string> only;  // candidates to try (empty: all); unknown names are an InputError
-  FitOptions fit;     // options of every fit (jobs is set from `jobs`)
+  FitOptions fit;                 // options of every fit (jobs is set from `jobs`)
 };
 
 // Median and quartiles of a per-shot error, m.
@@ -58,26 +58,26 @@ struct DatasetCandidate {
   double rmseAfter = 0.0;        // in sample, all shots and balls, m (NaN when only screened)
   double deltaBic = 0.0;         // effective BIC against the rung before (< 0 is better)
   bool decisive = false;
-  bool failed = false;           // the fit ended worse than the rung before
-  bool fullFit = false;          // fitted over every shot (else only screened on the subset)
-  double screenBic = 0.0;        // effective delta BIC on the screening subset (ranks the candidates)
-  double screenRmse = NAN;       // RMSE of the screening fit, m
-  double screenRefRmse = NAN;    // the rung's RMSE on the same shots, m
-  bool heldOutChecked = false;   // its cross-validation ran
-  double heldOutCueMedian = NAN; // held-out median cue-ball RMSE, m (when checked)
+  bool failed = false;            // the fit ended worse than the rung before
+  bool fullFit = false;           // fitted over every shot (else only screened on the subset)
+  double screenBic = 0.0;         // effective delta BIC on the screening subset (ranks the candidates)
+  double screenRmse = NAN;        // RMSE of the screening fit, m
+  double screenRefRmse = NAN;     // the rung's RMSE on the same shots, m
+  bool heldOutChecked = false;    // its cross-validation ran
+  double heldOutCueMedian = NAN;  // held-out median cue-ball RMSE, m (when checked)
   std::vector<std::pair<std::string, double>> params;  // fitted values
 };
 
 struct DatasetRung {
-  std::vector<std::string> laws;     // the candidate set (empty: the baseline)
-  std::string added;                 // "" for the baseline
-  std::vector<std::string> dropped;  // dropped by the backward step at this rung
-  FitResult fit;                     // in sample, every shot
-  double evidence = 0.0;             // effective delta BIC against the rung before
-  std::vector<ShotScore> shots;      // per shot, in case order
+  std::vector<std::string> laws;               // the candidate set (empty: the baseline)
+  std::string added;                           // "" for the baseline
+  std::vector<std::string> dropped;            // dropped by the backward step at this rung
+  FitResult fit;                               // in sample, every shot
+  double evidence = 0.0;                       // effective delta BIC against the rung before
+  std::vector<ShotScore> shots;                // per shot, in case order
   Quartiles cue, all, cueHeldOut, allHeldOut;  // over shots, m
-  int improved = 0;                  // shots whose in-sample cue-ball RMSE fell against the baseline
-  std::vector<DatasetCandidate> tried;  // the candidates tried for the next rung, best first
+  int improved = 0;                            // shots whose in-sample cue-ball RMSE fell against the baseline
+  std::vector<DatasetCandidate> tried;         // the candidates tried for the next rung, best first
 };
 
 struct DatasetDiagnosis {
@@ -85,15 +85,15 @@ struct DatasetDiagnosis {
   std::vector<std::string> cueBall;  // per shot: the ball that moves first (the fitted struck ball)
   std::vector<int> fold;             // per shot: its cross-validation fold
   int folds = 0;
-  double noiseFloor = 0.0;           // sample-weighted over shots, m
+  double noiseFloor = 0.0;  // sample-weighted over shots, m
   std::vector<std::string> candidates;
   std::vector<std::string> notTested;
-  std::vector<DatasetRung> ladder;   // the rungs taken, baseline first
-  std::vector<std::string> set;      // the final candidate set
-  std::string verdict;               // last stdout line, as diagnose()'s
-  std::string sentence;              // the verdict explained
+  std::vector<DatasetRung> ladder;  // the rungs taken, baseline first
+  std::vector<std::string> set;     // the final candidate set
+  std::string verdict;              // last stdout line, as diagnose()'s
+  std::string sentence;             // the verdict explained
   int evals = 0;
-  double seconds = 0.0;              // wall time (reported only)
+  double seconds = 0.0;  // wall time (reported only)
 };
 
 // Diagnoses the cases (their models get the final physics, their strikes are in the last rung).

@@ -22,17 +22,17 @@
 namespace carom {
 
 struct DetectOptions {
-  double window = 0.08;     // line-fit window on each side of a contact, s
-  double margin = 0.015;    // distance margin beyond the contact, m (plus noise and motion terms)
-  double minSpeed = 0.01;   // least normal speed before and after a cushion contact, m/s (plus 4 sigma of the fitted speed)
+  double window = 0.08;   // line-fit window on each side of a contact, s
+  double margin = 0.015;  // distance margin beyond the contact, m (plus noise and motion terms)
+  double minSpeed =
+      0.01;  // least normal speed before and after a cushion contact, m/s (plus 4 sigma of the fitted speed)
   double minChange = 0.10;  // least velocity change of a ball-ball contact, m/s
 };
 
 // Measured events in time order (Event::ball indexes `ids`; speed = normal approach speed).
 // `sigma` is the per-axis position noise (noise.h), used to widen margins and speed thresholds.
-std::vector<Event> detectEvents(const Measurement& m, const Model& model,
-                                const std::vector<std::string>& ids, double sigma,
-                                const DetectOptions& opt = {});
+std::vector<Event> detectEvents(const Measurement& m, const Model& model, const std::vector<std::string>& ids,
+                                double sigma, const DetectOptions& opt = {});
 
 // Velocity of a track over [t0, t1] by a least-squares line (false when fewer than 2 samples).
 bool trackVelocity(const Track& tr, double t0, double t1, Vec2& v, Vec2* pAtT0 = nullptr);

@@ -46,26 +46,26 @@ struct DiagnoseOptions {
 };
 
 struct CandidateResult {
-  std::string name;             // law name or baseline parameter
+  std::string name;  // law name or baseline parameter
   bool isParameter = false;
   std::vector<std::string> paramNames;
   std::vector<double> values, stdErr;
   std::vector<std::string> units;
   double rmseBefore = 0.0, rmseAfter = 0.0;  // m
-  std::vector<ParamStatus> status;  // per parameter: free, on a bound, or unmoved
-  double deltaBic = 0.0;        // effective BIC(candidate) - BIC(baseline); < 0 is better
-  double plainDeltaBic = 0.0;   // the same with every residual counted as independent
-  bool decisive = false;        // passes DiagnoseTuning::decisiveEvidence and the size floor
-  double seconds = 0.0;         // wall time (reported only)
+  std::vector<ParamStatus> status;           // per parameter: free, on a bound, or unmoved
+  double deltaBic = 0.0;                     // effective BIC(candidate) - BIC(baseline); < 0 is better
+  double plainDeltaBic = 0.0;                // the same with every residual counted as independent
+  bool decisive = false;                     // passes DiagnoseTuning::decisiveEvidence and the size floor
+  double seconds = 0.0;                      // wall time (reported only)
 };
 
 struct Rung {
-  std::vector<std::string> laws;  // the candidate set of this rung (empty: the baseline)
-  std::string added;              // the candidate this rung added ("" for the baseline)
+  std::vector<std::string> laws;     // the candidate set of this rung (empty: the baseline)
+  std::string added;                 // the candidate this rung added ("" for the baseline)
   std::vector<std::string> dropped;  // candidates the backward step dropped at this rung
-  double rmse = 0.0;              // m
-  double bic = 0.0;               // BIC of the rung's fit (every residual counted)
-  double evidence = 0.0;          // effective delta BIC against the rung before (< 0 better)
+  double rmse = 0.0;                 // m
+  double bic = 0.0;                  // BIC of the rung's fit (every residual counted)
+  double evidence = 0.0;             // effective delta BIC against the rung before (< 0 better)
   // fitted values of every free parameter of the rung (the scene's own laws and the set), with
   // standard errors (scaled for model error, see fit.h) and their status
   std::vector<std::pair<std::string, double>> params;
@@ -76,37 +76,37 @@ struct Rung {
 
 // Where the residual of the baseline leaves the noise floor, and its character.
 struct Localized {
-  std::string ball, from, to;   // segment between two events
-  double t0 = 0.0, t1 = 0.0;    // measurement clock, s
-  double rmse = 0.0;            // m
+  std::string ball, from, to;             // segment between two events
+  double t0 = 0.0, t1 = 0.0;              // measurement clock, s
+  double rmse = 0.0;                      // m
   double alongRms = 0.0, crossRms = 0.0;  // components along and across the measured motion, m
-  std::string growth;           // "jump at the impact", "linear", "quadratic", "flat"
-  double slidingShare = 0.0;    // share of the squared error while the ball slides (0..1)
-  Vec2 centroid = Vec2::Zero(); // where on the table the error sits (error-weighted), m
-  std::string character;        // one sentence
+  std::string growth;                     // "jump at the impact", "linear", "quadratic", "flat"
+  double slidingShare = 0.0;              // share of the squared error while the ball slides (0..1)
+  Vec2 centroid = Vec2::Zero();           // where on the table the error sits (error-weighted), m
+  std::string character;                  // one sentence
 };
 
 struct Diagnosis {
-  double noiseFloor = 0.0;           // m (2-D RMS)
-  double baselineRmse = 0.0;         // m, initial state fitted
+  double noiseFloor = 0.0;               // m (2-D RMS)
+  double baselineRmse = 0.0;             // m, initial state fitted
   std::vector<CandidateResult> ranking;  // best first
-  std::vector<Rung> ladder;          // baseline first
+  std::vector<Rung> ladder;              // baseline first
   std::vector<Localized> localization;
   std::optional<Divergence> firstDivergence;  // of the baseline
   std::vector<std::pair<std::string, std::string>> confounded;
-  std::vector<std::string> notTested;          // candidates left out, with the reason
-  std::vector<CandidateResult> failed;         // candidates whose fit ended worse than the baseline
-  std::vector<std::string> chosen;             // the verdict's candidate set
-  double finalRmse = 0.0;            // m, the last rung's
-  bool smallButDecisive = false;     // named although the baseline was within the floor
-  std::string verdict;               // "most likely missing: A+B", "no missing effect" or
-                                     // "no candidate explains the error (...)"
-  std::string sentence;              // the verdict with numbers
-  Model baselineModel;               // the scene's model, its own laws at their fitted values
-  Model finalModel;                  // the model of the last rung
-  std::vector<FitResult> rungFits;   // one per rung
+  std::vector<std::string> notTested;   // candidates left out, with the reason
+  std::vector<CandidateResult> failed;  // candidates whose fit ended worse than the baseline
+  std::vector<std::string> chosen;      // the verdict's candidate set
+  double finalRmse = 0.0;               // m, the last rung's
+  bool smallButDecisive = false;        // named although the baseline was within the floor
+  std::string verdict;                  // "most likely missing: A+B", "no missing effect" or
+                                        // "no candidate explains the error (...)"
+  std::string sentence;                 // the verdict with numbers
+  Model baselineModel;                  // the scene's model, its own laws at their fitted values
+  Model finalModel;                     // the model of the last rung
+  std::vector<FitResult> rungFits;      // one per rung
   int evals = 0;
-  double seconds = 0.0;              // wall time (reported only)
+  double seconds = 0.0;  // wall time (reported only)
 };
 
 // The candidate names for a model: registered laws not on (and not replacing a rule another

@@ -23,8 +23,8 @@ plot::Figure ladderFigure(const Diagnosis& d);
 
 // `figures` draws the comparison figures of the two rungs and `png` writes ladder.png (both the
 // renderer's; either may be empty).
-void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot,
-                          const std::string& sceneFile, const std::string& measuredFile,
-                          const FigureWriter& figures = nullptr, const PlotPngWriter& png = nullptr);
+void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot, const std::string& sceneFile,
+                          const std::string& measuredFile, const FigureWriter& figures = nullptr,
+                          const PlotPngWriter& png = nullptr);
 
 }  // namespace carom

@@ -115,25 +115,25 @@ struct SideVelocity {
 
 // One cushion contact read from the data.
 struct MeasuredCushionContact {
-  std::string shot;          // case name
-  double t = 0.0;            // contact time, measurement clock, s
-  int ball = -1;             // scene index
+  std::string shot;  // case name
+  double t = 0.0;    // contact time, measurement clock, s
+  int ball = -1;     // scene index
   std::string ballId;
   Cushion cushion = Cushion::Bottom;
-  Vec2 p = Vec2::Zero();     // centre on the contact line at t, m
-  double diamond = 0.0;      // position along the rail, diamonds
-  SideVelocity in, out;      // measured centre velocities just before and after
+  Vec2 p = Vec2::Zero();  // centre on the contact line at t, m
+  double diamond = 0.0;   // position along the rail, diamonds
+  SideVelocity in, out;   // measured centre velocities just before and after
   // in the cushion frame: n towards the cushion, t along the incoming tangential motion
   double vnIn = 0.0, vtIn = 0.0;    // normal (> 0 approaching) and tangential speed in, m/s
   double vnOut = 0.0, vtOut = 0.0;  // normal (< 0 leaving) and tangential speed out, m/s
-  double angleIn = 0.0;      // incidence from the normal, rad, [0, pi/2)
-  double angleOut = 0.0;     // rebound angle from the normal, rad, > 0 on the incoming side
-  double ratio = 0.0;        // normal rebound ratio -vnOut / vnIn, -
+  double angleIn = 0.0;             // incidence from the normal, rad, [0, pi/2)
+  double angleOut = 0.0;            // rebound angle from the normal, rad, > 0 on the incoming side
+  double ratio = 0.0;               // normal rebound ratio -vnOut / vnIn, -
   // the incoming spin the model is given, rad/s: with a strike (ShotEmpirics::spinSource), the
   // strike's spin carried along the ball's measured contacts (carryStrikeSpin); else rolling
   // for the measured `in` with no side spin
   Vec3 wIn = Vec3::Zero();
-  bool spinFromStrike = false;  // wIn is the carried one
+  bool spinFromStrike = false;    // wIn is the carried one
   Vec2 vOutModel = Vec2::Zero();  // the model's outgoing velocity for `in` with spin wIn
   double ratioModel = 0.0, angleOutModel = 0.0;
   // Han's cushion law inverted on this contact (incoming spin wIn): the constant e and mu that
@@ -150,11 +150,11 @@ struct BallContact {
   std::string strikerId, objectId;
   Vec2 pStriker = Vec2::Zero(), pObject = Vec2::Zero();  // centres at contact, m
   SideVelocity strikerIn, strikerOut, objectIn, objectOut;
-  double cut = NAN;          // angle between the relative approach velocity and the line of centres, rad
-  double throwAngle = NAN;   // object ball's outgoing direction from the line of centres, rad,
-                             // > 0 towards the striker's tangential motion (friction throw)
-  double throwModel = NAN;   // the model's throw for the same incoming state (rolling spins), rad
-  double mu = NAN;           // ball-ball friction giving the measured throw (ball_friction_constant)
+  double cut = NAN;         // angle between the relative approach velocity and the line of centres, rad
+  double throwAngle = NAN;  // object ball's outgoing direction from the line of centres, rad,
+                            // > 0 towards the striker's tangential motion (friction throw)
+  double throwModel = NAN;  // the model's throw for the same incoming state (rolling spins), rad
+  double mu = NAN;          // ball-ball friction giving the measured throw (ball_friction_constant)
 };
 
 // A free run of one ball between two contacts.
@@ -172,12 +172,12 @@ struct FreeRun {
 struct RollingWindow {
   std::string shot;
   int ball = -1;
-  double t = 0.0;            // window centre, s
-  Vec2 p = Vec2::Zero();     // centre position at t, m
-  Vec2 v = Vec2::Zero();     // velocity at t, m/s
-  Vec2 a = Vec2::Zero();     // measured acceleration, m/s^2
+  double t = 0.0;                // window centre, s
+  Vec2 p = Vec2::Zero();         // centre position at t, m
+  Vec2 v = Vec2::Zero();         // velocity at t, m/s
+  Vec2 a = Vec2::Zero();         // measured acceleration, m/s^2
   Vec2 residual = Vec2::Zero();  // a minus the model's cloth deceleration (Han Eq. 7), m/s^2
-  double sigmaA = 0.0;       // 1-sigma of each acceleration component, m/s^2
+  double sigmaA = 0.0;           // 1-sigma of each acceleration component, m/s^2
   double decel() const { return v.norm() > 0 ? -a.dot(v.normalized()) : 0.0; }  // along -v, m/s^2
 };
 
@@ -186,16 +186,16 @@ struct RollingWindow {
 struct RollingRun {
   std::string shot;
   int ball = -1;
-  std::vector<TrackSample> samples;  // the measured rolling part
-  double t0 = 0.0;           // reference time (its first sample), s
+  std::vector<TrackSample> samples;                           // the measured rolling part
+  double t0 = 0.0;                                            // reference time (its first sample), s
   Vec2 p = Vec2::Zero(), v = Vec2::Zero(), a = Vec2::Zero();  // the fit at t0: m, m/s, m/s^2
-  Vec2 residual = Vec2::Zero();  // a minus the model's rolling deceleration, m/s^2
-  double sigmaA = 0.0;       // 1-sigma of each component of a, m/s^2
+  Vec2 residual = Vec2::Zero();                               // a minus the model's rolling deceleration, m/s^2
+  double sigmaA = 0.0;                                        // 1-sigma of each component of a, m/s^2
 };
 
 struct ShotEmpirics {
   std::string name;
-  double sigma = 0.0;  // position noise per axis (noise.h), m
+  double sigma = 0.0;                           // position noise per axis (noise.h), m
   SpinSource spinSource = SpinSource::Rolling;  // where the incoming spins come from
   std::vector<MeasuredCushionContact> cushions;
   std::vector<BallContact> balls;
@@ -206,9 +206,9 @@ struct ShotEmpirics {
 
 // A bin of the motion field.
 struct FieldBin {
-  double x = 0.0, y = 0.0;    // bin centre, m
-  Vec2 a = Vec2::Zero();      // mean residual acceleration, m/s^2
-  int samples = 0;            // rolling windows in the bin
+  double x = 0.0, y = 0.0;  // bin centre, m
+  Vec2 a = Vec2::Zero();    // mean residual acceleration, m/s^2
+  int samples = 0;          // rolling windows in the bin
 };
 
 // A local residual force: the pull of a Gaussian dip (or the push of a bump) in the bed on the
@@ -227,20 +227,20 @@ struct Hotspot {
 struct MotionField {
   std::vector<FieldBin> bins;  // binsX * binsY, row-major from the lower-left corner
   double binW = 0.0, binH = 0.0;
-  Vec2 uniform = Vec2::Zero();   // uniform residual acceleration, m/s^2
+  Vec2 uniform = Vec2::Zero();  // uniform residual acceleration, m/s^2
   Vec2 uniformSigma = Vec2::Zero();
   // the uniform part read as a bed slope (rolling: a = 5/7 g slope), rad, docs/conventions.md §6 signs
   double slopeX = 0.0, slopeY = 0.0, slopeSigma = 0.0;
   std::vector<Hotspot> hotspots;  // strongest first
-  int windows = 0;           // rolling windows binned
-  int runs = 0;              // rolling runs behind the uniform part and the hotspots
-  double positionRms = 0.0;  // RMS per component of the rolling runs' position residuals after
-                             // their quadratics and the hotspots, m
+  int windows = 0;                // rolling windows binned
+  int runs = 0;                   // rolling runs behind the uniform part and the hotspots
+  double positionRms = 0.0;       // RMS per component of the rolling runs' position residuals after
+                                  // their quadratics and the hotspots, m
 };
 
 // Laws fitted to the scatters (fitEmpiricalLaws).
 struct EmpiricalLaws {
-  double e[3] = {NAN, NAN, NAN};   // e(v_n) = e0 + e1 v_n + e2 v_n^2 (Han Eq. 26 form)
+  double e[3] = {NAN, NAN, NAN};           // e(v_n) = e0 + e1 v_n + e2 v_n^2 (Han Eq. 26 form)
   double eConst = NAN, eConstSigma = NAN;  // the constant restitution that fits best
   int eContacts = 0;
   double mu[3] = {NAN, NAN, NAN};  // mu(theta) = mu0 + mu1 theta + mu2 theta^2 (Han Eq. 27 form)
@@ -268,8 +268,7 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tuning = {}, c
                          bool fitStrike = false);
 
 // Bins the rolling windows of every shot, separates the uniform part and finds hotspots.
-MotionField motionField(const std::vector<ShotEmpirics>& shots, const Model& model,
-                        const EmpiricalTuning& tuning = {});
+MotionField motionField(const std::vector<ShotEmpirics>& shots, const Model& model, const EmpiricalTuning& tuning = {});
 
 // Fits e(v_n), mu(theta) and mu_ball to the contacts' inverted values.
 EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Model& model);

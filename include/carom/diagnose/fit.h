@@ -38,9 +38,9 @@ namespace carom {
 
 // A free physics parameter: a baseline one (law empty) or one of an enabled law's.
 struct FreeParam {
-  std::string name;   // as reported: "mu_cloth", "slope_y", or "law.param" when ambiguous
-  std::string law;    // label of the enabled law, "" for a baseline parameter
-  int index = -1;     // parameter index in the law
+  std::string name;  // as reported: "mu_cloth", "slope_y", or "law.param" when ambiguous
+  std::string law;   // label of the enabled law, "" for a baseline parameter
+  int index = -1;    // parameter index in the law
   std::string unit;
   double lo = 0.0, hi = 0.0;
 };
@@ -69,15 +69,15 @@ struct FitCase {
 };
 
 struct FitOptions {
-  int starts = 3;          // starts of the global search
-  int globalEvals = 120;   // Nelder-Mead evaluations per start
-  int rounds = 2;          // alternations (several shots)
-  bool progress = false;   // one line per stage on stderr
-  bool holdStrike = false; // keep each shot's strike as given (only the clock offset is free)
-  bool profile = true;     // 1-2 parameters: a grid with every strike refitted at each point
-  bool refine = true;      // Levenberg-Marquardt refinement in every window (false: only the global
-                           // search and the profile choose, as when the refinement rejects every step)
-  int jobs = 1;            // shots simulated and fitted on this many threads (the result is the same for any)
+  int starts = 3;           // starts of the global search
+  int globalEvals = 120;    // Nelder-Mead evaluations per start
+  int rounds = 2;           // alternations (several shots)
+  bool progress = false;    // one line per stage on stderr
+  bool holdStrike = false;  // keep each shot's strike as given (only the clock offset is free)
+  bool profile = true;      // 1-2 parameters: a grid with every strike refitted at each point
+  bool refine = true;       // Levenberg-Marquardt refinement in every window (false: only the global
+                            // search and the profile choose, as when the refinement rejects every step)
+  int jobs = 1;             // shots simulated and fitted on this many threads (the result is the same for any)
   // How the profile judges each grid point: every strike fitted from scratch (the default), or
   // refined from the current ones by Levenberg-Marquardt (about ten times fewer simulations;
   // over many shots one strike's basin matters little) on the general evolver only (motion
@@ -119,22 +119,22 @@ struct FitResult {
   // stdErr is the profile's for an OnGrid parameter and where it exceeds the Jacobian's by
   // FitTuning::profileSeFactor, the Jacobian's otherwise.
   Eigen::VectorXd stdErrJacobian, stdErrProfile;
-  Eigen::MatrixXd corr;           // correlations of the parameters
-  double rmse = 0.0;              // all shots, balls and samples, m
-  double rss = 0.0;               // sum of squared residuals (x and y), m^2
-  int residuals = 0;              // number of residuals (2 per sample)
-  int dof = 0;                    // free numbers in the fit (physics + 5 per shot)
+  Eigen::MatrixXd corr;  // correlations of the parameters
+  double rmse = 0.0;     // all shots, balls and samples, m
+  double rss = 0.0;      // sum of squared residuals (x and y), m^2
+  int residuals = 0;     // number of residuals (2 per sample)
+  int dof = 0;           // free numbers in the fit (physics + 5 per shot)
   std::vector<CaseFit> cases;
-  int evals = 0;                  // simulations run
-  double seconds = 0.0;           // wall time (reported, never used for a decision)
-  bool profiled = false;          // the profile grid ran (its start strikes did not matter)
-  Eigen::VectorXd start;          // per parameter: the value the fit started from
+  int evals = 0;                    // simulations run
+  double seconds = 0.0;             // wall time (reported, never used for a decision)
+  bool profiled = false;            // the profile grid ran (its start strikes did not matter)
+  Eigen::VectorXd start;            // per parameter: the value the fit started from
   std::vector<ParamStatus> status;  // per parameter
-  double rho = 0.0;               // lag-1 autocorrelation of the residuals (0..maxRho)
-  double seScale = 1.0;           // factor applied to the Gauss-Newton standard errors
-  double noiseFloor = 0.0;        // noise floor of the data (2-D RMS, sample-weighted), m
-  bool modelError = false;        // RMSE above FitTuning::modelErrorFloors noise floors
-  double startRmse = 0.0;         // RMSE at the start (strikes and physics as given), m
+  double rho = 0.0;                 // lag-1 autocorrelation of the residuals (0..maxRho)
+  double seScale = 1.0;             // factor applied to the Gauss-Newton standard errors
+  double noiseFloor = 0.0;          // noise floor of the data (2-D RMS, sample-weighted), m
+  bool modelError = false;          // RMSE above FitTuning::modelErrorFloors noise floors
+  double startRmse = 0.0;           // RMSE at the start (strikes and physics as given), m
   // BIC of the fit: N ln(RSS / N) + k ln N with N residuals and k free numbers
   double bic() const;
   // the number of independent residuals: N (1 - rho) / (1 + rho)
@@ -148,7 +148,7 @@ double deltaBicEffective(const FitResult& fit, const FitResult& reference);
 
 // Fits `params` (which may be empty: initial states only). The cases' models get the fitted
 // values. Initial states are fitted from scratch unless `initial` gives them (one per case).
-FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& params,
-                     const FitOptions& opt = {}, const std::vector<InitialFit>* initial = nullptr);
+FitResult fitPhysics(std::vector<FitCase>& cases, const std::vector<FreeParam>& params, const FitOptions& opt = {},
+                     const std::vector<InitialFit>* initial = nullptr);
 
 }  // namespace carom

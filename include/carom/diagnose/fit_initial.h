@@ -40,12 +40,12 @@
 namespace carom {
 
 struct InitialFitOptions {
-  int ball = -1;              // struck ball (scene index), -1: the first ball that moves in the data
-  bool fitTimeOffset = true;  // fit the clock offset as well (else keep timeOffset or the estimate)
+  int ball = -1;                     // struck ball (scene index), -1: the first ball that moves in the data
+  bool fitTimeOffset = true;         // fit the clock offset as well (else keep timeOffset or the estimate)
   std::optional<double> timeOffset;  // known measurement time of the strike, s (else estimated)
-  bool fitElevation = false;  // free the cue elevation (masse, swerve)
-  double maxOffset = 0.8;     // largest |side|, |height| tip offset, ball radii (radius <= this)
-  double maxSpeed = 10.0;     // m/s
+  bool fitElevation = false;         // free the cue elevation (masse, swerve)
+  double maxOffset = 0.8;            // largest |side|, |height| tip offset, ball radii (radius <= this)
+  double maxSpeed = 10.0;            // m/s
   // data the final stage fits: < 0 (default): the whole measurement; > 0: that many seconds
   // after the strike; 0: through the struck ball's `events`-th measured impact (+0.25 s, at most
   // 5 s), leaving the rest of the shot as a test of the physics (small spin errors then grow
@@ -63,11 +63,11 @@ struct InitialFitOptions {
   // basin window) moves the guess when the first samples showed an outgoing direction (a ball
   // that meets a cushion within a frame or two of the strike)
   bool aimRing = true;
-  int maxEvals = 3000;        // simulation budget (the stages share it out; a guide, not a cap)
+  int maxEvals = 3000;  // simulation budget (the stages share it out; a guide, not a cap)
 };
 
 struct InitialFit {
-  bool ok = false;            // false when no ball moves in the data
+  bool ok = false;  // false when no ball moves in the data
   int ball = -1;
   Strike strike;              // the fitted strike (speed set)
   double timeOffset = 0.0;    // measurement time of the strike, s

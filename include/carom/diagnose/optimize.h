@@ -37,10 +37,10 @@ using Objective = std::function<double(const VecX& x)>;
 using Residuals = std::function<void(const VecX& x, VecX& r)>;
 
 struct OptimizeResult {
-  VecX x;              // best point found (inside the box)
-  double f = 0.0;      // objective there (|r|^2 for least squares)
-  int evals = 0;       // objective (or residual) evaluations
-  int restarts = 0;    // Nelder-Mead restarts used
+  VecX x;                  // best point found (inside the box)
+  double f = 0.0;          // objective there (|r|^2 for least squares)
+  int evals = 0;           // objective (or residual) evaluations
+  int restarts = 0;        // Nelder-Mead restarts used
   bool converged = false;  // stopped on the tolerances rather than the evaluation cap
 };
 
@@ -53,21 +53,20 @@ struct NelderMeadOptions {
 };
 
 // Minimises f from x0 (clamped into the box).
-OptimizeResult nelderMead(const Objective& f, const VecX& x0, const Box& box,
-                          const NelderMeadOptions& opt = {});
+OptimizeResult nelderMead(const Objective& f, const VecX& x0, const Box& box, const NelderMeadOptions& opt = {});
 
 // Runs nelderMead from every start (each with opt.maxEvals) and returns the best result; evals
 // is the total.
-OptimizeResult nelderMeadMultiStart(const Objective& f, const std::vector<VecX>& starts,
-                                    const Box& box, const NelderMeadOptions& opt = {});
+OptimizeResult nelderMeadMultiStart(const Objective& f, const std::vector<VecX>& starts, const Box& box,
+                                    const NelderMeadOptions& opt = {});
 
 struct LevenbergMarquardtOptions {
   int maxIterations = 30;
-  int maxEvals = 1000;     // residual evaluations, Jacobian columns included
-  double relStep = 1e-5;   // finite-difference step, fraction of each box range
-  double lambda0 = 1e-3;   // initial damping (relative to the diagonal of J^T J)
-  double fTol = 1e-10;     // stop when a step lowers |r|^2 by less than this fraction
-  double xTol = 1e-9;      // stop when the step is below this fraction of each range
+  int maxEvals = 1000;    // residual evaluations, Jacobian columns included
+  double relStep = 1e-5;  // finite-difference step, fraction of each box range
+  double lambda0 = 1e-3;  // initial damping (relative to the diagonal of J^T J)
+  double fTol = 1e-10;    // stop when a step lowers |r|^2 by less than this fraction
+  double xTol = 1e-9;     // stop when the step is below this fraction of each range
 };
 
 // Minimises |r(x)|^2 from x0 (clamped into the box).

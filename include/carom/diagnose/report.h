@@ -22,13 +22,13 @@ struct ReportInput {
   std::string sceneFile;
   std::string measuredFile;
   const Model* model = nullptr;
-  const Simulation* shot = nullptr;            // the simulation compared
+  const Simulation* shot = nullptr;  // the simulation compared
   const Measurement* measurement = nullptr;
   const Comparison* comparison = nullptr;
-  const State* initial = nullptr;        // state right after the strike (what was simulated)
-  std::optional<InitialFit> fit;         // when --fit-initial ran
-  std::optional<double> rmseBeforeFit;   // RMSE with the scene's own initial state, m
-  bool usedFit = false;                  // the fitted state is the one compared
+  const State* initial = nullptr;       // state right after the strike (what was simulated)
+  std::optional<InitialFit> fit;        // when --fit-initial ran
+  std::optional<double> rmseBeforeFit;  // RMSE with the scene's own initial state, m
+  bool usedFit = false;                 // the fitted state is the one compared
 };
 
 // A figure written next to report.md.

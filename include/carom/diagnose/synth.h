@@ -39,8 +39,7 @@ HiddenEffect parseHiddenEffect(const std::string& spec, const std::string& what 
 
 // Applies the effects to a model (turning laws on, setting parameters). Throws InputError for an
 // unknown law or parameter (with the closest valid name).
-void applyHiddenEffects(Model& model, const std::vector<HiddenEffect>& effects,
-                        const std::string& what = "--effect");
+void applyHiddenEffects(Model& model, const std::vector<HiddenEffect>& effects, const std::string& what = "--effect");
 
 // Samples `shot` at the frame rate and adds noise and drops. Frames run from
 // strikeTime - before to strikeTime + restTime + after on the measurement clock. Like a tracker

@@ -21,9 +21,9 @@ struct FitTuning {
   // Profile (one or two free parameters): a grid over the search box, every shot's strike
   // refitted from scratch at each point, then rounds of halved spacing around the best point.
   // On the exact evolver a strike fit costs about 300 simulations of ~50 us.
-  int profileGrid1 = 9;       // points for one parameter
-  int profileGrid2 = 5;       // points per axis for two
-  int profileRounds = 4;      // halvings around the best point: 1/16 of a grid step
+  int profileGrid1 = 9;   // points for one parameter
+  int profileGrid2 = 5;   // points per axis for two
+  int profileRounds = 4;  // halvings around the best point: 1/16 of a grid step
   int profileStrikeEvals = 300;
   // The same on the general evolver (motion effects): each simulation costs several times
   // more, so a coarser grid with fewer halvings and a shorter strike fit.

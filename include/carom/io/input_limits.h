@@ -47,8 +47,10 @@ inline void checkFrameBudget(double fps, double duration, double perFrame, doubl
   const double n = (std::floor(fps * duration) + 1.0) * perFrame;
   if (n <= limit) return;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%.3g %s (%g frames/s over %.3g s) exceed the limit of %.3g: lower the frame rate "
-                "or the duration (docs/bad-inputs.md)", n, what, fps, duration, limit);
+  std::snprintf(buf, sizeof buf,
+                "%.3g %s (%g frames/s over %.3g s) exceed the limit of %.3g: lower the frame rate "
+                "or the duration (docs/bad-inputs.md)",
+                n, what, fps, duration, limit);
   throw InputError(where, buf);
 }
 

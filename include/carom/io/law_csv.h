@@ -19,7 +19,6 @@ void writeSweepCsv(std::ostream& out, LawKind kind, const std::vector<SweepRow>&
 // `vx1,vy1,wx1,wy1,wz1,vx2,vy2,wx2,wy2,wz2,x1,y1,x2,y2`; columns are found by header name, the
 // header and every other column are kept as they are. Throws InputError naming `where` and the
 // line for a missing column, a wrong cell count, a non-finite number or an unknown cushion.
-std::string applyLawToStatesCsv(const ImpactLaw& law, const std::string& csv,
-                                const std::string& where);
+std::string applyLawToStatesCsv(const ImpactLaw& law, const std::string& csv, const std::string& where);
 
 }  // namespace carom

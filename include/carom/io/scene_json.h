@@ -15,12 +15,12 @@ struct FramesSpec {
 };
 
 struct Scene {
-  std::string source;          // file name (or "<string>") for messages
+  std::string source;  // file name (or "<string>") for messages
   Model model;
-  State initial;               // before the strike
+  State initial;  // before the strike
   std::optional<Strike> strike;
   FramesSpec frames;
-  int cueBall = 0;             // the struck ball, or the first moving ball
+  int cueBall = 0;  // the struck ball, or the first moving ball
 
   // The state right after the strike (the initial state when there is none).
   State struck() const;

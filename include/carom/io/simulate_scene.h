@@ -10,7 +10,7 @@ namespace carom {
 // `strike` event logged for ball `strikeBall` (-1: none), run until every ball rests or until
 // `maxTime` (s, simulated time; the EvolveOptions default otherwise). Other caps as EvolveOptions.
 Simulation simulateStruck(const Model& model, const State& afterStrike, int strikeBall,
-                    double maxTime = EvolveOptions{}.maxTime);
+                          double maxTime = EvolveOptions{}.maxTime);
 
 // The scene's shot: its strike applied (Scene::struck), the struck ball's `strike` event logged
 // (none when the scene has no strike).

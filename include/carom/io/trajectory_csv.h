@@ -10,8 +10,7 @@
 namespace carom {
 
 // t,ball,x,y,vx,vy,wx,wy,wz,phase — one row per frame and ball.
-void writeTrajectoryCsv(std::ostream& out, const std::vector<std::string>& ids,
-                        const std::vector<Frame>& frames);
+void writeTrajectoryCsv(std::ostream& out, const std::vector<std::string>& ids, const std::vector<Frame>& frames);
 // t,type,ball,other,x,y,diamond — one row per event.
 void writeEventsCsv(std::ostream& out, const Simulation& shot);
 

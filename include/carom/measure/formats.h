@@ -38,8 +38,7 @@ struct ReadOptions {
 MeasureFormat detectMeasureFormat(const std::string& text, const std::string& source);
 
 // Reads a measurement from text or a file in the given (or detected) format.
-Measurement parseMeasurement(const std::string& text, const std::string& source,
-                             const ReadOptions& opt = {});
+Measurement parseMeasurement(const std::string& text, const std::string& source, const ReadOptions& opt = {});
 Measurement readMeasurement(const std::string& path, const ReadOptions& opt = {});
 
 // The individual readers (InputError with file and line on bad input).
@@ -47,8 +46,7 @@ Measurement parseCaromCsv(const std::string& text, const std::string& source);
 Measurement parsePixelCsv(const std::string& text, const std::string& source, const ReadOptions& opt);
 Measurement parseTrackerText(const std::string& text, const std::string& source);
 Measurement parseKinoveaCsv(const std::string& text, const std::string& source);
-Measurement parseMyWebSportJson(const std::string& text, const std::string& source,
-                                const ReadOptions& opt);
+Measurement parseMyWebSportJson(const std::string& text, const std::string& source, const ReadOptions& opt);
 
 // Writers: the same layouts, so every reader round-trips. Pixel output needs the homography;
 // mywebsport output normalises by 2.84 x 1.42 m and gives BallColor 1/2/3 to white/yellow/red.

@@ -17,8 +17,8 @@ namespace carom {
 
 // One measured position of a ball centre.
 struct TrackSample {
-  double t = 0.0;          // s, in the measurement's own clock
-  Vec2 p = Vec2::Zero();   // ball centre in the table frame, m
+  double t = 0.0;         // s, in the measurement's own clock
+  Vec2 p = Vec2::Zero();  // ball centre in the table frame, m
 };
 
 // All samples of one ball, sorted by time, no two at the same time.
@@ -35,10 +35,10 @@ struct Track {
 };
 
 struct Measurement {
-  std::string source;               // file name (or "<string>") for messages
-  std::string format;               // reader that produced it: "carom", "pixel", "tracker", ...
-  std::vector<Track> tracks;        // one per ball, in order of first appearance
-  std::vector<std::string> notes;   // repairs and assumptions, one sentence each
+  std::string source;              // file name (or "<string>") for messages
+  std::string format;              // reader that produced it: "carom", "pixel", "tracker", ...
+  std::vector<Track> tracks;       // one per ball, in order of first appearance
+  std::vector<std::string> notes;  // repairs and assumptions, one sentence each
 
   const Track* find(const std::string& ball) const;  // nullptr when absent
   Track* find(const std::string& ball);
@@ -62,8 +62,7 @@ struct RawSample {
 // averages two different positions of one ball at one time when they are at most
 // kMaxSameTimeDistance apart (noted: a clock snapped to a coarse grid does that) and throws
 // InputError when they are further apart, or for a non-finite time.
-Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& source,
-                             const std::string& format);
+Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& source, const std::string& format);
 
 // Checks a measurement against the balls of a scene: every track must name a known ball
 // (InputError listing the known ids otherwise). Samples whose centre lies more than `tolerance`

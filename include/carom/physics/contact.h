@@ -33,7 +33,6 @@ struct BallContactOutcome {
 // Balls b1 and b2 touch. a1, a2 are their centre accelerations just before (the cloth's plus any
 // motion effect's; for the push rule of docs/physics.md). Applies the ball-ball law, then the
 // push rule, and classifies both.
-BallContactOutcome resolveBallContact(const Model& model, BallState& b1, BallState& b2,
-                                      const Vec2& a1, const Vec2& a2);
+BallContactOutcome resolveBallContact(const Model& model, BallState& b1, BallState& b2, const Vec2& a1, const Vec2& a2);
 
 }  // namespace carom

@@ -14,8 +14,7 @@ namespace carom {
 // Horizontal unit vector from a ball centre towards cushion c (the values of cushionNormal, by
 // reference for the event searches' inner loops).
 inline const Vec2& noseNormal(Cushion c) {
-  static const std::array<Vec2, 4> kNormals = {Vec2(0.0, -1.0), Vec2(1.0, 0.0), Vec2(0.0, 1.0),
-                                               Vec2(-1.0, 0.0)};
+  static const std::array<Vec2, 4> kNormals = {Vec2(0.0, -1.0), Vec2(1.0, 0.0), Vec2(0.0, 1.0), Vec2(-1.0, 0.0)};
   return kNormals[size_t(c)];
 }
 

@@ -17,11 +17,11 @@ struct Event {
   double t = 0.0;
   EventType type = EventType::Strike;
   int ball = -1;
-  int other = -1;            // ball index for BallBall, else -1
+  int other = -1;                     // ball index for BallBall, else -1
   Cushion cushion = Cushion::Bottom;  // for BallCushion
-  Vec2 p = Vec2::Zero();     // centre of `ball` at the event, m
-  double diamond = 0.0;      // BallCushion: position along the rail in diamonds
-  double speed = 0.0;        // impacts: normal approach speed, m/s
+  Vec2 p = Vec2::Zero();              // centre of `ball` at the event, m
+  double diamond = 0.0;               // BallCushion: position along the rail in diamonds
+  double speed = 0.0;                 // impacts: normal approach speed, m/s
 };
 
 }  // namespace carom

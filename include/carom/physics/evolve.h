@@ -16,8 +16,8 @@ struct Segment {
 };
 
 struct EvolveOptions {
-  int maxEvents = 20000;      // cap on events per shot (counted warning when hit)
-  double maxTime = 600.0;     // cap on simulated time, s
+  int maxEvents = 20000;       // cap on events per shot (counted warning when hit)
+  double maxTime = 600.0;      // cap on simulated time, s
   bool recordSegments = true;  // keep every ball's segments (needed for sampling)
   int strikeBall = -1;         // ball to log a `strike` event for at the start, or -1
 };
@@ -37,11 +37,11 @@ BallState hermite(const Knot& k0, const Knot& k1, double t);
 // A simulated shot: every event, every ball's path as segments, and the final state.
 struct Simulation {
   std::vector<std::string> ids;
-  std::vector<Event> events;                 // in time order, starting with the strike
-  std::vector<std::vector<Segment>> paths;   // per ball, in time order (phase pieces)
-  std::vector<std::vector<Knot>> knots;      // general evolver only: per ball, dense output
-  State final;                               // state at rest (or at the cap)
-  double restTime = 0.0;                     // time the last ball came to rest, s
+  std::vector<Event> events;                // in time order, starting with the strike
+  std::vector<std::vector<Segment>> paths;  // per ball, in time order (phase pieces)
+  std::vector<std::vector<Knot>> knots;     // general evolver only: per ball, dense output
+  State final;                              // state at rest (or at the cap)
+  double restTime = 0.0;                    // time the last ball came to rest, s
 
   double startTime() const { return paths.empty() || paths[0].empty() ? 0.0 : paths[0].front().t0; }
   // State of ball i at time t (after any event at t); exact for the exact evolver, cubic
@@ -61,14 +61,14 @@ Simulation evolveExact(const Model& model, const State& initial, const EvolveOpt
 // and regula falsi, the same impact laws and conventions as the exact evolver. Safe to call
 // from several threads at once (on copies of a model, or one shared const model).
 struct GeneralOptions {
-  double tol = 1e-10;   // local error tolerance (absolute, m, m/s, rad/s)
+  double tol = 1e-10;  // local error tolerance (absolute, m, m/s, rad/s)
   // longest step that holds a ball's friction direction (rolling slower than 5 cm/s or sliding
   // with less than 0.5 m/s of slip, docs/physics.md), s: its error grows with it (about 0.1 mm
   // over a sloped three-cushion shot at 0.05 s); a step with no ball sliding may be 5x longer
   double maxStep = 0.05;
 };
 Simulation evolveGeneral(const Model& model, const State& initial, const EvolveOptions& opt = {},
-                   const GeneralOptions& gopt = {});
+                         const GeneralOptions& gopt = {});
 
 // Runs the shot with the evolver the model needs: the exact one when every active law has a
 // closed form (the baseline), the general one otherwise. Use this unless you need a specific one.

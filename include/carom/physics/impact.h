@@ -12,10 +12,10 @@ double hanRailFriction(double incidence);
 
 // What a cushion impact did, for logs and tests.
 struct CushionImpactInfo {
-  double e = 0.0;     // restitution used
-  double mu = 0.0;    // friction used
-  double Pn = 0.0;    // normal impulse, N s (Han Eq. 17)
-  double Pt = 0.0;    // tangential impulse, N s (Han Eq. 18/19)
+  double e = 0.0;         // restitution used
+  double mu = 0.0;        // friction used
+  double Pn = 0.0;        // normal impulse, N s (Han Eq. 17)
+  double Pt = 0.0;        // tangential impulse, N s (Han Eq. 18/19)
   bool sticking = false;  // slip stopped during the impact (CASE 1-1)
   bool plastic = false;   // approach below 1 mm/s: no rebound (docs/conventions.md §3)
 };
@@ -26,8 +26,8 @@ struct CushionImpactInfo {
 CushionImpactInfo hanCushionImpact(const Model& model, BallState& b, const Vec2& n);
 
 // The same law on bare velocities (used by `carom law` and tests).
-CushionImpactInfo hanCushionImpact(const BallSpec& ball, double eps, double eRail, double muRail,
-                                   Vec2& v, Vec3& w, const Vec2& n);
+CushionImpactInfo hanCushionImpact(const BallSpec& ball, double eps, double eRail, double muRail, Vec2& v, Vec3& w,
+                                   const Vec2& n);
 
 // Frictionless ball-ball impact along the line of centres (Han Eq. 11), equal masses.
 // Spins are unchanged. Returns the normal approach speed (m/s).

@@ -57,8 +57,8 @@ struct Law {
   // CushionImpact: replace v, w of `b` hitting the cushion whose outward normal is n. `data` is
   // the law's per-scene data (rail_formula's expressions; nullptr when the law was activated
   // without a scene, e.g. by `carom law`); the law must not write into it.
-  void (*cushion)(const BallSpec& ball, const PhysicsParams& base, const double* p, const void* data,
-                  const Vec2& n, BallState& b) = nullptr;
+  void (*cushion)(const BallSpec& ball, const PhysicsParams& base, const double* p, const void* data, const Vec2& n,
+                  BallState& b) = nullptr;
   // BallImpact: replace v, w of both balls at contact (b1 at p1 touching b2 at p2).
   void (*ballBall)(const BallSpec& ball, const PhysicsParams& base, const double* p, BallState& b1,
                    BallState& b2) = nullptr;
@@ -89,7 +89,7 @@ struct ActiveLaw {
   std::vector<double> params;
   std::vector<ParamInfo> info;
   std::shared_ptr<const void> data;  // per-scene data (a compiled formula), may be empty
-  std::string label;                  // name as written in the scene
+  std::string label;                 // name as written in the scene
 };
 
 // The registry, in list order (fixed, so output is reproducible).

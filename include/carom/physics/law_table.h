@@ -38,8 +38,7 @@ std::vector<std::string> impactLawNames();
 // the `key=value` overrides: a key of the law's parameter table first, else a baseline parameter
 // (eps, e_ball, e_rail, mu_rail, ...). Throws InputError for an unknown name or key, a value out
 // of its bounds, or a law that is not an impact law.
-ImpactLaw makeImpactLaw(const std::string& name,
-                        const std::vector<std::pair<std::string, double>>& overrides = {},
+ImpactLaw makeImpactLaw(const std::string& name, const std::vector<std::pair<std::string, double>>& overrides = {},
                         const std::string& preset = "han2005");
 
 // The grid of a sweep. Side spin and top spin are in units of the rolling spin V/R of the

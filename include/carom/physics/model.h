@@ -13,8 +13,8 @@ namespace carom {
 
 // Ball constants shared by all balls of a set.
 struct BallSpec {
-  double R = 0.03275;  // radius, m
-  double m = 0.230;    // mass, kg
+  double R = 0.03275;                                 // radius, m
+  double m = 0.230;                                   // mass, kg
   double inertia() const { return 0.4 * m * R * R; }  // I = 2/5 m R^2, kg m^2
 };
 
@@ -73,10 +73,10 @@ struct Model {
   }
 
   // derived constants of the baseline motion (Han Eq. 6-8)
-  double slideDecel() const { return params.mu_cloth * params.g; }            // |dv/dt| sliding
-  double rollDecel() const { return 5.0 / 7.0 * params.M_R / (ball.m * ball.R); }  // Eq. 7
+  double slideDecel() const { return params.mu_cloth * params.g; }                    // |dv/dt| sliding
+  double rollDecel() const { return 5.0 / 7.0 * params.M_R / (ball.m * ball.R); }     // Eq. 7
   double spinDecel() const { return 2.5 * params.M_z / (ball.m * ball.R * ball.R); }  // Eq. 6
-  double thetaA() const { return std::asin(params.eps / ball.R); }             // Fig. 5
+  double thetaA() const { return std::asin(params.eps / ball.R); }                    // Fig. 5
 };
 
 // Presets of docs/conventions.md §1. Throws InputError for an unknown name (with the closest known name).

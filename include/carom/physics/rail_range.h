@@ -21,12 +21,12 @@ struct RailLawRange {
 };
 
 struct RailRangeCount {
-  bool eq26 = false;      // the shot's cushion impacts used Eq. 26 (no constant e_rail, no
-                          // cushion law replacing Han's)
-  int impacts = 0;        // ball-cushion impacts of the shot
-  int below = 0;          // ... with a normal approach speed below vLow (counted only with eq26)
-  int above = 0;          // ... above vHigh (counted only with eq26)
-  double fastest = 0.0;   // largest normal approach speed of any cushion impact, m/s
+  bool eq26 = false;     // the shot's cushion impacts used Eq. 26 (no constant e_rail, no
+                         // cushion law replacing Han's)
+  int impacts = 0;       // ball-cushion impacts of the shot
+  int below = 0;         // ... with a normal approach speed below vLow (counted only with eq26)
+  int above = 0;         // ... above vHigh (counted only with eq26)
+  double fastest = 0.0;  // largest normal approach speed of any cushion impact, m/s
 };
 
 RailRangeCount countRailRange(const Model& model, const Simulation& shot, const RailLawRange& range = {});

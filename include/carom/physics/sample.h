@@ -13,7 +13,6 @@ struct Frame {
 
 // Samples at t = t0 + k / fps for k = 0, 1, ... up to `until` (s; a negative value means the
 // rest time, the last frame being the first one at or after rest).
-std::vector<Frame> sampleFrames(const Model& model, const Simulation& shot, double fps,
-                                double until = -1.0);
+std::vector<Frame> sampleFrames(const Model& model, const Simulation& shot, double fps, double until = -1.0);
 
 }  // namespace carom

@@ -13,11 +13,11 @@ enum class Stroke { Normal, Draw, Follow };
 
 // A strike in physical terms. Exactly one of speed / cueSpeed / impulse is set.
 struct Strike {
-  int ball = 0;               // index of the struck ball
-  double aimDeg = 0.0;        // direction of the stroke in the table plane, deg from +x (CCW)
-  double side = 0.0;          // tip offset at the contact point, ball radii, + = right
-  double height = 0.0;        // tip offset, ball radii, + = above the centre
-  double elevationDeg = 0.0;  // cue elevation above the table plane, deg
+  int ball = 0;                    // index of the struck ball
+  double aimDeg = 0.0;             // direction of the stroke in the table plane, deg from +x (CCW)
+  double side = 0.0;               // tip offset at the contact point, ball radii, + = right
+  double height = 0.0;             // tip offset, ball radii, + = above the centre
+  double elevationDeg = 0.0;       // cue elevation above the table plane, deg
   std::optional<double> speed;     // ball speed right after the strike, m/s
   std::optional<double> cueSpeed;  // cue speed just before impact, m/s (uses cue_mass, e_tip)
   std::optional<double> impulse;   // impulse along the cue, N s
@@ -33,7 +33,6 @@ inline constexpr double kTipContactTime = 1e-3;  // s
 
 // The velocity and spin the strike gives the ball (replaces v and w; phase is classified).
 // Throws InputError (with `where`) for a tip offset outside the ball (side^2 + height^2 >= 1).
-void applyStrike(const Model& model, const Strike& strike, State& state,
-                 const std::string& where = "shot");
+void applyStrike(const Model& model, const Strike& strike, State& state, const std::string& where = "shot");
 
 }  // namespace carom

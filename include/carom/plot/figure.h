@@ -26,11 +26,11 @@ struct Tick {
 };
 
 struct Axis {
-  std::string label;                      // quantity and unit, e.g. "error (mm)"
-  AxisScale scale = AxisScale::Linear;    // Log: values <= 0 are dropped and counted
-  double min = std::nan("");              // fixed lower end, axis units (NaN: from the data)
-  double max = std::nan("");              // fixed upper end, axis units (NaN: from the data)
-  std::vector<Tick> ticks;                // empty: nice ticks; else exactly these, no others
+  std::string label;                    // quantity and unit, e.g. "error (mm)"
+  AxisScale scale = AxisScale::Linear;  // Log: values <= 0 are dropped and counted
+  double min = std::nan("");            // fixed lower end, axis units (NaN: from the data)
+  double max = std::nan("");            // fixed upper end, axis units (NaN: from the data)
+  std::vector<Tick> ticks;              // empty: nice ticks; else exactly these, no others
 };
 
 enum class SeriesStyle {
@@ -41,15 +41,15 @@ enum class SeriesStyle {
 };
 
 struct Series {
-  std::string label;               // legend text; empty: not in the legend
-  std::vector<double> x;           // axis units (n)
-  std::vector<double> y;           // axis units (n)
+  std::string label;      // legend text; empty: not in the legend
+  std::vector<double> x;  // axis units (n)
+  std::vector<double> y;  // axis units (n)
   SeriesStyle style = SeriesStyle::Line;
-  std::optional<Colour> colour;    // none: the next colour of the palette
-  std::vector<double> yErr;        // empty, or (n): half-length of a vertical error bar, y units
-  double width = 1.8;              // line width, px
-  double markerSize = 6.0;         // marker diameter, px
-  std::vector<double> dash;        // Dashed: lengths drawn, skipped, ... px (empty: 7, 4)
+  std::optional<Colour> colour;  // none: the next colour of the palette
+  std::vector<double> yErr;      // empty, or (n): half-length of a vertical error bar, y units
+  double width = 1.8;            // line width, px
+  double markerSize = 6.0;       // marker diameter, px
+  std::vector<double> dash;      // Dashed: lengths drawn, skipped, ... px (empty: 7, 4)
 };
 
 enum class RefDirection { Horizontal, Vertical };
@@ -58,25 +58,25 @@ enum class RefDirection { Horizontal, Vertical };
 // time (Vertical, at x = value), with its label written beside it.
 struct RefLine {
   RefDirection direction = RefDirection::Horizontal;
-  double value = 0.0;              // y (Horizontal) or x (Vertical), axis units
-  std::string label;               // empty: no label
+  double value = 0.0;  // y (Horizontal) or x (Vertical), axis units
+  std::string label;   // empty: no label
   Colour colour = 0x666666;
   bool dashed = true;
-  double width = 1.2;              // px
+  double width = 1.2;  // px
 };
 
 // Auto: the inside corner covering the fewest data points, above the panel when all cover some.
 enum class LegendPlace { Auto, TopRight, TopLeft, BottomRight, BottomLeft, Above, None };
 
 struct Figure {
-  std::string title;               // above the panel (empty: none)
+  std::string title;  // above the panel (empty: none)
   Axis x, y;
-  std::vector<Series> series;      // drawn in order, later on top
-  std::vector<RefLine> refs;       // drawn beneath the series
+  std::vector<Series> series;  // drawn in order, later on top
+  std::vector<RefLine> refs;   // drawn beneath the series
   LegendPlace legend = LegendPlace::Auto;
-  int width = 800;                 // px (the SVG's user units and the PNG's pixels)
-  int height = 500;                // px
-  double fontSize = 13.0;          // tick labels, px; titles and labels scale from it
+  int width = 800;         // px (the SVG's user units and the PNG's pixels)
+  int height = 500;        // px
+  double fontSize = 13.0;  // tick labels, px; titles and labels scale from it
 };
 
 // Several panels side by side and row by row (a sweep per speed, say), sharing one title.

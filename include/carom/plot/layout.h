@@ -63,13 +63,13 @@ struct FigureLayout {
   int width = 0, height = 0;  // px
   Colour background = 0xffffff;
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the last panel's data area, px
-  std::vector<LaidLine> dataLines;     // grid, reference lines, series (clipped to the panel)
+  std::vector<LaidLine> dataLines;        // grid, reference lines, series (clipped to the panel)
   std::vector<LaidMarker> dataMarkers;
-  std::vector<LaidRect> boxes;         // legend background
-  std::vector<LaidLine> overLines;     // frame, ticks, legend swatches
+  std::vector<LaidRect> boxes;      // legend background
+  std::vector<LaidLine> overLines;  // frame, ticks, legend swatches
   std::vector<LaidMarker> overMarkers;
   std::vector<LaidText> texts;
-  int dropped = 0;   // data points not drawn: <= 0 on a log axis
+  int dropped = 0;           // data points not drawn: <= 0 on a log axis
   AxisTicks xTicks, yTicks;  // the last panel's ticks
 };
 

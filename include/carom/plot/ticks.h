@@ -22,13 +22,12 @@ struct AxisTicks {
 
 // Ticks of a linear axis over the data range [lo, hi] (lo == hi: a single value; non-finite:
 // no data, 0..1). fixedLo / fixedHi (NaN: none) replace the widened ends.
-AxisTicks linearTicks(double lo, double hi, double fixedLo = std::nan(""),
-                      double fixedHi = std::nan(""), int target = 6);
+AxisTicks linearTicks(double lo, double hi, double fixedLo = std::nan(""), double fixedHi = std::nan(""),
+                      int target = 6);
 
 // Ticks of a log axis over the positive data range [lo, hi] (non-finite or <= 0: no data,
 // 1..10). Fixed ends <= 0 are ignored.
-AxisTicks logTicks(double lo, double hi, double fixedLo = std::nan(""),
-                   double fixedHi = std::nan(""));
+AxisTicks logTicks(double lo, double hi, double fixedLo = std::nan(""), double fixedHi = std::nan(""));
 
 // The ticks of `axis` for the data values `values` (non-finite values are skipped; on a log
 // axis values <= 0 are skipped and counted in *dropped). Custom Axis::ticks are used as they

@@ -19,9 +19,9 @@ using Mat3 = Eigen::Matrix3d;
 using Mat34 = Eigen::Matrix<double, 3, 4>;
 
 struct Camera {
-  int width = 1280;   // image size, px
+  int width = 1280;  // image size, px
   int height = 640;
-  Mat34 P = Mat34::Zero();  // (x, y, z, 1) in the table frame, m -> (u w, v w, w), px
+  Mat34 P = Mat34::Zero();   // (x, y, z, 1) in the table frame, m -> (u w, v w, w), px
   bool perspective = false;  // false: affine (orthographic), the last row of P is (0, 0, 0, 1)
   std::string kind = "top";  // "top", "persp", "corners" or "matrix" (how it was made)
   std::string background;    // image to draw onto, named by a camera file (empty: none)
@@ -39,8 +39,8 @@ struct Camera {
 // Top-down orthographic camera showing the playing surface plus `border` metres all around,
 // centred in the pixel rectangle (x0, y0, w, h) of a width x height image (w = 0: the whole
 // image). x runs to the right, y up, as on the usual diagram.
-Camera topDownCamera(const Table& table, double border, int width, int height, int x0 = 0,
-                     int y0 = 0, int w = 0, int h = 0);
+Camera topDownCamera(const Table& table, double border, int width, int height, int x0 = 0, int y0 = 0, int w = 0,
+                     int h = 0);
 
 // A perspective view from behind the bottom rail, raised, as a broadcast camera sees the table.
 Camera perspectiveCamera(const Table& table, int width, int height);
@@ -51,16 +51,15 @@ Camera perspectiveCamera(const Table& table, int width, int height);
 // recovered so balls are drawn in perspective; the plane at z0 maps exactly onto the corners.
 // When the view is too close to fronto-parallel to fix a focal length, the camera is affine.
 // Throws InputError when the corners do not form a convex quadrilateral.
-Camera cameraFromCorners(const Table& table, double z0, int width, int height,
-                         const std::array<Vec2, 4>& cornersPx, bool pinhole = true);
+Camera cameraFromCorners(const Table& table, double z0, int width, int height, const std::array<Vec2, 4>& cornersPx,
+                         bool pinhole = true);
 
 // Reads a camera file (docs/rendering.md): either "corners_px" (four [u, v], order as above, or
 // an object with bottom_left, bottom_right, top_right, top_left) with "image_size", or a full
 // "projection" (3 rows of 4). `z0` is the height the corners are taken at unless the file sets
 // "corner_height". Throws InputError naming the file and the key.
 Camera loadCamera(const std::string& path, const Table& table, double z0);
-Camera parseCamera(const std::string& text, const std::string& source, const Table& table,
-                   double z0);
+Camera parseCamera(const std::string& text, const std::string& source, const Table& table, double z0);
 
 // camera.json: image_size, table_to_pixel (the homography at height zBall, 3 rows of 3),
 // projection (3 rows of 4), kind, ball_centre_height.

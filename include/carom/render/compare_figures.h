@@ -37,13 +37,13 @@ struct ZoomRegion {
 // paths.png as draw lists: the picture (table above, legend beneath, the inset's place beside
 // the legend) and the inset drawn through its own camera, then copied in at (insetX, insetY).
 struct PathsFigure {
-  Camera camera;                      // the whole picture
+  Camera camera;  // the whole picture
   DrawList main;
-  std::optional<ZoomRegion> zoom;     // no inset without a divergence
-  Camera insetCamera;                 // the inset's own image (insetCamera.width x height px)
+  std::optional<ZoomRegion> zoom;  // no inset without a divergence
+  Camera insetCamera;              // the inset's own image (insetCamera.width x height px)
   DrawList inset;
-  int insetX = 0, insetY = 0;         // top-left corner of the inset in the picture, px
-  double tickStep = 0.0;              // s between error ticks in the main view
+  int insetX = 0, insetY = 0;  // top-left corner of the inset in the picture, px
+  double tickStep = 0.0;       // s between error ticks in the main view
 };
 PathsFigure pathsFigure(const ReportInput& in);
 Image drawPathsFigure(Renderer& r, const PathsFigure& f);

@@ -11,8 +11,8 @@ namespace carom::render {
 
 struct SheetOptions {
   int cols = 4, rows = 3;
-  int tileWidth = 640;     // px; the tile height follows the table's aspect ratio
-  int gutter = 12;         // px between tiles
+  int tileWidth = 640;       // px; the tile height follows the table's aspect ratio
+  int gutter = 12;           // px between tiles
   bool eventTimed = false;   // tiles at the strike and the impacts instead of evenly spaced
   bool phaseEvents = false;  // with eventTimed: the phase changes too (slide_to_roll,
                              // roll_to_spin, spin_stop, stop)
@@ -21,8 +21,8 @@ struct SheetOptions {
 
 // One tile of a sheet.
 struct SheetTile {
-  double t = 0.0;      // shot time of the frame, s (Simulation clock)
-  std::string label;   // caption: "t = 1.39 s  white - bottom cushion", or "t = 1.390 s"
+  double t = 0.0;                // shot time of the frame, s (Simulation clock)
+  std::string label;             // caption: "t = 1.39 s  white - bottom cushion", or "t = 1.390 s"
   std::vector<EventType> kinds;  // the events shown (empty for evenly spaced tiles)
   std::vector<Vec2> where;       // centre of the ball of each event, m (circled on the tile)
 };
@@ -42,8 +42,7 @@ std::vector<SheetTile> sheetTiles(const Simulation& shot, int count, bool eventT
 // The sheet: tiles of sheetTiles(shot, cols x rows, ...) filled row by row (rows left empty at
 // the bottom are dropped), each with its caption above it on the page; on an event tile a
 // magenta ring circles where each of its events happens.
-Image contactSheet(Renderer& r, const Model& model, const Simulation& shot, int cueBall,
-                   const SheetOptions& opt = {});
+Image contactSheet(Renderer& r, const Model& model, const Simulation& shot, int cueBall, const SheetOptions& opt = {});
 
 // The whole shot in one figure, `width` px wide: the diagram of diagramDrawList on a white
 // page, a legend beneath it, then a row with the one-line caption (may be empty) on the left

@@ -16,8 +16,7 @@ namespace carom::render {
 struct Rgba {
   float r = 0, g = 0, b = 0, a = 1;
   static Rgba hex(unsigned rgb, float alpha = 1.0f) {
-    return {float((rgb >> 16) & 0xff) / 255.0f, float((rgb >> 8) & 0xff) / 255.0f,
-            float(rgb & 0xff) / 255.0f, alpha};
+    return {float((rgb >> 16) & 0xff) / 255.0f, float((rgb >> 8) & 0xff) / 255.0f, float(rgb & 0xff) / 255.0f, alpha};
   }
   Rgba withAlpha(float alpha) const { return {r, g, b, alpha}; }
 };
@@ -29,9 +28,9 @@ enum class Space { Table, Pixel };
 // How a line is stroked. Widths and dash lengths are in pixels whatever the Space.
 struct LineStyle {
   Rgba colour;
-  float width = 2.0f;  // px
-  float dash = 0.0f;   // px drawn, 0 = solid
-  float gap = 0.0f;    // px skipped between dashes
+  float width = 2.0f;     // px
+  float dash = 0.0f;      // px drawn, 0 = solid
+  float gap = 0.0f;       // px skipped between dashes
   Rgba halo{0, 0, 0, 0};  // drawn beneath, `haloWidth` px wider on each side (a = 0: none)
   float haloWidth = 0.0f;
 };
@@ -87,28 +86,28 @@ struct Label {
   Rgba halo{0, 0, 0, 0};  // outline of about size / 10 px (a = 0: none)
   Align hAlign = Align::Start;
   Align vAlign = Align::End;  // End: anchor on the baseline; Start: top; Centre: middle
-  bool movable = false;  // placeLabels (label_placement.h) may move it around its anchor to keep
-                         // it off the lines, markers and balls
+  bool movable = false;       // placeLabels (label_placement.h) may move it around its anchor to keep
+                              // it off the lines, markers and balls
 };
 
 // A ball drawn as a shaded sphere with markings that turn with q.
 struct BallDraw {
-  Vec2 p = Vec2::Zero();         // centre, m (drawn at height R)
-  Quat q = Quat::Identity();     // orientation body -> table
-  double R = 0.03275;            // radius, m
-  Rgba colour;                   // base colour (alpha < 1: see-through)
-  Rgba markColour;               // colour of the markings on the body axes (a = 0: none)
+  Vec2 p = Vec2::Zero();      // centre, m (drawn at height R)
+  Quat q = Quat::Identity();  // orientation body -> table
+  double R = 0.03275;         // radius, m
+  Rgba colour;                // base colour (alpha < 1: see-through)
+  Rgba markColour;            // colour of the markings on the body axes (a = 0: none)
   bool shadow = true;
-  bool outline = false;          // a ghost (a start position, kGhostAlpha): a flat see-through disc of
-                                 // opacity colour.a inside a solid rim of the ball's colour
+  bool outline = false;  // a ghost (a start position, kGhostAlpha): a flat see-through disc of
+                         // opacity colour.a inside a solid rim of the ball's colour
 };
 
 // Colours and proportions of the table (m beyond the nose line, heights above the cloth).
 struct TableStyle {
-  Rgba cloth = Rgba::hex(0x2a6cb0);      // bed
-  Rgba cushion = Rgba::hex(0x22609f);    // cushion top (cloth-covered)
+  Rgba cloth = Rgba::hex(0x2a6cb0);    // bed
+  Rgba cushion = Rgba::hex(0x22609f);  // cushion top (cloth-covered)
   Rgba noseLine = Rgba::hex(0xdce8f5, 0.85f);
-  Rgba rail = Rgba::hex(0x6b3f22);       // wood
+  Rgba rail = Rgba::hex(0x6b3f22);  // wood
   Rgba railEdge = Rgba::hex(0x3e2312);
   Rgba diamond = Rgba::hex(0xf2efe6);
   double cushionWidth = 0.050;  // nose to rail, m
@@ -124,19 +123,19 @@ struct TableDraw {
   Table table;
   double noseHeight = 0.042;  // height of the cushion nose above the cloth (R + eps), m
   TableStyle style;
-  bool visible = true;        // false: only the nose line (for drawing onto a video frame)
-  bool noseOnly = false;      // draw the nose outline even when invisible
+  bool visible = true;    // false: only the nose line (for drawing onto a video frame)
+  bool noseOnly = false;  // draw the nose outline even when invisible
 };
 
 struct DrawList {
-  Rgba clear = Rgba::hex(0xffffff);          // background where nothing is drawn
-  std::shared_ptr<const Image> background;   // stretched over the whole image when set
+  Rgba clear = Rgba::hex(0xffffff);         // background where nothing is drawn
+  std::shared_ptr<const Image> background;  // stretched over the whole image when set
   std::optional<TableDraw> table;
   std::vector<BallDraw> balls;
-  std::vector<Polyline> lines;    // drawn over the table, beneath the balls, in order
-  std::vector<Marker> markers;    // over the lines
-  std::vector<Label> labels;      // on top of everything
-  std::vector<Polyline> overlayLines;    // Space::Pixel decorations over the balls (legends)
+  std::vector<Polyline> lines;         // drawn over the table, beneath the balls, in order
+  std::vector<Marker> markers;         // over the lines
+  std::vector<Label> labels;           // on top of everything
+  std::vector<Polyline> overlayLines;  // Space::Pixel decorations over the balls (legends)
   std::vector<Marker> overlayMarkers;
 
   void add(Polyline l) { lines.push_back(std::move(l)); }

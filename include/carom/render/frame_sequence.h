@@ -24,11 +24,11 @@ bool validFramePattern(const std::string& pattern);
 std::string framePatternName(const std::string& pattern, size_t frame);
 
 struct FrameSequenceOptions {
-  std::string outDir;                       // frame_000001.png, ... are written here (empty: none)
-  std::string background;                   // image or numbered pattern (empty: the table)
+  std::string outDir;                            // frame_000001.png, ... are written here (empty: none)
+  std::string background;                        // image or numbered pattern (empty: the table)
   std::shared_ptr<const Image> firstBackground;  // frame 1's background when already read
-  bool sideBySide = false;                  // video frame left, simulation right (needs a background)
-  int threads = 2;                          // PNG encoder threads
+  bool sideBySide = false;                       // video frame left, simulation right (needs a background)
+  int threads = 2;                               // PNG encoder threads
   ShotStyle style;
   std::function<void(size_t written, size_t total)> progress;  // after each frame (may be empty)
   // adds to frame k's draw list before it is rendered (measured tracks, say; may be empty)

@@ -19,9 +19,9 @@ class GlContext {
   GlContext(const GlContext&) = delete;
   GlContext& operator=(const GlContext&) = delete;
 
-  void makeCurrent();  // no-op for an adopted context
-  bool owned() const;  // false for an adopted context
-  const std::string& version() const { return version_; }  // GL_VERSION
+  void makeCurrent();                                        // no-op for an adopted context
+  bool owned() const;                                        // false for an adopted context
+  const std::string& version() const { return version_; }    // GL_VERSION
   const std::string& renderer() const { return renderer_; }  // GL_RENDERER
 
  private:

@@ -16,9 +16,7 @@ struct Image {
   Image() = default;
   Image(int w, int h, uint8_t fill = 0) : width(w), height(h), rgb(size_t(w) * size_t(h) * 3, fill) {}
   uint8_t* at(int i, int j) { return rgb.data() + 3 * (size_t(j) * size_t(width) + size_t(i)); }
-  const uint8_t* at(int i, int j) const {
-    return rgb.data() + 3 * (size_t(j) * size_t(width) + size_t(i));
-  }
+  const uint8_t* at(int i, int j) const { return rgb.data() + 3 * (size_t(j) * size_t(width) + size_t(i)); }
 };
 
 // Reads a PNG (or JPEG, BMP, ...) with stb_image as RGB. Throws InputError naming the file.

@@ -18,17 +18,17 @@ std::string scaleLabel(double length);
 double pixelsPerMetre(const Camera& cam, const Vec2& at, double z = 0.0);
 
 struct ScaleBar {
-  double length = 0.0;  // m
-  double px = 0.0;      // length of the bar, px
+  double length = 0.0;                             // m
+  double px = 0.0;                                 // length of the bar, px
   Vec2 left = Vec2::Zero(), right = Vec2::Zero();  // ends of the bar, px
-  std::string label;    // "0.5 m"
+  std::string label;                               // "0.5 m"
 };
 
 // Adds a scale bar in pixel space (overlay lines and a label) whose left end sits at `leftPx`
 // (px, the bar's baseline; the label goes above it): the longest round length whose bar is at
 // most `maxPx` px long at the camera's scale at table point `at`. `ink` is the bar and text
 // colour, `halo` an outline beneath both (a = 0: none). Returns what it drew.
-ScaleBar addScaleBar(DrawList& dl, const Camera& cam, const Vec2& at, const Vec2& leftPx, double maxPx,
-                     const Rgba& ink, const Rgba& halo, float textSize);
+ScaleBar addScaleBar(DrawList& dl, const Camera& cam, const Vec2& at, const Vec2& leftPx, double maxPx, const Rgba& ink,
+                     const Rgba& halo, float textSize);
 
 }  // namespace carom::render

@@ -39,8 +39,7 @@ struct StressOutcome {
   bool offTable() const { return maxOffTable > kStressOffTable; }
   bool energyGained(double e0) const { return maxEnergyGain > kStressEnergy * std::max(1.0, e0); }
   bool clean(double e0) const {
-    return !overlap() && !offTable() && !energyGained(e0) && !nonFinite && ended &&
-           warnings.total() == 0 && !rejected;
+    return !overlap() && !offTable() && !energyGained(e0) && !nonFinite && ended && warnings.total() == 0 && !rejected;
   }
 };
 

@@ -31,7 +31,7 @@ struct StressCase {
   int index = 0;       // position in its family and copy (with the seed: reproduces the case)
   std::string label;   // what the case tries, e.g. "corner top-right, 3.2 m/s"
   Model model;
-  State initial;       // t = 0, after the strike
+  State initial;  // t = 0, after the strike
   int strikeBall = 0;
 };
 
@@ -39,20 +39,18 @@ struct StressCase {
 struct StressCounts {
   long shots = 0;
   long events = 0;
-  long overlaps = 0;     // overlap deeper than kStressOverlap
-  long offTable = 0;     // a centre further than kStressOffTable past its nose line minus R
-  long energyGain = 0;   // kinetic energy rose by more than kStressEnergy (relative)
-  long notEnded = 0;     // event cap or time cap hit
-  long nonFinite = 0;    // NaN or infinity
-  long warnings = 0;     // any State::warnings counter non-zero
-  long rejected = 0;     // simulate() threw
+  long overlaps = 0;    // overlap deeper than kStressOverlap
+  long offTable = 0;    // a centre further than kStressOffTable past its nose line minus R
+  long energyGain = 0;  // kinetic energy rose by more than kStressEnergy (relative)
+  long notEnded = 0;    // event cap or time cap hit
+  long nonFinite = 0;   // NaN or infinity
+  long warnings = 0;    // any State::warnings counter non-zero
+  long rejected = 0;    // simulate() threw
   double worstOverlap = 0.0, worstOffTable = 0.0, worstEnergyGain = 0.0;
 
   void add(const StressCase& c, const StressOutcome& o);
   void add(const StressCounts& other);
-  long failures() const {
-    return overlaps + offTable + energyGain + notEnded + nonFinite + warnings + rejected;
-  }
+  long failures() const { return overlaps + offTable + energyGain + notEnded + nonFinite + warnings + rejected; }
 };
 
 struct StressFamilyCounts {
@@ -74,7 +72,7 @@ struct StressReport {
   std::vector<StressFamilyCounts> families;  // "random" first, then the adversarial families
   std::vector<StressCase> failures;          // the first keepFailures failing cases
   std::vector<StressOutcome> failureOutcomes;
-  double seconds = 0.0;                      // wall time
+  double seconds = 0.0;  // wall time
 };
 
 // Random shot number k of the stream `seed` (both presets alternate).

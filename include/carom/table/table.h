@@ -11,8 +11,7 @@ namespace carom {
 
 // The four cushions. The table frame has its origin at the lower-left nose corner.
 enum class Cushion { Bottom, Right, Top, Left };  // y = 0, x = L, y = W, x = 0
-inline constexpr std::array<Cushion, 4> kCushions = {Cushion::Bottom, Cushion::Right,
-                                                     Cushion::Top, Cushion::Left};
+inline constexpr std::array<Cushion, 4> kCushions = {Cushion::Bottom, Cushion::Right, Cushion::Top, Cushion::Left};
 
 // docs/conventions.md id: "bottom", "right", "top", "left".
 const char* cushionName(Cushion c);
@@ -23,7 +22,7 @@ Vec2 cushionNormal(Cushion c);
 
 // Playing-surface size, m. Diamonds: 7 per long rail at x = kL/8, 3 per short rail at y = kW/4.
 struct Table {
-  std::string preset;   // name it came from ("han2005", "match" or "custom")
+  std::string preset;    // name it came from ("han2005", "match" or "custom")
   double length = 2.54;  // L, along x, m
   double width = 1.27;   // W, along y, m
 

@@ -14,8 +14,10 @@ Wrench apply(const BallView& b, const double* p, const void*) {
 }
 }  // namespace
 
-extern const Law air_drag{
-    .name = "air_drag", .summary = "quadratic air drag: F = -m c_drag |v| v",
-    .kind = LawKind::Motion, .params = kParams, .source = "Witters and Duymelinck (1986), cited by Han (2005) §3",
-    .motion = apply};
+extern const Law air_drag{.name = "air_drag",
+                          .summary = "quadratic air drag: F = -m c_drag |v| v",
+                          .kind = LawKind::Motion,
+                          .params = kParams,
+                          .source = "Witters and Duymelinck (1986), cited by Han (2005) §3",
+                          .motion = apply};
 }  // namespace carom::laws

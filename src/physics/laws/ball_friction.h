@@ -22,11 +22,11 @@ namespace carom::laws {
 
 // What a frictional ball-ball impact did.
 struct BallFrictionInfo {
-  double c0 = 0.0;    // normal approach speed, m/s
-  double slip = 0.0;  // |s0|, relative tangential speed of the contact points, m/s
-  double mu = 0.0;    // friction used, -
-  double Pn = 0.0;    // normal impulse, N s (Han Eq. 11)
-  double Pt = 0.0;    // tangential impulse, N s
+  double c0 = 0.0;        // normal approach speed, m/s
+  double slip = 0.0;      // |s0|, relative tangential speed of the contact points, m/s
+  double mu = 0.0;        // friction used, -
+  double Pn = 0.0;        // normal impulse, N s (Han Eq. 11)
+  double Pt = 0.0;        // tangential impulse, N s
   bool sticking = false;  // the slip stopped during the impact
 };
 
@@ -34,8 +34,7 @@ struct BallFrictionInfo {
 // coefficient for the initial relative tangential speed (m/s). Does nothing when the balls are
 // not approaching.
 template <class MuFn>
-BallFrictionInfo frictionalBallBall(const BallSpec& ball, double e, MuFn mu, BallState& b1,
-                                    BallState& b2) {
+BallFrictionInfo frictionalBallBall(const BallSpec& ball, double e, MuFn mu, BallState& b1, BallState& b2) {
   BallFrictionInfo info;
   const Vec2 d = b2.p - b1.p;
   const double dn = d.norm();

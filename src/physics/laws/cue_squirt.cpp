@@ -20,8 +20,10 @@ void apply(const Model&, const Strike& st, const double* p, BallState& b) {
 }  // namespace
 
 extern const Law cue_squirt{
-    .name = "cue_squirt", .summary = "squirt: the struck ball leaves squirt_k * side rad off the aim",
-    .kind = LawKind::CueStrike, .params = kParams,
+    .name = "cue_squirt",
+    .summary = "squirt: the struck ball leaves squirt_k * side rad off the aim",
+    .kind = LawKind::CueStrike,
+    .params = kParams,
     .source = "Alciatore, 'Squirt', TP A-31 (2008): angle proportional to tip offset for small offsets",
     .shot = apply};
 }  // namespace carom::laws

@@ -26,11 +26,11 @@ struct Compiled {
   std::string where;  // the scene location, for errors
 };
 
-const char* const kVarNames[] = {"x", "y", "vx", "vy", "wx", "wy", "wz", "speed", "t",
-                                 "m", "R", "g", "sliding", "rolling", "spinning"};
+const char* const kVarNames[] = {"x", "y", "vx", "vy", "wx",      "wy",      "wz",      "speed",
+                                 "t", "m", "R",  "g",  "sliding", "rolling", "spinning"};
 
-std::unique_ptr<mu::Parser> compile(const std::string& expr, Compiled& c,
-                                    const std::vector<std::string>& names, const std::string& where) {
+std::unique_ptr<mu::Parser> compile(const std::string& expr, Compiled& c, const std::vector<std::string>& names,
+                                    const std::string& where) {
   auto p = std::make_unique<mu::Parser>();
   compileFormula(*p, expr, kVarNames, c.vars.data(), names, c.params.data(), where);
   return p;
@@ -39,8 +39,20 @@ std::unique_ptr<mu::Parser> compile(const std::string& expr, Compiled& c,
 Wrench evalFormula(const BallView& b, const double* p, const void* data) {
   const auto& c = *static_cast<const Compiled*>(data);
   const BallState& s = b.s;
-  c.vars = {s.p.x(), s.p.y(), s.v.x(), s.v.y(), s.w.x(), s.w.y(), s.w.z(), s.v.norm(), b.t,
-            b.m, b.R, b.g, double(s.phase == Phase::Sliding), double(s.phase == Phase::Rolling),
+  c.vars = {s.p.x(),
+            s.p.y(),
+            s.v.x(),
+            s.v.y(),
+            s.w.x(),
+            s.w.y(),
+            s.w.z(),
+            s.v.norm(),
+            b.t,
+            b.m,
+            b.R,
+            b.g,
+            double(s.phase == Phase::Sliding),
+            double(s.phase == Phase::Rolling),
             double(s.phase == Phase::Spinning)};
   for (size_t i = 0; i < c.params.size(); ++i) c.params[i] = p[i];
   Wrench w;
@@ -77,11 +89,11 @@ ActiveLaw makeFormulaLaw(const FormulaSpec& spec, const std::string& where) {
     throw InputError(where, "a formula effect needs \"force\" (2 expressions) and/or \"torque\" (3 expressions)");
   if (!spec.force.empty() && spec.force.size() != 2 && spec.force.size() != 3)
     throw InputError(where + ".force", "expected 2 or 3 expressions");
-  if (!spec.torque.empty() && spec.torque.size() != 3)
-    throw InputError(where + ".torque", "expected 3 expressions");
+  if (!spec.torque.empty() && spec.torque.size() != 3) throw InputError(where + ".torque", "expected 3 expressions");
   for (const auto& n : spec.paramNames)
     for (const char* v : kVarNames)
-      if (n == v) throw InputError(where + ".params." + n, "parameter name clashes with the state variable \"" + n + "\"");
+      if (n == v)
+        throw InputError(where + ".params." + n, "parameter name clashes with the state variable \"" + n + "\"");
   auto c = std::make_shared<Compiled>();
   c->spec = spec;
   c->where = where;
@@ -97,10 +109,14 @@ ActiveLaw makeFormulaLaw(const FormulaSpec& spec, const std::string& where) {
 }
 
 namespace laws {
-extern const Law formula{
-    .name = "formula", .summary = "force and torque written as formulas in the scene",
-    .kind = LawKind::Motion, .params = {}, .source = "user-defined", .motion = evalFormula,
-    .shotData = copyForShot, .dissipative = false};
+extern const Law formula{.name = "formula",
+                         .summary = "force and torque written as formulas in the scene",
+                         .kind = LawKind::Motion,
+                         .params = {},
+                         .source = "user-defined",
+                         .motion = evalFormula,
+                         .shotData = copyForShot,
+                         .dissipative = false};
 }  // namespace laws
 
 }  // namespace carom

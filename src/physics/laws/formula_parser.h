@@ -21,9 +21,8 @@ inline InputError formulaError(const std::string& where, const std::string& expr
 // Compiles `expr` into `p`, reading the variable varNames[i] from vars[i] and the parameter
 // paramNames[i] from params[i] (the addresses must outlive p). Evaluates it once, so that a
 // formula that does not parse fails when the scene is loaded; throws formulaError at `where`.
-inline void compileFormula(mu::Parser& p, const std::string& expr, std::span<const char* const> varNames,
-                           double* vars, const std::vector<std::string>& paramNames, double* params,
-                           const std::string& where) {
+inline void compileFormula(mu::Parser& p, const std::string& expr, std::span<const char* const> varNames, double* vars,
+                           const std::vector<std::string>& paramNames, double* params, const std::string& where) {
   try {
     for (size_t i = 0; i < varNames.size(); ++i) p.DefineVar(varNames[i], &vars[i]);
     for (size_t i = 0; i < paramNames.size(); ++i) p.DefineVar(paramNames[i], &params[i]);

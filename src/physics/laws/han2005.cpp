@@ -6,15 +6,16 @@
 
 namespace carom::laws {
 namespace {
-void apply(const BallSpec& ball, const PhysicsParams& base, const double*, const void*, const Vec2& n,
-           BallState& b) {
+void apply(const BallSpec& ball, const PhysicsParams& base, const double*, const void*, const Vec2& n, BallState& b) {
   hanCushionImpact(ball, base.eps, base.e_rail, base.mu_rail, b.v, b.w, n);
 }
 }  // namespace
 
-extern const Law han2005{
-    .name = "han2005", .summary = "Han's 3-D frictional cushion impact (the default cushion law)",
-    .kind = LawKind::CushionImpact, .params = {},
-    .source = "Han (2005) Eq. 12-23 with Eq. 26 / 27 (or physics.params e_rail / mu_rail)",
-    .cushion = apply, .candidate = false};
+extern const Law han2005{.name = "han2005",
+                         .summary = "Han's 3-D frictional cushion impact (the default cushion law)",
+                         .kind = LawKind::CushionImpact,
+                         .params = {},
+                         .source = "Han (2005) Eq. 12-23 with Eq. 26 / 27 (or physics.params e_rail / mu_rail)",
+                         .cushion = apply,
+                         .candidate = false};
 }  // namespace carom::laws

@@ -10,8 +10,11 @@ void apply(const BallSpec&, const PhysicsParams& base, const double*, BallState&
 }
 }  // namespace
 
-extern const Law han2005_ball{
-    .name = "han2005_ball", .summary = "Han's frictionless ball-ball impact (the default ball-ball law)",
-    .kind = LawKind::BallImpact, .params = {}, .source = "Han (2005) Eq. 9-11 (physics.params e_ball)",
-    .ballBall = apply, .candidate = false};
+extern const Law han2005_ball{.name = "han2005_ball",
+                              .summary = "Han's frictionless ball-ball impact (the default ball-ball law)",
+                              .kind = LawKind::BallImpact,
+                              .params = {},
+                              .source = "Han (2005) Eq. 9-11 (physics.params e_ball)",
+                              .ballBall = apply,
+                              .candidate = false};
 }  // namespace carom::laws

@@ -77,8 +77,7 @@ void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, con
   const double R = ball.R;
   const CushionContactPoint contact = cushionContactPoint(R, base.eps, n2);
   const double cosT = contact.cosA;
-  Integrator in{ball.m, ball.inertia(), p[1], p[2], 7.0 / (2.0 * ball.m), contact.nc, contact.r,
-                -R * Vec3::UnitZ()};
+  Integrator in{ball.m, ball.inertia(), p[1], p[2], 7.0 / (2.0 * ball.m), contact.nc, contact.r, -R * Vec3::UnitZ()};
 
   Vec3 v = lift(b.v), w = b.w;
   const double c0 = in.normalSpeed(v);
@@ -135,10 +134,10 @@ void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, con
 }
 }  // namespace
 
-extern const Law mathavan2010{
-    .name = "mathavan2010",
-    .summary = "cushion impact integrated over the impulse with slip at cushion and cloth",
-    .kind = LawKind::CushionImpact, .params = kParams,
-    .source = "Mathavan, Jackson & Parkin (2010), Proc. IMechE Part C 224, Eq. 12-17",
-    .cushion = apply};
+extern const Law mathavan2010{.name = "mathavan2010",
+                              .summary = "cushion impact integrated over the impulse with slip at cushion and cloth",
+                              .kind = LawKind::CushionImpact,
+                              .params = kParams,
+                              .source = "Mathavan, Jackson & Parkin (2010), Proc. IMechE Part C 224, Eq. 12-17",
+                              .cushion = apply};
 }  // namespace carom::laws

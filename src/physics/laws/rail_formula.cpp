@@ -93,8 +93,8 @@ double evaluate(mu::Parser& p, const Evaluator& ev, const RailFormulaData& d, co
   }
   if (!(x >= 0.0 && x <= 1.0)) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, " gives %s = %g at vn = %.4g m/s, theta = %.4g rad; it must lie in [0, 1]", key,
-                  x, ev.vars[0], ev.vars[2]);
+    std::snprintf(buf, sizeof buf, " gives %s = %g at vn = %.4g m/s, theta = %.4g rad; it must lie in [0, 1]", key, x,
+                  ev.vars[0], ev.vars[2]);
     throw InputError(d.where + "." + key, "formula \"" + expr + "\"" + buf);
   }
   return x;
@@ -148,8 +148,11 @@ namespace laws {
 extern const Law rail_formula{
     .name = "rail_formula",
     .summary = "Han's cushion law with e and mu written as formulas of vn, vt, theta in the scene",
-    .kind = LawKind::CushionImpact, .params = {},
-    .source = "Han (2005) Eq. 12-23, with Eq. 26 / 27 user-defined", .cushion = apply, .candidate = false};
+    .kind = LawKind::CushionImpact,
+    .params = {},
+    .source = "Han (2005) Eq. 12-23, with Eq. 26 / 27 user-defined",
+    .cushion = apply,
+    .candidate = false};
 }  // namespace laws
 
 }  // namespace carom

@@ -18,8 +18,7 @@ constexpr ParamSpec kParams[] = {
     {"mu2", 0.0, "1/rad^2", -2.0, 2.0, "curvature of the rail friction in the incidence angle"},
 };
 
-void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, const void*, const Vec2& n,
-           BallState& b) {
+void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, const void*, const Vec2& n, BallState& b) {
   // e from the normal approach speed of the centre, mu from the incidence from the normal,
   // both as in Han Eq. 26 / 27, clamped to [0, 1] and >= 0
   const double vn = std::max(b.v.dot(n), 0.0);
@@ -34,7 +33,9 @@ void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, con
 extern const Law rail_quadratic{
     .name = "rail_quadratic",
     .summary = "Han's cushion law with e(v_n) and mu(theta) quadratics of free coefficients",
-    .kind = LawKind::CushionImpact, .params = kParams,
-    .source = "Han (2005) Eq. 12-23, with Eq. 26 / 27 as quadratics", .cushion = apply,
+    .kind = LawKind::CushionImpact,
+    .params = kParams,
+    .source = "Han (2005) Eq. 12-23, with Eq. 26 / 27 as quadratics",
+    .cushion = apply,
     .candidate = false};
 }  // namespace carom::laws

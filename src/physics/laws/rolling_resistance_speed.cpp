@@ -19,8 +19,10 @@ Wrench apply(const BallView& b, const double* p, const void*) {
 }  // namespace
 
 extern const Law rolling_resistance_speed{
-    .name = "rolling_resistance_speed", .summary = "rolling resistance M_R + M_R_v |v| (rolling only)",
-    .kind = LawKind::Motion, .params = kParams,
+    .name = "rolling_resistance_speed",
+    .summary = "rolling resistance M_R + M_R_v |v| (rolling only)",
+    .kind = LawKind::Motion,
+    .params = kParams,
     .source = "speed-dependent rolling friction of cloth, cf. Witters and Duymelinck (1986)",
     .motion = apply};
 }  // namespace carom::laws

@@ -14,9 +14,10 @@ Wrench apply(const BallView& b, const double* p, const void*) {
 }
 }  // namespace
 
-extern const Law spin_decay_linear{
-    .name = "spin_decay_linear", .summary = "viscous side-spin decay: T_z = -I k_spin wz",
-    .kind = LawKind::Motion, .params = kParams,
-    .source = "alternative to Han Eq. 5 for a contact patch that grows with load",
-    .motion = apply};
+extern const Law spin_decay_linear{.name = "spin_decay_linear",
+                                   .summary = "viscous side-spin decay: T_z = -I k_spin wz",
+                                   .kind = LawKind::Motion,
+                                   .params = kParams,
+                                   .source = "alternative to Han Eq. 5 for a contact patch that grows with load",
+                                   .motion = apply};
 }  // namespace carom::laws

@@ -14,8 +14,12 @@ Wrench apply(const BallView& b, const double* p, const void*) {
 }
 }  // namespace
 
-extern const Law table_slope{
-    .name = "table_slope", .summary = "tilted bed: F = m g (slope_x, slope_y)",
-    .kind = LawKind::Motion, .params = kParams, .source = "small-angle tilt of the bed",
-    .motion = apply, .dissipative = false, .uniform = true};
+extern const Law table_slope{.name = "table_slope",
+                             .summary = "tilted bed: F = m g (slope_x, slope_y)",
+                             .kind = LawKind::Motion,
+                             .params = kParams,
+                             .source = "small-angle tilt of the bed",
+                             .motion = apply,
+                             .dissipative = false,
+                             .uniform = true};
 }  // namespace carom::laws
