@@ -34,7 +34,7 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     if (k + 2 >= s.size()) continue;
     if (s[k].t >= bestMove) continue;
     // rest position: mean of the samples before k (within the threshold of the first)
-    Vec2 p0 = awayAtFirst ? before->balls[idx].p : Vec2::Zero();
+    Vec2 p0 = Vec2::Zero();
     for (size_t j = 0; j < k; ++j) p0 += s[j].p / double(k);
     // a ball whose second row, one spacing after the first, is already away moves from its
     // first row: it may have been struck before it, from where the scene puts it
@@ -71,17 +71,15 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     // rest row (within one spacing when it moves from its first row) at least, so that speed
     // is the guess (the strike fit's box spans half to twice it), and the strike time then
     // hangs on the speed: t = tMove - chord / speed
-    best.chord = 0.0;
-    if (const Vec2 chord = s[k].p - p0;
-        chord.norm() >= threshold && v.dot(chord) < std::cos(std::numbers::pi / 4) * v.norm() * chord.norm()) {
+    const Vec2 chord = s[k].p - p0;
+    const bool turned =
+        chord.norm() >= threshold && v.dot(chord) < std::cos(std::numbers::pi / 4) * v.norm() * chord.norm();
+    if (turned) {
       const double dt = awayAtFirst ? spacing : std::max(s[k].t - tRest, 1e-4);
       v = chord.normalized() * std::max(v.norm(), chord.norm() / dt);
       pk = s[k].p;
-      best.chord = chord.norm();
-    } else if (awayAtFirst) {
-      best.chord = chord.norm();
     }
-    if (awayAtFirst) tRest = std::min(tRest, s[k].t - (s[k].p - p0).norm() / v.norm() - spacing);
+    if (awayAtFirst) tRest = std::min(tRest, s[k].t - chord.norm() / v.norm() - spacing);
     // run the line back to the rest position
     const double back = (pk - p0).dot(v.normalized()) / v.norm();
     double ts = s[k].t - back;
@@ -93,6 +91,7 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     best.tRest = tRest;
     best.spacing = spacing;
     best.tMove = s[k].t;
+    best.chord = turned || awayAtFirst ? chord.norm() : 0.0;
     best.p = p0;
     best.v = v;
     best.aimDeg = std::atan2(v.y(), v.x()) * 180.0 / std::numbers::pi;

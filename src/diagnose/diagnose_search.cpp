@@ -94,6 +94,12 @@ void addRung(Context& c, const std::vector<std::string>& set, const std::string&
   }
 }
 
+// `without` (a set less some members) refitted from the fuller set's fit `withFit`: its strike,
+// the remaining members' values, the left-out members back at their defaults; kept when better
+const FitResult& refitOutOf(Context& c, const std::vector<std::string>& without, const FitResult& withFit) {
+  return c.keep(without, c.fitFromModel(without, c.modelAt(without, withFit), withFit.cases[0].initial, c.opt.fit));
+}
+
 // the set refitted once more with more effort from its own result, when it stays above the floor
 // (before more candidates are asked for, make sure it is not a local minimum)
 const FitResult& thorough(Context& c, const std::vector<std::string>& set) {
@@ -283,8 +289,7 @@ void search(Context& c) {
       const FitResult pairFit = thorough(c, set);
       for (size_t k = 0; k < 2 && set.size() == 2; ++k) {
         const std::vector<std::string> one = {set[1 - k]};
-        const FitResult& fw =
-            c.keep(one, c.fitFromModel(one, c.modelAt(one, pairFit), pairFit.cases[0].initial, c.opt.fit));
+        const FitResult& fw = refitOutOf(c, one, pairFit);
         if (c.opt.progress)
           std::fprintf(stderr, "diagnose: %s refitted from the pair without %s: RMSE %.2f mm\n", one[0].c_str(),
                        set[k].c_str(), fw.rmse * 1e3);
@@ -324,8 +329,7 @@ void search(Context& c) {
       // dropped whatever the subsets' fits reached
       c.fitSet(without, subsetStarts(c, without));
       const FitResult& withFit = c.fits.at(Context::key(with));
-      const FitResult& fw =
-          c.keep(without, c.fitFromModel(without, c.modelAt(without, withFit), withFit.cases[0].initial, c.opt.fit));
+      const FitResult& fw = refitOutOf(c, without, withFit);
       if (!c.decisive(c.fits.at(Context::key(with)), fw)) {
         dropped.push_back(m);
         with = without;

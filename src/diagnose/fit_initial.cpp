@@ -208,8 +208,14 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
   // the strike lies between the last time the ball may have been at rest and its first moving
   // sample (a little slack for noise; tRest lies before the first row when the ball moves from it)
   const double tLo = std::min(st.tRest, t0) - kTune.clockBefore, tHi = std::max(st.tMove, t0) + kTune.clockAfter;
-  box.lo << std::max(0.02, 0.5 * v0), aim0 - kTune.aimRange, -opt.maxOffset, -opt.maxOffset, tLo;
-  box.hi << std::min(opt.maxSpeed, 2.0 * v0 + 0.5), aim0 + kTune.aimRange, opt.maxOffset, opt.maxOffset, tHi;
+  // speed from half to twice the guess, aim within aimRange of it
+  auto centreBox = [&](double v, double aim) {
+    box.lo[0] = std::max(0.02, 0.5 * v), box.hi[0] = std::min(opt.maxSpeed, 2.0 * v + 0.5);
+    box.lo[1] = aim - kTune.aimRange, box.hi[1] = aim + kTune.aimRange;
+  };
+  box.lo.segment(2, 3) << -opt.maxOffset, -opt.maxOffset, tLo;
+  box.hi.segment(2, 3) << opt.maxOffset, opt.maxOffset, tHi;
+  centreBox(v0, aim0);
   if (opt.fitElevation) box.lo[5] = 0.0, box.hi[5] = 60.0;
   if (!fitOffset) box.lo[4] = t0 - 1e-6, box.hi[4] = t0 + 1e-6;
   VecX x0(n);
@@ -286,8 +292,7 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
       if (moveAim) aim0 = bestAim;
       v0 = bestSpeed;
       x0[0] = v0, x0[1] = aim0, x0[4] = bestClock;
-      box.lo[0] = std::max(0.02, 0.5 * v0), box.hi[0] = std::min(opt.maxSpeed, 2.0 * v0 + 0.5);
-      box.lo[1] = aim0 - kTune.aimRange, box.hi[1] = aim0 + kTune.aimRange;
+      centreBox(v0, aim0);
       x0 = box.clamp(x0);
       out.aimRecentred = moveAim;
     }

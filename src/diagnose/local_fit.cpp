@@ -115,7 +115,7 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   // every trial's cost and velocity, for the profile of the velocity over direction, cloth scale
   // and switch time (which trade with it: the straight-line error alone is several times too small)
   std::vector<std::pair<double, Vec2>> tried;
-  tried.reserve(4800);
+  tried.reserve(1 + 3 * 48 * switches.size() + 17);  // the trials below
   auto trial = [&](double phi, double scale, double tauS) {
     const Vec2 aSlide = scale * slideDecel * Vec2(std::cos(phi), std::sin(phi));
     // after: slide near the contact, roll beyond; before: roll near the contact, slide beyond

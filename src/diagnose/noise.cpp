@@ -119,8 +119,8 @@ NoiseEstimate estimateNoise(const Measurement& m, double maxWindow) {
   const double sigmaGrid = e.grid / std::sqrt(12.0);
   // ... and makes the residuals discrete: their median moves in steps (a quarter of the grid
   // spacing on 2-D RMS, up to 20 % of a 1 mm grid's floor either way), so on a grid the variance
-  // is the mean of the standardised squares instead, those beyond kTrimSigmas of the median's
-  // sigma left out as windows on an event
+  // is the mean of the standardised squares instead, those beyond kTrimSigmas sigmas left out
+  // as windows on an event (sigma from the median first, then from that mean itself)
   if (e.grid > 0.0 && e.windows > 0) {
     double s = std::max(e.sigma, sigmaGrid);
     for (int pass = 0; pass < kTrimPasses; ++pass) {
