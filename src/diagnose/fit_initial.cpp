@@ -257,15 +257,27 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
   // the budget is shared out: a third for the basin window, the rest for the fit window
   const int budget = std::max(opt.maxEvals, 300);
 
-  if (pb.first)
-    pb.firstWeight = std::max(
-        opt.firstSegmentWeight,
-        std::sqrt(kTune.basinFirstShare * double(basinSet.t.size()) / double(std::max<size_t>(1, firstSet.t.size()))));
+  // the first free run's weight in the basin window (the ring and each branch's basin stages)
+  const double basinWeight = pb.first ? std::max(opt.firstSegmentWeight,
+                                                 std::sqrt(kTune.basinFirstShare * double(basinSet.t.size()) /
+                                                           double(std::max<size_t>(1, firstSet.t.size()))))
+                                      : pb.firstWeight;
+  pb.firstWeight = basinWeight;
 
   const Objective fBasin = objective(basinSet, tBasin);
-  // stage 2a0, the direction: a ring of aims (no spin) judged on the basin window; when its best
-  // lies outside the aim box of the guess, the guess's direction was an outgoing one and the
-  // guess moves there (speed too). Unchanged when the first samples show the aim.
+  // stage 2a0, the direction: a ring of aims (no spin) judged on the basin window. When its best
+  // lies outside the aim box of the guess (or moves the clock where speed and clock hang on each
+  // other), the guess's direction may be an outgoing one: the fit below then runs from the ring's
+  // best as well, in a box around it, and the better fit of the whole window stands. Only the
+  // result decides: on real shots, whose physics the model only approximates, a wrong aim can
+  // fit the basin window better than the one the first rows show (3 of 121 shots: 40-100 mm
+  // with the rows' aim, 260-400 mm with the ring's).
+  struct Guess {
+    VecX x0;
+    Box box;
+    bool recentred = false;
+  };
+  std::vector<Guess> guesses = {{x0, box, false}};
   if (opt.aimRing) {
     double bestF = INFINITY, bestAim = aim0, bestSpeed = v0, bestClock = x0[4];
     const int nAim = int(std::lround(360.0 / kTune.ringStep));
@@ -289,133 +301,156 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     // clock move with the ring's best where they hang on each other (st.chord)
     const bool moveAim = std::abs(bestAim - aim0) > kTune.aimRange;
     if (moveAim || bestClock != x0[4]) {
-      if (moveAim) aim0 = bestAim;
-      v0 = bestSpeed;
-      x0[0] = v0, x0[1] = aim0, x0[4] = bestClock;
-      centreBox(v0, aim0);
-      x0 = box.clamp(x0);
-      out.aimRecentred = moveAim;
+      Guess g{x0, box, moveAim};
+      const double aim = moveAim ? bestAim : aim0;
+      g.x0[0] = bestSpeed, g.x0[1] = aim, g.x0[4] = bestClock;
+      centreBox(bestSpeed, aim);
+      g.box = box;
+      g.x0 = box.clamp(g.x0);
+      guesses.push_back(g);
     }
   }
 
-  // stage 2a, screening: every start over aim, speed, tip offset and clock, judged on the basin
-  // window (one short simulation each)
-  std::vector<std::pair<double, VecX>> screened;
-  for (double dAim : {0.0, -kTune.aimStep, kTune.aimStep})
-    for (double fSpeed : {1.0, 1.0 - kTune.speedStep, 1.0 + kTune.speedStep})
-      for (double dClock : {0.0, -kTune.clockStep * spacing})
-        for (double side : {0.0, -kTune.spinStart, kTune.spinStart})
-          for (double height : {0.0, -kTune.spinStart, kTune.spinStart}) {
-            if (!fitOffset && dClock != 0.0) continue;
-            VecX s0 = x0;
-            s0[0] *= fSpeed, s0[1] += dAim, s0[2] = side, s0[3] = height, s0[4] += dClock;
-            s0 = box.clamp(s0);
-            screened.push_back({fBasin(s0), s0});
-          }
+  // stages 2a to 4 from one guess in its box
+  struct Branch {
+    VecX x;
+    bool basinKept = false;
+    double rmseFirstRun = 0.0, rmse = INFINITY;
+  };
+  auto fitFrom = [&](const VecX& gx0, const Box& gbox) {
+    Branch br;
+    pb.firstWeight = basinWeight;
+    // stage 2a, screening: every start over aim, speed, tip offset and clock, judged on the basin
+    // window (one short simulation each)
+    std::vector<std::pair<double, VecX>> screened;
+    for (double dAim : {0.0, -kTune.aimStep, kTune.aimStep})
+      for (double fSpeed : {1.0, 1.0 - kTune.speedStep, 1.0 + kTune.speedStep})
+        for (double dClock : {0.0, -kTune.clockStep * spacing})
+          for (double side : {0.0, -kTune.spinStart, kTune.spinStart})
+            for (double height : {0.0, -kTune.spinStart, kTune.spinStart}) {
+              if (!fitOffset && dClock != 0.0) continue;
+              VecX s0 = gx0;
+              s0[0] *= fSpeed, s0[1] += dAim, s0[2] = side, s0[3] = height, s0[4] += dClock;
+              s0 = gbox.clamp(s0);
+              screened.push_back({fBasin(s0), s0});
+            }
 
-  // stage 2b, the best distinct starts refined in the basin window: Nelder-Mead for the basin,
-  // Levenberg-Marquardt along the curved valley of speed against follow (Nelder-Mead alone
-  // stalls there)
-  std::vector<std::pair<double, VecX>> basin;
-  {
-    const Residuals rs = residualsFor(basinSet, tBasin);
-    NelderMeadOptions nm;
-    nm.initialStep = 0.05;
-    nm.xTol = 1e-3;
-    nm.maxRestarts = 0;
-    nm.maxEvals = std::max(30, budget / 60);
+    // stage 2b, the best distinct starts refined in the basin window: Nelder-Mead for the basin,
+    // Levenberg-Marquardt along the curved valley of speed against follow (Nelder-Mead alone
+    // stalls there)
+    std::vector<std::pair<double, VecX>> basin;
+    {
+      const Residuals rs = residualsFor(basinSet, tBasin);
+      NelderMeadOptions nm;
+      nm.initialStep = 0.05;
+      nm.xTol = 1e-3;
+      nm.maxRestarts = 0;
+      nm.maxEvals = std::max(30, budget / 60);
+      LevenbergMarquardtOptions lm;
+      lm.maxIterations = 10;
+      lm.maxEvals = std::max(30, budget / 40);
+      for (const VecX& s0 : bestDistinct(screened, gbox, kTune.refineBasin)) {
+        OptimizeResult res = nelderMead(fBasin, s0, gbox, nm);
+        OptimizeResult ref = levenbergMarquardt(rs, res.x, gbox, lm);
+        if (ref.f < res.f) res = ref;
+        basin.push_back({res.f, res.x});
+      }
+    }
+    const std::vector<VecX> basinBest = bestDistinct(basin, gbox, kTune.refineWindow);
+    pb.firstWeight = opt.firstSegmentWeight;
+
+    // stage 2c, what the first free run alone demands: Levenberg-Marquardt on it from the best
+    // basin result (side spin does not show there and stays as the basin fit put it)
+    VecX xRun = basinBest.front();
+    if (firstSet.t.size() >= 3) {
+      const SampleSet* keep = pb.first;
+      pb.first = nullptr;
+      LevenbergMarquardtOptions lr;
+      lr.maxIterations = 10;
+      lr.maxEvals = std::max(30, budget / 40);
+      // for the guard, from every distinct basin result: the run's own optimum is what the guard
+      // trusts, and one start can stall in the valley of speed against follow (elsewhere the run's
+      // fit is only one more start of stage 3, from the best basin result)
+      const Residuals rRun = residualsFor(firstSet, tFirst);
+      double bestRun = INFINITY;
+      const std::vector<VecX> runStarts = opt.holdFirstRun ? basinBest : std::vector<VecX>{basinBest.front()};
+      for (const VecX& s0 : runStarts) {
+        const OptimizeResult o = levenbergMarquardt(rRun, s0, gbox, lr);
+        if (o.f < bestRun) bestRun = o.f, xRun = o.x;
+      }
+      pb.first = keep;
+    }
+
+    // stage 3, the fit window from the best distinct basin results and the first run's own fit
+    // (Levenberg-Marquardt), then
+    // Nelder-Mead to step over event jumps, then Levenberg-Marquardt again
+    const Residuals rFull = residualsFor(fullSet, tEnd);
+    const Objective full = objective(fullSet, tEnd);
     LevenbergMarquardtOptions lm;
-    lm.maxIterations = 10;
-    lm.maxEvals = std::max(30, budget / 40);
-    for (const VecX& s0 : bestDistinct(screened, box, kTune.refineBasin)) {
-      OptimizeResult res = nelderMead(fBasin, s0, box, nm);
-      OptimizeResult ref = levenbergMarquardt(rs, res.x, box, lm);
-      if (ref.f < res.f) res = ref;
-      basin.push_back({res.f, res.x});
+    lm.maxIterations = 20;
+    lm.maxEvals = std::max(40, budget / 12);
+    OptimizeResult best;
+    best.f = INFINITY;
+    std::vector<VecX> starts = basinBest;
+    if (!sameStart(xRun, basinBest.front(), gbox)) starts.push_back(xRun);
+    for (const VecX& x : starts) {
+      OptimizeResult res = levenbergMarquardt(rFull, x, gbox, lm);
+      if (res.f < best.f) best = res;
     }
-  }
-  const std::vector<VecX> basinBest = bestDistinct(basin, box, kTune.refineWindow);
-  pb.firstWeight = opt.firstSegmentWeight;
-
-  // stage 2c, what the first free run alone demands: Levenberg-Marquardt on it from the best
-  // basin result (side spin does not show there and stays as the basin fit put it)
-  VecX xRun = basinBest.front();
-  if (firstSet.t.size() >= 3) {
-    const SampleSet* keep = pb.first;
-    pb.first = nullptr;
-    LevenbergMarquardtOptions lr;
-    lr.maxIterations = 10;
-    lr.maxEvals = std::max(30, budget / 40);
-    // for the guard, from every distinct basin result: the run's own optimum is what the guard
-    // trusts, and one start can stall in the valley of speed against follow (elsewhere the run's
-    // fit is only one more start of stage 3, from the best basin result)
-    const Residuals rRun = residualsFor(firstSet, tFirst);
-    double bestRun = INFINITY;
-    const std::vector<VecX> runStarts = opt.holdFirstRun ? basinBest : std::vector<VecX>{basinBest.front()};
-    for (const VecX& s0 : runStarts) {
-      const OptimizeResult o = levenbergMarquardt(rRun, s0, box, lr);
-      if (o.f < bestRun) bestRun = o.f, xRun = o.x;
+    NelderMeadOptions nm;
+    nm.initialStep = 0.02;
+    nm.xTol = 1e-6;
+    nm.maxRestarts = 2;
+    nm.maxEvals = std::max(60, budget / 8);
+    OptimizeResult res = nelderMead(full, best.x, gbox, nm);
+    if (res.f < best.f) {
+      best = res;
+      OptimizeResult ref = levenbergMarquardt(rFull, best.x, gbox, lm);
+      if (ref.f < best.f) best = ref;
     }
-    pb.first = keep;
-  }
 
-  // stage 3, the fit window from the best distinct basin results and the first run's own fit
-  // (Levenberg-Marquardt), then
-  // Nelder-Mead to step over event jumps, then Levenberg-Marquardt again
-  const Residuals rFull = residualsFor(fullSet, tEnd);
-  const Objective full = objective(fullSet, tEnd);
-  LevenbergMarquardtOptions lm;
-  lm.maxIterations = 20;
-  lm.maxEvals = std::max(40, budget / 12);
+    // the guard (only where the model explains the first free run by itself, within guardFloors:
+    // else there is no right strike to keep): a fit that moves the strike away from what the run
+    // demands is trading
+    // an error of the physics under test for a wrong strike; the window is then fitted again with
+    // the run held (counted guardFirstShare times as much as the whole window), from the run's own
+    // fit and from the fit; of those, the basin results and the run's own fit, the one that
+    // explains the run and the window best stands
+    if (opt.holdFirstRun && !firstSet.t.empty()) {
+      const double floor = std::max(noise.rms, kTune.guardMinFloor);
+      const double runOwn = pb.rmse(xRun, firstSet, tFirst);
+      const double limit = std::max(runOwn + kTune.guardExcess * floor, kTune.guardFloors * floor);
+      auto runOk = [&](const VecX& x) { return pb.rmse(x, firstSet, tFirst) <= limit; };
+      if (runOwn <= kTune.guardFloors * floor && !runOk(best.x)) {
+        br.basinKept = true;
+        pb.firstWeight = std::max(
+            opt.firstSegmentWeight,
+            std::sqrt(kTune.guardFirstShare * double(fullSet.t.size()) / double(std::max<size_t>(1, firstSet.t.size()))));
+        std::vector<VecX> held = {xRun};
+        for (const VecX& x : {xRun, best.x}) held.push_back(levenbergMarquardt(rFull, x, gbox, lm).x);
+        held.insert(held.end(), basinBest.begin(), basinBest.end());
+        pb.firstWeight = opt.firstSegmentWeight;
+        double bestAll = INFINITY;
+        best.x = xRun;
+        for (const VecX& x : held)
+          if (runOk(x))
+            if (const double e = pb.rmse(x, fullSet, tEnd); e < bestAll) bestAll = e, best.x = x;
+      }
+      br.rmseFirstRun = pb.rmse(best.x, firstSet, tFirst);
+    }
+    br.x = best.x;
+    br.rmse = pb.rmse(best.x, fullSet, tEnd);
+    return br;
+  };
+  Branch chosen;
+  for (const Guess& g : guesses) {
+    Branch b = fitFrom(g.x0, g.box);
+    if (b.rmse < chosen.rmse) chosen = b, out.aimRecentred = g.recentred;
+  }
+  out.basinKept = chosen.basinKept;
+  out.rmseFirstRun = chosen.rmseFirstRun;
   OptimizeResult best;
-  best.f = INFINITY;
-  std::vector<VecX> starts = basinBest;
-  if (!sameStart(xRun, basinBest.front(), box)) starts.push_back(xRun);
-  for (const VecX& x : starts) {
-    OptimizeResult res = levenbergMarquardt(rFull, x, box, lm);
-    if (res.f < best.f) best = res;
-  }
-  NelderMeadOptions nm;
-  nm.initialStep = 0.02;
-  nm.xTol = 1e-6;
-  nm.maxRestarts = 2;
-  nm.maxEvals = std::max(60, budget / 8);
-  OptimizeResult res = nelderMead(full, best.x, box, nm);
-  if (res.f < best.f) {
-    best = res;
-    OptimizeResult ref = levenbergMarquardt(rFull, best.x, box, lm);
-    if (ref.f < best.f) best = ref;
-  }
-
-  // the guard (only where the model explains the first free run by itself, within guardFloors:
-  // else there is no right strike to keep): a fit that moves the strike away from what the run
-  // demands is trading
-  // an error of the physics under test for a wrong strike; the window is then fitted again with
-  // the run held (counted guardFirstShare times as much as the whole window), from the run's own
-  // fit and from the fit; of those, the basin results and the run's own fit, the one that
-  // explains the run and the window best stands
-  if (opt.holdFirstRun && !firstSet.t.empty()) {
-    const double floor = std::max(noise.rms, kTune.guardMinFloor);
-    const double runOwn = pb.rmse(xRun, firstSet, tFirst);
-    const double limit = std::max(runOwn + kTune.guardExcess * floor, kTune.guardFloors * floor);
-    auto runOk = [&](const VecX& x) { return pb.rmse(x, firstSet, tFirst) <= limit; };
-    if (runOwn <= kTune.guardFloors * floor && !runOk(best.x)) {
-      out.basinKept = true;
-      pb.firstWeight = std::max(
-          opt.firstSegmentWeight,
-          std::sqrt(kTune.guardFirstShare * double(fullSet.t.size()) / double(std::max<size_t>(1, firstSet.t.size()))));
-      std::vector<VecX> held = {xRun};
-      for (const VecX& x : {xRun, best.x}) held.push_back(levenbergMarquardt(rFull, x, box, lm).x);
-      held.insert(held.end(), basinBest.begin(), basinBest.end());
-      pb.firstWeight = opt.firstSegmentWeight;
-      double bestAll = INFINITY;
-      best.x = xRun;
-      for (const VecX& x : held)
-        if (runOk(x))
-          if (const double e = pb.rmse(x, fullSet, tEnd); e < bestAll) bestAll = e, best.x = x;
-    }
-    out.rmseFirstRun = pb.rmse(best.x, firstSet, tFirst);
-  }
+  best.x = chosen.x;
 
   out.ok = true;
   out.strike = pb.strikeOf(best.x);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "carom/diagnose/compare.h"
+#include "carom/diagnose/fit_initial.h"
 #include "carom/measure/formats.h"
 #include "fixtures.h"
 
@@ -63,5 +64,32 @@ TEST_CASE("real shots: the strike is fitted to the cue ball, fast", "[diagnose][
 #if !defined(__SANITIZE_ADDRESS__) && defined(NDEBUG)
     CHECK(run.fit->seconds < 0.5);
 #endif
+  }
+}
+
+// The ring of aims is one more start, never a replacement: where the first moving rows show the
+// aim, a wrong aim that fits the first events better under the model's approximate physics must
+// not win over the rows' aim on the whole window. On these shots it did (40-100 mm with the
+// rows' aim, 260-400 mm with the ring's).
+TEST_CASE("real shots: the ring of aims never leaves the strike fit worse", "[diagnose][real3c]") {
+  const fs::path dir = real3c();
+  if (!fs::exists(dir / "shots")) {
+    WARN("real3c data not found at " << dir.string() << " (set CAROM_REAL3C): skipped");
+    return;
+  }
+  for (const std::string shot : {"013", "079", "170"}) {
+    const fs::path d = dir / "shots" / shot;
+    const Scene sc = loadScene((d / "scene.json").string());
+    Measurement m = readMeasurement((d / "measured.csv").string());
+    checkAgainstScene(m, sc.model, sc.initial.ids);
+    InitialFitOptions withRing, without;
+    without.aimRing = false;
+    const InitialFit a = fitInitialState(sc.model, sc.initial, m, withRing);
+    const InitialFit b = fitInitialState(sc.model, sc.initial, m, without);
+    REQUIRE(a.ok);
+    REQUIRE(b.ok);
+    INFO("shot " << shot << ": with the ring " << a.rmse << " m (aim " << a.strike.aimDeg << "), without "
+                 << b.rmse << " m (aim " << b.strike.aimDeg << ")");
+    CHECK(a.rmse <= b.rmse * (1.0 + 1e-9));
   }
 }
