@@ -423,9 +423,9 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
       auto runOk = [&](const VecX& x) { return pb.rmse(x, firstSet, tFirst) <= limit; };
       if (runOwn <= kTune.guardFloors * floor && !runOk(best.x)) {
         br.basinKept = true;
-        pb.firstWeight = std::max(
-            opt.firstSegmentWeight,
-            std::sqrt(kTune.guardFirstShare * double(fullSet.t.size()) / double(std::max<size_t>(1, firstSet.t.size()))));
+        pb.firstWeight = std::max(opt.firstSegmentWeight,
+                                  std::sqrt(kTune.guardFirstShare * double(fullSet.t.size()) /
+                                            double(std::max<size_t>(1, firstSet.t.size()))));
         std::vector<VecX> held = {xRun};
         for (const VecX& x : {xRun, best.x}) held.push_back(levenbergMarquardt(rFull, x, gbox, lm).x);
         held.insert(held.end(), basinBest.begin(), basinBest.end());

@@ -88,8 +88,8 @@ TEST_CASE("real shots: the ring of aims never leaves the strike fit worse", "[di
     const InitialFit b = fitInitialState(sc.model, sc.initial, m, without);
     REQUIRE(a.ok);
     REQUIRE(b.ok);
-    INFO("shot " << shot << ": with the ring " << a.rmse << " m (aim " << a.strike.aimDeg << "), without "
-                 << b.rmse << " m (aim " << b.strike.aimDeg << ")");
+    INFO("shot " << shot << ": with the ring " << a.rmse << " m (aim " << a.strike.aimDeg << "), without " << b.rmse
+                 << " m (aim " << b.strike.aimDeg << ")");
     CHECK(a.rmse <= b.rmse * (1.0 + 1e-9));
   }
 }
