@@ -40,8 +40,6 @@ struct StrikeFitTuning {
   // the run fixes speed, aim, follow and the clock, and the event after it may only decide what
   // the run cannot see (side spin), however wrong the physics at that event is
   double basinFirstShare = 4.0;
-  // screened starts refined in the basin window, and basin results refined over the window
-  int refineBasin = 3, refineWindow = 2;
   // two starts or results are one when no coordinate differs by more than this fraction of
   // its box range
   double sameFraction = 0.02;
@@ -349,14 +347,14 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
       LevenbergMarquardtOptions lm;
       lm.maxIterations = 10;
       lm.maxEvals = std::max(30, budget / 40);
-      for (const VecX& s0 : bestDistinct(screened, gbox, kTune.refineBasin)) {
+      for (const VecX& s0 : bestDistinct(screened, gbox, opt.basinStarts)) {
         OptimizeResult res = nelderMead(fBasin, s0, gbox, nm);
         OptimizeResult ref = levenbergMarquardt(rs, res.x, gbox, lm);
         if (ref.f < res.f) res = ref;
         basin.push_back({res.f, res.x});
       }
     }
-    const std::vector<VecX> basinBest = bestDistinct(basin, gbox, kTune.refineWindow);
+    const std::vector<VecX> basinBest = bestDistinct(basin, gbox, opt.windowStarts);
     pb.firstWeight = opt.firstSegmentWeight;
 
     // stage 2c, what the first free run alone demands: Levenberg-Marquardt on it from the best

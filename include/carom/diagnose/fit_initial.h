@@ -64,6 +64,11 @@ struct InitialFitOptions {
   // that meets a cushion within a frame or two of the strike)
   bool aimRing = true;
   int maxEvals = 3000;  // simulation budget (the stages share it out; a guide, not a cap)
+  // distinct screened starts refined in the basin window, and distinct basin results refined
+  // over the fit window (each start costs its stage's share of the budget once more). Long real
+  // shots have many basins: fits that fit nothing but the strikes take more of them
+  // (FitTuning::strikeOnlyBasinStarts)
+  int basinStarts = 3, windowStarts = 2;
 };
 
 struct InitialFit {

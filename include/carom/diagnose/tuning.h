@@ -71,6 +71,15 @@ struct FitTuning {
   // constant starts from the values of Han's Table 1 ranges that rail_constant also uses.
   double railRestitutionStart = 0.75;
   double railFrictionStart = 0.25;
+  // A fit of the strikes alone (no free physics: `fit --params none`, the held-out shots of a
+  // dataset diagnosis) refines this many distinct screened starts in the basin window and this
+  // many basin results over the whole shot (InitialFitOptions::basinStarts, windowStarts; 3 and
+  // 2 elsewhere). With the physics held the strike is the whole problem, and a long real shot
+  // has many basins: on the 121 real shots under their fitted physics, 3/2 gave an all-ball
+  // RMSE of 190 mm (cue-ball median 6.7 cm), 6/4 181 mm (6.3), 10/6 164 mm (6.3), 16/10 159 mm
+  // (6.4) for 1.27, 1.62 and 2.14 times the simulations; 10/6 is where the gain levels off.
+  int strikeOnlyBasinStarts = 10;
+  int strikeOnlyWindowStarts = 6;
 };
 
 struct DiagnoseTuning {
