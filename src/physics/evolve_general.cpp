@@ -322,6 +322,19 @@ struct General {
     return s;
   }
 
+  // whether the right-hand side of ball b is the same for every state of a step with the
+  // directions `ref` under a uniform push: the friction's direction is held (a slow slide or
+  // roll, stepRef) or there is none (spinning in place); the spin friction keeps its sign
+  static bool holdsEveryDirection(const BallState& b, const StepRef& ref) {
+    switch (b.phase) {
+      case Phase::Sliding: return ref.slipFrozen;
+      case Phase::Rolling: return ref.frozen;
+      case Phase::Spinning: return true;
+      case Phase::Stationary: return false;
+    }
+    return false;
+  }
+
   // o = b + h sum_i c[i] k[i] in p, v and w (phase and orientation those of b)
   template <size_t N>
   static void combine(BallState& o, const BallState& b, double hh, const std::array<double, N>& c, const Stage* k) {
@@ -343,6 +356,17 @@ struct General {
                 Deriv& end) const {
     const StepRef ref = stepRef(b, t, hh, leanOn);
     auto f = [&](const BallState& x, double tt) { return this->f(x, tt, &ref, leanOn); };
+    // a step that holds every direction under a uniform push: the right-hand side is one
+    // constant over the step, so the step is its exact quadratic, with no error to estimate
+    if (uniform && holdsEveryDirection(b, ref)) {
+      const Stage k = f(b, t);
+      out.phase = b.phase, out.q = b.q;
+      out.p = b.p + hh * k.dp + (0.5 * hh * hh) * k.dv;
+      out.v = b.v + hh * k.dv;
+      out.w = b.w + hh * k.dw;
+      end = {k.dv, k.dw};
+      return 0.0;
+    }
     std::array<Stage, 7> k;
     const bool still = b.phase == Phase::Spinning || b.phase == Phase::Stationary;
     // the start's derivative, unless a frozen direction makes the right-hand side differ there
