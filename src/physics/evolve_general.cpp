@@ -87,6 +87,12 @@ struct Deriv {
   Vec3 alpha = Vec3::Zero();
 };
 
+// the effects' push on a ball as accelerations: F/m (horizontal) and T/I
+struct Accel {
+  Vec2 a = Vec2::Zero();      // m/s^2
+  Vec3 alpha = Vec3::Zero();  // rad/s^2
+};
+
 // one motion effect as the evolver calls it: the law's function, its parameter values and the
 // data it reads (the shot's own copy for a law that writes into its data)
 struct Effect {
@@ -151,9 +157,18 @@ struct General {
   // constants of the shot
   const double R, m, I, g, fmax;
   const double kRoll;                          // 1/m + R^2/I of the rolling constraint, 1/kg
+  // the same equations' constant factors, so that a derivative multiplies instead of dividing
+  const double invM, invI;  // 1/kg, 1/(kg m^2)
+  const double slideA;      // the cloth friction's deceleration mu g, m/s^2
+  const double slideW;      // its angular acceleration per unit slip direction, mu m g R / I, rad/s^2
+  const double rollA;       // the rolling resistance's deceleration (5/7) M_R / (m R) for a sphere, m/s^2
+  const double rollW;       // its angular acceleration per unit direction of motion, rad/s^2
+  const double spinW;       // the spin friction's angular deceleration M_z / I, rad/s^2
   std::vector<Effect> effectList;              // the model's motion effects, in scene order
   bool uniform = true;                         // every effect pushes the same for any state
   Wrench uniformPush;                          // their sum then, N and N m
+  Accel uniformAccel;                          // the same as accelerations (accelOf)
+  Deriv uniformRoll;                           // a rolling ball's response to it (rollingFree)
   std::vector<std::shared_ptr<void>> ownData;  // the shot's copies of the laws' data
   // state
   std::vector<BallState> balls;
@@ -177,7 +192,14 @@ struct General {
         I(mo.ball.inertia()),
         g(mo.params.g),
         fmax(mo.params.mu_cloth * mo.ball.m * mo.params.g),
-        kRoll(1.0 / m + R * R / I) {
+        kRoll(1.0 / m + R * R / I),
+        invM(1.0 / m),
+        invI(1.0 / I),
+        slideA(fmax / m),
+        slideW(fmax * R / I),
+        rollA(R * mo.params.M_R / (I * kRoll * m)),
+        rollW((mo.params.M_R - R * R * mo.params.M_R / (I * kRoll)) / I),
+        spinW(mo.params.M_z / I) {
     for (const ActiveLaw& l : model.laws) {
       if (l.law->kind != LawKind::Motion) continue;
       const void* data = l.data.get();
@@ -185,7 +207,11 @@ struct General {
       effectList.push_back({l.law->motion, l.params.data(), data});
       uniform = uniform && l.law->uniform;
     }
-    if (uniform) uniformPush = sumEffects(BallState{}, 0.0);
+    if (uniform) {
+      uniformPush = sumEffects(BallState{}, 0.0);
+      uniformAccel = accelOf(uniformPush);
+      uniformRoll = rollingFree(uniformAccel);
+    }
   }
 
   // --- equations of motion (docs/conventions.md §2) ---------------------------------------------------------
@@ -204,6 +230,8 @@ struct General {
     return sum;
   }
 
+  Accel accelOf(const Wrench& e) const { return {xy(e.F) * invM, e.T * invI}; }
+  Accel accel(const BallState& b, double t) const { return uniform ? uniformAccel : accelOf(sumEffects(b, t)); }
   // the cloth holds a resting ball while the effects push less than M_R / R (cloth_hold.h)
   bool held(const BallState& b, double t, unsigned leanOn = 0) const {
     return clothHolds(xy(effects(b, t).F), leanOn, model.params.M_R, R);
@@ -233,7 +261,7 @@ struct General {
     const double s = b.v.norm();
     if (s > 0.0) r.dir = b.v / s;
     if (b.phase == Phase::Rolling && s < kTune.slowSpeed) {
-      const Vec2 ahead = carried(b.v + hh * rolling(effects(b, t), Vec2::Zero()).a, leanOn);
+      const Vec2 ahead = carried(b.v + hh * (uniform ? uniformRoll : rollingFree(accel(b, t))).a, leanOn);
       if (ahead.norm() > 0.0) r.dir = ahead / ahead.norm(), r.frozen = true;
     }
     r.wzSign = b.w.z() > 0.0 ? 1.0 : b.w.z() < 0.0 ? -1.0 : 0.0;
@@ -241,63 +269,65 @@ struct General {
       const Vec2 u = slip(b, R);
       if (u.norm() > 0.0) r.slipDir = u / u.norm();
       if (u.norm() < kTune.slowSlip) {  // implicit direction, as for slow rolling
-        const Wrench e = effects(b, t);
-        const Vec2 a = carried(xy(e.F) / m, leanOn);
-        const Vec2 ahead = u + hh * (a + R * Vec2(-e.T.y() / I, e.T.x() / I));
+        const Accel e = accel(b, t);
+        const Vec2 a = carried(e.a, leanOn);
+        const Vec2 ahead = u + hh * (a + R * Vec2(-e.alpha.y(), e.alpha.x()));
         if (ahead.norm() > 0.0) r.slipDir = ahead / ahead.norm(), r.slipFrozen = true;
       }
     }
     return r;
   }
 
-  // rolling under the effects `e` and the rolling resistance against `dir` (zero: none): the
-  // cloth force is whatever keeps du/dt = 0, (1/m + R^2/I) f = ..., diagonal for a sphere
-  Deriv rolling(const Wrench& e, const Vec2& dir) const {
-    const Vec3 rc(0.0, 0.0, -R);                                           // centre -> cloth contact
-    const Vec3 T = e.T - model.params.M_R * Vec3(-dir.y(), dir.x(), 0.0);  // Han Eq. 7/8
-    const double k = kRoll;
-    const Vec3 f((R * T.y() / I - e.F.x() / m) / k, -(e.F.y() / m + R * T.x() / I) / k, 0.0);
+  // rolling under the effects' accelerations `e` and no rolling resistance: the cloth force is
+  // whatever keeps du/dt = 0, (1/m + R^2/I) f = ..., diagonal for a sphere
+  Deriv rollingFree(const Accel& e) const {
+    const Vec2 f = Vec2(R * e.alpha.y() - e.a.x(), -(e.a.y() + R * e.alpha.x())) / kRoll;
     Deriv d;
-    d.a = xy(e.F + f) / m;
-    d.alpha = (T + rc.cross(f)) / I;
+    d.a = e.a + f * invM;
+    d.alpha = e.alpha + Vec3(R * f.y(), -R * f.x(), 0.0) * invI;  // (0, 0, -R) x f
     return d;
   }
 
   Deriv deriv(const BallState& b, double t, const StepRef* ref = nullptr, unsigned leanOn = 0) const {
-    const Vec3 rc(0.0, 0.0, -R);  // centre -> cloth contact
-    const Wrench e = effects(b, t);
+    const Accel e = accel(b, t);
     Deriv d;
     switch (b.phase) {
       case Phase::Sliding: {
-        Vec2 u = slip(b, R);
-        double un = u.norm();
-        Vec3 f = un > 0.0 ? lift(-fmax * u / un) : Vec3::Zero();
-        // past zero slip along the start direction: the friction continues (the event stops it)
+        // the cloth friction mu m g against the slip; past zero slip along the start direction
+        // (or with the direction held) it keeps that direction: the event stops it
+        const Vec2 u = slip(b, R);
+        Vec2 dir = Vec2::Zero();
         if (ref && ref->slipDir.squaredNorm() > 0.0 && (ref->slipFrozen || !(u.dot(ref->slipDir) > 0.0)))
-          f = lift(-fmax * ref->slipDir);
-        d.a = xy(e.F + f) / m;
-        d.alpha = (e.T + rc.cross(f)) / I;
+          dir = ref->slipDir;
+        else if (const double un = u.norm(); un > 0.0)
+          dir = u / un;
+        d.a = e.a - slideA * dir;
+        d.alpha = e.alpha + slideW * Vec3(-dir.y(), dir.x(), 0.0);  // (0, 0, -R) x f / I
         break;
       }
       case Phase::Rolling: {
         double s = b.v.norm();
-        Vec2 dir = s > 0.0 ? Vec2(b.v / s) : xy(e.F).normalized();
+        Vec2 dir = s > 0.0 ? Vec2(b.v / s) : e.a.normalized();
         if (ref && ref->dir.squaredNorm() > 0.0 && (ref->frozen || !(b.v.dot(ref->dir) > 0.0))) dir = ref->dir;
         if (!dir.allFinite()) dir.setZero();
-        d = rolling(e, dir);
+        // the rolling resistance M_R against `dir` (Han Eq. 7/8) adds a deceleration and the spin
+        // that keeps the rolling
+        d = uniform ? uniformRoll : rollingFree(e);
+        d.a -= rollA * dir;
+        d.alpha += rollW * Vec3(dir.y(), -dir.x(), 0.0);
         break;
       }
       case Phase::Spinning:
-      case Phase::Stationary: d.alpha.z() = e.T.z() / I; break;
+      case Phase::Stationary: break;
     }
-    // spin friction M_z (Han Eq. 1, 5); static once wz is zero
-    const double Tz = e.T.z(), M_z = model.params.M_z;
+    // the effects' torque on wz less the spin friction M_z (Han Eq. 1, 5); static once wz is zero
+    const double az = e.alpha.z();
+    d.alpha.z() = az;
     const bool onCloth = b.phase == Phase::Sliding || b.phase == Phase::Rolling;
-    d.alpha.z() = onCloth ? d.alpha.z() : Tz / I;
     if (ref && ref->wzSign != 0.0 && (onCloth || b.phase == Phase::Spinning))
-      d.alpha.z() -= ref->wzSign * M_z / I;  // past zero: continued, the event stops it
-    else if (b.w.z() != 0.0) d.alpha.z() -= std::copysign(M_z, b.w.z()) / I;
-    else d.alpha.z() = std::abs(Tz) <= M_z ? 0.0 : (Tz - std::copysign(M_z, Tz)) / I;
+      d.alpha.z() -= ref->wzSign * spinW;  // past zero: continued, the event stops it
+    else if (b.w.z() != 0.0) d.alpha.z() -= std::copysign(spinW, b.w.z());
+    else d.alpha.z() = std::abs(az) <= spinW ? 0.0 : az - std::copysign(spinW, az);
     // a cushion the ball leans on takes the acceleration against it; a rolling ball's spin
     // follows its acceleration
     if (leanOn) {
