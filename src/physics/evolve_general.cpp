@@ -288,6 +288,13 @@ struct General {
     return d;
   }
 
+  // dwz/dt of a ball whose wz is `wz` under the effects' az = T_z / I (rad/s^2) and the spin
+  // friction M_z (Han Eq. 1, 5), static once wz is zero
+  double spinRate(double wz, double az) const {
+    if (wz != 0.0) return az - std::copysign(spinW, wz);
+    return std::abs(az) <= spinW ? 0.0 : az - std::copysign(spinW, az);
+  }
+
   Deriv deriv(const BallState& b, double t, const StepRef* ref = nullptr, unsigned leanOn = 0) const {
     const Accel e = accel(b, t);
     Deriv d;
@@ -326,8 +333,7 @@ struct General {
     const bool onCloth = b.phase == Phase::Sliding || b.phase == Phase::Rolling;
     if (ref && ref->wzSign != 0.0 && (onCloth || b.phase == Phase::Spinning))
       d.alpha.z() -= ref->wzSign * spinW;  // past zero: continued, the event stops it
-    else if (b.w.z() != 0.0) d.alpha.z() -= std::copysign(spinW, b.w.z());
-    else d.alpha.z() = std::abs(az) <= spinW ? 0.0 : az - std::copysign(spinW, az);
+    else d.alpha.z() = spinRate(b.w.z(), az);
     // a cushion the ball leans on takes the acceleration against it; a rolling ball's spin
     // follows its acceleration
     if (leanOn) {
@@ -397,6 +403,50 @@ struct General {
       end = {k.dv, k.dw};
       return 0.0;
     }
+    if (uniform && !leanOn && (b.phase == Phase::Sliding || b.phase == Phase::Rolling))
+      return dormandPrince(b, t, hh, out, start, ref, end, uniformStages(b, ref));
+    return dormandPrince(b, t, hh, out, start, ref, end, f);
+  }
+
+  // The stages of a sliding or rolling ball under uniform effects that leans on no cushion:
+  // deriv() with `ref`, the same numbers, with all that stays the same over the step (the push,
+  // the spin friction's sign) taken once, so that a stage only finds the friction's direction.
+  struct UniformStages {
+    const General& g;
+    const StepRef& ref;
+    bool sliding;
+    Deriv base;         // the derivative less the friction along its direction
+    double dirA, dirW;  // the friction's deceleration and spin rate per unit direction
+    Stage operator()(const BallState& x, double) const {
+      Vec2 dir = Vec2::Zero();
+      if (sliding) {
+        const Vec2 u = slip(x, g.R);
+        if (ref.slipDir.squaredNorm() > 0.0 && (ref.slipFrozen || !(u.dot(ref.slipDir) > 0.0))) dir = ref.slipDir;
+        else if (const double un = u.norm(); un > 0.0) dir = u / un;
+      } else {
+        const double s = x.v.norm();
+        dir = s > 0.0 ? Vec2(x.v / s) : g.uniformAccel.a.normalized();
+        if (ref.dir.squaredNorm() > 0.0 && (ref.frozen || !(x.v.dot(ref.dir) > 0.0))) dir = ref.dir;
+        if (!dir.allFinite()) dir.setZero();
+      }
+      Stage k{x.v, base.a - dirA * dir, base.alpha + dirW * Vec3(-dir.y(), dir.x(), 0.0)};
+      k.dw.z() = ref.wzSign != 0.0 ? base.alpha.z() : g.spinRate(x.w.z(), base.alpha.z());
+      return k;
+    }
+  };
+  UniformStages uniformStages(const BallState& b, const StepRef& ref) const {
+    const bool sliding = b.phase == Phase::Sliding;
+    UniformStages st{*this, ref, sliding, sliding ? Deriv{uniformAccel.a, uniformAccel.alpha} : uniformRoll,
+                     sliding ? slideA : rollA, sliding ? slideW : -rollW};
+    const double az = uniformAccel.alpha.z();
+    st.base.alpha.z() = ref.wzSign != 0.0 ? az - ref.wzSign * spinW : az;
+    return st;
+  }
+
+  // one Dormand-Prince step with the stage derivatives f(state, t); see rkStep
+  template <class F>
+  double dormandPrince(const BallState& b, double t, double hh, BallState& out, const Knot& start,
+                       const StepRef& ref, Deriv& end, F&& f) const {
     std::array<Stage, 7> k;
     const bool still = b.phase == Phase::Spinning || b.phase == Phase::Stationary;
     // the start's derivative, unless a frozen direction makes the right-hand side differ there
