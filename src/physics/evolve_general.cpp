@@ -170,6 +170,7 @@ struct General {
   Accel uniformAccel;                          // the same as accelerations (accelOf)
   Deriv uniformRoll;                           // a rolling ball's response to it (rollingFree)
   std::vector<std::shared_ptr<void>> ownData;  // the shot's copies of the laws' data
+  std::array<double, 4> noseDist;              // noseDistance of each cushion (by Cushion), m
   // state
   std::vector<BallState> balls;
   std::vector<unsigned> lean;  // per ball: the cushions it leans on (bits of Cushion)
@@ -207,6 +208,7 @@ struct General {
       effectList.push_back({l.law->motion, l.params.data(), data});
       uniform = uniform && l.law->uniform;
     }
+    for (Cushion cu : kCushions) noseDist[size_t(cu)] = noseDistance(model.table, R, cu);
     if (uniform) {
       uniformPush = sumEffects(BallState{}, 0.0);
       uniformAccel = accelOf(uniformPush);
@@ -560,11 +562,13 @@ struct General {
       const Cubic& c = dense[size_t(i)];
       // phase ends: slip, speed or spin through zero along their direction at the step start
       if (b0.phase == Phase::Sliding) {
-        if (slip(b0, R).norm() < kTune.rollingSlip) {
+        const Vec2 uStart = slip(b0, R);
+        const double un = uStart.norm();
+        if (un < kTune.rollingSlip) {
           consider(t0, Kind::PhaseEnd, i, -1);
           continue;
         }
-        const Vec2 u0 = slip(b0, R).normalized();
+        const Vec2 u0 = uStart / un;
         std::array<double, 4> along;
         for (size_t k = 0; k < 4; ++k)
           along[k] = Vec2(c.v[k].x() - R * c.w[k].y(), c.v[k].y() + R * c.w[k].x()).dot(u0);
@@ -581,8 +585,15 @@ struct General {
         if (!staysPositive(along))
           consider(firstCrossing([&](double t) { return c.vel(t).dot(v0); }, t0, t1, kTune.phaseSamples),
                    Kind::PhaseEnd, i, -1);
-        // the cloth will hold it: at rest once this slow (|v| >= |v[0]| - |v[1]| - ... bounds it)
-        const double slowest = c.v[0].norm() - c.v[1].norm() - c.v[2].norm() - c.v[3].norm();
+        // the cloth will hold it: at rest once this slow (|v| >= |v[0]| - |v[1]| - ... bounds it;
+        // so does the same with the largest component of v[0] and the sums of the others', which
+        // needs no square root and mostly suffices)
+        const double slowBox = c.v[0].cwiseAbs().maxCoeff() - (c.v[1].cwiseAbs().sum() + c.v[2].cwiseAbs().sum() +
+                                                               c.v[3].cwiseAbs().sum());
+        const double slowest =
+            slowBox > 2.0 * kClothHold.stopSpeed
+                ? slowBox
+                : c.v[0].norm() - c.v[1].norm() - c.v[2].norm() - c.v[3].norm();
         if (!(slowest > 2.0 * kClothHold.stopSpeed) && held(b0, t0, lean[size_t(i)])) {
           if (b0.v.norm() < kClothHold.stopSpeed) consider(t0, Kind::PhaseEnd, i, -1);
           else
@@ -603,7 +614,7 @@ struct General {
       for (Cushion cu : kCushions) {
         if (lean[size_t(i)] & cushionBit(cu)) continue;  // carried, not hit
         const Vec2& nrm = noseNormal(cu);
-        const double D = noseDistance(model.table, R, cu);
+        const double D = noseDist[size_t(cu)];
         if (D - reachTowards(c, cu) > 0.0) continue;  // the gap stays open over the whole step
         auto gap = [&](double t) { return D - c.pos(t).dot(nrm); };
         const double g0 = gap(t0);
@@ -633,6 +644,9 @@ struct General {
         const BallState &a0 = k0[size_t(i)].s, &b0 = k0[size_t(j)].s;
         if (!moving(a0) && !moving(b0)) continue;
         const Cubic &ca = dense[size_t(i)], &cb = dense[size_t(j)];
+        // the boxes around both paths further apart than 2R: no contact
+        const Vec2 apart = (ca.lo - cb.hi).cwiseMax(cb.lo - ca.hi).cwiseMax(0.0);
+        if (apart.squaredNorm() > twoR * twoR) continue;
         // the relative position as a cubic; apart by more than its reach over the whole step:
         // no contact
         std::array<Vec2, 4> d;
@@ -767,7 +781,12 @@ struct General {
         e.a = endDeriv.a, e.alpha = endDeriv.alpha;
       }
       if (err <= gopt.tol || hh < kTune.minStep) {
-        h = hh * std::min(kTune.growMax, kTune.safety * std::pow(gopt.tol / std::max(err, 1e-300), 0.2));
+        // (an error far below the tolerance, as a held step's zero, grows the step by growMax:
+        // no power needed)
+        constexpr double r = kTune.growMax / kTune.safety, kFarBelow = 2.0 * r * r * r * r * r;
+        h = hh * (err * kFarBelow <= gopt.tol
+                      ? kTune.growMax
+                      : std::min(kTune.growMax, kTune.safety * std::pow(gopt.tol / std::max(err, 1e-300), 0.2)));
         break;
       }
       hh *= std::max(kTune.shrinkMin, kTune.safety * std::pow(gopt.tol / err, 0.2));
