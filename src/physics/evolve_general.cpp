@@ -77,6 +77,9 @@ struct Tuning {
                                 // (which allows about that much on the sloped benchmark shot)
   long maxSteps = 100000;       // cap on steps, like the event cap, so nothing hangs (a whole shot
                                 // takes a few hundred)
+  size_t knotsReserved = 128;   // knots reserved per ball at the start: a three-cushion shot has
+                                // about 120 per ball, so its lists rarely grow (each growth is an
+                                // allocation and a copy; 128 knots are 19 kB)
 };
 constexpr Tuning kTune;
 
@@ -610,7 +613,11 @@ struct General {
                    b0.phase == Phase::Spinning ? Kind::PhaseEnd : Kind::SpinZero, i, -1);
       }
       if (b0.phase == Phase::Spinning) continue;
-      // cushions: the gap to each nose line
+      // cushions: the gap to each nose line, unless the box around the path stays inside all four
+      // (the test below, for every cushion at once)
+      if (c.lo.y() > -noseDist[size_t(Cushion::Bottom)] && c.hi.x() < noseDist[size_t(Cushion::Right)] &&
+          c.hi.y() < noseDist[size_t(Cushion::Top)] && c.lo.x() > -noseDist[size_t(Cushion::Left)])
+        continue;
       for (Cushion cu : kCushions) {
         if (lean[size_t(i)] & cushionBit(cu)) continue;  // carried, not hit
         const Vec2& nrm = noseNormal(cu);
@@ -690,14 +697,14 @@ struct General {
     shot.knots[size_t(i)].push_back(knot(i));
     knotLean[size_t(i)] = lean[size_t(i)];
   }
-  // the knot of ball i now: its last one when that was taken of this very state
-  Knot knotNow(int i) const {
+  // the knot of ball i now into k: its last one when that was taken of this very state
+  void knotNow(int i, Knot& k) const {
     const Knot& last = shot.knots[size_t(i)].back();
     const BallState& b = balls[size_t(i)];
     if (last.t == now && knotLean[size_t(i)] == lean[size_t(i)] && last.s.phase == b.phase && last.s.p == b.p &&
         last.s.v == b.v && last.s.w == b.w)
-      return last;
-    return knot(i);
+      k = last;
+    else k = knot(i);
   }
 
   void record(int i) {
@@ -726,6 +733,7 @@ struct General {
     shot.ids = initial.ids;
     shot.paths.assign(size_t(n), {});
     shot.knots.assign(size_t(n), {});
+    for (auto& k : shot.knots) k.reserve(kTune.knotsReserved);
     shot.final = initial;
     for (int i = 0; i < n; ++i) {
       classify(model, balls[size_t(i)]);
@@ -764,7 +772,8 @@ struct General {
   double step(double tEnd) {
     // a resting ball's knot needs no derivative: nothing reads it
     for (int i = 0; i < n; ++i)
-      k0[size_t(i)] = moving(balls[size_t(i)]) ? knotNow(i) : Knot{now, balls[size_t(i)], Vec2::Zero(), Vec3::Zero()};
+      if (moving(balls[size_t(i)])) knotNow(i, k0[size_t(i)]);
+      else k0[size_t(i)] = {now, balls[size_t(i)], Vec2::Zero(), Vec3::Zero()};
     double hh = std::min({h, longestStep(), tEnd - now});
     Deriv endDeriv;
     for (;;) {
