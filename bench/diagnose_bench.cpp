@@ -48,8 +48,10 @@ FitCase syntheticCase(const std::string& hidden) {
 // the general evolver on the three-cushion shot with a motion effect on (what every fit of a
 // motion-effect candidate runs); target <= 140 us per shot. Instructions per shot (callgrind,
 // independent of the machine's load): 4.38 M at 0.71 ms, 1.72 M since the dense output is
-// searched as cubics with bounds and the stages are reused (docs/physics.md, "What a step
-// costs")
+// searched as cubics with bounds and the stages are reused, 1.14 M with longer non-sliding steps
+// (about 190 us), 0.62 M since held steps take one evaluation, uniform stages only find the
+// friction's direction and the knot lists are reserved (about 60 us; docs/physics.md, "What a
+// step costs")
 static void BM_GeneralEvolverShot(benchmark::State& st) {
   Scene sc = loadScene(kScene);
   applyHiddenEffects(sc.model, {parseHiddenEffect("table_slope:slope_y=6e-4")});

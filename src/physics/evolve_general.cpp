@@ -21,15 +21,22 @@
 // must: six new right-hand sides per moving ball (the first stage is the derivative of the knot
 // that ended the last step, the seventh that of the knot that ends this one), one more for the
 // knot after projection, and the event search. Uniform effects (the same push for every state
-// and time, a slope) are summed once per shot.
+// and time: the baseline, a slope) are summed once per shot, and so is a rolling ball's response
+// to them. Under them a step in which a ball holds every friction direction (stepRef: a slow
+// slide or roll, a spin in place) has one constant right-hand side and is its exact quadratic,
+// one evaluation; in the other steps a sliding or rolling ball's stages (UniformStages) only
+// find the friction's direction, all else being taken once per step, with the same numbers as
+// deriv(), which formula effects and leaning balls still use. The derivative multiplies by
+// constants of the shot rather than dividing.
 // The dense output of each ball is expanded once per step into cubics in the step's normalised
 // time, so every sample of a gap or a slip is a handful of flops; bounds on those cubics over
 // the step (a box around the centre's path, a lower bound on a slip or a speed along its start
 // direction) rule out most cushions, pairs and phase ends before any sampling, and a crossing
 // is refined by regula falsi (Illinois) rather than bisection. Nothing is allocated per step
-// (buffers live for the shot) and nothing is shared between shots: a law whose evaluation
-// writes into its data (a formula) gets a private copy for the shot, so shots on different
-// threads never race.
+// (buffers live for the shot; the knot lists are reserved for a shot's usual count, since their
+// growth made the allocator hand memory back to the system and fault it in again on every shot)
+// and nothing is shared between shots: a law whose evaluation writes into its data (a formula)
+// gets a private copy for the shot, so shots on different threads never race.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -159,19 +166,19 @@ struct General {
   Simulation& shot;
   // constants of the shot
   const double R, m, I, g, fmax;
-  const double kRoll;                          // 1/m + R^2/I of the rolling constraint, 1/kg
+  const double kRoll;  // 1/m + R^2/I of the rolling constraint, 1/kg
   // the same equations' constant factors, so that a derivative multiplies instead of dividing
-  const double invM, invI;  // 1/kg, 1/(kg m^2)
-  const double slideA;      // the cloth friction's deceleration mu g, m/s^2
-  const double slideW;      // its angular acceleration per unit slip direction, mu m g R / I, rad/s^2
-  const double rollA;       // the rolling resistance's deceleration (5/7) M_R / (m R) for a sphere, m/s^2
-  const double rollW;       // its angular acceleration per unit direction of motion, rad/s^2
-  const double spinW;       // the spin friction's angular deceleration M_z / I, rad/s^2
-  std::vector<Effect> effectList;              // the model's motion effects, in scene order
-  bool uniform = true;                         // every effect pushes the same for any state
-  Wrench uniformPush;                          // their sum then, N and N m
-  Accel uniformAccel;                          // the same as accelerations (accelOf)
-  Deriv uniformRoll;                           // a rolling ball's response to it (rollingFree)
+  const double invM, invI;         // 1/kg, 1/(kg m^2)
+  const double slideA;             // the cloth friction's deceleration mu g, m/s^2
+  const double slideW;             // its angular acceleration per unit slip direction, mu m g R / I, rad/s^2
+  const double rollA;              // the rolling resistance's deceleration (5/7) M_R / (m R) for a sphere, m/s^2
+  const double rollW;              // its angular acceleration per unit direction of motion, rad/s^2
+  const double spinW;              // the spin friction's angular deceleration M_z / I, rad/s^2
+  std::vector<Effect> effectList;  // the model's motion effects, in scene order
+  bool uniform = true;             // every effect pushes the same for any state
+  Wrench uniformPush;              // their sum then, N and N m
+  Accel uniformAccel;              // the same as accelerations (accelOf)
+  Deriv uniformRoll;               // a rolling ball's response to it (rollingFree)
   std::vector<std::shared_ptr<void>> ownData;  // the shot's copies of the laws' data
   std::array<double, 4> noseDist;              // noseDistance of each cushion (by Cushion), m
   // state
@@ -311,8 +318,7 @@ struct General {
         Vec2 dir = Vec2::Zero();
         if (ref && ref->slipDir.squaredNorm() > 0.0 && (ref->slipFrozen || !(u.dot(ref->slipDir) > 0.0)))
           dir = ref->slipDir;
-        else if (const double un = u.norm(); un > 0.0)
-          dir = u / un;
+        else if (const double un = u.norm(); un > 0.0) dir = u / un;
         d.a = e.a - slideA * dir;
         d.alpha = e.alpha + slideW * Vec3(-dir.y(), dir.x(), 0.0);  // (0, 0, -R) x f / I
         break;
@@ -441,8 +447,12 @@ struct General {
   };
   UniformStages uniformStages(const BallState& b, const StepRef& ref) const {
     const bool sliding = b.phase == Phase::Sliding;
-    UniformStages st{*this, ref, sliding, sliding ? Deriv{uniformAccel.a, uniformAccel.alpha} : uniformRoll,
-                     sliding ? slideA : rollA, sliding ? slideW : -rollW};
+    UniformStages st{*this,
+                     ref,
+                     sliding,
+                     sliding ? Deriv{uniformAccel.a, uniformAccel.alpha} : uniformRoll,
+                     sliding ? slideA : rollA,
+                     sliding ? slideW : -rollW};
     const double az = uniformAccel.alpha.z();
     st.base.alpha.z() = ref.wzSign != 0.0 ? az - ref.wzSign * spinW : az;
     return st;
@@ -450,8 +460,8 @@ struct General {
 
   // one Dormand-Prince step with the stage derivatives f(state, t); see rkStep
   template <class F>
-  double dormandPrince(const BallState& b, double t, double hh, BallState& out, const Knot& start,
-                       const StepRef& ref, Deriv& end, F&& f) const {
+  double dormandPrince(const BallState& b, double t, double hh, BallState& out, const Knot& start, const StepRef& ref,
+                       Deriv& end, F&& f) const {
     std::array<Stage, 7> k;
     const bool still = b.phase == Phase::Spinning || b.phase == Phase::Stationary;
     // the start's derivative, unless a frozen direction makes the right-hand side differ there
@@ -591,12 +601,11 @@ struct General {
         // the cloth will hold it: at rest once this slow (|v| >= |v[0]| - |v[1]| - ... bounds it;
         // so does the same with the largest component of v[0] and the sums of the others', which
         // needs no square root and mostly suffices)
-        const double slowBox = c.v[0].cwiseAbs().maxCoeff() - (c.v[1].cwiseAbs().sum() + c.v[2].cwiseAbs().sum() +
-                                                               c.v[3].cwiseAbs().sum());
-        const double slowest =
-            slowBox > 2.0 * kClothHold.stopSpeed
-                ? slowBox
-                : c.v[0].norm() - c.v[1].norm() - c.v[2].norm() - c.v[3].norm();
+        const double slowBox = c.v[0].cwiseAbs().maxCoeff() -
+            (c.v[1].cwiseAbs().sum() + c.v[2].cwiseAbs().sum() + c.v[3].cwiseAbs().sum());
+        const double slowest = slowBox > 2.0 * kClothHold.stopSpeed
+            ? slowBox
+            : c.v[0].norm() - c.v[1].norm() - c.v[2].norm() - c.v[3].norm();
         if (!(slowest > 2.0 * kClothHold.stopSpeed) && held(b0, t0, lean[size_t(i)])) {
           if (b0.v.norm() < kClothHold.stopSpeed) consider(t0, Kind::PhaseEnd, i, -1);
           else
@@ -793,9 +802,10 @@ struct General {
         // (an error far below the tolerance, as a held step's zero, grows the step by growMax:
         // no power needed)
         constexpr double r = kTune.growMax / kTune.safety, kFarBelow = 2.0 * r * r * r * r * r;
-        h = hh * (err * kFarBelow <= gopt.tol
-                      ? kTune.growMax
-                      : std::min(kTune.growMax, kTune.safety * std::pow(gopt.tol / std::max(err, 1e-300), 0.2)));
+        h = hh *
+            (err * kFarBelow <= gopt.tol
+                 ? kTune.growMax
+                 : std::min(kTune.growMax, kTune.safety * std::pow(gopt.tol / std::max(err, 1e-300), 0.2)));
         break;
       }
       hh *= std::max(kTune.shrinkMin, kTune.safety * std::pow(gopt.tol / err, 0.2));
