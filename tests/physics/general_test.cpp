@@ -119,6 +119,37 @@ TEST_CASE("a ball rolling down a sloped bed accelerates by 5/7 g sin(alpha)", "[
   }
 }
 
+TEST_CASE("a slow roll down the fall line, in held steps, follows its closed form", "[physics][general]") {
+  // slower than 5 cm/s the rolling resistance keeps one direction over a step, and under a
+  // uniform push such a step is its exact quadratic; along the fall line the direction never
+  // turns, so the ball decelerates at (5/7) (M_R / (m R) - g alpha) (Han Eq. 7/8 with the pull
+  // m g alpha) until it rests, held by the cloth (m g alpha R < M_R)
+  Scene sc = scene(R"({
+    "table": {"preset": "han2005"},
+    "balls": [{"id": "white", "pos": [0.5, 0.6]}],
+    "physics": {"preset": "han2005", "effects": [{"name": "table_slope", "params": {"slope_x": -0.004}}]}})");
+  const Model& m = sc.model;
+  const double R = m.ball.R, v0 = 0.03, alpha = 0.004;
+  sc.initial.balls[0].v = Vec2(-v0, 0.0);
+  sc.initial.balls[0].w = Vec3(0.0, -v0 / R, 0.0);
+  sc.initial.balls[0].phase = Phase::Rolling;
+  REQUIRE(m.ball.m * m.params.g * alpha * R < m.params.M_R);
+  const double d = 5.0 / 7.0 * (m.params.M_R / (m.ball.m * R) - m.params.g * alpha);
+  const Simulation s = simulate(m, sc.initial);
+  for (double t : {0.5, 1.5, 3.0}) {
+    const BallState b = s.stateAt(m, 0, t);
+    CHECK(b.v.x() == Approx(-(v0 - d * t)).margin(1e-12));
+    CHECK(b.p.x() == Approx(0.5 - (v0 * t - 0.5 * d * t * t)).margin(1e-12));
+    CHECK(b.v.y() == 0.0);
+    CHECK(b.w.y() * R == Approx(b.v.x()).margin(1e-12));  // still rolling
+  }
+  // it rests once slower than 1 um/s (cloth_hold.h), 1e-6 / d = 1.2e-4 s before the closed form
+  CHECK(s.restTime == Approx(v0 / d).margin(2e-4));
+  CHECK(s.final.balls[0].phase == Phase::Stationary);
+  CHECK(s.final.balls[0].p.x() == Approx(0.5 - v0 * v0 / (2.0 * d)).margin(1e-9));
+  CHECK(s.final.warnings.total() == 0);
+}
+
 TEST_CASE("a resting ball on a slope stays put while static friction can hold it", "[physics][general]") {
   // the hold rule (docs/conventions.md §2): a ball at rest stays at rest while the pull, m g sin(alpha) R,
   // is below the rolling resistance moment M_R
