@@ -21,15 +21,22 @@
 // must: six new right-hand sides per moving ball (the first stage is the derivative of the knot
 // that ended the last step, the seventh that of the knot that ends this one), one more for the
 // knot after projection, and the event search. Uniform effects (the same push for every state
-// and time, a slope) are summed once per shot.
+// and time: the baseline, a slope) are summed once per shot, and so is a rolling ball's response
+// to them. Under them a step in which a ball holds every friction direction (stepRef: a slow
+// slide or roll, a spin in place) has one constant right-hand side and is its exact quadratic,
+// one evaluation; in the other steps a sliding or rolling ball's stages (UniformStages) only
+// find the friction's direction, all else being taken once per step, with the same numbers as
+// deriv(), which formula effects and leaning balls still use. The derivative multiplies by
+// constants of the shot rather than dividing.
 // The dense output of each ball is expanded once per step into cubics in the step's normalised
 // time, so every sample of a gap or a slip is a handful of flops; bounds on those cubics over
 // the step (a box around the centre's path, a lower bound on a slip or a speed along its start
 // direction) rule out most cushions, pairs and phase ends before any sampling, and a crossing
 // is refined by regula falsi (Illinois) rather than bisection. Nothing is allocated per step
-// (buffers live for the shot) and nothing is shared between shots: a law whose evaluation
-// writes into its data (a formula) gets a private copy for the shot, so shots on different
-// threads never race.
+// (buffers live for the shot; the knot lists are reserved for a shot's usual count, since their
+// growth made the allocator hand memory back to the system and fault it in again on every shot)
+// and nothing is shared between shots: a law whose evaluation writes into its data (a formula)
+// gets a private copy for the shot, so shots on different threads never race.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -77,6 +84,9 @@ struct Tuning {
                                 // (which allows about that much on the sloped benchmark shot)
   long maxSteps = 100000;       // cap on steps, like the event cap, so nothing hangs (a whole shot
                                 // takes a few hundred)
+  size_t knotsReserved = 128;   // knots reserved per ball at the start: a three-cushion shot has
+                                // about 120 per ball, so its lists rarely grow (each growth is an
+                                // allocation and a copy; 128 knots are 19 kB)
 };
 constexpr Tuning kTune;
 
@@ -85,6 +95,12 @@ bool moving(const BallState& b) { return b.phase != Phase::Stationary; }
 struct Deriv {
   Vec2 a = Vec2::Zero();
   Vec3 alpha = Vec3::Zero();
+};
+
+// the effects' push on a ball as accelerations: F/m (horizontal) and T/I
+struct Accel {
+  Vec2 a = Vec2::Zero();      // m/s^2
+  Vec3 alpha = Vec3::Zero();  // rad/s^2
 };
 
 // one motion effect as the evolver calls it: the law's function, its parameter values and the
@@ -150,11 +166,21 @@ struct General {
   Simulation& shot;
   // constants of the shot
   const double R, m, I, g, fmax;
-  const double kRoll;                          // 1/m + R^2/I of the rolling constraint, 1/kg
-  std::vector<Effect> effectList;              // the model's motion effects, in scene order
-  bool uniform = true;                         // every effect pushes the same for any state
-  Wrench uniformPush;                          // their sum then, N and N m
+  const double kRoll;  // 1/m + R^2/I of the rolling constraint, 1/kg
+  // the same equations' constant factors, so that a derivative multiplies instead of dividing
+  const double invM, invI;         // 1/kg, 1/(kg m^2)
+  const double slideA;             // the cloth friction's deceleration mu g, m/s^2
+  const double slideW;             // its angular acceleration per unit slip direction, mu m g R / I, rad/s^2
+  const double rollA;              // the rolling resistance's deceleration (5/7) M_R / (m R) for a sphere, m/s^2
+  const double rollW;              // its angular acceleration per unit direction of motion, rad/s^2
+  const double spinW;              // the spin friction's angular deceleration M_z / I, rad/s^2
+  std::vector<Effect> effectList;  // the model's motion effects, in scene order
+  bool uniform = true;             // every effect pushes the same for any state
+  Wrench uniformPush;              // their sum then, N and N m
+  Accel uniformAccel;              // the same as accelerations (accelOf)
+  Deriv uniformRoll;               // a rolling ball's response to it (rollingFree)
   std::vector<std::shared_ptr<void>> ownData;  // the shot's copies of the laws' data
+  std::array<double, 4> noseDist;              // noseDistance of each cushion (by Cushion), m
   // state
   std::vector<BallState> balls;
   std::vector<unsigned> lean;  // per ball: the cushions it leans on (bits of Cushion)
@@ -177,7 +203,14 @@ struct General {
         I(mo.ball.inertia()),
         g(mo.params.g),
         fmax(mo.params.mu_cloth * mo.ball.m * mo.params.g),
-        kRoll(1.0 / m + R * R / I) {
+        kRoll(1.0 / m + R * R / I),
+        invM(1.0 / m),
+        invI(1.0 / I),
+        slideA(fmax / m),
+        slideW(fmax * R / I),
+        rollA(R * mo.params.M_R / (I * kRoll * m)),
+        rollW((mo.params.M_R - R * R * mo.params.M_R / (I * kRoll)) / I),
+        spinW(mo.params.M_z / I) {
     for (const ActiveLaw& l : model.laws) {
       if (l.law->kind != LawKind::Motion) continue;
       const void* data = l.data.get();
@@ -185,7 +218,12 @@ struct General {
       effectList.push_back({l.law->motion, l.params.data(), data});
       uniform = uniform && l.law->uniform;
     }
-    if (uniform) uniformPush = sumEffects(BallState{}, 0.0);
+    for (Cushion cu : kCushions) noseDist[size_t(cu)] = noseDistance(model.table, R, cu);
+    if (uniform) {
+      uniformPush = sumEffects(BallState{}, 0.0);
+      uniformAccel = accelOf(uniformPush);
+      uniformRoll = rollingFree(uniformAccel);
+    }
   }
 
   // --- equations of motion (docs/conventions.md §2) ---------------------------------------------------------
@@ -204,6 +242,8 @@ struct General {
     return sum;
   }
 
+  Accel accelOf(const Wrench& e) const { return {xy(e.F) * invM, e.T * invI}; }
+  Accel accel(const BallState& b, double t) const { return uniform ? uniformAccel : accelOf(sumEffects(b, t)); }
   // the cloth holds a resting ball while the effects push less than M_R / R (cloth_hold.h)
   bool held(const BallState& b, double t, unsigned leanOn = 0) const {
     return clothHolds(xy(effects(b, t).F), leanOn, model.params.M_R, R);
@@ -233,7 +273,7 @@ struct General {
     const double s = b.v.norm();
     if (s > 0.0) r.dir = b.v / s;
     if (b.phase == Phase::Rolling && s < kTune.slowSpeed) {
-      const Vec2 ahead = carried(b.v + hh * rolling(effects(b, t), Vec2::Zero()).a, leanOn);
+      const Vec2 ahead = carried(b.v + hh * (uniform ? uniformRoll : rollingFree(accel(b, t))).a, leanOn);
       if (ahead.norm() > 0.0) r.dir = ahead / ahead.norm(), r.frozen = true;
     }
     r.wzSign = b.w.z() > 0.0 ? 1.0 : b.w.z() < 0.0 ? -1.0 : 0.0;
@@ -241,63 +281,70 @@ struct General {
       const Vec2 u = slip(b, R);
       if (u.norm() > 0.0) r.slipDir = u / u.norm();
       if (u.norm() < kTune.slowSlip) {  // implicit direction, as for slow rolling
-        const Wrench e = effects(b, t);
-        const Vec2 a = carried(xy(e.F) / m, leanOn);
-        const Vec2 ahead = u + hh * (a + R * Vec2(-e.T.y() / I, e.T.x() / I));
+        const Accel e = accel(b, t);
+        const Vec2 a = carried(e.a, leanOn);
+        const Vec2 ahead = u + hh * (a + R * Vec2(-e.alpha.y(), e.alpha.x()));
         if (ahead.norm() > 0.0) r.slipDir = ahead / ahead.norm(), r.slipFrozen = true;
       }
     }
     return r;
   }
 
-  // rolling under the effects `e` and the rolling resistance against `dir` (zero: none): the
-  // cloth force is whatever keeps du/dt = 0, (1/m + R^2/I) f = ..., diagonal for a sphere
-  Deriv rolling(const Wrench& e, const Vec2& dir) const {
-    const Vec3 rc(0.0, 0.0, -R);                                           // centre -> cloth contact
-    const Vec3 T = e.T - model.params.M_R * Vec3(-dir.y(), dir.x(), 0.0);  // Han Eq. 7/8
-    const double k = kRoll;
-    const Vec3 f((R * T.y() / I - e.F.x() / m) / k, -(e.F.y() / m + R * T.x() / I) / k, 0.0);
+  // rolling under the effects' accelerations `e` and no rolling resistance: the cloth force is
+  // whatever keeps du/dt = 0, (1/m + R^2/I) f = ..., diagonal for a sphere
+  Deriv rollingFree(const Accel& e) const {
+    const Vec2 f = Vec2(R * e.alpha.y() - e.a.x(), -(e.a.y() + R * e.alpha.x())) / kRoll;
     Deriv d;
-    d.a = xy(e.F + f) / m;
-    d.alpha = (T + rc.cross(f)) / I;
+    d.a = e.a + f * invM;
+    d.alpha = e.alpha + Vec3(R * f.y(), -R * f.x(), 0.0) * invI;  // (0, 0, -R) x f
     return d;
   }
 
+  // dwz/dt of a ball whose wz is `wz` under the effects' az = T_z / I (rad/s^2) and the spin
+  // friction M_z (Han Eq. 1, 5), static once wz is zero
+  double spinRate(double wz, double az) const {
+    if (wz != 0.0) return az - std::copysign(spinW, wz);
+    return std::abs(az) <= spinW ? 0.0 : az - std::copysign(spinW, az);
+  }
+
   Deriv deriv(const BallState& b, double t, const StepRef* ref = nullptr, unsigned leanOn = 0) const {
-    const Vec3 rc(0.0, 0.0, -R);  // centre -> cloth contact
-    const Wrench e = effects(b, t);
+    const Accel e = accel(b, t);
     Deriv d;
     switch (b.phase) {
       case Phase::Sliding: {
-        Vec2 u = slip(b, R);
-        double un = u.norm();
-        Vec3 f = un > 0.0 ? lift(-fmax * u / un) : Vec3::Zero();
-        // past zero slip along the start direction: the friction continues (the event stops it)
+        // the cloth friction mu m g against the slip; past zero slip along the start direction
+        // (or with the direction held) it keeps that direction: the event stops it
+        const Vec2 u = slip(b, R);
+        Vec2 dir = Vec2::Zero();
         if (ref && ref->slipDir.squaredNorm() > 0.0 && (ref->slipFrozen || !(u.dot(ref->slipDir) > 0.0)))
-          f = lift(-fmax * ref->slipDir);
-        d.a = xy(e.F + f) / m;
-        d.alpha = (e.T + rc.cross(f)) / I;
+          dir = ref->slipDir;
+        else if (const double un = u.norm(); un > 0.0) dir = u / un;
+        d.a = e.a - slideA * dir;
+        d.alpha = e.alpha + slideW * Vec3(-dir.y(), dir.x(), 0.0);  // (0, 0, -R) x f / I
         break;
       }
       case Phase::Rolling: {
         double s = b.v.norm();
-        Vec2 dir = s > 0.0 ? Vec2(b.v / s) : xy(e.F).normalized();
+        Vec2 dir = s > 0.0 ? Vec2(b.v / s) : e.a.normalized();
         if (ref && ref->dir.squaredNorm() > 0.0 && (ref->frozen || !(b.v.dot(ref->dir) > 0.0))) dir = ref->dir;
         if (!dir.allFinite()) dir.setZero();
-        d = rolling(e, dir);
+        // the rolling resistance M_R against `dir` (Han Eq. 7/8) adds a deceleration and the spin
+        // that keeps the rolling
+        d = uniform ? uniformRoll : rollingFree(e);
+        d.a -= rollA * dir;
+        d.alpha += rollW * Vec3(dir.y(), -dir.x(), 0.0);
         break;
       }
       case Phase::Spinning:
-      case Phase::Stationary: d.alpha.z() = e.T.z() / I; break;
+      case Phase::Stationary: break;
     }
-    // spin friction M_z (Han Eq. 1, 5); static once wz is zero
-    const double Tz = e.T.z(), M_z = model.params.M_z;
+    // the effects' torque on wz less the spin friction M_z (Han Eq. 1, 5); static once wz is zero
+    const double az = e.alpha.z();
+    d.alpha.z() = az;
     const bool onCloth = b.phase == Phase::Sliding || b.phase == Phase::Rolling;
-    d.alpha.z() = onCloth ? d.alpha.z() : Tz / I;
     if (ref && ref->wzSign != 0.0 && (onCloth || b.phase == Phase::Spinning))
-      d.alpha.z() -= ref->wzSign * M_z / I;  // past zero: continued, the event stops it
-    else if (b.w.z() != 0.0) d.alpha.z() -= std::copysign(M_z, b.w.z()) / I;
-    else d.alpha.z() = std::abs(Tz) <= M_z ? 0.0 : (Tz - std::copysign(M_z, Tz)) / I;
+      d.alpha.z() -= ref->wzSign * spinW;  // past zero: continued, the event stops it
+    else d.alpha.z() = spinRate(b.w.z(), az);
     // a cushion the ball leans on takes the acceleration against it; a rolling ball's spin
     // follows its acceleration
     if (leanOn) {
@@ -322,6 +369,19 @@ struct General {
     return s;
   }
 
+  // whether the right-hand side of ball b is the same for every state of a step with the
+  // directions `ref` under a uniform push: the friction's direction is held (a slow slide or
+  // roll, stepRef) or there is none (spinning in place); the spin friction keeps its sign
+  static bool holdsEveryDirection(const BallState& b, const StepRef& ref) {
+    switch (b.phase) {
+      case Phase::Sliding: return ref.slipFrozen;
+      case Phase::Rolling: return ref.frozen;
+      case Phase::Spinning: return true;
+      case Phase::Stationary: return false;
+    }
+    return false;
+  }
+
   // o = b + h sum_i c[i] k[i] in p, v and w (phase and orientation those of b)
   template <size_t N>
   static void combine(BallState& o, const BallState& b, double hh, const std::array<double, N>& c, const Stage* k) {
@@ -343,6 +403,65 @@ struct General {
                 Deriv& end) const {
     const StepRef ref = stepRef(b, t, hh, leanOn);
     auto f = [&](const BallState& x, double tt) { return this->f(x, tt, &ref, leanOn); };
+    // a step that holds every direction under a uniform push: the right-hand side is one
+    // constant over the step, so the step is its exact quadratic, with no error to estimate
+    if (uniform && holdsEveryDirection(b, ref)) {
+      const Stage k = f(b, t);
+      out.phase = b.phase, out.q = b.q;
+      out.p = b.p + hh * k.dp + (0.5 * hh * hh) * k.dv;
+      out.v = b.v + hh * k.dv;
+      out.w = b.w + hh * k.dw;
+      end = {k.dv, k.dw};
+      return 0.0;
+    }
+    if (uniform && !leanOn && (b.phase == Phase::Sliding || b.phase == Phase::Rolling))
+      return dormandPrince(b, t, hh, out, start, ref, end, uniformStages(b, ref));
+    return dormandPrince(b, t, hh, out, start, ref, end, f);
+  }
+
+  // The stages of a sliding or rolling ball under uniform effects that leans on no cushion:
+  // deriv() with `ref`, the same numbers, with all that stays the same over the step (the push,
+  // the spin friction's sign) taken once, so that a stage only finds the friction's direction.
+  struct UniformStages {
+    const General& g;
+    const StepRef& ref;
+    bool sliding;
+    Deriv base;         // the derivative less the friction along its direction
+    double dirA, dirW;  // the friction's deceleration and spin rate per unit direction
+    Stage operator()(const BallState& x, double) const {
+      Vec2 dir = Vec2::Zero();
+      if (sliding) {
+        const Vec2 u = slip(x, g.R);
+        if (ref.slipDir.squaredNorm() > 0.0 && (ref.slipFrozen || !(u.dot(ref.slipDir) > 0.0))) dir = ref.slipDir;
+        else if (const double un = u.norm(); un > 0.0) dir = u / un;
+      } else {
+        const double s = x.v.norm();
+        dir = s > 0.0 ? Vec2(x.v / s) : g.uniformAccel.a.normalized();
+        if (ref.dir.squaredNorm() > 0.0 && (ref.frozen || !(x.v.dot(ref.dir) > 0.0))) dir = ref.dir;
+        if (!dir.allFinite()) dir.setZero();
+      }
+      Stage k{x.v, base.a - dirA * dir, base.alpha + dirW * Vec3(-dir.y(), dir.x(), 0.0)};
+      k.dw.z() = ref.wzSign != 0.0 ? base.alpha.z() : g.spinRate(x.w.z(), base.alpha.z());
+      return k;
+    }
+  };
+  UniformStages uniformStages(const BallState& b, const StepRef& ref) const {
+    const bool sliding = b.phase == Phase::Sliding;
+    UniformStages st{*this,
+                     ref,
+                     sliding,
+                     sliding ? Deriv{uniformAccel.a, uniformAccel.alpha} : uniformRoll,
+                     sliding ? slideA : rollA,
+                     sliding ? slideW : -rollW};
+    const double az = uniformAccel.alpha.z();
+    st.base.alpha.z() = ref.wzSign != 0.0 ? az - ref.wzSign * spinW : az;
+    return st;
+  }
+
+  // one Dormand-Prince step with the stage derivatives f(state, t); see rkStep
+  template <class F>
+  double dormandPrince(const BallState& b, double t, double hh, BallState& out, const Knot& start, const StepRef& ref,
+                       Deriv& end, F&& f) const {
     std::array<Stage, 7> k;
     const bool still = b.phase == Phase::Spinning || b.phase == Phase::Stationary;
     // the start's derivative, unless a frozen direction makes the right-hand side differ there
@@ -456,11 +575,13 @@ struct General {
       const Cubic& c = dense[size_t(i)];
       // phase ends: slip, speed or spin through zero along their direction at the step start
       if (b0.phase == Phase::Sliding) {
-        if (slip(b0, R).norm() < kTune.rollingSlip) {
+        const Vec2 uStart = slip(b0, R);
+        const double un = uStart.norm();
+        if (un < kTune.rollingSlip) {
           consider(t0, Kind::PhaseEnd, i, -1);
           continue;
         }
-        const Vec2 u0 = slip(b0, R).normalized();
+        const Vec2 u0 = uStart / un;
         std::array<double, 4> along;
         for (size_t k = 0; k < 4; ++k)
           along[k] = Vec2(c.v[k].x() - R * c.w[k].y(), c.v[k].y() + R * c.w[k].x()).dot(u0);
@@ -477,8 +598,14 @@ struct General {
         if (!staysPositive(along))
           consider(firstCrossing([&](double t) { return c.vel(t).dot(v0); }, t0, t1, kTune.phaseSamples),
                    Kind::PhaseEnd, i, -1);
-        // the cloth will hold it: at rest once this slow (|v| >= |v[0]| - |v[1]| - ... bounds it)
-        const double slowest = c.v[0].norm() - c.v[1].norm() - c.v[2].norm() - c.v[3].norm();
+        // the cloth will hold it: at rest once this slow (|v| >= |v[0]| - |v[1]| - ... bounds it;
+        // so does the same with the largest component of v[0] and the sums of the others', which
+        // needs no square root and mostly suffices)
+        const double slowBox = c.v[0].cwiseAbs().maxCoeff() -
+            (c.v[1].cwiseAbs().sum() + c.v[2].cwiseAbs().sum() + c.v[3].cwiseAbs().sum());
+        const double slowest = slowBox > 2.0 * kClothHold.stopSpeed
+            ? slowBox
+            : c.v[0].norm() - c.v[1].norm() - c.v[2].norm() - c.v[3].norm();
         if (!(slowest > 2.0 * kClothHold.stopSpeed) && held(b0, t0, lean[size_t(i)])) {
           if (b0.v.norm() < kClothHold.stopSpeed) consider(t0, Kind::PhaseEnd, i, -1);
           else
@@ -495,11 +622,15 @@ struct General {
                    b0.phase == Phase::Spinning ? Kind::PhaseEnd : Kind::SpinZero, i, -1);
       }
       if (b0.phase == Phase::Spinning) continue;
-      // cushions: the gap to each nose line
+      // cushions: the gap to each nose line, unless the box around the path stays inside all four
+      // (the test below, for every cushion at once)
+      if (c.lo.y() > -noseDist[size_t(Cushion::Bottom)] && c.hi.x() < noseDist[size_t(Cushion::Right)] &&
+          c.hi.y() < noseDist[size_t(Cushion::Top)] && c.lo.x() > -noseDist[size_t(Cushion::Left)])
+        continue;
       for (Cushion cu : kCushions) {
         if (lean[size_t(i)] & cushionBit(cu)) continue;  // carried, not hit
         const Vec2& nrm = noseNormal(cu);
-        const double D = noseDistance(model.table, R, cu);
+        const double D = noseDist[size_t(cu)];
         if (D - reachTowards(c, cu) > 0.0) continue;  // the gap stays open over the whole step
         auto gap = [&](double t) { return D - c.pos(t).dot(nrm); };
         const double g0 = gap(t0);
@@ -529,6 +660,9 @@ struct General {
         const BallState &a0 = k0[size_t(i)].s, &b0 = k0[size_t(j)].s;
         if (!moving(a0) && !moving(b0)) continue;
         const Cubic &ca = dense[size_t(i)], &cb = dense[size_t(j)];
+        // the boxes around both paths further apart than 2R: no contact
+        const Vec2 apart = (ca.lo - cb.hi).cwiseMax(cb.lo - ca.hi).cwiseMax(0.0);
+        if (apart.squaredNorm() > twoR * twoR) continue;
         // the relative position as a cubic; apart by more than its reach over the whole step:
         // no contact
         std::array<Vec2, 4> d;
@@ -572,14 +706,14 @@ struct General {
     shot.knots[size_t(i)].push_back(knot(i));
     knotLean[size_t(i)] = lean[size_t(i)];
   }
-  // the knot of ball i now: its last one when that was taken of this very state
-  Knot knotNow(int i) const {
+  // the knot of ball i now into k: its last one when that was taken of this very state
+  void knotNow(int i, Knot& k) const {
     const Knot& last = shot.knots[size_t(i)].back();
     const BallState& b = balls[size_t(i)];
     if (last.t == now && knotLean[size_t(i)] == lean[size_t(i)] && last.s.phase == b.phase && last.s.p == b.p &&
         last.s.v == b.v && last.s.w == b.w)
-      return last;
-    return knot(i);
+      k = last;
+    else k = knot(i);
   }
 
   void record(int i) {
@@ -608,6 +742,7 @@ struct General {
     shot.ids = initial.ids;
     shot.paths.assign(size_t(n), {});
     shot.knots.assign(size_t(n), {});
+    for (auto& k : shot.knots) k.reserve(kTune.knotsReserved);
     shot.final = initial;
     for (int i = 0; i < n; ++i) {
       classify(model, balls[size_t(i)]);
@@ -646,7 +781,8 @@ struct General {
   double step(double tEnd) {
     // a resting ball's knot needs no derivative: nothing reads it
     for (int i = 0; i < n; ++i)
-      k0[size_t(i)] = moving(balls[size_t(i)]) ? knotNow(i) : Knot{now, balls[size_t(i)], Vec2::Zero(), Vec3::Zero()};
+      if (moving(balls[size_t(i)])) knotNow(i, k0[size_t(i)]);
+      else k0[size_t(i)] = {now, balls[size_t(i)], Vec2::Zero(), Vec3::Zero()};
     double hh = std::min({h, longestStep(), tEnd - now});
     Deriv endDeriv;
     for (;;) {
@@ -663,7 +799,13 @@ struct General {
         e.a = endDeriv.a, e.alpha = endDeriv.alpha;
       }
       if (err <= gopt.tol || hh < kTune.minStep) {
-        h = hh * std::min(kTune.growMax, kTune.safety * std::pow(gopt.tol / std::max(err, 1e-300), 0.2));
+        // (an error far below the tolerance, as a held step's zero, grows the step by growMax:
+        // no power needed)
+        constexpr double r = kTune.growMax / kTune.safety, kFarBelow = 2.0 * r * r * r * r * r;
+        h = hh *
+            (err * kFarBelow <= gopt.tol
+                 ? kTune.growMax
+                 : std::min(kTune.growMax, kTune.safety * std::pow(gopt.tol / std::max(err, 1e-300), 0.2)));
         break;
       }
       hh *= std::max(kTune.shrinkMin, kTune.safety * std::pow(gopt.tol / err, 0.2));
