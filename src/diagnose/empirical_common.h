@@ -34,7 +34,9 @@ inline double medianSpacing(const Track& tr) {
 MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
                                              const Model& model, double sigma, const EmpiricalTuning& tu);
 // the model's outgoing velocity and Han's law inverted for contact k with its incoming spin k.wIn
-void predictCushionContact(const Model& model, MeasuredCushionContact& k);
+void predictCushionContact(const Model& model, MeasuredCushionContact& k, const EmpiricalTuning& tu);
+// the model's throw and the inverted mu_ball for ball contact k with its incoming spins
+void predictBallContact(const Model& model, BallContact& k);
 BallContact measureBallContact(const Measurement& m, const Event& ev, const std::vector<Event>& all,
                                const std::vector<std::string>& ids, const Model& model, double sigma,
                                const EmpiricalTuning& tu);
@@ -45,6 +47,6 @@ void measureFreeMotion(const Track& tr, int ball, const std::vector<Event>& all,
 
 // stage 3 (empirical_spin.cpp): the fitted strike's spin carried along each ball's measured
 // contacts, replacing the rolling spin assumed at every cushion contact
-void carryStrikeSpin(const Model& model, const InitialFit& fit, ShotEmpirics& out);
+void carryStrikeSpin(const Model& model, const InitialFit& fit, const EmpiricalTuning& tu, ShotEmpirics& out);
 
 }  // namespace carom::empirical

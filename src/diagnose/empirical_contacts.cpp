@@ -17,6 +17,7 @@
 #include "carom/diagnose/detect_events.h"
 #include "carom/diagnose/empirical.h"
 #include "carom/physics/contact.h"
+#include "carom/physics/cushion_geometry.h"
 #include "carom/physics/impact.h"
 #include "carom/physics/motion.h"
 #include "diagnose/empirical_common.h"
@@ -74,30 +75,87 @@ Vec2 hanOut(const Model& model, const Vec2& vin, const Vec3& win, double e, doub
   return v;
 }
 
-// the constant e and mu of Han's law that reproduce vout from vin (spin wIn): a grid, then a
-// shrinking pattern search
-void invertCushion(const Model& model, MeasuredCushionContact& k, const Vec2& n) {
+// Han's sticking threshold for this incoming state and restitution: the least mu whose friction
+// stops the slip during the impact (Eq. 20 with mu, docs/conventions.md §3),
+// mu* = |s0| / (A P_n) = (2/7) |s0| / ((1 + e) c0); infinite when the contact point does not approach
+double stickingThreshold(const Model& model, const Vec2& vin, const Vec3& win, double e, const Vec2& n) {
+  const CushionContactPoint cp = cushionContactPoint(model.ball.R, model.params.eps, n);
+  const Vec3 va = Vec3(vin.x(), vin.y(), 0.0) + win.cross(cp.r);
+  const double c0 = va.dot(cp.nc);
+  if (!(c0 > 0.0)) return INFINITY;
+  return (2.0 / 7.0) * (va - c0 * cp.nc).norm() / ((1.0 + e) * c0);
+}
+
+// The constant e and mu of Han's law that reproduce vout from vin (spin wIn), as a profile over
+// mu: for each mu on a grid the best e (a grid, then golden section), then the least cost refined
+// around the best mu. Han's law sticks for every mu above the threshold mu*(e) and gives the same
+// rebound there, so the profile is flat above it and a contact only tells mu when sliding fits
+// the data significantly better than sticking does: by more than `muSlideEvidence` variances of
+// the velocity difference (noise of in and out). Otherwise the contact sticks, its e is the
+// sticking fit's and mu only has a lower bound, the threshold mu* of that fit (a point at the edge
+// of the flat part read as a value was what pulled the fitted mu(theta) down to half the truth).
+// The mu's 1-sigma (of the value or of the bound) is the half-width of the profile within one
+// variance of its least cost.
+void invertCushion(const Model& model, MeasuredCushionContact& k, const Vec2& n, const EmpiricalTuning& tu) {
   auto cost = [&](double e, double mu) { return (hanOut(model, k.in.v, k.wIn, e, mu, n) - k.out.v).squaredNorm(); };
-  double be = 0.5, bm = 0.5, bc = 1e300;
-  for (int i = 0; i <= 20; ++i)
-    for (int j = 0; j <= 24; ++j) {
-      const double e = i / 20.0, mu = j / 20.0, c = cost(e, mu);
-      if (c < bc) bc = c, be = e, bm = mu;
+  // the best e for a given mu, and its cost
+  auto bestE = [&](double mu, double& eOut) {
+    double be = 0.5, bc = 1e300;
+    for (int i = 0; i <= 20; ++i)
+      if (const double c = cost(i / 20.0, mu); c < bc) bc = c, be = i / 20.0;
+    double a = std::max(be - 0.05, 0.0), b = std::min(be + 0.05, 1.0);
+    for (int it = 0; it < 30; ++it) {
+      const double m1 = a + 0.382 * (b - a), m2 = a + 0.618 * (b - a);
+      if (cost(m1, mu) < cost(m2, mu)) b = m2;
+      else a = m1;
     }
-  for (double h = 0.025; h > 1e-5; h *= 0.5)
-    for (int it = 0; it < 4; ++it) {
-      bool moved = false;
-      for (const auto& [de, dm] : {std::pair{h, 0.0}, {-h, 0.0}, {0.0, h}, {0.0, -h}}) {
-        const double e = std::clamp(be + de, 0.0, 1.0), mu = std::clamp(bm + dm, 0.0, 1.2), c = cost(e, mu);
-        if (c < bc) bc = c, be = e, bm = mu, moved = true;
-      }
-      if (!moved) break;
+    eOut = 0.5 * (a + b);
+    return cost(eOut, mu);
+  };
+  // the profile over mu, and the sticking fit (a friction no slip outlasts)
+  constexpr int kSteps = 120;
+  constexpr double kMuMax = 1.2, kStick = 1e6;
+  double prof[kSteps + 1], es[kSteps + 1];
+  int bi = 0;
+  for (int j = 0; j <= kSteps; ++j) {
+    prof[j] = bestE(kMuMax * j / kSteps, es[j]);
+    if (prof[j] < prof[bi]) bi = j;
+  }
+  double eStick;
+  const double cStick = bestE(kStick, eStick);
+  double bm = kMuMax * bi / kSteps, be = es[bi], bc = prof[bi];
+  {
+    double a = std::max(bm - kMuMax / kSteps, 0.0), b = std::min(bm + kMuMax / kSteps, kMuMax);
+    for (int it = 0; it < 30; ++it) {
+      double e1, e2;
+      const double m1 = a + 0.382 * (b - a), m2 = a + 0.618 * (b - a);
+      if (bestE(m1, e1) < bestE(m2, e2)) b = m2;
+      else a = m1;
     }
-  k.e = be;
-  bool sticking = false;
-  hanOut(model, k.in.v, k.wIn, be, bm, n, &sticking);
-  k.mu = bm;
-  k.muLower = sticking;
+    double e;
+    const double c = bestE(0.5 * (a + b), e);
+    if (c < bc) bc = c, bm = 0.5 * (a + b), be = e;
+  }
+  // the variance of the velocity difference, per component
+  const double var = std::max(k.in.sigma * k.in.sigma + k.out.sigma * k.out.sigma, 1e-10);
+  double lo = bm, hi = bm;
+  for (int j = 0; j <= kSteps; ++j)
+    if (prof[j] <= bc + var) lo = std::min(lo, kMuMax * j / kSteps), hi = std::max(hi, kMuMax * j / kSteps);
+  const bool sliding = cStick - bc > tu.muSlideEvidence * var && bm < stickingThreshold(model, k.in.v, k.wIn, be, n);
+  if (sliding) {
+    k.e = be, k.mu = bm, k.muLower = false;
+    k.muSigma = std::max(0.5 * (hi - lo), kMuMax / kSteps);
+  } else {
+    k.e = eStick, k.muLower = true;
+    k.mu = std::min(stickingThreshold(model, k.in.v, k.wIn, eStick, n), kMuMax);
+    k.muSigma = std::max(k.mu - lo, kMuMax / kSteps);
+  }
+  // e's 1-sigma: the half-width of the e within one variance of the least cost at that mu
+  const double muAt = sliding ? bm : kStick, cAt = cost(k.e, muAt);
+  double eLo = k.e, eHi = k.e;
+  for (int i = 0; i <= 200; ++i)
+    if (const double e = i / 200.0; cost(e, muAt) <= cAt + var) eLo = std::min(eLo, e), eHi = std::max(eHi, e);
+  k.eSigma = std::max(0.5 * (eHi - eLo), 0.005);
 }
 
 // neighbouring contact times of `ball` around t (any kind), for the windows
@@ -155,11 +213,11 @@ MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, c
 
   // rolling spin in until carryStrikeSpin knows better
   k.wIn = rollingBall(k.p, k.in.v, model.ball.R).w;
-  predictCushionContact(model, k);
+  predictCushionContact(model, k, tu);
   return k;
 }
 
-void predictCushionContact(const Model& model, MeasuredCushionContact& k) {
+void predictCushionContact(const Model& model, MeasuredCushionContact& k, const EmpiricalTuning& tu) {
   if (!k.in.ok || !k.out.ok) return;
   const Vec2 n = cushionNormal(k.cushion);
   const Vec2 tHat(-n.y(), n.x());
@@ -172,9 +230,9 @@ void predictCushionContact(const Model& model, MeasuredCushionContact& k) {
   k.vOutModel = b.v;
   k.ratioModel = k.vnIn > 0 ? -b.v.dot(n) / k.vnIn : NAN;
   k.angleOutModel = std::atan2(b.v.dot(s), -b.v.dot(n));
-  k.e = k.mu = NAN;
+  k.e = k.mu = k.eSigma = k.muSigma = NAN;
   k.muLower = false;
-  if (k.vnIn > 0.02 && k.vnOut < 0.0) invertCushion(model, k, n);
+  if (k.vnIn > 0.02 && k.vnOut < 0.0) invertCushion(model, k, n, tu);
 }
 
 namespace {
@@ -182,10 +240,14 @@ namespace {
 // positive towards the tangential part of the relative approach velocity
 double throwOf(const Vec2& dv, const Vec2& line, const Vec2& tang) { return std::atan2(dv.dot(tang), dv.dot(line)); }
 
-// the model's object-ball velocity change for the incoming state under a ball-ball law
+// the model's object-ball velocity change for the incoming state (the contact's spins) under a
+// ball-ball law
 Vec2 objectKick(const Model& model, const Law* law, double mu, const BallContact& k, const Vec2& line) {
   BallState b1 = rollingBall(k.pStriker, k.strikerIn.v, model.ball.R);
   BallState b2 = rollingBall(k.pStriker + 2.0 * model.ball.R * line, k.objectIn.v, model.ball.R);
+  b1.w = k.strikerW, b2.w = k.objectW;
+  classify(model, b1);
+  classify(model, b2);
   const Vec2 before = b2.v;
   if (law) {
     law->ballBall(model.ball, model.params, &mu, b1, b2);
@@ -229,12 +291,21 @@ BallContact measureBallContact(const Measurement& m, const Event& ev, const std:
   sides(*to, k.object, k.objectIn, k.objectOut, k.pObject);
   if (!k.strikerIn.ok || !k.objectIn.ok || !k.objectOut.ok) return k;
 
+  // rolling spins in until carryStrikeSpin knows better
+  k.strikerW = rollingBall(k.pStriker, k.strikerIn.v, model.ball.R).w;
+  k.objectW = rollingBall(k.pObject, k.objectIn.v, model.ball.R).w;
+  predictBallContact(model, k);
+  return k;
+}
+
+void predictBallContact(const Model& model, BallContact& k) {
+  if (!k.strikerIn.ok || !k.objectIn.ok || !k.objectOut.ok) return;
   // the line of centres at contact and the cut angle of the relative approach
   const Vec2 d = k.pObject - k.pStriker;
-  if (!(d.norm() > 1e-6)) return k;
+  if (!(d.norm() > 1e-6)) return;
   const Vec2 line = d.normalized();
   const Vec2 vrel = k.strikerIn.v - k.objectIn.v;
-  if (!(vrel.dot(line) > 0.0)) return k;
+  if (!(vrel.dot(line) > 0.0)) return;
   Vec2 tang = vrel - vrel.dot(line) * line;
   tang = tang.norm() > 1e-9 ? Vec2(tang.normalized()) : Vec2(-line.y(), line.x());
   k.cut = std::acos(std::clamp(vrel.dot(line) / vrel.norm(), -1.0, 1.0));
@@ -259,7 +330,6 @@ BallContact measureBallContact(const Measurement& m, const Event& ev, const std:
     }
     k.mu = 0.5 * (a + b);
   }
-  return k;
 }
 
 }  // namespace carom::empirical

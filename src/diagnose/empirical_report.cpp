@@ -123,8 +123,13 @@ nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
                  {"e_constant_sigma", jsonNumber(L.eConstSigma)},
                  {"e_contacts", L.eContacts},
                  {"mu", {jsonNumber(L.mu[0]), jsonNumber(L.mu[1]), jsonNumber(L.mu[2])}},
+                 {"mu_source", L.muMeasured ? "measured" : "han2005_eq27"},
+                 {"mu_scatter", jsonNumber(L.muScatter)},
                  {"mu_constant", jsonNumber(L.muConst)},
                  {"mu_contacts", L.muContacts},
+                 {"mu_sliding_contacts", L.muSliding},
+                 {"mu_lower_bounds", L.muBounds},
+                 {"mu_spin_unknown_contacts", L.muSpinUnknown},
                  {"mu_ball", jsonNumber(L.muBall)},
                  {"mu_ball_sigma", jsonNumber(L.muBallSigma)},
                  {"mu_ball_contacts", L.muBallContacts},
@@ -143,12 +148,11 @@ nlohmann::json empiricalPhysics(const EmpiricalResult& r) {
                           {{"e0", std::clamp(or_(L.e[0], 0.39), 0.0, 1.0)},
                            {"e1", std::clamp(or_(L.e[1], 0.257), -2.0, 2.0)},
                            {"e2", std::clamp(or_(L.e[2], -0.044), -1.0, 1.0)},
-                           // the friction stays Han's Eq. 27: the inverted mu(theta) rests on the
-                           // rolling spin assumed at each contact, which the tangential rebound
-                           // depends on most (docs/empirical.md: on real shots it made the error grow)
-                           {"mu0", 0.471},
-                           {"mu1", -0.241},
-                           {"mu2", 0.0}}}};
+                           // the censored fit's mu(theta), or Han's Eq. 27 when the sliding
+                           // contacts are too few to determine it (fitEmpiricalLaws)
+                           {"mu0", std::clamp(L.muMeasured ? L.mu[0] : 0.471, 0.0, 1.0)},
+                           {"mu1", std::clamp(L.muMeasured ? L.mu[1] : -0.241, -2.0, 2.0)},
+                           {"mu2", std::clamp(L.muMeasured ? L.mu[2] : 0.0, -2.0, 2.0)}}}};
   nlohmann::json effects = nlohmann::json::array({rail});
   if (std::isfinite(L.muBall))
     effects.push_back({{"name", "ball_friction_constant"}, {"params", {{"mu_ball", std::clamp(L.muBall, 0.0, 0.3)}}}});
@@ -161,7 +165,7 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
   writeFileAtomic(path("impacts.csv"), [&](std::ostream& o) {
     o << "t,ball,kind,cushion,other,x,y,diamond,vin_x,vin_y,vout_x,vout_y,sigma_vin,sigma_vout,speed_in,speed_out,"
          "angle_in_deg,angle_out_deg,vn_in,vt_in,vn_out,vt_out,ratio,model_vout_x,model_vout_y,model_ratio,"
-         "model_angle_out_deg,e_fit,mu_fit,mu_lower,other_vin_x,other_vin_y,other_vout_x,other_vout_y,cut_deg,"
+         "model_angle_out_deg,e_fit,mu_fit,mu_lower,e_sigma,mu_sigma,other_vin_x,other_vin_y,other_vout_x,other_vout_y,cut_deg,"
          "throw_deg,model_throw_deg,mu_ball,win_x,win_y,win_z,spin,shot\n";
     for (const ShotEmpirics& s : r.shots) {
       // cushion and ball contacts merged in time order
@@ -182,9 +186,9 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
               << num(k.angleOut * kDeg) << ',' << num(k.vnIn) << ',' << num(k.vtIn) << ',' << num(k.vnOut) << ','
               << num(k.vtOut) << ',' << num(k.ratio) << ',' << num(k.vOutModel.x()) << ',' << num(k.vOutModel.y())
               << ',' << num(k.ratioModel) << ',' << num(k.angleOutModel * kDeg) << ',' << num(k.e) << ',' << num(k.mu)
-              << ',' << (k.muLower ? 1 : 0);
+              << ',' << (k.muLower ? 1 : 0) << ',' << num(k.eSigma) << ',' << num(k.muSigma);
           } else {
-            o << ",,,,,,,,,,,,,,,";
+            o << ",,,,,,,,,,,,,,,,,";
           }
           o << ",,,,,,,,,";
           if (ok)
@@ -206,11 +210,19 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
           v2(k.strikerOut);
           o << (k.strikerIn.ok ? num(k.strikerIn.sigma) : "") << ',' << (k.strikerOut.ok ? num(k.strikerOut.sigma) : "")
             << ',' << (k.strikerIn.ok ? num(k.strikerIn.v.norm()) : "") << ','
-            << (k.strikerOut.ok ? num(k.strikerOut.v.norm()) : "") << ",,,,,,,,,,,,,,,";
+            << (k.strikerOut.ok ? num(k.strikerOut.v.norm()) : "") << ",,,,,,,,,,,,,,,,,";
           v2(k.objectIn);
           v2(k.objectOut);
           o << num(k.cut * kDeg) << ',' << num(k.throwAngle * kDeg) << ',' << num(k.throwModel * kDeg) << ','
-            << num(k.mu) << ",,,,," << s.name << '\n';
+            << num(k.mu) << ',';
+          // the striker's incoming spin, and where each ball's comes from (striker/object)
+          const char* carried = spinSourceName(s.spinSource);
+          if (std::isfinite(k.throwModel))
+            o << num(k.strikerW.x()) << ',' << num(k.strikerW.y()) << ',' << num(k.strikerW.z()) << ','
+              << (k.strikerSpinCarried ? carried : "rolling") << '/' << (k.objectSpinCarried ? carried : "rolling")
+              << ',';
+          else o << ",,,,";
+          o << s.name << '\n';
         });
       std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       for (auto& [t, write] : rows) write();

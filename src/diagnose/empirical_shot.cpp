@@ -84,7 +84,7 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu, const Stri
   // on request the strike fitted as `carom compare --fit-initial` fits it, with the cushions held
   // to what this shot's contacts say
   if (strike) {
-    empirical::carryStrikeSpin(c.model, sceneStrike(c, *strike, out.sigma, events), out);
+    empirical::carryStrikeSpin(c.model, sceneStrike(c, *strike, out.sigma, events), tu, out);
     out.spinSource = SpinSource::SceneStrike;
   } else if (fitStrike) {
     for (int pass = 0; pass < tu.strikePasses; ++pass) {
@@ -92,7 +92,7 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu, const Stri
       fo.holdFirstRun = true;
       const InitialFit fit = fitInitialState(cushionsAsMeasured(c.model, out), c.before, m, fo);
       if (!fit.ok) break;
-      empirical::carryStrikeSpin(c.model, fit, out);
+      empirical::carryStrikeSpin(c.model, fit, tu, out);
       out.spinSource = SpinSource::FittedStrike;
     }
   }
@@ -131,7 +131,7 @@ EmpiricalResult analyseEmpirics(const std::vector<FitCase>& cases, const Empiric
   if (failure) std::rethrow_exception(failure);
   r.field = motionField(r.shots, cases.front().model, opt.tuning);
   if (opt.fitLaws) {
-    r.laws = fitEmpiricalLaws(r.shots, cases.front().model);
+    r.laws = fitEmpiricalLaws(r.shots, cases.front().model, opt.tuning);
     r.lawsFitted = true;
   }
   return r;

@@ -15,7 +15,8 @@
 //    inverted e and mu use it), and the ball leaves with the spin Han's law gives with that
 //    contact's own inverted e and mu (the pair that reproduces the measured rebound), put onto
 //    the measured outgoing velocity; where the contact was not measured, the model's law;
-//  - a ball-ball contact leaves the spins unchanged (Han Eq. 9-11) and the measured outgoing
+//  - a ball-ball contact gets each ball's carried spin as its incoming spin (the model's throw and
+//    the inverted mu_ball use them), leaves the spins unchanged (Han Eq. 9-11) and the measured outgoing
 //    velocity replaces the centre's; where it was not measured the ball's chain stops there and
 //    its later contacts keep rolling spin.
 // Failure modes: a contact detectEvents missed is not applied (the chain runs through it); a
@@ -103,7 +104,7 @@ struct Visit {
 };
 }  // namespace
 
-void carryStrikeSpin(const Model& model, const InitialFit& fit, ShotEmpirics& out) {
+void carryStrikeSpin(const Model& model, const InitialFit& fit, const EmpiricalTuning& tu, ShotEmpirics& out) {
   if (!fit.ok) return;
   const double R = model.ball.R;
   for (size_t i = 0; i < fit.state.balls.size(); ++i) {
@@ -127,14 +128,19 @@ void carryStrikeSpin(const Model& model, const InitialFit& fit, ShotEmpirics& ou
         if (k.in.ok && k.out.ok) {
           k.wIn = transferSpin(here, k.in.v, R);
           k.spinFromStrike = true;
-          predictCushionContact(model, k);
+          predictCushionContact(model, k, tu);
         }
         s = leaveCushion(model, k, here);
       } else {
-        const BallContact& k = *v.ball;
+        BallContact& k = *v.ball;
         const bool striker = k.striker == ball;
         const SideVelocity& in = striker ? k.strikerIn : k.objectIn;
         const SideVelocity& after = striker ? k.strikerOut : k.objectOut;
+        // the carried spin is this ball's incoming spin at the contact (the model's throw)
+        if (in.ok) {
+          (striker ? k.strikerW : k.objectW) = transferSpin(here, in.v, R);
+          (striker ? k.strikerSpinCarried : k.objectSpinCarried) = true;
+        }
         if (!after.ok) break;  // unknown from here on: rolling spin at the later contacts
         // Han Eq. 9-11: the spins go through unchanged, the centre takes the measured velocity
         s = here;
@@ -145,6 +151,9 @@ void carryStrikeSpin(const Model& model, const InitialFit& fit, ShotEmpirics& ou
       t = v.t;
     }
   }
+  // the ball-ball contacts' throws with the carried spins
+  for (BallContact& k : out.balls)
+    if (k.strikerSpinCarried || k.objectSpinCarried) predictBallContact(model, k);
 }
 
 }  // namespace carom::empirical

@@ -98,6 +98,25 @@ std::vector<std::string> cushionShots() {
   };
 }
 
+// single-ball shots whose contacts include sliding ones (Han's law slides only where mu(theta)
+// falls under the sticking threshold: near grazing incidence, or with side spin against the rail)
+std::vector<std::string> slidingShots() {
+  return {
+      sceneText(R"({"id": "white", "pos": [0.50, 0.30]})",
+                R"({"ball": "white", "speed": 2.5, "aim_deg": 20, "cue_point": "L"})"),
+      sceneText(R"({"id": "white", "pos": [2.00, 0.40]})",
+                R"({"ball": "white", "speed": 2.2, "aim_deg": 155, "cue_point": "R"})"),
+      sceneText(R"({"id": "white", "pos": [0.40, 1.00]})",
+                R"({"ball": "white", "speed": 3.0, "aim_deg": -25, "cue_point": "C"})"),
+      sceneText(R"({"id": "white", "pos": [1.20, 0.60]})",
+                R"({"ball": "white", "speed": 2.6, "aim_deg": 60, "cue_point": "LF"})"),
+      sceneText(R"({"id": "white", "pos": [1.80, 1.00]})",
+                R"({"ball": "white", "speed": 2.0, "aim_deg": 200, "cue_point": "RD"})"),
+      sceneText(R"({"id": "white", "pos": [0.80, 0.20]})",
+                R"({"ball": "white", "speed": 3.2, "aim_deg": 35, "cue_point": "F"})"),
+  };
+}
+
 // fraction of the true cushion contacts (speeds before and after above 0.3 m/s) measured within
 // 3 % in speed and 2 deg in direction, both before and after (slower rebounds slide most of the
 // fitted stretch and are read less well: docs/empirical.md)
@@ -308,4 +327,109 @@ TEST_CASE("empirical: the command writes its files and a physics block a scene a
   for (const auto& e : std::filesystem::directory_iterator(dir))
     left += e.path().filename().string().find(".tmp-") != std::string::npos;
   CHECK(left == 0);
+}
+
+TEST_CASE("empirical: --fit measures a hidden mu(theta), sticking contacts counted as lower bounds",
+          "[diagnose][empirical]") {
+  // the hidden law is Han's Eq. 27 (the scenes' defaults); the scenes' strikes give the spins
+  for (bool tracking : {false, true}) {
+    INFO((tracking ? "tracking-like" : "120 fps, 1 mm noise"));
+    EmpiricalResult r;
+    Model model;
+    std::uint64_t seed = 51;
+    for (const std::string& sc : slidingShots()) {
+      const SynthCase s = synthCase(sc, {}, tracking, seed++);
+      model = s.c.model;
+      const Strike strike = *parseScene(sc, "test.json").strike;
+      r.shots.push_back(measureShot(s.c, {}, &strike));
+    }
+    r.laws = fitEmpiricalLaws(r.shots, model);
+    r.lawsFitted = true;
+    const EmpiricalLaws& L = r.laws;
+    INFO("mu(theta) = " << L.mu[0] << " + " << L.mu[1] << " theta + " << L.mu[2] << " theta^2, " << L.muSliding
+                        << " sliding contacts, " << L.muBounds << " bounds");
+    REQUIRE(L.muMeasured);
+    CHECK(L.muBounds > L.muSliding);  // most contacts stick: only a bound each
+    // the fitted law at every contact's incidence within 20 % of the hidden one
+    int n = 0;
+    for (const ShotEmpirics& s : r.shots)
+      for (const MeasuredCushionContact& k : s.cushions) {
+        if (!std::isfinite(k.mu)) continue;
+        const double th = k.angleIn, truth = hanRailFriction(th);
+        INFO("incidence " << th << " rad");
+        CHECK(std::abs(L.mu[0] + L.mu[1] * th + L.mu[2] * th * th - truth) < 0.2 * truth);
+        ++n;
+      }
+    CHECK(n >= 15);
+    // ... and it is what the physics block carries
+    const nlohmann::json p = empiricalPhysics(r)["physics"]["effects"][0]["params"];
+    CHECK(p["mu0"].get<double>() == Approx(L.mu[0]));
+    CHECK(p["mu1"].get<double>() == Approx(L.mu[1]));
+  }
+}
+
+TEST_CASE("empirical: --fit keeps Han's Eq. 27 when the contacts only bound mu", "[diagnose][empirical]") {
+  // these shots' contacts nearly all stick: too few values to determine mu(theta)
+  std::vector<ShotEmpirics> shots;
+  Model model;
+  std::uint64_t seed = 1;
+  for (const std::string& sc : cushionShots()) {
+    const SynthCase s = synthCase(sc, {}, false, seed++);
+    model = s.c.model;
+    const Strike strike = *parseScene(sc, "test.json").strike;
+    shots.push_back(measureShot(s.c, {}, &strike));
+  }
+  EmpiricalResult r;
+  r.shots = shots;
+  r.laws = fitEmpiricalLaws(shots, model);
+  r.lawsFitted = true;
+  CHECK(!r.laws.muMeasured);
+  CHECK(r.laws.muSliding < EmpiricalTuning{}.muMinSliding);
+  // every bound lies under the hidden law (a bound above it would be a misread contact)
+  for (const ShotEmpirics& s : shots)
+    for (const MeasuredCushionContact& k : s.cushions)
+      if (k.muLower && k.in.v.norm() > 0.5) CHECK(k.mu < hanRailFriction(k.angleIn) + 2.0 * k.muSigma);
+  const nlohmann::json p = empiricalPhysics(r)["physics"]["effects"][0]["params"];
+  CHECK(p["mu0"].get<double>() == Approx(0.471));
+  CHECK(p["mu1"].get<double>() == Approx(-0.241));
+  CHECK(empiricalSummary(r, model)["laws"]["mu_source"] == "han2005_eq27");
+  // shots that determine mu with their strikes' spins do not without them: the side spin each
+  // cushion leaves, unknown, would be read as slip (0.74 - 1.95 theta + 1.37 theta^2 here)
+  std::vector<ShotEmpirics> rolling;
+  seed = 51;
+  for (const std::string& sc : slidingShots()) rolling.push_back(measureShot(synthCase(sc, {}, false, seed++).c));
+  const EmpiricalLaws L = fitEmpiricalLaws(rolling, model);
+  CHECK(!L.muMeasured);
+  CHECK(L.muSpinUnknown >= 15);
+}
+TEST_CASE("empirical: the ball-ball throw is read with the striker's carried spin", "[diagnose][empirical]") {
+  // a white struck with side spin (cue points R and L) cutting a resting red; hidden mu_ball
+  // 0.06. Read with the strike's spin carried, the inverted mu_ball of each contact lands near
+  // the truth; read with rolling spin (the side spin unknown) the throw of the side spin is
+  // taken for friction, or hides it
+  int carried = 0, carriedNear = 0, rolled = 0, rolledNear = 0;
+  std::uint64_t seed = 61;
+  for (const char* cp : {"R", "L"})
+    for (double off : {-0.045, -0.03, -0.015, 0.02, 0.035, 0.05}) {
+      const std::string sc = sceneText(
+          R"({"id": "white", "pos": [0.5, 0.6]}, {"id": "red", "pos": [1.3, )" + std::to_string(0.6 + off) + "]}",
+          std::string(R"({"ball": "white", "speed": 1.6, "aim_deg": 0, "cue_point": ")") + cp + "\"}");
+      const SynthCase s = synthCase(sc, {"ball_friction_constant:mu_ball=0.06"}, false, seed++);
+      const Strike strike = *parseScene(sc, "test.json").strike;
+      for (const BallContact& k : measureShot(s.c, {}, &strike).balls) {
+        if (!std::isfinite(k.mu)) continue;
+        CHECK(k.strikerSpinCarried);
+        ++carried, carriedNear += std::abs(k.mu - 0.06) < 0.03;
+      }
+      for (const BallContact& k : measureShot(s.c).balls) {
+        if (!std::isfinite(k.mu)) continue;
+        CHECK(!k.strikerSpinCarried);
+        ++rolled, rolledNear += std::abs(k.mu - 0.06) < 0.03;
+      }
+    }
+  INFO("within 0.03 of the hidden mu_ball: " << carriedNear << " of " << carried << " carried, " << rolledNear
+                                              << " of " << rolled << " rolling");
+  REQUIRE(carried >= 10);
+  CHECK(carriedNear >= 0.8 * carried);
+  CHECK(rolledNear < 0.5 * rolled);
 }

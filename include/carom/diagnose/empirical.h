@@ -45,6 +45,18 @@ struct EmpiricalTuning {
   // it for the velocity (3 of 14 contacts off by 2-5 % or 2-3 deg on the synthetic tests); 9 is a
   // 3-sigma improvement for one extra choice
   double clothScalePenalty = 9.0;
+  // a contact tells mu (Han's law slid through it) only when sliding fits its rebound better than
+  // sticking by more than this many variances of the velocity difference: 4 is a 2-sigma
+  // improvement; below it noise alone made half the sticking contacts look sliding, at a mu just
+  // under their threshold, and the fitted mu(theta) came out at half the truth
+  double muSlideEvidence = 4.0;
+  // the e(v_n) fit weighs each contact by 1 / (its e's sigma^2 + this^2): the floor stands for
+  // the law's own scatter (0.02, a little under what one contact's e scatters by at 1 mm noise),
+  // so well-read contacts share the weight and a loose slow rebound counts little
+  double eScatterFloor = 0.02;
+  // least sliding contacts (values of mu, not bounds) for a measured mu(theta): with fewer the
+  // censored fit rests on one or two points and the bounds, and --fit keeps Han's Eq. 27
+  int muMinSliding = 4;
   // least samples on each side of a contact for a velocity (a line through 2 leaves no check)
   int minContactSamples = 3;
   // a run is cut this long after its starting contact and before its ending one, s
@@ -140,6 +152,8 @@ struct MeasuredCushionContact {
   // give the measured outgoing velocity; muLower: sticking, mu is a lower bound
   double e = NAN, mu = NAN;
   bool muLower = false;
+  double eSigma = NAN;   // 1-sigma of e (its range within one noise variance of the best fit), -
+  double muSigma = NAN;  // 1-sigma of mu (or of its lower bound), -
 };
 
 // One ball-ball contact read from the data.
@@ -153,7 +167,12 @@ struct BallContact {
   double cut = NAN;         // angle between the relative approach velocity and the line of centres, rad
   double throwAngle = NAN;  // object ball's outgoing direction from the line of centres, rad,
                             // > 0 towards the striker's tangential motion (friction throw)
-  double throwModel = NAN;  // the model's throw for the same incoming state (rolling spins), rad
+  // the balls' incoming spins the model's throw is given, rad/s: carried along each ball's
+  // contacts from the strike (carryStrikeSpin) where there is one, else rolling for the measured
+  // incoming velocity (a ball at rest: none)
+  Vec3 strikerW = Vec3::Zero(), objectW = Vec3::Zero();
+  bool strikerSpinCarried = false, objectSpinCarried = false;
+  double throwModel = NAN;  // the model's throw for the same incoming state (those spins), rad
   double mu = NAN;          // ball-ball friction giving the measured throw (ball_friction_constant)
 };
 
@@ -243,14 +262,22 @@ struct EmpiricalLaws {
   double e[3] = {NAN, NAN, NAN};           // e(v_n) = e0 + e1 v_n + e2 v_n^2 (Han Eq. 26 form)
   double eConst = NAN, eConstSigma = NAN;  // the constant restitution that fits best
   int eContacts = 0;
-  double mu[3] = {NAN, NAN, NAN};  // mu(theta) = mu0 + mu1 theta + mu2 theta^2 (Han Eq. 27 form)
-  double muConst = NAN;
-  int muContacts = 0;
+  // mu(theta) = mu0 + mu1 theta + mu2 theta^2 (Han Eq. 27 form, theta in rad), the censored fit
+  // over the sliding contacts' values and the sticking contacts' lower bounds; Han's Eq. 27
+  // itself when the data do not determine it (muMeasured false)
+  double mu[3] = {NAN, NAN, NAN};
+  bool muMeasured = false;
+  int muOrder = 0;                   // terms beyond the constant kept (0, 1, 2)
+  double muScatter = NAN;            // intrinsic scatter of the contacts about the law, -
+  double muConst = NAN;              // the best constant (the same censored fit), NaN if not determined
+  int muContacts = 0;                // contacts with a value or a bound, read with a carried spin
+  int muSliding = 0, muBounds = 0;   // of which sliding (a value) and sticking (a lower bound)
+  int muSpinUnknown = 0;             // contacts left out of mu: incoming spin not the scene's strike's
   double muBall = NAN, muBallSigma = NAN;  // constant ball-ball friction (ball_friction_constant)
   int muBallContacts = 0;
   double rmsBefore = 0.0, rmsAfter = 0.0;  // RMS of the outgoing cushion velocity error, m/s, with
                                            // the model's law and with physics.json's (the fitted
-                                           // e(v_n), Han's Eq. 27), each contact's incoming spin in
+                                           // e(v_n) and mu(theta)), each contact's incoming spin in
 };
 
 struct EmpiricalResult {
@@ -271,7 +298,8 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tuning = {}, c
 MotionField motionField(const std::vector<ShotEmpirics>& shots, const Model& model, const EmpiricalTuning& tuning = {});
 
 // Fits e(v_n), mu(theta) and mu_ball to the contacts' inverted values.
-EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Model& model);
+EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Model& model,
+                               const EmpiricalTuning& tuning = {});
 
 // The whole analysis over the cases.
 EmpiricalResult analyseEmpirics(const std::vector<FitCase>& cases, const EmpiricalOptions& opt = {});
