@@ -38,7 +38,8 @@ bool offTheNose(const TrackSample& s, const void* ctx) {
 
 // the measured velocity on one side of time tc over [lo, hi]
 SideVelocity sideVelocity(const Track& tr, double lo, double hi, double tc, double sigma, const Model& model,
-                          const EmpiricalTuning& tu, const NoseCtx* nose, LocalFit* fitOut = nullptr) {
+                          const EmpiricalTuning& tu, const NoseCtx* nose, LocalFit* fitOut = nullptr,
+                          const Vec2* anchor = nullptr, double anchorSigma = 0.0) {
   SideVelocity sv;
   std::vector<TrackSample> sel;
   const auto& s = tr.samples;
@@ -46,7 +47,8 @@ SideVelocity sideVelocity(const Track& tr, double lo, double hi, double tc, doub
        it != s.end() && it->t <= hi; ++it)
     if (!nose || offTheNose(*it, nose)) sel.push_back(*it);
   const LocalFit f =
-      fitContactSide(sel, tc, sigma, model.slideDecel(), model.rollDecel(), lo >= tc - 1e-6, tu.clothScalePenalty);
+      fitContactSide(sel, tc, sigma, model.slideDecel(), model.rollDecel(), lo >= tc - 1e-6, tu.clothScalePenalty,
+                     anchor, anchorSigma);
   if (fitOut) *fitOut = f;
   if (!f.ok || f.n < tu.minContactSamples) return sv;
   sv.ok = true;
@@ -181,13 +183,19 @@ MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, c
   neighbours(all, ev.ball, ev.t, prev, next);
   const double spacing = medianSpacing(tr);
   // fit both sides, then move the contact time to where the fits meet the contact line, refit
-  for (int pass = 0; pass < 2; ++pass) {
+  // fit both sides (the one side held to `anchor` at k.t when given)
+  LocalFit fin, fout;
+  auto fitSides = [&](const Vec2* anchorIn, const Vec2* anchorOut) {
     const NoseCtx nose{&model, ev.cushion, k.t, 1.01 * spacing, tu.noseGuard + 2.0 * sigma};
     const double lo = std::max(k.t - tu.contactWindow, prev + tu.contactGuard);
     const double hi = std::min(k.t + tu.contactWindow, next - tu.contactGuard);
-    LocalFit fin, fout;
-    k.in = sideVelocity(tr, lo, k.t - 1e-9, k.t, sigma, model, tu, &nose, &fin);
-    k.out = sideVelocity(tr, k.t + 1e-9, hi, k.t, sigma, model, tu, &nose, &fout);
+    const double as = tu.contactAnchor * std::max(sigma, 1e-4);
+    k.in = sideVelocity(tr, lo, k.t - 1e-9, k.t, sigma, model, tu, &nose, &fin, anchorIn, as);
+    k.out = sideVelocity(tr, k.t + 1e-9, hi, k.t, sigma, model, tu, &nose, &fout, anchorOut, as);
+  };
+  // free fits, then the contact time moved to where they meet the contact line, refit
+  for (int pass = 0; pass < 2; ++pass) {
+    fitSides(nullptr, nullptr);
     if (!k.in.ok || !k.out.ok || pass == 1) break;
     const double vnIn = fin.v.dot(n), vnOut = fout.v.dot(n);
     if (!(vnIn > 0.02) || !(vnOut < -0.02)) break;
@@ -196,6 +204,22 @@ MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, c
     const double tNew = std::clamp(0.5 * (tIn + tOut), k.t - spacing, k.t + spacing);
     if (std::abs(tNew - k.t) < 1e-4) break;
     k.t = tNew;
+  }
+  // the two sides joined: the better-read side (smaller velocity sigma) gives the time it
+  // reaches the contact line and the point there, and the other side is refitted through that
+  // point at that time (the centre does not jump at an impact), which keeps a sliding or short
+  // side from trading its velocity for the slide's direction and length
+  if (k.in.ok && k.out.ok && fin.v.dot(n) > 0.02 && fout.v.dot(n) < -0.02) {
+    const bool inLeads = k.in.sigma <= k.out.sigma;
+    const LocalFit& lead = inLeads ? fin : fout;
+    const double t0 = k.t;
+    k.t = std::clamp(t0 + contactDistance(model, ev.cushion, lead.p) / lead.v.dot(n), t0 - spacing, t0 + spacing);
+    fitSides(nullptr, nullptr);
+    const LocalFit& lead2 = inLeads ? fin : fout;
+    if (k.in.ok && k.out.ok) {
+      const Vec2 anchor = lead2.p - n * contactDistance(model, ev.cushion, lead2.p);
+      fitSides(inLeads ? nullptr : &anchor, inLeads ? &anchor : nullptr);
+    }
   }
   k.p = tr.positionAt(k.t);
   k.p -= n * contactDistance(model, ev.cushion, k.p);

@@ -73,11 +73,12 @@ Vec2 pieceDisplacement(double tau, double tauS, const Vec2& aNear, const Vec2& a
   return 0.5 * aNear * ts * ts + aNear * ts * (tau - ts) + 0.5 * aFar * (tau - ts) * (tau - ts);
 }
 
-// least squares of p + v tau on the samples minus a known displacement; returns the RSS
+// least squares of p + v tau on the samples minus a known displacement, and (weight w > 0) a
+// pseudo-sample p(0) = anchor of that weight; returns the RSS (the anchor's term included)
 double linearFit(const std::vector<TrackSample>& s, const std::vector<double>& tau, const std::vector<Vec2>& known,
-                 Vec2& p, Vec2& v) {
-  double n = 0, st = 0, stt = 0;
-  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
+                 Vec2& p, Vec2& v, const Vec2& anchor = Vec2::Zero(), double w = 0.0) {
+  double n = w, st = 0, stt = 0;
+  Vec2 sp = w * anchor, stp = Vec2::Zero();
   for (size_t i = 0; i < s.size(); ++i) {
     const Vec2 y = s[i].p - known[i];
     n += 1, st += tau[i], stt += tau[i] * tau[i], sp += y, stp += tau[i] * y;
@@ -86,14 +87,17 @@ double linearFit(const std::vector<TrackSample>& s, const std::vector<double>& t
   if (!(std::abs(den) > 1e-18)) return 1e300;
   v = (n * stp - st * sp) / den;
   p = (sp - v * st) / n;
-  double ss = 0;
+  double ss = w * (anchor - p).squaredNorm();
   for (size_t i = 0; i < s.size(); ++i) ss += (s[i].p - known[i] - p - v * tau[i]).squaredNorm();
   return ss;
 }
 }  // namespace
 
 LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
-                        double rollDecel, bool after, double scalePenalty) {
+                        double rollDecel, bool after, double scalePenalty, const Vec2* anchor, double anchorSigma) {
+  // the anchor as a pseudo-sample of weight (sigma / anchorSigma)^2
+  const double w = anchor && anchorSigma > 0.0 ? std::pow(std::max(sigma, 1e-5) / anchorSigma, 2) : 0.0;
+  const Vec2 a0 = anchor ? *anchor : Vec2::Zero();
   LocalFit best;
   best.n = int(s.size());
   if (s.size() < 3) return best;
@@ -122,7 +126,7 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
     const Vec2 aNear = after ? aSlide : aRoll, aFar = after ? aRoll : aSlide;
     for (size_t i = 0; i < s.size(); ++i) known[i] = pieceDisplacement(tau[i], tauS, aNear, aFar);
     Vec2 p, v;
-    const double rss = linearFit(s, tau, known, p, v);
+    const double rss = linearFit(s, tau, known, p, v, a0, w);
     const double cost = rss + (scale != 0.0 && scale != 1.0 ? price : 0.0);
     tried.push_back({cost, v});
     if (cost < bestCost) {
@@ -138,10 +142,10 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   // a finer direction around the best
   if (bestScale > 0.0)
     for (int k = -8; k <= 8; ++k) trial(bestPhi + k * M_PI / 192.0, bestScale, bestSwitch);
-  // the velocity's standard error as for a straight line over these samples
+  // the velocity's standard error as for a straight line over these samples (and the anchor)
   double st = 0, stt = 0;
   for (double t : tau) st += t, stt += t * t;
-  const double n = double(s.size()), var = stt - st * st / n;
+  const double n = double(s.size()), var = stt - st * st / (n + w);
   best.sigmaV = var > 0 ? std::max(sigma, 1e-5) / std::sqrt(var) : 0.0;
   // ... or the profile's, when larger: the largest move of a velocity component over the trials
   // whose cost lies within one noise variance of the best (a change of chi^2 by 1, one sigma)

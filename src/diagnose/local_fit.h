@@ -40,8 +40,12 @@ namespace carom {
 // times (every sample time, or none), p(tau) = p + v tau + (that acceleration integrated twice)
 // is linear in p and v; the best by least squares wins, a slide other than the model's (0.6 or
 // 1.6) only when it lowers the residual sum of squares by more than scalePenalty sigma^2 (per
-// axis noise sigma). tRef is the contact time.
+// axis noise sigma). tRef is the contact time. `anchor` (optional): where the centre was at tRef
+// (the other side's fit on the contact line), held with 1-sigma anchorSigma per axis (m): the
+// two sides of a contact meet there, which keeps a short or sliding side from trading its
+// velocity for the slide.
 LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
-                        double rollDecel, bool after, double scalePenalty);
+                        double rollDecel, bool after, double scalePenalty, const Vec2* anchor = nullptr,
+                        double anchorSigma = 0.0);
 
 }  // namespace carom

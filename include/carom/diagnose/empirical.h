@@ -57,6 +57,9 @@ struct EmpiricalTuning {
   // least sliding contacts (values of mu, not bounds) for a measured mu(theta): with fewer the
   // censored fit rests on one or two points and the bounds, and --fit keeps Han's Eq. 27
   int muMinSliding = 4;
+  // the worse-read side of a cushion contact is held to pass through the better one's point on
+  // the contact line at its time, with this many noise sigmas of slack per axis
+  double contactAnchor = 1.0;
   // least samples on each side of a contact for a velocity (a line through 2 leaves no check)
   int minContactSamples = 3;
   // a run is cut this long after its starting contact and before its ending one, s
