@@ -111,13 +111,15 @@ int runEmpirical(const EmpiricalCliOptions& o) {
     std::printf("  e(v_n) = %.3f %+.3f v_n %+.3f v_n^2 (%d contacts; best constant %.3f +- %.3f)\n", L.e[0], L.e[1],
                 L.e[2], L.eContacts, L.eConst, L.eConstSigma);
     if (L.muMeasured)
-      std::printf("  mu(theta) = %.3f %+.3f theta %+.3f theta^2, measured (%d sliding contacts, %d sticking ones as lower "
-                  "bounds; best constant %.3f)\n",
-                  L.mu[0], L.mu[1], L.mu[2], L.muSliding, L.muBounds, L.muConst);
+      std::printf(
+          "  mu(theta) = %.3f %+.3f theta %+.3f theta^2, measured (%d sliding contacts, %d sticking ones as lower "
+          "bounds; best constant %.3f)\n",
+          L.mu[0], L.mu[1], L.mu[2], L.muSliding, L.muBounds, L.muConst);
     else
-      std::printf("  mu(theta) = Han's Eq. 27 (not determined: %d sliding contacts, %d sticking ones only bound it "
-                  "from below, %d read without the scene's strike's spin)\n",
-                  L.muSliding, L.muBounds, L.muSpinUnknown);
+      std::printf(
+          "  mu(theta) = Han's Eq. 27 (not determined: %d sliding contacts, %d sticking ones only bound it "
+          "from below, %d read without the scene's strike's spin)\n",
+          L.muSliding, L.muBounds, L.muSpinUnknown);
     std::printf("  mu_ball = %.3f +- %.3f (%d contacts)\n", L.muBall, L.muBallSigma, L.muBallContacts);
     std::printf("  outgoing cushion velocity RMS: %.3f m/s with the model's law, %.3f m/s with physics.json's\n",
                 L.rmsBefore, L.rmsAfter);

@@ -46,9 +46,8 @@ SideVelocity sideVelocity(const Track& tr, double lo, double hi, double tc, doub
   for (auto it = std::lower_bound(s.begin(), s.end(), lo, [](const TrackSample&a, double x) { return a.t < x; });
        it != s.end() && it->t <= hi; ++it)
     if (!nose || offTheNose(*it, nose)) sel.push_back(*it);
-  const LocalFit f =
-      fitContactSide(sel, tc, sigma, model.slideDecel(), model.rollDecel(), lo >= tc - 1e-6, tu.clothScalePenalty,
-                     anchor, anchorSigma);
+  const LocalFit f = fitContactSide(sel, tc, sigma, model.slideDecel(), model.rollDecel(), lo >= tc - 1e-6,
+                                    tu.clothScalePenalty, anchor, anchorSigma);
   if (fitOut) *fitOut = f;
   if (!f.ok || f.n < tu.minContactSamples) return sv;
   sv.ok = true;

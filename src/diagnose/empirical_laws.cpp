@@ -156,7 +156,8 @@ double tobitFit(const std::vector<MuDatum>& d, int order, std::vector<double>& x
       } else {
         for (int i = 0; i <= n; ++i) {
           if (size_t(i) == best) continue;
-          for (int j = 0; j < n; ++j) pts[size_t(i)][size_t(j)] = 0.5 * (pts[size_t(i)][size_t(j)] + pts[best][size_t(j)]);
+          for (int j = 0; j < n; ++j)
+            pts[size_t(i)][size_t(j)] = 0.5 * (pts[size_t(i)][size_t(j)] + pts[best][size_t(j)]);
           f[size_t(i)] = tobitCost(d, order, pts[size_t(i)].data());
         }
       }
@@ -178,8 +179,8 @@ bool fitMu(std::vector<MuDatum> d, const EmpiricalTuning& tu, int orderCap, Empi
     L.muBounds = int(d.size()) - L.muSliding;
     if (L.muSliding < tu.muMinSliding) return false;
     const auto [lo, hi] = std::minmax_element(th.begin(), th.end());
-    const int maxOrder = std::min(
-        orderCap, th.size() >= 6 && *hi - *lo > 0.3 ? 2 : (th.size() >= 3 && *hi - *lo > 0.1 ? 1 : 0));
+    const int maxOrder =
+        std::min(orderCap, th.size() >= 6 && *hi - *lo > 0.3 ? 2 : (th.size() >= 3 && *hi - *lo > 0.1 ? 1 : 0));
     double bestBic = 1e300;
     std::vector<double> bestX;
     for (int order = 0; order <= maxOrder; ++order) {
@@ -213,8 +214,7 @@ bool fitMu(std::vector<MuDatum> d, const EmpiricalTuning& tu, int orderCap, Empi
 }
 }  // namespace
 
-EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Model& model,
-                               const EmpiricalTuning& tu) {
+EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Model& model, const EmpiricalTuning& tu) {
   EmpiricalLaws L;
   std::vector<double> vn, e, eSigma, muBall;
   std::vector<MuDatum> mus;

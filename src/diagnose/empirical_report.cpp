@@ -165,7 +165,8 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
   writeFileAtomic(path("impacts.csv"), [&](std::ostream& o) {
     o << "t,ball,kind,cushion,other,x,y,diamond,vin_x,vin_y,vout_x,vout_y,sigma_vin,sigma_vout,speed_in,speed_out,"
          "angle_in_deg,angle_out_deg,vn_in,vt_in,vn_out,vt_out,ratio,model_vout_x,model_vout_y,model_ratio,"
-         "model_angle_out_deg,e_fit,mu_fit,mu_lower,e_sigma,mu_sigma,other_vin_x,other_vin_y,other_vout_x,other_vout_y,cut_deg,"
+         "model_angle_out_deg,e_fit,mu_fit,mu_lower,e_sigma,mu_sigma,other_vin_x,other_vin_y,other_vout_x,other_vout_y,"
+         "cut_deg,"
          "throw_deg,model_throw_deg,mu_ball,win_x,win_y,win_z,spin,shot\n";
     for (const ShotEmpirics& s : r.shots) {
       // cushion and ball contacts merged in time order

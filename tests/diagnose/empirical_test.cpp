@@ -122,9 +122,9 @@ std::vector<std::string> slidingShots() {
 // measured within 3 % in speed and 2 deg in direction, both before and after. Corners (another
 // contact of the ball within 0.1 s: a side of a few samples, or none) are counted apart
 struct Accuracy {
-  int total = 0, good = 0;              // contacts away from corners, and those within the bar
-  int corners = 0, cornersGood = 0;     // contacts at corners, and those within the bar
-  int sides = 0, within = 0;            // sides of measured contacts, and those within 3 sigma
+  int total = 0, good = 0;           // contacts away from corners, and those within the bar
+  int corners = 0, cornersGood = 0;  // contacts at corners, and those within the bar
+  int sides = 0, within = 0;         // sides of measured contacts, and those within 3 sigma
   double fraction() const { return double(good) / double(std::max(total, 1)); }
 };
 
@@ -440,8 +440,8 @@ TEST_CASE("empirical: the ball-ball throw is read with the striker's carried spi
         ++rolled, rolledNear += std::abs(k.mu - 0.06) < 0.03;
       }
     }
-  INFO("within 0.03 of the hidden mu_ball: " << carriedNear << " of " << carried << " carried, " << rolledNear
-                                              << " of " << rolled << " rolling");
+  INFO("within 0.03 of the hidden mu_ball: " << carriedNear << " of " << carried << " carried, " << rolledNear << " of "
+                                             << rolled << " rolling");
   REQUIRE(carried >= 10);
   CHECK(carriedNear >= 0.8 * carried);
   CHECK(rolledNear < 0.5 * rolled);

@@ -270,12 +270,12 @@ struct EmpiricalLaws {
   // itself when the data do not determine it (muMeasured false)
   double mu[3] = {NAN, NAN, NAN};
   bool muMeasured = false;
-  int muOrder = 0;                   // terms beyond the constant kept (0, 1, 2)
-  double muScatter = NAN;            // intrinsic scatter of the contacts about the law, -
-  double muConst = NAN;              // the best constant (the same censored fit), NaN if not determined
-  int muContacts = 0;                // contacts with a value or a bound, read with a carried spin
-  int muSliding = 0, muBounds = 0;   // of which sliding (a value) and sticking (a lower bound)
-  int muSpinUnknown = 0;             // contacts left out of mu: incoming spin not the scene's strike's
+  int muOrder = 0;                         // terms beyond the constant kept (0, 1, 2)
+  double muScatter = NAN;                  // intrinsic scatter of the contacts about the law, -
+  double muConst = NAN;                    // the best constant (the same censored fit), NaN if not determined
+  int muContacts = 0;                      // contacts with a value or a bound, read with a carried spin
+  int muSliding = 0, muBounds = 0;         // of which sliding (a value) and sticking (a lower bound)
+  int muSpinUnknown = 0;                   // contacts left out of mu: incoming spin not the scene's strike's
   double muBall = NAN, muBallSigma = NAN;  // constant ball-ball friction (ball_friction_constant)
   int muBallContacts = 0;
   double rmsBefore = 0.0, rmsAfter = 0.0;  // RMS of the outgoing cushion velocity error, m/s, with
