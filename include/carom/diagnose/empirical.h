@@ -4,8 +4,9 @@
 // tracked shots. Per shot:
 //  - contacts: the cushion and ball-ball contacts detectEvents() finds, each with the incoming
 //    and outgoing centre velocity from a fit of the track on each side with the cloth's slide
-//    and roll in it (fitContactSide, local_fit.h), and the model's prediction for the same
-//    incoming state (spin assumed rolling);
+//    and roll in it (fitContactSide, local_fit.h), the two sides of a cushion contact joined at
+//    the contact line, and the model's prediction for the same incoming state (the spin carried
+//    from the scene's strike along the ball's contacts, else rolling: empirical_spin.cpp);
 //  - free motion: every run between contacts split into its sliding and rolling parts; on the
 //    rolling part, local fits give the deceleration against speed and the residual acceleration
 //    (measured minus the model's cloth deceleration) at each place on the table.
