@@ -36,6 +36,17 @@ std::string cueBall(const fs::path& dir, const std::string& shot) {
     }
   return "";
 }
+
+// a real shot's scene and its measurement, checked against the scene
+struct RealShot {
+  Scene sc;
+  Measurement m;
+};
+RealShot loadRealShot(const fs::path& d) {
+  RealShot r{loadScene((d / "scene.json").string()), readMeasurement((d / "measured.csv").string())};
+  checkAgainstScene(r.m, r.sc.model, r.sc.initial.ids);
+  return r;
+}
 }  // namespace
 
 TEST_CASE("real shots: the strike is fitted to the cue ball, fast", "[diagnose][real3c]") {
@@ -46,10 +57,7 @@ TEST_CASE("real shots: the strike is fitted to the cue ball, fast", "[diagnose][
   }
   // a long shot (16.5 s) and two ordinary ones, white and yellow cue balls
   for (const std::string shot : {"058", "001", "011"}) {
-    const fs::path d = dir / "shots" / shot;
-    const Scene sc = loadScene((d / "scene.json").string());
-    Measurement m = readMeasurement((d / "measured.csv").string());
-    checkAgainstScene(m, sc.model, sc.initial.ids);
+    const auto [sc, m] = loadRealShot(dir / "shots" / shot);
     CompareRunOptions ro;
     ro.fitInitial = true;
     const CompareRun run = compareScene(sc, m, ro);
@@ -78,10 +86,7 @@ TEST_CASE("real shots: the ring of aims never leaves the strike fit worse", "[di
     return;
   }
   for (const std::string shot : {"013", "079", "170"}) {
-    const fs::path d = dir / "shots" / shot;
-    const Scene sc = loadScene((d / "scene.json").string());
-    Measurement m = readMeasurement((d / "measured.csv").string());
-    checkAgainstScene(m, sc.model, sc.initial.ids);
+    const auto [sc, m] = loadRealShot(dir / "shots" / shot);
     InitialFitOptions withRing, without;
     without.aimRing = false;
     const InitialFit a = fitInitialState(sc.model, sc.initial, m, withRing);
