@@ -13,6 +13,8 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
                               const State* before) {
   StrikeEstimate best;
   const double threshold = std::max(5.0 * sigma, 0.003);
+  // a path that turns by more than 45 degrees has met something (a cushion, a ball)
+  const double cosTurn = std::cos(std::numbers::pi / 4);
   double bestMove = INFINITY;
   for (const Track& tr : m.tracks) {
     auto it = std::find(ids.begin(), ids.end(), tr.ball);
@@ -51,8 +53,7 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     // from the chord so far is an event (a cushion right after the strike)
     auto straightOn = [&](size_t j) {
       const Vec2 chord = s[j].p - s[k].p, step = s[j + 1].p - s[j].p;
-      return j == k || chord.norm() < threshold ||
-          step.dot(chord) > std::cos(std::numbers::pi / 4) * step.norm() * chord.norm();
+      return j == k || chord.norm() < threshold || step.dot(chord) > cosTurn * step.norm() * chord.norm();
     };
     while (e + 1 < s.size() && (e - k < 3 || s[e + 1].t - s[k].t <= 0.06) && s[e + 1].t - s[k].t <= 0.12 &&
            straightOn(e))
@@ -72,8 +73,7 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     // is the guess (the strike fit's box spans half to twice it), and the strike time then
     // hangs on the speed: t = tMove - chord / speed
     const Vec2 chord = s[k].p - p0;
-    const bool turned =
-        chord.norm() >= threshold && v.dot(chord) < std::cos(std::numbers::pi / 4) * v.norm() * chord.norm();
+    const bool turned = chord.norm() >= threshold && v.dot(chord) < cosTurn * v.norm() * chord.norm();
     if (turned) {
       const double dt = awayAtFirst ? spacing : std::max(s[k].t - tRest, 1e-4);
       v = chord.normalized() * std::max(v.norm(), chord.norm() / dt);

@@ -133,6 +133,44 @@ struct Run {
     return r;
   }
 
+  // The earlier members of a rung's set profiled again with the rest of the set in, one member
+  // at a time (its parameters on the profile grid with every shot's strike refitted at each
+  // point, the others held, then the whole set refined together). The joint refinement holds
+  // strikes while it moves the physics and so leaves a member on the profile point its own rung
+  // found with the others at their old values (on the real shots rail_constant stayed at e =
+  // 0.850, mu = 0.234 once cloth and ball friction came in; profiled again with them it moves
+  // to e = 0.863, mu = 0.289 and the RMSE falls from 183.7 to 173.2 mm). A result is kept when
+  // its in-sample RMSE is lower (the same model, the same count of parameters); the caller
+  // scores and cross-validates the rung again when anything moved.
+  bool reprofile(DatasetRung& r) {
+    bool moved = false;
+    const double before = r.fit.rmse;
+    for (size_t m = 0; m + 1 < r.laws.size(); ++m) {
+      std::vector<FreeParam> params;
+      std::vector<FitCase> cs = casesAt(allShots(), r.laws, &r.fit, r.laws, params);
+      if (cs.empty()) return moved;
+      Model probe = cs[0].model;
+      const std::vector<FreeParam> member = resolveFreeParams(probe, {r.laws[m]}, "diagnose");
+      FitOptions o = fo;
+      o.profileOnly.clear();
+      for (size_t k = 0; k < params.size(); ++k)
+        for (const FreeParam& b : member)
+          if (b.law == params[k].law && b.index == params[k].index && b.name == params[k].name)
+            o.profileOnly.push_back(int(k));
+      if (o.profileOnly.empty() || o.profileOnly.size() > 2) continue;
+      const std::vector<InitialFit> strikes = strikesOf(r.fit, allShots());
+      FitResult f = fitPhysics(cs, params, o, &strikes);
+      d.evals += f.evals;
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "%s profiled again with %s: RMSE %.2f -> %.2f mm%s", r.laws[m].c_str(),
+                    joined(r.laws).c_str(), r.fit.rmse * 1e3, f.rmse * 1e3, f.rmse < r.fit.rmse ? "" : " (kept)");
+      progress(buf);
+      if (f.rmse < r.fit.rmse) r.fit = std::move(f), moved = true, r.reprofiled.push_back(r.laws[m]);
+    }
+    if (moved) r.rmseBeforeReprofile = before;
+    return moved;
+  }
+
   // scores of the shots `idx` held out: physics of `trained` (over `set`) held, strikes fitted
   // from scratch, as for shots never seen
   FitResult heldOut(const std::vector<size_t>& idx, const std::vector<std::string>& set, const FitResult& trained) {
@@ -373,6 +411,12 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
       next->dropped.push_back(next->laws[m]);
       next->laws = without;
       next->fit = std::move(f);
+      run.scoreInSample(*next);
+      run.crossValidate(*next);
+      run.summarize(*next, &d.ladder.front());
+    }
+    if (opt.reprofile && run.reprofile(*next)) {
+      next->evidence = deltaBicEffective(next->fit, cur.fit);
       run.scoreInSample(*next);
       run.crossValidate(*next);
       run.summarize(*next, &d.ladder.front());

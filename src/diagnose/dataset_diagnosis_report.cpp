@@ -60,6 +60,8 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
     e["laws"] = r.laws;
     e["added"] = r.added;
     e["dropped"] = r.dropped;
+    e["reprofiled"] = r.reprofiled;
+    e["rmse_before_reprofile_m"] = jsonNumber(r.rmseBeforeReprofile);
     e["rmse_m"] = r.fit.rmse;
     e["bic"] = r.fit.bic();
     e["evidence"] = r.evidence;
@@ -223,6 +225,14 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
         << (k == 0 ? "-" : std::to_string(r.improved)) << " | " << fmt("%.0f", r.fit.bic(), "-") << " | "
         << (k == 0 ? "-" : fmt("%+.1f", r.evidence, "-")) << " |\n";
     }
+    for (const DatasetRung& r : d.ladder)
+      if (!r.reprofiled.empty()) {
+        std::string names;
+        for (const std::string& x : r.reprofiled) names += (names.empty() ? "" : ", ") + x;
+        o << "\nAt + " << r.added << ", profiled again with the set in (one member at a time, every strike refitted "
+          << "at each point): " << names << "; the joint fit's RMSE " << fmt("%.2f", r.rmseBeforeReprofile * 1e3, "-")
+          << " -> " << fmt("%.2f", r.fit.rmse * 1e3, "-") << " mm.\n";
+      }
     o << "\n![share of shots against cue-ball RMSE](ladder_cdf.png)\n\n";
     if (last.fit.modelError)
       o << "The error of the last rung is " << fmt("%.0f", d.noiseFloor > 0 ? last.fit.rmse / d.noiseFloor : NAN, "-")

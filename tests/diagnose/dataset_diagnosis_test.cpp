@@ -9,6 +9,7 @@
 #include "carom/diagnose/dataset_diagnosis_report.h"
 #include "carom/diagnose/synth.h"
 #include "carom/io/scene_json.h"
+#include "carom/io/simulate_scene.h"
 #include "fixtures.h"
 #include "measured_case.h"
 
@@ -42,6 +43,53 @@ TEST_CASE("diagnose a dataset: a hidden shared rail restitution is named with it
   CHECK(a.fold == std::vector<int>{0, 1, 0, 1});
   // M_R was tried and not taken: nothing spurious beside the truth
   CHECK(a.set == std::vector<std::string>{"e_rail"});
+}
+
+TEST_CASE("diagnose a dataset: an earlier rung's parameter is profiled again when a later one comes in",
+          "[diagnose][dataset]") {
+  // two shared effects hidden at once: the first rung profiles e_rail with the cloth at the
+  // scene's friction; once mu_cloth comes in, e_rail is profiled again with it
+  auto shots = [] {
+    std::vector<FitCase> cs;
+    std::uint64_t seed = 21;
+    for (const char* scene :
+         {"han2005_one_cushion.json", "han2005_two_cushion.json", "han2005_three_cushion.json", "han2005_carom.json"}) {
+      Scene sc = loadScene(std::string(CAROM_SOURCE_DIR) + "/scenes/" + scene);
+      FitCase c;
+      c.name = std::string(scene).substr(0, std::string(scene).size() - 5);
+      c.model = sc.model;
+      c.before = sc.initial;
+      applyHiddenEffects(sc.model, {parseHiddenEffect("e_rail=0.80"), parseHiddenEffect("mu_cloth=0.30")});
+      EvolveOptions eo;
+      eo.strikeBall = sc.strike->ball;
+      SynthOptions so;
+      so.noise = 0.001, so.fps = 120.0, so.drop = 0.02, so.seed = seed++;
+      c.measured = synthesize(sc.model, simulate(sc.model, sc.struck(), eo), so);
+      cs.push_back(std::move(c));
+    }
+    return cs;
+  };
+  auto value = [](const DatasetDiagnosis& d, const std::string& name) -> double {
+    const FitResult& f = d.ladder.back().fit;
+    for (size_t k = 0; k < f.params.size(); ++k)
+      if (f.params[k].name == name) return f.value[Eigen::Index(k)];
+    return NAN;
+  };
+  DatasetDiagnoseOptions opt;
+  opt.only = {"e_rail", "mu_cloth"};
+  opt.jobs = 2;
+  std::vector<FitCase> cs = shots();
+  const DatasetDiagnosis d = diagnoseDataset(cs, opt);
+  REQUIRE(d.ladder.size() == 3);
+  const DatasetRung& last = d.ladder.back();
+  INFO(d.verdict << ": e_rail " << value(d, "e_rail") << ", mu_cloth " << value(d, "mu_cloth") << ", RMSE "
+                 << last.rmseBeforeReprofile << " -> " << last.fit.rmse << " m");
+  CHECK(d.set.size() == 2);
+  // the first member was profiled again once the second came in, and that lowered the error
+  REQUIRE(last.reprofiled.size() == 1);
+  CHECK(last.reprofiled.front() == d.set.front());
+  CHECK(last.fit.rmse < last.rmseBeforeReprofile);
+  CHECK(std::abs(value(d, "e_rail") - 0.80) < 0.02);
 }
 
 TEST_CASE("dataset fit: the same fit.json on one thread and on three", "[diagnose][dataset]") {

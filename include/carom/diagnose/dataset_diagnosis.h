@@ -35,7 +35,10 @@ struct DatasetDiagnoseOptions {
   int jobs = 1;                   // threads
   bool progress = false;          // one line per fit on stderr, with an estimate of the time left
   std::vector<std::string> only;  // candidates to try (empty: all); unknown names are an InputError
-  FitOptions fit;                 // options of every fit (jobs is set from `jobs`)
+  // at each rung, profile every earlier member again with the new one in (one member at a time,
+  // strikes refitted at each point); false: earlier members move only by the joint refinement
+  bool reprofile = true;
+  FitOptions fit;  // options of every fit (jobs is set from `jobs`)
 };
 
 // Median and quartiles of a per-shot error, m.
@@ -69,9 +72,13 @@ struct DatasetCandidate {
 };
 
 struct DatasetRung {
-  std::vector<std::string> laws;               // the candidate set (empty: the baseline)
-  std::string added;                           // "" for the baseline
-  std::vector<std::string> dropped;            // dropped by the backward step at this rung
+  std::vector<std::string> laws;     // the candidate set (empty: the baseline)
+  std::string added;                 // "" for the baseline
+  std::vector<std::string> dropped;  // dropped by the backward step at this rung
+  // earlier members profiled again with this rung's set in whose profile lowered the RMSE, in
+  // order, and the set's in-sample RMSE before that (NaN: nothing moved), m
+  std::vector<std::string> reprofiled;
+  double rmseBeforeReprofile = NAN;
   FitResult fit;                               // in sample, every shot
   double evidence = 0.0;                       // effective delta BIC against the rung before
   std::vector<ShotScore> shots;                // per shot, in case order
