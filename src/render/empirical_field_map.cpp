@@ -175,9 +175,10 @@ FieldMapFigure fieldMapFigure(const MotionField& field, const Model& model, cons
   for (size_t i = 0; i < field.hotspots.size(); ++i) {
     const Hotspot& h = field.hotspots[i];
     f.list.overlayMarkers.push_back(makeMarker(MarkerShape::Ring, Vec2(x0 + 20, y), 22.0f, Rgba::hex(0xb8a800), Space::Pixel));
+    f.list.overlayMarkers.push_back(makeMarker(MarkerShape::Cross, Vec2(x0 + 20, y), 9.0f, Rgba::hex(0xb8a800), Space::Pixel));
     f.list.add(pixelLabel("hotspot " + std::to_string(i + 1) + ": " + (h.dip ? "dip" : "bump") + " at x " +
                               fmt("%.2f", h.x) + ", y " + fmt("%.2f", h.y) + " m, peak " + fmt("%.3f", h.magnitude) +
-                              " m/s^2, width " + fmt("%.2f", h.scale) + " m (the circle's radius: its pull peaks there), " +
+                              " m/s^2, width " + fmt("%.2f", h.scale) + " m (the circle's radius: its force peaks there), " +
                               (h.dip ? "depth " : "height ") + fmt("%.2f", h.depth * 1e3) + " mm, z " +
                               fmt("%.1f", h.z),
                           Vec2(xt, y), 16.0f));
