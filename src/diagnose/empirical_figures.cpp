@@ -30,12 +30,12 @@ struct Keep {
   double lo = -INFINITY, hi = INFINITY;
   bool operator()(double x) const { return std::isfinite(x) && x >= lo && x <= hi; }
 };
-Keep keepRange(const std::vector<double>& v, double k) {
+Keep keepRange(const std::vector<double>& v, double k, size_t minCount) {
   std::vector<double> f;
   for (double x : v)
     if (std::isfinite(x)) f.push_back(x);
   Keep out;
-  if (f.size() < 4) return out;
+  if (f.size() < minCount) return out;
   const double m = median(f);
   std::vector<double> dev;
   for (double x : f) dev.push_back(std::abs(x - m));
@@ -82,6 +82,14 @@ plot::Series curve(const std::string& label, plot::Colour c, plot::SeriesStyle s
   s.colour = c;
   s.width = 2.4;
   return s;
+}
+
+// "1 contact", "5 contacts"
+std::string count(size_t n, const std::string& noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
+
+// series with no point leave the figure (and its legend): a median with no full bin, say
+void dropEmpty(plot::Figure& f) {
+  std::erase_if(f.series, [](const plot::Series& s) { return s.x.empty(); });
 }
 
 // how many values of a scatter the range left out, for the title
@@ -184,7 +192,7 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
       ratioModel.push_back(k.ratioModel);
       if (std::isfinite(k.e)) vnE.push_back(k.vnIn), e.push_back(k.e), eErr.push_back(k.eSigma);
     }
-  const Keep kv = keepRange(vn, tu.clipMads);
+  const Keep kv = keepRange(vn, tu.clipMads, size_t(tu.minClipCount));
 
   // left: the ratio the tracks show against the ratio the model gives for the same states
   plot::Figure a;
@@ -193,8 +201,8 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
   a.x.label = "incoming normal speed v_n (m/s)";
   a.y.label = "normal rebound ratio -v_out,n / v_in,n";
   a.x.min = 0.0;
-  plot::Series m = dots("", kMeasured, 5.0), mm = dots("", kModel, 5.0);
-  const Keep kr = keepRange(ratio, tu.clipMads);
+  plot::Series m = dots("", kMeasured, 6.0), mm = dots("", kModel, 3.5);
+  const Keep kr = keepRange(ratio, tu.clipMads, size_t(tu.minClipCount));
   const int out = fill(m, vn, ratio, ratioErr, kv, kr);
   fill(mm, vn, ratioModel, {}, kv, kr);
   m.label = "measured, per contact (" + std::to_string(m.x.size()) + "), 1-sigma bars";
@@ -203,14 +211,15 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
   a.series.push_back(mm);
   a.series.push_back(binnedMedians(m, tu.ratioBin, tu.minBinCount, fmt("%g", tu.ratioBin) + " m/s"));
   fitY(a, 0.0);
-  a.title = "normal rebound ratio: " + std::to_string(vn.size()) + " contacts" + leftOut(out);
+  dropEmpty(a);
+  a.title = "normal rebound ratio: " + count(vn.size(), "contact") + leftOut(out);
 
   // right: the restitution of Han's law that gives each contact's rebound, against the laws
   plot::Figure b = a;
   b.series.clear();
   b.y.label = "restitution e of Han's law (inverted per contact)";
   plot::Series me = dots("", kMeasured, 5.0);
-  const int outE = fill(me, vnE, e, eErr, kv, keepRange(e, tu.clipMads));
+  const int outE = fill(me, vnE, e, eErr, kv, keepRange(e, tu.clipMads, size_t(tu.minClipCount)));
   me.label = "inverted per contact (" + std::to_string(me.x.size()) + "), 1-sigma bars";
   b.series.push_back(me);
   b.series.push_back(binnedMedians(me, tu.ratioBin, tu.minBinCount, fmt("%g", tu.ratioBin) + " m/s"));
@@ -237,13 +246,14 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
   if (r.lawsFitted && std::isfinite(r.laws.e[0])) {
     const EmpiricalLaws& L = r.laws;
     plot::Series f = curve("fitted: e = " + fmt("%.3f", L.e[0]) + fmt(" %+.3f", L.e[1]) + " v" +
-                               fmt(" %+.3f", L.e[2]) + " v^2 (" + std::to_string(L.eContacts) + " contacts)",
+                               fmt(" %+.3f", L.e[2]) + " v^2 (" + count(size_t(L.eContacts), "contact") + ")",
                            kFitted);
     for (double v : han.x) f.x.push_back(v), f.y.push_back(L.e[0] + L.e[1] * v + L.e[2] * v * v);
     b.series.push_back(f);
   }
   fitY(b, 0.0);
-  b.title = "restitution of Han's law: " + std::to_string(vnE.size()) + " contacts" + leftOut(outE);
+  dropEmpty(b);
+  b.title = "restitution of Han's law: " + count(vnE.size(), "contact") + leftOut(outE);
 
   plot::FigureGrid g;
   g.title = "Cushion rebounds against the incoming normal speed (the ratio is not e: with the nose above the "
@@ -272,10 +282,10 @@ plot::Figure reboundAngleFigure(const EmpiricalResult& r, const Model& model, co
   f.x.min = 0.0;
   f.x.max = 90.0;
   // a rebound beyond +-90 deg from the normal would run back into the cushion: a misread contact
-  Keep ky = keepRange(outA, tu.clipMads);
+  Keep ky = keepRange(outA, tu.clipMads, size_t(tu.minClipCount));
   ky.lo = std::max(ky.lo, -90.0), ky.hi = std::min(ky.hi, 90.0);
   const Keep kx{0.0, 90.0};
-  plot::Series m = dots("", kMeasured, 5.0), mm = dots("", kModel, 5.0);
+  plot::Series m = dots("", kMeasured, 6.0), mm = dots("", kModel, 3.5);
   const int out = fill(m, in, outA, err, kx, ky);
   fill(mm, in, outModel, {}, kx, ky);
   m.label = "measured, per contact (" + std::to_string(m.x.size()) + "), 1-sigma bars";
@@ -286,7 +296,8 @@ plot::Figure reboundAngleFigure(const EmpiricalResult& r, const Model& model, co
   mirror.y = {0.0, 90.0};
   f.series = {mirror, m, mm, binnedMedians(m, tu.angleBin, tu.minBinCount, fmt("%g", tu.angleBin) + " deg")};
   fitY(f);
-  f.title = "Cushion rebound angle against incidence: " + std::to_string(in.size()) + " contacts" + leftOut(out);
+  dropEmpty(f);
+  f.title = "Cushion rebound angle against incidence: " + count(in.size(), "contact") + leftOut(out);
   return f;
 }
 
@@ -312,8 +323,8 @@ plot::Figure throwFigure(const EmpiricalResult& r, const Model& model, const Emp
   f.y.label = "object ball throw (deg, > 0 towards the striker's tangential motion)";
   f.x.min = 0.0;
   f.x.max = 90.0;
-  const Keep kx{0.0, 90.0}, ky = keepRange(thr, tu.clipMads);
-  plot::Series m = dots("", kMeasured, 6.0), mm = dots("", kModel, 6.0);
+  const Keep kx{0.0, 90.0}, ky = keepRange(thr, tu.clipMads, size_t(tu.minClipCount));
+  plot::Series m = dots("", kMeasured, 6.0), mm = dots("", kModel, 3.5);
   const int out = fill(m, cut, thr, err, kx, ky);
   fill(mm, cut, thrModel, {}, kx, ky);
   m.label = "measured, per contact (" + std::to_string(m.x.size()) + "), 1-sigma bars";
@@ -334,15 +345,16 @@ plot::Figure throwFigure(const EmpiricalResult& r, const Model& model, const Emp
   const Law* friction = findLaw("ball_friction_constant");
   if (r.lawsFitted && std::isfinite(r.laws.muBall) && friction) {
     const double mu = r.laws.muBall;
-    plot::Series fit = curve("fitted mu_ball = " + fmt("%.3f", mu) + " (" + std::to_string(r.laws.muBallContacts) +
-                                 " contacts), " + at,
+    plot::Series fit = curve("fitted mu_ball = " + fmt("%.3f", mu) + " (" + count(size_t(r.laws.muBallContacts), "contact") +
+                                 "), " + at,
                              kFitted);
     for (double c : cuts) fit.x.push_back(c), fit.y.push_back(throwAt(model, v, c / kDeg, friction, &mu) * kDeg);
     f.series.push_back(fit);
   }
   f.series.push_back(binnedMedians(m, tu.cutBin, tu.minBinCount, fmt("%g", tu.cutBin) + " deg"));
   fitY(f);
-  f.title = "Ball-ball throw against cut angle: " + std::to_string(cut.size()) + " contacts" + leftOut(out);
+  dropEmpty(f);
+  f.title = "Ball-ball throw against cut angle: " + count(cut.size(), "contact") + leftOut(out);
   return f;
 }
 
@@ -384,7 +396,7 @@ plot::Figure decelerationFigure(const EmpiricalResult& r, const Model& model, co
   f.x.label = "rolling speed (m/s)";
   f.y.label = "deceleration along -v (m/s^2)";
   f.x.min = 0.0;
-  const Keep kx = keepRange(speed, tu.clipMads), ky = keepRange(decel, tu.clipMads);
+  const Keep kx = keepRange(speed, tu.clipMads, size_t(tu.minClipCount)), ky = keepRange(decel, tu.clipMads, size_t(tu.minClipCount));
   // thousands of windows: dots alone (their sigma is in rolling.csv), bars would hide them
   plot::Series m = dots("", kMeasured, 4.0);
   const int out = fill(m, speed, decel, {}, kx, ky);
@@ -401,7 +413,8 @@ plot::Figure decelerationFigure(const EmpiricalResult& r, const Model& model, co
   f.series.push_back(mr);
   f.series.push_back(binnedMedians(m, tu.speedBin, tu.minBinCount, fmt("%g", tu.speedBin) + " m/s"));
   fitY(f, 0.0);
-  f.title = "Rolling deceleration against speed: " + std::to_string(speed.size()) + " windows" + leftOut(out);
+  dropEmpty(f);
+  f.title = "Rolling deceleration against speed: " + count(speed.size(), "window") + leftOut(out);
   return f;
 }
 

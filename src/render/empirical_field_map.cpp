@@ -101,7 +101,9 @@ FieldMapFigure fieldMapFigure(const MotionField& field, const Model& model, cons
     const double len = std::min(field.uniform.norm() * f.metresPerAccel, 4.0 * longest);
     const Vec2 u = field.uniform.norm() > 0 ? Vec2(field.uniform.normalized()) : Vec2(1.0, 0.0);
     const LineStyle st{kUniform, 4.5f, 0.0f, 0.0f, kHalo, 1.5f};
-    addArrow(f.list.lines, mid, mid + len * u, std::max(0.35 * len, 0.02), st, Space::Table);
+    // shorter than a few pixels it would be a blot: the dot alone marks it (the legend says so)
+    f.uniformArrow = len * ppm >= tu.shortestArrowPx;
+    if (f.uniformArrow) addArrow(f.list.lines, mid, mid + len * u, 0.35 * len, st, Space::Table);
     f.list.add(makeMarker(MarkerShape::Circle, mid, 9.0f, kUniform, Space::Table, kHalo, 1.5f));
   }
 
@@ -160,9 +162,10 @@ FieldMapFigure fieldMapFigure(const MotionField& field, const Model& model, cons
   {
     const LineStyle st{kUniform, 4.5f, 0.0f, 0.0f, Rgba{0, 0, 0, 0}, 0.0f};
     addArrow(f.list.overlayLines, Vec2(x0, y), Vec2(x0 + 40, y), 14.0, st, Space::Pixel);
-    f.list.add(pixelLabel("uniform part (" + fmt("%.4f", field.uniform.x()) + ", " + fmt("%.4f", field.uniform.y()) +
-                              ") +- " + fmt("%.4f", field.uniformSigma.x()) +
-                              " m/s^2, drawn from the table's centre on the same scale: a bed slope of slope_x " +
+    f.list.add(pixelLabel("uniform part (" + fmt("%.2f", 1e3 * field.uniform.x()) + ", " +
+                              fmt("%.2f", 1e3 * field.uniform.y()) + ") +- " + fmt("%.2f", 1e3 * field.uniformSigma.x()) +
+                              " mm/s^2, from the table's centre on the same scale" +
+                              (f.uniformArrow ? "" : " (too short to see: the dot)") + ": a bed slope of slope_x " +
                               fmt("%.2e", field.slopeX) + ", slope_y " + fmt("%.2e", field.slopeY) + " +- " +
                               fmt("%.1e", field.slopeSigma) + " rad",
                           Vec2(xt, y), 16.0f));
@@ -170,7 +173,7 @@ FieldMapFigure fieldMapFigure(const MotionField& field, const Model& model, cons
   }
   if (field.hotspots.empty()) {
     f.list.overlayMarkers.push_back(makeMarker(MarkerShape::Ring, Vec2(x0 + 20, y), 22.0f, Rgba::hex(0xb8a800), Space::Pixel));
-    f.list.add(pixelLabel("hotspots (rings, by rank): none stands out of the noise", Vec2(xt, y), 16.0f));
+    f.list.add(pixelLabel("hotspots (circles, by rank): none stands out of the noise", Vec2(xt, y), 16.0f));
   }
   for (size_t i = 0; i < field.hotspots.size(); ++i) {
     const Hotspot& h = field.hotspots[i];

@@ -97,11 +97,15 @@ TEST_CASE("empirical figures: rebound ratio, one dot per contact and Eq. 26 in c
 
 TEST_CASE("empirical figures: an absurd outlier is left out of the range and counted", "[diagnose][figures]") {
   const Model model = test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}]})").model;
-  EmpiricalResult r = handMade(12);
+  EmpiricalResult r = handMade(30);
   r.shots[0].cushions[3].ratio = 40.0;
   const plot::FigureGrid g = reboundRatioFigure(r, model);
-  CHECK(seriesStarting(g.panels[0], "measured")->x.size() == 11);
+  CHECK(seriesStarting(g.panels[0], "measured")->x.size() == 29);
   CHECK(g.panels[0].title.find("(1 outside the range not shown)") != std::string::npos);
+  // among few contacts nothing is left out
+  r = handMade(12);
+  r.shots[0].cushions[3].ratio = 40.0;
+  CHECK(seriesStarting(reboundRatioFigure(r, model).panels[0], "measured")->x.size() == 12);
 }
 
 TEST_CASE("empirical figures: angle, throw and deceleration carry their reference curves", "[diagnose][figures]") {

@@ -21,7 +21,7 @@ TEST_CASE("field map: one arrow per bin with windows, faded when few, a ring per
     }
   int withSamples = 0;
   for (const FieldBin& b : f.bins) withSamples += b.samples > 0;
-  f.uniform = Vec2(0.004, 0.0);
+  f.uniform = Vec2(0.02, 0.0);
   f.hotspots = {Hotspot{1.2, 0.6, 0.05, 0.12, true, 0.0008, 8.0, 10}, Hotspot{0.5, 0.3, 0.04, 0.09, false, 0.0005, 6.5, 7}};
   render::FieldMapTuning tu;
   const render::FieldMapFigure m = render::fieldMapFigure(f, model, tu);
@@ -36,7 +36,11 @@ TEST_CASE("field map: one arrow per bin with windows, faded when few, a ring per
   // table-space arrows: one shaft (two points) per bin, and the uniform part's
   int shafts = 0;
   for (const render::Polyline& l : m.list.lines) shafts += l.space == render::Space::Table && l.points.size() == 2;
+  CHECK(m.uniformArrow);
   CHECK(shafts == withSamples + 1);
+  // a uniform part too short to see is a dot alone
+  f.uniform = Vec2(1e-6, 0.0);
+  CHECK(!render::fieldMapFigure(f, model, tu).uniformArrow);
   // an arrow's length is proportional to its bin's residual: |a| x metresPerAccel
   CHECK(m.metresPerAccel > 0);
   CHECK(m.scaleValue > 0);

@@ -19,6 +19,9 @@ struct EmpiricalFigureTuning {
   // out of the range: a contact the fit read wrongly (a corner, a kiss) otherwise squeezes the
   // bulk into a few pixels; 6 keeps every value a Gaussian scatter would give among thousands
   double clipMads = 6.0;
+  // ... and only in a scatter of at least this many values: among few, a robust sigma is itself
+  // loose, and every point is worth seeing
+  int minClipCount = 20;
   // bin widths of the medians, in the figures' x units: those of summary.json's `figures`
   double ratioBin = 0.25;  // m/s of normal speed
   double angleBin = 10.0;  // deg of incidence

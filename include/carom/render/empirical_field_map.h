@@ -24,6 +24,8 @@ struct FieldMapTuning {
   double quantile = 0.9;
   double quantileBins = 0.9;
   double longestBins = 1.8;
+  // the uniform part's arrow is drawn only when at least this long, px (its head would be a blot)
+  double shortestArrowPx = 8.0;
 };
 
 struct FieldMapFigure {
@@ -34,7 +36,8 @@ struct FieldMapFigure {
   int arrows = 0;               // bins drawn (one arrow each: every bin with a window)
   int faded = 0;                // of which faded (fewer than FieldMapTuning::minSamples windows)
   int capped = 0;               // of which cut to FieldMapTuning::longestBins
-  int hotspots = 0;             // rings drawn
+  int hotspots = 0;             // hotspot circles drawn
+  bool uniformArrow = false;    // the uniform part drawn as an arrow (else too short: a dot alone)
 };
 
 FieldMapFigure fieldMapFigure(const MotionField& field, const Model& model, const FieldMapTuning& tu = {});
