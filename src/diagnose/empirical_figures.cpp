@@ -131,7 +131,9 @@ void fitY(plot::Figure& f, double lo0 = NAN, double hi0 = NAN) {
   if (std::isfinite(hi0)) hi = std::max(hi, hi0);
   if (!(lo <= hi)) return;
   const plot::AxisTicks t = plot::linearTicks(lo, hi);
-  f.y.min = t.lo, f.y.max = t.hi;
+  // 3 % beyond the whole ticks, so a value on a tick at the end is not hidden in the frame
+  const double pad = 0.03 * (t.hi - t.lo);
+  f.y.min = t.lo - (t.lo < lo ? 0.0 : pad), f.y.max = t.hi + (t.hi > hi ? 0.0 : pad);
 }
 
 // the data range of x values, for a curve drawn over it
