@@ -225,10 +225,9 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
   me.label = "inverted per contact (" + std::to_string(me.x.size()) + "), 1-sigma bars";
   b.series.push_back(me);
   b.series.push_back(binnedMedians(me, tu.ratioBin, tu.minBinCount, fmt("%g", tu.ratioBin) + " m/s"));
-  const auto [lo, hi] = rangeOf(me.x, 0.0, 0.5);
+  const double hi = rangeOf(me.x, 0.0, 0.5).second;  // Eq. 26 from rest to the fastest contact
   plot::Series han = curve("Han Eq. 26: e = 0.39 + 0.257 v - 0.044 v^2", kHan);
   for (double v : span(0.0, hi, tu.curvePoints)) han.x.push_back(v), han.y.push_back(hanEq26(v));
-  (void)lo;
   double e0;
   std::string modelLabel;
   if (modelRestitution(model, 0.0, e0, modelLabel)) {
@@ -265,8 +264,7 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
   return g;
 }
 
-plot::Figure reboundAngleFigure(const EmpiricalResult& r, const Model& model, const EmpiricalFigureTuning& tu) {
-  (void)model;
+plot::Figure reboundAngleFigure(const EmpiricalResult& r, const Model&, const EmpiricalFigureTuning& tu) {
   std::vector<double> in, outA, err, outModel;
   for (const ShotEmpirics& s : r.shots)
     for (const MeasuredCushionContact& k : s.cushions) {
@@ -404,8 +402,7 @@ plot::Figure decelerationFigure(const EmpiricalResult& r, const Model& model, co
   const int out = fill(m, speed, decel, {}, kx, ky);
   m.label = "measured, per rolling window (" + std::to_string(m.x.size()) + ")";
   f.series.push_back(m);
-  const auto [lo, hi] = rangeOf(m.x, 0.0, 0.5);
-  (void)lo;
+  const double hi = rangeOf(m.x, 0.0, 0.5).second;
   plot::Series mr = curve("", kModel);
   for (double v : span(0.0, hi, tu.curvePoints)) mr.x.push_back(v), mr.y.push_back(modelRollingDecel(model, v));
   mr.label = model.hasMotionEffects()

@@ -95,6 +95,17 @@ TEST_CASE("empirical figures: rebound ratio, one dot per contact and Eq. 26 in c
   CHECK(!seriesStarting(reboundRatioFigure(r, model).panels[1], "fitted"));
 }
 
+TEST_CASE("empirical figures: a constant rail restitution is drawn as the model's e", "[diagnose][figures]") {
+  const Model model = test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}],
+      "physics": {"preset": "han2005", "params": {"e_rail": 0.8}}})")
+                          .model;
+  const plot::FigureGrid g = reboundRatioFigure(handMade(12), model);
+  const plot::Series* m = seriesStarting(g.panels[1], "model: constant e_rail = 0.800");
+  REQUIRE(m);
+  for (double y : m->y) CHECK(y == Approx(0.8));
+  CHECK(seriesStarting(g.panels[1], "Han Eq. 26")->label.find("the model's law") == std::string::npos);
+}
+
 TEST_CASE("empirical figures: an absurd outlier is left out of the range and counted", "[diagnose][figures]") {
   const Model model = test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}]})").model;
   EmpiricalResult r = handMade(30);
