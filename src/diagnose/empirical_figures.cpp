@@ -6,6 +6,7 @@
 
 #include "carom/core/format.h"
 #include "carom/physics/contact.h"
+#include "carom/physics/impact.h"
 #include "carom/physics/law.h"
 #include "carom/physics/motion.h"
 #include "carom/plot/ticks.h"
@@ -212,6 +213,29 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
   a.series.push_back(m);
   a.series.push_back(mm);
   a.series.push_back(binnedMedians(m, tu.ratioBin, tu.minBinCount, fmt("%g", tu.ratioBin) + " m/s"));
+  // what Eq. 26 (and the fitted e) mean for the ratio: Han's law on a rolling ball hitting head-on,
+  // mu from Eq. 27 at normal incidence (or the fitted mu0)
+  {
+    auto headOn = [&model](double v, double eRail, double mu) {
+      Vec2 vel(0.0, v);
+      Vec3 w;
+      setRollingSpin(w, vel, model.ball.R);
+      hanCushionImpact(model.ball, model.params.eps, std::clamp(eRail, 0.0, 1.0), mu, vel, w, Vec2(0.0, 1.0));
+      return -vel.y() / v;
+    };
+    const double vmax = rangeOf(m.x, 0.0, 0.5).second;
+    const std::vector<double> vs = span(0.05, vmax, tu.curvePoints);
+    plot::Series h = curve("Han's law with Eq. 26, rolling ball head-on", kHan);
+    for (double v : vs) h.x.push_back(v), h.y.push_back(headOn(v, hanEq26(v), 0.471));
+    a.series.push_back(h);
+    if (r.lawsFitted && std::isfinite(r.laws.e[0])) {
+      const EmpiricalLaws& L = r.laws;
+      const double mu0 = L.muMeasured ? L.mu[0] : 0.471;
+      plot::Series fh = curve("the fitted e(v_n), rolling ball head-on", kFitted);
+      for (double v : vs) fh.x.push_back(v), fh.y.push_back(headOn(v, L.e[0] + L.e[1] * v + L.e[2] * v * v, mu0));
+      a.series.push_back(fh);
+    }
+  }
   fitY(a, 0.0);
   dropEmpty(a);
   a.title = "normal rebound ratio: " + count(vn.size(), "contact") + leftOut(out);

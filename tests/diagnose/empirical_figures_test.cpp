@@ -76,6 +76,11 @@ TEST_CASE("empirical figures: rebound ratio, one dot per contact and Eq. 26 in c
   CHECK(dots->yErr.size() == 12);
   CHECK(model0->y.front() == Approx(0.68));
   CHECK(seriesStarting(g.panels[0], "median"));
+  // Eq. 26 in the ratio panel, through Han's law on a rolling ball hitting head-on
+  const plot::Series* hanRatio = seriesStarting(g.panels[0], "Han's law with Eq. 26");
+  REQUIRE(hanRatio);
+  for (double y : hanRatio->y) CHECK((y > 0.0 && y < 1.0));
+  CHECK(seriesStarting(g.panels[0], "the fitted e(v_n)"));
   // Eq. 26 at 3 speeds, and the fitted law
   const plot::Series* han = seriesStarting(g.panels[1], "Han Eq. 26");
   REQUIRE(han);
