@@ -42,8 +42,9 @@ struct EmpiricalFigureTuning {
 double hanEq26(double vn);
 
 // rebound_ratio.png: two panels against the incoming normal speed (m/s). Left, the normal
-// rebound ratio -v_out,n / v_in,n per contact (dots with 1-sigma bars), its binned medians and
-// the model's ratio for each contact's incoming state. Right, the restitution e of Han's law
+// rebound ratio -v_out,n / v_in,n per contact (dots with 1-sigma bars), its binned medians, the
+// model's ratio for each contact's incoming state, and the ratio Han's law gives a rolling ball
+// hitting head-on with Eq. 26's e (and with the fitted e(v_n), when fitted). Right, the restitution e of Han's law
 // inverted per contact (with its sigma), its binned medians, Han's Eq. 26 (the `han2005` law's
 // e), the model's own e(v_n) when its law has another, and with fitted laws the fitted e(v_n).
 // The two differ: with the nose above the centre part of the impulse goes into the cloth
