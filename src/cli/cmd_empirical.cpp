@@ -50,10 +50,9 @@ std::filesystem::path scratchFolder(const std::filesystem::path& out) {
 // it, the four plots as SVG and no table map; returns the names written
 std::vector<std::string> writeEmpiricalFigures(const EmpiricalResult& r, const Model& model,
                                                const std::filesystem::path& dir) {
-  const std::vector<std::pair<std::string, plot::Figure>> plots = {
-      {"rebound_angle", reboundAngleFigure(r, model)},
-      {"throw", throwFigure(r, model)},
-      {"deceleration", decelerationFigure(r, model)}};
+  const std::vector<std::pair<std::string, plot::Figure>> plots = {{"rebound_angle", reboundAngleFigure(r, model)},
+                                                                   {"throw", throwFigure(r, model)},
+                                                                   {"deceleration", decelerationFigure(r, model)}};
   const plot::FigureGrid ratio = reboundRatioFigure(r, model);
   std::vector<std::string> names;
 #ifdef CAROM_HAVE_RENDER

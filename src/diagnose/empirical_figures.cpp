@@ -16,8 +16,8 @@ namespace {
 constexpr double kDeg = 180.0 / M_PI;
 
 // the figures' colours (Okabe-Ito): measured blue, model orange, Han green, fitted vermillion
-constexpr plot::Colour kMeasured = 0x0072b2, kMedian = 0x000000, kModel = 0xe69f00, kHan = 0x009e73,
-                       kFitted = 0xd55e00, kReference = 0x777777;
+constexpr plot::Colour kMeasured = 0x0072b2, kMedian = 0x000000, kModel = 0xe69f00, kHan = 0x009e73, kFitted = 0xd55e00,
+                       kReference = 0x777777;
 
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -270,8 +270,8 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
   }
   if (r.lawsFitted && std::isfinite(r.laws.e[0])) {
     const EmpiricalLaws& L = r.laws;
-    plot::Series f = curve("fitted: e = " + fmt("%.3f", L.e[0]) + fmt(" %+.3f", L.e[1]) + " v" +
-                               fmt(" %+.3f", L.e[2]) + " v^2 (" + count(size_t(L.eContacts), "contact") + ")",
+    plot::Series f = curve("fitted: e = " + fmt("%.3f", L.e[0]) + fmt(" %+.3f", L.e[1]) + " v" + fmt(" %+.3f", L.e[2]) +
+                               " v^2 (" + count(size_t(L.eContacts), "contact") + ")",
                            kFitted);
     for (double v : han.x) f.x.push_back(v), f.y.push_back(L.e[0] + L.e[1] * v + L.e[2] * v * v);
     b.series.push_back(f);
@@ -281,8 +281,9 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
   b.title = "restitution of Han's law: " + count(vnE.size(), "contact") + leftOut(outE);
 
   plot::FigureGrid g;
-  g.title = "Cushion rebounds against the incoming normal speed (the ratio is not e: with the nose above the "
-            "centre, part of the impulse goes into the cloth, Han Eq. 24)";
+  g.title =
+      "Cushion rebounds against the incoming normal speed (the ratio is not e: with the nose above the "
+      "centre, part of the impulse goes into the cloth, Han Eq. 24)";
   g.columns = 2;
   g.panels = {a, b};
   return g;
@@ -337,9 +338,9 @@ plot::Figure throwFigure(const EmpiricalResult& r, const Model& model, const Emp
       thrModel.push_back(k.throwModel * kDeg);
       speeds.push_back(k.strikerIn.v.norm());
     }
-  const double v = speeds.empty() ? tu.throwSpeedDefault
-                                  : std::max(tu.throwSpeedStep, std::round(median(speeds) / tu.throwSpeedStep) *
-                                                                    tu.throwSpeedStep);
+  const double v = speeds.empty()
+      ? tu.throwSpeedDefault
+      : std::max(tu.throwSpeedStep, std::round(median(speeds) / tu.throwSpeedStep) * tu.throwSpeedStep);
   plot::Figure f;
   f.width = 900;
   f.height = 620;
@@ -369,9 +370,9 @@ plot::Figure throwFigure(const EmpiricalResult& r, const Model& model, const Emp
   const Law* friction = findLaw("ball_friction_constant");
   if (r.lawsFitted && std::isfinite(r.laws.muBall) && friction) {
     const double mu = r.laws.muBall;
-    plot::Series fit = curve("fitted mu_ball = " + fmt("%.3f", mu) + " (" + count(size_t(r.laws.muBallContacts), "contact") +
-                                 "), " + at,
-                             kFitted);
+    plot::Series fit = curve(
+        "fitted mu_ball = " + fmt("%.3f", mu) + " (" + count(size_t(r.laws.muBallContacts), "contact") + "), " + at,
+        kFitted);
     for (double c : cuts) fit.x.push_back(c), fit.y.push_back(throwAt(model, v, c / kDeg, friction, &mu) * kDeg);
     f.series.push_back(fit);
   }
@@ -420,7 +421,8 @@ plot::Figure decelerationFigure(const EmpiricalResult& r, const Model& model, co
   f.x.label = "rolling speed (m/s)";
   f.y.label = "deceleration along -v (m/s^2)";
   f.x.min = 0.0;
-  const Keep kx = keepRange(speed, tu.clipMads, size_t(tu.minClipCount)), ky = keepRange(decel, tu.clipMads, size_t(tu.minClipCount));
+  const Keep kx = keepRange(speed, tu.clipMads, size_t(tu.minClipCount)),
+             ky = keepRange(decel, tu.clipMads, size_t(tu.minClipCount));
   // thousands of windows: dots alone (their sigma is in rolling.csv), bars would hide them
   plot::Series m = dots("", kMeasured, 4.0);
   const int out = fill(m, speed, decel, {}, kx, ky);
@@ -431,8 +433,8 @@ plot::Figure decelerationFigure(const EmpiricalResult& r, const Model& model, co
   for (double v : span(0.0, hi, tu.curvePoints)) mr.x.push_back(v), mr.y.push_back(modelRollingDecel(model, v));
   mr.label = model.hasMotionEffects()
       ? "model: 5/7 M_R/(m R) and the scene's motion laws (along +x at the table's centre)"
-      : "model: 5/7 M_R/(m R) = " + fmt("%.4f", model.rollDecel()) + " m/s^2 (M_R = " +
-          fmt("%.2e", model.params.M_R) + " N m)";
+      : "model: 5/7 M_R/(m R) = " + fmt("%.4f", model.rollDecel()) + " m/s^2 (M_R = " + fmt("%.2e", model.params.M_R) +
+          " N m)";
   f.series.push_back(mr);
   f.series.push_back(binnedMedians(m, tu.speedBin, tu.minBinCount, fmt("%g", tu.speedBin) + " m/s"));
   fitY(f, 0.0);

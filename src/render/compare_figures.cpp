@@ -82,19 +82,6 @@ const Rgba kFrame = Rgba::hex(0x111111);        // the inset's frame, on the tab
 const Rgba kDivergence = Rgba::hex(0xff2bd6);   // cross and ring
 const Rgba kEdge = Rgba::hex(0x0b1a2a, 0.55f);  // dark edge of light lines and dots
 
-Label pixelLabel(const std::string& text, Vec2 p, float size, Rgba colour, Align h = Align::Start,
-                 Align v = Align::End) {
-  Label l;
-  l.text = text;
-  l.p = p;
-  l.space = Space::Pixel;
-  l.size = size;
-  l.colour = colour;
-  l.hAlign = h;
-  l.vAlign = v;
-  return l;
-}
-
 Polyline pixelLine(std::vector<Vec2> pts, Rgba colour, float width, float dash = 0.0f, float gap = 0.0f) {
   Polyline l;
   l.points = std::move(pts);

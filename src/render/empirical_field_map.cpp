@@ -16,16 +16,9 @@ const Rgba kHalo = Rgba::hex(0x0b1a2a, 0.6f);
 const Rgba kUniform = Rgba::hex(0xe69f00);
 const Rgba kHotspot = Rgba::hex(0xf0e442);
 
-Label pixelLabel(const std::string& text, const Vec2& p, float size, bool bold = false) {
-  Label l;
-  l.text = text;
-  l.p = p;
-  l.space = Space::Pixel;
-  l.size = size;
-  l.bold = bold;
-  l.colour = kInk;
-  l.vAlign = Align::Centre;
-  return l;
+// figure text in the ink colour, centred on its line
+Label inkLabel(const std::string& text, const Vec2& p, float size, bool bold = false) {
+  return pixelLabel(text, p, size, kInk, Align::Start, Align::Centre, bold);
 }
 
 // an arrow from a to b as two polylines (shaft, head), in `space`; head: length of the barbs
@@ -133,9 +126,9 @@ FieldMapFigure fieldMapFigure(const MotionField& field, const Model& model, cons
   }
 
   // the title above the table, the legend beneath it
-  f.list.add(pixelLabel("Residual acceleration of rolling balls over the table: " + std::to_string(field.windows) +
-                            " rolling windows, " + std::to_string(field.runs) + " rolling runs",
-                        Vec2(20, 0.5 * titleH), 20.0f, true));
+  f.list.add(inkLabel("Residual acceleration of rolling balls over the table: " + std::to_string(field.windows) +
+                          " rolling windows, " + std::to_string(field.runs) + " rolling runs",
+                      Vec2(20, 0.5 * titleH), 20.0f, true));
   const double x0 = 24, xt = 120;
   double y = titleH + th + 0.5 * rowH + 8;
   {
@@ -147,44 +140,48 @@ FieldMapFigure fieldMapFigure(const MotionField& field, const Model& model, cons
         " m/s^2: mean residual acceleration (measured minus the model's rolling deceleration) per bin of " +
         fmt("%.1f", field.binW * 100) + " x " + fmt("%.1f", field.binH * 100) + " cm, arrow centred on the bin; " +
         std::to_string(f.arrows) + " bins";
-    if (f.capped) t += ", " + std::to_string(f.capped) + " longer than " + fmt("%g", tu.longestBins) + " bins cut to it";
-    f.list.add(pixelLabel(t, Vec2(std::max(xt, x0 + px + 12), y), 16.0f));
+    if (f.capped)
+      t += ", " + std::to_string(f.capped) + " longer than " + fmt("%g", tu.longestBins) + " bins cut to it";
+    f.list.add(inkLabel(t, Vec2(std::max(xt, x0 + px + 12), y), 16.0f));
     y += rowH;
   }
   {
     const LineStyle st{Rgba::hex(0x2a6cb0, tu.fadedAlpha), 2.5f, 0.0f, 0.0f, Rgba{0, 0, 0, 0}, 0.0f};
     addArrow(f.list.overlayLines, Vec2(x0, y), Vec2(x0 + 40, y), 12.0, st, Space::Pixel);
-    f.list.add(pixelLabel("faded: fewer than " + std::to_string(tu.minSamples) + " windows in the bin (" +
-                              std::to_string(f.faded) + " bins)",
-                          Vec2(xt, y), 16.0f));
+    f.list.add(inkLabel("faded: fewer than " + std::to_string(tu.minSamples) + " windows in the bin (" +
+                            std::to_string(f.faded) + " bins)",
+                        Vec2(xt, y), 16.0f));
     y += rowH;
   }
   {
     const LineStyle st{kUniform, 4.5f, 0.0f, 0.0f, Rgba{0, 0, 0, 0}, 0.0f};
     addArrow(f.list.overlayLines, Vec2(x0, y), Vec2(x0 + 40, y), 14.0, st, Space::Pixel);
-    f.list.add(pixelLabel("uniform part (" + fmt("%.2f", 1e3 * field.uniform.x()) + ", " +
-                              fmt("%.2f", 1e3 * field.uniform.y()) + ") +- " + fmt("%.2f", 1e3 * field.uniformSigma.x()) +
-                              " mm/s^2, from the table's centre on the same scale" +
-                              (f.uniformArrow ? "" : " (too short to see: the dot)") + ": a bed slope of slope_x " +
-                              fmt("%.2e", field.slopeX) + ", slope_y " + fmt("%.2e", field.slopeY) + " +- " +
-                              fmt("%.1e", field.slopeSigma) + " rad",
-                          Vec2(xt, y), 16.0f));
+    f.list.add(inkLabel("uniform part (" + fmt("%.2f", 1e3 * field.uniform.x()) + ", " +
+                            fmt("%.2f", 1e3 * field.uniform.y()) + ") +- " + fmt("%.2f", 1e3 * field.uniformSigma.x()) +
+                            " mm/s^2, from the table's centre on the same scale" +
+                            (f.uniformArrow ? "" : " (too short to see: the dot)") + ": a bed slope of slope_x " +
+                            fmt("%.2e", field.slopeX) + ", slope_y " + fmt("%.2e", field.slopeY) + " +- " +
+                            fmt("%.1e", field.slopeSigma) + " rad",
+                        Vec2(xt, y), 16.0f));
     y += rowH;
   }
   if (field.hotspots.empty()) {
-    f.list.overlayMarkers.push_back(makeMarker(MarkerShape::Ring, Vec2(x0 + 20, y), 22.0f, Rgba::hex(0xb8a800), Space::Pixel));
-    f.list.add(pixelLabel("hotspots (circles, by rank): none stands out of the noise", Vec2(xt, y), 16.0f));
+    f.list.overlayMarkers.push_back(
+        makeMarker(MarkerShape::Ring, Vec2(x0 + 20, y), 22.0f, Rgba::hex(0xb8a800), Space::Pixel));
+    f.list.add(inkLabel("hotspots (circles, by rank): none stands out of the noise", Vec2(xt, y), 16.0f));
   }
   for (size_t i = 0; i < field.hotspots.size(); ++i) {
     const Hotspot& h = field.hotspots[i];
-    f.list.overlayMarkers.push_back(makeMarker(MarkerShape::Ring, Vec2(x0 + 20, y), 22.0f, Rgba::hex(0xb8a800), Space::Pixel));
-    f.list.overlayMarkers.push_back(makeMarker(MarkerShape::Cross, Vec2(x0 + 20, y), 9.0f, Rgba::hex(0xb8a800), Space::Pixel));
-    f.list.add(pixelLabel("hotspot " + std::to_string(i + 1) + ": " + (h.dip ? "dip" : "bump") + " at x " +
-                              fmt("%.2f", h.x) + ", y " + fmt("%.2f", h.y) + " m, peak " + fmt("%.3f", h.magnitude) +
-                              " m/s^2, width " + fmt("%.2f", h.scale) + " m (the circle's radius: its force peaks there), " +
-                              (h.dip ? "depth " : "height ") + fmt("%.2f", h.depth * 1e3) + " mm, z " +
-                              fmt("%.1f", h.z),
-                          Vec2(xt, y), 16.0f));
+    f.list.overlayMarkers.push_back(
+        makeMarker(MarkerShape::Ring, Vec2(x0 + 20, y), 22.0f, Rgba::hex(0xb8a800), Space::Pixel));
+    f.list.overlayMarkers.push_back(
+        makeMarker(MarkerShape::Cross, Vec2(x0 + 20, y), 9.0f, Rgba::hex(0xb8a800), Space::Pixel));
+    f.list.add(inkLabel("hotspot " + std::to_string(i + 1) + ": " + (h.dip ? "dip" : "bump") + " at x " +
+                            fmt("%.2f", h.x) + ", y " + fmt("%.2f", h.y) + " m, peak " + fmt("%.3f", h.magnitude) +
+                            " m/s^2, width " + fmt("%.2f", h.scale) +
+                            " m (the circle's radius: its force peaks there), " + (h.dip ? "depth " : "height ") +
+                            fmt("%.2f", h.depth * 1e3) + " mm, z " + fmt("%.1f", h.z),
+                        Vec2(xt, y), 16.0f));
     y += rowH;
   }
   return f;

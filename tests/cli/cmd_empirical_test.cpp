@@ -12,7 +12,8 @@ TEST_CASE("empirical: the figures are written into OUT", "[cli][empirical][figur
   const std::string scene = carom::test::sceneFile("han2005_three_cushion.json");
   const std::string meas = (dir / "m.csv").string(), out = (dir / "out").string();
   REQUIRE(carom::test::runCli("synth " + scene + " --noise 0.001 --seed 3 -o " + meas) == 0);
-  const carom::test::CliRun run = carom::test::runCarom("empirical " + scene + " " + meas + " --out " + out + " --fit", dir);
+  const carom::test::CliRun run =
+      carom::test::runCarom("empirical " + scene + " " + meas + " --out " + out + " --fit", dir);
   REQUIRE(run.rc == 0);
   const bool png = carom::test::hasRenderer(dir);
   for (const char* f : {"rebound_ratio", "rebound_angle", "throw", "deceleration"})
@@ -21,6 +22,7 @@ TEST_CASE("empirical: the figures are written into OUT", "[cli][empirical][figur
   CHECK(run.out.find("figures: rebound_ratio") != std::string::npos);
   // nothing but the folder itself next to OUT
   int left = 0;
-  for (const auto& e : fs::directory_iterator(dir)) left += e.path().filename().string().find(".tmp-") != std::string::npos;
+  for (const auto& e : fs::directory_iterator(dir))
+    left += e.path().filename().string().find(".tmp-") != std::string::npos;
   CHECK(left == 0);
 }

@@ -62,7 +62,8 @@ EmpiricalResult handMade(int n) {
 }  // namespace
 
 TEST_CASE("empirical figures: rebound ratio, one dot per contact and Eq. 26 in closed form", "[diagnose][figures]") {
-  const Model model = test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}]})").model;
+  const Model model =
+      test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}]})").model;
   EmpiricalResult r = handMade(12);
   r.lawsFitted = true;
   r.laws.e[0] = 0.8, r.laws.e[1] = 0.05, r.laws.e[2] = -0.01;
@@ -112,7 +113,8 @@ TEST_CASE("empirical figures: a constant rail restitution is drawn as the model'
 }
 
 TEST_CASE("empirical figures: an absurd outlier is left out of the range and counted", "[diagnose][figures]") {
-  const Model model = test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}]})").model;
+  const Model model =
+      test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}]})").model;
   EmpiricalResult r = handMade(30);
   r.shots[0].cushions[3].ratio = 40.0;
   const plot::FigureGrid g = reboundRatioFigure(r, model);
@@ -125,7 +127,8 @@ TEST_CASE("empirical figures: an absurd outlier is left out of the range and cou
 }
 
 TEST_CASE("empirical figures: angle, throw and deceleration carry their reference curves", "[diagnose][figures]") {
-  const Model model = test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}]})").model;
+  const Model model =
+      test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}]})").model;
   EmpiricalResult r = handMade(10);
   const plot::Figure a = reboundAngleFigure(r, model);
   CHECK(seriesStarting(a, "measured")->x.size() == 10);

@@ -7,7 +7,8 @@
 using namespace carom;
 
 TEST_CASE("field map: one arrow per bin with windows, faded when few, a ring per hotspot", "[render][figures]") {
-  const Model model = test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}]})").model;
+  const Model model =
+      test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}]})").model;
   MotionField f;
   f.binW = model.table.length / 32, f.binH = model.table.width / 16;
   for (int j = 0; j < 16; ++j)
@@ -22,15 +23,18 @@ TEST_CASE("field map: one arrow per bin with windows, faded when few, a ring per
   int withSamples = 0;
   for (const FieldBin& b : f.bins) withSamples += b.samples > 0;
   f.uniform = Vec2(0.02, 0.0);
-  f.hotspots = {Hotspot{1.2, 0.6, 0.05, 0.12, true, 0.0008, 8.0, 10}, Hotspot{0.5, 0.3, 0.04, 0.09, false, 0.0005, 6.5, 7}};
+  f.hotspots = {Hotspot{1.2, 0.6, 0.05, 0.12, true, 0.0008, 8.0, 10},
+                Hotspot{0.5, 0.3, 0.04, 0.09, false, 0.0005, 6.5, 7}};
   render::FieldMapTuning tu;
   const render::FieldMapFigure m = render::fieldMapFigure(f, model, tu);
   CHECK(m.arrows == withSamples);
   CHECK(m.faded == withSamples - 1);  // every bin but (5, 5) has fewer than 3 windows
   CHECK(m.hotspots == 2);
   int rings = 0, ranks = 0;
-  for (const render::Marker& k : m.list.markers) rings += k.shape == render::MarkerShape::Cross && k.space == render::Space::Table;
-  for (const render::Label& l : m.list.labels) ranks += l.space == render::Space::Table && (l.text == "1" || l.text == "2");
+  for (const render::Marker& k : m.list.markers)
+    rings += k.shape == render::MarkerShape::Cross && k.space == render::Space::Table;
+  for (const render::Label& l : m.list.labels)
+    ranks += l.space == render::Space::Table && (l.text == "1" || l.text == "2");
   CHECK(rings == 2);
   CHECK(ranks == 2);
   // table-space arrows: one shaft (two points) per bin, and the uniform part's

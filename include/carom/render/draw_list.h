@@ -90,6 +90,21 @@ struct Label {
                               // it off the lines, markers and balls
 };
 
+// A label placed in pixels (figure text: titles, legends, captions).
+inline Label pixelLabel(const std::string& text, Vec2 p, float size, Rgba colour, Align h = Align::Start,
+                        Align v = Align::End, bool bold = false) {
+  Label l;
+  l.text = text;
+  l.p = p;
+  l.space = Space::Pixel;
+  l.size = size;
+  l.bold = bold;
+  l.colour = colour;
+  l.hAlign = h;
+  l.vAlign = v;
+  return l;
+}
+
 // A ball drawn as a shaded sphere with markings that turn with q.
 struct BallDraw {
   Vec2 p = Vec2::Zero();      // centre, m (drawn at height R)
