@@ -95,6 +95,18 @@ struct Run {
     return s;
   }
 
+  // the indices in `params` of the parameters in `some` (the same law, index and name)
+  static std::vector<int> indicesIn(const std::vector<FreeParam>& params, const std::vector<FreeParam>& some) {
+    std::vector<int> out;
+    for (size_t k = 0; k < params.size(); ++k)
+      for (const FreeParam& b : some)
+        if (b.law == params[k].law && b.index == params[k].index && b.name == params[k].name) {
+          out.push_back(int(k));
+          break;
+        }
+    return out;
+  }
+
   std::vector<size_t> allShots() const {
     std::vector<size_t> idx(cases.size());
     for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
@@ -121,13 +133,11 @@ struct Run {
       before = resolveFreeParams(m, withOwn(kept), "diagnose");
     }
     o.profileOnly.clear();
-    if (params.size() > 2 && before.size() < params.size())
-      for (size_t k = 0; k < params.size(); ++k) {
-        bool old = false;
-        for (const FreeParam& b : before)
-          old = old || (b.law == params[k].law && b.index == params[k].index && b.name == params[k].name);
-        if (!old) o.profileOnly.push_back(int(k));
-      }
+    if (params.size() > 2 && before.size() < params.size()) {
+      const std::vector<int> old = indicesIn(params, before);
+      for (int k = 0; k < int(params.size()); ++k)
+        if (std::find(old.begin(), old.end(), k) == old.end()) o.profileOnly.push_back(k);
+    }
     FitResult r = fitPhysics(cs, params, o, &strikes);
     d.evals += r.evals;
     return r;
@@ -152,18 +162,15 @@ struct Run {
       Model probe = cs[0].model;
       const std::vector<FreeParam> member = resolveFreeParams(probe, {r.laws[m]}, "diagnose");
       FitOptions o = fo;
-      o.profileOnly.clear();
-      for (size_t k = 0; k < params.size(); ++k)
-        for (const FreeParam& b : member)
-          if (b.law == params[k].law && b.index == params[k].index && b.name == params[k].name)
-            o.profileOnly.push_back(int(k));
+      o.profileOnly = indicesIn(params, member);
       if (o.profileOnly.empty() || o.profileOnly.size() > 2) continue;
       const std::vector<InitialFit> strikes = strikesOf(r.fit, allShots());
       FitResult f = fitPhysics(cs, params, o, &strikes);
       d.evals += f.evals;
       char buf[200];
       std::snprintf(buf, sizeof buf, "%s profiled again with %s: RMSE %.2f -> %.2f mm%s", r.laws[m].c_str(),
-                    joined(r.laws).c_str(), r.fit.rmse * 1e3, f.rmse * 1e3, f.rmse < r.fit.rmse ? "" : " (kept)");
+                    joined(r.laws).c_str(), r.fit.rmse * 1e3, f.rmse * 1e3,
+                    f.rmse < r.fit.rmse ? "" : " (not lower: the set's fit kept)");
       progress(buf);
       if (f.rmse < r.fit.rmse) r.fit = std::move(f), moved = true, r.reprofiled.push_back(r.laws[m]);
     }

@@ -440,22 +440,21 @@ InitialFit fitInitialState(const Model& model, const State& before, const Measur
     br.rmse = pb.rmse(best.x, fullSet, tEnd);
     return br;
   };
-  Branch chosen;
-  for (const Guess& g : guesses) {
-    Branch b = fitFrom(g.x0, g.box);
-    if (b.rmse < chosen.rmse) chosen = b, out.aimRecentred = g.recentred;
+  // the first guess's fit stands unless the ring's is better (a non-finite error never wins)
+  Branch chosen = fitFrom(guesses[0].x0, guesses[0].box);
+  for (size_t g = 1; g < guesses.size(); ++g) {
+    Branch b = fitFrom(guesses[g].x0, guesses[g].box);
+    if (b.rmse < chosen.rmse) chosen = std::move(b), out.aimRecentred = guesses[g].recentred;
   }
   out.basinKept = chosen.basinKept;
   out.rmseFirstRun = chosen.rmseFirstRun;
-  OptimizeResult best;
-  best.x = chosen.x;
 
   out.ok = true;
-  out.strike = pb.strikeOf(best.x);
-  out.timeOffset = pb.offsetOf(best.x);
+  out.strike = pb.strikeOf(chosen.x);
+  out.timeOffset = pb.offsetOf(chosen.x);
   out.state = before;
   applyStrike(model, out.strike, out.state, "fit");
-  out.rmse = pb.rmse(best.x, fullSet, tEnd);
+  out.rmse = chosen.rmse;
   out.window = tEnd;
   out.firstRunEnd = tFirst;
   out.evals = pb.evals;

@@ -73,7 +73,10 @@ FitProblem::FitProblem(std::vector<FitCase>& cases, const std::vector<FreeParam>
     } else {
       InitialFitOptions io = opt.initial;
       io.ball = c.ball;
-      if (np == 0) io.basinStarts = T.strikeOnlyBasinStarts, io.windowStarts = T.strikeOnlyWindowStarts;
+      if (np == 0) {
+        io.basinStarts = std::max(io.basinStarts, T.strikeOnlyBasinStarts);
+        io.windowStarts = std::max(io.windowStarts, T.strikeOnlyWindowStarts);
+      }
       fits[i] = fitInitialState(c.model, c.before, c.measured, io);
       evals += fits[i].evals;
     }
