@@ -18,13 +18,59 @@
 #endif
 #include "cli/lists.h"
 
+#include <fstream>
+#include <map>
+#include <sstream>
+
 namespace carom::cli {
 namespace {
 struct DiagnoseCliOptions {
   std::string scene, measured, report, only, dataset, shots;
   bool quiet = false, skipBad = false, elevation = false;
-  int rungs = 3, limit = 0, folds = 2, jobs = 0;
+  int rungs = 3, limit = 0, folds = -1, choiceFolds = 2, jobs = 0;  // folds -1: 5, fewer on small datasets
+  std::string foldBy = "contiguous";
+  double scoreWindow = 0.0;
 };
+
+// per shot, the value of column `field` of DIR/shots.csv (the shots' grouping for --fold-by)
+std::vector<std::string> foldKeysFrom(const std::string& dir, const std::string& field,
+                                      const std::vector<FitCase>& cases) {
+  const std::string path = (std::filesystem::path(dir) / "shots.csv").string();
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "--fold-by " + field + " needs this file with a \"shot\" and a \"" + field + "\" column");
+  auto split = [](const std::string& line) {
+    std::vector<std::string> v;
+    std::string cell;
+    std::istringstream ss(line);
+    while (std::getline(ss, cell, ',')) {
+      while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+      v.push_back(cell);
+    }
+    return v;
+  };
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path, "empty");
+  const std::vector<std::string> head = split(line);
+  const auto col = [&](const std::string& n) { return std::find(head.begin(), head.end(), n) - head.begin(); };
+  const long shotCol = col("shot"), keyCol = col(field);
+  if (size_t(shotCol) >= head.size()) throw InputError(path + ":1", "no \"shot\" column");
+  if (size_t(keyCol) >= head.size()) throw InputError(path + ":1", "no \"" + field + "\" column for --fold-by");
+  std::map<std::string, std::string> key;
+  for (int ln = 2; std::getline(in, line); ++ln) {
+    if (line.empty() || line == "\r") continue;
+    const std::vector<std::string> c = split(line);
+    if (size_t(std::max(shotCol, keyCol)) >= c.size())
+      throw InputError(path + ":" + std::to_string(ln), "too few columns");
+    key[c[size_t(shotCol)]] = c[size_t(keyCol)];
+  }
+  std::vector<std::string> out;
+  for (const FitCase& c : cases) {
+    auto it = key.find(c.name);
+    if (it == key.end()) throw InputError(path, "no row for shot " + c.name + " (--fold-by " + field + ")");
+    out.push_back(it->second);
+  }
+  return out;
+}
 
 int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
   if (!o.scene.empty() || !o.measured.empty())
@@ -35,17 +81,37 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
   if (cases.size() < 2)
     throw InputError(o.dataset,
                      "a dataset diagnosis needs at least 2 shots (found " + std::to_string(cases.size()) + ")");
-  if (o.folds > int(cases.size()))
-    throw InputError("--folds", std::to_string(o.folds) + " folds for " + std::to_string(cases.size()) + " shots");
+  if (o.choiceFolds > int(cases.size()))
+    throw InputError("--choice-folds",
+                     std::to_string(o.choiceFolds) + " folds for " + std::to_string(cases.size()) + " shots");
+  if (o.folds == 1) throw InputError("--folds", "1 outer fold holds nothing out: give 0 (none) or at least 2");
   DatasetDiagnoseOptions opt;
-  opt.folds = o.folds;
+  opt.folds = o.choiceFolds;
+  opt.outerFolds = o.folds;
+  if (o.folds < 0) {
+    // the default: 5 outer folds, fewer where each training fold would hold too few shots
+    opt.outerFolds = std::min(5, int(cases.size()) / 2);
+    if (opt.outerFolds < 2) opt.outerFolds = 0;
+    if (opt.outerFolds < 5)
+      std::fprintf(stderr, "diagnose: %zu shots: %s\n", cases.size(),
+                   opt.outerFolds ? ("nested validation over " + std::to_string(opt.outerFolds) + " outer folds").c_str()
+                                  : "too few shots for a nested validation (no held-out score)");
+  }
+  opt.scoreWindow = o.scoreWindow;
+  if (o.foldBy == "contiguous" || o.foldBy == "mod") {
+    opt.foldBy = o.foldBy;
+  } else {
+    opt.foldBy = "field";
+    opt.foldKeys = foldKeysFrom(o.dataset, o.foldBy, cases);
+  }
   opt.maxRungs = o.rungs;
   opt.jobs = o.jobs > 0 ? o.jobs : hardwareJobs();
   opt.progress = !o.quiet;
   opt.only = splitList(o.only);
   opt.fit.initial.fitElevation = o.elevation;
   if (!o.quiet)
-    std::fprintf(stderr, "diagnose: %zu shots, %d folds, %d thread(s)\n", cases.size(), opt.folds, opt.jobs);
+    std::fprintf(stderr, "diagnose: %zu shots, %d outer folds (%s), %d choice folds, %d thread(s)\n", cases.size(),
+                 opt.outerFolds, o.foldBy.c_str(), opt.folds, opt.jobs);
   const DatasetDiagnosis d = diagnoseDataset(cases, opt);
   DatasetReportFiles files;
   files.skipped = skipped;
@@ -61,7 +127,7 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
   writeDatasetDiagnosisReport(o.report, d, cases, files, compareFigures());
 #endif
   std::printf("%zu shots, %d folds, noise floor %.2f mm\n", cases.size(), d.folds, d.noiseFloor * 1e3);
-  std::printf("ladder (median cue-ball RMSE, in sample / held out):\n");
+  std::printf("ladder (median cue-ball RMSE, in sample / choice folds' validation):\n");
   for (const DatasetRung& r : d.ladder) {
     std::string name = r.laws.empty() ? "baseline" : "+ " + r.added;
     for (const std::string& x : r.dropped) name += " - " + x;
@@ -75,6 +141,13 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
                             .c_str()
                       : (std::string("(") + paramStatusName(r.fit.status[k]) + ")").c_str());
   }
+  const NestedValidation& nv = d.nested;
+  if (nv.folds > 0)
+    std::printf(
+        "held out (%d outer folds, each ladder climbed without its shots), median cue-ball RMSE: refit %.1f cm, "
+        "prediction %.1f cm; under the scenes' physics %.1f / %.1f cm (prediction better on %d of %zu shots)\n",
+        nv.folds, nv.refitQ.median * 100, nv.predictQ.median * 100, nv.refitBaseQ.median * 100,
+        nv.predictBaseQ.median * 100, nv.predictBetter, cases.size());
   std::printf("%s\nreport: %s/report.md (%d simulations, %.0f s)\n", d.sentence.c_str(), o.report.c_str(), d.evals,
               d.seconds);
   std::printf("%s\n", d.verdict.c_str());  // the verdict is always the last line
@@ -130,8 +203,20 @@ std::function<int()> setupDiagnose(CLI::App& sub) {
                  "by all shots, each with its own strike, cross-validated over shots");
   sub.add_option("--limit", o->limit, "with --dataset: the first N shots only")->check(CLI::NonNegativeNumber);
   sub.add_option("--shots", o->shots, "with --dataset: these shots only (comma separated)");
-  sub.add_option("--folds", o->folds, "with --dataset: cross-validation folds over shots (default 2)")
+  sub.add_option("--folds", o->folds,
+                 "with --dataset: outer folds of the nested validation (default 5, at most half the shots; 0: none): the whole ladder "
+                 "climbs again without each fold and scores its shots, the only figures called held out")
+      ->check(CLI::Range(0, 1000));
+  sub.add_option("--choice-folds", o->choiceFolds,
+                 "with --dataset: folds of the held-out gate inside the shots a ladder climbs on (default 2)")
       ->check(CLI::Range(2, 1000));
+  sub.add_option("--fold-by", o->foldBy,
+                 "with --dataset: how shots go into folds: contiguous (blocks in name order, default), mod "
+                 "(shot i in fold i mod K), or a column of DIR/shots.csv (shots sharing its value stay together)");
+  sub.add_option("--score-window", o->scoreWindow,
+                 "with --dataset: the prediction score fits each strike on this many seconds after the strike "
+                 "(default 0: through the cue ball's 3rd event) and predicts the rest")
+      ->check(CLI::NonNegativeNumber);
   sub.add_option("--jobs", o->jobs,
                  "threads that simulate and fit the shots (default: every core; the result is "
                  "the same for any number)")

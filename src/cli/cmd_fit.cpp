@@ -14,6 +14,8 @@
 #include "carom/diagnose/align.h"
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/noise.h"
+#include "carom/diagnose/dataset_diagnosis.h"
+#include "carom/diagnose/prediction.h"
 #include "carom/io/scene_json.h"
 #include "carom/measure/plausibility.h"
 #include "cli/commands.h"
@@ -22,6 +24,8 @@
 
 namespace carom::cli {
 namespace {
+nlohmann::json jsonNumberOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
 struct FitCliOptions {
   std::string scene, measured, dataset, physics, out, params, writeScenes;
   bool initial = false, elevation = false;
@@ -30,6 +34,8 @@ struct FitCliOptions {
   int starts = 3;
   int jobs = 0;  // 0: every core
   bool quiet = false;
+  double scoreWindow = 0.0;  // prediction score: the fitted opening (0: through the cue ball's 3rd event)
+  bool noPredict = false;
 };
 
 // the scene's own strike as the starting (or held) initial state
@@ -129,10 +135,50 @@ int runFit(const FitCliOptions& o) {
   } else {
     for (const auto& [id, e] : r.cases[0].ballRmse) std::printf("  %-8s RMSE %.2f mm\n", id.c_str(), e * 1e3);
   }
+  // the prediction score of a dataset fit: each strike fitted to the shot's opening only under
+  // the fitted physics, the rest of the shot predicted (docs/diagnosis.md)
+  nlohmann::json prediction;
+  if (cases.size() > 1 && !o.noPredict) {
+    PredictionOptions po;
+    po.window = o.scoreWindow;
+    po.jobs = fo.jobs;
+    const std::vector<ShotPrediction> pr = predictShots(cases, po);
+    std::vector<double> cue, all;
+    prediction["window_s"] = o.scoreWindow;
+    prediction["window"] = o.scoreWindow > 0.0 ? "seconds after the strike" : "through the cue ball's 3rd event";
+    prediction["shots"] = nlohmann::json::object();
+    for (size_t i = 0; i < pr.size(); ++i) {
+      cue.push_back(pr[i].cue), all.push_back(pr[i].all);
+      prediction["shots"][cases[i].name] = {{"cue_rmse_m", jsonNumberOrNull(pr[i].cue)},
+                                            {"rmse_m", jsonNumberOrNull(pr[i].all)}};
+    }
+    const Quartiles qc = quartilesOf(cue), qa = quartilesOf(all);
+    prediction["cue_rmse_m"] = {{"q1", jsonNumberOrNull(qc.q1)}, {"median", jsonNumberOrNull(qc.median)},
+                                {"q3", jsonNumberOrNull(qc.q3)}};
+    prediction["rmse_m"] = {{"q1", jsonNumberOrNull(qa.q1)}, {"median", jsonNumberOrNull(qa.median)},
+                            {"q3", jsonNumberOrNull(qa.q3)}};
+    std::vector<double> refit;
+    for (size_t i = 0; i < r.cases.size(); ++i) {
+      double e = r.cases[i].rmse;
+      for (const auto& [id, v] : r.cases[i].ballRmse)
+        if (pr[i].ball >= 0 && id == cases[i].before.ids[size_t(pr[i].ball)]) e = v;
+      refit.push_back(e);
+    }
+    const Quartiles qr = quartilesOf(refit);
+    std::printf("  cue-ball RMSE over the shots (median, quartiles): refit %.1f mm (%.1f-%.1f), prediction %.1f mm "
+                "(%.1f-%.1f; strikes fitted %s, the rest predicted)\n",
+                qr.median * 1e3, qr.q1 * 1e3, qr.q3 * 1e3, qc.median * 1e3, qc.q1 * 1e3, qc.q3 * 1e3,
+                o.scoreWindow > 0.0 ? ("on the first " + std::to_string(o.scoreWindow) + " s").c_str()
+                                    : "through the cue ball's 3rd event");
+  }
+  if (r.startRmse > 0.0 && r.rmse > r.startRmse * (1.0 + 1e-9))
+    std::printf("  the fit ends worse than its start: RMSE %.2f mm against %.2f mm at the start\n", r.rmse * 1e3,
+                r.startRmse * 1e3);
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     const std::string path = (std::filesystem::path(o.out) / "fit.json").string();
     nlohmann::json j = fitJson(r, cases);
+    if (!prediction.is_null()) j["prediction"] = prediction;
     // the physics held from --physics goes along (marked held), so fits can be chained
     if (!o.physics.empty()) {
       std::ifstream in(o.physics);
@@ -200,6 +246,11 @@ std::function<int()> setupFit(CLI::App& sub) {
                  "folder for NAME.json: each shot's scene with its fitted strike "
                  "and the fitted physics (to simulate, draw, render or compare it)");
   sub.add_flag("-q,--quiet", o->quiet, "no progress on stderr");
+  sub.add_option("--score-window", o->scoreWindow,
+                 "with --dataset: the prediction score fits each strike on this many seconds after the strike "
+                 "(default 0: through the cue ball's 3rd event) and predicts the rest")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_flag("--no-predict", o->noPredict, "with --dataset: skip the prediction score");
   sub.footer(
       "Bounded Nelder-Mead from several starts, then Levenberg-Marquardt over physics and initial "
       "states; standard errors and correlations from the Gauss-Newton covariance "

@@ -82,6 +82,14 @@ nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases) {
     json e;
     e["value"] = jsonNumber(r.value[Eigen::Index(k)]);
     e["stderr"] = jsonNumber(r.stdErr[Eigen::Index(k)]);
+    // the estimates stderr is the largest of, each labelled (docs/diagnosis.md, "Uncertainties")
+    if (k < size_t(r.stdErrJacobian.size())) e["stderr_gauss_newton"] = jsonNumber(r.stdErrJacobian[Eigen::Index(k)]);
+    if (k < size_t(r.stdErrProfile.size())) e["stderr_profile"] = jsonNumber(r.stdErrProfile[Eigen::Index(k)]);
+    if (k < size_t(r.stdErrShots.size())) e["stderr_shots"] = jsonNumber(r.stdErrShots[Eigen::Index(k)]);
+    {
+      const double h = r.halfWidth95(int(k)), v = r.value[Eigen::Index(k)];
+      e["ci95"] = {jsonNumber(v - h), jsonNumber(v + h)};
+    }
     e["unit"] = p.unit;
     e["bounds"] = {p.lo, p.hi};
     e["law"] = p.law.empty() ? json(nullptr) : json(p.law);

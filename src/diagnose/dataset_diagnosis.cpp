@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "carom/core/error.h"
+#include "carom/diagnose/prediction.h"
 #include "carom/diagnose/tuning.h"
 #include "carom/physics/law.h"
 #include "diagnose/diagnose_stages.h"
@@ -30,9 +31,73 @@ Quartiles quartilesOf(std::vector<double> v) {
   return q;
 }
 
+std::vector<int> assignFolds(size_t n, int k, const std::string& by, const std::vector<std::string>& keys) {
+  if (k < 2) throw InputError("--folds", "expected at least 2 folds");
+  if (size_t(k) > n)
+    throw InputError("--folds", std::to_string(k) + " folds for " + std::to_string(n) + " shots");
+  std::vector<int> f(n, 0);
+  if (by == "mod") {
+    for (size_t i = 0; i < n; ++i) f[i] = int(i % size_t(k));
+  } else if (by == "contiguous") {
+    for (size_t i = 0; i < n; ++i) f[i] = int(i * size_t(k) / n);
+  } else if (by == "field") {
+    if (keys.size() != n) throw InputError("--fold-by", "expected one key per shot");
+    // groups of equal keys, largest first (ties by key), each dealt to the smallest fold so far
+    std::vector<std::string> distinct = keys;
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    if (distinct.size() < size_t(k))
+      throw InputError("--fold-by", std::to_string(distinct.size()) + " distinct values for " + std::to_string(k) +
+                                        " folds (each fold needs a group of its own)");
+    std::vector<std::pair<size_t, std::string>> groups;
+    for (const std::string& v : distinct) groups.push_back({size_t(std::count(keys.begin(), keys.end(), v)), v});
+    std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<size_t> size(size_t(k), 0);
+    for (const auto& [count, v] : groups) {
+      const int to = int(std::min_element(size.begin(), size.end()) - size.begin());
+      size[size_t(to)] += count;
+      for (size_t i = 0; i < n; ++i)
+        if (keys[i] == v) f[i] = to;
+    }
+  } else {
+    throw InputError("--fold-by", "unknown rule \"" + by + "\" (contiguous, mod, or a field of shots.csv)");
+  }
+  return f;
+}
+
+PairedGate pairedGate(const std::vector<double>& before, const std::vector<double>& after, double margin) {
+  PairedGate g;
+  g.margin = margin;
+  std::vector<double> b, a;
+  for (size_t i = 0; i < before.size() && i < after.size(); ++i) {
+    if (!std::isfinite(before[i]) || !std::isfinite(after[i])) continue;
+    b.push_back(before[i]), a.push_back(after[i]);
+    if (before[i] - after[i] > margin) ++g.better;
+    else if (after[i] - before[i] > margin) ++g.worse;
+  }
+  // one-sided sign test: P(X >= better) for X ~ Binomial(better + worse, 1/2)
+  const int n = g.better + g.worse;
+  double p = 0.0;
+  for (int x = g.better; x <= n; ++x) p += std::exp(std::lgamma(n + 1.0) - std::lgamma(x + 1.0) - std::lgamma(n - x + 1.0) - n * std::log(2.0));
+  g.p = n > 0 ? std::min(1.0, p) : 1.0;
+  g.paired = int(b.size()) >= kDiagnoseTuning.minGateShots;
+  if (g.paired) {
+    g.passed = g.better > g.worse && g.p <= kDiagnoseTuning.gateLevel;
+  } else {
+    // too few shots for the sign test to reach its level: the held-out median must fall
+    g.passed = quartilesOf(a).median < quartilesOf(b).median;
+  }
+  return g;
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+size_t distinctCount(std::vector<std::string> v) {
+  std::sort(v.begin(), v.end());
+  return size_t(std::unique(v.begin(), v.end()) - v.begin());
+}
 
 std::string joined(const std::vector<std::string>& set) {
   std::string s;
@@ -47,6 +112,11 @@ struct Run {
     fo.jobs = std::max(1, opt.jobs);
     fo.progress = false;
     fo.profileStrikes = FitOptions::ProfileStrikes::RefineOnMotion;
+    // screening fits and the choice folds' fits start from a fitted rung and only rank or
+    // choose: no subset starts, no final polish of the strikes (the rungs' own fits have both)
+    quick = fo;
+    quick.polish = false;
+    quick.subsetStarts = false;
     // the screening subset: shots spread evenly over the name order
     const size_t n = cases.size(), m = std::min(n, size_t(std::max(1, kDiagnoseTuning.datasetScreenShots)));
     for (size_t k = 0; k < m; ++k) subset.push_back(k * n / m);
@@ -54,10 +124,11 @@ struct Run {
   const std::vector<FitCase>& cases;  // as loaded: the scenes' physics
   const DatasetDiagnoseOptions& opt;
   DatasetDiagnosis& d;
-  FitOptions fo;
+  FitOptions fo, quick;
   std::vector<size_t> subset;    // the shots the candidates are screened on
   std::vector<std::string> own;  // the scenes' own laws: fitted in every rung
   double floor = 0.0;
+  std::string tag;                         // progress lines: which ladder ("outer fold 2/5: ")
   Clock::time_point start = Clock::now();  // progress and the reported seconds only
 
   std::vector<std::string> withOwn(const std::vector<std::string>& set) const {
@@ -215,7 +286,7 @@ struct Run {
         for (size_t i : test) r.shots[i].cueHeldOut = r.shots[i].cue, r.shots[i].allHeldOut = r.shots[i].all;
         continue;
       }
-      const FitResult trained = fit(train, r.laws, r.laws, r.fit);
+      const FitResult trained = fit(train, r.laws, r.laws, r.fit, &quick);
       // `trained` holds the training shots only: its values are what the held-out shots get
       const FitResult held = heldOut(test, r.laws, trained);
       for (size_t j = 0; j < test.size(); ++j) {
@@ -263,21 +334,23 @@ struct Run {
   void progress(const std::string& what) {
     if (!opt.progress) return;
     const double s = std::chrono::duration<double>(Clock::now() - start).count();
-    std::fprintf(stderr, "diagnose: %zu shots: %s (%.0f s)\n", cases.size(), what.c_str(), s);
+    std::fprintf(stderr, "diagnose: %s%zu shots: %s (%.0f s)\n", tag.c_str(), cases.size(), what.c_str(), s);
   }
 };
 
 }  // namespace
 
-DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagnoseOptions& opt) {
+namespace {
+// the ladder (steps 1-5) on `cases` with the choice folds `fold`
+DatasetDiagnosis climb(std::vector<FitCase>& cases, const DatasetDiagnoseOptions& opt, const std::vector<int>& fold,
+                       const std::string& tag) {
   const DiagnoseTuning& T = kDiagnoseTuning;
-  if (cases.empty()) throw InputError("diagnose", "no shots");
   DatasetDiagnosis d;
   Run run(cases, opt, d);
+  run.tag = tag;
   for (const FitCase& c : cases) d.shots.push_back(c.name);
-  d.folds = std::clamp(opt.folds, 2, std::max(2, int(cases.size())));
-  if (cases.size() < 2) throw InputError("--folds", "cross-validation needs at least 2 shots");
-  for (size_t i = 0; i < cases.size(); ++i) d.fold.push_back(int(i % size_t(d.folds)));
+  d.fold = fold;
+  d.folds = fold.empty() ? 0 : *std::max_element(fold.begin(), fold.end()) + 1;
 
   // candidates, as for one shot (the first scene's laws: every shot of a dataset shares them)
   d.candidates = candidateNames(cases[0].model, &d.notTested);
@@ -321,7 +394,7 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
       std::vector<std::string> with = set;
       with.push_back(c);
       // screened by a full fit on the subset (all shots when the dataset is small)
-      FitResult f = run.fit(run.subset, with, set, cur.fit);
+      FitResult f = run.fit(run.subset, with, set, cur.fit, run.subset.size() < cases.size() ? &run.quick : nullptr);
       DatasetCandidate dc;
       dc.name = c;
       dc.set = with;
@@ -395,7 +468,11 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
       run.summarize(r, &d.ladder.front());
       dc.heldOutChecked = true;
       dc.heldOutCueMedian = r.cueHeldOut.median;
-      if (r.cueHeldOut.median < cur.cueHeldOut.median) {
+      std::vector<double> before, after;
+      for (size_t i = 0; i < cases.size(); ++i)
+        before.push_back(cur.shots[i].cueHeldOut), after.push_back(r.shots[i].cueHeldOut);
+      dc.gate = pairedGate(before, after, T.gateMarginFloors * run.floor);
+      if (dc.gate.passed) {
         next = std::move(r);
         break;
       }
@@ -450,7 +527,7 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
                     base.fit.rmse * 1e3, floors);
       d.verdict = buf;
       std::snprintf(buf, sizeof buf,
-                    "No candidate is decisive and lowers the held-out error: the baseline leaves %.1f mm (%.0f noise "
+                    "No candidate is decisive and passes the held-out gate: the baseline leaves %.1f mm (%.0f noise "
                     "floors) over the %zu shots, median cue-ball RMSE %.1f cm.",
                     base.fit.rmse * 1e3, floors, cases.size(), base.cue.median * 100);
     }
@@ -458,8 +535,8 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
     d.verdict = "most likely missing: " + joined(set);
     std::snprintf(
         buf, sizeof buf,
-        "%s over the %zu shots: median cue-ball RMSE %.1f -> %.1f cm in sample, %.1f -> %.1f cm held out "
-        "(%d folds)%s.",
+        "%s over the %zu shots: median cue-ball RMSE %.1f -> %.1f cm in sample, %.1f -> %.1f cm in the choice "
+        "folds' validation (%d folds)%s.",
         joined(set).c_str(), cases.size(), base.cue.median * 100, last.cue.median * 100, base.cueHeldOut.median * 100,
         last.cueHeldOut.median * 100, d.folds,
         last.fit.rmse > T.floorFactor * d.noiseFloor
@@ -474,6 +551,143 @@ DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagn
     for (size_t i = 0; i < cases.size(); ++i) cases[i].model = cs[i].model;
   }
   d.seconds = std::chrono::duration<double>(Clock::now() - run.start).count();
+  return d;
+}
+
+// copies of the cases `idx`, with the physics a ladder ended with (its cases' models: the set's
+// laws on, the fitted values set)
+std::vector<FitCase> withPhysicsOf(const std::vector<FitCase>& cases, const std::vector<size_t>& idx, const Model& from) {
+  std::vector<FitCase> out;
+  for (size_t i : idx) {
+    FitCase c = cases[i];
+    c.model.params = from.params;
+    c.model.laws = from.laws;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+double cueOf(const CaseFit& cf, const std::string& id) {
+  for (const auto& [b, e] : cf.ballRmse)
+    if (b == id) return e;
+  return cf.rmse;
+}
+
+// step 6: every outer fold's ladder on the other folds, its shots scored under what it chose
+void nestedValidation(std::vector<FitCase>& cases, const DatasetDiagnoseOptions& opt, DatasetDiagnosis& d) {
+  NestedValidation& nv = d.nested;
+  const size_t n = cases.size();
+  nv.folds = opt.outerFolds;
+  nv.foldBy = opt.foldBy;
+  nv.fold = assignFolds(n, opt.outerFolds, opt.foldBy, opt.foldKeys);
+  nv.refit.assign(n, NAN), nv.predict.assign(n, NAN), nv.refitBase.assign(n, NAN), nv.predictBase.assign(n, NAN);
+  FitOptions fo = opt.fit;
+  fo.jobs = std::max(1, opt.jobs);
+  fo.progress = false;
+  PredictionOptions po;
+  po.window = opt.scoreWindow;
+  po.jobs = fo.jobs;
+  for (int k = 0; k < nv.folds; ++k) {
+    std::vector<size_t> train, test;
+    for (size_t i = 0; i < n; ++i) (nv.fold[i] == k ? test : train).push_back(i);
+    std::vector<FitCase> tc;
+    std::vector<std::string> keys;
+    for (size_t i : train) {
+      tc.push_back(cases[i]);
+      if (!opt.foldKeys.empty()) keys.push_back(opt.foldKeys[i]);
+    }
+    const std::string tag = "outer fold " + std::to_string(k + 1) + "/" + std::to_string(nv.folds) + ": ";
+    const int inner = std::min(opt.folds, int(tc.size()));
+    const std::vector<int> innerFold =
+        assignFolds(tc.size(), inner, opt.foldBy == "field" && distinctCount(keys) < size_t(inner) ? "contiguous" : opt.foldBy,
+                    keys);
+    // the ladder's baseline physics: the scenes' own laws fitted on the training shots
+    std::vector<FitCase> baseCases = tc;
+    DatasetDiagnosis sub = climb(tc, opt, innerFold, tag);
+    d.evals += sub.evals;
+    NestedValidation::Fold f;
+    f.set = sub.set;
+    f.verdict = sub.verdict;
+    const FitResult& last = sub.ladder.back().fit;
+    for (size_t j = 0; j < last.params.size(); ++j) f.params.push_back({last.params[j].name, last.value[Eigen::Index(j)]});
+    nv.perFold.push_back(f);
+    // the fold's shots under the chosen physics, and under the baseline rung's
+    for (int which = 0; which < 2; ++which) {
+      const Model& m = which == 0 ? tc[0].model : baseCases[0].model;
+      std::vector<FitCase> held = withPhysicsOf(cases, test, m);
+      if (which == 1) {
+        // the baseline rung's own-law values (the scenes' physics when no law is on)
+        const FitResult& b = sub.ladder.front().fit;
+        for (FitCase& c : held)
+          for (size_t j = 0; j < b.params.size(); ++j) setParam(c.model, b.params[j], b.value[Eigen::Index(j)]);
+      }
+      FitResult r = fitPhysics(held, {}, fo, nullptr);
+      d.evals += r.evals;
+      const std::vector<ShotPrediction> pr = predictShots(held, po);
+      for (size_t j = 0; j < test.size(); ++j) {
+        const size_t i = test[j];
+        const int b = r.cases[j].initial.ball;
+        const std::string id = b >= 0 ? cases[i].before.ids[size_t(b)] : std::string();
+        (which == 0 ? nv.refit : nv.refitBase)[i] = cueOf(r.cases[j], id);
+        (which == 0 ? nv.predict : nv.predictBase)[i] = pr[j].cue;
+        d.evals += pr[j].evals;
+      }
+    }
+    if (opt.progress)
+      std::fprintf(stderr, "diagnose: %s%s; %zu held-out shots scored\n", tag.c_str(), sub.verdict.c_str(), test.size());
+  }
+  nv.refitQ = quartilesOf(nv.refit), nv.predictQ = quartilesOf(nv.predict);
+  nv.refitBaseQ = quartilesOf(nv.refitBase), nv.predictBaseQ = quartilesOf(nv.predictBase);
+  for (size_t i = 0; i < n; ++i) {
+    nv.refitBetter += nv.refit[i] < nv.refitBase[i] ? 1 : 0;
+    nv.predictBetter += nv.predict[i] < nv.predictBase[i] ? 1 : 0;
+  }
+  // the spread of the final set's parameters over the folds
+  const FitResult& fin = d.ladder.back().fit;
+  for (size_t j = 0; j < fin.params.size(); ++j) {
+    NestedValidation::Spread sp;
+    sp.name = fin.params[j].name;
+    std::vector<double> have;
+    for (const NestedValidation::Fold& f : nv.perFold) {
+      double v = NAN;
+      for (const auto& [name, value] : f.params)
+        if (name == sp.name) v = value;
+      sp.values.push_back(v);
+      if (std::isfinite(v)) have.push_back(v);
+    }
+    if (!have.empty()) {
+      double m = 0.0, ss = 0.0;
+      for (double v : have) m += v;
+      m /= double(have.size());
+      for (double v : have) ss += (v - m) * (v - m);
+      sp.mean = m;
+      sp.sd = have.size() > 1 ? std::sqrt(ss / double(have.size() - 1)) : NAN;
+      if (have.size() == nv.perFold.size() && have.size() > 1)
+        sp.jackknife = std::sqrt(double(have.size() - 1) / double(have.size()) * ss);
+    }
+    nv.spread.push_back(sp);
+  }
+}
+}  // namespace
+
+DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagnoseOptions& opt) {
+  if (cases.size() < 2) throw InputError("--folds", "cross-validation needs at least 2 shots");
+  // every outer training fold needs shots for its own choice folds
+  if (opt.outerFolds >= 2 && int(cases.size()) < 2 * opt.outerFolds)
+    throw InputError("--folds", std::to_string(opt.outerFolds) + " outer folds need at least " +
+                                    std::to_string(2 * opt.outerFolds) + " shots (found " +
+                                    std::to_string(cases.size()) + "); --folds 0 skips the held-out score");
+  const int inner = std::clamp(opt.folds, 2, int(cases.size()));
+  // the scenes' physics, as every outer fold's ladder starts from it (the climb below leaves the
+  // cases with the physics it fitted on all shots)
+  const std::vector<FitCase> asLoaded = opt.outerFolds >= 2 ? cases : std::vector<FitCase>{};
+  DatasetDiagnosis d = climb(cases, opt, assignFolds(cases.size(), inner, opt.foldBy, opt.foldKeys), "");
+  if (opt.outerFolds >= 2) {
+    const Clock::time_point start = Clock::now();  // reported only
+    std::vector<FitCase> copy = asLoaded;
+    nestedValidation(copy, opt, d);
+    d.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+  }
   return d;
 }
 

@@ -74,8 +74,9 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
     e["uncertainty"] = {{"rho", r.fit.rho}, {"se_scale", r.fit.seScale}, {"model_error", r.fit.modelError}};
     e["cue_ball_rmse"] = quartilesJson(r.cue);
     e["all_balls_rmse"] = quartilesJson(r.all);
-    e["held_out_cue_ball_rmse"] = quartilesJson(r.cueHeldOut);
-    e["held_out_all_balls_rmse"] = quartilesJson(r.allHeldOut);
+    // the choice folds' scores: a validation score (they chose the rung), not held out
+    e["validation_cue_ball_rmse"] = quartilesJson(r.cueHeldOut);
+    e["validation_all_balls_rmse"] = quartilesJson(r.allHeldOut);
     e["shots_improved"] = r.improved;
     e["tried"] = json::array();
     for (const DatasetCandidate& c : r.tried) {
@@ -84,8 +85,15 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
                 {"delta_bic", c.deltaBic},
                 {"decisive", c.decisive},
                 {"failed", c.failed},
-                {"held_out_checked", c.heldOutChecked},
-                {"held_out_cue_ball_median_m", jsonNumber(c.heldOutCueMedian)},
+                {"validation_checked", c.heldOutChecked},
+                {"validation_cue_ball_median_m", jsonNumber(c.heldOutCueMedian)},
+                {"gate",
+                 {{"better", c.gate.better},
+                  {"worse", c.gate.worse},
+                  {"margin_m", c.gate.margin},
+                  {"p", c.gate.p},
+                  {"sign_test", c.gate.paired},
+                  {"passed", c.gate.passed}}},
                 {"full_fit", c.fullFit},
                 {"screening",
                  {{"delta_bic", c.screenBic},
@@ -97,15 +105,50 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
     }
     j["ladder"].push_back(e);
   }
+  // the nested validation: the only scores called held out (docs/diagnosis.md)
+  const NestedValidation& nv = d.nested;
+  if (nv.folds > 0) {
+    json h;
+    h["outer_folds"] = nv.folds;
+    h["fold_by"] = nv.foldBy;
+    h["refit_cue_ball_rmse"] = quartilesJson(nv.refitQ);
+    h["prediction_cue_ball_rmse"] = quartilesJson(nv.predictQ);
+    h["baseline_refit_cue_ball_rmse"] = quartilesJson(nv.refitBaseQ);
+    h["baseline_prediction_cue_ball_rmse"] = quartilesJson(nv.predictBaseQ);
+    h["refit_better_than_baseline"] = nv.refitBetter;
+    h["prediction_better_than_baseline"] = nv.predictBetter;
+    h["folds"] = json::array();
+    for (const NestedValidation::Fold& f : nv.perFold) {
+      json e = {{"chosen", f.set}, {"verdict", f.verdict}, {"params", json::object()}};
+      for (const auto& [n, v] : f.params) e["params"][n] = v;
+      h["folds"].push_back(e);
+    }
+    h["parameter_spread"] = json::object();
+    for (const NestedValidation::Spread& sp : nv.spread) {
+      json vals = json::array();
+      for (double v : sp.values) vals.push_back(jsonNumber(v));
+      h["parameter_spread"][sp.name] = {{"per_fold", vals},
+                                        {"mean", jsonNumber(sp.mean)},
+                                        {"sd", jsonNumber(sp.sd)},
+                                        {"jackknife_se", jsonNumber(sp.jackknife)}};
+    }
+    j["held_out"] = h;
+  }
   j["per_shot"] = json::array();
   for (size_t i = 0; i < d.shots.size(); ++i) {
     json s = {{"shot", d.shots[i]}, {"cue_ball", d.cueBall[i]}, {"fold", d.fold[i]}};
+    if (nv.folds > 0 && i < nv.fold.size())
+      s["held_out"] = {{"outer_fold", nv.fold[i]},
+                       {"refit_cue_ball_rmse_m", jsonNumber(nv.refit[i])},
+                       {"prediction_cue_ball_rmse_m", jsonNumber(nv.predict[i])},
+                       {"baseline_refit_cue_ball_rmse_m", jsonNumber(nv.refitBase[i])},
+                       {"baseline_prediction_cue_ball_rmse_m", jsonNumber(nv.predictBase[i])}};
     s["rungs"] = json::array();
     for (const DatasetRung& r : d.ladder)
       s["rungs"].push_back({{"cue_ball_rmse_m", jsonNumber(r.shots[i].cue)},
                             {"all_balls_rmse_m", jsonNumber(r.shots[i].all)},
-                            {"held_out_cue_ball_rmse_m", jsonNumber(r.shots[i].cueHeldOut)},
-                            {"held_out_all_balls_rmse_m", jsonNumber(r.shots[i].allHeldOut)}});
+                            {"validation_cue_ball_rmse_m", jsonNumber(r.shots[i].cueHeldOut)},
+                            {"validation_all_balls_rmse_m", jsonNumber(r.shots[i].allHeldOut)}});
     j["per_shot"].push_back(s);
   }
   return j;
@@ -151,7 +194,7 @@ plot::Figure ladderCdfFigure(const DatasetDiagnosis& d) {
     const DatasetRung& r = d.ladder.back();
     std::vector<double> v;
     for (const ShotScore& s : r.shots) v.push_back(s.cueHeldOut);
-    cdf(v, "last rung, held out (median " + fmt("%.1f", r.cueHeldOut.median * 100, "-") + " cm)",
+    cdf(v, "last rung, validation (median " + fmt("%.1f", r.cueHeldOut.median * 100, "-") + " cm)",
         plot::SeriesStyle::Dashed, d.ladder.size() - 1);
   }
   // the 95th percentile of the worst rung sets the range: a few wild shots do not squash the rest
@@ -190,19 +233,56 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
     o << "Physics shared by every shot, each shot with its own strike; every rung refitted jointly. Evidence: the "
          "fall of the effective BIC of the joint fit (decisive below -"
       << fmt("%.0f", kDiagnoseTuning.decisiveEvidence, "-")
-      << "); a decisive candidate is taken only when it also lowers "
-      << "the held-out median cue-ball RMSE (" << d.folds << " folds over shots: shot i in name order in fold i mod "
-      << d.folds
-      << "; held-out shots keep the trained physics and get their strikes fitted from scratch). The cue "
+      << "); a decisive candidate is taken only when it also passes the gate on the choice folds' scores ("
+      << d.folds << " folds over shots; the shots of a fold keep the physics trained on the others and get their "
+         "strikes fitted from scratch; a sign test over shots at level "
+      << fmt("%.2f", kDiagnoseTuning.gateLevel, "-") << " with a margin of "
+      << fmt("%.1f", kDiagnoseTuning.gateMarginFloors, "-")
+      << " noise floors, or the median rule below " << kDiagnoseTuning.minGateShots
+      << " shots). Those scores chose the rungs: they are validation scores, not held out. The cue "
          "ball is the first ball to move. Noise floor "
       << fmt("%.2f", d.noiseFloor * 1e3, "-") << " mm.\n\n";
+    const NestedValidation& nv = d.nested;
+    if (nv.folds > 0) {
+      o << "## Held out (nested validation)\n\n";
+      o << "The shots were split into " << nv.folds << " outer folds (" << nv.foldBy
+        << "). For each, the whole ladder climbed again on the other folds from the scenes' physics (screening, "
+           "evidence, gate, re-profiling and its own choice folds), and the fold's shots were scored under what it "
+           "chose: no choice saw them. Refit: the strike fitted to the whole track; prediction: the strike fitted "
+           "through the cue ball's 3rd event (or the stated window), the rest predicted.\n\n";
+      o << "| cue-ball RMSE, median (quartiles) | refit | prediction |\n|---|---|---|\n";
+      auto q = [&](const Quartiles& x) {
+        return fmt("%.1f", x.median * 100, "-") + " cm (" + fmt("%.1f", x.q1 * 100, "-") + "-" +
+            fmt("%.1f", x.q3 * 100, "-") + ")";
+      };
+      o << "| the scenes' physics (baseline) | " << q(nv.refitBaseQ) << " | " << q(nv.predictBaseQ) << " |\n";
+      o << "| the physics each fold's ladder chose | " << q(nv.refitQ) << " | " << q(nv.predictQ) << " |\n\n";
+      o << "Better than the baseline on " << nv.refitBetter << " (refit) and " << nv.predictBetter
+        << " (prediction) of " << d.shots.size() << " shots.\n\n";
+      o << "| outer fold | chosen | fitted |\n|---|---|---|\n";
+      for (size_t k = 0; k < nv.perFold.size(); ++k) {
+        std::string ps;
+        for (const auto& [n, v] : nv.perFold[k].params) ps += (ps.empty() ? "" : ", ") + n + " " + fmt("%.4g", v, "-");
+        std::string set;
+        for (const std::string& l : nv.perFold[k].set) set += (set.empty() ? "" : "+") + l;
+        o << "| " << k + 1 << " | " << (set.empty() ? "baseline" : set) << " | " << (ps.empty() ? "-" : ps) << " |\n";
+      }
+      if (!nv.spread.empty()) {
+        o << "\nSpread of the final set's parameters over the outer folds (delete-a-fold jackknife error where "
+             "every fold fitted the parameter):\n\n| parameter | mean | sd | jackknife error |\n|---|---|---|---|\n";
+        for (const NestedValidation::Spread& sp : nv.spread)
+          o << "| " << sp.name << " | " << fmt("%.4g", sp.mean, "-") << " | " << fmt("%.2g", sp.sd, "-") << " | "
+            << fmt("%.2g", sp.jackknife, "-") << " |\n";
+      }
+      o << "\n";
+    }
     if (!files.skipped.empty()) {
       o << "Left out (`--skip-bad`):\n\n";
       for (const std::string& s : files.skipped) o << "- " << s << "\n";
       o << "\n";
     }
     o << "## Ladder\n\n";
-    o << "| rung | fitted (shared) | cue-ball RMSE, median (quartiles) | held out | all balls (median) | held out | "
+    o << "| rung | fitted (shared) | cue-ball RMSE, median (quartiles) | validation | all balls (median) | validation | "
          "shots improved | BIC | evidence |\n|---|---|---|---|---|---|---|---|---|\n";
     for (size_t k = 0; k < d.ladder.size(); ++k) {
       const DatasetRung& r = d.ladder[k];
@@ -260,10 +340,10 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
       for (const std::string& s : d.notTested) o << "- " << s << "\n";
       o << "\n";
     }
-    o << "## Shots\n\nCue-ball RMSE (cm) per rung, in sample and held out; the worst five under the final physics "
+    o << "## Shots\n\nCue-ball RMSE (cm) per rung, in sample and in the choice folds' validation; the worst five under the final physics "
          "have their comparison report in `worst/`.\n\n| shot | cue ball | fold |";
     for (size_t k = 0; k < d.ladder.size(); ++k) o << " " << (k == 0 ? "baseline" : "+ " + d.ladder[k].added) << " |";
-    o << " held out (last) | report |\n|---|---|---|";
+    o << " validation (last) | report |\n|---|---|---|";
     for (size_t k = 0; k < d.ladder.size(); ++k) o << "---|";
     o << "---|---|\n";
     for (size_t i = 0; i < d.shots.size(); ++i) {

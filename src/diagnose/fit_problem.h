@@ -94,11 +94,28 @@ struct FitProblem {
 
 // Stages of fitPhysics, in order.
 // Growing windows from the current point: global search on the first window (unless
-// `wholeOnly`), local refinement in every window.
-void searchWindows(FitProblem& pb, bool wholeOnly);
+// `wholeOnly` or not `global`: the subset starts were the global search), local refinement in
+// every window.
+void searchWindows(FitProblem& pb, bool wholeOnly, bool global = true);
+// Several shots: physics and every strike refined jointly by Levenberg-Marquardt with each
+// shot's strike block eliminated (fit_joint.cpp), a Cauchy loss per shot; at most
+// `maxIterations` Jacobians. Returns the robust objective reached (+inf when it could not start).
+double jointRefine(FitProblem& pb, int maxIterations);
 // One or two parameters: the profile grid with every strike refitted from scratch; moves the
 // problem to the best grid point. Returns false when it does not apply.
 bool profile(FitProblem& pb);
+// Physics fitted jointly on FitTuning::subsetGroups disjoint subsets of FitTuning::subsetShots
+// shots spread over the cases (each a fitPhysics of its own from the current strikes); each
+// result, and the current physics, is scored over every shot with every strike fitted afresh
+// (a short fit from scratch, kept where better than the current strike), and the problem moves
+// to the best. `cases` are the problem's cases.
+void subsetStarts(FitProblem& pb, std::vector<FitCase>& cases);
+// The initial fit a shot's current strike vector stands for.
+InitialFit initialOf(const CaseData& d);
+// Every shot's strike fitted from scratch under the current physics, as thoroughly as a fit of
+// the strikes alone (FitTuning::strikeOnlyBasinStarts), kept where it lowers the shot's error:
+// the in-sample strikes are then as good as the ones a held-physics refit would find.
+void polishStrikes(FitProblem& pb);
 // Final residuals, per-shot results and the uncertainty of the parameters.
 void finish(FitProblem& pb, FitResult& res);
 

@@ -5,10 +5,13 @@
 // each later window starts from the last one's result (a continuation). On the first window a
 // bounded Nelder-Mead searches the physics from several starts with the strikes held (it is
 // derivative-free and steps over the jumps that events make); in every window
-// Levenberg-Marquardt then refines physics and strikes: jointly for one shot, alternately for
-// several (strikes with the physics held, then the physics with the strikes held).
+// Levenberg-Marquardt then refines physics and strikes jointly: directly for one shot, for
+// several (each shot's strike eliminated from the joint step, fit_joint.cpp).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+
+#include "carom/core/parallel.h"
 
 #include "carom/diagnose/tuning.h"
 #include "diagnose/fit_problem.h"
@@ -63,20 +66,19 @@ void refine(FitProblem& pb, double frac) {
     d.x = pb.fullStrike(d, o.x.tail(ns));
     return;
   }
+  // several shots: the strikes follow the physics first, then physics and strikes move together
+  // (fit_joint.cpp: refining them in turns stalls where a strike number trades with a parameter)
   const int rounds = frac < 1.0 ? 1 : pb.opt.rounds;
   for (int round = 0; round < rounds; ++round) {
     pb.refitStrikes(frac < 1.0 ? 5 : 8);
-    LevenbergMarquardtOptions lo;
-    lo.maxIterations = 10;
-    lo.maxEvals = 20 * (np + 1);
-    pb.p = levenbergMarquardt([&](const VecX& x, VecX& r) { pb.physicsResiduals(x, r); }, pb.p, pb.pbox, lo).x;
+    jointRefine(pb, frac < 1.0 ? kFitTuning.jointIterations : kFitTuning.jointIterationsFull);
   }
 }
 
 }  // namespace
 
-void searchWindows(FitProblem& pb, bool wholeOnly) {
-  bool first = !wholeOnly;
+void searchWindows(FitProblem& pb, bool wholeOnly, bool global) {
+  bool first = !wholeOnly && global;
   for (double frac : kFitTuning.windows) {
     if (wholeOnly && frac < 1.0) continue;
     pb.setWindow(frac);
@@ -95,6 +97,128 @@ void searchWindows(FitProblem& pb, bool wholeOnly) {
                    std::sqrt(r.squaredNorm() / double(r.size() / 2)) * 1e3, pb.evals.load());
     }
   }
+}
+
+InitialFit initialOf(const CaseData& d) {
+  InitialFit f;
+  f.ok = true;
+  f.ball = d.sb.ball;
+  f.strike = strikeOf(d.sb, d.x);
+  f.timeOffset = d.x[4];
+  f.state = d.c->before;
+  applyStrike(d.c->model, f.strike, f.state, "fit");
+  return f;
+}
+
+void subsetStarts(FitProblem& pb, std::vector<FitCase>& cases) {
+  const FitTuning& T = kFitTuning;
+  const size_t n = cases.size(), m = size_t(T.subsetShots);
+  const size_t groups = std::min(size_t(T.subsetGroups), n / m);
+  // candidates: the current physics and each subset's
+  std::vector<VecX> cand = {pb.p};
+  for (size_t g = 0; g < groups; ++g) {
+    std::vector<FitCase> sub;
+    std::vector<InitialFit> from;
+    // shots g, g + G, g + 2G, ... (spread over the name order)
+    for (size_t k = 0; k < m; ++k) {
+      const size_t i = (g + k * groups) % n;
+      sub.push_back(cases[i]);
+      from.push_back(initialOf(pb.cs[i]));
+    }
+    FitOptions o = pb.opt;
+    o.subsetStarts = false;
+    o.polish = false;
+    o.progress = false;
+    const FitResult r = fitPhysics(sub, pb.params, o, &from);
+    pb.evals += r.evals;
+    cand.push_back(pb.pbox.clamp(r.value));
+    if (pb.opt.progress)
+      std::fprintf(stderr, "fit: physics of subset %zu/%zu (%zu shots): rmse %.2f mm (%d simulations)\n", g + 1, groups,
+                   m, r.rmse * 1e3, pb.evals.load());
+  }
+  // each candidate over every shot, strikes refined from the current ones and fitted afresh
+  pb.setWindow(1.0);
+  const std::vector<VecX> x0 = [&] {
+    std::vector<VecX> x;
+    for (const CaseData& d : pb.cs) x.push_back(d.x);
+    return x;
+  }();
+  const std::vector<StrikeBox> sb0 = [&] {
+    std::vector<StrikeBox> b;
+    for (const CaseData& d : pb.cs) b.push_back(d.sb);
+    return b;
+  }();
+  double best = INFINITY;
+  VecX bestP = pb.p;
+  std::vector<VecX> bestX = x0;
+  std::vector<StrikeBox> bestSb = sb0;
+  for (size_t c = 0; c < cand.size(); ++c) {
+    pb.setPhysics(cand[c]);
+    for (size_t i = 0; i < pb.cs.size(); ++i) pb.cs[i].x = x0[i], pb.cs[i].sb = sb0[i];
+    std::vector<double> ss(pb.cs.size(), INFINITY);
+    parallelFor(pb.cs.size(), pb.opt.jobs, [&](size_t i) {
+      CaseData& d = pb.cs[i];
+      VecX r;
+      pb.caseResiduals(d, d.x, r);
+      ss[i] = r.allFinite() ? r.squaredNorm() : INFINITY;
+      InitialFitOptions io = pb.opt.initial;
+      io.ball = d.sb.ball;
+      io.maxEvals = T.subsetStrikeEvals;
+      const InitialFit f = fitInitialState(d.c->model, d.c->before, d.c->measured, io);
+      pb.evals += f.evals;
+      if (!f.ok) return;
+      CaseData trial = d;
+      trial.sb = strikeBoxAround(f, pb.opt.initial);
+      const VecX x = strikeVector(f);
+      pb.caseResiduals(trial, x, r);
+      if (r.allFinite() && r.squaredNorm() < ss[i]) ss[i] = r.squaredNorm(), d.x = x, d.sb = trial.sb;
+    });
+    // judged by the median shot's RMS: under physics near the truth most strikes find their
+    // basin on a short fit while some do not, and a few shots in wrong basins must not decide
+    std::vector<double> per;
+    for (size_t i = 0; i < pb.cs.size(); ++i)
+      per.push_back(pb.cs[i].samples.t.empty() ? 0.0 : std::sqrt(ss[i] / double(pb.cs[i].samples.t.size())));
+    std::nth_element(per.begin(), per.begin() + long(per.size() / 2), per.end());
+    const double rmse = per[per.size() / 2];
+    if (pb.opt.progress)
+      std::fprintf(stderr, "fit: %s over every shot: median shot rmse %.2f mm (%d simulations)\n",
+                   c == 0 ? "the start's physics" : ("subset " + std::to_string(c) + "'s physics").c_str(), rmse * 1e3,
+                   pb.evals.load());
+    if (rmse < best) {
+      best = rmse, bestP = cand[c];
+      bestX.clear(), bestSb.clear();
+      for (const CaseData& d : pb.cs) bestX.push_back(d.x), bestSb.push_back(d.sb);
+    }
+  }
+  pb.p = bestP;
+  for (size_t i = 0; i < pb.cs.size(); ++i) pb.cs[i].x = bestX[i], pb.cs[i].sb = bestSb[i];
+  pb.setPhysics(pb.p);
+  // under the chosen physics every strike as thoroughly as a fit of the strikes alone
+  polishStrikes(pb);
+  if (pb.opt.progress) std::fprintf(stderr, "fit: strikes fitted under the chosen physics (%d simulations)\n", pb.evals.load());
+}
+
+void polishStrikes(FitProblem& pb) {
+  const FitTuning& T = kFitTuning;
+  pb.setWindow(1.0);
+  parallelFor(pb.cs.size(), pb.opt.jobs, [&](size_t i) {
+    CaseData& d = pb.cs[i];
+    VecX r;
+    pb.caseResiduals(d, d.x, r);
+    const double now = r.allFinite() ? r.squaredNorm() : INFINITY;
+    InitialFitOptions io = pb.opt.initial;
+    io.ball = d.sb.ball;
+    io.basinStarts = std::max(io.basinStarts, T.strikeOnlyBasinStarts);
+    io.windowStarts = std::max(io.windowStarts, T.strikeOnlyWindowStarts);
+    const InitialFit f = fitInitialState(d.c->model, d.c->before, d.c->measured, io);
+    pb.evals += f.evals;
+    if (!f.ok) return;
+    CaseData trial = d;
+    trial.sb = strikeBoxAround(f, pb.opt.initial);
+    const VecX x = strikeVector(f);
+    pb.caseResiduals(trial, x, r);
+    if (r.allFinite() && r.squaredNorm() < now) d.x = x, d.sb = trial.sb;
+  });
 }
 
 }  // namespace carom::fitting

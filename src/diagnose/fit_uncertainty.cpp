@@ -65,6 +65,20 @@ bool onProfileGrid(const ProfileRecord& rec, int k, double value, double tol) {
   return false;
 }
 
+// how close to a profile point a value must be, and how little the refinement may have moved it,
+// to be "on the grid": a quarter of the profile's finest spacing (a tiny accepted step of the
+// refinement leaves a value as good as the grid and no better), at least onGridShare of the range
+double onGridTolerance(const FitProblem& pb, int k, double range) {
+  const ProfileRecord& rec = pb.profiled;
+  double tol = kFitTuning.onGridShare * range;
+  for (size_t d = 0; d < rec.dims.size(); ++d)
+    if (rec.dims[d] == k && rec.step.size() > Eigen::Index(d)) {
+      const int rounds = pb.motion ? kFitTuning.profileRoundsMotion : kFitTuning.profileRounds;
+      tol = std::max(tol, kFitTuning.onGridFinestShare * rec.step[Eigen::Index(d)] / std::pow(2.0, rounds));
+    }
+  return tol;
+}
+
 // what the profile's quadratic says for the chi-square scale `s2` (m^2 per unit chi-square), per
 // physics parameter (np, NaN where there is none): the standard error from its curvature and
 // where its minimum lies; the correlation of the profiled pair (NaN with fewer than two)
@@ -189,7 +203,8 @@ void finish(FitProblem& pb, FitResult& res) {
     if (std::abs(pb.p[k] - res.start[k]) <= T.unmovedShare * range) res.status[size_t(k)] = ParamStatus::Unmoved;
     else if (pb.p[k] - pb.pbox.lo[k] <= T.boundShare * range || pb.pbox.hi[k] - pb.p[k] <= T.boundShare * range)
       res.status[size_t(k)] = ParamStatus::AtBound;
-    else if (onProfileGrid(pb.profiled, k, pb.p[k], T.onGridShare * range)) res.status[size_t(k)] = ParamStatus::OnGrid;
+    else if (onProfileGrid(pb.profiled, k, pb.p[k], onGridTolerance(pb, k, range)))
+      res.status[size_t(k)] = ParamStatus::OnGrid;
   }
   if (np == 0) return;
 
@@ -214,6 +229,9 @@ void finish(FitProblem& pb, FitResult& res) {
   for (int c = 0; c < nc; ++c) at[size_t(c) + 1] = at[size_t(c)] + Eigen::Index(2 * pb.cs[size_t(c)].samples.t.size());
   std::vector<Eigen::MatrixXd> reduction(static_cast<size_t>(nc),
                                          Eigen::MatrixXd());  // (Jp_c^T Js_c) (Js_c^T Js_c)^+ (Js_c^T Jp_c)
+  // each shot's score in the physics with its strike eliminated: g_c = Jr_c^T r_c with the
+  // reduced Jacobian Jr_c = Jp_c - Js_c (Js_c^T Js_c)^+ (Js_c^T Jp_c) (the shot-resampling error)
+  std::vector<VecX> score(static_cast<size_t>(nc), VecX::Zero(np));
   parallelFor(size_t(nc), pb.opt.jobs, [&](size_t c) {
     CaseData& d = pb.cs[c];
     const Eigen::Index len = Eigen::Index(2 * d.samples.t.size());
@@ -229,13 +247,29 @@ void finish(FitProblem& pb, FitResult& res) {
     }
     const Eigen::MatrixXd B = Jp.middleRows(at[c], len).transpose() * Js;
     const Eigen::MatrixXd C = Js.transpose() * Js;
-    reduction[c] = B * C.completeOrthogonalDecomposition().pseudoInverse() * B.transpose();
+    const Eigen::MatrixXd Cp = C.completeOrthogonalDecomposition().pseudoInverse();
+    reduction[c] = B * Cp * B.transpose();
+    const Eigen::MatrixXd Jr = Jp.middleRows(at[c], len) - Js * (Cp * B.transpose());
+    score[c] = Jr.transpose() * rAll.segment(at[c], len);
   });
   Eigen::MatrixXd S = Jp.transpose() * Jp;
   for (const Eigen::MatrixXd& m : reduction) S -= m;
   const double s2 = res.rss / std::max(1.0, double(N) - double(nAll));
   const Eigen::MatrixXd cov = S.completeOrthogonalDecomposition().pseudoInverse() * (s2 * res.seScale * res.seScale);
   for (int k = 0; k < np; ++k) res.stdErrJacobian[k] = std::sqrt(std::max(0.0, cov(k, k)));
+  // the shot-resampling (cluster) covariance: S^-1 (sum_c g_c g_c^T) S^-1 n / (n - 1), the
+  // linearised delete-one-shot jackknife. It takes the scatter of the physics from shot to
+  // shot as it is (model error, correlated tracking error, a shot that disagrees), where the
+  // Gauss-Newton error assumes the residuals are the model's noise.
+  res.stdErrShots = VecX::Constant(np, NAN);
+  res.shotsDof = nc - 1;
+  if (nc >= T.minShotsForShotErrors) {
+    const Eigen::MatrixXd Si = S.completeOrthogonalDecomposition().pseudoInverse();
+    Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(np, np);
+    for (const VecX& g : score) meat += g * g.transpose();
+    const Eigen::MatrixXd covShots = Si * meat * Si * (double(nc) / double(nc - 1));
+    for (int k = 0; k < np; ++k) res.stdErrShots[k] = std::sqrt(std::max(0.0, covShots(k, k)));
+  }
   for (int a = 0; a < np; ++a)
     for (int b = 0; b < np; ++b) {
       const double den = std::sqrt(cov(a, a) * cov(b, b));
@@ -262,6 +296,8 @@ void finish(FitProblem& pb, FitResult& res) {
           res.status[size_t(k)] == ParamStatus::Free && std::isfinite(sp) && !(sp <= T.profileSeFactor * sj);
     }
     if (fromProfile[size_t(k)]) res.stdErr[k] = res.stdErrProfile[k];
+    // over enough shots the error reported is the shot-resampling one, never below the others
+    if (std::isfinite(res.stdErrShots[k])) res.stdErr[k] = std::max(res.stdErr[k], res.stdErrShots[k]);
   }
   // the profiled pair's correlation is the profile's when both errors are
   if (pb.profiled.dims.size() == 2 && std::isfinite(pe.corr)) {

@@ -121,18 +121,30 @@ Measurement synthesize(const Model& model, const Simulation& shot, const SynthOp
   // rows[i]: ball i's rows in time order
   std::vector<std::vector<RawSample>> rows(shot.ids.size());
   for (auto& r : rows) r.reserve(size_t(last - first + 1));
+  // the correlated error: its own generator, each ball's x and y starting from the stationary law
+  CAROM_DEMAND(opt.arSd >= 0.0 && (opt.arSd == 0.0 || opt.arTau > 0.0));
+  std::mt19937_64 arRng(opt.seed ^ 0x9e3779b97f4a7c15ULL);
+  std::normal_distribution<double> arGauss(0.0, 1.0);
+  const double phi = opt.arSd > 0.0 ? std::exp(-dt / opt.arTau) : 0.0;
+  std::vector<Vec2> ar(shot.ids.size(), Vec2::Zero());
+  if (opt.arSd > 0.0)
+    for (Vec2& e : ar) e = Vec2(arGauss(arRng), arGauss(arRng)) * opt.arSd;
   for (long k = first; k <= last; ++k) {
     const double ts = t0 + double(k) * dt;  // simulation clock
     for (size_t i = 0; i < shot.ids.size(); ++i) {
       // draw both numbers every frame, so the noise of one frame does not depend on the drops
       const double nx = gauss(rng), ny = gauss(rng), u = unit(rng);
+      if (opt.arSd > 0.0 && k > first) {
+        const double a = std::sqrt(1.0 - phi * phi) * opt.arSd;
+        ar[i] = phi * ar[i] + a * Vec2(arGauss(arRng), arGauss(arRng));
+      }
       if (u < opt.drop) continue;
       const Vec2 p = shot.stateAt(model, int(i), std::max(ts, t0)).p;
       RawSample r;
       r.t = opt.strikeTime + double(k) * dt;
       r.ball = shot.ids[i];
-      r.x = onGrid(p.x() + nx);
-      r.y = onGrid(p.y() + ny);
+      r.x = onGrid(p.x() + nx + ar[i].x());
+      r.y = onGrid(p.y() + ny + ar[i].y());
       rows[i].push_back(r);
     }
   }

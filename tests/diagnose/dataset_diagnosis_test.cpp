@@ -27,6 +27,7 @@ std::vector<FitCase> dataset(const std::string& hidden) {
 TEST_CASE("diagnose a dataset: a hidden shared rail restitution is named with its value, and the held-out error falls",
           "[diagnose][dataset]") {
   DatasetDiagnoseOptions opt;
+  opt.outerFolds = 0;  // four shots: the choice folds only
   opt.only = {"e_rail", "M_R"};
   opt.maxRungs = 2;
   std::vector<FitCase> one = dataset("e_rail=0.85");
@@ -40,7 +41,7 @@ TEST_CASE("diagnose a dataset: a hidden shared rail restitution is named with it
   // the held-out error fell too, and every shot was held out once
   CHECK(last.cueHeldOut.median < a.ladder.front().cueHeldOut.median);
   for (const ShotScore& s : last.shots) CHECK(std::isfinite(s.cueHeldOut));
-  CHECK(a.fold == std::vector<int>{0, 1, 0, 1});
+  CHECK(a.fold == std::vector<int>{0, 0, 1, 1});  // contiguous blocks in name order
   // M_R was tried and not taken: nothing spurious beside the truth
   CHECK(a.set == std::vector<std::string>{"e_rail"});
 }
@@ -76,6 +77,7 @@ TEST_CASE("diagnose a dataset: an earlier rung's parameter is profiled again whe
     return NAN;
   };
   DatasetDiagnoseOptions opt;
+  opt.outerFolds = 0;  // four shots: the choice folds only
   opt.only = {"e_rail", "mu_cloth"};
   opt.jobs = 2;
   std::vector<FitCase> cs = shots();
@@ -107,6 +109,7 @@ TEST_CASE("dataset fit: the same fit.json on one thread and on three", "[diagnos
 
 TEST_CASE("diagnose a dataset: shots with nothing hidden get no missing effect", "[diagnose][dataset]") {
   DatasetDiagnoseOptions opt;
+  opt.outerFolds = 0;  // four shots: the choice folds only
   opt.only = {"e_rail", "mu_cloth"};
   opt.jobs = 2;
   std::vector<FitCase> cs = dataset("");

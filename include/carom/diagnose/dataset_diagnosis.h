@@ -10,13 +10,16 @@
 //     every shot (DiagnoseTuning::forwardCandidates), where their evidence decides; the
 //     evidence is the fall of the effective BIC of the joint fit (deltaBicEffective: the
 //     residuals of all shots pooled, with their autocorrelation);
-//  3. cross-validation: the shots are split into K folds (shot i in name order goes to fold
-//     i mod K); for each fold the set is fitted on the other folds and the fold's shots are
-//     scored with that physics held and their strikes fitted from scratch, as for shots never
-//     seen. A decisive candidate is taken only when it also lowers the held-out median cue-ball
-//     RMSE (the cue ball is the first ball to move); the best two decisive ones are checked;
+//  3. choice folds: the shots are split into K folds (DatasetDiagnoseOptions::foldBy); for each
+//     fold the set is fitted on the other folds and the fold's shots are scored with that
+//     physics held and their strikes fitted from scratch. A decisive candidate is taken only when
+//     it also passes the paired gate on those scores (a sign test over shots, pairedGate; the
+//     median rule on datasets too small for it); the best two decisive ones are checked;
 //  4. a backward step drops a member that is no longer decisive once the new one is in;
-//  5. the verdict, with the meanings of diagnose().
+//  5. the verdict, with the meanings of diagnose();
+//  6. the nested validation (outerFolds): steps 1-4 again on each outer training fold, from the
+//     scenes' physics, and that fold's shots scored (refit and prediction) under what they chose.
+//     Only these scores are "held out" (docs/diagnosis.md); the choice folds' are validation.
 //
 // Shots are simulated and fitted on `jobs` threads; the result is the same for any number.
 // No decision depends on elapsed time.
@@ -30,7 +33,19 @@
 namespace carom {
 
 struct DatasetDiagnoseOptions {
-  int folds = 2;                  // cross-validation folds over shots (>= 2, at most the number of shots)
+  int folds = 2;                  // choice folds: the held-out gate's cross-validation inside the
+                                  // shots the ladder climbs on (>= 2, at most the number of shots)
+  // the nested validation (docs/diagnosis.md, "Held out"): the shots split into this many outer
+  // folds; for each, the whole ladder (screening, evidence, gate, re-profiling, its own choice
+  // folds) climbs on the other folds from the scenes' physics, and the fold's shots are scored
+  // under the physics it ends with. No choice sees the scored shots. 0: no nested validation
+  int outerFolds = 5;
+  // how shots are put in folds: "contiguous" (blocks in name order: shots recorded together stay
+  // together), "mod" (shot i in fold i mod K), or "field" (by foldKeys: shots sharing a key, a
+  // session or a table, stay together; groups are dealt to the folds largest first)
+  std::string foldBy = "contiguous";
+  std::vector<std::string> foldKeys;  // per case, with foldBy "field"
+  double scoreWindow = 0.0;  // prediction score: fitted opening, s after the strike (0: through the 3rd event)
   int maxRungs = 3;               // most candidates the verdict may name
   int jobs = 1;                   // threads
   bool progress = false;          // one line per fit on stderr, with an estimate of the time left
@@ -55,6 +70,18 @@ struct ShotScore {
   double allHeldOut = NAN;  // all balls, held out, m
 };
 
+// The paired gate of a rung against the one before, over shots scored held out in both: a shot
+// counts as better (worse) when its cue-ball RMSE falls (rises) by more than `margin`; the
+// one-sided sign test's p-value of that many better among the shots that changed.
+struct PairedGate {
+  int better = 0, worse = 0;
+  double margin = 0.0;  // m
+  double p = 1.0;
+  bool paired = false;  // enough shots for the test (DiagnoseTuning::minGateShots); else the median rule
+  bool passed = false;
+};
+PairedGate pairedGate(const std::vector<double>& before, const std::vector<double>& after, double margin);
+
 struct DatasetCandidate {
   std::string name;
   std::vector<std::string> set;  // the set it was fitted in (the rung's set plus this one)
@@ -68,6 +95,7 @@ struct DatasetCandidate {
   double screenRefRmse = NAN;     // the rung's RMSE on the same shots, m
   bool heldOutChecked = false;    // its cross-validation ran
   double heldOutCueMedian = NAN;  // held-out median cue-ball RMSE, m (when checked)
+  PairedGate gate;                // the held-out gate against the rung (when checked)
   std::vector<std::pair<std::string, double>> params;  // fitted values
 };
 
@@ -87,6 +115,40 @@ struct DatasetRung {
   std::vector<DatasetCandidate> tried;         // the candidates tried for the next rung, best first
 };
 
+// The nested validation's result: scores of shots that no choice used.
+struct NestedValidation {
+  int folds = 0;  // 0: not run
+  std::string foldBy;
+  std::vector<int> fold;  // per shot: its outer fold
+  struct Fold {
+    std::vector<std::string> set;                        // what the ladder chose without this fold
+    std::vector<std::pair<std::string, double>> params;  // its fitted values
+    std::string verdict;
+  };
+  std::vector<Fold> perFold;
+  // per shot, held out: cue-ball RMSE under the physics of the ladder without its fold, the
+  // strike fitted to the whole track (refit) or to the opening only (prediction); and the same
+  // under that ladder's baseline (the scenes' physics, with their own laws fitted), m
+  std::vector<double> refit, predict, refitBase, predictBase;
+  Quartiles refitQ, predictQ, refitBaseQ, predictBaseQ;
+  int refitBetter = 0, predictBetter = 0;  // shots whose held-out error is below the baseline's
+  // the final set's parameters over the outer folds: each fold's value (NaN where its set lacks
+  // the parameter), their mean and standard deviation, and the delete-a-fold jackknife error
+  // sqrt((K - 1) / K sum (v_k - mean)^2) (NaN unless every fold fitted it)
+  struct Spread {
+    std::string name;
+    std::vector<double> values;
+    double mean = NAN, sd = NAN, jackknife = NAN;
+  };
+  std::vector<Spread> spread;
+};
+
+// Fold of every one of `n` shots for `k` folds (DatasetDiagnoseOptions::foldBy; `keys` per shot
+// for "field"). Throws InputError for an unknown rule, keys of the wrong count, or fewer groups
+// than folds.
+std::vector<int> assignFolds(size_t n, int k, const std::string& by, const std::vector<std::string>& keys = {});
+
+
 struct DatasetDiagnosis {
   std::vector<std::string> shots;    // shot names, case order
   std::vector<std::string> cueBall;  // per shot: the ball that moves first (the fitted struck ball)
@@ -99,6 +161,7 @@ struct DatasetDiagnosis {
   std::vector<std::string> set;     // the final candidate set
   std::string verdict;              // last stdout line, as diagnose()'s
   std::string sentence;             // the verdict explained
+  NestedValidation nested;  // the held-out scores (outer folds), when run
   int evals = 0;
   double seconds = 0.0;  // wall time (reported only)
 };

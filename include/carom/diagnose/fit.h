@@ -7,8 +7,11 @@
 //    values and points spread over the box), with the initial states held; it is derivative-free
 //    and steps over the jumps that events create (a grazing contact appearing or not);
 //  - local refinement: Levenberg-Marquardt over physics and every shot's initial state jointly
-//    (one shot) or alternately (several shots: physics with the initial states held, then each
-//    shot's initial state with the physics held, twice);
+//    (one shot directly; several shots with each shot's strike block eliminated by its Schur
+//    complement, a Cauchy loss per shot so that a strike in a wrong basin does not steer the
+//    shared physics: fit_joint.cpp);
+//  - several shots: at the end every strike is refitted from scratch as thoroughly as a fit of
+//    the strikes alone, kept where better, and the joint refinement runs once more;
 //  - profile (one or two parameters): a grid with every strike refitted from scratch at each
 //    point, then the joint fit from the best point;
 //  - the result is the best of these and the start, each scored on all the data: a fit is
@@ -88,6 +91,14 @@ struct FitOptions {
   // refitted jointly after it: a set's new member is profiled when the whole set is too large.
   std::vector<int> profileOnly;
   ProfileStrikes profileStrikes = ProfileStrikes::FromScratch;
+  // several shots with free physics: at the end every strike is fitted from scratch as
+  // thoroughly as a fit of the strikes alone and kept where better, then physics and strikes are
+  // refined jointly once more (false: skip it, as screening fits that only rank may)
+  bool polish = true;
+  // many shots (at least twice FitTuning::subsetShots) with free physics: the physics is first
+  // fitted on a few disjoint subsets of the shots, and the windowed search starts from the best
+  // of those (false: from the start values; subsets are fitted without it)
+  bool subsetStarts = true;
   InitialFitOptions initial;
 };
 
@@ -119,6 +130,16 @@ struct FitResult {
   // stdErr is the profile's for an OnGrid parameter and where it exceeds the Jacobian's by
   // FitTuning::profileSeFactor, the Jacobian's otherwise.
   Eigen::VectorXd stdErrJacobian, stdErrProfile;
+  // per parameter, over FitTuning::minShotsForShotErrors shots and more: the shot-resampling
+  // error, the linearised delete-one-shot jackknife S^-1 (sum_c g_c g_c^T) S^-1 n/(n-1) with g_c
+  // each shot's score with its strike eliminated (NaN with fewer shots). It sees the scatter of
+  // the physics from shot to shot, whatever its cause; stdErr is then the largest of it and the
+  // others, and its 95 % interval uses Student's t with shotsDof degrees of freedom.
+  Eigen::VectorXd stdErrShots;
+  int shotsDof = 0;
+  // half-width of the stated 95 % interval of parameter k: t(0.975, shotsDof) stdErr[k] where
+  // the shot-resampling error exists, 1.96 stdErr[k] otherwise
+  double halfWidth95(int k) const;
   Eigen::MatrixXd corr;  // correlations of the parameters
   double rmse = 0.0;     // all shots, balls and samples, m
   double rss = 0.0;      // sum of squared residuals (x and y), m^2

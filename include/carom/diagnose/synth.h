@@ -24,6 +24,12 @@ struct SynthOptions {
   double round = 0.0;       // m: positions rounded to this grid (0: off)
   double minMove = 0.0;     // m: a row kept only when the ball moved at least this far since its
                             // last kept row; each ball's first and last rows are always kept (0: off)
+  // A tracker's time-correlated error: per ball and axis an autoregressive (AR(1)) error of this
+  // standard deviation (m, per axis) and correlation time (s), e_k = phi e_(k-1) + sqrt(1 - phi^2)
+  // arSd z_k with phi = exp(-dt / arTau), added to the white noise before rounding (0: off). It
+  // has its own generator, so turning it on leaves the white noise and the drops as they were.
+  double arSd = 0.0;
+  double arTau = 0.3;
 };
 
 // A hidden change to the model: a law turned on with parameter values, or a baseline

@@ -43,6 +43,10 @@ struct FitTuning {
   // the profile's finest spacing is 1/144 of the search box, an accepted Levenberg-Marquardt
   // step moves far more than a millionth of the range, a rejected one not at all.
   double onGridShare = 1e-6;
+  // ... and a value within this share of the profile's finest spacing of a grid point, the
+  // refinement having moved it by less, is on the grid too: a tiny accepted step leaves the value
+  // as good as the grid and no better (its profile error stands)
+  double onGridFinestShare = 0.25;
   // Profile standard errors: a parabola (a quadratic surface for two parameters) is fitted by
   // least squares to the profile's RSS over the points within this many first-grid steps of the
   // best one (every halving round's points and the grid's neighbours: 11 points for one
@@ -80,6 +84,38 @@ struct FitTuning {
   // (6.4) for 1.27, 1.62 and 2.14 times the simulations; 10/6 is where the gain levels off.
   int strikeOnlyBasinStarts = 10;
   int strikeOnlyWindowStarts = 6;
+  // Joint refinement of physics and strikes over several shots (fit_joint.cpp). The Cauchy
+  // scale: a shot whose RMS is this many times the median shot's counts about half as much as a
+  // typical one per sample, one at ten times about a twentieth (a strike in a wrong basin is
+  // typically ten to a hundred times off; spread among shots in the right basin rarely exceeds
+  // three). Finite-difference steps as the refinement's (LevenbergMarquardtOptions::relStep);
+  // stopping rules as hers; the damping starts and moves as hers (x1/3 after a success, x4
+  // after a failure, at most jointMaxTries failures per iteration).
+  double jointRobustScale = 3.0;
+  double jointRelStep = 1e-5;
+  double jointLambda0 = 1e-3;
+  double jointFTol = 1e-6;
+  double jointXTol = 1e-7;
+  int jointMaxTries = 6;
+  // Safeguards of the joint step: a floor of the damping at this share of a block's mean
+  // curvature (a direction the data hardly see must not take a step across its box), and at most
+  // this share of the box for any number in one step (a trust region).
+  double jointDampingFloor = 1e-3;
+  double jointMaxStep = 0.2;
+  int jointIterations = 12;       // Jacobians per window before the whole data
+  int jointIterationsFull = 25;   // on the whole data
+  // The shot-resampling error needs shots enough to show their scatter: with fewer than this
+  // the sum of n outer products has too few terms for a covariance of up to four parameters.
+  int minShotsForShotErrors = 6;
+  // Subset starts of a fit over many shots (FitOptions::subsetStarts): this many disjoint subsets
+  // of this many shots. On 40 tracking-like shots with four shared parameters free, the joint
+  // refinement from the start stalled (most strikes fitted under the wrong physics sit in wrong
+  // basins and no step lowers the sum) while six of them converged from the same start to the
+  // noise floor; three subsets give three chances. Each candidate is judged with every strike
+  // refined and fitted afresh on a short budget (the profile's, profileStrikeEvals).
+  int subsetShots = 6;
+  int subsetGroups = 3;
+  int subsetStrikeEvals = 300;
 };
 
 struct DiagnoseTuning {
@@ -124,6 +160,14 @@ struct DiagnoseTuning {
   // dataset (each fit's cost grows with the shots; 16 shots hold thousands of samples, enough
   // for a shared parameter's evidence to show), and only the best few over every shot.
   int datasetScreenShots = 16;
+  // The held-out gate (pairedGate): a shot counts as better or worse when its held-out cue-ball
+  // RMSE moves by more than this many noise floors (the practical-significance rule above); the
+  // rung is taken when more shots get better than worse and the one-sided sign test's p-value is
+  // at most gateLevel. With fewer than minGateShots shots the test cannot reach that level
+  // (5 shots all better give p = 1/32) and the held-out median must fall instead.
+  double gateMarginFloors = 0.1;
+  double gateLevel = 0.05;
+  int minGateShots = 6;
   // A fit worse than the baseline by more than this share is a failed fit, not a ranking entry.
   double failedFitShare = 1e-6;
 };
