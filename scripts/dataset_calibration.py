@@ -88,17 +88,17 @@ def main():
                 cover += inside
                 total += 1
                 rows.append((name, seed, k, v, p["value"], p["stderr"], p.get("stderr_gauss_newton"),
-                             p.get("stderr_shots"), inside, ff["rmse_m"], ft["rmse_m"], floor,
+                             p.get("stderr_shots"), p.get("stderr_resolution"), inside, ff["rmse_m"], ft["rmse_m"], floor,
                              ff["prediction"]["cue_rmse_m"]["median"] if "prediction" in ff else None))
             print("%s seed %d: RMSE %.2f mm (truth %.2f mm)" % (name, seed, ff["rmse_m"] * 1e3, ft["rmse_m"] * 1e3),
                   file=sys.stderr)
     print("| hidden set | seed | parameter | truth | fitted | off | stated error | Gauss-Newton | shot resampling "
-          "| 95 % interval holds the truth | RMSE fit / truth (mm) | median cue-ball prediction (mm) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| resolution | 95 % interval holds the truth | RMSE fit / truth (mm) | median cue-ball prediction (mm) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     g = lambda x: "-" if x is None else "%.3g" % x
-    for (name, seed, k, v, val, se, gn, sh, inside, rf, rt, floor, pred) in rows:
-        print("| %s | %d | %s | %g | %.4g | %+.1f %% | %s | %s | %s | %s | %.2f / %.2f | %s |" % (
-            name, seed, k, v, val, 100 * (val - v) / v, g(se), g(gn), g(sh), "yes" if inside else "**no**",
+    for (name, seed, k, v, val, se, gn, sh, rs, inside, rf, rt, floor, pred) in rows:
+        print("| %s | %d | %s | %g | %.6g | %+.4f %% | %s | %s | %s | %s | %s | %.2f / %.2f | %s |" % (
+            name, seed, k, v, val, 100 * (val - v) / v, g(se), g(gn), g(sh), g(rs), "yes" if inside else "**no**",
             rf * 1e3, rt * 1e3, "-" if pred is None else "%.2f" % (pred * 1e3)))
     print("\ncoverage of the stated 95 %% intervals: %d of %d (%.0f %%)" % (cover, total, 100.0 * cover / max(1, total)))
 

@@ -262,6 +262,7 @@ void finish(FitProblem& pb, FitResult& res) {
   // shot as it is (model error, correlated tracking error, a shot that disagrees), where the
   // Gauss-Newton error assumes the residuals are the model's noise.
   res.stdErrShots = VecX::Constant(np, NAN);
+  res.stdErrResolution = VecX::Constant(np, NAN);
   res.shotsDof = nc - 1;
   if (nc >= T.minShotsForShotErrors) {
     const Eigen::MatrixXd Si = S.completeOrthogonalDecomposition().pseudoInverse();
@@ -298,6 +299,14 @@ void finish(FitProblem& pb, FitResult& res) {
     if (fromProfile[size_t(k)]) res.stdErr[k] = res.stdErrProfile[k];
     // over enough shots the error reported is the shot-resampling one, never below the others
     if (std::isfinite(res.stdErrShots[k])) res.stdErr[k] = std::max(res.stdErr[k], res.stdErrShots[k]);
+    // several shots: the joint refinement locates the physics no better than the scale its
+    // Jacobian is measured on (its finite-difference step): long chaotic shots stop it there,
+    // every smaller step rejected, a few such steps from the minimum (on 20 synthetic shots the
+    // fitted values sat 1e-6 to 2e-5 from the truth while the Gauss-Newton errors said 1e-6)
+    if (nc > 1 && res.status[size_t(k)] != ParamStatus::OnGrid) {
+      res.stdErrResolution[k] = T.jointRelStep * (pb.pbox.hi[k] - pb.pbox.lo[k]);
+      res.stdErr[k] = std::hypot(res.stdErr[k], res.stdErrResolution[k]);
+    }
   }
   // the profiled pair's correlation is the profile's when both errors are
   if (pb.profiled.dims.size() == 2 && std::isfinite(pe.corr)) {

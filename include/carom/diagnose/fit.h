@@ -137,6 +137,10 @@ struct FitResult {
   // others, and its 95 % interval uses Student's t with shotsDof degrees of freedom.
   Eigen::VectorXd stdErrShots;
   int shotsDof = 0;
+  // per parameter, several shots: the resolution of the joint refinement, its finite-difference
+  // step (FitTuning::jointRelStep of the validity range), added to stdErr in quadrature: the
+  // refinement stops a few such steps from the minimum on long chaotic shots (NaN: one shot)
+  Eigen::VectorXd stdErrResolution;
   // half-width of the stated 95 % interval of parameter k: t(0.975, shotsDof) stdErr[k] where
   // the shot-resampling error exists, 1.96 stdErr[k] otherwise
   double halfWidth95(int k) const;
