@@ -13,6 +13,9 @@ option(CAROM_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitize
 option(CAROM_WITH_RENDER "build the OSMesa renderer" ON)
 option(CAROM_WITH_BENCH "build the Google Benchmark programs" ON)
 option(CAROM_WITH_FUZZ "build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+# CAROM_WITH_PYTHON: the `carom` Python module (pybind11, numpy). Unset: on when pybind11, the
+# Python headers and numpy are found, quietly off otherwise; ON: their absence is an error.
+include(cmake/python.cmake)
 
 include(GNUInstallDirs)
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -106,6 +109,13 @@ if(TARGET carom_render)
 endif()
 set_property(GLOBAL APPEND PROPERTY CAROM_MODULE_NAMES cli)
 set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_cli ${CAROM_CLI_MODULES})
+
+# the Python module (src/python/, python/carom/): linked like the CLI, on top of the libraries
+if(CAROM_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
+set_property(GLOBAL APPEND PROPERTY CAROM_MODULE_NAMES python)
+set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_python core table physics io measure plot diagnose render)
 
 # the link graph as the include check reads it (a module the build leaves out, such as render
 # without OSMesa, is still checked against what it would link)

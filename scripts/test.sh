@@ -1,19 +1,22 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds carom and its tests, and runs the test suite (ctest: the Catch2
 # cases, the include check of the module graph `module_includes`, and `install_and_find_package`,
-# which installs into a temporary prefix and builds a consumer with find_package): once in Release,
+# which installs into a temporary prefix and builds a consumer with find_package, and the Python
+# module's pytest suite `python_api` and notebooks `python_notebook`): once in Release,
 # once under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan, -O1, no renderer: the
 # sanitizers are for the physics, files and CLI; any report fails the run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 jobs="$(nproc)"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCAROM_WERROR=ON >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCAROM_WERROR=ON -DCAROM_WITH_PYTHON=ON >/dev/null
 cmake --build build -j"$jobs"
 (cd build && ctest --output-on-failure -j"$jobs")
+# the Python tests ran above; never let a build without them pass quietly
+(cd build && ctest -N | grep -q 'python_api') || { echo "test.sh: the Python tests are missing" >&2; exit 1; }
 
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DCAROM_SANITIZE=ON -DCAROM_WITH_RENDER=OFF -DCAROM_WITH_BENCH=OFF >/dev/null
+  -DCAROM_SANITIZE=ON -DCAROM_WITH_RENDER=OFF -DCAROM_WITH_BENCH=OFF -DCAROM_WITH_PYTHON=OFF >/dev/null
 cmake --build build-asan -j"$jobs" --target carom carom_tests
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

@@ -70,14 +70,6 @@ std::map<std::string, std::string> parseRename(const std::string& s) {
   return m;
 }
 
-// a scene with no strike and no moving ball simulates balls at rest: nothing to compare
-bool sceneMoves(const Scene& sc) {
-  if (sc.strike) return true;
-  for (const BallState& b : sc.initial.balls)
-    if (b.v.norm() > 0.0 || b.w.norm() > 0.0) return true;
-  return false;
-}
-
 int runCompare(const CompareCliOptions& o) {
   Scene sc = loadScene(o.scene);
   if (!o.writeScene.empty() && !o.fitInitial && !sc.strike)
@@ -94,15 +86,7 @@ int runCompare(const CompareCliOptions& o) {
   if (o.mirror) mirrorY(m, sc.model.table.width);
   checkAgainstScene(m, sc.model, sc.initial.ids);
   if (m.sampleCount() == 0) throw InputError(o.measured, "no usable samples");
-  // balls at rest held against a measured strike: nothing to compare
-  if (!o.fitInitial && !sceneMoves(sc)) {
-    const StrikeEstimate st = estimateStrike(m, sc.initial.ids, estimateNoise(m).sigma);
-    if (st.found)
-      throw InputError(o.scene,
-                       "no \"shot\" and no moving ball, so the simulation is balls at rest while the "
-                       "measurement shows a strike: use --fit-initial to estimate the strike from the data, "
-                       "or give the scene a \"shot\"");
-  }
+  checkSceneMoves(sc, m, o.fitInitial);  // balls at rest held against a measured strike
   for (const std::string& w : plausibilityWarnings(m, sc.initial))
     std::fprintf(stderr, "carom: warning: %s\n", w.c_str());
   int ball = -1;

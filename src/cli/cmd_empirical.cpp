@@ -18,9 +18,6 @@
 #include "cli/lists.h"
 #ifdef CAROM_HAVE_RENDER
 #include "carom/render/empirical_field_map.h"
-#include "carom/render/figure_png.h"
-#include "carom/render/png.h"
-#include "carom/render/renderer.h"
 #endif
 
 namespace carom::cli {
@@ -44,37 +41,6 @@ std::filesystem::path scratchFolder(const std::filesystem::path& out) {
     if (std::filesystem::create_directory(p)) return p;
   }
   throw InputError(out.string(), "cannot create a temporary folder next to it");
-}
-
-// the figures (docs/empirical.md) into `dir`: PNG through the renderer, or, in a build without
-// it, the four plots as SVG and no table map; returns the names written
-std::vector<std::string> writeEmpiricalFigures(const EmpiricalResult& r, const Model& model,
-                                               const std::filesystem::path& dir) {
-  const std::vector<std::pair<std::string, plot::Figure>> plots = {{"rebound_angle", reboundAngleFigure(r, model)},
-                                                                   {"throw", throwFigure(r, model)},
-                                                                   {"deceleration", decelerationFigure(r, model)}};
-  const plot::FigureGrid ratio = reboundRatioFigure(r, model);
-  std::vector<std::string> names;
-#ifdef CAROM_HAVE_RENDER
-  render::Renderer renderer;
-  render::writeFigurePng(renderer, ratio, (dir / "rebound_ratio.png").string());
-  names.push_back("rebound_ratio.png");
-  const render::FieldMapFigure map = render::fieldMapFigure(r.field, model);
-  render::writePng((dir / "field.png").string(), renderer.render(map.list, map.camera));
-  names.push_back("field.png");
-  for (const auto& [name, fig] : plots) {
-    render::writeFigurePng(renderer, fig, (dir / (name + ".png")).string());
-    names.push_back(name + ".png");
-  }
-#else
-  plot::writeSvg(ratio, (dir / "rebound_ratio.svg").string());
-  names.push_back("rebound_ratio.svg");
-  for (const auto& [name, fig] : plots) {
-    plot::writeSvg(fig, (dir / (name + ".svg")).string());
-    names.push_back(name + ".svg");
-  }
-#endif
-  return names;
 }
 
 // moves the finished folder into place, replacing an earlier result
@@ -124,7 +90,11 @@ int runEmpirical(const EmpiricalCliOptions& o) {
   std::vector<std::string> figures;
   try {
     writeEmpirics(r, cases.front().model, tmp.string());
-    figures = writeEmpiricalFigures(r, cases.front().model, tmp);
+    #ifdef CAROM_HAVE_RENDER
+    figures = render::writeEmpiricalFigures(r, cases.front().model, tmp.string());
+#else
+    figures = writeEmpiricalSvgFigures(r, cases.front().model, tmp.string());
+#endif
     publish(tmp, out);
   } catch (...) {
     std::error_code ec;

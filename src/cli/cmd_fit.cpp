@@ -32,24 +32,6 @@ struct FitCliOptions {
   bool quiet = false;
 };
 
-// the scene's own strike as the starting (or held) initial state
-InitialFit sceneStrike(const std::string& scenePath, const FitCase& c) {
-  const Scene sc = loadScene(scenePath);
-  if (!sc.strike) throw InputError(scenePath, "no \"shot\" to hold: use --initial to fit the initial state");
-  InitialFit f;
-  f.ok = true;
-  f.ball = sc.strike->ball;
-  f.strike = *sc.strike;
-  f.state = sc.struck();
-  f.strike.speed = f.state.balls[size_t(f.ball)].v.norm();
-  f.strike.cueSpeed.reset();
-  f.strike.impulse.reset();
-  const NoiseEstimate ne = estimateNoise(c.measured);
-  const StrikeEstimate st = estimateStrike(c.measured, c.before.ids, ne.sigma);
-  f.timeOffset = st.found ? st.t : 0.0;
-  return f;
-}
-
 int runFit(const FitCliOptions& o) {
   std::vector<FitCase> cases;
   if (!o.dataset.empty()) {
@@ -80,7 +62,7 @@ int runFit(const FitCliOptions& o) {
   std::vector<InitialFit> held;
   const bool hold = o.dataset.empty() && !o.initial;
   if (hold) {
-    held.push_back(sceneStrike(o.scene, cases[0]));
+    held.push_back(sceneStrikeFit(loadScene(o.scene), cases[0]));
     fo.holdStrike = true;
   } else if (!o.physics.empty()) {
     // the strikes and clock offsets of that fit are the start (the error it reported is

@@ -27,7 +27,6 @@
 #include "carom/io/simulate_scene.h"
 #include "carom/measure/formats.h"
 #include "carom/physics/sample.h"
-#include "carom/physics/three_cushion.h"
 #include "carom/render/camera.h"
 #include "carom/render/contact_sheet.h"
 #include "carom/render/frame_sequence.h"
@@ -98,25 +97,6 @@ class Progress {
   double lastShown_ = -1;
   size_t lastDecile_ = 0;
 };
-
-// "bottom,right,top" -> "bottom, right, top"
-std::string spaced(const std::string& list) {
-  std::string out;
-  for (char c : list) out += c == ',' ? std::string(", ") : std::string(1, c);
-  return out;
-}
-
-std::string caption(const std::string& scene, const Scene& sc, const Simulation& shot) {
-  ThreeCushionReading r = readThreeCushion(sc.model, shot, sc.cueBall);
-  std::string hit;
-  for (int b : r.ballsHit) hit += (hit.empty() ? "" : ", ") + shot.ids[size_t(b)];
-  std::string s = std::filesystem::path(scene).filename().string() + "  ·  cue ball " + shot.ids[size_t(sc.cueBall)] +
-      "  ·  cushions: " + (r.cushions.empty() ? "none" : spaced(r.cushionSequence())) +
-      "  ·  hit: " + (hit.empty() ? "none" : hit) + "  ·  " + (r.scored ? "point" : "no point");
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "  ·  rest at %.2f s", shot.restTime - shot.events.front().t);
-  return s + buf;
-}
 
 // ---- render ---------------------------------------------------------------------------------
 struct RenderOptions {
@@ -304,7 +284,7 @@ int runDiagram(const DiagramOptions& o) {
   ShotStyle st;
   applyLabels(o.labels, st);
   Renderer r;
-  Image img = shotDiagram(r, sc.model, shot, sc.cueBall, o.width, o.noCaption ? "" : caption(o.scene, sc, shot), st);
+  Image img = shotDiagram(r, sc.model, shot, sc.cueBall, o.width, o.noCaption ? "" : shotCaption(o.scene, sc.model, shot, sc.cueBall), st);
   writePng(o.out, img);
   std::printf("wrote %s (%dx%d)\n", o.out.c_str(), img.width, img.height);
   return 0;

@@ -2,11 +2,10 @@
 #include <cstdio>
 #include <iostream>
 
-#include <nlohmann/json.hpp>
-
 #include "carom/core/atomic_file.h"
 #include "carom/io/input_limits.h"
 #include "carom/io/scene_json.h"
+#include "carom/io/shot_summary.h"
 #include "carom/io/simulate_scene.h"
 #include "carom/io/trajectory_csv.h"
 #include "carom/physics/rail_range.h"
@@ -24,54 +23,13 @@ struct SimulateOptions {
   std::string json;
 };
 
-// the summary as JSON (docs/conventions.md lists the keys)
-nlohmann::json summaryJson(const std::string& scene, const Scene& sc, const Simulation& shot,
-                           const ThreeCushionReading& r, const RailRangeCount& rail, int impacts) {
-  using nlohmann::json;
-  json j;
-  j["scene"] = scene;
-  j["table_preset"] = sc.model.table.preset;
-  j["physics_preset"] = sc.model.physicsPreset;
-  j["events"] = shot.events.size();
-  j["impacts"] = impacts;
-  j["rest_time_s"] = shot.restTime;
-  j["cue_ball"] = shot.ids[size_t(sc.cueBall)];
-  json cushions = json::array();
-  for (const CushionContact& c : r.cushions)
-    cushions.push_back({{"t_s", c.t},
-                        {"cushion", cushionName(c.cushion)},
-                        {"x_m", c.p.x()},
-                        {"y_m", c.p.y()},
-                        {"along_m", c.along},
-                        {"diamond", c.diamond}});
-  j["cushions"] = cushions;
-  j["merged_rail_recontacts"] = r.mergedContacts;
-  json hit = json::array();
-  for (size_t k = 0; k < r.ballsHit.size(); ++k)
-    hit.push_back({{"ball", shot.ids[size_t(r.ballsHit[k])]}, {"t_s", r.ballsHitTimes[k]}});
-  j["balls_hit"] = hit;
-  j["cushions_before_second"] = r.cushionsBeforeSecond;
-  j["point"] = shot.ids.size() >= 3 ? json(r.scored) : json(nullptr);
-  const RailLawRange range;
-  j["rail_law"] = {{"eq26", rail.eq26},         {"range_m_per_s", {range.vLow, range.vHigh}},
-                   {"impacts", rail.impacts},   {"below_range", rail.below},
-                   {"above_range", rail.above}, {"fastest_m_per_s", rail.fastest}};
-  const Warnings& w = shot.final.warnings;
-  j["warnings"] = {{"event_cap", w.eventCap},
-                   {"time_cap", w.timeCap},
-                   {"non_finite", w.nonFinite},
-                   {"overlap_fixed", w.overlapFixed}};
-  return j;
-}
-
 int runSimulate(const SimulateOptions& o) {
   Scene sc = loadScene(o.scene);
   Simulation shot = simulate(sc);  // the general evolver when effects need it
   const double fps = o.fps > 0.0 ? o.fps : sc.frames.fps;
   ThreeCushionReading r = readThreeCushion(sc.model, shot, sc.cueBall);
   const RailRangeCount rail = countRailRange(sc.model, shot);
-  int impacts = 0;
-  for (const Event& e : shot.events) impacts += e.type == EventType::BallBall || e.type == EventType::BallCushion;
+  const int impacts = impactCount(shot);
 
   if (!o.out.empty()) {
     // the size of the trajectory before it is sampled
@@ -84,7 +42,7 @@ int runSimulate(const SimulateOptions& o) {
   if (!o.events.empty()) writeFileAtomic(o.events, [&](std::ostream& s) { writeEventsCsv(s, shot); });
   if (!o.json.empty())
     writeFileAtomic(o.json,
-                    [&](std::ostream& s) { s << summaryJson(o.scene, sc, shot, r, rail, impacts).dump(2) << "\n"; });
+                    [&](std::ostream& s) { s << shotSummaryJson(o.scene, sc, shot).dump(2) << "\n"; });
 
   // summary
   std::printf("scene:     %s (%s table, %s physics)\n", o.scene.c_str(), sc.model.table.preset.c_str(),

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "carom/core/error.h"
 #include "carom/core/format.h"
 #include "carom/diagnose/align.h"
 #include "carom/diagnose/detect_events.h"
@@ -448,6 +449,26 @@ CompareRun compareScene(const Scene& sc, const Measurement& m, const CompareRunO
   run.comparison = std::move(c);
   run.usedFit = true;
   return run;
+}
+
+namespace {
+// a scene with no strike and no moving ball simulates balls at rest
+bool sceneMoves(const Scene& sc) {
+  if (sc.strike) return true;
+  for (const BallState& b : sc.initial.balls)
+    if (b.v.norm() > 0.0 || b.w.norm() > 0.0) return true;
+  return false;
+}
+}  // namespace
+
+void checkSceneMoves(const Scene& scene, const Measurement& m, bool fitInitial) {
+  if (fitInitial || sceneMoves(scene)) return;
+  const StrikeEstimate st = estimateStrike(m, scene.initial.ids, estimateNoise(m).sigma);
+  if (st.found)
+    throw InputError(scene.source,
+                     "no \"shot\" and no moving ball, so the simulation is balls at rest while the "
+                     "measurement shows a strike: use --fit-initial to estimate the strike from the data, "
+                     "or give the scene a \"shot\"");
 }
 
 }  // namespace carom

@@ -8,6 +8,8 @@
 
 #include "carom/core/bounds.h"
 #include "carom/core/error.h"
+#include "carom/diagnose/align.h"
+#include "carom/diagnose/noise.h"
 #include "carom/io/scene_json.h"
 #include "carom/measure/formats.h"
 #include "diagnose/json_report.h"
@@ -209,6 +211,22 @@ std::vector<std::string> applyFitPhysics(Model& model, const std::string& path) 
     names.push_back(it.key());
   }
   return names;
+}
+
+InitialFit sceneStrikeFit(const Scene& sc, const FitCase& c) {
+  if (!sc.strike) throw InputError(sc.source, "no \"shot\" to hold: use --initial to fit the initial state");
+  InitialFit f;
+  f.ok = true;
+  f.ball = sc.strike->ball;
+  f.strike = *sc.strike;
+  f.state = sc.struck();
+  f.strike.speed = f.state.balls[size_t(f.ball)].v.norm();
+  f.strike.cueSpeed.reset();
+  f.strike.impulse.reset();
+  const NoiseEstimate ne = estimateNoise(c.measured);
+  const StrikeEstimate st = estimateStrike(c.measured, c.before.ids, ne.sigma);
+  f.timeOffset = st.found ? st.t : 0.0;
+  return f;
 }
 
 }  // namespace carom

@@ -443,4 +443,19 @@ plot::Figure decelerationFigure(const EmpiricalResult& r, const Model& model, co
   return f;
 }
 
+std::vector<std::string> writeEmpiricalSvgFigures(const EmpiricalResult& r, const Model& model, const std::string& dir) {
+  const std::string d = dir + "/";
+  std::vector<std::string> names;
+  plot::writeSvg(reboundRatioFigure(r, model), d + "rebound_ratio.svg");
+  names.push_back("rebound_ratio.svg");
+  const std::pair<const char*, plot::Figure> plots[] = {{"rebound_angle", reboundAngleFigure(r, model)},
+                                                        {"throw", throwFigure(r, model)},
+                                                        {"deceleration", decelerationFigure(r, model)}};
+  for (const auto& [name, fig] : plots) {
+    plot::writeSvg(fig, d + name + ".svg");
+    names.push_back(std::string(name) + ".svg");
+  }
+  return names;
+}
+
 }  // namespace carom

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "carom/core/format.h"
+#include "carom/physics/three_cushion.h"
 #include "carom/render/label_placement.h"
 #include "carom/render/scale_bar.h"
 
@@ -210,6 +212,27 @@ DiagramFigure diagramFigure(const Model& model, const Simulation& shot, int cueB
   // event labels off the paths
   placeLabels(dl, cam);
   return {cam, std::move(dl)};
+}
+
+namespace {
+// "bottom,right,top" -> "bottom, right, top"
+std::string spaced(const std::string& list) {
+  std::string out;
+  for (char c : list) out += c == ',' ? std::string(", ") : std::string(1, c);
+  return out;
+}
+}  // namespace
+
+std::string shotCaption(const std::string& scenePath, const Model& model, const Simulation& shot, int cueBall) {
+  ThreeCushionReading r = readThreeCushion(model, shot, cueBall);
+  std::string hit;
+  for (int b : r.ballsHit) hit += (hit.empty() ? "" : ", ") + shot.ids[size_t(b)];
+  std::string s = std::filesystem::path(scenePath).filename().string() + "  ·  cue ball " + shot.ids[size_t(cueBall)] +
+      "  ·  cushions: " + (r.cushions.empty() ? "none" : spaced(r.cushionSequence())) +
+      "  ·  hit: " + (hit.empty() ? "none" : hit) + "  ·  " + (r.scored ? "point" : "no point");
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "  ·  rest at %.2f s", shot.restTime - shot.events.front().t);
+  return s + buf;
 }
 
 Image shotDiagram(Renderer& r, const Model& model, const Simulation& shot, int cueBall, int width,

@@ -5,6 +5,10 @@
 #include <cmath>
 
 #include "carom/core/format.h"
+#include "carom/diagnose/empirical_figures.h"
+#include "carom/render/figure_png.h"
+#include "carom/render/png.h"
+#include "carom/render/renderer.h"
 #include "carom/render/scale_bar.h"
 #include "carom/render/shot_drawing.h"
 
@@ -185,6 +189,25 @@ FieldMapFigure fieldMapFigure(const MotionField& field, const Model& model, cons
     y += rowH;
   }
   return f;
+}
+
+std::vector<std::string> writeEmpiricalFigures(const EmpiricalResult& r, const Model& model, const std::string& dir) {
+  const std::string d = dir + "/";
+  std::vector<std::string> names;
+  Renderer renderer;
+  writeFigurePng(renderer, reboundRatioFigure(r, model), d + "rebound_ratio.png");
+  names.push_back("rebound_ratio.png");
+  const FieldMapFigure map = fieldMapFigure(r.field, model);
+  writePng(d + "field.png", renderer.render(map.list, map.camera));
+  names.push_back("field.png");
+  const std::pair<const char*, plot::Figure> plots[] = {{"rebound_angle", reboundAngleFigure(r, model)},
+                                                        {"throw", throwFigure(r, model)},
+                                                        {"deceleration", decelerationFigure(r, model)}};
+  for (const auto& [name, fig] : plots) {
+    writeFigurePng(renderer, fig, d + name + ".png");
+    names.push_back(std::string(name) + ".png");
+  }
+  return names;
 }
 
 }  // namespace carom::render

@@ -124,6 +124,11 @@ struct CompareRun {
 
 CompareRun compareScene(const Scene& scene, const Measurement& m, const CompareRunOptions& opt = {});
 
+// Refuses (InputError naming the scene) a comparison that would hold balls at rest against a
+// measured strike: a scene without a strike and without a moving ball, compared without
+// fitInitial, with a measurement in which estimateStrike finds a strike.
+void checkSceneMoves(const Scene& scene, const Measurement& m, bool fitInitial);
+
 // The measured samples flattened for fast repeated error evaluation (fits).
 struct SampleSet {
   std::vector<int> ball;      // scene ball index per sample

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "carom/diagnose/fit.h"
+#include "carom/io/scene_json.h"
 
 namespace carom {
 
@@ -30,6 +31,11 @@ nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases);
 // error; a case the file does not hold gets ok = false. Call after the physics is set (the
 // strike's state depends on the model). Throws InputError naming the file for a bad entry.
 std::vector<InitialFit> readFitStrikes(const std::string& fitJsonPath, const std::vector<FitCase>& cases);
+
+// The scene's own strike as an initial state a fit holds or starts from: the state right after
+// it, its speed as the strike's strength, and the clock offset found in the case's measurement
+// (estimateStrike; 0 when none is found). Throws InputError naming the scene when it has no strike.
+InitialFit sceneStrikeFit(const Scene& scene, const FitCase& c);
 
 // Sets the parameter values of an earlier fit.json on a model (turning on the laws they belong
 // to). Returns the names set. Throws InputError naming the file for a bad or unknown entry.

@@ -8,6 +8,8 @@
 // EmpiricalFigureTuning::clipMads robust sigmas from the median) is left out of the axis range,
 // and the figure's title says how many were.
 #pragma once
+#include <string>
+#include <vector>
 #include "carom/diagnose/empirical.h"
 #include "carom/plot/figure.h"
 
@@ -70,5 +72,9 @@ double modelRollingDecel(const Model& model, double v);
 // deceleration.png: rolling deceleration against speed per rolling window (dots with 1-sigma
 // bars), the binned medians and the model's rolling deceleration.
 plot::Figure decelerationFigure(const EmpiricalResult& r, const Model& model, const EmpiricalFigureTuning& tu = {});
+
+// The four plots above as SVG files in folder `dir` (rebound_ratio, rebound_angle, throw,
+// deceleration .svg: what a build without the renderer writes); returns the names written.
+std::vector<std::string> writeEmpiricalSvgFigures(const EmpiricalResult& r, const Model& model, const std::string& dir);
 
 }  // namespace carom

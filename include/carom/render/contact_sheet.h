@@ -53,6 +53,11 @@ struct DiagramFigure {
 };
 DiagramFigure diagramFigure(const Model& model, const Simulation& shot, int cueBall, int width,
                             const std::string& caption, const ShotStyle& style = {});
+// The one-line caption `carom diagram` writes under the diagram: the scene's file name, the cue
+// ball, its cushions, the balls it hit, the point and the rest time ("shot.json  ·  cue ball
+// white  ·  cushions: bottom, right, top  ·  hit: red, yellow  ·  point  ·  rest at 4.21 s").
+std::string shotCaption(const std::string& scenePath, const Model& model, const Simulation& shot, int cueBall);
+
 // diagramFigure rendered
 Image shotDiagram(Renderer& r, const Model& model, const Simulation& shot, int cueBall, int width,
                   const std::string& caption, const ShotStyle& style = {});

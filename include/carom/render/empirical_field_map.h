@@ -42,4 +42,8 @@ struct FieldMapFigure {
 
 FieldMapFigure fieldMapFigure(const MotionField& field, const Model& model, const FieldMapTuning& tu = {});
 
+// Every figure of `carom empirical` as PNG in folder `dir` (docs/empirical.md): rebound_ratio,
+// field (this table map), rebound_angle, throw, deceleration .png; returns the names written.
+std::vector<std::string> writeEmpiricalFigures(const EmpiricalResult& r, const Model& model, const std::string& dir);
+
 }  // namespace carom::render
