@@ -3,7 +3,8 @@
 # build/python/carom/ so that PYTHONPATH=build/python imports it, and installed into the
 # site-packages folder Debian's python3 reads for the install prefix.
 file(GLOB CAROM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/python/*.cpp)
-pybind11_add_module(_carom ${CAROM_PYTHON_SOURCES})
+# NO_EXTRAS: no link-time optimisation (the physics is in the static libraries, not LTO-built)
+pybind11_add_module(_carom NO_EXTRAS ${CAROM_PYTHON_SOURCES})
 target_include_directories(_carom PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(_carom PRIVATE carom_io carom_measure carom_diagnose carom_plot carom_warnings
   Python3::NumPy)

@@ -6,6 +6,7 @@ too, figures included, and the object equals the file.
 """
 from __future__ import annotations
 
+import json
 import os
 import warnings
 from typing import Iterable, Mapping, Sequence
@@ -60,7 +61,10 @@ def _shots(scene, measured, shots, read) -> list:
     for k, item in enumerate(shots):
         sc = as_scene(item[0])
         m = as_measurement(item[1], sc, **read)
-        name = os.path.splitext(os.path.basename(sc.source))[0] if not sc.source.startswith("<") else f"shot{k + 1:03d}"
+        # named as the CLI names a shot: its scene's folder, else the file's stem
+        name = os.path.basename(os.path.dirname(sc.source)) or os.path.splitext(os.path.basename(sc.source))[0]
+        if sc.source.startswith("<") or name == ".":
+            name = f"shot{k + 1:03d}"
         out.append((sc._handle, m._h, name))
     return out
 
@@ -89,9 +93,9 @@ def compare(scene: Scene | str | os.PathLike | dict, measured: Measurement | str
     r = _carom.compare(sc._handle, m._h, bool(fit_initial), bool(fit_elevation), float(fit_window),
                        None if time_offset is None else float(time_offset), ball or "", _path(physics),
                        _path(report), dict(rename or {}), bool(mirror_y))
-    fitted = Scene(r["scene"]) if r["scene"] is not None else None
-    if fitted is not None:
-        fitted = Scene._from(fitted.to_dict(), _carom.parse_scene(fitted.to_json(), sc.source))
+    fitted = None
+    if r["scene"] is not None:
+        fitted = Scene._from(r["scene"], _carom.parse_scene(json.dumps(r["scene"]), sc.source))
     return Report(r["report"], fitted, _warn(r["warnings"]), r["notes"])
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 import copy
 import json
 import os
-from typing import Any, Mapping, NamedTuple
+from typing import Any, Mapping, NamedTuple, Sequence
 
 from . import _carom
 
@@ -149,14 +149,23 @@ class Scene:
         d["physics"]["effects"] = kept
         return self._derived(d)
 
-    def with_fitted(self, params: Mapping[str, Any]) -> "Scene":
-        """A copy with fitted values set: a diagnosis rung's ``params`` ({"rail_constant.e": 0.75,
-        "mu_cloth": 0.08}) or fit.json's ``params`` ({name: {"value": ...}}). ``law.param``
-        turns the law on with that value; a bare name sets a baseline parameter or, when it
-        is no baseline parameter, the parameter of that name of a law already on."""
-        baseline = set(self.params)
+    def with_fitted(self, fitted: Mapping[str, Any], laws: Sequence[str] = ()) -> "Scene":
+        """A copy with fitted values set: a rung of a diagnosis (``d["ladder"][-1]``: its
+        ``laws`` turned on, its ``params`` set), or a ``params`` mapping ({"mu_cloth": 0.08,
+        "rail_constant.e": 0.75}, or fit.json's {name: {"value": ...}}) with the `laws` to
+        turn on first. ``law.param`` turns that law on; a bare name sets a baseline parameter,
+        else the parameter of that name of the one law on that has it."""
+        if "params" in fitted and isinstance(fitted.get("params"), Mapping):
+            laws = list(laws) + list(fitted.get("laws", []))
+            fitted = fitted["params"]
         scene = self
-        for name, v in params.items():
+        on = {l["name"] for l in scene.laws}
+        for law in laws:
+            if law not in on:
+                scene = scene.with_law(law)
+                on.add(law)
+        baseline = set(self.params)
+        for name, v in fitted.items():
             value = v["value"] if isinstance(v, Mapping) else v
             if value is None:
                 continue
@@ -168,7 +177,8 @@ class Scene:
             else:
                 owners = [l["name"] for l in scene.laws if name in l["params"]]
                 if len(owners) != 1:
-                    raise ValueError(f"{self.source}: {name}: no baseline parameter and no law on has it "
+                    which = "no law on has it" if not owners else "laws " + ", ".join(owners) + " have it"
+                    raise ValueError(f"{self.source}: {name}: not a baseline parameter and {which} "
                                      f"(write law.{name})")
                 scene = scene.with_law(owners[0], **{name: value})
         return scene

@@ -60,14 +60,30 @@ class Simulation:
       (Jupyter shows a Simulation as its diagram).
     """
 
+    __slots__ = ("_h", "scene", "_fps", "_until", "_frames", "_events")
+
     def __init__(self, handle, scene: Scene, fps: float | None = None, until: float | None = None) -> None:
+        # kept cheap: simulate_many makes one per shot; the frames are sampled on first use
         self._h = handle
         self.scene = scene
-        self.fps = float(fps) if fps is not None else scene.fps
-        self.until = until if until is not None else scene.until
-        self._where = "fps" if fps is not None else f"{scene.source}: frames"
+        self._fps = fps
+        self._until = until
         self._frames = None
         self._events = None
+
+    @property
+    def fps(self) -> float:
+        """Frame rate of ``balls`` / ``sim[ball]``, 1/s (the scene's frames.fps unless given)."""
+        return self.scene.fps if self._fps is None else float(self._fps)
+
+    @property
+    def until(self) -> float | None:
+        """End of the frames, s from the strike (None: the first frame at or after rest)."""
+        return self.scene.until if self._until is None else float(self._until)
+
+    @property
+    def _where(self) -> str:
+        return "fps" if self._fps is not None else f"{self.scene.source}: frames"
 
     # ---- times ----
     @property
@@ -180,8 +196,9 @@ class Simulation:
         return _carom.render_frame(self._h, float(t), 0.0 if fps is None else float(fps), int(w), int(h), camera,
                                    labels)
 
-    def _repr_png_(self) -> bytes:
-        return _carom.encode_png(self.diagram(width=900))
+    def _repr_png_(self) -> bytes | None:
+        """The diagram, for Jupyter (None without the renderer: the text repr is shown)."""
+        return _carom.encode_png(self.diagram(width=900)) if _carom.have_render else None
 
     def __repr__(self) -> str:
         return (f"Simulation({self.scene.source!r}: {len(self.ball_ids)} balls, {len(self.events)} events, "

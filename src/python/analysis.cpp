@@ -201,7 +201,10 @@ py::dict fit(const std::vector<std::tuple<SceneHandle, MeasurementHandle, std::s
 // ---- diagnose ----
 py::object diagnoseShot(const SceneHandle& s, const MeasurementHandle& mh, const std::vector<std::string>& only,
                         int rungs, bool elevation, const std::string& report) {
-  const FitCase shot = fitCase(s, mh, fs::path(s.scene->source).stem().string());
+  // named as loadFitCase names it: the scene's folder, else the file's stem
+  std::string name = fs::path(s.scene->source).parent_path().filename().string();
+  if (name.empty() || name == ".") name = fs::path(s.scene->source).stem().string();
+  const FitCase shot = fitCase(s, mh, name);
   DiagnoseOptions opt;
   opt.maxRungs = rungs;
   opt.only = only;

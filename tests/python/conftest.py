@@ -104,3 +104,12 @@ def read_png(path) -> np.ndarray:
 def load_json(path):
     with open(path) as f:
         return json.load(f)
+
+
+def untimed(x):
+    """A report without its wall-clock times ("seconds" keys): the rest must match exactly."""
+    if isinstance(x, dict):
+        return {k: untimed(v) for k, v in x.items() if k != "seconds"}
+    if isinstance(x, list):
+        return [untimed(v) for v in x]
+    return x

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import carom
-from conftest import REAL3C, SCENES, THREE_CUSHION, load_json
+from conftest import REAL3C, SCENES, THREE_CUSHION, load_json, untimed
 
 MEASURED = SCENES / "han2005_three_cushion_measured.csv"
 
@@ -15,7 +15,8 @@ def test_compare_returns_report_json(cli, tmp_path, three_cushion):
     cli("compare", THREE_CUSHION, MEASURED, "--report", tmp_path / "cli", "--fit-initial", "--write-scene",
         tmp_path / "cli_scene.json")
     r = carom.compare(str(THREE_CUSHION), str(MEASURED), fit_initial=True, report=tmp_path / "py")
-    assert r == load_json(tmp_path / "cli" / "report.json")
+    assert untimed(r) == untimed(load_json(tmp_path / "cli" / "report.json"))
+    assert r == load_json(tmp_path / "py" / "report.json")
     assert (tmp_path / "py" / "report.md").exists()
     if carom.HAVE_RENDER:
         assert "paths.png" in r["figures"] and (tmp_path / "py" / "paths.png").exists()
@@ -42,32 +43,34 @@ def test_compare_errors_name_the_key(three_cushion, tmp_path):
 def test_diagnose_finds_the_hidden_rail_law_and_the_verdict_lowers_the_error(cli, tmp_path, three_cushion):
     measured = carom.synth(three_cushion, {"rail_constant": {"e": 0.75}}, noise=0.001, fps=60, seed=1)
     measured.to_csv(tmp_path / "m.csv")
-    d = carom.diagnose(three_cushion, tmp_path / "m.csv", only=["rail_constant", "spin_drag"], rungs=1,
+    d = carom.diagnose(three_cushion, tmp_path / "m.csv", only=["rail_constant", "mathavan2010"], rungs=1,
                        report=tmp_path / "py")
     assert d["verdict"] == "most likely missing: rail_constant"
     assert d == load_json(tmp_path / "py" / "report.json")
-    cli("diagnose", THREE_CUSHION, tmp_path / "m.csv", "--only", "rail_constant,spin_drag", "--rungs", 1,
+    cli("diagnose", THREE_CUSHION, tmp_path / "m.csv", "--only", "rail_constant,mathavan2010", "--rungs", 1,
         "--report", tmp_path / "cli", "-q")
     cli_json = load_json(tmp_path / "cli" / "report.json")
-    d.pop("seconds", None), cli_json.pop("seconds", None)
-    assert d["verdict"] == cli_json["verdict"] and d["ladder"] == cli_json["ladder"]
+    assert untimed(d) == untimed(cli_json)
     # applying the verdict: the fitted e on the scene, and the error falls
     last = d["ladder"][-1]
-    e = next(p["value"] for p in last["params"] if p["name"].endswith(".e") or p["name"] == "e")
+    assert last["laws"] == ["rail_constant"]
+    e = last["params"]["e"]
+    fitted = three_cushion.with_fitted(last)
+    assert fitted.laws[0]["name"] == "rail_constant" and fitted.laws[0]["params"]["e"] == e
+    assert three_cushion.with_fitted(last["params"], laws=last["laws"]) == fitted
     before = carom.compare(three_cushion, measured, fit_initial=True)["rmse_m"]
-    after = carom.compare(three_cushion.with_law("rail_constant", e=e), measured, fit_initial=True)["rmse_m"]
+    after = carom.compare(fitted, measured, fit_initial=True)["rmse_m"]
     assert after < before / 10 and abs(e - 0.75) < 0.02
 
 
 def test_fit_equals_the_cli(cli, tmp_path, three_cushion):
     measured = carom.synth(three_cushion, {"mu_cloth": 0.08}, noise=0.0005, fps=60, seed=4)
     measured.to_csv(tmp_path / "m.csv")
-    r = carom.fit(three_cushion, measured, params=["mu_cloth"], jobs=1, out=tmp_path / "py")
+    r = carom.fit(three_cushion, tmp_path / "m.csv", params=["mu_cloth"], jobs=1, out=tmp_path / "py")
     cli("fit", THREE_CUSHION, tmp_path / "m.csv", "--params", "mu_cloth", "--jobs", 1, "--out", tmp_path / "cli",
         "-q")
     cli_json = load_json(tmp_path / "cli" / "fit.json")
-    assert r["params"] == cli_json["params"]
-    assert r["rmse_m"] == cli_json["rmse_m"]
+    assert untimed(r) == untimed(cli_json)
     assert r["params"]["mu_cloth"]["value"] == pytest.approx(0.08, abs=0.002)
     assert load_json(tmp_path / "py" / "fit.json") == dict(r)
 
@@ -78,12 +81,8 @@ def test_empirical_equals_the_cli(cli, tmp_path, three_cushion):
     r = carom.empirical(three_cushion, tmp_path / "m.csv", fit=True, out=tmp_path / "py")
     cli("empirical", THREE_CUSHION, tmp_path / "m.csv", "--fit", "--out", tmp_path / "cli")
     for name, key in (("summary.json", "summary"), ("physics.json", "physics")):
-        ref = load_json(tmp_path / "cli" / name)
-        got = r[key]
-        for k in ("seconds",):
-            ref.pop(k, None), got.pop(k, None)
-        assert got == ref
-        assert load_json(tmp_path / "py" / name) == load_json(tmp_path / "cli" / name) or name == "summary.json"
+        assert untimed(r[key]) == untimed(load_json(tmp_path / "cli" / name))
+        assert r[key] == load_json(tmp_path / "py" / name)
     assert sorted(r["figures"]) == sorted(p.name for p in (tmp_path / "cli").iterdir()
                                           if p.suffix in (".png", ".svg"))
 

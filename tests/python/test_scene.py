@@ -56,13 +56,13 @@ def test_changing_physics_and_laws(three_cushion):
 
 
 BAD = [
-    ("overlap", lambda d: d["balls"][1].update(pos=d["balls"][0]["pos"]), r"balls\[1\]"),
+    ("overlap", lambda d: d["balls"][1].update(pos=d["balls"][0]["pos"]), r'balls "white" and "yellow" overlap'),
     ("unknown key", lambda d: d["shot"].update(sped=2.0), r"shot.sped"),
     ("out of bounds", lambda d: d.setdefault("physics", {}).setdefault("params", {}).update(mu_cloth=3.0),
      r"physics.params.mu_cloth"),
     ("unknown law", lambda d: d.setdefault("physics", {}).update(effects=[{"name": "table_slop"}]),
      r"physics.effects\[0\]"),
-    ("off the table", lambda d: d["balls"][2].update(pos=[9.0, 0.5]), r"balls\[2\]"),
+    ("off the table", lambda d: d["balls"][2].update(pos=[9.0, 0.5]), r'ball "red" at .* is off the table'),
     ("cue point", lambda d: d["shot"].update(cue_point="XX"), r"shot.cue_point"),
 ]
 

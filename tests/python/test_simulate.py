@@ -109,7 +109,8 @@ def test_events_structured_array(three_cushion):
 
 def _same(a, b):
     assert a.ball_ids == b.ball_ids and a.rest_time == b.rest_time
-    assert np.array_equal(a.events, b.events)
+    for f in carom.EVENT_DTYPE.names:
+        assert np.array_equal(a.events[f], b.events[f], equal_nan=a.events[f].dtype.kind == "f")
     for ball in a.ball_ids:
         assert np.array_equal(a[ball].array(), b[ball].array())
         assert np.array_equal(a[ball].phase_code, b[ball].phase_code)
