@@ -40,7 +40,9 @@ add_test(NAME python_api COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cachep
   ${CMAKE_SOURCE_DIR}/tests/python)
 add_test(NAME python_notebook COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/python/run_notebooks.py
   ${CMAKE_SOURCE_DIR}/examples)
-set_tests_properties(python_api python_notebook PROPERTIES
+add_test(NAME python_example COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/examples/python_quickstart.py
+  ${CMAKE_BINARY_DIR}/python_example)
+set_tests_properties(python_api python_notebook python_example PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CAROM_BINARY=$<TARGET_FILE:carom>;PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 300)
 

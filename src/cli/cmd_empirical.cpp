@@ -90,7 +90,7 @@ int runEmpirical(const EmpiricalCliOptions& o) {
   std::vector<std::string> figures;
   try {
     writeEmpirics(r, cases.front().model, tmp.string());
-    #ifdef CAROM_HAVE_RENDER
+#ifdef CAROM_HAVE_RENDER
     figures = render::writeEmpiricalFigures(r, cases.front().model, tmp.string());
 #else
     figures = writeEmpiricalSvgFigures(r, cases.front().model, tmp.string());

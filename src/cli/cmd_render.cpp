@@ -284,7 +284,8 @@ int runDiagram(const DiagramOptions& o) {
   ShotStyle st;
   applyLabels(o.labels, st);
   Renderer r;
-  Image img = shotDiagram(r, sc.model, shot, sc.cueBall, o.width, o.noCaption ? "" : shotCaption(o.scene, sc.model, shot, sc.cueBall), st);
+  Image img = shotDiagram(r, sc.model, shot, sc.cueBall, o.width,
+                          o.noCaption ? "" : shotCaption(o.scene, sc.model, shot, sc.cueBall), st);
   writePng(o.out, img);
   std::printf("wrote %s (%dx%d)\n", o.out.c_str(), img.width, img.height);
   return 0;

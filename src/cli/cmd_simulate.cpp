@@ -41,8 +41,7 @@ int runSimulate(const SimulateOptions& o) {
   }
   if (!o.events.empty()) writeFileAtomic(o.events, [&](std::ostream& s) { writeEventsCsv(s, shot); });
   if (!o.json.empty())
-    writeFileAtomic(o.json,
-                    [&](std::ostream& s) { s << shotSummaryJson(o.scene, sc, shot).dump(2) << "\n"; });
+    writeFileAtomic(o.json, [&](std::ostream& s) { s << shotSummaryJson(o.scene, sc, shot).dump(2) << "\n"; });
 
   // summary
   std::printf("scene:     %s (%s table, %s physics)\n", o.scene.c_str(), sc.model.table.preset.c_str(),

@@ -443,7 +443,8 @@ plot::Figure decelerationFigure(const EmpiricalResult& r, const Model& model, co
   return f;
 }
 
-std::vector<std::string> writeEmpiricalSvgFigures(const EmpiricalResult& r, const Model& model, const std::string& dir) {
+std::vector<std::string> writeEmpiricalSvgFigures(const EmpiricalResult& r, const Model& model,
+                                                  const std::string& dir) {
   const std::string d = dir + "/";
   std::vector<std::string> names;
   plot::writeSvg(reboundRatioFigure(r, model), d + "rebound_ratio.svg");

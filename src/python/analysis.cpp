@@ -135,8 +135,9 @@ py::dict compare(const SceneHandle& s, const MeasurementHandle& mh, bool fitInit
   out["report"] = toPython(j);
   // the scene with the strike compared (the fitted one, or the scene's own) and the physics held
   const std::optional<Strike> strike = run.usedFit ? std::optional<Strike>(run.fit->strike) : sc.strike;
-  out["scene"] = strike && !s.text.empty() ? toPython(sceneWithStrike(s.text, sc.source, sc.model, sc.initial.ids, *strike))
-                                           : py::object(py::none());
+  out["scene"] = strike && s.text && !s.text->empty()
+      ? toPython(sceneWithStrike(*s.text, sc.source, sc.model, sc.initial.ids, *strike))
+      : py::object(py::none());
   out["warnings"] = warnings;
   out["notes"] = m.notes;
   return out;
@@ -313,10 +314,10 @@ void bindAnalysis(py::module_& m) {
         arg("elevation"), arg("physics"), arg("starts"), arg("jobs"), arg("out"));
   m.def("diagnose", &diagnoseShot, arg("scene"), arg("measurement"), arg("only"), arg("rungs"), arg("elevation"),
         arg("report"));
-  m.def("diagnose_dataset", &diagnoseDatasetDir, arg("dataset"), arg("limit"), arg("shots"), arg("folds"),
-        arg("rungs"), arg("jobs"), arg("only"), arg("elevation"), arg("report"));
-  m.def("empirical", &empirical, arg("shots"), arg("dataset"), arg("limit"), arg("only"), arg("fit"),
-        arg("fit_strike"), arg("out"));
+  m.def("diagnose_dataset", &diagnoseDatasetDir, arg("dataset"), arg("limit"), arg("shots"), arg("folds"), arg("rungs"),
+        arg("jobs"), arg("only"), arg("elevation"), arg("report"));
+  m.def("empirical", &empirical, arg("shots"), arg("dataset"), arg("limit"), arg("only"), arg("fit"), arg("fit_strike"),
+        arg("out"));
   m.def(
       "synth",
       [](const SceneHandle& s, const std::vector<std::string>& effects, double noise, double fps, double drop,

@@ -5,10 +5,10 @@
 #include <memory>
 #include <string>
 
-#include <nlohmann/json.hpp>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <nlohmann/json.hpp>
 
 #include "carom/io/scene_json.h"
 #include "carom/measure/track.h"
@@ -17,10 +17,11 @@
 namespace carom::python {
 namespace py = pybind11;
 
-// A parsed scene and the JSON text it was read from (written back with a fitted strike).
+// A parsed scene and the JSON text it was read from (written back with a fitted strike). Both
+// shared: simulate_many copies one handle per shot.
 struct SceneHandle {
   std::shared_ptr<const Scene> scene;
-  std::string text;
+  std::shared_ptr<const std::string> text;
 };
 
 // A simulated shot with the scene it came from (its model evaluates the paths).

@@ -58,7 +58,8 @@ py::list tracks(const MeasurementHandle& h) {
       x.mutable_at(k) = tr.samples[size_t(k)].p.x();
       y.mutable_at(k) = tr.samples[size_t(k)].p.y();
     }
-    out.append(py::make_tuple(tr.ball, t, x, y, py::array_t<double>(py::ssize_t(tr.gapTimes.size()), tr.gapTimes.data())));
+    out.append(
+        py::make_tuple(tr.ball, t, x, y, py::array_t<double>(py::ssize_t(tr.gapTimes.size()), tr.gapTimes.data())));
   }
   return out;
 }

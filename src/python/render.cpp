@@ -54,7 +54,8 @@ void applyLabels(const std::string& v, ShotStyle& st) {
   else throw InputError("labels", "expected none, diamonds, time or both, got \"" + v + "\"");
 }
 
-py::array_t<uint8_t> diagram(const SimulationHandle& h, int width, const std::string& caption, const std::string& labels) {
+py::array_t<uint8_t> diagram(const SimulationHandle& h, int width, const std::string& caption,
+                             const std::string& labels) {
   if (width < 64 || width > 16384) throw InputError("width", "expected 64 to 16384 pixels");
   ShotStyle st;
   applyLabels(labels, st);
@@ -118,8 +119,8 @@ void bindRender(py::module_& m) {
   m.def("render_diagram", &diagram, py::arg("sim"), py::arg("width"), py::arg("caption"), py::arg("labels"));
   m.def("render_sheet", &sheet, py::arg("sim"), py::arg("cols"), py::arg("rows"), py::arg("tile_width"),
         py::arg("events"), py::arg("phases"), py::arg("labels"));
-  m.def("render_frame", &frame, py::arg("sim"), py::arg("t"), py::arg("fps"), py::arg("width"), py::arg("height"), py::arg("camera"),
-        py::arg("labels"));
+  m.def("render_frame", &frame, py::arg("sim"), py::arg("t"), py::arg("fps"), py::arg("width"), py::arg("height"),
+        py::arg("camera"), py::arg("labels"));
   m.def("shot_caption", [](const SimulationHandle& h, const std::string& scenePath) {
     return shotCaption(scenePath, h.scene->model, *h.shot, h.scene->cueBall);
   });
@@ -127,9 +128,10 @@ void bindRender(py::module_& m) {
     const std::vector<uint8_t> bytes = encodePng(fromArray(a));
     return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   });
-  m.def("write_png", [](const std::string& path, const py::array_t<uint8_t, py::array::c_style | py::array::forcecast>& a) {
-    writePng(path, fromArray(a));
-  });
+  m.def("write_png",
+        [](const std::string& path, const py::array_t<uint8_t, py::array::c_style | py::array::forcecast>& a) {
+          writePng(path, fromArray(a));
+        });
 #else
   for (const char* name : {"render_diagram", "render_sheet", "render_frame", "shot_caption", "encode_png", "write_png"})
     m.def(name, [](py::args, py::kwargs) { noRenderer(); });

@@ -11,7 +11,7 @@ namespace carom::python {
 namespace {
 
 SceneHandle parse(const std::string& text, const std::string& source) {
-  return {std::make_shared<const Scene>(parseScene(text, source)), text};
+  return {std::make_shared<const Scene>(parseScene(text, source)), std::make_shared<const std::string>(text)};
 }
 
 SceneHandle load(const std::string& path) {
@@ -58,7 +58,7 @@ py::list lawsList(const Model& m) {
 void bindScene(py::module_& m) {
   py::class_<SceneHandle>(m, "SceneHandle")
       .def_property_readonly("source", [](const SceneHandle& h) { return h.scene->source; })
-      .def_property_readonly("text", [](const SceneHandle& h) { return h.text; })
+      .def_property_readonly("text", [](const SceneHandle& h) { return h.text ? *h.text : std::string(); })
       .def_property_readonly("ids", [](const SceneHandle& h) { return h.scene->initial.ids; })
       .def_property_readonly("cue_ball",
                              [](const SceneHandle& h) { return h.scene->initial.ids[size_t(h.scene->cueBall)]; })

@@ -74,7 +74,7 @@ py::dict events(const SimulationHandle& h) {
     type.append(eventTypeName(e.type));
     ball.append(shot.ids[size_t(e.ball)]);
     other.append(e.type == EventType::BallBall ? shot.ids[size_t(e.other)]
-                 : cushion                     ? std::string(cushionName(e.cushion))
+                     : cushion                 ? std::string(cushionName(e.cushion))
                                                : std::string());
   }
   py::dict d;
@@ -103,13 +103,18 @@ void bindSimulation(py::module_& m) {
       .def_property_readonly("ids", [](const SimulationHandle& h) { return h.shot->ids; })
       .def_property_readonly("rest_time", [](const SimulationHandle& h) { return h.shot->restTime; })
       .def_property_readonly("start_time", [](const SimulationHandle& h) { return h.shot->startTime(); })
-      .def_property_readonly("scene", [](const SimulationHandle& h) { return SceneHandle{h.scene, ""}; })
+      .def_property_readonly("scene",
+                             [](const SimulationHandle& h) {
+                               return SceneHandle{h.scene, nullptr};
+                             })
       .def("sample", &sample, py::arg("fps"), py::arg("until"), py::arg("where"))
       .def("events", &events)
       .def("state_at", &stateAt, py::arg("t"), py::arg("before") = false)
       .def("final_state", [](const SimulationHandle& h) { return stateArray(h.shot->final.balls); })
-      .def("summary", [](const SimulationHandle& h,
-                         const std::string& name) { return toPython(shotSummaryJson(name, *h.scene, *h.shot)); })
+      .def("summary",
+           [](const SimulationHandle& h, const std::string& name) {
+             return toPython(shotSummaryJson(name, *h.scene, *h.shot));
+           })
       .def("trajectory_csv",
            [](const SimulationHandle& h, double fps, double until, const std::string& where) {
              std::ostringstream out;

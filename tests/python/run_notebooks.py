@@ -27,10 +27,11 @@ def main(folders):
         except CellExecutionError as e:
             print(f"run_notebooks: {book}: a cell failed:\n{e}", file=sys.stderr)
             return 1
-        print(f"run_notebooks: {book.relative_to(ROOT)}: {len(nb.cells)} cells ran in {time.time() - start:.1f} s")
+        print(f"run_notebooks: {book}: {len(nb.cells)} cells ran in {time.time() - start:.1f} s")
     return 0
 
 
 if __name__ == "__main__":
     os.chdir(ROOT)
+    os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")  # the kernel's debugger notice
     sys.exit(main(sys.argv[1:] or [str(ROOT / "examples")]))
