@@ -110,10 +110,8 @@ endif()
 set_property(GLOBAL APPEND PROPERTY CAROM_MODULE_NAMES cli)
 set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_cli ${CAROM_CLI_MODULES})
 
-# the Python module (src/python/, python/carom/): linked like the CLI, on top of the libraries
-if(CAROM_WITH_PYTHON)
-  add_subdirectory(python)
-endif()
+# the Python module (src/python/, python/carom/, added below with the tests): linked like the
+# CLI, on top of the libraries; checked against this link graph even when the build leaves it out
 set_property(GLOBAL APPEND PROPERTY CAROM_MODULE_NAMES python)
 set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_python core table physics io measure plot diagnose render)
 
@@ -165,6 +163,11 @@ if(TARGET carom_render)
 endif()
 include(Catch)
 catch_discover_tests(carom_tests)
+
+# the Python module, its pytest suite, notebook and example (python/CMakeLists.txt)
+if(CAROM_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # the include check of the link graph, and the installed package used by a consumer
 add_test(NAME module_includes COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}

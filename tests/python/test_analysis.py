@@ -123,3 +123,27 @@ def test_a_real_shot_compares():
     r = carom.compare(scene, m, fit_initial=True)
     assert np.isfinite(r["rmse_m"]) and r["rmse_m"] < 1.0
     assert r.scene is not None and carom.simulate(r.scene).rest_time > 0
+
+
+@pytest.fixture(scope="module")
+def dataset(tmp_path_factory, three_cushion):
+    """Two synthetic shots with a higher cloth friction hidden, laid out as DIR/shots/NNN/."""
+    root = tmp_path_factory.mktemp("dataset")
+    for k, (speed, aim) in enumerate(((2.2, 330.0), (2.6, 20.0)), start=1):
+        shot = root / "shots" / f"{k:03d}"
+        shot.mkdir(parents=True)
+        sc = three_cushion.with_shot(speed=speed, aim_deg=aim)
+        sc.save(shot / "scene.json")
+        carom.synth(sc, {"mu_cloth": 0.09}, noise=0.0005, fps=50, seed=k, out=shot / "measured.csv")
+    return root
+
+
+def test_dataset_fit_equals_the_cli(cli, tmp_path, dataset):
+    r = carom.fit(dataset=dataset, params="mu_cloth", jobs=2, starts=1)
+    cli("fit", "--dataset", dataset, "--params", "mu_cloth", "--jobs", 2, "--starts", 1, "--out", tmp_path / "cli", "-q")
+    assert untimed(r) == untimed(load_json(tmp_path / "cli" / "fit.json"))
+    assert set(r["shots"]) == {"001", "002"}
+    assert r["params"]["mu_cloth"]["value"] == pytest.approx(0.09, abs=0.003)
+    # the same shots given as pairs: the same fit
+    pairs = [(dataset / "shots" / n / "scene.json", dataset / "shots" / n / "measured.csv") for n in ("001", "002")]
+    assert untimed(carom.fit(shots=pairs, params=["mu_cloth"], jobs=1, starts=1)) == untimed(r)
