@@ -2,8 +2,10 @@
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <vector>
 
 #include "carom/io/scene_json.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 
 using namespace carom;
@@ -41,5 +43,22 @@ static void BM_ThreeCushionShotWithPaths(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_ThreeCushionShotWithPaths)->Unit(benchmark::kMicrosecond);
+
+// the same shot 10 000 times with every result kept until the batch is done, as a caller that
+// keeps its simulations does (carom.simulate_many): time per batch; fresh memory for each result
+static void BM_ThreeCushionShotsKept(benchmark::State& st) {
+  const Scene& sc = threeCushionScene();
+  const State s0 = sc.struck();
+  const int strikeBall = sc.strike ? sc.strike->ball : -1;
+  constexpr size_t kShots = 10000;
+  for (auto _ : st) {
+    std::vector<Simulation> shots;
+    shots.reserve(kShots);
+    for (size_t k = 0; k < kShots; ++k) shots.push_back(simulateStruck(sc.model, s0, strikeBall));
+    benchmark::DoNotOptimize(shots.back().restTime);
+  }
+  st.counters["shots"] = double(kShots);
+}
+BENCHMARK(BM_ThreeCushionShotsKept)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

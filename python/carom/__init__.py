@@ -37,14 +37,14 @@ from .images import encode_png, write_png
 from .laws import apply_law, baseline_params, laws
 from .measurement import Measurement, Track, read_measurement
 from .scene import PHASES, BallState, Scene, load_scene
-from .simulation import EVENT_DTYPE, Simulation, Trajectory, simulate, simulate_many
+from .simulation import EVENT_DTYPE, Simulation, Simulations, Trajectory, simulate, simulate_many
 
 __version__ = "0.1"
 HAVE_RENDER: bool = _carom.have_render
 
 __all__ = [
     "Scene", "load_scene", "BallState", "PHASES",
-    "Simulation", "Trajectory", "simulate", "simulate_many", "EVENT_DTYPE",
+    "Simulation", "Simulations", "Trajectory", "simulate", "simulate_many", "EVENT_DTYPE",
     "Measurement", "Track", "read_measurement",
     "compare", "fit", "diagnose", "empirical", "synth", "Report", "CaromWarning",
     "laws", "baseline_params", "apply_law",

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import os
 from typing import Iterable, Sequence
+from collections.abc import Sequence as _SequenceABC
 
 import numpy as np
 
@@ -226,13 +227,46 @@ def simulate(scene: Scene | str | os.PathLike | dict, fps: float | None = None,
     return Simulation(_carom.simulate(sc._handle), sc, fps, until)
 
 
+class Simulations(_SequenceABC):
+    """The shots of ``simulate_many``, in the order of their scenes: a sequence of Simulation
+    (indexing, slicing, iteration, len), each made when first read (a batch of 10 000 shots
+    costs the simulations, not 10 000 Python objects)."""
+
+    __slots__ = ("_batch", "_scenes", "_fps", "_made")
+
+    def __init__(self, batch, scenes: list[Scene], fps: float | None) -> None:
+        self._batch = batch
+        self._scenes = scenes
+        self._fps = fps
+        self._made = {}
+
+    def __len__(self) -> int:
+        return len(self._scenes)
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return [self[k] for k in range(*i.indices(len(self)))]
+        n = len(self)
+        k = i + n if i < 0 else i
+        if not 0 <= k < n:
+            raise IndexError(f"shot {i} of {n}")
+        sim = self._made.get(k)
+        if sim is None:
+            sim = self._made[k] = Simulation(self._batch.get(k), self._scenes[k], self._fps)
+        return sim
+
+    def __repr__(self) -> str:
+        return f"Simulations({len(self)} shots)"
+
+
 def simulate_many(scenes: Iterable[Scene | str | os.PathLike | dict], fps: float | None = None,
-                  jobs: int | None = None) -> list[Simulation]:
+                  jobs: int | None = None) -> Simulations:
     """Simulates many scenes at once on `jobs` threads (default: every core) with the GIL
-    released; the results are the same as one ``simulate`` each, in the same order."""
+    released; the results are the same as one ``simulate`` each, in the same order, as a
+    sequence of Simulation (``list(...)`` makes a list)."""
     scs = [as_scene(s) for s in scenes]
-    handles = _carom.simulate_many([s._handle for s in scs], 0 if jobs is None else int(jobs))
-    return [Simulation(h, s, fps) for h, s in zip(handles, scs)]
+    batch = _carom.simulate_many([s._handle for s in scs], 0 if jobs is None else int(jobs))
+    return Simulations(batch, scs, fps)
 
 
-__all__ = ["Simulation", "Trajectory", "BallState", "simulate", "simulate_many", "EVENT_DTYPE"]
+__all__ = ["Simulation", "Simulations", "Trajectory", "BallState", "simulate", "simulate_many", "EVENT_DTYPE"]

@@ -17,11 +17,13 @@
 namespace carom::python {
 namespace py = pybind11;
 
-// A parsed scene and the JSON text it was read from (written back with a fitted strike). Both
-// shared: simulate_many copies one handle per shot.
+// A parsed scene, its state right after the strike (Scene::struck, computed once: a scene never
+// changes) and the JSON text it was read from (written back with a fitted strike). All shared:
+// simulate_many copies one handle per shot.
 struct SceneHandle {
   std::shared_ptr<const Scene> scene;
   std::shared_ptr<const std::string> text;
+  std::shared_ptr<const State> struck;
 };
 
 // A simulated shot with the scene it came from (its model evaluates the paths).

@@ -11,7 +11,9 @@ namespace carom::python {
 namespace {
 
 SceneHandle parse(const std::string& text, const std::string& source) {
-  return {std::make_shared<const Scene>(parseScene(text, source)), std::make_shared<const std::string>(text)};
+  auto scene = std::make_shared<const Scene>(parseScene(text, source));
+  auto struck = std::make_shared<const State>(scene->struck());
+  return {std::move(scene), std::make_shared<const std::string>(text), std::move(struck)};
 }
 
 SceneHandle load(const std::string& path) {
@@ -70,7 +72,7 @@ void bindScene(py::module_& m) {
       .def_property_readonly("params", [](const SceneHandle& h) { return paramsDict(h.scene->model.params); })
       .def_property_readonly("laws", [](const SceneHandle& h) { return lawsList(h.scene->model); })
       .def("initial_state", [](const SceneHandle& h) { return stateArray(h.scene->initial.balls); })
-      .def("struck_state", [](const SceneHandle& h) { return stateArray(h.scene->struck().balls); });
+      .def("struck_state", [](const SceneHandle& h) { return stateArray(h.struck->balls); });
   m.def("parse_scene", &parse, py::arg("text"), py::arg("source") = "<string>");
   m.def("load_scene", &load, py::arg("path"));
   m.def("phase_names", [] {

@@ -14,8 +14,14 @@
 namespace carom::python {
 namespace {
 
+struct SimulationBatch {
+  std::vector<SimulationHandle> shots;
+};
+
+// the scene's shot as simulate(const Scene&) runs it, from the strike state computed at parse
 SimulationHandle run(const SceneHandle& s) {
-  auto shot = std::make_shared<const Simulation>(simulate(*s.scene));
+  const Scene& sc = *s.scene;
+  auto shot = std::make_shared<const Simulation>(simulateStruck(sc.model, *s.struck, sc.strike ? sc.strike->ball : -1));
   return {s.scene, std::move(shot)};
 }
 
@@ -103,10 +109,6 @@ void bindSimulation(py::module_& m) {
       .def_property_readonly("ids", [](const SimulationHandle& h) { return h.shot->ids; })
       .def_property_readonly("rest_time", [](const SimulationHandle& h) { return h.shot->restTime; })
       .def_property_readonly("start_time", [](const SimulationHandle& h) { return h.shot->startTime(); })
-      .def_property_readonly("scene",
-                             [](const SimulationHandle& h) {
-                               return SceneHandle{h.scene, nullptr};
-                             })
       .def("sample", &sample, py::arg("fps"), py::arg("until"), py::arg("where"))
       .def("events", &events)
       .def("state_at", &stateAt, py::arg("t"), py::arg("before") = false)
@@ -131,13 +133,22 @@ void bindSimulation(py::module_& m) {
     py::gil_scoped_release nogil;
     return run(s);
   });
+  // the shots of simulate_many in one Python object: a handle per shot is made when it is read
+  py::class_<SimulationBatch>(m, "SimulationBatch")
+      .def("__len__", [](const SimulationBatch& b) { return b.shots.size(); })
+      .def("get", [](const SimulationBatch& b, size_t i) {
+        if (i >= b.shots.size()) throw py::index_error("shot index out of range");
+        return b.shots[i];
+      });
   m.def(
       "simulate_many",
       [](const std::vector<SceneHandle>& scenes, int jobs) {
-        std::vector<SimulationHandle> out(scenes.size());
+        SimulationBatch out;
+        out.shots.resize(scenes.size());
         {
           py::gil_scoped_release nogil;
-          parallelFor(scenes.size(), jobs > 0 ? jobs : hardwareJobs(), [&](size_t i) { out[i] = run(scenes[i]); });
+          parallelFor(scenes.size(), jobs > 0 ? jobs : hardwareJobs(),
+                      [&](size_t i) { out.shots[i] = run(scenes[i]); });
         }
         return out;
       },

@@ -155,3 +155,15 @@ def test_general_evolver_with_a_motion_law(three_cushion):
 def test_frame_budget_is_refused_naming_fps(three_cushion):
     with pytest.raises(ValueError, match=r"^fps: .*trajectory rows"):
         carom.simulate(three_cushion, fps=1e6).balls
+
+
+def test_simulate_many_is_a_sequence(three_cushion):
+    sims = carom.simulate_many([three_cushion, three_cushion.with_shot(speed=1.0)], fps=50, jobs=1)
+    assert len(sims) == 2 and isinstance(sims, carom.Simulations)
+    assert sims[-1] is sims[1] and sims[0].fps == 50
+    assert [s.rest_time for s in sims] == [s.rest_time for s in sims[:]]
+    assert sims[1].rest_time < sims[0].rest_time
+    with pytest.raises(IndexError):
+        sims[2]
+    with pytest.raises(ValueError, match=r"balls\"? .*overlap|overlap"):
+        carom.simulate_many([{"balls": [{"id": "a", "pos": [0.5, 0.5]}, {"id": "b", "pos": [0.5, 0.5]}]}])
