@@ -147,3 +147,13 @@ def test_dataset_fit_equals_the_cli(cli, tmp_path, dataset):
     # the same shots given as pairs: the same fit
     pairs = [(dataset / "shots" / n / "scene.json", dataset / "shots" / n / "measured.csv") for n in ("001", "002")]
     assert untimed(carom.fit(shots=pairs, params=["mu_cloth"], jobs=1, starts=1)) == untimed(r)
+
+
+def test_dataset_diagnosis_names_the_hidden_friction(tmp_path, dataset):
+    d = carom.diagnose(dataset=dataset, only=["mu_cloth", "rail_constant"], rungs=1, folds=2, jobs=2,
+                       report=tmp_path / "r")
+    assert d["verdict"] == "most likely missing: mu_cloth"
+    assert d == load_json(tmp_path / "r" / "report.json")
+    assert (tmp_path / "r" / "fit.json").exists() and (tmp_path / "r" / "report.md").exists()
+    with pytest.raises(ValueError, match=r"^folds: 3 folds for 2 shots"):
+        carom.diagnose(dataset=dataset, folds=3)
