@@ -72,3 +72,13 @@ def test_arrays_in_and_bad_measurements():
         carom.Measurement.parse("t,ball,x,y\n", "x.csv", format="caroom")
     with pytest.raises(ValueError, match=r"nothing.csv"):
         carom.read_measurement("nothing.csv")
+
+
+def test_synth_bad_effects_name_the_argument(cli, tmp_path, three_cushion):
+    with pytest.raises(ValueError, match=r"^effects: .*rail_constnt.*did you mean \"rail_constant\""):
+        carom.synth(three_cushion, {"rail_constnt": {"e": 0.7}})
+    with pytest.raises(ValueError, match=r"^fps: "):
+        carom.synth(three_cushion, fps=0)
+    # the CLI says the same of the same spec, naming its flag
+    proc = cli("synth", THREE_CUSHION, "--effect", "rail_constnt:e=0.7", "-o", tmp_path / "m.csv", check=False)
+    assert proc.returncode == 1 and "rail_constnt" in proc.stderr and "--effect" in proc.stderr
