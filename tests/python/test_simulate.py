@@ -3,6 +3,7 @@ import csv
 import io
 import json
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -143,6 +144,28 @@ def test_python_threads_share_the_module(three_cushion):
         t.join()
     for sim in out:
         _same(ref, sim)
+
+
+def test_the_gil_is_released_while_shots_run(three_cushion):
+    # this thread keeps running Python while another thread's simulate_many works: no pause in
+    # its loop comes near the length of the batch (a call holding the GIL pauses it throughout;
+    # checked with re.match's backtracking, which holds it: the longest pause equals the call)
+    done, span = threading.Event(), []
+
+    def work():
+        t0 = time.perf_counter()
+        carom.simulate_many([three_cushion] * 5000, jobs=1)
+        span.append(time.perf_counter() - t0)
+        done.set()
+
+    t = threading.Thread(target=work)
+    last, gap = time.perf_counter(), 0.0
+    t.start()
+    while not done.is_set():
+        now = time.perf_counter()
+        gap, last = max(gap, now - last), now
+    t.join()
+    assert span[0] > 0.05 and gap < span[0] / 2, (gap, span[0])
 
 
 def test_general_evolver_with_a_motion_law(three_cushion):
