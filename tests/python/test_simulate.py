@@ -72,7 +72,7 @@ def test_an_unseen_scene_built_from_a_dict(cli, tmp_path):
         shot={"ball": "white", "speed": float(rng.uniform(1.5, 3.5)), "aim_deg": float(rng.uniform(0, 360)),
               "side": 0.3, "height": -0.2},
         physics={"effects": [{"name": "table_slope", "params": {"slope_x": 2e-4}}]},
-        frames={"fps": 50})
+        frames={"fps": 50, "until": 3.0})
     scene.save(tmp_path / "unseen.json")
     cli("simulate", tmp_path / "unseen.json", "--out", tmp_path / "t.csv", "--events", tmp_path / "e.csv")
     sim = carom.simulate(scene)
