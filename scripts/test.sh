@@ -3,9 +3,9 @@
 # cases, the include check of the module graph `module_includes`, and `install_and_find_package`,
 # which installs into a temporary prefix and builds a consumer with find_package, and the Python
 # module's pytest suite `python_api`, notebooks `python_notebook` and script `python_example`):
-# once in Release,
-# once under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan, -O1, no renderer: the
-# sanitizers are for the physics, files and CLI; any report fails the run).
+# once in Release, once under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan, -O1, no
+# renderer, no Python module: the sanitizers are for the physics, files and CLI; any report fails
+# the run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
