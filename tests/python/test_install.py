@@ -28,3 +28,16 @@ def test_installed_package_imports_from_its_site_folder(tmp_path):
     out = subprocess.run([sys.executable, "-c", code, str(THREE_CUSHION), site], env=env, cwd=tmp_path,
                          check=True, capture_output=True, text=True).stdout
     assert int(out) == len(carom.simulate(THREE_CUSHION).events)
+
+
+def test_the_readme_line_imports_carom():
+    # the README's second line after scripts/run.sh, run as written from the source tree
+    root = Path(__file__).resolve().parents[2]
+    lines = [l for l in (root / "README.md").read_text().splitlines() if l.startswith("PYTHONPATH=build/python ")]
+    assert lines, "the README lost its import line"
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    if not Path(carom.__file__).resolve().is_relative_to(root / "build" / "python"):
+        pytest.skip("carom is not imported from the source tree's build/ (the README's)")
+    out = subprocess.run(["bash", "-c", lines[0]], cwd=root, env=env, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "Simulation(" in out.stdout
