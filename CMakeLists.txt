@@ -13,6 +13,9 @@ option(CAROM_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitize
 option(CAROM_WITH_RENDER "build the OSMesa renderer" ON)
 option(CAROM_WITH_BENCH "build the Google Benchmark programs" ON)
 option(CAROM_WITH_FUZZ "build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+# CAROM_WITH_PYTHON: the `carom` Python module (pybind11, numpy). Unset: on when pybind11, the
+# Python headers and numpy are found, quietly off otherwise; ON: their absence is an error.
+include(cmake/python.cmake)
 
 include(GNUInstallDirs)
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -107,6 +110,11 @@ endif()
 set_property(GLOBAL APPEND PROPERTY CAROM_MODULE_NAMES cli)
 set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_cli ${CAROM_CLI_MODULES})
 
+# the Python module (src/python/, python/carom/, added below with the tests): linked like the
+# CLI, on top of the libraries; checked against this link graph even when the build leaves it out
+set_property(GLOBAL APPEND PROPERTY CAROM_MODULE_NAMES python)
+set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_python core table physics io measure plot diagnose render)
+
 # the link graph as the include check reads it (a module the build leaves out, such as render
 # without OSMesa, is still checked against what it would link)
 get_property(CAROM_MODULE_NAMES GLOBAL PROPERTY CAROM_MODULE_NAMES)
@@ -155,6 +163,11 @@ if(TARGET carom_render)
 endif()
 include(Catch)
 catch_discover_tests(carom_tests)
+
+# the Python module, its pytest suite, notebook and example (python/CMakeLists.txt)
+if(CAROM_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # the include check of the link graph, and the installed package used by a consumer
 add_test(NAME module_includes COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
