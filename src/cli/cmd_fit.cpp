@@ -57,6 +57,9 @@ int runFit(const FitCliOptions& o) {
   // the free parameters: named, or the default set (none when the physics is fixed)
   std::vector<std::string> names = o.params == "none" ? std::vector<std::string>{} : splitList(o.params);
   if (o.params.empty() && o.physics.empty()) names = defaultFreeParams(cases[0].model);
+  // the cases as given: their physics with only the strikes fitted is the baseline a fit of
+  // new physics must beat (turning laws on at their defaults can start worse than it)
+  const std::vector<FitCase> asGiven = names.empty() ? std::vector<FitCase>{} : cases;
   std::vector<FreeParam> params;
   for (FitCase& c : cases) params = resolveFreeParams(c.model, names);  // same laws on every case
 
@@ -153,14 +156,30 @@ int runFit(const FitCliOptions& o) {
                 o.scoreWindow > 0.0 ? ("on the first " + std::to_string(o.scoreWindow) + " s").c_str()
                                     : "through the cue ball's 3rd event");
   }
-  if (r.startRmse > 0.0 && r.rmse > r.startRmse * (1.0 + 1e-9))
-    std::printf("  the fit ends worse than its start: RMSE %.2f mm against %.2f mm at the start\n", r.rmse * 1e3,
-                r.startRmse * 1e3);
+  // the baseline: the scenes' physics as given, only the strikes (or, held, the clock) fitted
+  double baselineRmse = NAN;
+  if (!asGiven.empty() && !params.empty()) {
+    std::vector<FitCase> base = asGiven;
+    FitOptions bo = fo;
+    bo.progress = false;
+    const FitResult b = fitPhysics(base, {}, bo, held.empty() ? nullptr : &held);
+    baselineRmse = b.rmse;
+    std::printf("  baseline (the scene's physics as given, only the %s fitted): RMSE %.2f mm\n",
+                hold ? "clock offset" : "strikes", b.rmse * 1e3);
+    if (r.rmse > b.rmse)
+      std::printf("  the fit ends worse than the baseline: RMSE %.2f mm against %.2f mm: the freed physics does not "
+                  "explain these data better than the scene's own\n",
+                  r.rmse * 1e3, b.rmse * 1e3);
+  }
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     const std::string path = (std::filesystem::path(o.out) / "fit.json").string();
     nlohmann::json j = fitJson(r, cases);
     if (!prediction.is_null()) j["prediction"] = prediction;
+    if (std::isfinite(baselineRmse)) {
+      j["baseline_rmse_m"] = baselineRmse;
+      j["worse_than_baseline"] = r.rmse > baselineRmse;
+    }
     // the physics held from --physics goes along (marked held), so fits can be chained
     if (!o.physics.empty()) {
       std::ifstream in(o.physics);

@@ -34,7 +34,9 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
 }
 
 // Whether a member of a fitted set did nothing: every parameter of it did not move from its
-// default, or lies within DiagnoseTuning::inertErrors standard errors of it. The fall of the error
+// start, or lies within DiagnoseTuning::inertErrors standard errors of its null value (the value
+// at which its effect vanishes, ParamSpec::nullValue: mu_ball 0, not the law's default 0.06;
+// the default where the law states none). The fall of the error
 // is then the strike's (the set's fit found a better strike than its subset's fit), not the
 // member's, and it must not count as evidence for the member.
 bool inert(const Context& c, const FitResult& f, const std::string& member) {
@@ -46,7 +48,12 @@ bool inert(const Context& c, const FitResult& f, const std::string& member) {
         continue;
       if (c.statusOf(f, k) == ParamStatus::Unmoved) continue;
       const double se = f.stdErr[Eigen::Index(k)];
-      if (std::isfinite(se) && std::abs(f.value[Eigen::Index(k)] - getParam(m, p)) <= kDiagnoseTuning.inertErrors * se)
+      double null = getParam(m, p);
+      for (const ActiveLaw& a : m.laws)
+        if (!p.law.empty() && a.label == p.law && a.law && p.index >= 0 && size_t(p.index) < a.law->params.size() &&
+            std::isfinite(a.law->params[size_t(p.index)].nullValue))
+          null = a.law->params[size_t(p.index)].nullValue;
+      if (std::isfinite(se) && std::abs(f.value[Eigen::Index(k)] - null) <= kDiagnoseTuning.inertErrors * se)
         continue;
       return false;
     }

@@ -99,6 +99,23 @@ void searchWindows(FitProblem& pb, bool wholeOnly, bool global) {
   }
 }
 
+namespace {
+// shot d's strike fitted from scratch with `io` (ball set here) under the shot's current
+// physics, kept where it lowers the shot's sum of squares `ss` (which it updates)
+void refitFromScratch(FitProblem& pb, CaseData& d, InitialFitOptions io, double& ss) {
+  io.ball = d.sb.ball;
+  const InitialFit f = fitInitialState(d.c->model, d.c->before, d.c->measured, io);
+  pb.evals += f.evals;
+  if (!f.ok) return;
+  CaseData trial = d;
+  trial.sb = strikeBoxAround(f, pb.opt.initial);
+  const VecX x = strikeVector(f);
+  VecX r;
+  pb.caseResiduals(trial, x, r);
+  if (r.allFinite() && r.squaredNorm() < ss) ss = r.squaredNorm(), d.x = x, d.sb = trial.sb;
+}
+}  // namespace
+
 InitialFit initialOf(const CaseData& d) {
   InitialFit f;
   f.ok = true;
@@ -162,16 +179,8 @@ void subsetStarts(FitProblem& pb, std::vector<FitCase>& cases) {
       pb.caseResiduals(d, d.x, r);
       ss[i] = r.allFinite() ? r.squaredNorm() : INFINITY;
       InitialFitOptions io = pb.opt.initial;
-      io.ball = d.sb.ball;
       io.maxEvals = T.subsetStrikeEvals;
-      const InitialFit f = fitInitialState(d.c->model, d.c->before, d.c->measured, io);
-      pb.evals += f.evals;
-      if (!f.ok) return;
-      CaseData trial = d;
-      trial.sb = strikeBoxAround(f, pb.opt.initial);
-      const VecX x = strikeVector(f);
-      pb.caseResiduals(trial, x, r);
-      if (r.allFinite() && r.squaredNorm() < ss[i]) ss[i] = r.squaredNorm(), d.x = x, d.sb = trial.sb;
+      refitFromScratch(pb, d, io, ss[i]);
     });
     // judged by the median shot's RMS: under physics near the truth most strikes find their
     // basin on a short fit while some do not, and a few shots in wrong basins must not decide
@@ -205,19 +214,11 @@ void polishStrikes(FitProblem& pb) {
     CaseData& d = pb.cs[i];
     VecX r;
     pb.caseResiduals(d, d.x, r);
-    const double now = r.allFinite() ? r.squaredNorm() : INFINITY;
+    double now = r.allFinite() ? r.squaredNorm() : INFINITY;
     InitialFitOptions io = pb.opt.initial;
-    io.ball = d.sb.ball;
     io.basinStarts = std::max(io.basinStarts, T.strikeOnlyBasinStarts);
     io.windowStarts = std::max(io.windowStarts, T.strikeOnlyWindowStarts);
-    const InitialFit f = fitInitialState(d.c->model, d.c->before, d.c->measured, io);
-    pb.evals += f.evals;
-    if (!f.ok) return;
-    CaseData trial = d;
-    trial.sb = strikeBoxAround(f, pb.opt.initial);
-    const VecX x = strikeVector(f);
-    pb.caseResiduals(trial, x, r);
-    if (r.allFinite() && r.squaredNorm() < now) d.x = x, d.sb = trial.sb;
+    refitFromScratch(pb, d, io, now);
   });
 }
 

@@ -163,13 +163,7 @@ void finish(FitProblem& pb, FitResult& res) {
       at += rc.size();
       CaseFit cf;
       cf.name = d.c->name;
-      InitialFit f;
-      f.ok = true;
-      f.ball = d.sb.ball;
-      f.strike = strikeOf(d.sb, d.x);
-      f.timeOffset = d.x[4];
-      f.state = d.c->before;
-      applyStrike(d.c->model, f.strike, f.state, "fit");
+      InitialFit f = initialOf(d);
       cf.samples = int(d.samples.t.size());
       cf.rmse = cf.samples ? std::sqrt(rc.squaredNorm() / cf.samples) : 0.0;
       f.rmse = cf.rmse;

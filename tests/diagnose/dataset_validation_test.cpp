@@ -108,7 +108,7 @@ TEST_CASE("paired gate: a sign test over shots with a margin; the median rule on
   CHECK(g.passed);
 }
 
-TEST_CASE("nested validation: each outer fold's physics comes from the other folds alone", "[diagnose][dataset]") {
+TEST_CASE("diagnose a dataset, nested validation: each outer fold's physics comes from the other folds alone", "[diagnose][dataset]") {
   // a hidden rail restitution shared by 8 short shots; 2 outer folds
   std::vector<FitCase> cases = synthCases({"e_rail=0.86"}, 8, 5);
   DatasetDiagnoseOptions opt;

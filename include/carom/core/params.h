@@ -1,5 +1,6 @@
 // Named parameters: every physical constant a scene may set or a fit may free.
 #pragma once
+#include <cmath>
 #include <span>
 #include <string>
 #include <string_view>
@@ -16,6 +17,9 @@ struct ParamSpec {
   double lo;
   double hi;
   const char* summary = "";
+  // the value at which the parameter's effect vanishes (DESIGN §7: mu_ball 0, a slope 0, drag
+  // 0), where that is not the default; NaN: the default is the null value, or there is none
+  double nullValue = NAN;
 };
 
 // Closest name in `known` to `name` by edit distance (for "did you mean" messages).

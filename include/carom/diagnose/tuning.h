@@ -144,8 +144,8 @@ struct DiagnoseTuning {
   // budget of simulations: the short strike fit of the profile (FitTuning::profileStrikeEvals),
   // enough to follow the strike into the basin the moved parameter asks for.
   int screenProbeEvals = 300;
-  // A member of a set whose every parameter lies within this many standard errors of its default
-  // did nothing the data can show (two standard errors: the usual 95 % band): the set's fall of
+  // A member of a set whose every parameter lies within this many standard errors of its null
+  // value (ParamSpec::nullValue; the default where a law states none) did nothing the data can show (two standard errors: the usual 95 % band): the set's fall of
   // the error is then its strike's, and is not taken as evidence for that member.
   double inertErrors = 2.0;
   // Strike profile of the leading candidates: the strike refitted at these relative changes of

@@ -6,7 +6,7 @@
 namespace carom::laws {
 namespace {
 constexpr ParamSpec kParams[] = {
-    {"mu_ball", 0.06, "-", 0.0, 0.3, "ball-ball friction"},
+    {"mu_ball", 0.06, "-", 0.0, 0.3, "ball-ball friction", 0.0},
 };
 
 void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, BallState& b1, BallState& b2) {
