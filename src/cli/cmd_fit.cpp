@@ -14,8 +14,7 @@
 #include "carom/diagnose/align.h"
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/noise.h"
-#include "carom/diagnose/dataset_diagnosis.h"
-#include "carom/diagnose/prediction.h"
+#include "carom/diagnose/fit_scores.h"
 #include "carom/io/scene_json.h"
 #include "carom/measure/plausibility.h"
 #include "cli/commands.h"
@@ -24,7 +23,6 @@
 
 namespace carom::cli {
 namespace {
-nlohmann::json jsonNumberOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 struct FitCliOptions {
   std::string scene, measured, dataset, physics, out, params, writeScenes;
@@ -120,66 +118,32 @@ int runFit(const FitCliOptions& o) {
   } else {
     for (const auto& [id, e] : r.cases[0].ballRmse) std::printf("  %-8s RMSE %.2f mm\n", id.c_str(), e * 1e3);
   }
-  // the prediction score of a dataset fit: each strike fitted to the shot's opening only under
-  // the fitted physics, the rest of the shot predicted (docs/diagnosis.md)
-  nlohmann::json prediction;
-  if (cases.size() > 1 && !o.noPredict) {
-    PredictionOptions po;
-    po.window = o.scoreWindow;
-    po.jobs = fo.jobs;
-    const std::vector<ShotPrediction> pr = predictShots(cases, po);
-    std::vector<double> cue, all;
-    prediction["window_s"] = o.scoreWindow;
-    prediction["window"] = o.scoreWindow > 0.0 ? "seconds after the strike" : "through the cue ball's 3rd event";
-    prediction["shots"] = nlohmann::json::object();
-    for (size_t i = 0; i < pr.size(); ++i) {
-      cue.push_back(pr[i].cue), all.push_back(pr[i].all);
-      prediction["shots"][cases[i].name] = {{"cue_rmse_m", jsonNumberOrNull(pr[i].cue)},
-                                            {"rmse_m", jsonNumberOrNull(pr[i].all)}};
-    }
-    const Quartiles qc = quartilesOf(cue), qa = quartilesOf(all);
-    prediction["cue_rmse_m"] = {{"q1", jsonNumberOrNull(qc.q1)}, {"median", jsonNumberOrNull(qc.median)},
-                                {"q3", jsonNumberOrNull(qc.q3)}};
-    prediction["rmse_m"] = {{"q1", jsonNumberOrNull(qa.q1)}, {"median", jsonNumberOrNull(qa.median)},
-                            {"q3", jsonNumberOrNull(qa.q3)}};
-    std::vector<double> refit;
-    for (size_t i = 0; i < r.cases.size(); ++i) {
-      double e = r.cases[i].rmse;
-      for (const auto& [id, v] : r.cases[i].ballRmse)
-        if (pr[i].ball >= 0 && id == cases[i].before.ids[size_t(pr[i].ball)]) e = v;
-      refit.push_back(e);
-    }
-    const Quartiles qr = quartilesOf(refit);
+  // the scores beside the fit: the baseline and, over several shots, the prediction score
+  FitScoreOptions so;
+  so.predict = !o.noPredict;
+  so.scoreWindow = o.scoreWindow;
+  so.fit = fo;
+  const FitScores sc = scoreFit(asGiven, cases, r, &held, so);
+  if (sc.predicted)
     std::printf("  cue-ball RMSE over the shots (median, quartiles): refit %.1f mm (%.1f-%.1f), prediction %.1f mm "
                 "(%.1f-%.1f; strikes fitted %s, the rest predicted)\n",
-                qr.median * 1e3, qr.q1 * 1e3, qr.q3 * 1e3, qc.median * 1e3, qc.q1 * 1e3, qc.q3 * 1e3,
+                sc.refitCue.median * 1e3, sc.refitCue.q1 * 1e3, sc.refitCue.q3 * 1e3, sc.predictCue.median * 1e3,
+                sc.predictCue.q1 * 1e3, sc.predictCue.q3 * 1e3,
                 o.scoreWindow > 0.0 ? ("on the first " + std::to_string(o.scoreWindow) + " s").c_str()
                                     : "through the cue ball's 3rd event");
-  }
-  // the baseline: the scenes' physics as given, only the strikes (or, held, the clock) fitted
-  double baselineRmse = NAN;
-  if (!asGiven.empty() && !params.empty()) {
-    std::vector<FitCase> base = asGiven;
-    FitOptions bo = fo;
-    bo.progress = false;
-    const FitResult b = fitPhysics(base, {}, bo, held.empty() ? nullptr : &held);
-    baselineRmse = b.rmse;
+  if (std::isfinite(sc.baselineRmse)) {
     std::printf("  baseline (the scene's physics as given, only the %s fitted): RMSE %.2f mm\n",
-                hold ? "clock offset" : "strikes", b.rmse * 1e3);
-    if (r.rmse > b.rmse)
+                hold ? "clock offset" : "strikes", sc.baselineRmse * 1e3);
+    if (r.rmse > sc.baselineRmse)
       std::printf("  the fit ends worse than the baseline: RMSE %.2f mm against %.2f mm: the freed physics does not "
                   "explain these data better than the scene's own\n",
-                  r.rmse * 1e3, b.rmse * 1e3);
+                  r.rmse * 1e3, sc.baselineRmse * 1e3);
   }
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     const std::string path = (std::filesystem::path(o.out) / "fit.json").string();
     nlohmann::json j = fitJson(r, cases);
-    if (!prediction.is_null()) j["prediction"] = prediction;
-    if (std::isfinite(baselineRmse)) {
-      j["baseline_rmse_m"] = baselineRmse;
-      j["worse_than_baseline"] = r.rmse > baselineRmse;
-    }
+    addFitScores(j, sc, r);
     // the physics held from --physics goes along (marked held), so fits can be chained
     if (!o.physics.empty()) {
       std::ifstream in(o.physics);

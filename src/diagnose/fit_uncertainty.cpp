@@ -197,8 +197,7 @@ void finish(FitProblem& pb, FitResult& res) {
     if (std::abs(pb.p[k] - res.start[k]) <= T.unmovedShare * range) res.status[size_t(k)] = ParamStatus::Unmoved;
     else if (pb.p[k] - pb.pbox.lo[k] <= T.boundShare * range || pb.pbox.hi[k] - pb.p[k] <= T.boundShare * range)
       res.status[size_t(k)] = ParamStatus::AtBound;
-    else if (onProfileGrid(pb.profiled, k, pb.p[k], onGridTolerance(pb, k, range)))
-      res.status[size_t(k)] = ParamStatus::OnGrid;
+    else if (onProfileGrid(pb.profiled, k, pb.p[k], T.onGridShare * range)) res.status[size_t(k)] = ParamStatus::OnGrid;
   }
   if (np == 0) return;
 
@@ -282,6 +281,14 @@ void finish(FitProblem& pb, FitResult& res) {
   std::vector<bool> fromProfile(size_t(np), false);
   for (int k = 0; k < np; ++k) {
     const double sp = pe.se[k], sj = res.stdErrJacobian[k];
+    // a tiny accepted step of the refinement does not take a value off the grid: within a quarter
+    // of the profile's finest spacing of a grid point, and the profile clearly wider than the
+    // local Jacobian (the landscape the profile walked is not the smooth patch the Jacobian saw),
+    // the value is as good as the grid and no better. On a smooth problem the two agree and the
+    // refined value keeps its Jacobian error.
+    if (res.status[size_t(k)] == ParamStatus::Free && std::isfinite(sp) && sp > T.profileSeFactor * sj &&
+        onProfileGrid(pb.profiled, k, pb.p[k], onGridTolerance(pb, k, pb.pbox.hi[k] - pb.pbox.lo[k])))
+      res.status[size_t(k)] = ParamStatus::OnGrid;
     if (res.status[size_t(k)] == ParamStatus::OnGrid) {
       const double off = pb.p[k] - pe.minimum[k];
       res.stdErrProfile[k] = std::sqrt(sp * sp + off * off);

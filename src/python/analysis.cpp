@@ -10,6 +10,7 @@
 #include "carom/core/parallel.h"
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/dataset.h"
+#include "carom/diagnose/fit_scores.h"
 #include "carom/diagnose/dataset_diagnosis_report.h"
 #include "carom/diagnose/diagnose_report.h"
 #include "carom/diagnose/empirical.h"
@@ -157,6 +158,8 @@ py::dict fit(const std::vector<std::tuple<SceneHandle, MeasurementHandle, std::s
   if (params) names = *params;
   else if (physics.empty()) names = defaultFreeParams(cases[0].model);
   std::vector<FreeParam> free;
+  // the cases as given: the baseline of the scores (fit_scores.h), as `carom fit` reports it
+  const std::vector<FitCase> asGiven = names.empty() ? std::vector<FitCase>{} : cases;
   for (FitCase& c : cases) free = resolveFreeParams(c.model, names);
   FitOptions fo;
   fo.starts = starts;
@@ -175,7 +178,15 @@ py::dict fit(const std::vector<std::tuple<SceneHandle, MeasurementHandle, std::s
     py::gil_scoped_release nogil;
     r = fitPhysics(cases, free, fo, held.empty() ? nullptr : &held);
   }
+  FitScores sc;
+  {
+    py::gil_scoped_release nogil;
+    FitScoreOptions so;
+    so.fit = fo;
+    sc = scoreFit(asGiven, cases, r, &held, so);
+  }
   nlohmann::json j = fitJson(r, cases);
+  addFitScores(j, sc, r);
   if (!physics.empty()) {
     // the physics held goes along, marked held, as `carom fit --physics` writes it
     std::ifstream in(physics);

@@ -69,7 +69,7 @@ TEST_CASE("diagnose --dataset --skip-bad: goes on, lists the shot left out, writ
   REQUIRE(rep["skipped"].size() == 1);
   CHECK(rep["skipped"][0].get<std::string>().rfind("003", 0) == 0);
   CHECK(rep["shots"] == 2);
-  CHECK(rep["ladder"][0].contains("held_out_cue_ball_rmse"));
+  CHECK(rep["ladder"][0].contains("validation_cue_ball_rmse"));
   // fit.json holds every shot's strike: fit --physics reads it back
   const nlohmann::json fit = readJson(out / "fit.json");
   CHECK(fit["shots"].contains("001"));
