@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
 #include "carom/diagnose/align.h"
 #include "carom/diagnose/compare.h"
@@ -80,6 +81,7 @@ bool sceneMoves(const Scene& sc) {
 
 int runCompare(const CompareCliOptions& o) {
   Scene sc = loadScene(o.scene);
+  StagedFolder report(o.report);  // the report appears whole, or not at all
   if (!o.writeScene.empty() && !o.fitInitial && !sc.strike)
     throw InputError(o.scene, "no \"shot\" to write: --write-scene needs --fit-initial or a scene with a \"shot\"");
   if (!o.physics.empty()) applyFitPhysics(sc.model, o.physics);
@@ -134,9 +136,9 @@ int runCompare(const CompareCliOptions& o) {
   in.usedFit = run.usedFit;
   if (fit) in.rmseBeforeFit = run.rmseScene;
 #ifdef CAROM_HAVE_RENDER
-  writeReport(o.report, in, render::drawCompareFigures);
+  writeReport(report.str(), in, render::drawCompareFigures);
 #else
-  writeReport(o.report, in);
+  writeReport(report.str(), in);
 #endif
   // the scene with the strike compared (fitted or the scene's own) and the physics held
   if (!o.writeScene.empty()) {
@@ -145,6 +147,7 @@ int runCompare(const CompareCliOptions& o) {
       throw InputError("--write-scene", "the scene has no \"shot\" and no strike was fitted: nothing to write");
     writeSceneWithStrike(o.scene, o.writeScene, sc.model, sc.initial.ids, *strike);
   }
+  report.commit();
 
   std::printf("measured:  %s (%s, %zu samples, %zu balls)\n", o.measured.c_str(), m.format.c_str(), m.sampleCount(),
               m.tracks.size());
@@ -164,7 +167,7 @@ int runCompare(const CompareCliOptions& o) {
   if (!o.writeScene.empty())
     std::printf("scene:     %s (strike at t = %.4f s of the measurement: --time-offset %.6f compares it again)\n",
                 o.writeScene.c_str(), c.timeOffset, c.timeOffset);
-  for (const auto& n : m.notes) std::fprintf(stderr, "carom: note: %s\n", n.c_str());
+  for (const auto& n : m.notes) std::fprintf(stderr, "carom: note: %s: %s\n", o.measured.c_str(), n.c_str());
   return 0;
 }
 }  // namespace

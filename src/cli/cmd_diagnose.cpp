@@ -5,12 +5,14 @@
 
 #include "carom/core/error.h"
 #include "carom/core/parallel.h"
+#include "carom/core/atomic_file.h"
 #include "carom/diagnose/dataset_diagnosis_report.h"
 #include "cli/fit_outputs.h"
 
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/diagnose_report.h"
 #include "carom/diagnose/tuning.h"
+#include "carom/io/scene_json.h"
 #include "cli/commands.h"
 #ifdef CAROM_HAVE_RENDER
 #include "carom/render/compare_figures.h"
@@ -29,9 +31,15 @@ struct DiagnoseCliOptions {
 int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
   if (!o.scene.empty() || !o.measured.empty())
     throw UsageError("--dataset: give either SCENE MEASURED or --dataset DIR, not both");
+  StagedFolder report(o.report);  // the report appears whole, or not at all
   std::vector<std::string> skipped;
   std::vector<FitCase> cases = loadDataset(o.dataset, o.limit, splitList(o.shots), o.skipBad ? &skipped : nullptr);
-  for (const std::string& s : skipped) std::fprintf(stderr, "carom: left out %s\n", s.c_str());
+  // the first few shots left out, one line each, then how many more (the report lists all)
+  constexpr size_t kListed = 20;
+  for (size_t k = 0; k < skipped.size() && k < kListed; ++k)
+    std::fprintf(stderr, "carom: left out %s\n", skipped[k].c_str());
+  if (skipped.size() > kListed)
+    std::fprintf(stderr, "carom: left out %zu more shots\n", skipped.size() - kListed);
   if (cases.size() < 2)
     throw InputError(o.dataset,
                      "a dataset diagnosis needs at least 2 shots (found " + std::to_string(cases.size()) + ")");
@@ -55,11 +63,12 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
     files.measuredPaths.push_back((shot / "measured.csv").string());
   }
 #ifdef CAROM_HAVE_RENDER
-  writeDatasetDiagnosisReport(o.report, d, cases, files, compareFigures(),
+  writeDatasetDiagnosisReport(report.str(), d, cases, files, compareFigures(),
                               [](const plot::Figure& f, const std::string& path) { render::writeFigurePng(f, path); });
 #else
-  writeDatasetDiagnosisReport(o.report, d, cases, files, compareFigures());
+  writeDatasetDiagnosisReport(report.str(), d, cases, files, compareFigures());
 #endif
+  report.commit();
   std::printf("%zu shots, %d folds, noise floor %.2f mm\n", cases.size(), d.folds, d.noiseFloor * 1e3);
   std::printf("ladder (median cue-ball RMSE, in sample / held out):\n");
   for (const DatasetRung& r : d.ladder) {
@@ -84,19 +93,23 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
 int runDiagnose(const DiagnoseCliOptions& o) {
   if (!o.dataset.empty()) return runDatasetDiagnosis(o);
   if (o.scene.empty() || o.measured.empty()) throw UsageError("diagnose needs SCENE.json MEASURED, or --dataset DIR");
+  StagedFolder report(o.report);  // the report appears whole, or not at all
   const FitCase shot = loadFitCase(o.scene, o.measured);
+  const Scene scene = loadScene(o.scene);
   DiagnoseOptions opt;
+  opt.scene = &scene;
   opt.progress = !o.quiet;
   opt.maxRungs = o.rungs;
   opt.only = splitList(o.only);
   opt.fit.initial.fitElevation = o.elevation;
   const Diagnosis d = diagnose(shot, opt);
 #ifdef CAROM_HAVE_RENDER
-  writeDiagnosisReport(o.report, d, shot, o.scene, o.measured, render::drawCompareFigures,
+  writeDiagnosisReport(report.str(), d, shot, o.scene, o.measured, render::drawCompareFigures,
                        [](const plot::Figure& f, const std::string& path) { render::writeFigurePng(f, path); });
 #else
-  writeDiagnosisReport(o.report, d, shot, o.scene, o.measured);
+  writeDiagnosisReport(report.str(), d, shot, o.scene, o.measured);
 #endif
+  report.commit();
   std::printf("noise floor %.2f mm, baseline RMSE %.2f mm (initial state fitted)\n", d.noiseFloor * 1e3,
               d.baselineRmse * 1e3);
   if (d.firstDivergence) std::printf("%s\n", d.firstDivergence->sentence.c_str());

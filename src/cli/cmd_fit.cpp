@@ -51,6 +51,10 @@ InitialFit sceneStrike(const std::string& scenePath, const FitCase& c) {
 }
 
 int runFit(const FitCliOptions& o) {
+  // the output folders appear whole, or not at all
+  std::optional<StagedFolder> outDir, scenesDir;
+  if (!o.out.empty()) outDir.emplace(o.out);
+  if (!o.writeScenes.empty()) scenesDir.emplace(o.writeScenes);
   std::vector<FitCase> cases;
   if (!o.dataset.empty()) {
     if (!o.scene.empty()) throw UsageError("--dataset: give either SCENE MEASURED or --dataset DIR, not both");
@@ -129,9 +133,8 @@ int runFit(const FitCliOptions& o) {
   } else {
     for (const auto& [id, e] : r.cases[0].ballRmse) std::printf("  %-8s RMSE %.2f mm\n", id.c_str(), e * 1e3);
   }
-  if (!o.out.empty()) {
-    std::filesystem::create_directories(o.out);
-    const std::string path = (std::filesystem::path(o.out) / "fit.json").string();
+  if (outDir) {
+    const std::string path = (outDir->path() / "fit.json").string();
     nlohmann::json j = fitJson(r, cases);
     // the physics held from --physics goes along (marked held), so fits can be chained
     if (!o.physics.empty()) {
@@ -145,13 +148,13 @@ int runFit(const FitCliOptions& o) {
           }
     }
     writeFileAtomic(path, [&](std::ostream& s) { s << j.dump(2) << "\n"; });
-    std::printf("wrote %s\n", path.c_str());
   }
   // the report of the fit, each shot's comparison under it, the scenes with the fitted strikes
   if (!o.out.empty() || !o.writeScenes.empty()) {
     FitOutputs fo2;
-    fo2.reportDir = o.out;
-    fo2.scenesDir = o.writeScenes;
+    fo2.reportDir = outDir ? outDir->str() : "";
+    fo2.scenesDir = scenesDir ? scenesDir->str() : "";
+    fo2.scenesDirShown = o.writeScenes;
     fo2.physicsFile = o.physics;
     for (const FitCase& c : cases) {
       const std::filesystem::path shot = std::filesystem::path(o.dataset) / "shots" / c.name;
@@ -159,7 +162,11 @@ int runFit(const FitCliOptions& o) {
       fo2.measuredPaths.push_back(o.dataset.empty() ? o.measured : (shot / "measured.csv").string());
     }
     const std::vector<std::string> scenes = writeFitOutputs(fo2, r, cases);
-    if (!o.out.empty()) std::printf("wrote %s/report.md and %zu shot report(s)\n", o.out.c_str(), r.cases.size());
+    if (outDir) outDir->commit();
+    if (scenesDir) scenesDir->commit();
+    if (!o.out.empty())
+      std::printf("wrote %s/fit.json, %s/report.md and %zu shot report(s)\n", o.out.c_str(), o.out.c_str(),
+                  r.cases.size());
     if (!scenes.empty())
       std::printf("wrote %zu scene(s) with the fitted strike to %s\n", scenes.size(), o.writeScenes.c_str());
   }

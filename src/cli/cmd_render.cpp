@@ -255,14 +255,16 @@ int runRender(const RenderOptions& o) {
   std::unique_ptr<VideoPipe> video;
   if (!o.video.empty())
     video = std::make_unique<VideoPipe>(o.video, o.sideBySide ? 2 * cam.width : cam.width, cam.height, o.fps);
+  // the frames' folder appears whole, or not at all
+  std::optional<StagedFolder> outDir;
   if (!o.out.empty()) {
-    std::filesystem::create_directories(o.out);
-    writeFileAtomic(o.out + "/camera.json", [&](std::ostream& s) { writeCameraJson(s, cam, zBall); });
+    outDir.emplace(o.out);
+    writeFileAtomic(outDir->str() + "/camera.json", [&](std::ostream& s) { writeCameraJson(s, cam, zBall); });
   }
 
   Progress progress(frames.size());
   FrameSequenceOptions fo;
-  fo.outDir = o.out;
+  fo.outDir = outDir ? outDir->str() : "";
   fo.background = bgPath;
   fo.firstBackground = bg;
   fo.sideBySide = o.sideBySide;
@@ -279,6 +281,7 @@ int runRender(const RenderOptions& o) {
   if (video) fo.sink = [&](const Image& img) { video->write(img); };
   writeFrameSequence(sc.model, shot, frames, sc.cueBall, cam, fo);
   if (video) video->finish();
+  if (outDir) outDir->commit();
   progress.update(frames.size());
   const int outW = o.sideBySide ? 2 * cam.width : cam.width;
   if (!o.out.empty())

@@ -84,7 +84,9 @@ std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult&
       const std::string path = (fs::path(out.scenesDir) / (r.cases[i].name + ".json")).string();
       if (r.cases[i].initial.ball < 0) continue;
       writeSceneWithStrike(out.scenePaths[i], path, cases[i].model, cases[i].before.ids, r.cases[i].initial.strike);
-      scenes.push_back(path);
+      scenes.push_back(out.scenesDirShown.empty()
+                           ? path
+                           : (fs::path(out.scenesDirShown) / (r.cases[i].name + ".json")).string());
     }
   }
   if (!out.reportDir.empty()) {

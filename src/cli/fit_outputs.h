@@ -13,6 +13,8 @@ namespace carom::cli {
 struct FitOutputs {
   std::string reportDir;                // "" = no report
   std::string scenesDir;                // "" = no scenes
+  std::string scenesDirShown;           // the scenes' folder as the report names it (the final
+                                        // place when scenesDir is a scratch folder; "" = scenesDir)
   std::vector<std::string> scenePaths;  // scene file of each case, in case order
   std::vector<std::string> measuredPaths;
   std::string physicsFile;  // --physics of the fit, "" if none (named in the report)

@@ -102,6 +102,10 @@ void positionResiduals(const Model& model, const Simulation& shot, const SampleS
   }
 }
 
+void infeasibleResiduals(const Model& model, Eigen::Index n, double excess, Eigen::VectorXd& r) {
+  r.setConstant(n, (model.table.length + model.table.width) * (1.0 + excess));
+}
+
 Comparison compareShot(const Model& model, const Simulation& shot, const Measurement& m, const CompareOptions& opt) {
   Comparison c;
   c.ids = shot.ids;

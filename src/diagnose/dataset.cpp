@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include "carom/core/bounds.h"
 #include "carom/core/error.h"
 #include "carom/io/scene_json.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/measure/formats.h"
 #include "diagnose/json_report.h"
 
@@ -21,7 +23,14 @@ FitCase loadFitCase(const std::string& scenePath, const std::string& measuredPat
   ReadOptions ro;
   ro.tableLength = sc.model.table.length;
   ro.tableWidth = sc.model.table.width;
+  // the scene as given must simulate: a formula law whose own values are unphysical at one of
+  // its impacts is bad input, refused in one line (a fit's trials are scored instead)
+  if (sc.strike) (void)simulate(sc);
   Measurement m = readMeasurement(measuredPath, ro);
+  // a dense track is thinned on reading: say so where the run is watched
+  if (m.thinned > 0)
+    for (const std::string& n : m.notes)
+      if (n.rfind("thinned", 0) == 0) std::fprintf(stderr, "carom: note: %s: %s\n", measuredPath.c_str(), n.c_str());
   checkAgainstScene(m, sc.model, sc.initial.ids);
   if (m.sampleCount() == 0) throw InputError(measuredPath, "no usable samples");
   FitCase c;
@@ -39,11 +48,26 @@ FitCase loadFitCase(const std::string& scenePath, const std::string& measuredPat
 std::vector<FitCase> loadDataset(const std::string& dir, int limit, const std::vector<std::string>& only,
                                  std::vector<std::string>* skipped) {
   const fs::path shots = fs::path(dir) / "shots";
-  if (!fs::is_directory(shots))
-    throw InputError(dir, "no shots/ folder (expected DIR/shots/NNN/{scene.json,measured.csv})");
+  std::error_code ec;
+  if (!fs::is_directory(shots, ec))
+    throw InputError(dir, "no shots/ folder (expected DIR/shots/NNN/{scene.json,measured.csv}, docs/real-data.md)");
+  // the shot folders; an entry whose status cannot be read (a symlink loop, a dangling link to
+  // a folder) is a shot that fails to load, not an exception from the file system
   std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(shots))
-    if (e.is_directory()) names.push_back(e.path().filename().string());
+  std::vector<std::pair<std::string, std::string>> broken;  // name, why
+  for (fs::directory_iterator it(shots, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code es;
+    const bool folder = it->is_directory(es);
+    const std::string name = it->path().filename().string();
+    if (folder) names.push_back(name);
+    else if (es && it->is_symlink()) broken.emplace_back(name, es.message());
+  }
+  if (ec) throw InputError(shots.string(), "cannot list the shots: " + ec.message());
+  std::sort(broken.begin(), broken.end());
+  for (const auto& [name, why] : broken) {
+    if (!skipped) throw InputError((shots / name).string(), "not a readable shot folder: " + why);
+    if (only.empty()) skipped->push_back(name + ": " + (shots / name).string() + ": not a readable shot folder: " + why);
+  }
   std::sort(names.begin(), names.end());
   if (!only.empty()) {
     std::vector<std::string> keep;
@@ -60,8 +84,11 @@ std::vector<FitCase> loadDataset(const std::string& dir, int limit, const std::v
   for (const std::string& n : names) {
     const fs::path sp = shots / n / "scene.json", mp = shots / n / "measured.csv";
     try {
-      for (const fs::path& p : {sp, mp})
-        if (!fs::exists(p)) throw InputError((shots / n).string(), "shot " + n + " has no " + p.filename().string());
+      for (const fs::path& p : {sp, mp}) {
+        std::error_code es;
+        if (!fs::exists(p, es)) throw InputError((shots / n).string(), "shot " + n + " has no " + p.filename().string());
+        if (fs::is_directory(p, es)) throw InputError(p.string(), "is a folder, not a file");
+      }
       out.push_back(loadFitCase(sp.string(), mp.string(), n));
     } catch (const InputError& e) {
       if (!skipped) throw;

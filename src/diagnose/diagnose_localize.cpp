@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "carom/diagnose/compare.h"
 #include "carom/diagnose/tuning.h"
 #include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
@@ -94,14 +95,34 @@ std::vector<Localized> localizeSegments(const Model& model, const Simulation& sh
 }  // namespace
 
 void localize(Context& c) {
+  const double floor = kDiagnoseTuning.floorFactor * c.floor;
+  // the scene's own strike, where it gives one, as `carom compare` reads the shot: a strike
+  // refitted to the whole track absorbs some of the physics error and moves where it shows
+  const Scene* sc = c.opt.scene;
+  bool sceneMoves = sc && sc->strike;
+  if (sc && !sceneMoves)
+    for (const BallState& b : sc->initial.balls) sceneMoves = sceneMoves || b.v.norm() > 0.0 || b.w.norm() > 0.0;
+  if (sceneMoves) {
+    Scene own = *sc;
+    own.model = c.d.baselineModel;
+    const CompareRun run = compareScene(own, c.shot.measured);
+    c.d.firstDivergence = run.comparison.firstDivergence;
+    c.d.localization = localizeSegments(own.model, run.shot, run.comparison, c.shot.measured,
+                                        std::max(run.comparison.threshold, floor));
+    c.d.localizedOnScene = true;
+    c.d.localizedOn = "the scene's own strike, as carom compare reads it";
+    return;
+  }
   const InitialFit& f = c.base.cases[0].initial;
   const Simulation s = simulateStruck(c.d.baselineModel, f.state, f.ball);
   CompareOptions co;
   co.timeOffset = f.timeOffset;
   const Comparison cmp = compareShot(c.d.baselineModel, s, c.shot.measured, co);
   c.d.firstDivergence = cmp.firstDivergence;
-  c.d.localization = localizeSegments(c.d.baselineModel, s, cmp, c.shot.measured,
-                                      std::max(cmp.threshold, kDiagnoseTuning.floorFactor * c.floor));
+  c.d.localization = localizeSegments(c.d.baselineModel, s, cmp, c.shot.measured, std::max(cmp.threshold, floor));
+  c.d.localizedOn =
+      "the baseline with its strike refitted to the whole track (the scene gives no strike), which can absorb "
+      "part of the error and move where it shows";
 }
 
 }  // namespace carom::diagnosis

@@ -160,6 +160,7 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
                                {"sliding_share", l.slidingShare},
                                {"centroid", {l.centroid.x(), l.centroid.y()}},
                                {"character", l.character}});
+  loc["on_scene_strike"] = d.localizedOnScene;
   j["localization"] = loc;
   j["confounded"] = json::array();
   for (const auto& [a, b] : d.confounded) j["confounded"].push_back({a, b});
@@ -189,6 +190,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
     o << "Noise floor (estimated from the data): " << fmt("%.2f", d.noiseFloor * 1e3) << " mm. Baseline RMSE with the "
       << "initial state fitted: " << fmt("%.2f", d.baselineRmse * 1e3) << " mm.\n\n";
     o << "## Where the baseline leaves the data\n\n";
+    if (!d.localizedOn.empty()) o << "Read from " << d.localizedOn << ".\n\n";
     if (d.firstDivergence) o << d.firstDivergence->sentence << "\n\n";
     else o << "The baseline follows the data within the divergence threshold throughout.\n\n";
     if (!d.localization.empty()) {

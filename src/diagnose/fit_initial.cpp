@@ -12,6 +12,7 @@
 #include "carom/diagnose/optimize.h"
 #include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
+#include "carom/physics/rail_formula.h"
 
 namespace carom {
 namespace {
@@ -114,7 +115,14 @@ struct Problem {
 
   // residuals over `set` (measured times up to tEnd), the first run appended with its weight
   void residuals(const VecX& x, const SampleSet& set, double tEnd, VecX& r) {
-    const Simulation shot = simulateFor(x, tEnd - offsetOf(x) + kTune.simMargin);
+    Simulation shot;
+    try {
+      shot = simulateFor(x, tEnd - offsetOf(x) + kTune.simMargin);
+    } catch (const FormulaRangeError& e) {  // a strike whose impacts no formula value allows
+      const size_t n = set.t.size() + (first ? first->t.size() : 0);
+      infeasibleResiduals(model, Eigen::Index(2 * n), e.excess(), r);
+      return;
+    }
     positionResiduals(model, shot, set, offsetOf(x), r);
     if (!first || first->t.empty()) return;
     positionResiduals(model, shot, *first, offsetOf(x), rFirst);

@@ -9,6 +9,7 @@
 #include "carom/diagnose/tuning.h"
 #include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
+#include "carom/physics/rail_formula.h"
 
 namespace carom::fitting {
 
@@ -138,7 +139,13 @@ void FitProblem::caseResiduals(const CaseData& d, const VecX& xs, VecX& r) {
   ++evals;
   State s = d.c->before;
   applyStrike(d.c->model, strikeOf(d.sb, xs), s, "fit");
-  const Simulation shot = simulateStruck(d.c->model, s, d.sb.ball, d.tEnd - xs[4] + 0.05);
+  Simulation shot;
+  try {
+    shot = simulateStruck(d.c->model, s, d.sb.ball, d.tEnd - xs[4] + 0.05);
+  } catch (const FormulaRangeError& e) {  // a trial that gives a formula law an unphysical value
+    infeasibleResiduals(d.c->model, Eigen::Index(2 * d.samples.t.size()), e.excess(), r);
+    return;
+  }
   positionResiduals(d.c->model, shot, d.samples, xs[4], r);
 }
 

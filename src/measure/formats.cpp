@@ -159,7 +159,8 @@ MeasureFormat detectMeasureFormat(const std::string& text, const std::string& so
                    "Tracker or Kinovea export or MyWebSport JSON); give --format");
 }
 
-Measurement parseMeasurement(const std::string& text, const std::string& source, const ReadOptions& opt) {
+namespace {
+Measurement parseFormat(const std::string& text, const std::string& source, const ReadOptions& opt) {
   MeasureFormat f = opt.format == MeasureFormat::Auto ? detectMeasureFormat(text, source) : opt.format;
   switch (f) {
     case MeasureFormat::Carom: return parseCaromCsv(text, source);
@@ -171,13 +172,40 @@ Measurement parseMeasurement(const std::string& text, const std::string& source,
   }
   throw InternalError("parseMeasurement: no format");
 }
+}  // namespace
+
+Measurement parseMeasurement(const std::string& text, const std::string& source, const ReadOptions& opt) {
+  Measurement m = parseFormat(text, source, opt);
+  thinMeasurement(m, opt.minSampleInterval);
+  return m;
+}
 
 Measurement readMeasurement(const std::string& path, const ReadOptions& opt) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a folder, not a measurement file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open measurement file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseMeasurement(ss.str(), path, opt);
+  // the size first, so a file too large is refused before it fills the memory
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size > 0 && double(size) > kMaxMeasurementBytes)
+    throw InputError(path, fmt("%.0f", double(size) / (1024 * 1024)) + " MB, more than the " +
+                               fmt("%.0f", kMaxMeasurementBytes / (1024 * 1024)) +
+                               " MB a measurement file may have (docs/bad-inputs.md): split it into shots");
+  std::string text;
+  if (size > 0) {
+    text.resize(size_t(size));
+    in.seekg(0);
+    in.read(text.data(), size);
+    if (in.gcount() != size) throw InputError(path, "could not read the whole file");
+  } else {  // a pipe or a special file: no size known
+    in.clear();
+    in.seekg(0);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  return parseMeasurement(text, path, opt);
 }
 
 Measurement parseCaromCsv(const std::string& text, const std::string& source) {

@@ -23,14 +23,15 @@ inline std::string lower(std::string s) {
 }
 
 // lines without their end-of-line characters
+// (a line ends at "\n", "\r\n" or a lone "\r": files pasted together from Unix, Windows and old
+// Mac tools mix them)
 inline std::vector<std::string> splitLines(const std::string& text) {
   std::vector<std::string> out;
   size_t start = 0;
   for (size_t k = 0; k <= text.size(); ++k) {
-    if (k == text.size() || text[k] == '\n') {
-      std::string l = text.substr(start, k - start);
-      if (!l.empty() && l.back() == '\r') l.pop_back();
-      out.push_back(l);
+    if (k == text.size() || text[k] == '\n' || text[k] == '\r') {
+      out.push_back(text.substr(start, k - start));
+      if (k + 1 < text.size() && text[k] == '\r' && text[k + 1] == '\n') ++k;
       start = k + 1;
     }
   }

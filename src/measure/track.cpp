@@ -70,6 +70,19 @@ Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& sou
     }
     per[size_t(tr - m.tracks.data())].push_back(r);
   }
+  // a clock in ms or µs, or a stray huge time, would make every later step walk a span no shot has
+  const RawSample* earliest = nullptr;
+  const RawSample* latest = nullptr;
+  for (const RawSample& r : rows) {
+    if (!earliest || r.t < earliest->t) earliest = &r;
+    if (!latest || r.t > latest->t) latest = &r;
+  }
+  if (earliest && latest->t - earliest->t > kMaxMeasurementSpan)
+    throw InputError(source + ":" + std::to_string(latest->line),
+                     "time " + fmt("%.6g", latest->t) + " s is " + fmt("%.3g", latest->t - earliest->t) +
+                         " s after the first row (line " + std::to_string(earliest->line) + "), more than the " +
+                         fmt("%g", kMaxMeasurementSpan) +
+                         " s a measurement may span: times in ms or µs, or one measurement file per shot?");
   int unsorted = 0, duplicates = 0, gaps = 0, averaged = 0;
   double maxApart = 0.0;
   for (size_t k = 0; k < m.tracks.size(); ++k) {
@@ -126,6 +139,31 @@ Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& sou
   for (const Track& t : m.tracks)
     if (t.samples.empty()) m.notes.push_back("ball \"" + t.ball + "\" has no usable sample");
   return m;
+}
+
+size_t thinMeasurement(Measurement& m, double minInterval) {
+  if (!(minInterval > 0.0)) return 0;
+  const size_t before = m.sampleCount();
+  double densest = INFINITY;  // smallest interval between two samples of one ball, s
+  for (Track& tr : m.tracks) {
+    std::vector<TrackSample>& s = tr.samples;
+    if (s.size() < 3) continue;
+    size_t kept = 1;
+    for (size_t i = 1; i < s.size(); ++i) {
+      densest = std::min(densest, s[i].t - s[i - 1].t);
+      if (i + 1 == s.size() || s[i].t - s[kept - 1].t >= minInterval - 1e-12) s[kept++] = s[i];
+    }
+    s.resize(kept);
+    s.shrink_to_fit();
+  }
+  const size_t dropped = before - m.sampleCount();
+  m.thinned += dropped;
+  if (dropped > 0)
+    m.notes.push_back("thinned to one sample per ball every " + fmt("%g", minInterval * 1e3) + " ms (" +
+                      std::to_string(before) + " samples, up to " + std::to_string(long(std::lround(1.0 / densest))) +
+                      " per second, became " + std::to_string(m.sampleCount()) +
+                      "): a comparison needs no denser track");
+  return dropped;
 }
 
 void checkAgainstScene(Measurement& m, const Model& model, const std::vector<std::string>& ids, double tolerance) {

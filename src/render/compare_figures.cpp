@@ -44,6 +44,9 @@ struct ErrorFigureTuning {
   // a ball with fewer samples than this is drawn as points only (a line through three samples
   // says nothing a reader can trust)
   int minSamplesForLine = 8;
+  // a ball's line keeps at most two points (the smallest and the largest error) in each of
+  // this many bins of its time span: 2 px per bin at the figure's width
+  int maxBins = 700;
 };
 constexpr ErrorFigureTuning kErrorTune{};
 
@@ -52,8 +55,17 @@ struct PathsFigureTuning {
   int width = 1600;            // px of the picture; the table fills it
   float simWidth = 2.2f;       // px: the simulated line, thinner than a sample dot so the dots
                                // stay visible where model and data agree
-  float dotSize = 6.5f;        // px: a measured sample (about 4 mm on a match table at 1600 px)
-  float insetDotSize = 11.0f;  // px: the same in the inset
+  float dotSize = 9.0f;        // px: a measured sample's ring (about 16 mm on a match table at
+                               // 1600 px), 2 px thick: the line shows through its hole
+  float insetDotSize = 13.0f;  // px: the same in the inset
+  // measured samples are drawn as open rings (the simulated line shows through them) and
+  // thinned: a ring only where the ball has moved dotSpacing ring diameters from the last one
+  // drawn, so at 600 or 60 000 frames/s the rings stay apart and the line between them shows
+  // (at 25-60 Hz and a moving ball every sample is drawn)
+  float dotSpacing = 1.6f;
+  // error ticks longer than this are cut here and end in an arrow head: a 1 m miss must not
+  // paint a long black line across the table (the error figure gives the full value)
+  double tickCapPx = 70.0;  // px
   float insetSimWidth = 3.0f;  // px
   // error ticks: one every tickStep of measurement time after the strike, the step doubled
   // (1-2-5) until a ball has at most maxTicks, so a long shot is not a hedge of ticks
@@ -94,9 +106,6 @@ Polyline pixelLine(std::vector<Vec2> pts, Rgba colour, float width, float dash =
 }
 
 // a dot with a dark edge; the divergence's cross and ring
-Marker dot(const Vec2& p, float size, const Rgba& fill, Space space = Space::Table) {
-  return makeMarker(MarkerShape::Circle, p, size, fill, space, Rgba::hex(0x0b1a2a, 0.85f), 1.0f);
-}
 Marker crossAt(const Vec2& p, float size, Space space = Space::Table) {
   return makeMarker(MarkerShape::Cross, p, size, kDivergence, space, Rgba::hex(0x000000, 0.6f), 1.0f);
 }
@@ -104,12 +113,31 @@ Marker ringAt(const Vec2& p, float size, Space space = Space::Table) {
   return makeMarker(MarkerShape::Ring, p, size, kDivergence, space);
 }
 
-// a dot per measured sample: every dark edge first, then every fill, so where a slow ball's
-// dots crowd they merge into a band of the ball's hue instead of a band of edges
-void addSampleDots(DrawList& dl, const Track& tr, float size, const Rgba& col) {
-  for (const TrackSample& s : tr.samples)
-    dl.add(makeMarker(MarkerShape::Circle, s.p, size + 2.0f, Rgba::hex(0x0b1a2a, 0.85f)));
-  for (const TrackSample& s : tr.samples) dl.add(makeMarker(MarkerShape::Circle, s.p, size, col));
+// a measured sample: an open ring in the ball's hue with a dark edge (a line, the simulated
+// path, is the model; a ring is the data, whatever the colour)
+Marker sampleRing(const Vec2& p, float size, const Rgba& col, Space space = Space::Table) {
+  return makeMarker(MarkerShape::Ring, p, size, col, space, Rgba::hex(0x0b1a2a, 0.85f), 1.0f);
+}
+
+}  // namespace
+
+std::vector<size_t> thinnedSamples(const Track& tr, double spacing) {
+  std::vector<size_t> keep;
+  for (size_t i = 0; i < tr.samples.size(); ++i)
+    if (keep.empty() || (tr.samples[i].p - tr.samples[keep.back()].p).norm() >= spacing) keep.push_back(i);
+  if (!tr.samples.empty() && keep.back() + 1 != tr.samples.size() &&
+      (tr.samples.back().p - tr.samples[keep.back()].p).norm() >= 0.5 * spacing)
+    keep.push_back(tr.samples.size() - 1);
+  return keep;
+}
+
+namespace {
+
+// the measured samples of a track as rings at least `spacing` (m) apart; returns how many
+size_t addSampleDots(DrawList& dl, const Track& tr, float size, const Rgba& col, double spacing) {
+  const std::vector<size_t> keep = thinnedSamples(tr, spacing);
+  for (size_t i : keep) dl.add(sampleRing(tr.samples[i].p, size, col));
+  return keep.size();
 }
 
 const BallErrors* errorsOf(const Comparison& c, const std::string& ball) {
@@ -129,12 +157,26 @@ Polyline simulatedLine(const ReportInput& in, const BallErrors& be, int b, float
   return sim;
 }
 
-Polyline tick(const Vec2& measured, const Vec2& simulated, float width) {
+// an error tick from a measured sample towards the simulated position at the same time, cut at
+// `cap` (m) with an arrow head when longer
+void addTick(DrawList& dl, const Vec2& measured, const Vec2& simulated, float width, double cap) {
   Polyline l;
-  l.points = {measured, simulated};
   l.stroke.colour = kTick;
   l.stroke.width = width;
-  return l;
+  const Vec2 d = simulated - measured;
+  const double len = d.norm();
+  if (!(len > cap)) {
+    l.points = {measured, simulated};
+    dl.add(l);
+    return;
+  }
+  const Vec2 u = d / len, n(-u.y(), u.x());
+  const Vec2 end = measured + cap * u;
+  l.points = {measured, end};
+  dl.add(l);
+  Polyline head = l;
+  head.points = {end - 0.18 * cap * u + 0.1 * cap * n, end, end - 0.18 * cap * u - 0.1 * cap * n};
+  dl.add(head);
 }
 
 // the tick step: 0.5 s, doubled 1-2-5 until no ball needs more than maxTicks
@@ -213,18 +255,26 @@ DrawList insetDrawList(const ReportInput& in, const ZoomRegion& z, const Camera&
   DrawList dl = tableDrawList(*in.model);
   dl.clear = Rgba::hex(0xffffff);
   const std::string& ball = c.ids[size_t(z.ball)];
+  const double ppm = pixelsPerMetre(cam, z.lo);
+  const double spacing = kPathsTune.dotSpacing * kPathsTune.insetDotSize / ppm;
   for (const BallErrors& be : c.balls) {
     const int b = indexOf(in.shot->ids, be.ball);
     dl.add(simulatedLine(in, be, b, kPathsTune.insetSimWidth));
     const Track* tr = in.measurement->find(be.ball);
     if (!tr) continue;
-    // a tick at every sample of the diverging ball while the inset follows it (later passes
-    // of the ball through the region would hatch it with long ticks)
-    if (be.ball == ball)
-      for (size_t i = 0; i < be.t.size(); ++i)
-        if (be.t[i] >= z.t0 - kPathsTune.insetTickMargin && be.t[i] <= z.t1 + kPathsTune.insetTickMargin)
-          dl.add(tick(tr->positionAt(be.t[i]), be.sim[i], 1.6f));
-    addSampleDots(dl, *tr, kPathsTune.insetDotSize, pathColour(be.ball, b));
+    // a tick at every sample drawn of the diverging ball while the inset follows it (later
+    // passes of the ball through the region would hatch it with long ticks)
+    if (be.ball == ball) {
+      Vec2 last(INFINITY, INFINITY);
+      for (size_t i = 0; i < be.t.size(); ++i) {
+        if (be.t[i] < z.t0 - kPathsTune.insetTickMargin || be.t[i] > z.t1 + kPathsTune.insetTickMargin) continue;
+        const Vec2 p = tr->positionAt(be.t[i]);
+        if ((p - last).norm() < spacing) continue;
+        last = p;
+        addTick(dl, p, be.sim[i], 1.6f, kPathsTune.tickCapPx / ppm);
+      }
+    }
+    addSampleDots(dl, *tr, kPathsTune.insetDotSize, pathColour(be.ball, b), spacing);
   }
   const Divergence& d = *c.firstDivergence;
   const Track* tr = in.measurement->find(ball);
@@ -253,7 +303,7 @@ class PathsLegend {
   void dots(const Rgba& c) {
     cloth(52);
     for (int k = 0; k < 3; ++k)
-      dl_.overlayMarkers.push_back(dot(Vec2(x_ + 12 + 14 * k, y_), kPathsTune.dotSize, c, Space::Pixel));
+      dl_.overlayMarkers.push_back(sampleRing(Vec2(x_ + 12 + 14 * k, y_), kPathsTune.dotSize, c, Space::Pixel));
     x_ += 60;
   }
   void line(const Rgba& c) {
@@ -271,7 +321,7 @@ class PathsLegend {
     l.stroke.haloWidth = 1.0f;
     dl_.overlayLines.push_back(l);
     dl_.overlayLines.push_back(pixelLine({Vec2(x_ + 26, y_ - 5), Vec2(x_ + 26, y_ + 4)}, kTick, 1.8f));
-    dl_.overlayMarkers.push_back(dot(Vec2(x_ + 26, y_ - 5), kPathsTune.dotSize, c, Space::Pixel));
+    dl_.overlayMarkers.push_back(sampleRing(Vec2(x_ + 26, y_ - 5), kPathsTune.dotSize, c, Space::Pixel));
     x_ += 60;
   }
   void ghost(const Rgba& c) {
@@ -310,14 +360,18 @@ class PathsLegend {
 };
 
 // the legend beneath the table; returns its bottom, px
-double addPathsLegend(DrawList& dl, const ReportInput& in, const Vec2& topLeft, double tickStep, bool inset) {
+double addPathsLegend(DrawList& dl, const ReportInput& in, const Vec2& topLeft, double tickStep, bool inset,
+                      double ppm) {
+  const double spacing = kPathsTune.dotSpacing * kPathsTune.dotSize / ppm;
   const Comparison& c = *in.comparison;
   const Simulation& shot = *in.shot;
   PathsLegend lg(dl, topLeft + Vec2(0, 0.5 * PathsLegend::kRow), TableStyle{});
   for (const BallErrors& be : c.balls) {
     const Rgba col = pathColour(be.ball, indexOf(shot.ids, be.ball));
     lg.dots(col);
-    lg.text(be.ball + " measured (a dot per tracked sample)");
+    const Track* tr = in.measurement->find(be.ball);
+    const size_t n = tr ? tr->samples.size() : 0;
+    lg.text(be.ball + " measured (rings; " + (n <= 1 ? std::to_string(n) + " sample)" : "samples at least " + fmt("%.0f", 1e3 * spacing) + " mm apart)"));
     lg.line(col);
     lg.text(be.ball + " simulated");
     lg.newRow();
@@ -325,6 +379,9 @@ double addPathsLegend(DrawList& dl, const ReportInput& in, const Vec2& topLeft, 
   lg.tickSample(pathColour(c.balls.empty() ? std::string("white") : c.balls.front().ball, 0));
   lg.text("error tick: a measured sample to the simulated position at the same time, every " + fmt("%g", tickStep) +
           " s (where the error is above the noise floor)");
+  lg.newRow();
+  lg.text("a tick with an arrow head is longer than " + fmt("%.0f", 1e3 * kPathsTune.tickCapPx / ppm) +
+          " mm and cut there (error.png gives its length)");
   lg.newRow();
   lg.ghost(ballColour(shot.ids.empty() ? std::string("white") : shot.ids.front()));
   lg.text("faded disc: start position");
@@ -348,8 +405,9 @@ double addPathsLegend(DrawList& dl, const ReportInput& in, const Vec2& topLeft, 
 
 // the table with every ball's simulated line, measured dots, error ticks and start positions,
 // the divergence marked and the inset's region framed
-DrawList mainDrawList(const ReportInput& in, const std::optional<ZoomRegion>& zoom, double tickStep) {
+DrawList mainDrawList(const ReportInput& in, const std::optional<ZoomRegion>& zoom, double tickStep, double ppm) {
   const Model& model = *in.model;
+  const double spacing = kPathsTune.dotSpacing * kPathsTune.dotSize / ppm;
   const Comparison& c = *in.comparison;
   const Simulation& shot = *in.shot;
   DrawList dl = tableDrawList(model);
@@ -369,9 +427,11 @@ DrawList mainDrawList(const ReportInput& in, const std::optional<ZoomRegion>& zo
       for (size_t i = 1; i < be.t.size(); ++i)
         if (std::abs(be.t[i] - tk) < std::abs(be.t[best] - tk)) best = i;
       if (std::abs(be.t[best] - tk) > 0.5 * tickStep || be.err[best] <= c.noiseFloor) continue;
-      dl.add(tick(tr->positionAt(be.t[best]), be.sim[best], 2.0f));
+      const Vec2 p = tr->positionAt(be.t[best]);
+      addTick(dl, p, be.sim[best], 2.0f, kPathsTune.tickCapPx / ppm);
+      dl.add(sampleRing(p, kPathsTune.dotSize, col));  // the tick's own sample, thinned or not
     }
-    addSampleDots(dl, *tr, kPathsTune.dotSize, col);
+    addSampleDots(dl, *tr, kPathsTune.dotSize, col, spacing);
   }
   // divergence: a cross where the measured ball was at the event blamed, a ring where it was
   // when the error passed the threshold
@@ -418,11 +478,12 @@ PathsFigure pathsFigure(const ReportInput& in) {
   // beneath the table: the legend on the left, the inset on the right
   const double legendLeft = 20, legendTop = th + 6;
   DrawList probe;
-  const double legendBottom = addPathsLegend(probe, in, Vec2(legendLeft, legendTop), f.tickStep, bool(f.zoom));
+  const double ppm = double(w) / (table.length + 2 * border);  // the table fills the width
+  const double legendBottom = addPathsLegend(probe, in, Vec2(legendLeft, legendTop), f.tickStep, bool(f.zoom), ppm);
   const int panel = std::max(int(std::ceil(legendBottom - th)) + 10, f.zoom ? ih + kInsetTitle + 14 : 0);
   f.camera = topDownCamera(table, border, w, th + panel, 0, 0, w, th);
-  f.main = mainDrawList(in, f.zoom, f.tickStep);
-  addPathsLegend(f.main, in, Vec2(legendLeft, legendTop), f.tickStep, bool(f.zoom));
+  f.main = mainDrawList(in, f.zoom, f.tickStep, ppm);
+  addPathsLegend(f.main, in, Vec2(legendLeft, legendTop), f.tickStep, bool(f.zoom), ppm);
   placeLabels(f.main, f.camera);
   if (f.zoom) {
     f.insetCamera = zoomCamera(f.zoom->lo, f.zoom->hi, iw, ih);
@@ -463,24 +524,46 @@ plot::Figure errorFigure(const Comparison& c) {
     s.markerSize = 6.0;
     const bool sparse = int(b.t.size()) < kErrorTune.minSamplesForLine;
     s.style = sparse ? plot::SeriesStyle::Points : plot::SeriesStyle::Line;
-    for (size_t i = 0; i < b.t.size(); ++i) {
+    // a dense track keeps, per bin of maxPointsPerBall in the span, its smallest and largest
+    // error: the line looks the same at any frame rate (an SVG of 700 000 points would not)
+    const double binWidth = b.t.empty() ? 0.0 : (b.t.back() - b.t.front()) / kErrorTune.maxBins;
+    for (size_t i = 0; i < b.t.size();) {
       if (!sparse && i > 0 && b.t[i] - b.t[i - 1] > kErrorTune.maxJoinGap) s.x.push_back(NAN), s.y.push_back(NAN);
-      s.x.push_back(b.t[i]);
-      s.y.push_back(b.err[i] * 1e3);
+      size_t j = i + 1;  // [i, j): one bin, unbroken by a gap
+      while (!sparse && binWidth > 0.0 && j < b.t.size() && b.t[j] - b.t[i] < binWidth &&
+             b.t[j] - b.t[j - 1] <= kErrorTune.maxJoinGap)
+        ++j;
+      size_t lo = i, hi = i;
+      for (size_t k = i; k < j; ++k) {
+        if (b.err[k] < b.err[lo]) lo = k;
+        if (b.err[k] > b.err[hi]) hi = k;
+      }
+      for (size_t k : {std::min(lo, hi), std::max(lo, hi)}) {
+        s.x.push_back(b.t[k]);
+        s.y.push_back(b.err[k] * 1e3);
+        if (lo == hi) break;
+      }
+      i = j;
     }
     f.series.push_back(std::move(s));
   }
+  // the time axis spans the data (and the events shown), not a round number before them
+  double tLo = INFINITY, tHi = -INFINITY;
+  for (const BallErrors& b : c.balls)
+    if (!b.t.empty()) tLo = std::min(tLo, b.t.front()), tHi = std::max(tHi, b.t.back());
   // the noise floor and the divergence threshold
   f.refs.push_back({plot::RefDirection::Horizontal, c.noiseFloor * 1e3,
                     "noise floor " + fmt("%.2f", c.noiseFloor * 1e3) + " mm", 0x1a7a1f, true, 2.0});
   f.refs.push_back({plot::RefDirection::Horizontal, c.threshold * 1e3,
                     "divergence threshold " + fmt("%.1f", c.threshold * 1e3) + " mm", 0xa04f00, true, 1.5});
   // every event, labelled; the one blamed for the divergence in magenta
+  // (the event blamed is labelled once, as the divergence: it may be its match or, when the data
+  // or the model alone has it, an unmatched event of the same label)
   const Divergence* dv = c.firstDivergence ? &*c.firstDivergence : nullptr;
   for (size_t k = 0; k < c.events.size(); ++k) {
     const EventMatch& e = c.events[k];
     const double t = e.measured ? e.measured->t : e.simulated->t + c.timeOffset;
-    if (dv && dv->match == int(k)) continue;
+    if (dv && (dv->match == int(k) || (e.label == dv->event && std::abs(t - dv->eventTime) < 1e-6))) continue;
     const bool both = e.measured && e.simulated;
     const std::string side = both ? "" : e.measured ? " (data only)" : " (model only)";
     f.refs.push_back({plot::RefDirection::Vertical, t, e.label + side, both ? 0x888888u : 0xe0569au, true, 1.0});
@@ -488,6 +571,13 @@ plot::Figure errorFigure(const Comparison& c) {
   if (dv)
     f.refs.push_back(
         {plot::RefDirection::Vertical, dv->eventTime, "diverges after: " + dv->event, 0xc0009c, false, 2.5});
+  for (const plot::RefLine& r : f.refs)
+    if (r.direction == plot::RefDirection::Vertical) tLo = std::min(tLo, r.value), tHi = std::max(tHi, r.value);
+  if (std::isfinite(tLo) && tHi > tLo) {
+    const double pad = 0.02 * (tHi - tLo);
+    f.x.min = tLo - pad;
+    f.x.max = tHi + pad;
+  }
   return f;
 }
 
@@ -497,7 +587,7 @@ std::vector<carom::Figure> drawCompareFigures(const std::string& dir, const Repo
   {
     writePng(dir + "/paths.png", drawPathsFigure(r, pathsFigure(in)));
     out.push_back({"paths.png",
-                   "measured samples (dots) and simulated paths (lines) in each ball's colour, error ticks "
+                   "measured samples (rings) and simulated paths (lines) in each ball's colour, error ticks "
                    "joining them at equal times, faded discs at the start positions, the divergence marked "
                    "and zoomed in an inset"});
   }

@@ -138,6 +138,12 @@ SampleSet flattenSamples(const Measurement& m, const std::vector<std::string>& i
 void positionResiduals(const Model& model, const Simulation& shot, const SampleSet& s, double timeOffset,
                        Eigen::VectorXd& r, const std::vector<double>& ballWeight = {});
 
+// The residuals of an optimiser trial that no physics allows (a rail_formula value outside
+// [0, 1] at an impact, FormulaRangeError::excess() = `excess`): `n` residuals, each the table's
+// length plus width times (1 + excess), more than any feasible trial can reach (a position error
+// is at most the table's diagonal), and growing with the excess so a search is led back.
+void infeasibleResiduals(const Model& model, Eigen::Index n, double excess, Eigen::VectorXd& r);
+
 // Label helpers: "1st", "2nd", ...; an event in words.
 std::string ordinal(int n);
 

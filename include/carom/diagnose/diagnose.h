@@ -25,6 +25,7 @@
 // aim absorbs any deflection at the cue, so they cannot be told apart from the data; the report
 // says so.
 #pragma once
+#include "carom/io/scene_json.h"
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,10 @@ struct DiagnoseOptions {
   std::vector<std::string> only;  // restrict candidates to these names (empty: all); an unknown
                                   // name is an InputError naming the closest candidate
   FitOptions fit;
+  // the scene the shot was loaded from: when it gives the strike (or a moving ball), where the
+  // baseline leaves the data is read from the scene's own state, as `carom compare` reads it;
+  // otherwise from the baseline's refitted first run (Diagnosis::localizedOn says which)
+  const Scene* scene = nullptr;
 };
 
 struct CandidateResult {
@@ -93,6 +98,9 @@ struct Diagnosis {
   std::vector<Rung> ladder;              // baseline first
   std::vector<Localized> localization;
   std::optional<Divergence> firstDivergence;  // of the baseline
+  bool localizedOnScene = false;              // localization and firstDivergence come from the
+                                              // scene's own state (else: the refitted strike)
+  std::string localizedOn;                    // that, in words, for the report
   std::vector<std::pair<std::string, std::string>> confounded;
   std::vector<std::string> notTested;   // candidates left out, with the reason
   std::vector<CandidateResult> failed;  // candidates whose fit ended worse than the baseline

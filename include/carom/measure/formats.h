@@ -22,6 +22,12 @@ const char* measureFormatName(MeasureFormat f);  // "auto", "carom", "pixel", ..
 // Throws InputError for an unknown name (with the closest known one).
 MeasureFormat measureFormatFromName(const std::string& name);
 
+// Bytes of a measurement file, at most. A carom CSV row is about 33 bytes, so 256 MB are some
+// 8 million rows: 45 minutes of three balls at 1000 frames/s, past any shot or match file of
+// one shot. Reading costs about 6 bytes of memory per byte of file before the thinning, so the
+// limit keeps a read under 2 GB; a larger file is refused before it is read.
+inline constexpr double kMaxMeasurementBytes = 256.0 * 1024 * 1024;
+
 struct ReadOptions {
   MeasureFormat format = MeasureFormat::Auto;
   // pixel tracks: nose corners in pixels (lower-left, lower-right, upper-right, upper-left);
@@ -30,6 +36,11 @@ struct ReadOptions {
   double tableLength = 2.84;  // L of the table the pixel corners span, m
   double tableWidth = 1.42;   // W, m
   std::string shotId;         // mywebsport: PathTrackingId to pick from a match file ("" = first)
+  // s: each ball's track is thinned to one sample per this interval (thinMeasurement, noted);
+  // 0 keeps every row. 1 ms keeps a 1000 frames/s camera whole: a ball at 10 m/s moves 1 cm
+  // between samples, finer than any rebound or contact the comparison reads, while a denser
+  // track (a 60 kHz synthetic one: 2 million rows) would cost memory and time for nothing.
+  double minSampleInterval = 1e-3;
 };
 
 // Picks the format from the file name and the first bytes (JSON with PathTracking -> mywebsport,
@@ -37,7 +48,9 @@ struct ReadOptions {
 // a "Time" column with X/Y columns -> kinovea). Throws InputError when nothing fits.
 MeasureFormat detectMeasureFormat(const std::string& text, const std::string& source);
 
-// Reads a measurement from text or a file in the given (or detected) format.
+// Reads a measurement from text or a file in the given (or detected) format, then thins it
+// (ReadOptions::minSampleInterval). A file larger than kMaxMeasurementBytes is refused
+// before it is read (InputError naming the file and the limit).
 Measurement parseMeasurement(const std::string& text, const std::string& source, const ReadOptions& opt = {});
 Measurement readMeasurement(const std::string& path, const ReadOptions& opt = {});
 

@@ -39,6 +39,7 @@ struct Measurement {
   std::string format;              // reader that produced it: "carom", "pixel", "tracker", ...
   std::vector<Track> tracks;       // one per ball, in order of first appearance
   std::vector<std::string> notes;  // repairs and assumptions, one sentence each
+  size_t thinned = 0;              // samples dropped by thinMeasurement (its note says why)
 
   const Track* find(const std::string& ball) const;  // nullptr when absent
   Track* find(const std::string& ball);
@@ -50,6 +51,10 @@ struct Measurement {
 // One row as a reader found it; x or y NaN marks a gap. `line` is the 1-based line (or record
 // number) in the source, for messages.
 inline constexpr double kMaxSameTimeDistance = 0.25;  // m: a fast ball within one 50 Hz frame
+// s: the longest span of times a measurement may have. A shot lasts under a minute (longer ones
+// get a warning); an hour is past any shot and catches times in ms or µs (or a stray 1e300)
+// before an alignment or an event search walks them.
+inline constexpr double kMaxMeasurementSpan = 3600.0;
 
 struct RawSample {
   double t = 0.0;
@@ -61,7 +66,8 @@ struct RawSample {
 // Sorts rows per ball by time, turns NaN positions into gaps, drops exact duplicates (noted),
 // averages two different positions of one ball at one time when they are at most
 // kMaxSameTimeDistance apart (noted: a clock snapped to a coarse grid does that) and throws
-// InputError when they are further apart, or for a non-finite time.
+// InputError when they are further apart, for a non-finite time, or for times spanning more
+// than kMaxMeasurementSpan.
 Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& source, const std::string& format);
 
 // Checks a measurement against the balls of a scene: every track must name a known ball
@@ -70,6 +76,14 @@ Measurement buildMeasurement(std::vector<RawSample> rows, const std::string& sou
 // outside is an InputError (wrong units, wrong table or a mirrored axis).
 void checkAgainstScene(Measurement& m, const Model& model, const std::vector<std::string>& ids,
                        double tolerance = 0.02);
+
+// Keeps, per ball, the first sample, then each sample at least `minInterval` s after the last one
+// kept, and always the last sample; gap times stay. A measurement denser than the comparison
+// needs (a 60 kHz synthetic track, a high-speed camera) so costs memory and time in proportion
+// to what a model comparison can use, not to the file. Adds a note saying what was thinned
+// (rows before and after, the densest rate found) and returns the number of samples dropped;
+// minInterval <= 0 keeps everything.
+size_t thinMeasurement(Measurement& m, double minInterval);
 
 // Renames tracks: `map` from the name in the file to the scene's ball id.
 void renameBalls(Measurement& m, const std::map<std::string, std::string>& map);

@@ -6,15 +6,31 @@
 // centre along the cushion, m/s, >= 0), theta (incidence from the normal, rad, atan2(vt, vn)) and
 // every named parameter of the law. Functions: those of muparser (sin cos exp sqrt abs min max
 // ...). Each formula must give a finite value in [0, 1] wherever it is evaluated; a value outside
-// is bad input (InputError naming the key), thrown at that impact.
+// is a FormulaRangeError (an InputError naming the key), thrown at that impact. A scene whose own
+// values give one is refused in one line; an optimiser trial that gives one (a fit moving the
+// law's parameters or a strike) is scored as infeasible instead (infeasibleResiduals, compare.h).
 #pragma once
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "carom/core/error.h"
 #include "carom/physics/law.h"
 
 namespace carom {
+
+// A formula's value outside [0, 1] (or not a number) at an impact. `excess` is how far outside,
+// |value - nearest end| (1 for a value that is not a number), so an optimiser can score how
+// infeasible a trial is.
+class FormulaRangeError : public InputError {
+ public:
+  FormulaRangeError(const std::string& where, const std::string& what, double excess)
+      : InputError(where, what), excess_(excess) {}
+  double excess() const { return excess_; }
+
+ private:
+  double excess_;
+};
 
 struct RailFormulaSpec {
   std::string e;   // rail restitution, -; empty: Han Eq. 26

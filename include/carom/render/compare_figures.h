@@ -1,6 +1,7 @@
 // The figures of a comparison (what `carom compare` and each rung of `carom diagnose` write):
-//   paths.png            measured samples as dots and simulated paths as lines (same hue per
-//                        ball) on the table, error ticks joining a measured sample to the
+//   paths.png            measured samples as open rings (thinned to some ring diameters apart, so
+//                        the line shows at any frame rate) and simulated paths as lines (same hue
+//                        per ball) on the table, error ticks joining a measured sample to the
 //                        simulated position at the same time, faded discs at the start
 //                        positions, the divergence marked and an inset zoomed on it with its
 //                        frame and scale (the renderer's draw lists);
@@ -46,6 +47,10 @@ struct PathsFigure {
   double tickStep = 0.0;       // s between error ticks in the main view
 };
 PathsFigure pathsFigure(const ReportInput& in);
+
+// The samples of `tr` paths.png draws: the first, then each at least `spacing` (m) from the last
+// one kept, and the last when it is half a spacing away (indices into tr.samples).
+std::vector<size_t> thinnedSamples(const Track& tr, double spacing);
 Image drawPathsFigure(Renderer& r, const PathsFigure& f);
 
 // Writes DIR/paths.png, DIR/error.png and DIR/error.svg; returns the PNGs with captions

@@ -95,7 +95,8 @@ double evaluate(mu::Parser& p, const Evaluator& ev, const RailFormulaData& d, co
     char buf[160];
     std::snprintf(buf, sizeof buf, " gives %s = %g at vn = %.4g m/s, theta = %.4g rad; it must lie in [0, 1]", key, x,
                   ev.vars[0], ev.vars[2]);
-    throw InputError(d.where + "." + key, "formula \"" + expr + "\"" + buf);
+    const double excess = std::isfinite(x) ? std::max(x - 1.0, -x) : 1.0;
+    throw FormulaRangeError(d.where + "." + key, "formula \"" + expr + "\"" + buf, excess);
   }
   return x;
 }
