@@ -482,6 +482,8 @@ PathsFigure pathsFigure(const ReportInput& in) {
   const double legendBottom = addPathsLegend(probe, in, Vec2(legendLeft, legendTop), f.tickStep, bool(f.zoom), ppm);
   const int panel = std::max(int(std::ceil(legendBottom - th)) + 10, f.zoom ? ih + kInsetTitle + 14 : 0);
   f.camera = topDownCamera(table, border, w, th + panel, 0, 0, w, th);
+  f.sampleSpacing = kPathsTune.dotSpacing * kPathsTune.dotSize / ppm;
+  f.tickCap = kPathsTune.tickCapPx / ppm;
   f.main = mainDrawList(in, f.zoom, f.tickStep, ppm);
   addPathsLegend(f.main, in, Vec2(legendLeft, legendTop), f.tickStep, bool(f.zoom), ppm);
   placeLabels(f.main, f.camera);

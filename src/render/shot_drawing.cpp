@@ -219,15 +219,19 @@ void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std
     const auto it = std::find(ids.begin(), ids.end(), tr.ball);
     if (it == ids.end() || tr.empty() || tr.t0() > tMeas) continue;
     const Rgba c = pathColour(tr.ball, int(it - ids.begin()));
-    // the trail: every sample so far, as small dots
+    // the trail: the samples so far as small dots, one every kTrailSpacing of track (at 600 or
+    // 60 000 frames/s every sample would merge into a rope over the simulated path)
     const TrackSample* last = nullptr;
+    const TrackSample* drawn = nullptr;
     for (const TrackSample& s : tr.samples) {
       if (s.t > tMeas) break;
+      last = &s;
+      if (drawn && (s.p - drawn->p).norm() < kTrailSpacing) continue;
+      drawn = &s;
       Marker d = makeMarker(MarkerShape::Circle, s.p, std::max(3.0f, 0.3f * st.markerSize), c.withAlpha(0.8f),
                             Space::Table, st.pathHalo, 0.75f);
       d.z = z;
       dl.add(d);
-      last = &s;
     }
     if (!last) continue;
     // the latest measured position: a ring the size of the ball, drawn over the trail
@@ -235,6 +239,41 @@ void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std
     ring.z = z;
     dl.add(ring);
   }
+  addMeasuredLegend(dl, st);
+}
+
+void addMeasuredLegend(DrawList& dl, const ShotStyle& st) {
+  // in the frame's top-left corner (on the rail of a top view, on a video frame's edge), white on a
+  // dark halo so it reads on wood, cloth or video; the symbols in that ink, not in a ball's colour
+  const float size = std::max(12.0f, st.labelSize);
+  const Rgba ink = Rgba::hex(0xffffff), halo = Rgba::hex(0x000000, 0.85f);
+  const float dot = std::max(3.0f, 0.3f * st.markerSize), ringSize = std::max(8.0f, st.markerSize);
+  double x = 0.8 * size, y = 1.0 * size;
+  auto text = [&](const std::string& t) {
+    Label l = pixelLabel(t, Vec2(x, y), size, ink, Align::Start, Align::Centre);
+    l.halo = halo;
+    dl.add(l);
+    x += textWidth(t, size) + 1.2 * size;
+  };
+  for (int k = 0; k < 3; ++k)
+    dl.overlayMarkers.push_back(
+        makeMarker(MarkerShape::Circle, Vec2(x + k * 1.6 * dot + dot, y), dot, ink, Space::Pixel, halo, 1.0f));
+  x += 5.0 * dot + 0.4 * size;
+  text("measured (tracked samples)");
+  dl.overlayMarkers.push_back(makeMarker(MarkerShape::Ring, Vec2(x + 0.5 * ringSize, y), ringSize, ink, Space::Pixel,
+                                         halo, 1.0f));
+  x += ringSize + 0.4 * size;
+  text("latest measured position");
+  Polyline line;
+  line.points = {Vec2(x, y), Vec2(x + 2.0 * size, y)};
+  line.space = Space::Pixel;
+  line.stroke.colour = ink;
+  line.stroke.width = std::max(2.0f, st.pathWidth);
+  line.stroke.halo = halo;
+  line.stroke.haloWidth = 1.0f;
+  dl.overlayLines.push_back(line);
+  x += 2.0 * size + 0.4 * size;
+  text("simulated (balls and paths)");
 }
 
 DrawList diagramDrawList(const Model& model, const Simulation& shot, int cueBall, const ShotStyle& st) {

@@ -3,9 +3,12 @@
 // temporary one.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "fixtures.h"
@@ -322,4 +325,133 @@ TEST_CASE("measurement quirks docs/conventions.md section 6 allows are read, wit
     CHECK(msg.find("carom: note: ") != std::string::npos);
     CHECK(fs::exists(dir / "report" / "report.md"));
   }
+}
+
+TEST_CASE("hostile measurement files: one clear line, exit 1, no report", "[cli]") {
+  std::string binary = "t,ball";
+  for (int i = 0; i < 4000; ++i) binary += char((i * 37 + 11) % 256);
+  const std::vector<Case> cases = {
+      {"truncated.csv", "t,ball,x,y\n0,white,0.6,0.4\n0.02,white,0.61,0.4\n0.04,whi", kCmp, 1, {":4:", "fields"}},
+      {"binary.bin", binary, kCmp, 1, {"--format"}},
+      {"nul_bytes.csv", std::string("t,ball,x,y\n0,white,0.6,0.4\n\0\0\0\0,white,0.6,0.4\n", 44), kCmp, 1, {":3:"}},
+      {"inf_time.csv", "t,ball,x,y\n0,white,0.6,0.4\ninf,white,0.61,0.4\n", kCmp, 1, {":3:", "time"}},
+      {"huge_time.csv", "t,ball,x,y\n0,white,0.6,0.4\n0.02,white,0.61,0.4\n1e300,white,0.62,0.4\n", kCmp, 1,
+       {":4:", "3600 s"}},
+      {"duplicate_far.csv", "t,ball,x,y\n0,white,0.6,0.4\n0.02,white,0.61,0.4\n0.02,white,1.9,0.9\n", kCmp, 1,
+       {":4:", "two different positions"}},
+      {"huge_position.csv", "t,ball,x,y\n0,white,1e300,0.4\n0.02,white,1e300,0.4\n0.04,white,0.6,0.4\n", kCmp, 1,
+       {"outside"}},
+  };
+  for (const Case& c : cases) check(c);
+}
+
+TEST_CASE("a measurement file over 256 MB is refused at once, naming the file and the limit", "[cli]") {
+  const fs::path dir = tempDir("bad_huge_file");
+  write(dir / "scene.json", kScene);
+  write(dir / "huge.csv", "t,ball,x,y\n0,white,0.6,0.4\n");
+  fs::resize_file(dir / "huge.csv", std::uintmax_t(300) << 20);  // sparse: no disk, no time
+  for (const std::string cmd : {"compare DIR/scene.json DIR/huge.csv --report DIR/out",
+                                "fit DIR/scene.json DIR/huge.csv --out DIR/out",
+                                "diagnose DIR/scene.json DIR/huge.csv --report DIR/out",
+                                "empirical DIR/scene.json DIR/huge.csv --out DIR/out"}) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string err = (dir / "stderr.txt").string();
+    const int rc = runCli(replaceAll(cmd, "DIR", dir.string()), "/dev/null", err);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::string msg = slurp(err);
+    INFO(cmd << "\n" << msg);
+    CHECK(rc == 1);
+    CHECK(std::count(msg.begin(), msg.end(), '\n') == 1);
+    CHECK(msg.find("huge.csv") != std::string::npos);
+    CHECK(msg.find("256 MB") != std::string::npos);
+    CHECK(seconds < 10.0);
+    size_t left = 0;
+    for (const auto& e : fs::directory_iterator(dir)) left += e.path().filename().string().find("out") != std::string::npos;
+    CHECK(left == 0);
+  }
+}
+
+TEST_CASE("odd but readable measurements run and say what they dropped", "[cli]") {
+  // mixed line endings; one ball of two; infinite or NaN positions; a position at 1e300 (off the
+  // table); exact duplicate rows; a track at 20 kHz (thinned to 1 ms)
+  std::string dense = "t,ball,x,y\n";
+  for (int i = 0; i <= 20000; ++i)
+    dense += std::to_string(i / 20000.0) + ",white," + std::to_string(0.6 + 0.5 * i / 20000.0) + ",0.4\n";
+  const std::vector<std::tuple<std::string, std::string, std::string>> files = {
+      {"mixed_endings.csv", "t,ball,x,y\r\n0,white,0.6,0.4\n0.02,white,0.61,0.4\r0.04,white,0.62,0.4\r\n", ""},
+      {"one_ball.csv", "t,ball,x,y\n0,white,0.6,0.4\n0.02,white,0.61,0.4\n", "\"red\" of the scene has no track"},
+      {"inf_position.csv", "t,ball,x,y\n0,white,0.6,0.4\n0.02,white,inf,0.4\n0.04,white,nan,-inf\n0.06,white,0.63,0.4\n",
+       "treated as gaps"},
+      {"far_position.csv", "t,ball,x,y\n0,white,0.6,0.4\n0.02,white,1e300,0.4\n0.04,white,0.62,0.4\n0.06,white,0.63,0.4\n",
+       "outside the table"},
+      {"duplicate_rows.csv", "t,ball,x,y\n0,white,0.6,0.4\n0,white,0.6,0.4\n0.02,white,0.61,0.4\n", "duplicated rows dropped"},
+      {"dense.csv", dense, "thinned to one sample per ball every 1 ms"},
+  };
+  for (const auto& [name, text, note] : files) {
+    const fs::path dir = tempDir("odd_" + name);
+    write(dir / name, text);
+    write(dir / "scene.json", kScene);
+    const std::string err = (dir / "stderr.txt").string();
+    const int rc = runCli("compare " + (dir / "scene.json").string() + " " + (dir / name).string() + " --report " +
+                              (dir / "report").string(),
+                          "/dev/null", err);
+    const std::string msg = slurp(err);
+    INFO(name << "\n" << msg);
+    CHECK(rc == 0);
+    CHECK(msg.find(note) != std::string::npos);
+    CHECK(msg.find("error") == std::string::npos);
+    CHECK(fs::exists(dir / "report" / "report.md"));
+    CHECK(fs::exists(dir / "report" / "report.json"));
+  }
+}
+
+TEST_CASE("hostile dataset folders: one line naming the shot, exit 1, nothing written", "[cli]") {
+  const fs::path dir = tempDir("bad_datasets");
+  auto shot = [&](const fs::path& ds, const std::string& n) {
+    fs::create_directories(ds / "shots" / n);
+    write(ds / "shots" / n / "scene.json", kScene);
+    write(ds / "shots" / n / "measured.csv", "t,ball,x,y\n0,white,0.6,0.4\n0.02,white,0.61,0.4\n");
+  };
+  // a symlink loop among the shots
+  shot(dir / "loop", "001");
+  fs::create_symlink("b", dir / "loop" / "shots" / "a");
+  fs::create_symlink("a", dir / "loop" / "shots" / "b");
+  // measured.csv a folder (unreadable as a file; as root, chmod 000 would not stop a read, so a
+  // file made unreadable by its mode cannot be tested here)
+  shot(dir / "folder_file", "001");
+  fs::remove(dir / "folder_file" / "shots" / "001" / "measured.csv");
+  fs::create_directories(dir / "folder_file" / "shots" / "001" / "measured.csv");
+  // a scene.json linking to nothing
+  shot(dir / "dangling", "001");
+  fs::remove(dir / "dangling" / "shots" / "001" / "scene.json");
+  fs::create_symlink("nothing.json", dir / "dangling" / "shots" / "001" / "scene.json");
+  // 10 000 empty shot folders
+  for (int i = 0; i < 10000; ++i) fs::create_directories(dir / "empty" / "shots" / std::to_string(10000 + i));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"loop", "Too many levels of symbolic links"},
+      {"folder_file", "measured.csv: is a folder"},
+      {"dangling", "no scene.json"},
+      {"empty", "shot 10000 has no scene.json"},
+  };
+  for (const auto& [name, mention] : cases)
+    for (const std::string cmd : {"fit --dataset DS --out OUT", "diagnose --dataset DS --report OUT",
+                                  "empirical --dataset DS --out OUT"}) {
+      const fs::path out = dir / ("out_" + name);
+      const std::string args =
+          replaceAll(replaceAll(cmd, "DS", (dir / name).string()), "OUT", out.string());
+      const auto start = std::chrono::steady_clock::now();
+      const std::string err = (dir / "stderr.txt").string();
+      const int rc = runCli(args, "/dev/null", err);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const std::string msg = slurp(err);
+      INFO("carom " << args << "\n" << msg);
+      CHECK(rc == 1);
+      CHECK(msg.rfind("carom: error: ", 0) == 0);
+      CHECK(std::count(msg.begin(), msg.end(), '\n') == 1);
+      CHECK(msg.find(mention) != std::string::npos);
+      CHECK(seconds < 10.0);
+      size_t left = 0;
+      for (const auto& e : fs::directory_iterator(dir)) left += e.path().filename().string().find("out_") != std::string::npos;
+      CHECK(left == 0);
+    }
 }

@@ -87,11 +87,20 @@ TEST_CASE("compare warns on a clock in ms and on a measurement of another scene"
     }
   }
   std::ofstream(dir / "ms.csv") << ms;
+  // (the shot lasts 10.8 s: in ms its times span 10 800 "s", past the hour a measurement may
+  // span, so it is refused naming the line; a clock in ms over a span under the hour only warns)
   const CliRun a =
       runCarom("compare " + scene + " " + (dir / "ms.csv").string() + " --report " + (dir / "a").string(), dir);
-  CHECK(a.rc == 0);
-  CHECK(a.err.find("carom: warning:") != std::string::npos);
-  CHECK(a.err.find("in ms") != std::string::npos);
+  CHECK(a.rc == 1);
+  CHECK(a.err.find("carom: error: ") != std::string::npos);
+  CHECK(a.err.find("times in ms") != std::string::npos);
+  CHECK(!std::filesystem::exists(dir / "a"));
+  std::ofstream(dir / "ms_short.csv") << "t,ball,x,y\n0,white,0.5,0.35\n100,white,0.5,0.35\n";
+  const CliRun a2 =
+      runCarom("compare " + scene + " " + (dir / "ms_short.csv").string() + " --report " + (dir / "a2").string(), dir);
+  CHECK(a2.rc == 0);
+  CHECK(a2.err.find("carom: warning:") != std::string::npos);
+  CHECK(a2.err.find("in ms") != std::string::npos);
   // the measurement against a scene with its balls elsewhere
   std::ofstream(dir / "other.json")
       << R"({"balls": [{"id": "white", "pos": [1.5, 0.9]}, {"id": "red", "pos": [0.5, 1.0]}],

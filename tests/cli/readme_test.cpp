@@ -47,6 +47,7 @@ std::vector<std::string> readmeCommands() {
 int runReadme(const std::string& name, const std::vector<std::string>& picks) {
   const fs::path dir = tempDir("cli_readme_" + name);
   fs::create_directory_symlink(fs::path(CAROM_SOURCE_DIR) / "scenes", dir / "scenes");
+  fs::create_directory_symlink(fs::path(CAROM_SOURCE_DIR) / "examples", dir / "examples");
   fs::create_directories(dir / "out");
   const bool render = hasRenderer(dir);
   const bool ffmpeg = std::system("command -v ffmpeg >/dev/null 2>&1") == 0;
@@ -56,7 +57,9 @@ int runReadme(const std::string& name, const std::vector<std::string>& picks) {
     for (const char* s : kSlow) slow = slow || c.find(s) != std::string::npos;
     for (const std::string& p : picks) picked = picked || c.find(p) != std::string::npos;
     const std::string sub = c.substr(12, c.find(' ', 12) - 12);
-    if (slow || !picked || (!render && (sub == "render" || sub == "diagram" || sub == "sheet"))) continue;
+    // the real shots live outside the repository: scripts/readme_commands.sh runs them with CAROM_DATA
+    const bool external = c.find("CAROM_DATA") != std::string::npos;
+    if (slow || external || !picked || (!render && (sub == "render" || sub == "diagram" || sub == "sheet"))) continue;
     if (!ffmpeg && c.find("--video") != std::string::npos) continue;
     const std::string run = "cd " + dir.string() + " && " + std::string(CAROM_BINARY) + c.substr(11) + " >" +
         (dir / "stdout.txt").string() + " 2>" + (dir / "stderr.txt").string();
@@ -91,5 +94,20 @@ TEST_CASE("the README's compare example runs as written on the shipped measureme
 }
 
 TEST_CASE("the README's fit and held-physics compare run as written", "[cli][readme]") {
-  CHECK(runReadme("fit", {"carom fit ", "--physics out/fit/fit.json"}) == 2);
+  CHECK(runReadme("fit", {"carom fit scenes/", "--physics out/fit/fit.json"}) == 2);
+}
+
+TEST_CASE("the README's dataset commands run as written on the bundled dataset", "[cli][readme]") {
+  CHECK(runReadme("dataset", {"--dataset examples/dataset"}) == 2);
+}
+
+TEST_CASE("the README's commands write only under out/", "[cli][readme]") {
+  std::regex out(R"((?:-o|--out|--events|--json|--report|--video|--write-scene|--write-scenes|--plot)\s+(\S+))");
+  for (const std::string& c : readmeCommands())
+    for (auto it = std::sregex_iterator(c.begin(), c.end(), out); it != std::sregex_iterator(); ++it) {
+      INFO(c);
+      CHECK((*it)[1].str().rfind("out/", 0) == 0);
+    }
+  // and git ignores out/
+  CHECK(slurp(std::string(CAROM_SOURCE_DIR) + "/.gitignore").find("/out/") != std::string::npos);
 }

@@ -157,7 +157,7 @@ struct Case {
   }
 };
 
-Case divergingCase() {
+Case divergingCase(double dt = 0.02) {
   Case k;
   k.shot = test::run(k.scene);
   for (const Event& e : k.shot.events)
@@ -170,7 +170,7 @@ Case divergingCase() {
   for (size_t i = 0; i < k.shot.ids.size(); ++i) {
     Track tr;
     tr.ball = k.shot.ids[i];
-    for (double t = k.shot.startTime(); t <= k.shot.restTime + 0.2; t += 0.02) {
+    for (double t = k.shot.startTime(); t <= k.shot.restTime + 0.2; t += dt) {
       Vec2 p = k.shot.stateAt(k.scene.model, int(i), t).p + Vec2(noise(rng), noise(rng));
       if (i == 0 && t > k.tCushion) p += 0.08 * (t - k.tCushion) * Vec2(0.6, 0.8);
       tr.samples.push_back({t, p});
@@ -193,12 +193,19 @@ TEST_CASE("paths.png: measured samples as dots, simulated as lines, error ticks,
   const render::Rgba white = render::pathColour("white", 0);
   const BallErrors& be = k.c.balls[0];
   REQUIRE(be.ball == "white");
-  // one dot per measured sample, in the ball's colour, much wider than its simulated line
+  // an open ring per measured sample a ring spacing from the last one drawn (every sample of a
+  // moving ball at 50 Hz), in the ball's colour, much wider than its simulated line
   size_t dots = 0;
   float dotSize = 0;
   for (const render::Marker& mk : f.main.markers)
-    if (mk.shape == render::MarkerShape::Circle && same(mk.fill, white)) ++dots, dotSize = mk.size;
-  CHECK(dots == k.m.tracks[0].samples.size());
+    if (mk.shape == render::MarkerShape::Ring && same(mk.fill, white)) ++dots, dotSize = mk.size;
+  const size_t drawn = render::thinnedSamples(k.m.tracks[0], f.sampleSpacing).size();
+  CHECK(dots >= drawn);
+  CHECK(dots <= drawn + 16);  // and the sample of each error tick
+  CHECK(drawn >= 50);                              // the path is drawn all along
+  CHECK(drawn < k.m.tracks[0].samples.size());     // where the ball is slow, thinned
+  CHECK(f.sampleSpacing > 0.01);
+  CHECK(f.sampleSpacing < 0.05);
   size_t solid = 0, dashed = 0;
   float simWidth = 0;
   for (const render::Polyline& l : f.main.lines)
@@ -209,16 +216,19 @@ TEST_CASE("paths.png: measured samples as dots, simulated as lines, error ticks,
   CHECK(dotSize >= 2.5f * simWidth);
   // error ticks: each joins a measured sample to the simulated position at the same time, at
   // most ~14 per ball, and only where the error is above the noise floor
+  // (a tick longer than the cap is cut there, towards the simulated position)
   int ticks = 0;
   for (const render::Polyline& l : f.main.lines) {
     if (l.points.size() != 2) continue;
-    for (size_t i = 0; i < be.t.size(); ++i)
-      if ((l.points[0] - k.m.tracks[0].positionAt(be.t[i])).norm() < 1e-12 &&
-          (l.points[1] - be.sim[i]).norm() < 1e-12) {
-        ++ticks;
-        CHECK((l.points[1] - l.points[0]).norm() == Approx(be.err[i]).epsilon(1e-9));
-        CHECK(be.err[i] > k.c.noiseFloor);
-      }
+    for (size_t i = 0; i < be.t.size(); ++i) {
+      const Vec2 meas = k.m.tracks[0].positionAt(be.t[i]);
+      if ((l.points[0] - meas).norm() > 1e-12) continue;
+      const Vec2 d = l.points[1] - l.points[0];
+      if (std::abs(d.x() * (be.sim[i] - meas).y() - d.y() * (be.sim[i] - meas).x()) > 1e-9 * be.err[i]) continue;
+      ++ticks;
+      CHECK(d.norm() == Approx(std::min(be.err[i], f.tickCap)).epsilon(1e-9));
+      CHECK(be.err[i] > k.c.noiseFloor);
+    }
   }
   CHECK(ticks >= 5);
   CHECK(ticks <= 16);
@@ -235,7 +245,8 @@ TEST_CASE("paths.png: measured samples as dots, simulated as lines, error ticks,
       if (l.text.find(s) != std::string::npos) return true;
     return false;
   };
-  CHECK(has(f.main, "white measured (a dot per tracked sample)"));
+  CHECK(has(f.main, "white measured (rings"));
+  CHECK(has(f.main, "arrow head"));
   CHECK(has(f.main, "white simulated"));
   CHECK(has(f.main, "error tick"));
   CHECK(has(f.main, "faded disc: start position"));
@@ -267,16 +278,25 @@ TEST_CASE("paths.png pixels: a measured dot where the sample is, the inset's fra
   static render::Renderer r;
   const render::Image img = render::drawPathsFigure(r, f);
   REQUIRE(img.width == f.camera.width);
-  // a late white sample, several cm off the simulated line: its dot is white on the cloth
+  // a late white sample drawn, several cm off the simulated line: its ring is white on the
+  // cloth, and its hole shows the cloth (a line or a ring beneath would show through)
   const BallErrors& be = k.c.balls[0];
+  const Track& tr = k.m.tracks[0];
   int checked = 0;
-  for (size_t i = 0; i < be.t.size() && checked < 5; ++i) {
-    if (be.err[i] < 0.04) continue;
-    const Vec2 p = k.m.tracks[0].positionAt(be.t[i]);
+  for (size_t i : render::thinnedSamples(tr, f.sampleSpacing)) {
+    if (checked == 5) break;
+    const Vec2 p = tr.samples[i].p;
+    if ((tr.samples[i].p - be.sim[i]).norm() < 0.04) continue;
     const Vec2 px = f.camera.project(Vec3(p.x(), p.y(), 0.0));
-    const uint8_t* c = img.at(int(std::lround(px.x())), int(std::lround(px.y())));
-    INFO("sample at t = " << be.t[i]);
-    CHECK(std::min({c[0], c[1], c[2]}) > 200);
+    INFO("sample at t = " << tr.samples[i].t);
+    int white = 0;
+    for (const Vec2& d : {Vec2(3.5, 0), Vec2(-3.5, 0), Vec2(0, 3.5), Vec2(0, -3.5)}) {
+      const uint8_t* c = img.at(int(std::lround(px.x() + d.x())), int(std::lround(px.y() + d.y())));
+      white += std::min({c[0], c[1], c[2]}) > 200;
+    }
+    CHECK(white >= 3);
+    const uint8_t* hole = img.at(int(std::lround(px.x())), int(std::lround(px.y())));
+    CHECK(std::min({hole[0], hole[1], hole[2]}) < 200);
     ++checked;
   }
   CHECK(checked == 5);
@@ -293,4 +313,76 @@ TEST_CASE("paths.png pixels: a measured dot where the sample is, the inset's fra
   }
   CHECK(dark == f.insetCamera.height - 20);
   CHECK(bright > 200);
+}
+
+TEST_CASE("paths.png at 6000 frames/s: the rings stay apart, so the simulated line shows between them", "[render]") {
+  const Case sparse = divergingCase(0.02), dense = divergingCase(1.0 / 6000.0);
+  const render::PathsFigure fs = render::pathsFigure(sparse.in()), fd = render::pathsFigure(dense.in());
+  const render::Rgba white = render::pathColour("white", 0);
+  auto rings = [&](const render::DrawList& dl) {
+    std::vector<Vec2> out;
+    for (const render::Marker& mk : dl.markers)
+      if (mk.shape == render::MarkerShape::Ring && same(mk.fill, white)) out.push_back(mk.p);
+    return out;
+  };
+  const std::vector<Vec2> rs = rings(fs.main), rd = rings(fd.main);
+  INFO("rings at 50 Hz: " << rs.size() << ", at 6000 Hz: " << rd.size() << " of "
+                          << dense.m.tracks[0].samples.size() << " samples");
+  CHECK(dense.m.tracks[0].samples.size() > 100 * rd.size() / 2);
+  CHECK(rd.size() < 2 * rs.size() + 20);  // about as many rings as at a tracker's rate
+  // the thinned rings are a spacing apart along the track (the ticks' own samples aside)
+  const std::vector<size_t> kept = render::thinnedSamples(dense.m.tracks[0], fd.sampleSpacing);
+  for (size_t j = 1; j + 1 < kept.size(); ++j)
+    CHECK((dense.m.tracks[0].samples[kept[j]].p - dense.m.tracks[0].samples[kept[j - 1]].p).norm() >=
+          fd.sampleSpacing - 1e-12);
+  // the inset is thinned too: no more rings than its own spacing allows
+  size_t insetRings = 0;
+  for (const render::Marker& mk : fd.inset.markers) insetRings += mk.shape == render::MarkerShape::Ring;
+  CHECK(insetRings < 3000);
+  // and the error figure keeps a bounded envelope of each ball's error
+  const plot::Figure ef = render::errorFigure(dense.c);
+  for (const plot::Series& ser : ef.series) CHECK(ser.x.size() <= 2 * 700 + 200);
+}
+
+TEST_CASE("error ticks longer than the cap end in an arrow head at the cap", "[render]") {
+  const Case k = divergingCase();
+  const render::PathsFigure f = render::pathsFigure(k.in());
+  REQUIRE(f.tickCap > 0.0);
+  int capped = 0;
+  for (size_t j = 0; j + 1 < f.main.lines.size(); ++j) {
+    const render::Polyline& l = f.main.lines[j];
+    if (l.points.size() != 2 || !same(l.stroke.colour, render::Rgba::hex(0x000000))) continue;
+    if (std::abs((l.points[1] - l.points[0]).norm() - f.tickCap) > 1e-9) continue;
+    ++capped;
+    const render::Polyline& head = f.main.lines[j + 1];
+    REQUIRE(head.points.size() == 3);
+    CHECK((head.points[1] - l.points[1]).norm() < 1e-12);
+  }
+  // the drifting white ball misses by more than the cap late in the shot
+  double worst = 0.0;
+  for (double e : k.c.balls[0].err) worst = std::max(worst, e);
+  if (worst > 2.0 * f.tickCap) CHECK(capped >= 1);
+}
+
+TEST_CASE("the error figure spans the data and labels the blamed event once", "[plot]") {
+  Comparison c = comparison();
+  // the divergence blamed on an event the data alone have: its own label, not a second one
+  c.firstDivergence->event = "white hits yellow";
+  c.firstDivergence->eventTime = 0.5;
+  c.firstDivergence->match = -1;
+  for (BallErrors& b : c.balls)
+    for (double& t : b.t) t += 5.0;  // data from 5 s on
+  for (EventMatch& e : c.events) {
+    if (e.measured) e.measured->t += 5.0;
+    if (e.simulated) e.simulated->t += 5.0;
+  }
+  c.firstDivergence->eventTime += 5.0;
+  const plot::Figure f = render::errorFigure(c);
+  int mentions = 0;
+  for (const plot::RefLine& r : f.refs) mentions += r.label.find("white hits yellow") != std::string::npos;
+  CHECK(mentions == 1);
+  REQUIRE(std::isfinite(f.x.min));
+  CHECK(f.x.min > 4.9);  // not a round 0 before the data
+  CHECK(f.x.min <= 5.0);
+  CHECK(f.x.max >= 6.5);
 }

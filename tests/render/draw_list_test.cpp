@@ -438,7 +438,7 @@ TEST_CASE("measured tracks: a dot per sample up to the time, a ring at the lates
   Measurement m;
   Track w;
   w.ball = "white";
-  for (int k = 0; k < 10; ++k) w.samples.push_back({0.1 * k, Vec2(0.5 + 0.01 * k, 0.4)});
+  for (int k = 0; k < 10; ++k) w.samples.push_back({0.1 * k, Vec2(0.5 + 0.02 * k, 0.4)});
   Track other;
   other.ball = "blue";  // not a scene ball: skipped
   other.samples.push_back({0.0, Vec2(1.0, 0.5)});
@@ -448,8 +448,27 @@ TEST_CASE("measured tracks: a dot per sample up to the time, a ring at the lates
   // samples at 0.0 .. 0.4 (5 dots) and one ring at the one at 0.4
   REQUIRE(dl.markers.size() == 6);
   CHECK(dl.markers.back().shape == MarkerShape::Ring);
-  CHECK(dl.markers.back().p.x() == Approx(0.54));
-  for (size_t k = 0; k < 5; ++k) CHECK(dl.markers[k].p.x() == Approx(0.5 + 0.01 * double(k)));
+  CHECK(dl.markers.back().p.x() == Approx(0.58));
+  for (size_t k = 0; k < 5; ++k) CHECK(dl.markers[k].p.x() == Approx(0.5 + 0.02 * double(k)));
+  // a legend in pixels says what the dots, the ring and the lines are
+  auto has = [&](const std::string& t) {
+    for (const Label& l : dl.labels)
+      if (l.text.find(t) != std::string::npos && l.space == Space::Pixel) return true;
+    return false;
+  };
+  CHECK(has("measured (tracked samples)"));
+  CHECK(has("latest measured position"));
+  CHECK(has("simulated"));
+  // a dense track (1 mm apart) keeps one dot every kTrailSpacing, so the path shows between them
+  Measurement dense;
+  Track d;
+  d.ball = "white";
+  for (int k = 0; k <= 1000; ++k) d.samples.push_back({0.001 * k, Vec2(0.5 + 0.001 * k, 0.4)});
+  dense.tracks = {d};
+  DrawList dd;
+  addMeasuredTracks(dd, dense, {"white"}, 1.0, 0.03275);
+  CHECK(dd.markers.size() <= size_t(1.0 / kTrailSpacing) + 3);
+  CHECK(dd.markers.size() >= size_t(1.0 / kTrailSpacing) / 2);
   // before the first sample nothing is drawn
   DrawList none;
   addMeasuredTracks(none, m, {"white"}, -1.0, 0.03275);

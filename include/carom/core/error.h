@@ -5,11 +5,31 @@
 
 namespace carom {
 
+// `s` with control bytes (a NUL, a line break, an escape) written as \xNN, so a message that
+// quotes a hostile input stays one printable line.
+inline std::string printableLine(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7f) {
+      out += c;
+      continue;
+    }
+    const char* hex = "0123456789abcdef";
+    out += "\\x";
+    out += hex[u >> 4];
+    out += hex[u & 15];
+  }
+  return out;
+}
+
 // Bad user input: a scene, a CSV or a flag. `where` names the file and the line or JSON path.
+// The message is one printable line (printableLine) whatever the input quoted in it.
 class InputError : public std::runtime_error {
  public:
   InputError(const std::string& where, const std::string& what)
-      : std::runtime_error(where.empty() ? what : where + ": " + what), where_(where) {}
+      : std::runtime_error(printableLine(where.empty() ? what : where + ": " + what)), where_(where) {}
   const std::string& where() const { return where_; }
 
  private:

@@ -45,6 +45,9 @@ struct PathsFigure {
   DrawList inset;
   int insetX = 0, insetY = 0;  // top-left corner of the inset in the picture, px
   double tickStep = 0.0;       // s between error ticks in the main view
+  double sampleSpacing = 0.0;  // m: measured rings in the main view are at least this far apart
+                               // along a track (besides the samples that carry a tick)
+  double tickCap = 0.0;        // m: error ticks longer than this are cut here, with an arrow head
 };
 PathsFigure pathsFigure(const ReportInput& in);
 

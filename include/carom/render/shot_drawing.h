@@ -72,12 +72,20 @@ DrawList frameDrawList(const Model& model, const Simulation& shot, const Frame& 
 // both in the ball's path colour, so a frame shows where the tracker saw each
 // ball next to where the model puts it. `ids` gives the colours (tracks of other names are
 // skipped); z is the ball-centre height, m.
+// (A trail keeps one dot every kTrailSpacing of track, so a dense measurement does not hide the
+// simulated path; addMeasuredLegend says what dots, ring and lines are.)
+inline constexpr double kTrailSpacing = 0.012;  // m: a few dot widths at a 1280 px frame
 void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std::string>& ids, double tMeas, double z,
                        const ShotStyle& st = {});
 
 // The classic diagram: faded balls at the start, solid balls at rest, full paths, every impact
 // (marker labels movable, for placeLabels).
 DrawList diagramDrawList(const Model& model, const Simulation& shot, int cueBall, const ShotStyle& style = {});
+
+// The legend of a frame with a measurement beside the simulation (addMeasuredTracks draws it):
+// in the frame's top-left corner, the measured trail's dots, the latest measured position's ring
+// and the simulated path, white on a dark halo (readable on wood, cloth or a video frame).
+void addMeasuredLegend(DrawList& dl, const ShotStyle& style = {});
 
 // A legend in pixel space starting at `topLeft`: one entry per ball (its path colour on cloth
 // ending in a disc of the ball's colour), then the line styles and markers in the text's ink
