@@ -243,12 +243,14 @@ void addMeasuredTracks(DrawList& dl, const Measurement& m, const std::vector<std
 }
 
 void addMeasuredLegend(DrawList& dl, const ShotStyle& st) {
-  // in the frame's top-left corner (on the rail of a top view, on a video frame's edge), white on a
-  // dark halo so it reads on wood, cloth or video; the symbols in that ink, not in a ball's colour
+  // along the frame's top edge (on the rail of a top view, on a video frame's edge), right of
+  // the timestamp, white on a dark halo so it reads on wood, cloth or video; the symbols in
+  // that ink, not in a ball's colour
   const float size = std::max(12.0f, st.labelSize);
   const Rgba ink = Rgba::hex(0xffffff), halo = Rgba::hex(0x000000, 0.85f);
   const float dot = std::max(3.0f, 0.3f * st.markerSize), ringSize = std::max(8.0f, st.markerSize);
-  double x = 0.8 * size, y = 1.0 * size;
+  const float stamp = st.labelSize * 1.15f;  // addTimestamp's size
+  double x = 0.7 * stamp + textWidth("t = 00.000 s", stamp) + 1.5 * size, y = 1.2 * stamp;
   auto text = [&](const std::string& t) {
     Label l = pixelLabel(t, Vec2(x, y), size, ink, Align::Start, Align::Centre);
     l.halo = halo;
