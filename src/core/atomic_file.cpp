@@ -74,8 +74,11 @@ StagedFolder::StagedFolder(const std::string& target) : target_(target) {
   if (fs::exists(target_, ec) && !fs::is_directory(target_, ec))
     throw InputError(target, "exists and is not a folder");
   const fs::path parent = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
-  if (!fs::is_directory(parent, ec))
-    throw InputError(target, "the folder " + parent.string() + " it would go into does not exist");
+  if (!fs::is_directory(parent, ec)) {
+    fs::create_directories(parent, ec);  // as the commands always did for their output folders
+    if (!fs::is_directory(parent, ec))
+      throw InputError(target, "cannot create the folder " + parent.string() + " it would go into");
+  }
   removeStale(target_);
   std::random_device rd;
   for (int k = 0; k < 100; ++k) {

@@ -62,11 +62,16 @@ TEST_CASE("a staged folder not committed leaves nothing, and a dead run's scratc
   }
 }
 
-TEST_CASE("a staged folder refuses a file, a missing parent and the current folder", "[core]") {
+TEST_CASE("a staged folder refuses a file, a parent that is a file and the current folder", "[core]") {
   const fs::path dir = test::tempDir("staged_bad");
   std::ofstream(dir / "file") << "x";
   CHECK_THROWS_AS(StagedFolder((dir / "file").string()), InputError);
-  CHECK_THROWS_AS(StagedFolder((dir / "no" / "such" / "out").string()), InputError);
+  CHECK_THROWS_AS(StagedFolder((dir / "file" / "out").string()), InputError);
+  {
+    StagedFolder f((dir / "new" / "parents" / "out").string());  // missing parents are made
+    f.commit();
+  }
+  CHECK(fs::is_directory(dir / "new" / "parents" / "out"));
   CHECK_THROWS_AS(StagedFolder("."), InputError);
   CHECK_THROWS_AS(StagedFolder(".."), InputError);
 }

@@ -18,8 +18,8 @@ void writeBytesAtomic(const std::string& path, const void* data, size_t size);
 
 // An output folder built under a temporary name and moved into place when complete.
 //
-// The constructor checks that `target` is not a file and that its parent folder exists
-// (InputError naming the target otherwise), removes what killed runs left (scratch folders of
+// The constructor checks that `target` is not a file and creates its parent folders when
+// missing (InputError naming the target when it cannot), removes what killed runs left (scratch folders of
 // this target whose process is gone), and creates a fresh scratch folder next to the target:
 // `.NAME.tmp-PID-XXXX`. Everything is written into path(); commit() then replaces an earlier
 // `target` folder whole (the old one is renamed aside, then removed) or renames the scratch
