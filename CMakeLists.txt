@@ -183,6 +183,8 @@ if(CAROM_WITH_BENCH)
   # validation programs with their own main
   add_executable(diagnose_battery bench/diagnose_battery.cpp)
   target_link_libraries(diagnose_battery PRIVATE carom_io carom_diagnose CLI11::CLI11 carom_warnings)
+  add_executable(empirical_contacts bench/empirical_contacts.cpp)
+  target_link_libraries(empirical_contacts PRIVATE carom_io carom_diagnose carom_warnings)
 endif()
 
 # libFuzzer targets: one per reader (scripts/fuzz.sh runs them, with CAROM_SANITIZE=ON)

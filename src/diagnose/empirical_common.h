@@ -30,6 +30,12 @@ inline double medianSpacing(const Track& tr) {
   return std::max(d[d.size() / 2], 1e-4);
 }
 
+// stage 0 (empirical_locate.cpp): the detected events with each cushion contact's time and point
+// found from both sides at once, and rows of one contact merged
+std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector<std::string>& ids,
+                                         const std::vector<Event>& events, const Model& model, double sigma,
+                                         const EmpiricalTuning& tu);
+
 // stage 1 (empirical_contacts.cpp): one measured contact; `all` = every detected event of the shot
 MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
                                              const Model& model, double sigma, const EmpiricalTuning& tu);

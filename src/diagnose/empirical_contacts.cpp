@@ -42,7 +42,7 @@ bool offTheNose(const TrackSample& s, const void* ctx) {
 // the measured velocity on one side of time tc over [lo, hi]
 SideVelocity sideVelocity(const Track& tr, double lo, double hi, double tc, double sigma, const Model& model,
                           const EmpiricalTuning& tu, const NoseCtx* nose, LocalFit* fitOut = nullptr,
-                          const Vec2* anchor = nullptr, double anchorSigma = 0.0) {
+                          const Vec2* anchor = nullptr, const Vec2& anchorSigma = Vec2::Zero()) {
   SideVelocity sv;
   std::vector<TrackSample> sel;
   const auto& s = tr.samples;
@@ -184,45 +184,19 @@ MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, c
   double prev, next;
   neighbours(all, ev.ball, ev.t, prev, next);
   const double spacing = medianSpacing(tr);
-  // fit both sides, then move the contact time to where the fits meet the contact line, refit
-  // fit both sides (the one side held to `anchor` at k.t when given)
+  // both sides, each held to pass through the contact point at the contact time (both from
+  // locateCushionContacts: the joint fit of the two sides on the contact line): the centre does
+  // not jump at an impact, and its coordinate along the normal is the table's, so a sliding or
+  // short side cannot trade its velocity for the slide's direction and length
   LocalFit fin, fout;
-  auto fitSides = [&](const Vec2* anchorIn, const Vec2* anchorOut) {
-    const NoseCtx nose{&model, ev.cushion, k.t, 1.01 * spacing, tu.noseGuard + 2.0 * sigma};
-    const double lo = std::max(k.t - tu.contactWindow, prev + tu.contactGuard);
-    const double hi = std::min(k.t + tu.contactWindow, next - tu.contactGuard);
-    const double as = tu.contactAnchor * std::max(sigma, 1e-4);
-    k.in = sideVelocity(tr, lo, k.t - 1e-9, k.t, sigma, model, tu, &nose, &fin, anchorIn, as);
-    k.out = sideVelocity(tr, k.t + 1e-9, hi, k.t, sigma, model, tu, &nose, &fout, anchorOut, as);
-  };
-  // free fits, then the contact time moved to where they meet the contact line, refit
-  for (int pass = 0; pass < 2; ++pass) {
-    fitSides(nullptr, nullptr);
-    if (!k.in.ok || !k.out.ok || pass == 1) break;
-    const double vnIn = fin.v.dot(n), vnOut = fout.v.dot(n);
-    if (!(vnIn > 0.02) || !(vnOut < -0.02)) break;
-    const double tIn = k.t + contactDistance(model, ev.cushion, fin.p) / vnIn;
-    const double tOut = k.t + contactDistance(model, ev.cushion, fout.p) / vnOut;
-    const double tNew = std::clamp(0.5 * (tIn + tOut), k.t - spacing, k.t + spacing);
-    if (std::abs(tNew - k.t) < 1e-4) break;
-    k.t = tNew;
-  }
-  // the two sides joined: the better-read side (smaller velocity sigma) gives the time it
-  // reaches the contact line and the point there, and the other side is refitted through that
-  // point at that time (the centre does not jump at an impact), which keeps a sliding or short
-  // side from trading its velocity for the slide's direction and length
-  if (k.in.ok && k.out.ok && fin.v.dot(n) > 0.02 && fout.v.dot(n) < -0.02) {
-    const bool inLeads = k.in.sigma <= k.out.sigma;
-    const LocalFit& lead = inLeads ? fin : fout;
-    const double t0 = k.t;
-    k.t = std::clamp(t0 + contactDistance(model, ev.cushion, lead.p) / lead.v.dot(n), t0 - spacing, t0 + spacing);
-    fitSides(nullptr, nullptr);
-    const LocalFit& lead2 = inLeads ? fin : fout;
-    if (k.in.ok && k.out.ok) {
-      const Vec2 anchor = lead2.p - n * contactDistance(model, ev.cushion, lead2.p);
-      fitSides(inLeads ? nullptr : &anchor, inLeads ? &anchor : nullptr);
-    }
-  }
+  const NoseCtx nose{&model, ev.cushion, k.t, 1.01 * spacing, tu.noseGuard + 2.0 * sigma};
+  const double lo = std::max(k.t - tu.contactWindow, prev + tu.contactGuard);
+  const double hi = std::min(k.t + tu.contactWindow, next - tu.contactGuard);
+  const Vec2 anchor = ev.p - n * contactDistance(model, ev.cushion, ev.p);
+  const double along = tu.contactAnchor * std::max(sigma, 1e-4);
+  const Vec2 as = n.x() != 0.0 ? Vec2(tu.contactLineSigma, along) : Vec2(along, tu.contactLineSigma);
+  k.in = sideVelocity(tr, lo, k.t - 1e-9, k.t, sigma, model, tu, &nose, &fin, &anchor, as);
+  k.out = sideVelocity(tr, k.t + 1e-9, hi, k.t, sigma, model, tu, &nose, &fout, &anchor, as);
   k.p = tr.positionAt(k.t);
   k.p -= n * contactDistance(model, ev.cushion, k.p);
   k.diamond = model.table.diamond(ev.cushion, k.p);

@@ -64,7 +64,8 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu, const Stri
   const std::vector<std::string>& ids = c.before.ids;
   // the noise floor (at least the 1 mm rounding of a tracker: 0.29 mm per axis)
   out.sigma = std::max(estimateNoise(m).sigma, 0.001 / std::sqrt(12.0));
-  const std::vector<Event> events = detectEvents(m, c.model, ids, out.sigma);
+  const std::vector<Event> events =
+      empirical::locateCushionContacts(m, ids, detectEvents(m, c.model, ids, out.sigma), c.model, out.sigma, tu);
 
   // contacts
   for (const Event& e : events) {

@@ -73,30 +73,37 @@ Vec2 pieceDisplacement(double tau, double tauS, const Vec2& aNear, const Vec2& a
   return 0.5 * aNear * ts * ts + aNear * ts * (tau - ts) + 0.5 * aFar * (tau - ts) * (tau - ts);
 }
 
-// least squares of p + v tau on the samples minus a known displacement, and (weight w > 0) a
-// pseudo-sample p(0) = anchor of that weight; returns the RSS (the anchor's term included)
+// least squares of p + v tau on the samples minus a known displacement, and (weights w > 0, per
+// axis) a pseudo-sample p(0) = anchor of that weight; returns the RSS (the anchor's term included)
 double linearFit(const std::vector<TrackSample>& s, const std::vector<double>& tau, const std::vector<Vec2>& known,
-                 Vec2& p, Vec2& v, const Vec2& anchor = Vec2::Zero(), double w = 0.0) {
-  double n = w, st = 0, stt = 0;
-  Vec2 sp = w * anchor, stp = Vec2::Zero();
+                 Vec2& p, Vec2& v, const Vec2& anchor = Vec2::Zero(), const Vec2& w = Vec2::Zero()) {
+  double n = 0, st = 0, stt = 0;
+  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
   for (size_t i = 0; i < s.size(); ++i) {
     const Vec2 y = s[i].p - known[i];
     n += 1, st += tau[i], stt += tau[i] * tau[i], sp += y, stp += tau[i] * y;
   }
-  const double den = n * stt - st * st;
-  if (!(std::abs(den) > 1e-18)) return 1e300;
-  v = (n * stp - st * sp) / den;
-  p = (sp - v * st) / n;
-  double ss = w * (anchor - p).squaredNorm();
+  double ss = 0.0;
+  for (int a = 0; a < 2; ++a) {
+    const double na = n + w[a], spa = sp[a] + w[a] * anchor[a];
+    const double den = na * stt - st * st;
+    if (!(std::abs(den) > 1e-18)) return 1e300;
+    v[a] = (na * stp[a] - st * spa) / den;
+    p[a] = (spa - v[a] * st) / na;
+    ss += w[a] * (anchor[a] - p[a]) * (anchor[a] - p[a]);
+  }
   for (size_t i = 0; i < s.size(); ++i) ss += (s[i].p - known[i] - p - v * tau[i]).squaredNorm();
   return ss;
 }
 }  // namespace
 
 LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
-                        double rollDecel, bool after, double scalePenalty, const Vec2* anchor, double anchorSigma) {
-  // the anchor as a pseudo-sample of weight (sigma / anchorSigma)^2
-  const double w = anchor && anchorSigma > 0.0 ? std::pow(std::max(sigma, 1e-5) / anchorSigma, 2) : 0.0;
+                        double rollDecel, bool after, double scalePenalty, const Vec2* anchor,
+                        const Vec2& anchorSigma) {
+  // the anchor as a pseudo-sample of weight (sigma / anchorSigma)^2 on each axis
+  Vec2 w = Vec2::Zero();
+  for (int a = 0; a < 2; ++a)
+    if (anchor && anchorSigma[a] > 0.0) w[a] = std::pow(std::max(sigma, 1e-5) / anchorSigma[a], 2);
   const Vec2 a0 = anchor ? *anchor : Vec2::Zero();
   LocalFit best;
   best.n = int(s.size());
@@ -142,10 +149,11 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   // a finer direction around the best
   if (bestScale > 0.0)
     for (int k = -8; k <= 8; ++k) trial(bestPhi + k * M_PI / 192.0, bestScale, bestSwitch);
-  // the velocity's standard error as for a straight line over these samples (and the anchor)
+  // the velocity's standard error as for a straight line over these samples (and the anchor),
+  // the larger of the two axes'
   double st = 0, stt = 0;
   for (double t : tau) st += t, stt += t * t;
-  const double n = double(s.size()), var = stt - st * st / (n + w);
+  const double n = double(s.size()), var = stt - st * st / (n + std::min(w[0], w[1]));
   best.sigmaV = var > 0 ? std::max(sigma, 1e-5) / std::sqrt(var) : 0.0;
   // ... or the profile's, when larger: the largest move of a velocity component over the trials
   // whose cost lies within one noise variance of the best (a change of chi^2 by 1, one sigma)

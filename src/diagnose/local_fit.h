@@ -41,11 +41,12 @@ namespace carom {
 // is linear in p and v; the best by least squares wins, a slide other than the model's (0.6 or
 // 1.6) only when it lowers the residual sum of squares by more than scalePenalty sigma^2 (per
 // axis noise sigma). tRef is the contact time. `anchor` (optional): where the centre was at tRef
-// (the other side's fit on the contact line), held with 1-sigma anchorSigma per axis (m): the
-// two sides of a contact meet there, which keeps a short or sliding side from trading its
-// velocity for the slide.
+// (on the contact line), held with 1-sigma anchorSigma (m) on each table axis (a cushion's normal
+// is one of them: its coordinate is known from the table, the other from the data): the two
+// sides of a contact meet there, which keeps a short or sliding side from trading its velocity
+// for the slide.
 LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
                         double rollDecel, bool after, double scalePenalty, const Vec2* anchor = nullptr,
-                        double anchorSigma = 0.0);
+                        const Vec2& anchorSigma = Vec2::Zero());
 
 }  // namespace carom

@@ -37,6 +37,18 @@ struct EmpiricalTuning {
   double contactWindow = 0.24;
   // stretch kept clear of a neighbouring contact of the same ball, s (two 120 fps frames)
   double contactGuard = 0.017;
+  // a cushion contact's time is searched this far either side of the detected one, s (at least
+  // three spacings): detection takes the first noisy local minimum of the distance within 15 mm
+  // and more of the contact line, up to 50 ms early for a ball reaching it at 0.3 m/s
+  double locateSpan = 0.08;
+  // ... with the samples up to this much further (at least eight spacings) in the joint fit of
+  // both sides, s: the quadratics near a contact hold for 0.1 s and more (the slide after it)
+  double locateWindow = 0.1;
+  // the joint fit's prior on each acceleration component, m/s^2: wider than any cloth's pull
+  // (mu_cloth g = 0.68, real cloth up to 2.3 times it), so it only holds a side of few samples
+  double locateAccelPrior = 2.0;
+  // located rows of the same ball and cushion closer than this are one contact, s
+  double mergeGap = 0.03;
   // samples closer than this to the contact line (m) and within one spacing of the contact
   // are left out: the ball is on the nose there, and the tracker may merge it with the rail
   double noseGuard = 0.004;
@@ -58,9 +70,12 @@ struct EmpiricalTuning {
   // least sliding contacts (values of mu, not bounds) for a measured mu(theta): with fewer the
   // censored fit rests on one or two points and the bounds, and --fit keeps Han's Eq. 27
   int muMinSliding = 4;
-  // the worse-read side of a cushion contact is held to pass through the better one's point on
-  // the contact line at its time, with this many noise sigmas of slack per axis
+  // both sides of a cushion contact are held to pass through its point on the contact line at
+  // its time (locateCushionContacts), with this many noise sigmas of slack along the cushion
   double contactAnchor = 1.0;
+  // ... and this slack across it, m: the contact line lies R from the nose, which the table
+  // gives (a real cushion's nose and the tracker's homography are good to about this)
+  double contactLineSigma = 5e-4;
   // least samples on each side of a contact for a velocity (a line through 2 leaves no check)
   int minContactSamples = 3;
   // a run is cut this long after its starting contact and before its ending one, s
@@ -158,6 +173,11 @@ struct MeasuredCushionContact {
   bool muLower = false;
   double eSigma = NAN;   // 1-sigma of e (its range within one noise variance of the best fit), -
   double muSigma = NAN;  // 1-sigma of mu (or of its lower bound), -
+  // why the reading is kept out of the law fits ("" when it is not): `corner` (another contact
+  // of the ball too close for both sides), `ratio` (the normal rebound ratio outside [0, 1]
+  // beyond its noise), `e` (the inverted e above 1), `side` (a side without a velocity)
+  std::string flag;
+  bool flagged() const { return !flag.empty(); }
 };
 
 // One ball-ball contact read from the data.
