@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -87,6 +88,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--balls") && i + 1 < argc) balls = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
     else if (!std::strcmp(argv[i], "--no-locate")) tune.locateSpan = 0.0;
+    else if (!std::strcmp(argv[i], "--window") && i + 1 < argc) tune.contactWindow = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--line-sigma") && i + 1 < argc) tune.contactLineSigma = std::atof(argv[++i]);
     else {
       std::fprintf(stderr, "usage: empirical_contacts [--shots N] [--seed S] [--balls 1|2] [--csv FILE]\n");
       return 2;
@@ -97,6 +100,7 @@ int main(int argc, char** argv) {
                              {"600fps_0.5mm", 600, 0.0005, false},
                              {"50Hz_tracking", 50, 0.0, true}};
   std::vector<Row> rows;
+  std::map<std::string, int> spurious;
   std::mt19937_64 rng(seed);
   for (int s = 0; s < shots; ++s) {
     const std::string text = scene(rng, balls);
@@ -114,6 +118,14 @@ int main(int argc, char** argv) {
       c.before = sc.initial;
       c.measured = synthesize(sc.model, truth, so);
       const ShotEmpirics e = measureShot(c, tune, &*sc.strike);
+      // readings no true contact explains
+      for (const MeasuredCushionContact& k : e.cushions) {
+        bool real = false;
+        for (const Event& ev : truth.events)
+          real |= ev.type == EventType::BallCushion && ev.ball == k.ball && ev.cushion == k.cushion &&
+                  std::abs(ev.t - k.t) < 0.1;
+        spurious[cd.name] += !real;
+      }
       for (const Event& ev : truth.events) {
         if (ev.type != EventType::BallCushion) continue;
         Row r;
@@ -200,6 +212,7 @@ int main(int argc, char** argv) {
                   std::sqrt(sOut / std::max(nV, 1)), std::sqrt(sE / std::max(nE, 1)), nE,
                   std::sqrt(sMu / std::max(nMu, 1)), nMu);
     }
+  for (const Condition& cd : conds) std::printf("%-14s readings no true contact explains: %d\n", cd.name, spurious[cd.name]);
   if (!csv.empty()) {
     std::FILE* f = std::fopen(csv.c_str(), "w");
     std::fprintf(f,

@@ -30,15 +30,23 @@ inline double medianSpacing(const Track& tr) {
   return std::max(d[d.size() / 2], 1e-4);
 }
 
+// a side of a corner contact measured by the joint fit of both contacts (the middle's velocity)
+struct CornerSide {
+  bool corner = false;  // the event is one of a corner's two contacts
+  SideVelocity in, out;  // ok: this side is the corner's middle
+};
+
 // stage 0 (empirical_locate.cpp): the detected events with each cushion contact's time and point
-// found from both sides at once, and rows of one contact merged
+// found from both sides at once, contacts detection missed added, rows of one contact merged,
+// and corners fitted as one (`corners`: per returned event, the sides the corner fit measured)
 std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector<std::string>& ids,
                                          const std::vector<Event>& events, const Model& model, double sigma,
-                                         const EmpiricalTuning& tu);
+                                         const EmpiricalTuning& tu, std::vector<CornerSide>* corners = nullptr);
 
 // stage 1 (empirical_contacts.cpp): one measured contact; `all` = every detected event of the shot
 MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
-                                             const Model& model, double sigma, const EmpiricalTuning& tu);
+                                             const Model& model, double sigma, const EmpiricalTuning& tu,
+                                             const CornerSide& corner = {});
 // the model's outgoing velocity and Han's law inverted for contact k with its incoming spin k.wIn
 void predictCushionContact(const Model& model, MeasuredCushionContact& k, const EmpiricalTuning& tu);
 // the model's throw and the inverted mu_ball for ball contact k with its incoming spins

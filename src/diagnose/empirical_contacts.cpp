@@ -174,7 +174,8 @@ void neighbours(const std::vector<Event>& ev, int ball, double t, double& prev, 
 }  // namespace
 
 MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
-                                             const Model& model, double sigma, const EmpiricalTuning& tu) {
+                                             const Model& model, double sigma, const EmpiricalTuning& tu,
+                                             const CornerSide& corner) {
   MeasuredCushionContact k;
   k.t = ev.t;
   k.ball = ev.ball;
@@ -195,8 +196,12 @@ MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, c
   const Vec2 anchor = ev.p - n * contactDistance(model, ev.cushion, ev.p);
   const double along = tu.contactAnchor * std::max(sigma, 1e-4);
   const Vec2 as = n.x() != 0.0 ? Vec2(tu.contactLineSigma, along) : Vec2(along, tu.contactLineSigma);
-  k.in = sideVelocity(tr, lo, k.t - 1e-9, k.t, sigma, model, tu, &nose, &fin, &anchor, as);
-  k.out = sideVelocity(tr, k.t + 1e-9, hi, k.t, sigma, model, tu, &nose, &fout, &anchor, as);
+  // a corner's middle side is the corner fit's; the side away from the corner is fitted as any
+  // (its guard against the partner, on the other side, does not cut it)
+  k.corner = corner.corner;
+  k.in = corner.in.ok ? corner.in : sideVelocity(tr, lo, k.t - 1e-9, k.t, sigma, model, tu, &nose, &fin, &anchor, as);
+  k.out = corner.out.ok ? corner.out
+                        : sideVelocity(tr, k.t + 1e-9, hi, k.t, sigma, model, tu, &nose, &fout, &anchor, as);
   k.p = tr.positionAt(k.t);
   k.p -= n * contactDistance(model, ev.cushion, k.p);
   k.diamond = model.table.diamond(ev.cushion, k.p);

@@ -64,14 +64,16 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu, const Stri
   const std::vector<std::string>& ids = c.before.ids;
   // the noise floor (at least the 1 mm rounding of a tracker: 0.29 mm per axis)
   out.sigma = std::max(estimateNoise(m).sigma, 0.001 / std::sqrt(12.0));
-  const std::vector<Event> events =
-      empirical::locateCushionContacts(m, ids, detectEvents(m, c.model, ids, out.sigma), c.model, out.sigma, tu);
+  std::vector<empirical::CornerSide> corners;
+  const std::vector<Event> events = empirical::locateCushionContacts(m, ids, detectEvents(m, c.model, ids, out.sigma),
+                                                                     c.model, out.sigma, tu, &corners);
 
   // contacts
-  for (const Event& e : events) {
+  for (size_t i = 0; i < events.size(); ++i) {
+    const Event& e = events[i];
     if (e.type == EventType::BallCushion) {
       if (const Track* tr = m.find(ids[size_t(e.ball)])) {
-        MeasuredCushionContact k = empirical::measureCushionContact(*tr, e, events, c.model, out.sigma, tu);
+        MeasuredCushionContact k = empirical::measureCushionContact(*tr, e, events, c.model, out.sigma, tu, corners[i]);
         k.shot = c.name;
         out.cushions.push_back(k);
       }

@@ -49,6 +49,20 @@ struct EmpiricalTuning {
   double locateAccelPrior = 2.0;
   // located rows of the same ball and cushion closer than this are one contact, s
   double mergeGap = 0.03;
+  // contacts detection missed are sought where a ball comes within this (plus 3 noise sigmas)
+  // of a contact line, m: a slow rebound the cloth turns stays within a few millimetres
+  double missedMargin = 0.006;
+  // ... and kept when the joint fit of both sides beats one quadratic (no contact) by more than
+  // this many noise variances: its three extra numbers and the searched time cost about 10 on
+  // pure noise; 36 is a 6-sigma improvement, which no stretch of a ball rolling past or along a
+  // cushion reached on the synthetic shots
+  double missedEvidence = 36.0;
+  // two contacts of one ball on two cushions closer than this are a corner, fitted as one
+  // (both times, the points and the velocity between), s: a separate fit of each leaves the side
+  // between them a few samples after the guards (27 ms apart at 2 m/s: one sample at 50 Hz)
+  double cornerGap = 0.08;
+  // the corner fit searches each time this far around the located one (at least 3 spacings), s
+  double cornerSpan = 0.012;
   // samples closer than this to the contact line (m) and within one spacing of the contact
   // are left out: the ball is on the nose there, and the tracker may merge it with the rail
   double noseGuard = 0.004;
@@ -178,6 +192,7 @@ struct MeasuredCushionContact {
   // beyond its noise), `e` (the inverted e above 1), `side` (a side without a velocity)
   std::string flag;
   bool flagged() const { return !flag.empty(); }
+  bool corner = false;  // one of a corner's two contacts (read by one fit through both)
 };
 
 // One ball-ball contact read from the data.
