@@ -104,6 +104,7 @@ int main(int argc, char** argv) {
   std::mt19937_64 rng(seed);
   for (int s = 0; s < shots; ++s) {
     const std::string text = scene(rng, balls);
+    if (std::getenv("EMP_SCENES")) std::printf("shot %d: %s\n", s, text.c_str());
     const Scene sc = parseScene(text, "bench.json");
     EvolveOptions eo;
     eo.strikeBall = sc.strike ? sc.strike->ball : -1;

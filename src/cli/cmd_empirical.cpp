@@ -143,12 +143,23 @@ int runEmpirical(const EmpiricalCliOptions& o) {
   std::printf("measured %zu shot(s): %zu cushion contacts, %zu ball-ball contacts, %zu rolling windows (%.1f s)\n",
               r.shots.size(), nc, nb, nw, seconds);
   const MotionField& f = r.field;
-  std::printf("  uniform residual acceleration (%.4f, %.4f) +- %.4f m/s^2: slope_x %.2e, slope_y %.2e +- %.1e rad\n",
-              f.uniform.x(), f.uniform.y(), f.uniformSigma.x(), f.slopeX, f.slopeY, f.slopeSigma);
+  // the same numbers, units and digits as field.png's legend
+  std::printf("  uniform part (%.2f, %.2f) +- %.2f mm/s^2: a bed slope of slope_x %.2e, slope_y %.2e +- %.1e rad\n",
+              1e3 * f.uniform.x(), 1e3 * f.uniform.y(), 1e3 * f.uniformSigma.x(), f.slopeX, f.slopeY, f.slopeSigma);
   for (const Hotspot& h : f.hotspots)
     std::printf("  hotspot (%s) at x %.3f, y %.3f m: %.3f m/s^2, width %.2f m, depth %.2f mm, z %.1f\n",
                 h.dip ? "dip" : "bump", h.x, h.y, h.magnitude, h.scale, h.depth * 1e3, h.z);
   if (f.hotspots.empty()) std::printf("  no local residual force stands out of the noise\n");
+  // a shot whose balls hardly roll freely says so: its part of the field is a few runs at most
+  {
+    std::string few;
+    int nFew = 0;
+    for (const ShotEmpirics& s : r.shots)
+      if (s.rolling.size() < 3) few += (nFew++ ? ", " : "") + s.name + " (" + std::to_string(s.rolling.size()) + ")";
+    if (nFew)
+      std::printf("  %d shot(s) with fewer than 3 rolling runs, too few to tell a local force on their own: %s\n", nFew,
+                  few.c_str());
+  }
   if (r.lawsFitted) {
     const EmpiricalLaws& L = r.laws;
     std::printf("  e(v_n) = %.3f %+.3f v_n %+.3f v_n^2 (%d contacts; best constant %.3f +- %.3f)\n", L.e[0], L.e[1],
@@ -166,6 +177,17 @@ int runEmpirical(const EmpiricalCliOptions& o) {
     std::printf("  mu_ball = %.3f +- %.3f (%d contacts)\n", L.muBall, L.muBallSigma, L.muBallContacts);
     std::printf("  outgoing cushion velocity RMS: %.3f m/s with the model's law, %.3f m/s with physics.json's\n",
                 L.rmsBefore, L.rmsAfter);
+    const PhysicsCheck& pc = r.check;
+    if (pc.refused)
+      std::printf("  physics.json not written: the block makes compare worse on the %d shot(s) it came from (RMSE %.1f mm "
+                  "with the scenes' physics, %.1f mm with the block)\n",
+                  pc.shots, 1e3 * pc.rmseBefore, 1e3 * pc.rmseAfter);
+    else if (pc.checked)
+      std::printf("  compare on the %d shot(s) with a strike: RMSE %.1f mm with the scenes' physics, %.1f mm with "
+                  "physics.json\n",
+                  pc.shots, 1e3 * pc.rmseBefore, 1e3 * pc.rmseAfter);
+    else
+      std::printf("  physics.json not checked against compare: no scene has a strike to run it from\n");
   }
   std::string list;
   for (const std::string& name : figures) list += (list.empty() ? "" : ", ") + name;

@@ -49,6 +49,9 @@ MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, c
                                              const CornerSide& corner = {});
 // the model's outgoing velocity and Han's law inverted for contact k with its incoming spin k.wIn
 void predictCushionContact(const Model& model, MeasuredCushionContact& k, const EmpiricalTuning& tu);
+// k.flag from its readings: `side` (a side without a velocity), `ratio` (the normal rebound ratio
+// outside [0, 1] by more than tu.flagSigmas of its sigma), `e` (a rebound Han's law gives with no e <= 1)
+void flagCushionContact(MeasuredCushionContact& k, const EmpiricalTuning& tu);
 // the model's throw and the inverted mu_ball for ball contact k with its incoming spins
 void predictBallContact(const Model& model, BallContact& k);
 BallContact measureBallContact(const Measurement& m, const Event& ev, const std::vector<Event>& all,

@@ -205,7 +205,10 @@ MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, c
   k.p = tr.positionAt(k.t);
   k.p -= n * contactDistance(model, ev.cushion, k.p);
   k.diamond = model.table.diamond(ev.cushion, k.p);
-  if (!k.in.ok || !k.out.ok) return k;
+  if (!k.in.ok || !k.out.ok) {
+    flagCushionContact(k, tu);
+    return k;
+  }
 
   // the cushion frame: n towards the cushion, s along the incoming tangential motion
   const Vec2 tHat(-n.y(), n.x());
@@ -223,7 +226,10 @@ MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, c
 }
 
 void predictCushionContact(const Model& model, MeasuredCushionContact& k, const EmpiricalTuning& tu) {
-  if (!k.in.ok || !k.out.ok) return;
+  if (!k.in.ok || !k.out.ok) {
+    flagCushionContact(k, tu);
+    return;
+  }
   const Vec2 n = cushionNormal(k.cushion);
   const Vec2 tHat(-n.y(), n.x());
   const Vec2 s = k.in.v.dot(tHat) >= 0.0 ? tHat : Vec2(-tHat);
@@ -238,6 +244,24 @@ void predictCushionContact(const Model& model, MeasuredCushionContact& k, const 
   k.e = k.mu = k.eSigma = k.muSigma = NAN;
   k.muLower = false;
   if (k.vnIn > 0.02 && k.vnOut < 0.0) invertCushion(model, k, n, tu);
+  flagCushionContact(k, tu);
+}
+
+void flagCushionContact(MeasuredCushionContact& k, const EmpiricalTuning& tu) {
+  k.flag.clear();
+  if (!k.in.ok || !k.out.ok) {
+    k.flag = "side";
+    return;
+  }
+  // the normal rebound ratio and its 1-sigma from both sides' (component) sigmas
+  const double sr = std::hypot(k.out.sigma, k.ratio * k.in.sigma) / std::max(k.vnIn, 1e-3);
+  if (!(k.vnIn > 0.0) || !std::isfinite(k.ratio) || k.ratio < -tu.flagSigmas * sr ||
+      k.ratio > 1.0 + tu.flagSigmas * sr)
+    k.flag = "ratio";
+  // Han's law gives no rebound above e = 1: an inversion at the top of its range with a ratio
+  // beyond what e = 1 gives is a broken reading
+  else if (std::isfinite(k.e) && k.e > 1.0 - 1e-3 && k.ratio > k.ratioModel + tu.flagSigmas * sr && k.ratioModel > 0.0)
+    k.flag = "e";
 }
 
 namespace {

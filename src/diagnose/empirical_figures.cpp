@@ -16,6 +16,7 @@ namespace {
 constexpr double kDeg = 180.0 / M_PI;
 
 // the figures' colours (Okabe-Ito): measured blue, model orange, Han green, fitted vermillion
+constexpr plot::Colour kFlagged = 0xcc0000;
 constexpr plot::Colour kMeasured = 0x0072b2, kMedian = 0x000000, kModel = 0xe69f00, kHan = 0x009e73, kFitted = 0xd55e00,
                        kReference = 0x777777;
 
@@ -131,6 +132,12 @@ void fitY(plot::Figure& f, double lo0 = NAN, double hi0 = NAN) {
   if (std::isfinite(lo0)) lo = std::min(lo, lo0);
   if (std::isfinite(hi0)) hi = std::max(hi, hi0);
   if (!(lo <= hi)) return;
+  // every value the same (a throw figure without contacts and a frictionless law: all 0): a
+  // range of one unit either side, or the ticks collapse onto one value
+  if (hi - lo < 1e-9 * std::max(1.0, std::abs(hi))) {
+    const double h = std::max(0.1 * std::abs(hi), 1.0);
+    lo -= h, hi += h;
+  }
   const plot::AxisTicks t = plot::linearTicks(lo, hi);
   // 3 % beyond the whole ticks, so a value on a tick at the end is not hidden in the frame
   const double pad = 0.03 * (t.hi - t.lo);
@@ -185,10 +192,15 @@ double hanEq26(double vn) { return 0.39 + 0.257 * vn - 0.044 * vn * vn; }
 
 plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model, const EmpiricalFigureTuning& tu) {
   // the contacts with both sides read: ratio, its sigma, the model's ratio; the inverted e
-  std::vector<double> vn, ratio, ratioErr, ratioModel, vnE, e, eErr;
+  std::vector<double> vn, ratio, ratioErr, ratioModel, vnE, e, eErr, vnFlag, ratioFlag;
   for (const ShotEmpirics& s : r.shots)
     for (const MeasuredCushionContact& k : s.cushions) {
       if (!k.in.ok || !k.out.ok) continue;
+      // flagged readings (outside the physical range) are drawn apart and never fitted
+      if (k.flagged()) {
+        vnFlag.push_back(k.vnIn), ratioFlag.push_back(k.ratio);
+        continue;
+      }
       vn.push_back(k.vnIn);
       ratio.push_back(k.ratio);
       ratioErr.push_back(std::hypot(k.out.sigma, k.ratio * k.in.sigma) / std::max(k.vnIn, 1e-3));
@@ -212,6 +224,14 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
   mm.label = "model's law, each contact's incoming state";
   a.series.push_back(m);
   a.series.push_back(mm);
+  if (!vnFlag.empty()) {
+    // drawn at their values, clamped into the panel's range so an outlier does not squash it
+    plot::Series f = dots("flagged: ratio outside [0, 1] or e > 1, not fitted (" + std::to_string(vnFlag.size()) + ")",
+                          kFlagged, 7.0);
+    for (size_t i = 0; i < vnFlag.size(); ++i)
+      f.x.push_back(vnFlag[i]), f.y.push_back(std::clamp(ratioFlag[i], -0.2, 1.2));
+    a.series.push_back(f);
+  }
   a.series.push_back(binnedMedians(m, tu.ratioBin, tu.minBinCount, fmt("%g", tu.ratioBin) + " m/s"));
   // what Eq. 26 (and the fitted e) mean for the ratio: Han's law on a rolling ball hitting head-on,
   // mu from Eq. 27 at normal incidence (or the fitted mu0)
@@ -421,8 +441,11 @@ plot::Figure decelerationFigure(const EmpiricalResult& r, const Model& model, co
   f.x.label = "rolling speed (m/s)";
   f.y.label = "deceleration along -v (m/s^2)";
   f.x.min = 0.0;
+  // a window's deceleration scatters with its own sigma (0.4 m/s^2 for a short one against
+  // 1e-3 for a long one): the range is clipped from 5 windows on, so a few outliers do not
+  // squash the rest
   const Keep kx = keepRange(speed, tu.clipMads, size_t(tu.minClipCount)),
-             ky = keepRange(decel, tu.clipMads, size_t(tu.minClipCount));
+             ky = keepRange(decel, tu.clipMads, std::min<size_t>(5, size_t(tu.minClipCount)));
   // thousands of windows: dots alone (their sigma is in rolling.csv), bars would hide them
   plot::Series m = dots("", kMeasured, 4.0);
   const int out = fill(m, speed, decel, {}, kx, ky);

@@ -81,7 +81,17 @@ void fitQuadratic(const std::vector<double>& x, const std::vector<double>& y, co
       double trial[3];
       const double rss = fitOrder(xs, ys, ws, order, trial);
       const double bic = n * std::log(std::max(rss, 1e-300) / n) + double(order + 1) * std::log(n);
-      if (order == 0 || bic < bestBic) bestBic = bic, std::copy(trial, trial + 3, c);
+      // a slope or curve is taken only when the law it gives is one rail_quadratic carries
+      // (its bounds: e0 in [0, 1], e1 in [-2, 2], e2 in [-1, 1]) and a restitution in [0, 1]
+      // from rest to the fastest contact: physics.json must be the law printed, not a clamped one
+      bool admissible = order == 0 || (trial[0] >= 0.0 && trial[0] <= 1.0 && std::abs(trial[1]) <= 2.0 &&
+                                       std::abs(trial[2]) <= 1.0);
+      for (int k = 0; k <= 10 && admissible && order > 0; ++k) {
+        const double v = *hi * k / 10.0, ev = trial[0] + trial[1] * v + trial[2] * v * v;
+        admissible = ev >= 0.0 && ev <= 1.0;
+      }
+      if (order == 0) trial[0] = std::clamp(trial[0], 0.0, 1.0);
+      if (order == 0 || (admissible && bic < bestBic)) bestBic = bic, std::copy(trial, trial + 3, c);
     }
     if (pass == 1) break;
     std::vector<double> res;
@@ -220,12 +230,15 @@ EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Mod
   std::vector<MuDatum> mus;
   for (const ShotEmpirics& s : shots) {
     for (const MeasuredCushionContact& k : s.cushions) {
-      if (!std::isfinite(k.e) || !k.in.ok || !k.out.ok) continue;
+      if (!std::isfinite(k.e) || !k.in.ok || !k.out.ok || k.flagged()) continue;
       vn.push_back(k.vnIn), e.push_back(k.e), eSigma.push_back(std::isfinite(k.eSigma) ? k.eSigma : 0.0);
       // mu only from contacts whose incoming spin is the scene's strike carried along: with
       // rolling spin assumed (or a fitted strike's, whose side spin is often wrong) the side spin
       // every earlier cushion gave the ball is read as slip and traded for mu
-      if (!std::isfinite(k.mu) || !std::isfinite(k.muSigma)) continue;
+      // ... nor from a corner's contacts: the second's incoming spin is what the first's inverted
+      // law leaves after a few milliseconds, and an error there is read as slip (a corner's mu
+      // was 8 sigma off the truth on the synthetic tests)
+      if (!std::isfinite(k.mu) || !std::isfinite(k.muSigma) || k.corner) continue;
       if (s.spinSource == SpinSource::SceneStrike && k.spinFromStrike)
         mus.push_back({k.angleIn, k.mu, k.muSigma, k.muLower});
       else ++L.muSpinUnknown;
@@ -263,7 +276,7 @@ EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Mod
   int n = 0;
   for (const ShotEmpirics& s : shots)
     for (const MeasuredCushionContact& k : s.cushions) {
-      if (!k.in.ok || !k.out.ok || !(k.vnIn > 0.02)) continue;
+      if (!k.in.ok || !k.out.ok || !(k.vnIn > 0.02) || k.flagged()) continue;
       const Vec2 nrm = cushionNormal(k.cushion);
       // the law physics.json carries: the fitted e(v_n) and mu(theta) (Han's Eq. 27 when the
       // data do not determine it), the contact's own incoming spin

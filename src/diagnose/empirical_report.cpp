@@ -135,6 +135,12 @@ nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
                  {"mu_ball_contacts", L.muBallContacts},
                  {"cushion_vout_rms_model", L.rmsBefore},
                  {"cushion_vout_rms_fitted", L.rmsAfter}};
+    // compare on the shots the block came from (their scenes' strikes): refused when worse
+    j["physics_check"] = {{"checked", r.check.checked},
+                          {"shots", r.check.shots},
+                          {"rmse_scene_physics", jsonNumber(r.check.rmseBefore)},
+                          {"rmse_block", jsonNumber(r.check.rmseAfter)},
+                          {"physics_json_written", !r.check.refused}};
   }
   return j;
 }
@@ -167,7 +173,7 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
          "angle_in_deg,angle_out_deg,vn_in,vt_in,vn_out,vt_out,ratio,model_vout_x,model_vout_y,model_ratio,"
          "model_angle_out_deg,e_fit,mu_fit,mu_lower,e_sigma,mu_sigma,other_vin_x,other_vin_y,other_vout_x,other_vout_y,"
          "cut_deg,"
-         "throw_deg,model_throw_deg,mu_ball,win_x,win_y,win_z,spin,shot\n";
+         "throw_deg,model_throw_deg,mu_ball,win_x,win_y,win_z,spin,flag,shot\n";
     for (const ShotEmpirics& s : r.shots) {
       // cushion and ball contacts merged in time order
       std::vector<std::pair<double, std::function<void()>>> rows;
@@ -196,7 +202,7 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
             o << num(k.wIn.x()) << ',' << num(k.wIn.y()) << ',' << num(k.wIn.z()) << ','
               << (k.spinFromStrike ? spinSourceName(s.spinSource) : "rolling") << ',';
           else o << ",,,,";
-          o << s.name << '\n';
+          o << k.flag << ',' << s.name << '\n';
         });
       for (const BallContact& k : s.balls)
         rows.emplace_back(k.t, [&o, &k, &s] {
@@ -223,7 +229,7 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
               << (k.strikerSpinCarried ? carried : "rolling") << '/' << (k.objectSpinCarried ? carried : "rolling")
               << ',';
           else o << ",,,,";
-          o << s.name << '\n';
+          o << ',' << s.name << '\n';
         });
       std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       for (auto& [t, write] : rows) write();
@@ -253,7 +259,8 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
         << (b.samples ? num(b.a.y()) : "") << ',' << b.samples << '\n';
   });
   writeJsonFile(path("summary.json"), empiricalSummary(r, model));
-  if (r.lawsFitted) writeJsonFile(path("physics.json"), empiricalPhysics(r));
+  // a block that makes compare worse on its own shots is not written (the summary says why)
+  if (r.lawsFitted && !r.check.refused) writeJsonFile(path("physics.json"), empiricalPhysics(r));
 }
 
 }  // namespace carom

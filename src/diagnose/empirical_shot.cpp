@@ -136,6 +136,7 @@ EmpiricalResult analyseEmpirics(const std::vector<FitCase>& cases, const Empiric
   if (opt.fitLaws) {
     r.laws = fitEmpiricalLaws(r.shots, cases.front().model, opt.tuning);
     r.lawsFitted = true;
+    r.check = checkEmpiricalPhysics(cases, opt.strikes, r);
   }
   return r;
 }

@@ -359,6 +359,13 @@ TEST_CASE("empirical: --fit measures a hidden mu(theta), sticking contacts count
     r.laws = fitEmpiricalLaws(r.shots, model);
     r.lawsFitted = true;
     const EmpiricalLaws& L = r.laws;
+    if (std::getenv("EMP_DEBUG"))
+      for (const ShotEmpirics& s : r.shots)
+        for (const MeasuredCushionContact& k : s.cushions)
+          if (std::isfinite(k.mu) && !k.muLower)
+            std::printf("%s t %.3f th %.3f mu %.3f +- %.3f truth %.3f vin %.3f vout %.3f corner %d flag %s\n", s.name.c_str(), k.t,
+                        k.angleIn, k.mu, k.muSigma, hanRailFriction(k.angleIn), k.in.v.norm(), k.out.v.norm(), k.corner,
+                        k.flag.c_str());
     INFO("mu(theta) = " << L.mu[0] << " + " << L.mu[1] << " theta + " << L.mu[2] << " theta^2, " << L.muSliding
                         << " sliding contacts, " << L.muBounds << " bounds");
     REQUIRE(L.muMeasured);
@@ -382,11 +389,14 @@ TEST_CASE("empirical: --fit measures a hidden mu(theta), sticking contacts count
 }
 
 TEST_CASE("empirical: --fit keeps Han's Eq. 27 when the contacts only bound mu", "[diagnose][empirical]") {
-  // these shots' contacts nearly all stick: too few values to determine mu(theta)
+  // these shots' contacts nearly all stick: too few values to determine mu(theta) (all five
+  // shots gave 5 sliding values once corners and slow rebounds were read, and a measured law
+  // within 9 % of Eq. 27: the first three still give fewer than 4)
   std::vector<ShotEmpirics> shots;
   Model model;
   std::uint64_t seed = 1;
-  for (const std::string& sc : cushionShots()) {
+  const std::vector<std::string> all = cushionShots(), few(all.begin(), all.begin() + 3);
+  for (const std::string& sc : few) {
     const SynthCase s = synthCase(sc, {}, false, seed++);
     model = s.c.model;
     const Strike strike = *parseScene(sc, "test.json").strike;

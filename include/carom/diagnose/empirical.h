@@ -63,6 +63,9 @@ struct EmpiricalTuning {
   double cornerGap = 0.08;
   // the corner fit searches each time this far around the located one (at least 3 spacings), s
   double cornerSpan = 0.012;
+  // a reading outside the physical range by more than this many of its sigmas is flagged and
+  // kept out of the law fits (3: noise alone crosses it for about one contact in 700)
+  double flagSigmas = 3.0;
   // samples closer than this to the contact line (m) and within one spacing of the contact
   // are left out: the ball is on the nose there, and the tracker may merge it with the rail
   double noseGuard = 0.004;
@@ -187,9 +190,9 @@ struct MeasuredCushionContact {
   bool muLower = false;
   double eSigma = NAN;   // 1-sigma of e (its range within one noise variance of the best fit), -
   double muSigma = NAN;  // 1-sigma of mu (or of its lower bound), -
-  // why the reading is kept out of the law fits ("" when it is not): `corner` (another contact
-  // of the ball too close for both sides), `ratio` (the normal rebound ratio outside [0, 1]
-  // beyond its noise), `e` (the inverted e above 1), `side` (a side without a velocity)
+  // why the reading is kept out of the law fits ("" when it is not): `side` (a side without a
+  // velocity), `ratio` (the normal rebound ratio outside [0, 1] beyond its noise), `e` (a
+  // rebound above what Han's law gives with e = 1)
   std::string flag;
   bool flagged() const { return !flag.empty(); }
   bool corner = false;  // one of a corner's two contacts (read by one fit through both)
@@ -319,11 +322,21 @@ struct EmpiricalLaws {
                                            // e(v_n) and mu(theta)), each contact's incoming spin in
 };
 
+// compare's error on the shots the laws came from, with the scenes' physics and with the block
+// physics.json would carry (checkEmpiricalPhysics)
+struct PhysicsCheck {
+  bool checked = false;  // some shot had a strike in its scene (compare runs from it)
+  int shots = 0;         // shots compared
+  double rmseBefore = NAN, rmseAfter = NAN;  // RMS over those shots of compare's RMSE, m
+  bool refused = false;  // the block makes it worse: physics.json is not written
+};
+
 struct EmpiricalResult {
   std::vector<ShotEmpirics> shots;
   MotionField field;
   bool lawsFitted = false;
   EmpiricalLaws laws;
+  PhysicsCheck check;  // with lawsFitted
   std::string preset;  // physics preset of the first case (for physics.json)
 };
 
@@ -340,7 +353,13 @@ MotionField motionField(const std::vector<ShotEmpirics>& shots, const Model& mod
 EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Model& model,
                                const EmpiricalTuning& tuning = {});
 
-// The whole analysis over the cases.
+// The block empiricalPhysics(r) would write, held against the shots it came from: each case with
+// a strike (strikes[i]) simulated from it as `carom compare` does, under its scene's physics and
+// under the block; `refused` when the block's RMS error is the larger.
+PhysicsCheck checkEmpiricalPhysics(const std::vector<FitCase>& cases, const std::vector<std::optional<Strike>>& strikes,
+                                   const EmpiricalResult& r);
+
+// The whole analysis over the cases (with fitLaws, the block checked by checkEmpiricalPhysics).
 EmpiricalResult analyseEmpirics(const std::vector<FitCase>& cases, const EmpiricalOptions& opt = {});
 
 // Output (empirical_report.cpp): impacts.csv, motion_field.csv, runs.csv, rolling.csv,

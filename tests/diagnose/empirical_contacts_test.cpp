@@ -1,0 +1,157 @@
+// Cushion contacts read at every speed (empirical_locate.cpp, empirical_contacts.cpp): shots whose
+// truth is the simulator's own events, at 600 fps with 1 mm noise. A fixed subset of the contact
+// table bench/empirical_contacts.cpp writes (docs/empirical.md, "How well contacts are read"):
+// slow rebounds the cloth turns within millimetres of the cushion, and two corners.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "carom/diagnose/empirical.h"
+#include "carom/diagnose/synth.h"
+#include "carom/io/scene_json.h"
+#include "diagnose/empirical_common.h"
+
+using namespace carom;
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+std::string shotScene(double x, double y, double speed, double aim, const char* cp) {
+  char b[512];
+  std::snprintf(b, sizeof b,
+                R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [%.4f, %.4f]}],
+                    "shot": {"ball": "white", "speed": %.3f, "aim_deg": %.2f, "cue_point": "%s"},
+                    "physics": {"preset": "han2005"}})",
+                x, y, speed, aim, cp);
+  return b;
+}
+
+bool close(const Vec2& m, const Vec2& t) {
+  const double ang = std::abs(std::atan2(m.x() * t.y() - m.y() * t.x(), m.dot(t)));
+  return std::abs(m.norm() / t.norm() - 1.0) < 0.03 && ang < 2.0 * kDeg;
+}
+}  // namespace
+
+TEST_CASE("empirical: slow and corner cushion contacts read within 3 %, 2 deg and 5 ms at 600 fps",
+          "[diagnose][empirical]") {
+  // before the joint fit of both sides: the slow contact at 3.79 s (0.25 m/s in, 0.14 m/s along
+  // the normal) was not found, the corners' middle sides were empty, and contact times at 600 fps
+  // were placed on detection's first noisy minimum (9-49 ms early)
+  const struct {
+    std::string scene;
+    std::uint64_t seed;
+  } shots[] = {{shotScene(0.3914, 0.6839, 1.243, 284.27, "R"), 1002},
+               {shotScene(0.4422, 0.3038, 2.615, 24.88, "R"), 1005},
+               {shotScene(1.9028, 0.6301, 2.714, 198.28, "RD"), 1010}};
+  int total = 0, good = 0, corners = 0;
+  for (const auto& sh : shots) {
+    const Scene sc = parseScene(sh.scene, "test.json");
+    EvolveOptions eo;
+    eo.strikeBall = sc.strike->ball;
+    const Simulation truth = simulate(sc.model, sc.struck(), eo);
+    SynthOptions so;
+    so.fps = 600.0, so.noise = 0.001, so.seed = sh.seed;
+    FitCase c;
+    c.name = "shot";
+    c.model = sc.model;
+    c.before = sc.initial;
+    c.measured = synthesize(sc.model, truth, so);
+    const ShotEmpirics e = measureShot(c, {}, &*sc.strike);
+    for (const Event& ev : truth.events) {
+      if (ev.type != EventType::BallCushion) continue;
+      const Vec2 vin = truth.stateBefore(sc.model, ev.ball, ev.t).v, vout = truth.stateAt(sc.model, ev.ball, ev.t).v;
+      if (vin.norm() < 0.2) continue;
+      ++total;
+      int rows = 0;
+      bool ok = false;
+      for (const MeasuredCushionContact& k : e.cushions) {
+        if (k.ball != ev.ball || k.cushion != ev.cushion || std::abs(k.t - ev.t) > 0.1) continue;
+        ++rows;
+        corners += k.corner;
+        INFO("contact at " << ev.t << " s read at " << k.t << " s, in " << k.in.v.transpose() << " (truth "
+                           << vin.transpose() << "), out " << k.out.v.transpose() << " (truth " << vout.transpose()
+                           << ")");
+        CHECK(std::abs(k.t - ev.t) < 0.005);
+        CHECK(!k.flagged());
+        ok = k.in.ok && k.out.ok && std::abs(k.t - ev.t) < 0.005 && close(k.in.v, vin) && close(k.out.v, vout);
+        CHECK(ok);
+      }
+      CHECK(rows == 1);  // found, and once (not split into two rows)
+      good += ok && rows == 1;
+    }
+    // no reading without a true contact
+    for (const MeasuredCushionContact& k : e.cushions) {
+      bool real = false;
+      for (const Event& ev : truth.events)
+        real |= ev.type == EventType::BallCushion && ev.cushion == k.cushion && std::abs(ev.t - k.t) < 0.1;
+      CHECK(real);
+    }
+  }
+  CHECK(total == 12);
+  CHECK(good == total);
+  CHECK(corners == 4);  // both corners read as two contacts with both sides
+}
+
+TEST_CASE("empirical: a reading outside the physical range is flagged and kept out of the fits",
+          "[diagnose][empirical]") {
+  MeasuredCushionContact k;
+  k.in.ok = k.out.ok = true;
+  k.in.sigma = k.out.sigma = 0.005;
+  k.vnIn = 0.5, k.ratio = 1.4;
+  const EmpiricalTuning tu;
+  const Model model = parseScene(shotScene(1.0, 0.5, 1.0, 0.0, "C"), "t.json").model;
+  // a ratio of 1.4 (0.2 m/s too fast against a 0.014 sigma) is broken
+  k.cushion = Cushion::Top;
+  k.p = Vec2(1.0, 1.27 - 0.03275);
+  k.in.v = Vec2(0.0, 0.5), k.out.v = Vec2(0.0, -0.7);
+  empirical::predictCushionContact(model, k, tu);
+  CHECK(k.flag == "ratio");
+  // a ratio of 0.62 is not
+  k.out.v = Vec2(0.0, -0.31);
+  k.vnOut = -0.31, k.ratio = 0.62;
+  empirical::predictCushionContact(model, k, tu);
+  CHECK(k.flag.empty());
+  // and a side without a reading is flagged as such
+  k.out.ok = false;
+  empirical::predictCushionContact(model, k, tu);
+  CHECK(k.flag == "side");
+}
+
+TEST_CASE("empirical: a dip hidden with bed_dip is a hotspot at its place with its depth", "[diagnose][empirical]") {
+  // six rolling balls crossing the table near (1.60, 0.55), 120 fps, 1 mm noise; the dip 1.5 mm
+  // deep, sigma 12 cm, made by the bed_dip law (the hotspot's depth is that of a dip giving its pull)
+  std::vector<ShotEmpirics> shots;
+  Model model;
+  std::uint64_t seed = 41;
+  const double v[][4] = {{0.4, 0.50, 0.9, 0.05},   {2.3, 0.70, -0.8, -0.12}, {1.5, 0.15, 0.1, 0.8},
+                         {1.8, 1.10, -0.15, -0.9}, {0.6, 1.00, 0.85, -0.4},  {2.4, 0.20, -0.9, 0.3}};
+  for (const auto& b : v) {
+    const double R = 0.03275;
+    char balls[256];
+    std::snprintf(balls, sizeof balls, R"({"id": "white", "pos": [%.4f, %.4f], "vel": [%.4f, %.4f], "spin": [%.4f, %.4f, 0]})",
+                  b[0], b[1], b[2], b[3], -b[3] / R, b[2] / R);
+    const std::string scene =
+        std::string(R"({"table": {"preset": "han2005"}, "balls": [)") + balls + R"(], "physics": {"preset": "han2005"}})";
+    const Scene sc = parseScene(scene, "test.json");
+    Scene truth = sc;
+    applyHiddenEffects(truth.model, {parseHiddenEffect("bed_dip:depth=0.0015,x0=1.60,y0=0.55,sigma=0.12")});
+    const Simulation sim = simulate(truth.model, truth.struck(), {});
+    SynthOptions so;
+    so.fps = 120.0, so.noise = 0.001, so.seed = seed++;
+    FitCase c;
+    c.name = "shot" + std::to_string(seed);
+    c.model = sc.model;
+    c.before = sc.initial;
+    c.measured = synthesize(truth.model, sim, so);
+    model = sc.model;
+    shots.push_back(measureShot(c));
+  }
+  const MotionField f = motionField(shots, model);
+  REQUIRE(!f.hotspots.empty());
+  const Hotspot& h = f.hotspots[0];
+  INFO("hotspot at (" << h.x << ", " << h.y << "), depth " << h.depth << " m, width " << h.scale << " m, z " << h.z);
+  CHECK(h.dip);
+  CHECK(std::hypot(h.x - 1.60, h.y - 0.55) < 0.15);
+  CHECK(h.depth == Approx(0.0015).epsilon(0.3));
+}
