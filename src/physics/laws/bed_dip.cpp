@@ -17,6 +17,8 @@ constexpr ParamSpec kParams[] = {
 };
 
 Wrench apply(const BallView& b, const double* p, const void*) {
+  // no depth, or no width (a point, below the bounds): a flat bed
+  if (p[0] == 0.0 || !(p[3] > 0.0)) return {Vec3::Zero(), Vec3::Zero()};
   const Vec2 d = b.s.p - Vec2(p[1], p[2]);
   const double s2 = p[3] * p[3];
   const double k = -b.m * b.g * p[0] / s2 * std::exp(-0.5 * d.squaredNorm() / s2);
