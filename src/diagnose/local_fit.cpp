@@ -161,6 +161,12 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   for (const auto& [c, v] : tried)
     if (c <= within) best.sigmaV = std::max(best.sigmaV, (v - best.v).cwiseAbs().maxCoeff());
   best.rms = std::sqrt(bestRss / (2.0 * n));
+  // a side the piecewise cloth model does not fit to the noise (a slide it does not have the
+  // shape of) has its error scaled by the residual's excess over the noise (Birge ratio, over
+  // the samples' degrees of freedom), so its sigma says what the misfit costs
+  const double dof = std::max(2.0 * n - 4.0, 1.0);
+  const double birge = std::sqrt(std::max(bestRss, 0.0) / dof) / std::max(sigma, 1e-5);
+  if (birge > 1.0) best.sigmaV *= birge;
   best.ok = std::isfinite(best.v.x()) && std::isfinite(best.v.y());
   return best;
 }

@@ -164,3 +164,17 @@ TEST_CASE("empirical figures: a motion law's drag is in the model's rolling dece
                           .model;
   CHECK(modelRollingDecel(model, 1.0) == Approx(model.rollDecel() - 5.0 / 7.0 * model.params.g * 0.002));
 }
+
+TEST_CASE("empirical figures: the throw figure without any ball-ball contact has a y axis", "[diagnose][empirical]") {
+  // a frictionless ball-ball law and no contact: every value drawn is 0, and the ticks once
+  // collapsed onto it (every label "0.000000000000")
+  const Model model = test::scene(R"({"table": {"preset": "han2005"}, "balls": [{"id": "white", "pos": [1, 0.5]}],
+                                      "physics": {"preset": "han2005"}})")
+                          .model;
+  const plot::Figure f = throwFigure(EmpiricalResult{}, model);
+  REQUIRE(std::isfinite(f.y.min));
+  REQUIRE(std::isfinite(f.y.max));
+  CHECK(f.y.max - f.y.min >= 1.0);
+  CHECK(f.y.min < 0.0);
+  CHECK(f.y.max > 0.0);
+}
