@@ -155,11 +155,29 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   for (double t : tau) st += t, stt += t * t;
   const double n = double(s.size()), var = stt - st * st / (n + std::min(w[0], w[1]));
   best.sigmaV = var > 0 ? std::max(sigma, 1e-5) / std::sqrt(var) : 0.0;
-  // ... or the profile's, when larger: the largest move of a velocity component over the trials
-  // whose cost lies within one noise variance of the best (a change of chi^2 by 1, one sigma)
-  const double within = bestCost + std::max(sigma, 1e-5) * std::max(sigma, 1e-5);
-  for (const auto& [c, v] : tried)
-    if (c <= within) best.sigmaV = std::max(best.sigmaV, (v - best.v).cwiseAbs().maxCoeff());
+  // the velocity's error over the slide's direction, cloth scale and switch time marginalised
+  // rather than profiled: each trial weighs exp(-(cost - best) / (2 sigma^2)) (a flat prior over
+  // the grid); the weighted spread about the weighted mean, and the mean's distance from the
+  // best trial (the estimate), add to the straight-line error. The profile (trials within one
+  // variance of the best) missed that the best trial traded a slide lasting up to the contact for
+  // an earlier slide-to-roll switch (2-3 % fast, 11 of its sigmas, on a drawn ball's first
+  // contact): among thousands of trials noise favours a wrong one by a few units of chi^2. The
+  // mean itself as the estimate gave better pulls but read 4 % fewer contacts within 3 % / 2 deg
+  {
+    const double s2 = std::max(sigma, 1e-5) * std::max(sigma, 1e-5);
+    double W = 0.0;
+    Vec2 mean = Vec2::Zero(), m2 = Vec2::Zero();
+    for (const auto& [c, v] : tried) {
+      const double wt = std::exp(-0.5 * (c - bestCost) / s2);
+      W += wt, mean += wt * v;
+    }
+    if (W > 0.0) {
+      mean /= W;
+      for (const auto& [c, v] : tried) m2 += std::exp(-0.5 * (c - bestCost) / s2) * (v - mean).cwiseAbs2();
+      m2 /= W;
+      best.sigmaV = std::sqrt(best.sigmaV * best.sigmaV + (m2 + (mean - best.v).cwiseAbs2()).maxCoeff());
+    }
+  }
   best.rms = std::sqrt(bestRss / (2.0 * n));
   // a side the piecewise cloth model does not fit to the noise (a slide it does not have the
   // shape of) has its error scaled by the residual's excess over the noise (Birge ratio, over
