@@ -10,7 +10,8 @@
 // sides with the time within 5 ms, by incoming speed; and the RMS of the pulls
 // (estimate - truth) / sigma of vin, vout (per component), e and mu (sliding readings).
 //
-//   empirical_contacts [--shots N] [--seed S] [--csv FILE]
+//   empirical_contacts [--shots N] [--seed S] [--balls 1|2] [--csv FILE] [--effect SPEC]...
+//                      [--cloth-penalty X] [--window S] [--no-locate]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::string csv;
   EmpiricalTuning tune;
+  std::vector<HiddenEffect> hidden;  // switched on in the data only (the analysis keeps the preset)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--shots") && i + 1 < argc) shots = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = std::strtoull(argv[++i], nullptr, 10);
@@ -90,6 +92,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--no-locate")) tune.locateSpan = 0.0;
     else if (!std::strcmp(argv[i], "--window") && i + 1 < argc) tune.contactWindow = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--line-sigma") && i + 1 < argc) tune.contactLineSigma = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--cloth-penalty") && i + 1 < argc) tune.clothScalePenalty = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--effect") && i + 1 < argc) hidden.push_back(parseHiddenEffect(argv[++i]));
     else {
       std::fprintf(stderr, "usage: empirical_contacts [--shots N] [--seed S] [--balls 1|2] [--csv FILE]\n");
       return 2;
@@ -106,9 +110,11 @@ int main(int argc, char** argv) {
     const std::string text = scene(rng, balls);
     if (std::getenv("EMP_SCENES")) std::printf("shot %d: %s\n", s, text.c_str());
     const Scene sc = parseScene(text, "bench.json");
+    Scene tsc = sc;
+    applyHiddenEffects(tsc.model, hidden);
     EvolveOptions eo;
     eo.strikeBall = sc.strike ? sc.strike->ball : -1;
-    const Simulation truth = simulate(sc.model, sc.struck(), eo);
+    const Simulation truth = simulate(tsc.model, tsc.struck(), eo);
     for (const Condition& cd : conds) {
       SynthOptions so;
       so.fps = cd.fps, so.noise = cd.noise, so.seed = seed * 1000 + std::uint64_t(s);
@@ -117,7 +123,7 @@ int main(int argc, char** argv) {
       c.name = "shot" + std::to_string(s);
       c.model = sc.model;
       c.before = sc.initial;
-      c.measured = synthesize(sc.model, truth, so);
+      c.measured = synthesize(tsc.model, truth, so);
       const ShotEmpirics e = measureShot(c, tune, &*sc.strike);
       // readings no true contact explains
       for (const MeasuredCushionContact& k : e.cushions) {
@@ -131,7 +137,7 @@ int main(int argc, char** argv) {
         if (ev.type != EventType::BallCushion) continue;
         Row r;
         r.cond = cd.name, r.shot = s, r.t = ev.t;
-        const BallState b0 = truth.stateBefore(sc.model, ev.ball, ev.t), b1 = truth.stateAt(sc.model, ev.ball, ev.t);
+        const BallState b0 = truth.stateBefore(tsc.model, ev.ball, ev.t), b1 = truth.stateAt(tsc.model, ev.ball, ev.t);
         const Vec2 vin = b0.v, vout = b1.v;
         r.speedIn = vin.norm(), r.speedOut = vout.norm();
         r.vnIn = vin.dot(cushionNormal(ev.cushion));

@@ -50,13 +50,14 @@ SideVelocity sideVelocity(const Track& tr, double lo, double hi, double tc, doub
        it != s.end() && it->t <= hi; ++it)
     if (!nose || offTheNose(*it, nose)) sel.push_back(*it);
   const LocalFit f = fitContactSide(sel, tc, sigma, model.slideDecel(), model.rollDecel(), lo >= tc - 1e-6,
-                                    tu.clothScalePenalty, anchor, anchorSigma);
+                                    tu.clothScalePenalty, anchor, anchorSigma, tu.clothScale);
   if (fitOut) *fitOut = f;
   if (!f.ok || f.n < tu.minContactSamples) return sv;
   sv.ok = true;
   sv.v = f.v;
   sv.sigma = f.sigmaV;
   sv.samples = f.n;
+  sv.rss = f.rms * f.rms * 2.0 * f.n;
   return sv;
 }
 

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <iterator>
 #include <mutex>
 #include <thread>
 
@@ -68,17 +69,50 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu, const Stri
   const std::vector<Event> events = empirical::locateCushionContacts(m, ids, detectEvents(m, c.model, ids, out.sigma),
                                                                      c.model, out.sigma, tu, &corners);
 
+  // the cloth the contact sides slide on: one for the shot (EmpiricalTuning::clothScale), the
+  // scale whose sides' summed residual over every cushion contact read at all scales is least
+  EmpiricalTuning tuc = tu;
+  if (!(tu.clothScale > 0.0)) {
+    const double scales[] = {1.0, 0.6, 1.6, 2.0, 2.4};
+    std::vector<std::vector<double>> rss(std::size(scales));  // [scale][cushion event]
+    std::vector<bool> all(events.size(), true);
+    for (size_t j = 0; j < std::size(scales); ++j) {
+      tuc.clothScale = scales[j];
+      rss[j].assign(events.size(), 0.0);
+      for (size_t i = 0; i < events.size(); ++i) {
+        const Track* tr = events[i].type == EventType::BallCushion ? m.find(ids[size_t(events[i].ball)]) : nullptr;
+        if (!tr) {
+          all[i] = false;
+          continue;
+        }
+        const MeasuredCushionContact k =
+            empirical::measureCushionContact(*tr, events[i], events, c.model, out.sigma, tuc, corners[i]);
+        if (!k.in.ok || !k.out.ok) all[i] = false;
+        rss[j][i] = (corners[i].in.ok ? 0.0 : k.in.rss) + (corners[i].out.ok ? 0.0 : k.out.rss);
+      }
+    }
+    const double s2 = std::max(out.sigma, 1e-4) * std::max(out.sigma, 1e-4);
+    double best = INFINITY;
+    for (size_t j = 0; j < std::size(scales); ++j) {
+      double total = scales[j] == 1.0 ? 0.0 : tu.clothScalePenalty * s2;
+      for (size_t i = 0; i < events.size(); ++i)
+        if (all[i]) total += rss[j][i];
+      if (total < best) best = total, tuc.clothScale = scales[j];
+    }
+  }
+  out.clothScale = tuc.clothScale;
+
   // contacts
   for (size_t i = 0; i < events.size(); ++i) {
     const Event& e = events[i];
     if (e.type == EventType::BallCushion) {
       if (const Track* tr = m.find(ids[size_t(e.ball)])) {
-        MeasuredCushionContact k = empirical::measureCushionContact(*tr, e, events, c.model, out.sigma, tu, corners[i]);
+        MeasuredCushionContact k = empirical::measureCushionContact(*tr, e, events, c.model, out.sigma, tuc, corners[i]);
         k.shot = c.name;
         out.cushions.push_back(k);
       }
     } else if (e.type == EventType::BallBall) {
-      BallContact k = empirical::measureBallContact(m, e, events, ids, c.model, out.sigma, tu);
+      BallContact k = empirical::measureBallContact(m, e, events, ids, c.model, out.sigma, tuc);
       k.shot = c.name;
       out.balls.push_back(k);
     }
@@ -86,8 +120,11 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu, const Stri
   // the incoming spins (empirical_spin.cpp): the scene's strike carried along the contacts, or
   // on request the strike fitted as `carom compare --fit-initial` fits it, with the cushions held
   // to what this shot's contacts say
+  // (the spins coast between contacts on the cloth the sides were read on)
+  Model cloth = c.model;
+  cloth.params.mu_cloth *= out.clothScale;
   if (strike) {
-    empirical::carryStrikeSpin(c.model, sceneStrike(c, *strike, out.sigma, events), tu, out);
+    empirical::carryStrikeSpin(cloth, sceneStrike(c, *strike, out.sigma, events), tu, out);
     out.spinSource = SpinSource::SceneStrike;
   } else if (fitStrike) {
     for (int pass = 0; pass < tu.strikePasses; ++pass) {
@@ -95,7 +132,7 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu, const Stri
       fo.holdFirstRun = true;
       const InitialFit fit = fitInitialState(cushionsAsMeasured(c.model, out), c.before, m, fo);
       if (!fit.ok) break;
-      empirical::carryStrikeSpin(c.model, fit, tu, out);
+      empirical::carryStrikeSpin(cloth, fit, tu, out);
       out.spinSource = SpinSource::FittedStrike;
     }
   }

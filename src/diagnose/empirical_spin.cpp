@@ -16,7 +16,9 @@
 //    contact's own inverted e and mu (the pair that reproduces the measured rebound), put onto
 //    the measured outgoing velocity; where the contact was not measured, the model's law;
 //  - a ball-ball contact gets each ball's carried spin as its incoming spin (the model's throw and
-//    the inverted mu_ball use them), leaves the spins unchanged (Han Eq. 9-11) and the measured outgoing
+//    the inverted mu_ball use them), leaves with the spins ball_friction_constant gives with
+//    that contact's inverted mu_ball (the friction that throws the object ball also changes
+//    both spins; Han Eq. 9-11, frictionless, would leave them unchanged) and the measured outgoing
 //    velocity replaces the centre's; where it was not measured the ball's chain stops there and
 //    its later contacts keep rolling spin.
 // Failure modes: a contact detectEvents missed is not applied (the chain runs through it); a
@@ -96,6 +98,30 @@ BallState leaveCushion(const Model& model, const MeasuredCushionContact& k, Ball
   return b;
 }
 
+// the ball (`striker` or the object of k) leaving ball contact k with spin as the friction k
+// measures gives it (ball_friction_constant, mu = k.mu; unchanged when k has no mu), turned onto
+// its measured outgoing velocity; `here` is its state at the contact with its incoming spin
+BallState leaveBall(const Model& model, BallContact& k, bool striker, BallState here) {
+  const Law* law = findLaw("ball_friction_constant");
+  const SideVelocity& out = striker ? k.strikerOut : k.objectOut;
+  if (!law || !k.strikerIn.ok || !k.objectIn.ok || !out.ok) return here;
+  predictBallContact(model, k);  // mu_ball with the spins known so far
+  const Vec2 d = k.pObject - k.pStriker;
+  if (!std::isfinite(k.mu) || !(d.norm() > 1e-6)) return here;
+  BallState b1, b2;
+  b1.p = k.pStriker, b1.v = k.strikerIn.v, b1.w = k.strikerW;
+  b2.p = k.pStriker + 2.0 * model.ball.R * d.normalized(), b2.v = k.objectIn.v, b2.w = k.objectW;
+  classify(model, b1);
+  classify(model, b2);
+  double mu = k.mu;
+  law->ballBall(model.ball, model.params, &mu, b1, b2);
+  BallState b = here;
+  const BallState& after = striker ? b1 : b2;
+  b.v = after.v, b.w = after.w;
+  b.w = transferSpin(b, out.v, model.ball.R);
+  return b;
+}
+
 // one measured contact of a ball
 struct Visit {
   double t;
@@ -142,9 +168,13 @@ void carryStrikeSpin(const Model& model, const InitialFit& fit, const EmpiricalT
           (striker ? k.strikerSpinCarried : k.objectSpinCarried) = true;
         }
         if (!after.ok) break;  // unknown from here on: rolling spin at the later contacts
-        // Han Eq. 9-11: the spins go through unchanged, the centre takes the measured velocity
+        // the spins leave the contact as the ball friction the contact measures makes them
+        // (ball_friction_constant with this contact's inverted mu_ball, both balls' spins as far
+        // as they are known); frictionless (Han Eq. 9-11) they would go through unchanged, which
+        // is wrong exactly when the throw being measured acts. The centre takes the measured velocity
         s = here;
         if (in.ok) s.w = transferSpin(here, in.v, R);
+        s = leaveBall(model, k, striker, s);
         s.v = after.v;
         classify(model, s);
       }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -99,7 +100,7 @@ double linearFit(const std::vector<TrackSample>& s, const std::vector<double>& t
 
 LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
                         double rollDecel, bool after, double scalePenalty, const Vec2* anchor,
-                        const Vec2& anchorSigma) {
+                        const Vec2& anchorSigma, double fixedScale) {
   // the anchor as a pseudo-sample of weight (sigma / anchorSigma)^2 on each axis
   Vec2 w = Vec2::Zero();
   for (int a = 0; a < 2; ++a)
@@ -126,7 +127,7 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   // every trial's cost and velocity, for the profile of the velocity over direction, cloth scale
   // and switch time (which trade with it: the straight-line error alone is several times too small)
   std::vector<std::pair<double, Vec2>> tried;
-  tried.reserve(1 + 3 * 48 * switches.size() + 17);  // the trials below
+  tried.reserve(1 + 5 * 48 * switches.size() + 17);  // the trials below
   auto trial = [&](double phi, double scale, double tauS) {
     const Vec2 aSlide = scale * slideDecel * Vec2(std::cos(phi), std::sin(phi));
     // after: slide near the contact, roll beyond; before: roll near the contact, slide beyond
@@ -134,7 +135,7 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
     for (size_t i = 0; i < s.size(); ++i) known[i] = pieceDisplacement(tau[i], tauS, aNear, aFar);
     Vec2 p, v;
     const double rss = linearFit(s, tau, known, p, v, a0, w);
-    const double cost = rss + (scale != 0.0 && scale != 1.0 ? price : 0.0);
+    const double cost = rss + (fixedScale <= 0.0 && scale != 0.0 && scale != 1.0 ? price : 0.0);
     tried.push_back({cost, v});
     if (cost < bestCost) {
       bestCost = cost, bestRss = rss, bestPhi = phi, bestScale = scale, bestSwitch = tauS;
@@ -143,7 +144,10 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   };
   // rolling throughout (no direction needed), then the grid of slides
   trial(0.0, 0.0, after ? 0.0 : 1e9);
-  for (double scale : {0.6, 1.0, 1.6})
+  // real cloth pulls 1.8 to 2.3 times the han2005 preset's mu_cloth g: the scales reach it
+  const std::vector<double> scales =
+      fixedScale > 0.0 ? std::vector<double>{fixedScale} : std::vector<double>{0.6, 1.0, 1.6, 2.0, 2.4};
+  for (double scale : scales)
     for (int k = 0; k < 48; ++k)
       for (size_t j = after ? 1 : 0; j < switches.size(); ++j) trial(2.0 * M_PI * k / 48.0, scale, switches[j]);
   // a finer direction around the best

@@ -35,11 +35,11 @@ namespace carom {
 // A fit of one side of a contact with the cloth's deceleration in it: before the contact
 // (`after` false) the ball may roll up to it and have slid before some time; after it (`after`
 // true) it slides from the contact until some time and rolls on. Sliding pulls at a constant
-// |a| = slideDecel (times 0.6, 1 or 1.6, for a cloth the model may have wrong) in a direction
+// |a| = slideDecel (times 0.6, 1, 1.6, 2 or 2.4, for a cloth the model may have wrong: real cloth
+// is 1.8-2.3 times the han2005 preset) in a direction
 // the fit chooses; rolling at rollDecel against the motion. Over a grid of directions and switch
 // times (every sample time, or none), p(tau) = p + v tau + (that acceleration integrated twice)
-// is linear in p and v; the best by least squares wins, a slide other than the model's (0.6 or
-// 1.6) only when it lowers the residual sum of squares by more than scalePenalty sigma^2 (per
+// is linear in p and v; the best by least squares wins, a slide other than the model's (scale 1) only when it lowers the residual sum of squares by more than scalePenalty sigma^2 (per
 // axis noise sigma). tRef is the contact time. `anchor` (optional): where the centre was at tRef
 // (on the contact line), held with 1-sigma anchorSigma (m) on each table axis (a cushion's normal
 // is one of them: its coordinate is known from the table, the other from the data): the two
@@ -47,6 +47,7 @@ namespace carom {
 // for the slide.
 LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
                         double rollDecel, bool after, double scalePenalty, const Vec2* anchor = nullptr,
-                        const Vec2& anchorSigma = Vec2::Zero());
+                        const Vec2& anchorSigma = Vec2::Zero(), double fixedScale = 0.0);
+// (fixedScale > 0: the slide pulls at that multiple of slideDecel only, no choice)
 
 }  // namespace carom

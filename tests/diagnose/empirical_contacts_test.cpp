@@ -31,6 +31,72 @@ bool close(const Vec2& m, const Vec2& t) {
   const double ang = std::abs(std::atan2(m.x() * t.y() - m.y() * t.x(), m.dot(t)));
   return std::abs(m.norm() / t.norm() - 1.0) < 0.03 && ang < 2.0 * kDeg;
 }
+
+struct Reading {
+  int total = 0, good = 0, corners = 0;
+  double clothScale = 0.0;  // the last shot's
+};
+
+// the three shots below at 600 fps, 1 mm noise, the data made with `hidden` on (the analysis is
+// not told); every true cushion contact from 0.2 m/s matched to its reading
+Reading readShots(const std::string& hidden, bool strict) {
+  Reading out;
+  const struct {
+    std::string scene;
+    std::uint64_t seed;
+  } shots[] = {{shotScene(0.3914, 0.6839, 1.243, 284.27, "R"), 1002},
+               {shotScene(0.4422, 0.3038, 2.615, 24.88, "R"), 1005},
+               {shotScene(1.9028, 0.6301, 2.714, 198.28, "RD"), 1010}};
+  for (const auto& sh : shots) {
+    const Scene sc = parseScene(sh.scene, "test.json");
+    Scene tsc = sc;
+    if (!hidden.empty()) applyHiddenEffects(tsc.model, {parseHiddenEffect(hidden)});
+    EvolveOptions eo;
+    eo.strikeBall = sc.strike->ball;
+    const Simulation truth = simulate(tsc.model, tsc.struck(), eo);
+    SynthOptions so;
+    so.fps = 600.0, so.noise = 0.001, so.seed = sh.seed;
+    FitCase c;
+    c.name = "shot";
+    c.model = sc.model;
+    c.before = sc.initial;
+    c.measured = synthesize(tsc.model, truth, so);
+    const ShotEmpirics e = measureShot(c, {}, &*sc.strike);
+    out.clothScale = e.clothScale;
+    for (const Event& ev : truth.events) {
+      if (ev.type != EventType::BallCushion) continue;
+      const Vec2 vin = truth.stateBefore(tsc.model, ev.ball, ev.t).v, vout = truth.stateAt(tsc.model, ev.ball, ev.t).v;
+      if (vin.norm() < 0.2) continue;
+      ++out.total;
+      int rows = 0;
+      bool ok = false;
+      for (const MeasuredCushionContact& k : e.cushions) {
+        if (k.ball != ev.ball || k.cushion != ev.cushion || std::abs(k.t - ev.t) > 0.1) continue;
+        ++rows;
+        out.corners += k.corner;
+        INFO("contact at " << ev.t << " s read at " << k.t << " s, in " << k.in.v.transpose() << " (truth "
+                           << vin.transpose() << "), out " << k.out.v.transpose() << " (truth " << vout.transpose()
+                           << ")");
+        ok = k.in.ok && k.out.ok && std::abs(k.t - ev.t) < 0.005 && close(k.in.v, vin) && close(k.out.v, vout);
+        if (strict) {
+          CHECK(std::abs(k.t - ev.t) < 0.005);
+          CHECK(!k.flagged());
+          CHECK(ok);
+        }
+      }
+      if (strict) CHECK(rows == 1);  // found, and once (not split into two rows)
+      out.good += ok && rows == 1;
+    }
+    // no reading without a true contact
+    for (const MeasuredCushionContact& k : e.cushions) {
+      bool real = false;
+      for (const Event& ev : truth.events)
+        real |= ev.type == EventType::BallCushion && ev.cushion == k.cushion && std::abs(ev.t - k.t) < 0.1;
+      if (strict) CHECK(real);
+    }
+  }
+  return out;
+}
 }  // namespace
 
 TEST_CASE("empirical: slow and corner cushion contacts read within 3 %, 2 deg and 5 ms at 600 fps",
@@ -38,59 +104,21 @@ TEST_CASE("empirical: slow and corner cushion contacts read within 3 %, 2 deg an
   // before the joint fit of both sides: the slow contact at 3.79 s (0.25 m/s in, 0.14 m/s along
   // the normal) was not found, the corners' middle sides were empty, and contact times at 600 fps
   // were placed on detection's first noisy minimum (9-49 ms early)
-  const struct {
-    std::string scene;
-    std::uint64_t seed;
-  } shots[] = {{shotScene(0.3914, 0.6839, 1.243, 284.27, "R"), 1002},
-               {shotScene(0.4422, 0.3038, 2.615, 24.88, "R"), 1005},
-               {shotScene(1.9028, 0.6301, 2.714, 198.28, "RD"), 1010}};
-  int total = 0, good = 0, corners = 0;
-  for (const auto& sh : shots) {
-    const Scene sc = parseScene(sh.scene, "test.json");
-    EvolveOptions eo;
-    eo.strikeBall = sc.strike->ball;
-    const Simulation truth = simulate(sc.model, sc.struck(), eo);
-    SynthOptions so;
-    so.fps = 600.0, so.noise = 0.001, so.seed = sh.seed;
-    FitCase c;
-    c.name = "shot";
-    c.model = sc.model;
-    c.before = sc.initial;
-    c.measured = synthesize(sc.model, truth, so);
-    const ShotEmpirics e = measureShot(c, {}, &*sc.strike);
-    for (const Event& ev : truth.events) {
-      if (ev.type != EventType::BallCushion) continue;
-      const Vec2 vin = truth.stateBefore(sc.model, ev.ball, ev.t).v, vout = truth.stateAt(sc.model, ev.ball, ev.t).v;
-      if (vin.norm() < 0.2) continue;
-      ++total;
-      int rows = 0;
-      bool ok = false;
-      for (const MeasuredCushionContact& k : e.cushions) {
-        if (k.ball != ev.ball || k.cushion != ev.cushion || std::abs(k.t - ev.t) > 0.1) continue;
-        ++rows;
-        corners += k.corner;
-        INFO("contact at " << ev.t << " s read at " << k.t << " s, in " << k.in.v.transpose() << " (truth "
-                           << vin.transpose() << "), out " << k.out.v.transpose() << " (truth " << vout.transpose()
-                           << ")");
-        CHECK(std::abs(k.t - ev.t) < 0.005);
-        CHECK(!k.flagged());
-        ok = k.in.ok && k.out.ok && std::abs(k.t - ev.t) < 0.005 && close(k.in.v, vin) && close(k.out.v, vout);
-        CHECK(ok);
-      }
-      CHECK(rows == 1);  // found, and once (not split into two rows)
-      good += ok && rows == 1;
-    }
-    // no reading without a true contact
-    for (const MeasuredCushionContact& k : e.cushions) {
-      bool real = false;
-      for (const Event& ev : truth.events)
-        real |= ev.type == EventType::BallCushion && ev.cushion == k.cushion && std::abs(ev.t - k.t) < 0.1;
-      CHECK(real);
-    }
-  }
-  CHECK(total == 12);
-  CHECK(good == total);
-  CHECK(corners == 4);  // both corners read as two contacts with both sides
+  const Reading r = readShots("", true);
+  CHECK(r.total == 12);
+  CHECK(r.good == r.total);
+  CHECK(r.corners == 4);  // both corners read as two contacts with both sides
+}
+
+TEST_CASE("empirical: contacts read on a cloth twice the preset's", "[diagnose][empirical]") {
+  // real cloth pulls 1.8-2.3 times the han2005 preset's mu_cloth g; the scene keeps the preset
+  // on it: once for the shot, by all its contacts' sides, not per side (a penalty per side kept the
+  // preset and read the rebounds' normal speed 10 % low: 7 of 11)
+  const Reading r = readShots("mu_cloth=0.14", false);
+  INFO(r.good << " of " << r.total << " within 3 %, 2 deg and 5 ms");
+  CHECK(r.clothScale == 2.0);
+  CHECK(r.total >= 10);
+  CHECK(double(r.good) >= 0.8 * double(r.total));
 }
 
 TEST_CASE("empirical: a reading outside the physical range is flagged and kept out of the fits",

@@ -69,12 +69,18 @@ struct EmpiricalTuning {
   // samples closer than this to the contact line (m) and within one spacing of the contact
   // are left out: the ball is on the nose there, and the tracker may merge it with the rail
   double noseGuard = 0.004;
-  // the fit of a contact's side may take a sliding pull 0.6 or 1.6 times the model's mu_cloth g
-  // (a cloth the model has wrong) only when that lowers its residual sum of squares by more than
+  // the fit of a contact's side may take a sliding pull 0.6, 1.6, 2 or 2.4 times the model's
+  // mu_cloth g (a cloth the model has wrong; real cloth is 1.8-2.3 times the preset) only when that lowers its residual sum of squares by more than
   // this many noise variances: with the choice free, noise alone picked the wrong one and traded
   // it for the velocity (3 of 14 contacts off by 2-5 % or 2-3 deg on the synthetic tests); 9 is a
   // 3-sigma improvement for one extra choice
   double clothScalePenalty = 9.0;
+  // the cloth the contact sides slide on, as a multiple of the model's mu_cloth g: 0 = chosen
+  // once per shot (measureShot) among 0.6, 1, 1.6, 2 and 2.4 by the summed residual of all its
+  // cushion contacts' sides, a scale other than 1 paying clothScalePenalty once; a cloth is the
+  // table's, and a choice per side let noise pick a wrong one or keep the preset's on a cloth
+  // twice it (rebounds' normal speed 10 % low)
+  double clothScale = 0.0;
   // a contact tells mu (Han's law slid through it) only when sliding fits its rebound better than
   // sticking by more than this many variances of the velocity difference: 4 is a 2-sigma
   // improvement; below it noise alone made half the sticking contacts look sliding, at a mu just
@@ -159,6 +165,7 @@ struct SideVelocity {
   Vec2 v = Vec2::Zero();  // velocity at the contact time, m/s
   double sigma = 0.0;     // 1-sigma uncertainty of each component, m/s
   int samples = 0;        // samples fitted
+  double rss = 0.0;       // residual sum of squares of the side's fit, m^2
 };
 
 // One cushion contact read from the data.
@@ -258,6 +265,7 @@ struct ShotEmpirics {
   std::string name;
   double sigma = 0.0;                           // position noise per axis (noise.h), m
   SpinSource spinSource = SpinSource::Rolling;  // where the incoming spins come from
+  double clothScale = 1.0;  // the cloth the contact sides slid on, over the model's mu_cloth g
   std::vector<MeasuredCushionContact> cushions;
   std::vector<BallContact> balls;
   std::vector<FreeRun> runs;
