@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
         bool real = false;
         for (const Event& ev : truth.events)
           real |= ev.type == EventType::BallCushion && ev.ball == k.ball && ev.cushion == k.cushion &&
-                  std::abs(ev.t - k.t) < 0.1;
+              std::abs(ev.t - k.t) < 0.1;
         spurious[cd.name] += !real;
       }
       for (const Event& ev : truth.events) {
@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
         r.vnIn = vin.dot(cushionNormal(ev.cushion));
         for (const Event& o : truth.events)
           r.corner |= &o != &ev && (o.type == EventType::BallCushion || o.type == EventType::BallBall) &&
-                      (o.ball == ev.ball || o.other == ev.ball) && std::abs(o.t - ev.t) < 0.1;
+              (o.ball == ev.ball || o.other == ev.ball) && std::abs(o.t - ev.t) < 0.1;
         const MeasuredCushionContact* best = nullptr;
         for (const MeasuredCushionContact& k : e.cushions)
           if (k.ball == ev.ball && k.cushion == ev.cushion && std::abs(k.t - ev.t) < 0.1 &&
@@ -173,7 +173,8 @@ int main(int argc, char** argv) {
             // the truth's e and mu: Han's Eq. 26 (normal approach speed) and Eq. 27 (incidence)
             const Vec2 n = cushionNormal(ev.cushion);
             const double vn = vin.dot(n);
-            const double eTrue = hanRailRestitution(vn), muTrue = hanRailFriction(std::acos(std::clamp(vn / vin.norm(), -1.0, 1.0)));
+            const double eTrue = hanRailRestitution(vn),
+                         muTrue = hanRailFriction(std::acos(std::clamp(vn / vin.norm(), -1.0, 1.0)));
             if (std::isfinite(k.e) && k.eSigma > 0) r.pullE = (k.e - eTrue) / k.eSigma;
             // mu only where the truth slid through the contact (a sticking one has no mu to read)
             Vec2 v = vin;
@@ -219,14 +220,17 @@ int main(int argc, char** argv) {
                   std::sqrt(sOut / std::max(nV, 1)), std::sqrt(sE / std::max(nE, 1)), nE,
                   std::sqrt(sMu / std::max(nMu, 1)), nMu);
     }
-  for (const Condition& cd : conds) std::printf("%-14s readings no true contact explains: %d\n", cd.name, spurious[cd.name]);
+  for (const Condition& cd : conds)
+    std::printf("%-14s readings no true contact explains: %d\n", cd.name, spurious[cd.name]);
   if (!csv.empty()) {
     std::FILE* f = std::fopen(csv.c_str(), "w");
-    std::fprintf(f,
-                 "cond,shot,t,vn_in,speed_in,speed_out,corner,found,complete,flagged,good,dt,err_in,err_out,ang_in,ang_out,"
-                 "pull_in_x,pull_in_y,pull_out_x,pull_out_y,pull_e,pull_mu\n");
+    std::fprintf(
+        f,
+        "cond,shot,t,vn_in,speed_in,speed_out,corner,found,complete,flagged,good,dt,err_in,err_out,ang_in,ang_out,"
+        "pull_in_x,pull_in_y,pull_out_x,pull_out_y,pull_e,pull_mu\n");
     for (const Row& r : rows)
-      std::fprintf(f, "%s,%d,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n",
+      std::fprintf(f,
+                   "%s,%d,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n",
                    r.cond.c_str(), r.shot, r.t, r.vnIn, r.speedIn, r.speedOut, r.corner, r.found, r.complete, r.flagged,
                    r.good, r.dt, r.errIn, r.errOut, r.angIn, r.angOut, r.pullIn[0], r.pullIn[1], r.pullOut[0],
                    r.pullOut[1], r.pullE, r.pullMu);

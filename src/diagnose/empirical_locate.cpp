@@ -103,7 +103,8 @@ bool bestTime(const std::vector<Sample1>& s, double t0, double t1, double step, 
     if (grid[g].first != bestT) continue;
     const double cm = grid[g - 1].second, c0 = grid[g].second, cp = grid[g + 1].second;
     const double den = cm - 2.0 * c0 + cp;
-    if (std::isfinite(cm) && std::isfinite(cp) && den > 0.0) bestT += std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5) * step;
+    if (std::isfinite(cm) && std::isfinite(cp) && den > 0.0)
+      bestT += std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5) * step;
     break;
   }
   fit = jointFit(s, bestT, wA);
@@ -151,7 +152,7 @@ struct CornerFit {
   double cost = INFINITY;
   Vec2 p1 = Vec2::Zero(), p2 = Vec2::Zero();
   Vec2 vMid1 = Vec2::Zero(), vMid2 = Vec2::Zero();  // middle velocity at t1 and at t2
-  double sigmaQ = 0.0;                               // 1-sigma of the points along the lines, m
+  double sigmaQ = 0.0;                              // 1-sigma of the points along the lines, m
 };
 
 CornerFit cornerFit(const std::vector<TrackSample>& s, const Model& model, Cushion c1, Cushion c2, double t1, double t2,
@@ -161,7 +162,8 @@ CornerFit cornerFit(const std::vector<TrackSample>& s, const Model& model, Cushi
   if (!(dt > 1e-4)) return f;
   const Vec2 &n1 = noseNormal(c1), &n2 = noseNormal(c2);
   const Vec2 T1(-n1.y(), n1.x()), T2(-n2.y(), n2.x());
-  const Vec2 A1 = n1 * noseDistance(model.table, model.ball.R, c1), A2 = n2 * noseDistance(model.table, model.ball.R, c2);
+  const Vec2 A1 = n1 * noseDistance(model.table, model.ball.R, c1),
+             A2 = n2 * noseDistance(model.table, model.ball.R, c2);
   using M12 = Eigen::Matrix<double, 12, 12>;
   using V12 = Eigen::Matrix<double, 12, 1>;
   M12 N = M12::Zero();
@@ -223,7 +225,9 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
   const double R = model.ball.R;
   // the prior on the accelerations: a cloth pulls with well under 2 m/s^2 (mu_cloth g = 0.68,
   // real cloth up to 2.3 times it), as a weight in units of the noise variance
-  auto wA = [&](double sg) { return std::max(sg, 1e-4) * std::max(sg, 1e-4) / (tu.locateAccelPrior * tu.locateAccelPrior); };
+  auto wA = [&](double sg) {
+    return std::max(sg, 1e-4) * std::max(sg, 1e-4) / (tu.locateAccelPrior * tu.locateAccelPrior);
+  };
   for (size_t i = 0; i < out.size(); ++i) {
     Event& ev = out[i];
     if (ev.type != EventType::BallCushion) continue;
@@ -294,7 +298,8 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
           else next = std::min(next, o.t);
         }
         if (known) continue;
-        const double lo = std::max(ta - reach, prev + tu.contactGuard), hi = std::min(tb + reach, next - tu.contactGuard);
+        const double lo = std::max(ta - reach, prev + tu.contactGuard),
+                     hi = std::min(tb + reach, next - tu.contactGuard);
         const std::vector<Sample1> s = cushionFrame(tr, model, c, lo, hi);
         if (s.size() < 12) continue;
         double bestT;
@@ -323,7 +328,7 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
     bool dup = false;
     for (const Event& k : merged)
       dup |= e.type == EventType::BallCushion && k.type == EventType::BallCushion && k.ball == e.ball &&
-             k.cushion == e.cushion && std::abs(k.t - e.t) < tu.mergeGap;
+          k.cushion == e.cushion && std::abs(k.t - e.t) < tu.mergeGap;
     if (!dup) merged.push_back(e);
   }
   // corners: consecutive contacts of one ball on two cushions within `cornerGap`, fitted as one
@@ -352,7 +357,8 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
     }
     std::vector<TrackSample> s;
     for (const TrackSample& x : tr->samples)
-      if (x.t >= std::max(e1.t - reach, prev + tu.contactGuard) && x.t <= std::min(e2.t + reach, next - tu.contactGuard))
+      if (x.t >= std::max(e1.t - reach, prev + tu.contactGuard) &&
+          x.t <= std::min(e2.t + reach, next - tu.contactGuard))
         s.push_back(x);
     const double s2 = std::max(sigma, 1e-4) * std::max(sigma, 1e-4);
     const double span = std::max(tu.cornerSpan, 3.0 * spacing);

@@ -157,10 +157,11 @@ TEST_CASE("empirical: a dip hidden with bed_dip is a hotspot at its place with i
   for (const auto& b : v) {
     const double R = 0.03275;
     char balls[256];
-    std::snprintf(balls, sizeof balls, R"({"id": "white", "pos": [%.4f, %.4f], "vel": [%.4f, %.4f], "spin": [%.4f, %.4f, 0]})",
-                  b[0], b[1], b[2], b[3], -b[3] / R, b[2] / R);
-    const std::string scene =
-        std::string(R"({"table": {"preset": "han2005"}, "balls": [)") + balls + R"(], "physics": {"preset": "han2005"}})";
+    std::snprintf(balls, sizeof balls,
+                  R"({"id": "white", "pos": [%.4f, %.4f], "vel": [%.4f, %.4f], "spin": [%.4f, %.4f, 0]})", b[0], b[1],
+                  b[2], b[3], -b[3] / R, b[2] / R);
+    const std::string scene = std::string(R"({"table": {"preset": "han2005"}, "balls": [)") + balls +
+        R"(], "physics": {"preset": "han2005"}})";
     const Scene sc = parseScene(scene, "test.json");
     Scene truth = sc;
     applyHiddenEffects(truth.model, {parseHiddenEffect("bed_dip:depth=0.0015,x0=1.60,y0=0.55,sigma=0.12")});

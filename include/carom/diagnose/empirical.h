@@ -69,9 +69,9 @@ struct EmpiricalTuning {
   // samples closer than this to the contact line (m) and within one spacing of the contact
   // are left out: the ball is on the nose there, and the tracker may merge it with the rail
   double noseGuard = 0.004;
-  // the fit of a contact's side may take a sliding pull 0.6, 1.6, 2 or 2.4 times the model's
-  // mu_cloth g (a cloth the model has wrong; real cloth is 1.8-2.3 times the preset) only when that lowers its residual sum of squares by more than
-  // this many noise variances: with the choice free, noise alone picked the wrong one and traded
+  // the contact sides may slide at 0.6, 1.6, 2 or 2.4 times the model's mu_cloth g (a cloth the
+  // model has wrong; real cloth is 1.8-2.3 times the preset) only when that lowers their residual
+  // sum of squares (over the shot, clothScale) by more than this many noise variances: with the choice free, noise alone picked the wrong one and traded
   // it for the velocity (3 of 14 contacts off by 2-5 % or 2-3 deg on the synthetic tests); 9 is a
   // 3-sigma improvement for one extra choice
   double clothScalePenalty = 9.0;

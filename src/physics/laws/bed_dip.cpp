@@ -27,8 +27,9 @@ Wrench apply(const BallView& b, const double* p, const void*) {
 }  // namespace
 
 extern const Law bed_dip{.name = "bed_dip",
-                         .summary = "local Gaussian dip (or bump) in the bed: F = -m g grad h, "
-                                    "h = -depth exp(-|p - (x0, y0)|^2 / (2 sigma^2))",
+                         .summary =
+                             "local Gaussian dip (or bump) in the bed: F = -m g grad h, "
+                             "h = -depth exp(-|p - (x0, y0)|^2 / (2 sigma^2))",
                          .kind = LawKind::Motion,
                          .params = kParams,
                          .source = "a local unevenness of the slate or cloth, as the hotspots of carom empirical",
