@@ -42,7 +42,7 @@ bool offTheNose(const TrackSample& s, const void* ctx) {
 // the measured velocity on one side of time tc over [lo, hi]
 SideVelocity sideVelocity(const Track& tr, double lo, double hi, double tc, double sigma, const Model& model,
                           const EmpiricalTuning& tu, const NoseCtx* nose, LocalFit* fitOut = nullptr,
-                          const Vec2* anchor = nullptr, double anchorSigma = 0.0) {
+                          const Vec2* anchor = nullptr, const Vec2& anchorSigma = Vec2::Zero()) {
   SideVelocity sv;
   std::vector<TrackSample> sel;
   const auto& s = tr.samples;
@@ -50,13 +50,14 @@ SideVelocity sideVelocity(const Track& tr, double lo, double hi, double tc, doub
        it != s.end() && it->t <= hi; ++it)
     if (!nose || offTheNose(*it, nose)) sel.push_back(*it);
   const LocalFit f = fitContactSide(sel, tc, sigma, model.slideDecel(), model.rollDecel(), lo >= tc - 1e-6,
-                                    tu.clothScalePenalty, anchor, anchorSigma);
+                                    tu.clothScalePenalty, anchor, anchorSigma, tu.clothScale);
   if (fitOut) *fitOut = f;
   if (!f.ok || f.n < tu.minContactSamples) return sv;
   sv.ok = true;
   sv.v = f.v;
   sv.sigma = f.sigmaV;
   sv.samples = f.n;
+  sv.rss = f.rms * f.rms * 2.0 * f.n;
   return sv;
 }
 
@@ -174,7 +175,8 @@ void neighbours(const std::vector<Event>& ev, int ball, double t, double& prev, 
 }  // namespace
 
 MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
-                                             const Model& model, double sigma, const EmpiricalTuning& tu) {
+                                             const Model& model, double sigma, const EmpiricalTuning& tu,
+                                             const CornerSide& corner) {
   MeasuredCushionContact k;
   k.t = ev.t;
   k.ball = ev.ball;
@@ -184,49 +186,30 @@ MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, c
   double prev, next;
   neighbours(all, ev.ball, ev.t, prev, next);
   const double spacing = medianSpacing(tr);
-  // fit both sides, then move the contact time to where the fits meet the contact line, refit
-  // fit both sides (the one side held to `anchor` at k.t when given)
+  // both sides, each held to pass through the contact point at the contact time (both from
+  // locateCushionContacts: the joint fit of the two sides on the contact line): the centre does
+  // not jump at an impact, and its coordinate along the normal is the table's, so a sliding or
+  // short side cannot trade its velocity for the slide's direction and length
   LocalFit fin, fout;
-  auto fitSides = [&](const Vec2* anchorIn, const Vec2* anchorOut) {
-    const NoseCtx nose{&model, ev.cushion, k.t, 1.01 * spacing, tu.noseGuard + 2.0 * sigma};
-    const double lo = std::max(k.t - tu.contactWindow, prev + tu.contactGuard);
-    const double hi = std::min(k.t + tu.contactWindow, next - tu.contactGuard);
-    const double as = tu.contactAnchor * std::max(sigma, 1e-4);
-    k.in = sideVelocity(tr, lo, k.t - 1e-9, k.t, sigma, model, tu, &nose, &fin, anchorIn, as);
-    k.out = sideVelocity(tr, k.t + 1e-9, hi, k.t, sigma, model, tu, &nose, &fout, anchorOut, as);
-  };
-  // free fits, then the contact time moved to where they meet the contact line, refit
-  for (int pass = 0; pass < 2; ++pass) {
-    fitSides(nullptr, nullptr);
-    if (!k.in.ok || !k.out.ok || pass == 1) break;
-    const double vnIn = fin.v.dot(n), vnOut = fout.v.dot(n);
-    if (!(vnIn > 0.02) || !(vnOut < -0.02)) break;
-    const double tIn = k.t + contactDistance(model, ev.cushion, fin.p) / vnIn;
-    const double tOut = k.t + contactDistance(model, ev.cushion, fout.p) / vnOut;
-    const double tNew = std::clamp(0.5 * (tIn + tOut), k.t - spacing, k.t + spacing);
-    if (std::abs(tNew - k.t) < 1e-4) break;
-    k.t = tNew;
-  }
-  // the two sides joined: the better-read side (smaller velocity sigma) gives the time it
-  // reaches the contact line and the point there, and the other side is refitted through that
-  // point at that time (the centre does not jump at an impact), which keeps a sliding or short
-  // side from trading its velocity for the slide's direction and length
-  if (k.in.ok && k.out.ok && fin.v.dot(n) > 0.02 && fout.v.dot(n) < -0.02) {
-    const bool inLeads = k.in.sigma <= k.out.sigma;
-    const LocalFit& lead = inLeads ? fin : fout;
-    const double t0 = k.t;
-    k.t = std::clamp(t0 + contactDistance(model, ev.cushion, lead.p) / lead.v.dot(n), t0 - spacing, t0 + spacing);
-    fitSides(nullptr, nullptr);
-    const LocalFit& lead2 = inLeads ? fin : fout;
-    if (k.in.ok && k.out.ok) {
-      const Vec2 anchor = lead2.p - n * contactDistance(model, ev.cushion, lead2.p);
-      fitSides(inLeads ? nullptr : &anchor, inLeads ? &anchor : nullptr);
-    }
-  }
+  const NoseCtx nose{&model, ev.cushion, k.t, 1.01 * spacing, tu.noseGuard + 2.0 * sigma};
+  const double lo = std::max(k.t - tu.contactWindow, prev + tu.contactGuard);
+  const double hi = std::min(k.t + tu.contactWindow, next - tu.contactGuard);
+  const Vec2 anchor = ev.p - n * contactDistance(model, ev.cushion, ev.p);
+  const double along = tu.contactAnchor * std::max(sigma, 1e-4);
+  const Vec2 as = n.x() != 0.0 ? Vec2(tu.contactLineSigma, along) : Vec2(along, tu.contactLineSigma);
+  // a corner's middle side is the corner fit's; the side away from the corner is fitted as any
+  // (its guard against the partner, on the other side, does not cut it)
+  k.corner = corner.corner;
+  k.in = corner.in.ok ? corner.in : sideVelocity(tr, lo, k.t - 1e-9, k.t, sigma, model, tu, &nose, &fin, &anchor, as);
+  k.out = corner.out.ok ? corner.out
+                        : sideVelocity(tr, k.t + 1e-9, hi, k.t, sigma, model, tu, &nose, &fout, &anchor, as);
   k.p = tr.positionAt(k.t);
   k.p -= n * contactDistance(model, ev.cushion, k.p);
   k.diamond = model.table.diamond(ev.cushion, k.p);
-  if (!k.in.ok || !k.out.ok) return k;
+  if (!k.in.ok || !k.out.ok) {
+    flagCushionContact(k, tu);
+    return k;
+  }
 
   // the cushion frame: n towards the cushion, s along the incoming tangential motion
   const Vec2 tHat(-n.y(), n.x());
@@ -244,7 +227,10 @@ MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, c
 }
 
 void predictCushionContact(const Model& model, MeasuredCushionContact& k, const EmpiricalTuning& tu) {
-  if (!k.in.ok || !k.out.ok) return;
+  if (!k.in.ok || !k.out.ok) {
+    flagCushionContact(k, tu);
+    return;
+  }
   const Vec2 n = cushionNormal(k.cushion);
   const Vec2 tHat(-n.y(), n.x());
   const Vec2 s = k.in.v.dot(tHat) >= 0.0 ? tHat : Vec2(-tHat);
@@ -259,6 +245,24 @@ void predictCushionContact(const Model& model, MeasuredCushionContact& k, const 
   k.e = k.mu = k.eSigma = k.muSigma = NAN;
   k.muLower = false;
   if (k.vnIn > 0.02 && k.vnOut < 0.0) invertCushion(model, k, n, tu);
+  flagCushionContact(k, tu);
+}
+
+void flagCushionContact(MeasuredCushionContact& k, const EmpiricalTuning& tu) {
+  k.flag.clear();
+  if (!k.in.ok || !k.out.ok) {
+    k.flag = "side";
+    return;
+  }
+  // the normal rebound ratio and its 1-sigma from both sides' (component) sigmas
+  const double sr = std::hypot(k.out.sigma, k.ratio * k.in.sigma) / std::max(k.vnIn, 1e-3);
+  if (!(k.vnIn > 0.0) || !std::isfinite(k.ratio) || k.ratio < -tu.flagSigmas * sr ||
+      k.ratio > 1.0 + tu.flagSigmas * sr)
+    k.flag = "ratio";
+  // Han's law gives no rebound above e = 1: an inversion at the top of its range with a ratio
+  // beyond what e = 1 gives is a broken reading
+  else if (std::isfinite(k.e) && k.e > 1.0 - 1e-3 && k.ratio > k.ratioModel + tu.flagSigmas * sr && k.ratioModel > 0.0)
+    k.flag = "e";
 }
 
 namespace {

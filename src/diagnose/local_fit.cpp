@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -73,30 +74,37 @@ Vec2 pieceDisplacement(double tau, double tauS, const Vec2& aNear, const Vec2& a
   return 0.5 * aNear * ts * ts + aNear * ts * (tau - ts) + 0.5 * aFar * (tau - ts) * (tau - ts);
 }
 
-// least squares of p + v tau on the samples minus a known displacement, and (weight w > 0) a
-// pseudo-sample p(0) = anchor of that weight; returns the RSS (the anchor's term included)
+// least squares of p + v tau on the samples minus a known displacement, and (weights w > 0, per
+// axis) a pseudo-sample p(0) = anchor of that weight; returns the RSS (the anchor's term included)
 double linearFit(const std::vector<TrackSample>& s, const std::vector<double>& tau, const std::vector<Vec2>& known,
-                 Vec2& p, Vec2& v, const Vec2& anchor = Vec2::Zero(), double w = 0.0) {
-  double n = w, st = 0, stt = 0;
-  Vec2 sp = w * anchor, stp = Vec2::Zero();
+                 Vec2& p, Vec2& v, const Vec2& anchor = Vec2::Zero(), const Vec2& w = Vec2::Zero()) {
+  double n = 0, st = 0, stt = 0;
+  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
   for (size_t i = 0; i < s.size(); ++i) {
     const Vec2 y = s[i].p - known[i];
     n += 1, st += tau[i], stt += tau[i] * tau[i], sp += y, stp += tau[i] * y;
   }
-  const double den = n * stt - st * st;
-  if (!(std::abs(den) > 1e-18)) return 1e300;
-  v = (n * stp - st * sp) / den;
-  p = (sp - v * st) / n;
-  double ss = w * (anchor - p).squaredNorm();
+  double ss = 0.0;
+  for (int a = 0; a < 2; ++a) {
+    const double na = n + w[a], spa = sp[a] + w[a] * anchor[a];
+    const double den = na * stt - st * st;
+    if (!(std::abs(den) > 1e-18)) return 1e300;
+    v[a] = (na * stp[a] - st * spa) / den;
+    p[a] = (spa - v[a] * st) / na;
+    ss += w[a] * (anchor[a] - p[a]) * (anchor[a] - p[a]);
+  }
   for (size_t i = 0; i < s.size(); ++i) ss += (s[i].p - known[i] - p - v * tau[i]).squaredNorm();
   return ss;
 }
 }  // namespace
 
 LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double sigma, double slideDecel,
-                        double rollDecel, bool after, double scalePenalty, const Vec2* anchor, double anchorSigma) {
-  // the anchor as a pseudo-sample of weight (sigma / anchorSigma)^2
-  const double w = anchor && anchorSigma > 0.0 ? std::pow(std::max(sigma, 1e-5) / anchorSigma, 2) : 0.0;
+                        double rollDecel, bool after, double scalePenalty, const Vec2* anchor,
+                        const Vec2& anchorSigma, double fixedScale) {
+  // the anchor as a pseudo-sample of weight (sigma / anchorSigma)^2 on each axis
+  Vec2 w = Vec2::Zero();
+  for (int a = 0; a < 2; ++a)
+    if (anchor && anchorSigma[a] > 0.0) w[a] = std::pow(std::max(sigma, 1e-5) / anchorSigma[a], 2);
   const Vec2 a0 = anchor ? *anchor : Vec2::Zero();
   LocalFit best;
   best.n = int(s.size());
@@ -119,7 +127,7 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   // every trial's cost and velocity, for the profile of the velocity over direction, cloth scale
   // and switch time (which trade with it: the straight-line error alone is several times too small)
   std::vector<std::pair<double, Vec2>> tried;
-  tried.reserve(1 + 3 * 48 * switches.size() + 17);  // the trials below
+  tried.reserve(1 + 5 * 48 * switches.size() + 17);  // the trials below
   auto trial = [&](double phi, double scale, double tauS) {
     const Vec2 aSlide = scale * slideDecel * Vec2(std::cos(phi), std::sin(phi));
     // after: slide near the contact, roll beyond; before: roll near the contact, slide beyond
@@ -127,7 +135,7 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
     for (size_t i = 0; i < s.size(); ++i) known[i] = pieceDisplacement(tau[i], tauS, aNear, aFar);
     Vec2 p, v;
     const double rss = linearFit(s, tau, known, p, v, a0, w);
-    const double cost = rss + (scale != 0.0 && scale != 1.0 ? price : 0.0);
+    const double cost = rss + (fixedScale <= 0.0 && scale != 0.0 && scale != 1.0 ? price : 0.0);
     tried.push_back({cost, v});
     if (cost < bestCost) {
       bestCost = cost, bestRss = rss, bestPhi = phi, bestScale = scale, bestSwitch = tauS;
@@ -136,23 +144,51 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   };
   // rolling throughout (no direction needed), then the grid of slides
   trial(0.0, 0.0, after ? 0.0 : 1e9);
-  for (double scale : {0.6, 1.0, 1.6})
+  // real cloth pulls 1.8 to 2.3 times the han2005 preset's mu_cloth g: the scales reach it
+  const std::vector<double> scales =
+      fixedScale > 0.0 ? std::vector<double>{fixedScale} : std::vector<double>{0.6, 1.0, 1.6, 2.0, 2.4};
+  for (double scale : scales)
     for (int k = 0; k < 48; ++k)
       for (size_t j = after ? 1 : 0; j < switches.size(); ++j) trial(2.0 * M_PI * k / 48.0, scale, switches[j]);
   // a finer direction around the best
   if (bestScale > 0.0)
     for (int k = -8; k <= 8; ++k) trial(bestPhi + k * M_PI / 192.0, bestScale, bestSwitch);
-  // the velocity's standard error as for a straight line over these samples (and the anchor)
+  // the velocity's standard error as for a straight line over these samples (and the anchor),
+  // the larger of the two axes'
   double st = 0, stt = 0;
   for (double t : tau) st += t, stt += t * t;
-  const double n = double(s.size()), var = stt - st * st / (n + w);
+  const double n = double(s.size()), var = stt - st * st / (n + std::min(w[0], w[1]));
   best.sigmaV = var > 0 ? std::max(sigma, 1e-5) / std::sqrt(var) : 0.0;
-  // ... or the profile's, when larger: the largest move of a velocity component over the trials
-  // whose cost lies within one noise variance of the best (a change of chi^2 by 1, one sigma)
-  const double within = bestCost + std::max(sigma, 1e-5) * std::max(sigma, 1e-5);
-  for (const auto& [c, v] : tried)
-    if (c <= within) best.sigmaV = std::max(best.sigmaV, (v - best.v).cwiseAbs().maxCoeff());
+  // the velocity's error over the slide's direction, cloth scale and switch time marginalised
+  // rather than profiled: each trial weighs exp(-(cost - best) / (2 sigma^2)) (a flat prior over
+  // the grid); the weighted spread about the weighted mean, and the mean's distance from the
+  // best trial (the estimate), add to the straight-line error. The profile (trials within one
+  // variance of the best) missed that the best trial traded a slide lasting up to the contact for
+  // an earlier slide-to-roll switch (2-3 % fast, 11 of its sigmas, on a drawn ball's first
+  // contact): among thousands of trials noise favours a wrong one by a few units of chi^2. The
+  // mean itself as the estimate gave better pulls but read 4 % fewer contacts within 3 % / 2 deg
+  {
+    const double s2 = std::max(sigma, 1e-5) * std::max(sigma, 1e-5);
+    double W = 0.0;
+    Vec2 mean = Vec2::Zero(), m2 = Vec2::Zero();
+    for (const auto& [c, v] : tried) {
+      const double wt = std::exp(-0.5 * (c - bestCost) / s2);
+      W += wt, mean += wt * v;
+    }
+    if (W > 0.0) {
+      mean /= W;
+      for (const auto& [c, v] : tried) m2 += std::exp(-0.5 * (c - bestCost) / s2) * (v - mean).cwiseAbs2();
+      m2 /= W;
+      best.sigmaV = std::sqrt(best.sigmaV * best.sigmaV + (m2 + (mean - best.v).cwiseAbs2()).maxCoeff());
+    }
+  }
   best.rms = std::sqrt(bestRss / (2.0 * n));
+  // a side the piecewise cloth model does not fit to the noise (a slide it does not have the
+  // shape of) has its error scaled by the residual's excess over the noise (Birge ratio, over
+  // the samples' degrees of freedom), so its sigma says what the misfit costs
+  const double dof = std::max(2.0 * n - 4.0, 1.0);
+  const double birge = std::sqrt(std::max(bestRss, 0.0) / dof) / std::max(sigma, 1e-5);
+  if (birge > 1.0) best.sigmaV *= birge;
   best.ok = std::isfinite(best.v.x()) && std::isfinite(best.v.y());
   return best;
 }

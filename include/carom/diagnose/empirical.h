@@ -37,15 +37,50 @@ struct EmpiricalTuning {
   double contactWindow = 0.24;
   // stretch kept clear of a neighbouring contact of the same ball, s (two 120 fps frames)
   double contactGuard = 0.017;
+  // a cushion contact's time is searched this far either side of the detected one, s (at least
+  // three spacings): detection takes the first noisy local minimum of the distance within 15 mm
+  // and more of the contact line, up to 50 ms early for a ball reaching it at 0.3 m/s
+  double locateSpan = 0.08;
+  // ... with the samples up to this much further (at least eight spacings) in the joint fit of
+  // both sides, s: the quadratics near a contact hold for 0.1 s and more (the slide after it)
+  double locateWindow = 0.1;
+  // the joint fit's prior on each acceleration component, m/s^2: wider than any cloth's pull
+  // (mu_cloth g = 0.68, real cloth up to 2.3 times it), so it only holds a side of few samples
+  double locateAccelPrior = 2.0;
+  // located rows of the same ball and cushion closer than this are one contact, s
+  double mergeGap = 0.03;
+  // contacts detection missed are sought where a ball comes within this (plus 3 noise sigmas)
+  // of a contact line, m: a slow rebound the cloth turns stays within a few millimetres
+  double missedMargin = 0.006;
+  // ... and kept when the joint fit of both sides beats one quadratic (no contact) by more than
+  // this many noise variances: its three extra numbers and the searched time cost about 10 on
+  // pure noise; 36 is a 6-sigma improvement, which no stretch of a ball rolling past or along a
+  // cushion reached on the synthetic shots
+  double missedEvidence = 36.0;
+  // two contacts of one ball on two cushions closer than this are a corner, fitted as one
+  // (both times, the points and the velocity between), s: a separate fit of each leaves the side
+  // between them a few samples after the guards (27 ms apart at 2 m/s: one sample at 50 Hz)
+  double cornerGap = 0.08;
+  // the corner fit searches each time this far around the located one (at least 3 spacings), s
+  double cornerSpan = 0.012;
+  // a reading outside the physical range by more than this many of its sigmas is flagged and
+  // kept out of the law fits (3: noise alone crosses it for about one contact in 700)
+  double flagSigmas = 3.0;
   // samples closer than this to the contact line (m) and within one spacing of the contact
   // are left out: the ball is on the nose there, and the tracker may merge it with the rail
   double noseGuard = 0.004;
-  // the fit of a contact's side may take a sliding pull 0.6 or 1.6 times the model's mu_cloth g
-  // (a cloth the model has wrong) only when that lowers its residual sum of squares by more than
-  // this many noise variances: with the choice free, noise alone picked the wrong one and traded
+  // the contact sides may slide at 0.6, 1.6, 2 or 2.4 times the model's mu_cloth g (a cloth the
+  // model has wrong; real cloth is 1.8-2.3 times the preset) only when that lowers their residual
+  // sum of squares (over the shot, clothScale) by more than this many noise variances: with the choice free, noise alone picked the wrong one and traded
   // it for the velocity (3 of 14 contacts off by 2-5 % or 2-3 deg on the synthetic tests); 9 is a
   // 3-sigma improvement for one extra choice
   double clothScalePenalty = 9.0;
+  // the cloth the contact sides slide on, as a multiple of the model's mu_cloth g: 0 = chosen
+  // once per shot (measureShot) among 0.6, 1, 1.6, 2 and 2.4 by the summed residual of all its
+  // cushion contacts' sides, a scale other than 1 paying clothScalePenalty once; a cloth is the
+  // table's, and a choice per side let noise pick a wrong one or keep the preset's on a cloth
+  // twice it (rebounds' normal speed 10 % low)
+  double clothScale = 0.0;
   // a contact tells mu (Han's law slid through it) only when sliding fits its rebound better than
   // sticking by more than this many variances of the velocity difference: 4 is a 2-sigma
   // improvement; below it noise alone made half the sticking contacts look sliding, at a mu just
@@ -58,9 +93,12 @@ struct EmpiricalTuning {
   // least sliding contacts (values of mu, not bounds) for a measured mu(theta): with fewer the
   // censored fit rests on one or two points and the bounds, and --fit keeps Han's Eq. 27
   int muMinSliding = 4;
-  // the worse-read side of a cushion contact is held to pass through the better one's point on
-  // the contact line at its time, with this many noise sigmas of slack per axis
+  // both sides of a cushion contact are held to pass through its point on the contact line at
+  // its time (locateCushionContacts), with this many noise sigmas of slack along the cushion
   double contactAnchor = 1.0;
+  // ... and this slack across it, m: the contact line lies R from the nose, which the table
+  // gives (a real cushion's nose and the tracker's homography are good to about this)
+  double contactLineSigma = 5e-4;
   // least samples on each side of a contact for a velocity (a line through 2 leaves no check)
   int minContactSamples = 3;
   // a run is cut this long after its starting contact and before its ending one, s
@@ -127,6 +165,7 @@ struct SideVelocity {
   Vec2 v = Vec2::Zero();  // velocity at the contact time, m/s
   double sigma = 0.0;     // 1-sigma uncertainty of each component, m/s
   int samples = 0;        // samples fitted
+  double rss = 0.0;       // residual sum of squares of the side's fit, m^2
 };
 
 // One cushion contact read from the data.
@@ -158,6 +197,12 @@ struct MeasuredCushionContact {
   bool muLower = false;
   double eSigma = NAN;   // 1-sigma of e (its range within one noise variance of the best fit), -
   double muSigma = NAN;  // 1-sigma of mu (or of its lower bound), -
+  // why the reading is kept out of the law fits ("" when it is not): `side` (a side without a
+  // velocity), `ratio` (the normal rebound ratio outside [0, 1] beyond its noise), `e` (a
+  // rebound above what Han's law gives with e = 1)
+  std::string flag;
+  bool flagged() const { return !flag.empty(); }
+  bool corner = false;  // one of a corner's two contacts (read by one fit through both)
 };
 
 // One ball-ball contact read from the data.
@@ -220,6 +265,7 @@ struct ShotEmpirics {
   std::string name;
   double sigma = 0.0;                           // position noise per axis (noise.h), m
   SpinSource spinSource = SpinSource::Rolling;  // where the incoming spins come from
+  double clothScale = 1.0;  // the cloth the contact sides slid on, over the model's mu_cloth g
   std::vector<MeasuredCushionContact> cushions;
   std::vector<BallContact> balls;
   std::vector<FreeRun> runs;
@@ -284,11 +330,21 @@ struct EmpiricalLaws {
                                            // e(v_n) and mu(theta)), each contact's incoming spin in
 };
 
+// compare's error on the shots the laws came from, with the scenes' physics and with the block
+// physics.json would carry (checkEmpiricalPhysics)
+struct PhysicsCheck {
+  bool checked = false;  // some shot had a strike in its scene (compare runs from it)
+  int shots = 0;         // shots compared
+  double rmseBefore = NAN, rmseAfter = NAN;  // RMS over those shots of compare's RMSE, m
+  bool refused = false;  // the block makes it worse: physics.json is not written
+};
+
 struct EmpiricalResult {
   std::vector<ShotEmpirics> shots;
   MotionField field;
   bool lawsFitted = false;
   EmpiricalLaws laws;
+  PhysicsCheck check;  // with lawsFitted
   std::string preset;  // physics preset of the first case (for physics.json)
 };
 
@@ -305,7 +361,13 @@ MotionField motionField(const std::vector<ShotEmpirics>& shots, const Model& mod
 EmpiricalLaws fitEmpiricalLaws(const std::vector<ShotEmpirics>& shots, const Model& model,
                                const EmpiricalTuning& tuning = {});
 
-// The whole analysis over the cases.
+// The block empiricalPhysics(r) would write, held against the shots it came from: each case with
+// a strike (strikes[i]) simulated from it as `carom compare` does, under its scene's physics and
+// under the block; `refused` when the block's RMS error is the larger.
+PhysicsCheck checkEmpiricalPhysics(const std::vector<FitCase>& cases, const std::vector<std::optional<Strike>>& strikes,
+                                   const EmpiricalResult& r);
+
+// The whole analysis over the cases (with fitLaws, the block checked by checkEmpiricalPhysics).
 EmpiricalResult analyseEmpirics(const std::vector<FitCase>& cases, const EmpiricalOptions& opt = {});
 
 // Output (empirical_report.cpp): impacts.csv, motion_field.csv, runs.csv, rolling.csv,
