@@ -126,20 +126,22 @@ def fit(scene=None, measured=None, *, shots: Sequence[tuple] | None = None, data
 def diagnose(scene=None, measured=None, *, dataset: str | os.PathLike | None = None,
              only: Sequence[str] | None = None, rungs: int = 3, elevation: bool = False,
              report: str | os.PathLike | None = None, folds: int = 2, jobs: int | None = None, limit: int = 0,
-             shots: Sequence[str] | None = None) -> Report:
+             shots: Sequence[str] | None = None, outer_folds: int | None = None) -> Report:
     """Finds which physical effect the model is missing (``carom diagnose``); returns report.json:
     verdict ("most likely missing: A[+B]", "no missing effect" or "no candidate explains the
     error (...)"), sentence, ranking, ladder (each rung's laws and fitted parameters),
     localization and every number.
 
-    One shot: scene and measured. A dataset: dataset=DIR (physics shared by the shots,
-    cross-validated over `folds`; limit / shots pick shots; jobs threads). only: candidates to
+    One shot: scene and measured. A dataset: dataset=DIR (physics shared by the shots; `folds`
+    choice folds for the held-out gate (``--choice-folds``); `outer_folds` outer folds of the
+    nested validation that scores shots held out (``--folds``; None: 5, at most half the shots;
+    0: none); limit / shots pick shots; jobs threads). only: candidates to
     try; rungs: most candidates the ladder adds; elevation: fit the cue elevation too;
     report: folder for report.md, report.json, the ladder figure and the rungs' comparisons."""
     if dataset is not None:
         return Report(_carom.diagnose_dataset(_path(dataset), int(limit), list(shots or []), int(folds), int(rungs),
                                               0 if jobs is None else int(jobs), list(only or []), bool(elevation),
-                                              _path(report)))
+                                              _path(report), -1 if outer_folds is None else int(outer_folds)))
     if scene is None or measured is None:
         raise ValueError("diagnose needs a scene and a measurement, or dataset=DIR")
     sc = as_scene(scene)

@@ -670,8 +670,13 @@ void nestedValidation(std::vector<FitCase>& cases, const DatasetDiagnoseOptions&
 }
 }  // namespace
 
-DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagnoseOptions& opt) {
+DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagnoseOptions& given) {
   if (cases.size() < 2) throw InputError("--folds", "cross-validation needs at least 2 shots");
+  DatasetDiagnoseOptions opt = given;
+  if (opt.outerFolds < 0) {
+    opt.outerFolds = std::min(kDiagnoseTuning.outerFolds, int(cases.size()) / 2);
+    if (opt.outerFolds < 2) opt.outerFolds = 0;
+  }
   // every outer training fold needs shots for its own choice folds
   if (opt.outerFolds >= 2 && int(cases.size()) < 2 * opt.outerFolds)
     throw InputError("--folds", std::to_string(opt.outerFolds) + " outer folds need at least " +

@@ -221,6 +221,7 @@ py::object diagnoseShot(const SceneHandle& s, const MeasurementHandle& mh, const
   opt.maxRungs = rungs;
   opt.only = only;
   opt.fit.initial.fitElevation = elevation;
+  opt.scene = s.scene.get();  // localised on the scene's own strike when it gives one, as the CLI does
   Diagnosis d;
   {
     py::gil_scoped_release nogil;
@@ -233,14 +234,16 @@ py::object diagnoseShot(const SceneHandle& s, const MeasurementHandle& mh, const
 
 py::object diagnoseDatasetDir(const std::string& dir, int limit, const std::vector<std::string>& shots, int folds,
                               int rungs, int jobs, const std::vector<std::string>& only, bool elevation,
-                              const std::string& report) {
+                              const std::string& report, int outerFolds) {
   std::vector<FitCase> cases = loadDataset(dir, limit, shots);
   if (cases.size() < 2)
     throw InputError(dir, "a dataset diagnosis needs at least 2 shots (found " + std::to_string(cases.size()) + ")");
   if (folds < 2 || folds > int(cases.size()))
     throw InputError("folds", std::to_string(folds) + " folds for " + std::to_string(cases.size()) + " shots");
+  if (outerFolds == 1) throw InputError("outer_folds", "1 outer fold holds nothing out: give 0 (none) or at least 2");
   DatasetDiagnoseOptions opt;
   opt.folds = folds;
+  opt.outerFolds = outerFolds;  // < 0: DatasetDiagnoseOptions' default rule
   opt.maxRungs = rungs;
   opt.jobs = jobs > 0 ? jobs : hardwareJobs();
   opt.only = only;
@@ -326,7 +329,7 @@ void bindAnalysis(py::module_& m) {
   m.def("diagnose", &diagnoseShot, arg("scene"), arg("measurement"), arg("only"), arg("rungs"), arg("elevation"),
         arg("report"));
   m.def("diagnose_dataset", &diagnoseDatasetDir, arg("dataset"), arg("limit"), arg("shots"), arg("folds"), arg("rungs"),
-        arg("jobs"), arg("only"), arg("elevation"), arg("report"));
+        arg("jobs"), arg("only"), arg("elevation"), arg("report"), arg("outer_folds") = -1);
   m.def("empirical", &empirical, arg("shots"), arg("dataset"), arg("limit"), arg("only"), arg("fit"), arg("fit_strike"),
         arg("out"));
   m.def(

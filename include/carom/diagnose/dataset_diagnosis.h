@@ -38,8 +38,10 @@ struct DatasetDiagnoseOptions {
   // the nested validation (docs/diagnosis.md, "Held out"): the shots split into this many outer
   // folds; for each, the whole ladder (screening, evidence, gate, re-profiling, its own choice
   // folds) climbs on the other folds from the scenes' physics, and the fold's shots are scored
-  // under the physics it ends with. No choice sees the scored shots. 0: no nested validation
-  int outerFolds = 5;
+  // under the physics it ends with. No choice sees the scored shots. 0: no nested validation;
+  // < 0 (default): 5, at most half the shots (each training fold keeps shots for its own choice
+  // folds), none below 4 shots
+  int outerFolds = -1;
   // how shots are put in folds: "contiguous" (blocks in name order: shots recorded together stay
   // together), "mod" (shot i in fold i mod K), or "field" (by foldKeys: shots sharing a key, a
   // session or a table, stay together; groups are dealt to the folds largest first)

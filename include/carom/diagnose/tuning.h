@@ -165,6 +165,10 @@ struct DiagnoseTuning {
   // rung is taken when more shots get better than worse and the one-sided sign test's p-value is
   // at most gateLevel. With fewer than minGateShots shots the test cannot reach that level
   // (5 shots all better give p = 1/32) and the held-out median must fall instead.
+  // Outer folds of the nested validation by default: five (each scored fold a fifth of the
+  // shots, each ladder trained on four fifths), fewer where a training fold would keep fewer than
+  // two shots per choice fold.
+  int outerFolds = 5;
   double gateMarginFloors = 0.1;
   double gateLevel = 0.05;
   int minGateShots = 6;
