@@ -14,7 +14,9 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCAROM_WERROR=ON -DCAROM_WITH_PY
 cmake --build build -j"$jobs"
 (cd build && ctest --output-on-failure -j"$jobs")
 # the Python tests ran above; never let a build without them pass quietly
-(cd build && ctest -N | grep -q 'python_api') || { echo "test.sh: the Python tests are missing" >&2; exit 1; }
+# (the listing is read whole first: grep -q closing the pipe early would fail it under pipefail)
+listed="$(cd build && ctest -N)"
+grep -q 'python_api' <<<"$listed" || { echo "test.sh: the Python tests are missing" >&2; exit 1; }
 
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCAROM_SANITIZE=ON -DCAROM_WITH_RENDER=OFF -DCAROM_WITH_BENCH=OFF -DCAROM_WITH_PYTHON=OFF >/dev/null
