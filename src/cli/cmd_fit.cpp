@@ -148,16 +148,7 @@ int runFit(const FitCliOptions& o) {
     nlohmann::json j = fitJson(r, cases);
     addFitScores(j, sc, r);
     // the physics held from --physics goes along (marked held), so fits can be chained
-    if (!o.physics.empty()) {
-      std::ifstream in(o.physics);
-      const nlohmann::json earlier = nlohmann::json::parse(in, nullptr, false);
-      if (earlier.is_object() && earlier.contains("params") && earlier["params"].is_object())
-        for (const auto& [name, e] : earlier["params"].items())
-          if (!j["params"].contains(name)) {
-            j["params"][name] = e;
-            j["params"][name]["held"] = true;
-          }
-    }
+    addHeldPhysics(j, o.physics);
     writeFileAtomic(path, [&](std::ostream& s) { s << j.dump(2) << "\n"; });
   }
   // the report of the fit, each shot's comparison under it, the scenes with the fitted strikes

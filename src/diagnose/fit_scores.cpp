@@ -2,6 +2,7 @@
 #include "carom/diagnose/fit_scores.h"
 
 #include <cmath>
+#include <fstream>
 
 #include "carom/diagnose/prediction.h"
 #include "diagnose/json_report.h"
@@ -39,6 +40,18 @@ FitScores scoreFit(const std::vector<FitCase>& asGiven, const std::vector<FitCas
     s.predicted = true;
   }
   return s;
+}
+
+void addHeldPhysics(nlohmann::json& j, const std::string& physicsPath) {
+  if (physicsPath.empty()) return;
+  std::ifstream in(physicsPath);
+  const nlohmann::json earlier = nlohmann::json::parse(in, nullptr, false);
+  if (!earlier.is_object() || !earlier.contains("params") || !earlier["params"].is_object()) return;
+  for (const auto& [name, e] : earlier["params"].items())
+    if (!j["params"].contains(name)) {
+      j["params"][name] = e;
+      j["params"][name]["held"] = true;
+    }
 }
 
 void addFitScores(nlohmann::json& j, const FitScores& s, const FitResult& fit) {

@@ -187,17 +187,7 @@ py::dict fit(const std::vector<std::tuple<SceneHandle, MeasurementHandle, std::s
   }
   nlohmann::json j = fitJson(r, cases);
   addFitScores(j, sc, r);
-  if (!physics.empty()) {
-    // the physics held goes along, marked held, as `carom fit --physics` writes it
-    std::ifstream in(physics);
-    const nlohmann::json earlier = nlohmann::json::parse(in, nullptr, false);
-    if (earlier.is_object() && earlier.contains("params") && earlier["params"].is_object())
-      for (const auto& [name, e] : earlier["params"].items())
-        if (!j["params"].contains(name)) {
-          j["params"][name] = e;
-          j["params"][name]["held"] = true;
-        }
-  }
+  addHeldPhysics(j, physics);  // marked held, as `carom fit --physics` writes it
   if (!out.empty()) {
     fs::create_directories(out);
     std::ofstream f(fs::path(out) / "fit.json");

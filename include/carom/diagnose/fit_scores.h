@@ -30,6 +30,10 @@ struct FitScores {
 FitScores scoreFit(const std::vector<FitCase>& asGiven, const std::vector<FitCase>& fitted, const FitResult& fit,
                    const std::vector<InitialFit>* held, const FitScoreOptions& opt);
 
+// Adds to a fit.json the parameters of the earlier fit.json at `physicsPath` that it does not
+// fit itself, each marked "held": so fits can be chained (nothing when the path is empty).
+void addHeldPhysics(nlohmann::json& j, const std::string& physicsPath);
+
 // Adds the scores to a fit.json: baseline_rmse_m, worse_than_baseline, prediction.
 void addFitScores(nlohmann::json& j, const FitScores& s, const FitResult& fit);
 
