@@ -98,8 +98,7 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
   opt.outerFolds = o.folds;
   if (o.folds < 0) {
     // the default: 5 outer folds, fewer where each training fold would hold too few shots
-    opt.outerFolds = std::min(kDiagnoseTuning.outerFolds, int(cases.size()) / 2);
-    if (opt.outerFolds < 2) opt.outerFolds = 0;
+    opt.outerFolds = defaultOuterFolds(cases.size());
     if (opt.outerFolds < kDiagnoseTuning.outerFolds)
       std::fprintf(stderr, "diagnose: %zu shots: %s\n", cases.size(),
                    opt.outerFolds ? ("nested validation over " + std::to_string(opt.outerFolds) + " outer folds").c_str()

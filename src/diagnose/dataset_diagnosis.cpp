@@ -65,6 +65,11 @@ std::vector<int> assignFolds(size_t n, int k, const std::string& by, const std::
   return f;
 }
 
+int defaultOuterFolds(size_t shots) {
+  const int k = std::min(kDiagnoseTuning.outerFolds, int(shots / 2));
+  return k < 2 ? 0 : k;
+}
+
 PairedGate pairedGate(const std::vector<double>& before, const std::vector<double>& after, double margin) {
   PairedGate g;
   g.margin = margin;
@@ -93,6 +98,13 @@ PairedGate pairedGate(const std::vector<double>& before, const std::vector<doubl
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// a case fit's RMSE of ball `id` (all balls when it has none)
+double cueOf(const CaseFit& cf, const std::string& id) {
+  for (const auto& [b, e] : cf.ballRmse)
+    if (b == id) return e;
+  return cf.rmse;
+}
 
 size_t distinctCount(std::vector<std::string> v) {
   std::sort(v.begin(), v.end());
@@ -259,11 +271,7 @@ struct Run {
     return r;
   }
 
-  double cueRmse(const CaseFit& cf, size_t shot) const {
-    for (const auto& [id, e] : cf.ballRmse)
-      if (id == d.cueBall[shot]) return e;
-    return cf.rmse;
-  }
+  double cueRmse(const CaseFit& cf, size_t shot) const { return cueOf(cf, d.cueBall[shot]); }
 
   // in-sample scores of a fit over every shot
   void scoreInSample(DatasetRung& r) const {
@@ -567,12 +575,6 @@ std::vector<FitCase> withPhysicsOf(const std::vector<FitCase>& cases, const std:
   return out;
 }
 
-double cueOf(const CaseFit& cf, const std::string& id) {
-  for (const auto& [b, e] : cf.ballRmse)
-    if (b == id) return e;
-  return cf.rmse;
-}
-
 // step 6: every outer fold's ladder on the other folds, its shots scored under what it chose
 void nestedValidation(std::vector<FitCase>& cases, const DatasetDiagnoseOptions& opt, DatasetDiagnosis& d) {
   NestedValidation& nv = d.nested;
@@ -602,7 +604,7 @@ void nestedValidation(std::vector<FitCase>& cases, const DatasetDiagnoseOptions&
         assignFolds(tc.size(), inner, opt.foldBy == "field" && distinctCount(keys) < size_t(inner) ? "contiguous" : opt.foldBy,
                     keys);
     // the ladder's baseline physics: the scenes' own laws fitted on the training shots
-    std::vector<FitCase> baseCases = tc;
+    const Model sceneModel = tc[0].model;  // the climb leaves tc with the physics it fitted
     DatasetDiagnosis sub = climb(tc, opt, innerFold, tag);
     d.evals += sub.evals;
     NestedValidation::Fold f;
@@ -613,7 +615,7 @@ void nestedValidation(std::vector<FitCase>& cases, const DatasetDiagnoseOptions&
     nv.perFold.push_back(f);
     // the fold's shots under the chosen physics, and under the baseline rung's
     for (int which = 0; which < 2; ++which) {
-      const Model& m = which == 0 ? tc[0].model : baseCases[0].model;
+      const Model& m = which == 0 ? tc[0].model : sceneModel;
       std::vector<FitCase> held = withPhysicsOf(cases, test, m);
       if (which == 1) {
         // the baseline rung's own-law values (the scenes' physics when no law is on)
@@ -673,10 +675,7 @@ void nestedValidation(std::vector<FitCase>& cases, const DatasetDiagnoseOptions&
 DatasetDiagnosis diagnoseDataset(std::vector<FitCase>& cases, const DatasetDiagnoseOptions& given) {
   if (cases.size() < 2) throw InputError("--folds", "cross-validation needs at least 2 shots");
   DatasetDiagnoseOptions opt = given;
-  if (opt.outerFolds < 0) {
-    opt.outerFolds = std::min(kDiagnoseTuning.outerFolds, int(cases.size()) / 2);
-    if (opt.outerFolds < 2) opt.outerFolds = 0;
-  }
+  if (opt.outerFolds < 0) opt.outerFolds = defaultOuterFolds(cases.size());
   // every outer training fold needs shots for its own choice folds
   if (opt.outerFolds >= 2 && int(cases.size()) < 2 * opt.outerFolds)
     throw InputError("--folds", std::to_string(opt.outerFolds) + " outer folds need at least " +

@@ -54,12 +54,8 @@ bool profile(FitProblem& pb) {
         VecX r;
         pb.caseResiduals(d, d.x, r);
         InitialFit& f = fs[i];
+        f = initialOf(d);
         f.ok = r.allFinite();
-        f.ball = d.sb.ball;
-        f.strike = strikeOf(d.sb, d.x);
-        f.timeOffset = d.x[4];
-        f.state = d.c->before;
-        applyStrike(d.c->model, f.strike, f.state, "fit");
         f.rmse = d.samples.t.empty() ? 0.0 : std::sqrt(r.squaredNorm() / double(d.samples.t.size()));
       });
       for (size_t i = 0; i < pb.cs.size(); ++i) pb.cs[i].x = from[i];

@@ -12,24 +12,17 @@
 #include "carom/diagnose/synth.h"
 #include "carom/diagnose/synth_dataset.h"
 #include "fixtures.h"
+#include "synth_cases.h"
 
 using namespace carom;
 
 namespace {
-const char* kTemplate = R"({
-  "table": {"preset": "match"},
-  "balls": [ {"id": "white", "pos": [0.5, 0.5]}, {"id": "yellow", "pos": [1.5, 0.7]}, {"id": "red", "pos": [2.0, 1.0]} ],
-  "physics": {"preset": "match"}
-})";
+const char* const kTemplate = test::kSynthTemplate;
 
 // shots as carom synth --dataset makes them (tracking-like), as the analysis gets them
 std::vector<FitCase> synthCases(const std::vector<std::string>& hidden, int shots, std::uint64_t seed) {
   const Scene sc = test::scene(kTemplate);
-  SynthDatasetOptions o;
-  o.shots = shots;
-  o.seed = seed;
-  o.minSpeed = 1.2, o.maxSpeed = 2.2;
-  o.track.fps = 50, o.track.noise = 0.0005, o.track.round = 0.001, o.track.minMove = 0.002;
+  const SynthDatasetOptions o = test::trackingLike(shots, seed, 1.2, 2.2);
   std::vector<HiddenEffect> h;
   for (const std::string& s : hidden) h.push_back(parseHiddenEffect(s));
   std::vector<FitCase> out;

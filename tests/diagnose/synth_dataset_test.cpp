@@ -16,16 +16,13 @@
 #include "carom/diagnose/synth_dataset.h"
 #include "carom/io/simulate_scene.h"
 #include "fixtures.h"
+#include "synth_cases.h"
 
 using namespace carom;
 namespace fs = std::filesystem;
 
 namespace {
-const char* kTemplate = R"({
-  "table": {"preset": "match"},
-  "balls": [ {"id": "white", "pos": [0.5, 0.5]}, {"id": "yellow", "pos": [1.5, 0.7]}, {"id": "red", "pos": [2.0, 1.0]} ],
-  "physics": {"preset": "match"}
-})";
+const char* const kTemplate = test::kSynthTemplate;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -37,11 +34,7 @@ std::string slurp(const fs::path& p) {
 fs::path makeDataset(const std::string& name, std::uint64_t seed, int shots) {
   const fs::path dir = test::tempDir(name) / "data";
   const Scene sc = test::scene(kTemplate);
-  SynthDatasetOptions o;
-  o.shots = shots;
-  o.seed = seed;
-  o.minSpeed = 1.0, o.maxSpeed = 2.0;
-  o.track.fps = 50, o.track.noise = 0.0005, o.track.round = 0.001, o.track.minMove = 0.002;
+  const SynthDatasetOptions o = test::trackingLike(shots, seed, 1.0, 2.0);
   const std::vector<std::string> specs = {"mu_cloth=0.16", "rail_constant:e=0.84,mu=0.22"};
   std::vector<HiddenEffect> hidden;
   for (const std::string& s : specs) hidden.push_back(parseHiddenEffect(s));

@@ -150,6 +150,10 @@ struct NestedValidation {
 // than folds.
 std::vector<int> assignFolds(size_t n, int k, const std::string& by, const std::vector<std::string>& keys = {});
 
+// The outer folds DatasetDiagnoseOptions::outerFolds < 0 stands for over `shots` shots: 5
+// (DiagnoseTuning::outerFolds), at most half the shots, 0 (none) below 4.
+int defaultOuterFolds(size_t shots);
+
 
 struct DatasetDiagnosis {
   std::vector<std::string> shots;    // shot names, case order
