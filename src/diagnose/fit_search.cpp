@@ -3,10 +3,12 @@
 // Billiard trajectories are chaotic: a small error at an early event grows through every later
 // one. So the strike and the physics are found together on the first part of each shot, and
 // each later window starts from the last one's result (a continuation). On the first window a
-// bounded Nelder-Mead searches the physics from several starts with the strikes held (it is
-// derivative-free and steps over the jumps that events make); in every window
-// Levenberg-Marquardt then refines physics and strikes jointly: directly for one shot, for
-// several (each shot's strike eliminated from the joint step, fit_joint.cpp).
+// bounded Nelder-Mead searches the physics from several starts (it is derivative-free and steps
+// over the jumps that events make), over several shots with the strikes held, for one shot with
+// the strike refitted at each trial by a few Levenberg-Marquardt iterations (the strike fitted
+// under the start's physics carries that physics' error, kSearchStrikeIterations); in
+// every window Levenberg-Marquardt then refines physics and strikes jointly: directly for one
+// shot, for several (each shot's strike eliminated from the joint step, fit_joint.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,10 +21,29 @@
 namespace carom::fitting {
 namespace {
 
+// One shot: the global search refits the strike at every physics it tries, by this many
+// Levenberg-Marquardt iterations from the strike fitted under the start's physics (at most 20
+// simulations each). Held instead, that strike has absorbed the start's physics error: from a
+// far start (rail_formula e = e0 - k vn from e0 0.7, k 0; the truth 0.95, 0.18) it fitted the
+// track to 75 mm, the held-strike landscape had a flat valley at 50 mm with no minimum near the
+// truth, and 3 of 5 noise seeds ended at 5-10 mm. Refitted (3 iterations: 7 of 8 seeds, 5: 11
+// of 12 reach the truth) the first window's search lands at the noise floor. It costs about
+// 12 000 simulations more per fit (1-2 s on the bundled three-cushion shot).
+constexpr int kSearchStrikeIterations = 5;
+
 void globalSearch(FitProblem& pb, double frac) {
   const int np = pb.np;
   VecX r;
+  // one shot with a free strike: each trial physics judged with the strike refitted from the
+  // start's (kSearchStrikeIterations: a held strike carries the start's physics error)
+  const int strikeIterations = pb.cs.size() == 1 && !pb.cs[0].held ? kSearchStrikeIterations : 0;
+  const VecX held = pb.cs.empty() ? VecX() : pb.cs[0].x;
   const Objective f = [&](const VecX& x) {
+    if (strikeIterations > 0) {
+      pb.setPhysics(x);
+      pb.cs[0].x = held;
+      pb.refitStrikes(strikeIterations);
+    }
     pb.physicsResiduals(x, r);
     return r.allFinite() ? r.squaredNorm() : INFINITY;
   };
@@ -43,6 +64,7 @@ void globalSearch(FitProblem& pb, double frac) {
   nm.maxRestarts = 1;
   const OptimizeResult g = nelderMeadMultiStart(f, starts, pb.searchBox, nm);
   pb.p = g.x;
+  if (strikeIterations > 0) f(g.x);  // the strike that goes with the physics found
   if (pb.opt.progress)
     std::fprintf(stderr, "fit: global search on the first %.0f%%: rmse %.2f mm (%d simulations)\n", frac * 100,
                  std::sqrt(g.f / double(pb.residualCount() / 2)) * 1e3, pb.evals.load());

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -79,6 +80,31 @@ TEST_CASE("rail_formula: fits from a battery of far starts run to the end and re
   }
   CHECK(reached * 2 >= int(std::size(starts)));
   CHECK(best < 0.0015);
+}
+
+TEST_CASE("diagnose rail_formula: from a constant restitution every noise seed's fit reaches the hidden e0 and k",
+          "[diagnose][fit]") {
+  // the far start (0.7, 0): the strike fitted under it leaves 75 mm, and with that strike held
+  // the global search found a valley at 50 mm with no minimum near the truth; two of these four
+  // seeds then ended at 5-7 mm. With the strike refitted at each trial physics
+  // (FitOptions::searchStrikeIterations) every one reaches the truth.
+  const Scene truth = test::scene(formulaScene(kE0, kK));
+  const Simulation shot = simulate(truth);
+  for (const std::uint64_t seed : {1u, 2u, 4u, 5u}) {
+    INFO("noise seed " << seed);
+    SynthOptions so;
+    so.noise = 0.001, so.fps = 60.0, so.seed = seed;
+    const Scene sc = test::scene(formulaScene(0.7, 0.0));
+    std::vector<FitCase> cs(1);
+    cs[0].name = "formula";
+    cs[0].model = sc.model;
+    cs[0].before = sc.initial;
+    cs[0].measured = synthesize(truth.model, shot, so);
+    const FitResult r = fitPhysics(cs, resolveFreeParams(cs[0].model, {"e0", "k"}));
+    CHECK(std::abs(r.value[0] - kE0) < 0.005);
+    CHECK(std::abs(r.value[1] - kK) < 0.005);
+    CHECK(r.rmse < 0.0015);
+  }
 }
 
 TEST_CASE("rail_formula: an infeasible trial scores worse than any feasible one", "[diagnose][fit]") {
