@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <random>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/empirical.h"
@@ -29,34 +29,6 @@ struct EmpiricalCliOptions {
   int limit = 0;
   std::string shots;
 };
-
-// a fresh folder next to `out` for the files, renamed to `out` once everything is written
-std::filesystem::path scratchFolder(const std::filesystem::path& out) {
-  std::random_device rd;
-  for (int k = 0; k < 100; ++k) {
-    char tag[16];
-    std::snprintf(tag, sizeof tag, ".tmp-%06x", unsigned(rd() & 0xffffff));
-    std::filesystem::path p = out;
-    p += tag;
-    if (std::filesystem::create_directory(p)) return p;
-  }
-  throw InputError(out.string(), "cannot create a temporary folder next to it");
-}
-
-// moves the finished folder into place, replacing an earlier result
-void publish(const std::filesystem::path& tmp, const std::filesystem::path& out) {
-  namespace fs = std::filesystem;
-  if (fs::exists(out)) {
-    if (!fs::is_directory(out)) throw InputError(out.string(), "--out exists and is not a folder");
-    fs::path old = tmp;
-    old += ".old";
-    fs::rename(out, old);
-    fs::rename(tmp, out);
-    fs::remove_all(old);
-  } else {
-    fs::rename(tmp, out);
-  }
-}
 
 int runEmpirical(const EmpiricalCliOptions& o) {
   namespace fs = std::filesystem;
@@ -86,21 +58,16 @@ int runEmpirical(const EmpiricalCliOptions& o) {
   }
   const EmpiricalResult r = analyseEmpirics(cases, eo);
 
-  const fs::path tmp = scratchFolder(out);
+  // the folder appears whole, or not at all (atomic_file.h)
+  StagedFolder staged(o.out);
   std::vector<std::string> figures;
-  try {
-    writeEmpirics(r, cases.front().model, tmp.string());
+  writeEmpirics(r, cases.front().model, staged.str());
 #ifdef CAROM_HAVE_RENDER
-    figures = render::writeEmpiricalFigures(r, cases.front().model, tmp.string());
+  figures = render::writeEmpiricalFigures(r, cases.front().model, staged.str());
 #else
-    figures = writeEmpiricalSvgFigures(r, cases.front().model, tmp.string());
+  figures = writeEmpiricalSvgFigures(r, cases.front().model, staged.str());
 #endif
-    publish(tmp, out);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  staged.commit();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // one screen of what the data show

@@ -5,9 +5,12 @@
 // carom sheet SCENE.json -o sheet.png [--grid 4x3] [--tile-width PX] [--events [--phases]] [--labels ...]
 // (compiled only when the renderer is built)
 #ifdef CAROM_HAVE_RENDER
+#include <fcntl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -109,7 +112,9 @@ struct RenderOptions {
 };
 
 // frames piped into ffmpeg as raw RGB, encoded as H.264 into a temporary file that is renamed
-// when ffmpeg has finished without error
+// when ffmpeg has finished without error. The temporary is registered for removal on an
+// interrupt, and an interrupt first stops ffmpeg (which would otherwise finish the file when its
+// input closes), atomic_file.h.
 class VideoPipe {
  public:
   VideoPipe(const std::string& path, int w, int h, double fps) : path_(path), tmp_(tempName(path)) {
@@ -119,22 +124,41 @@ class VideoPipe {
                        "ffmpeg) or write PNG frames with --out");
     // yuv420p (what players expect) needs even sizes: pad by one pixel when odd
     std::string quoted = "'";
-    for (char c : tmp_) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    for (char c : tmp_.path().string()) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
     quoted += "'";
     char cmd[4096];
     std::snprintf(cmd, sizeof cmd,
-                  "ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgb24 -s %dx%d -r %.6g -i - "
+                  "exec ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgb24 -s %dx%d -r %.6g -i - "
                   "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p -movflags +faststart -f mp4 %s",
                   w, h, fps, quoted.c_str());
     // a failing ffmpeg closes the pipe: the write must then fail with a message, not kill carom
     std::signal(SIGPIPE, SIG_IGN);
-    pipe_ = popen(cmd, "w");
-    if (!pipe_) throw InputError("--video", "cannot start ffmpeg");
+    // popen, with the child's id kept (the shell execs ffmpeg, so the id is ffmpeg's)
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw InputError("--video", "cannot start ffmpeg");
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(fds[0], 0);  // dup2 clears close-on-exec on the copy
+      ::execl("/bin/sh", "sh", "-c", cmd, static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ::close(fds[0]);
+    if (pid_ < 0) {
+      ::close(fds[1]);
+      throw InputError("--video", "cannot start ffmpeg");
+    }
+    pipe_ = ::fdopen(fds[1], "w");
+    const pid_t child = pid_;
+    stop_.emplace([child] {
+      ::kill(child, SIGKILL);
+      ::waitpid(child, nullptr, 0);
+    });
   }
   ~VideoPipe() {
     if (pipe_) {
-      pclose(pipe_);
-      std::filesystem::remove(tmp_);
+      wait();
+      std::error_code ec;
+      std::filesystem::remove(tmp_.path(), ec);
     }
   }
   void write(const Image& img) {
@@ -142,16 +166,15 @@ class VideoPipe {
       throw InputError(path_, "ffmpeg stopped taking frames");
   }
   void finish() {
-    const int rc = pclose(pipe_);
-    pipe_ = nullptr;
+    const int rc = wait();
+    std::error_code ec;
     if (rc != 0) {
-      std::filesystem::remove(tmp_);
+      std::filesystem::remove(tmp_.path(), ec);
       throw InputError(path_, "ffmpeg failed to encode the video (exit " + std::to_string(rc) + ")");
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp_, path_, ec);
+    tmp_.renameTo(path_, ec);
     if (ec) {
-      std::filesystem::remove(tmp_);
+      std::filesystem::remove(tmp_.path(), ec);
       throw InputError(path_, "cannot write: " + ec.message());
     }
   }
@@ -161,8 +184,21 @@ class VideoPipe {
     const std::filesystem::path p(path);
     return (p.parent_path() / (".tmp-" + std::to_string(getpid()) + "-" + p.filename().string())).string();
   }
-  std::string path_, tmp_;
+  // closes the pipe and waits for ffmpeg: its wait status, as pclose gives it
+  int wait() {
+    std::fclose(pipe_);
+    pipe_ = nullptr;
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    stop_.reset();
+    return status;
+  }
+  std::string path_;
+  TemporaryPath tmp_;
+  pid_t pid_ = -1;
   FILE* pipe_ = nullptr;
+  std::optional<InterruptHook> stop_;  // stops ffmpeg on an interrupt
 };
 
 // the measurement drawn beside the simulation, and the measurement time of the strike

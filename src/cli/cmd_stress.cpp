@@ -1,7 +1,6 @@
 // carom stress [--shots N] [--seed S] [--adversarial] [--repeat K] [--save-failures DIR]
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
+#include <optional>
 
 #include "carom/core/atomic_file.h"
 #include "carom/stress/stress.h"
@@ -43,6 +42,10 @@ int runStressCmd(const StressCliOptions& o) {
               kStressOffTable, kStressEnergy);
   std::printf("seed %llu, %.1f s\n", static_cast<unsigned long long>(o.seed), rep.seconds);
 
+  // the failing cases' folder appears whole, or not at all (an earlier one is replaced whole;
+  // none is written when nothing failed)
+  std::optional<StagedFolder> saved;
+  if (!o.saveFailures.empty() && !rep.failures.empty()) saved.emplace(o.saveFailures);
   for (size_t k = 0; k < rep.failures.size(); ++k) {
     const StressCase& c = rep.failures[k];
     const StressOutcome& r = rep.failureOutcomes[k];
@@ -50,13 +53,13 @@ int runStressCmd(const StressCliOptions& o) {
                 c.family.c_str(), c.copy, c.index, c.label.c_str(), r.maxOverlap, r.maxOffTable, r.maxEnergyGain,
                 r.ended ? "ended" : "did not end", r.nonFinite ? ", NaN" : "", r.warnings.eventCap, r.warnings.timeCap,
                 r.warnings.nonFinite, r.warnings.overlapFixed, r.rejected ? ", rejected: " : "", r.error.c_str());
-    if (!o.saveFailures.empty()) {
-      std::filesystem::create_directories(o.saveFailures);
+    if (saved) {
       const std::string path =
-          o.saveFailures + "/" + c.family + "_" + std::to_string(c.copy) + "_" + std::to_string(c.index) + ".json";
+          saved->str() + "/" + c.family + "_" + std::to_string(c.copy) + "_" + std::to_string(c.index) + ".json";
       writeFileAtomic(path, [&](std::ostream& s) { s << stressCaseJson(c); });
     }
   }
+  if (saved) saved->commit();
   return rep.total.failures() == 0 ? 0 : 1;
 }
 }  // namespace
@@ -72,7 +75,8 @@ std::function<int()> setupStress(CLI::App& sub) {
       ->check(kPositive);
   sub.add_option("--max-events", o->maxEvents, "event cap per shot")->check(kPositive);
   sub.add_option("--save-failures", o->saveFailures,
-                 "write each failing case as a scene file DIR/<family>_<index>.json");
+                 "write each failing case as a scene file DIR/<family>_<copy>_<index>.json (the folder is "
+                 "written whole at the end, replacing an earlier one; none when nothing failed)");
   sub.footer(
       "Counts shots with: an overlap deeper than 1e-9 m, a ball off the table by more "
       "than 1e-9 m, a rise of kinetic energy, no end (event or time cap), NaN, any warning.\n"

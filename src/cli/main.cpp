@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
 #include "carom/core/params.h"
 #include "cli/commands.h"
@@ -34,6 +35,8 @@ const Command kCommands[] = {
 
 int main(int argc, char** argv) {
   using namespace carom::cli;
+  // SIGINT, SIGTERM, SIGHUP: temporaries and scratch folders removed, then the usual end
+  carom::removeTemporariesOnSignal();
   CLI::App app{
       "carom: carom and three-cushion billiards physics (Han 2005), rendering and "
       "model-versus-measurement analysis"};

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <random>
 
+#include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
 #include "carom/io/simulate_scene.h"
 #include "carom/measure/formats.h"
@@ -118,6 +119,7 @@ void writeSynthDataset(const std::string& dir, const std::string& sceneText, con
   fs::path tmp = target;
   tmp += ".tmp-" + std::to_string(opt.seed) + "-" + std::to_string(shots.size());
   fs::remove_all(tmp, ec);
+  TemporaryPath guard(tmp);  // removed on an interrupt (atomic_file.h)
   try {
     fs::create_directories(tmp / "shots");
     json truth;
@@ -186,7 +188,8 @@ void writeSynthDataset(const std::string& dir, const std::string& sceneText, con
     index.close();
     std::ofstream(tmp / "truth.json") << truth.dump(2) << "\n";
     if (fs::exists(target)) fs::remove(target);
-    fs::rename(tmp, target);
+    guard.renameTo(target, ec);
+    if (ec) throw fs::filesystem_error("cannot rename", tmp, target, ec);
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;
