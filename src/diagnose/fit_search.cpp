@@ -26,7 +26,7 @@ namespace {
 // simulations each). Held instead, that strike has absorbed the start's physics error: from a
 // far start (rail_formula e = e0 - k vn from e0 0.7, k 0; the truth 0.95, 0.18) it fitted the
 // track to 75 mm, the held-strike landscape had a flat valley at 50 mm with no minimum near the
-// truth, and 3 of 5 noise seeds ended at 5-10 mm. Refitted (3 iterations: 7 of 8 seeds, 5: 11
+// truth, and 2 of 5 noise seeds ended at 5-7 mm. Refitted (3 iterations: 7 of 8 seeds, 5: 11
 // of 12 reach the truth) the first window's search lands at the noise floor. It costs about
 // 12 000 simulations more per fit (1-2 s on the bundled three-cushion shot).
 constexpr int kSearchStrikeIterations = 5;
