@@ -288,7 +288,8 @@ int run(const Options& o) {
       r.score = scoreCase(c, d);
     } catch (const std::exception& e) {
       // a diagnosis that throws is scored wrong, with the message as its verdict
-      r.score = scoreVerdict(c, std::string("error: ") + e.what(), {});
+      r.score = scoreVerdict(c, Verdict{}, {});
+      r.score.verdict = std::string("error: ") + e.what();
       r.score.outcome = BatteryOutcome::Wrong;
     }
     rows.push_back(r);

@@ -92,7 +92,7 @@ static void BM_DiagnoseOneShot(benchmark::State& st) {
   std::string verdict;
   for (auto _ : st) {
     const Diagnosis d = diagnose(c);
-    verdict = d.verdict;
+    verdict = verdictLine(d.verdict);
     benchmark::DoNotOptimize(d.evals);
   }
   st.SetLabel(verdict);

@@ -136,7 +136,7 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
   report.commit();
   std::printf("%zu shots, %d folds, noise floor %.2f mm\n", cases.size(), d.folds, d.noiseFloor * 1e3);
   std::printf("ladder (median cue-ball RMSE, in sample / choice folds' validation):\n");
-  for (const DatasetRung& r : d.ladder) {
+  for (const Rung& r : d.ladder) {
     std::string name = r.laws.empty() ? "baseline" : "+ " + r.added;
     for (const std::string& x : r.dropped) name += " - " + x;
     std::printf("  %-30s %6.1f / %6.1f cm  (RMSE %.2f mm, BIC %.0f)\n", name.c_str(), r.cue.median * 100,
@@ -156,9 +156,9 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
         "prediction %.1f cm; under the scenes' physics %.1f / %.1f cm (prediction better on %d of %zu shots)\n",
         nv.folds, nv.refitQ.median * 100, nv.predictQ.median * 100, nv.refitBaseQ.median * 100,
         nv.predictBaseQ.median * 100, nv.predictBetter, cases.size());
-  std::printf("%s\nreport: %s/report.md (%d simulations, %.0f s)\n", d.sentence.c_str(), o.report.c_str(), d.evals,
-              d.seconds);
-  std::printf("%s\n", d.verdict.c_str());  // the verdict is always the last line
+  std::printf("%s\nreport: %s/report.md (%d simulations, %.0f s)\n", datasetSentence(d).c_str(), o.report.c_str(),
+              d.evals, d.seconds);
+  std::printf("%s\n", verdictLine(d.verdict).c_str());  // the verdict is always the last line
   return 0;
 }
 
@@ -190,7 +190,7 @@ int runDiagnose(const DiagnoseCliOptions& o) {
     std::printf("  %zu. %-26s RMSE %7.2f -> %7.2f mm  dBIC %+9.1f%s\n", k + 1, d.ranking[k].name.c_str(),
                 d.ranking[k].rmseBefore * 1e3, d.ranking[k].rmseAfter * 1e3, d.ranking[k].deltaBic,
                 d.ranking[k].decisive ? "  decisive" : "");
-  for (const CandidateResult& r : d.failed)
+  for (const Candidate& r : d.failed)
     std::printf("  failed fit: %s (ended at %.2f mm, worse than the baseline)\n", r.name.c_str(), r.rmseAfter * 1e3);
   for (const auto& [a, b] : d.confounded)
     std::printf("confounded: %s and %s fit the data about equally\n", a.c_str(), b.c_str());
@@ -200,8 +200,8 @@ int runDiagnose(const DiagnoseCliOptions& o) {
     for (const std::string& n : r.dropped) dropped += " -" + n;
     std::printf(" %s%s %.2f mm;", r.laws.empty() ? "baseline" : ("+" + r.added).c_str(), dropped.c_str(), r.rmse * 1e3);
   }
-  std::printf("\n%s\nreport: %s/report.md (%.1f s)\n", d.sentence.c_str(), o.report.c_str(), d.seconds);
-  std::printf("%s\n", d.verdict.c_str());  // the verdict is always the last line
+  std::printf("\n%s\nreport: %s/report.md (%.1f s)\n", diagnosisSentence(d).c_str(), o.report.c_str(), d.seconds);
+  std::printf("%s\n", verdictLine(d.verdict).c_str());  // the verdict is always the last line
   return 0;
 }
 }  // namespace

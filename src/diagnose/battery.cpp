@@ -340,35 +340,18 @@ const char* batteryOutcomeName(BatteryOutcome o) {
   return "?";
 }
 
-std::vector<std::string> verdictNames(const std::string& verdict) {
-  const std::string prefix = "most likely missing: ";
-  std::vector<std::string> out;
-  if (verdict.rfind(prefix, 0) != 0) return out;
-  const std::string list = verdict.substr(prefix.size());
-  size_t start = 0;
-  while (start <= list.size()) {
-    size_t plus = list.find('+', start);
-    if (plus == std::string::npos) plus = list.size();
-    if (plus > start) out.push_back(list.substr(start, plus - start));
-    start = plus + 1;
-  }
-  return out;
-}
-
-bool verdictNoCandidate(const std::string& verdict) { return verdict.rfind("no candidate explains", 0) == 0; }
-
-CaseScore scoreVerdict(const BatteryCase& c, const std::string& verdict,
+CaseScore scoreVerdict(const BatteryCase& c, const Verdict& verdict,
                        const std::vector<std::pair<std::string, double>>& lastRungParams) {
   CaseScore s;
   s.index = c.index;
   s.kind = c.kind;
   s.expected = c.expected;
-  s.verdict = verdict;
-  s.named = verdictNames(verdict);
+  s.verdict = verdictLine(verdict);
+  if (verdict.kind == VerdictKind::Missing) s.named = verdict.set;
   const std::set<std::string> want(s.expected.begin(), s.expected.end()), got(s.named.begin(), s.named.end());
   bool overlap = false;
   for (const std::string& n : got) overlap = overlap || want.count(n);
-  if (verdictNoCandidate(verdict)) s.outcome = BatteryOutcome::NoCandidate;
+  if (verdict.kind == VerdictKind::Unexplained) s.outcome = BatteryOutcome::NoCandidate;
   else if (want.empty()) s.outcome = got.empty() ? BatteryOutcome::Right : BatteryOutcome::FalsePositive;
   else if (got.empty()) s.outcome = BatteryOutcome::Missed;
   else if (got == want) s.outcome = BatteryOutcome::Right;

@@ -12,24 +12,9 @@
 #include "carom/diagnose/tuning.h"
 #include "carom/physics/law.h"
 #include "diagnose/diagnose_stages.h"
+#include "diagnose/ladder_climb.h"
 
 namespace carom {
-
-Quartiles quartilesOf(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  Quartiles q;
-  if (v.empty()) return q;
-  std::sort(v.begin(), v.end());
-  // linear interpolation between order statistics (type 7, the default of R and numpy)
-  auto at = [&](double p) {
-    const double h = p * double(v.size() - 1);
-    const size_t lo = size_t(std::floor(h));
-    const size_t hi = std::min(lo + 1, v.size() - 1);
-    return v[lo] + (h - double(lo)) * (v[hi] - v[lo]);
-  };
-  q.q1 = at(0.25), q.median = at(0.5), q.q3 = at(0.75);
-  return q;
-}
 
 std::vector<int> assignFolds(size_t n, int k, const std::string& by, const std::vector<std::string>& keys) {
   if (k < 2) throw InputError("--folds", "expected at least 2 folds");
@@ -70,31 +55,6 @@ int defaultOuterFolds(size_t shots) {
   return k < 2 ? 0 : k;
 }
 
-PairedGate pairedGate(const std::vector<double>& before, const std::vector<double>& after, double margin) {
-  PairedGate g;
-  g.margin = margin;
-  std::vector<double> b, a;
-  for (size_t i = 0; i < before.size() && i < after.size(); ++i) {
-    if (!std::isfinite(before[i]) || !std::isfinite(after[i])) continue;
-    b.push_back(before[i]), a.push_back(after[i]);
-    if (before[i] - after[i] > margin) ++g.better;
-    else if (after[i] - before[i] > margin) ++g.worse;
-  }
-  // one-sided sign test: P(X >= better) for X ~ Binomial(better + worse, 1/2)
-  const int n = g.better + g.worse;
-  double p = 0.0;
-  for (int x = g.better; x <= n; ++x) p += std::exp(std::lgamma(n + 1.0) - std::lgamma(x + 1.0) - std::lgamma(n - x + 1.0) - n * std::log(2.0));
-  g.p = n > 0 ? std::min(1.0, p) : 1.0;
-  g.paired = int(b.size()) >= kDiagnoseTuning.minGateShots;
-  if (g.paired) {
-    g.passed = g.better > g.worse && g.p <= kDiagnoseTuning.gateLevel;
-  } else {
-    // too few shots for the sign test to reach its level: the held-out median must fall
-    g.passed = quartilesOf(a).median < quartilesOf(b).median;
-  }
-  return g;
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -111,13 +71,10 @@ size_t distinctCount(std::vector<std::string> v) {
   return size_t(std::unique(v.begin(), v.end()) - v.begin());
 }
 
-std::string joined(const std::vector<std::string>& set) {
-  std::string s;
-  for (const std::string& n : set) s += (s.empty() ? "" : "+") + n;
-  return s.empty() ? "baseline" : s;
-}
 
-struct Run {
+// The dataset's scorer for the ladder (ladder_climb.h): joint fits over every shot, screening on
+// a subset, and the choice folds' held-out gate.
+struct Run final : ladder::Scorer {
   Run(const std::vector<FitCase>& c, const DatasetDiagnoseOptions& o, DatasetDiagnosis& out)
       : cases(c), opt(o), d(out) {
     fo = opt.fit;
@@ -139,7 +96,7 @@ struct Run {
   FitOptions fo, quick;
   std::vector<size_t> subset;    // the shots the candidates are screened on
   std::vector<std::string> own;  // the scenes' own laws: fitted in every rung
-  double floor = 0.0;
+  LadderRules ladderRules;       // its floor: the baseline's noise floor
   std::string tag;                         // progress lines: which ladder ("outer fold 2/5: ")
   Clock::time_point start = Clock::now();  // progress and the reported seconds only
 
@@ -235,7 +192,7 @@ struct Run {
   // to e = 0.863, mu = 0.289 and the RMSE falls from 183.7 to 173.2 mm). A result is kept when
   // its in-sample RMSE is lower (the same model, the same count of parameters); the caller
   // scores and cross-validates the rung again when anything moved.
-  bool reprofile(DatasetRung& r) {
+  bool reprofile(Rung& r) {
     bool moved = false;
     const double before = r.fit.rmse;
     for (size_t m = 0; m + 1 < r.laws.size(); ++m) {
@@ -252,7 +209,7 @@ struct Run {
       d.evals += f.evals;
       char buf[200];
       std::snprintf(buf, sizeof buf, "%s profiled again with %s: RMSE %.2f -> %.2f mm%s", r.laws[m].c_str(),
-                    joined(r.laws).c_str(), r.fit.rmse * 1e3, f.rmse * 1e3,
+                    joinedSet(r.laws).c_str(), r.fit.rmse * 1e3, f.rmse * 1e3,
                     f.rmse < r.fit.rmse ? "" : " (not lower: the set's fit kept)");
       progress(buf);
       if (f.rmse < r.fit.rmse) r.fit = std::move(f), moved = true, r.reprofiled.push_back(r.laws[m]);
@@ -274,7 +231,7 @@ struct Run {
   double cueRmse(const CaseFit& cf, size_t shot) const { return cueOf(cf, d.cueBall[shot]); }
 
   // in-sample scores of a fit over every shot
-  void scoreInSample(DatasetRung& r) const {
+  void scoreInSample(Rung& r) const {
     r.shots.assign(cases.size(), ShotScore{});
     for (size_t i = 0; i < cases.size(); ++i) {
       r.shots[i].cue = cueRmse(r.fit.cases[i], i);
@@ -283,7 +240,7 @@ struct Run {
   }
 
   // K-fold cross-validation of `set`, its in-sample fit `inSample` as the start of every fold
-  void crossValidate(DatasetRung& r) {
+  void crossValidate(Rung& r) {
     const bool nothingFree = r.fit.params.empty();
     for (int k = 0; k < d.folds; ++k) {
       std::vector<size_t> train, test;
@@ -301,12 +258,12 @@ struct Run {
         r.shots[test[j]].cueHeldOut = cueRmse(held.cases[j], test[j]);
         r.shots[test[j]].allHeldOut = held.cases[j].rmse;
       }
-      progress("cross-validation of " + joined(r.laws) + ", fold " + std::to_string(k + 1) + "/" +
+      progress("cross-validation of " + joinedSet(r.laws) + ", fold " + std::to_string(k + 1) + "/" +
                std::to_string(d.folds));
     }
   }
 
-  void summarize(DatasetRung& r, const DatasetRung* base) const {
+  void summarize(Rung& r, const Rung* base) const {
     std::vector<double> cue, all, cueOut, allOut;
     for (const ShotScore& s : r.shots)
       cue.push_back(s.cue), all.push_back(s.all), cueOut.push_back(s.cueHeldOut), allOut.push_back(s.allHeldOut);
@@ -317,29 +274,66 @@ struct Run {
       for (size_t i = 0; i < r.shots.size(); ++i) r.improved += r.shots[i].cue < base->shots[i].cue ? 1 : 0;
   }
 
-  bool decisive(const FitResult& f, const FitResult& ref) const {
-    const DiagnoseTuning& T = kDiagnoseTuning;
-    const double explained = std::sqrt(std::max(0.0, ref.rmse * ref.rmse - f.rmse * f.rmse));
-    return deltaBicEffective(f, ref) < -T.decisiveEvidence && explained >= T.minExplainedFloors * floor;
-  }
-
-  static std::vector<std::pair<std::string, double>> valuesOf(const FitResult& f) {
-    std::vector<std::pair<std::string, double>> v;
-    for (size_t k = 0; k < f.params.size(); ++k) v.push_back({f.params[k].name, f.value[Eigen::Index(k)]});
-    return v;
-  }
-
   // a candidate's numbers from its fit over every shot, against the rung's fit `ref`
-  void score(DatasetCandidate& dc, const FitResult& f, const FitResult& ref) const {
+  void score(Candidate& dc, const FitResult& f, const FitResult& ref) const {
     dc.rmseAfter = f.rmse;
     dc.deltaBic = deltaBicEffective(f, ref);
     dc.failed = f.rmse > ref.rmse * (1.0 + kDiagnoseTuning.failedFitShare);
-    dc.decisive = !dc.failed && decisive(f, ref);
+    dc.decisive = !dc.failed && ladderRules.decisive(f, ref);
     dc.fullFit = true;
-    dc.params = valuesOf(f);
+    valuesOf(dc, f);
   }
 
-  void progress(const std::string& what) {
+  static void valuesOf(Candidate& dc, const FitResult& f) {
+    dc.paramNames.clear(), dc.values.clear();
+    for (size_t k = 0; k < f.params.size(); ++k)
+      dc.paramNames.push_back(f.params[k].name), dc.values.push_back(f.value[Eigen::Index(k)]);
+  }
+
+  // ---- the scorer (ladder_climb.h) ----
+  const LadderRules& rules() const override { return ladderRules; }
+  bool worthStep(const Rung&) const override { return true; }
+  bool inert(const FitResult& f, const std::string& member) const override {
+    return inertMember(cases[0].model, f, member);
+  }
+  std::vector<ladder::Option> forward(Rung& cur, const std::vector<std::string>& open) override;
+  // each full fit is a joint fit over every shot: the screening's ranking decides what is fitted
+  std::vector<ladder::Option> forwardRest(Rung&) override { return {}; }
+  Rung rungOf(const ladder::Option& o, const Rung&) override {
+    Rung r;
+    r.laws = o.set;
+    r.added = o.name;
+    r.fit = o.fit;
+    scoreInSample(r);
+    crossValidate(r);
+    summarize(r, &d.ladder.front());
+    return r;
+  }
+  bool accept(const Rung& next, Rung& cur, const std::string& name) override {
+    std::vector<double> before, after;
+    for (size_t i = 0; i < cases.size(); ++i)
+      before.push_back(cur.shots[i].cueHeldOut), after.push_back(next.shots[i].cueHeldOut);
+    const PairedGate gate = pairedGate(before, after, kDiagnoseTuning.gateMarginFloors * ladderRules.floor);
+    for (Candidate& dc : cur.tried)
+      if (dc.name == name) dc.heldOutChecked = true, dc.heldOutCueMedian = next.cueHeldOut.median, dc.gate = gate;
+    return gate.passed;
+  }
+  FitResult without(const Rung& next, const std::vector<std::string>& less) override {
+    return fit(allShots(), less, next.laws, next.fit);
+  }
+  void finish(Rung& next, const Rung& cur, bool changed) override {
+    const bool moved = opt.reprofile && reprofile(next);
+    if (changed || moved) {
+      scoreInSample(next);
+      crossValidate(next);
+      summarize(next, &d.ladder.front());
+    }
+    next.evidence = deltaBicEffective(next.fit, cur.fit);
+    describeRung(next, cases[0].model);
+  }
+  void progress(const std::string& line) override { say(line); }
+
+  void say(const std::string& what) {
     if (!opt.progress) return;
     const double s = std::chrono::duration<double>(Clock::now() - start).count();
     std::fprintf(stderr, "diagnose: %s%zu shots: %s (%.0f s)\n", tag.c_str(), cases.size(), what.c_str(), s);
@@ -349,10 +343,87 @@ struct Run {
 }  // namespace
 
 namespace {
+// a forward step of the ladder from `cur`: every open candidate screened by a joint fit on the
+// subset (all shots when the dataset is small), the best few by that screening fitted over every
+// shot, where their evidence decides
+std::vector<ladder::Option> Run::forward(Rung& cur, const std::vector<std::string>& open) {
+  const DiagnoseTuning& T = kDiagnoseTuning;
+  const int rung = int(d.ladder.size());
+  const std::vector<std::string>& set = cur.laws;
+  std::vector<Candidate> tried;
+  std::vector<FitResult> fits;
+  int n = 0;
+  const int todo = int(open.size());
+  const Clock::time_point rungStart = Clock::now();  // for the estimate of the time left only
+  for (const std::string& c : open) {
+    std::vector<std::string> with = set;
+    with.push_back(c);
+    FitResult f = fit(subset, with, set, cur.fit, subset.size() < cases.size() ? &quick : nullptr);
+    Candidate dc;
+    dc.name = c;
+    dc.set = with;
+    ++n;
+    // evidence on the subset, against the rung's fit on the same shots
+    double refRss = 0.0;
+    for (size_t i : subset) refRss += cur.fit.cases[i].rmse * cur.fit.cases[i].rmse * cur.fit.cases[i].samples;
+    dc.screenBic = LadderRules::subsetEvidence(f, refRss, int(f.params.size()) - int(cur.fit.params.size()));
+    dc.screenRmse = f.rmse;
+    dc.screenRefRmse = std::sqrt(refRss / std::max(1.0, double(f.residuals / 2)));
+    const double spent = std::chrono::duration<double>(Clock::now() - rungStart).count();
+    char buf[220];
+    std::snprintf(buf, sizeof buf,
+                  "rung %d, screening %d/%d %s on %zu shots: RMSE %.2f -> %.2f mm, dBIC %+.1f; about %.0f s left in "
+                  "the screening",
+                  rung, n, todo, c.c_str(), subset.size(), dc.screenRefRmse * 1e3, f.rmse * 1e3, dc.screenBic,
+                  spent / n * (todo - n));
+    say(buf);
+    // on every shot already (a small dataset): the screening is the full fit
+    if (subset.size() == cases.size()) score(dc, f, cur.fit);
+    else dc.rmseAfter = NAN, valuesOf(dc, f);
+    tried.push_back(std::move(dc));
+    fits.push_back(std::move(f));
+  }
+  // the best screened candidates fitted fully over every shot, in order of evidence
+  if (subset.size() < cases.size()) {
+    std::vector<size_t> screened(tried.size());
+    for (size_t i = 0; i < screened.size(); ++i) screened[i] = i;
+    std::stable_sort(screened.begin(), screened.end(),
+                     [&](size_t a, size_t b) { return tried[a].screenBic < tried[b].screenBic; });
+    int full = 0;
+    for (size_t i : screened) {
+      // ranked by the screening, judged on every shot: 16 shots hold far fewer independent
+      // residuals than the dataset, so the screening's evidence ranks but does not decide
+      if (!(tried[i].screenRmse < tried[i].screenRefRmse) || full >= T.forwardCandidates) continue;
+      ++full;
+      fits[i] = fit(allShots(), tried[i].set, set, cur.fit);
+      score(tried[i], fits[i], cur.fit);
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "rung %d, full fit of %s: RMSE %.2f mm, dBIC %+.1f%s", rung,
+                    tried[i].name.c_str(), fits[i].rmse * 1e3, tried[i].deltaBic,
+                    tried[i].decisive ? " (decisive)" : "");
+      say(buf);
+    }
+  }
+  // the options: the fully fitted ones, in candidate order
+  std::vector<ladder::Option> options;
+  for (size_t i = 0; i < tried.size(); ++i)
+    if (tried[i].fullFit) options.push_back({tried[i].name, tried[i].set, fits[i]});
+  // the record, best first: fully fitted first (by their evidence over all shots), then the rest
+  // by the screening's
+  std::vector<size_t> order(tried.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    if (tried[a].fullFit != tried[b].fullFit) return tried[a].fullFit;
+    return tried[a].fullFit ? tried[a].deltaBic < tried[b].deltaBic : tried[a].screenBic < tried[b].screenBic;
+  });
+  cur.tried.clear();
+  for (size_t oi : order) cur.tried.push_back(std::move(tried[oi]));
+  return options;
+}
+
 // the ladder (steps 1-5) on `cases` with the choice folds `fold`
 DatasetDiagnosis climb(std::vector<FitCase>& cases, const DatasetDiagnoseOptions& opt, const std::vector<int>& fold,
                        const std::string& tag) {
-  const DiagnoseTuning& T = kDiagnoseTuning;
   DatasetDiagnosis d;
   Run run(cases, opt, d);
   run.tag = tag;
@@ -370,192 +441,33 @@ DatasetDiagnosis climb(std::vector<FitCase>& cases, const DatasetDiagnoseOptions
   {
     std::vector<FreeParam> params;
     std::vector<FitCase> cs = run.casesAt(run.allShots(), {}, nullptr, {}, params);
-    DatasetRung r;
+    Rung r;
     r.fit = fitPhysics(cs, params, run.fo, nullptr);
     d.evals += r.fit.evals;
-    d.noiseFloor = run.floor = r.fit.noiseFloor;
+    d.noiseFloor = run.ladderRules.floor = r.fit.noiseFloor;
     for (size_t i = 0; i < cases.size(); ++i) {
       const int b = r.fit.cases[i].initial.ball;
       d.cueBall.push_back(b >= 0 ? cases[i].before.ids[size_t(b)] : std::string());
     }
     run.scoreInSample(r);
-    run.progress("baseline: RMSE " + std::to_string(r.fit.rmse * 1e3) + " mm");
+    run.say("baseline: RMSE " + std::to_string(r.fit.rmse * 1e3) + " mm");
     run.crossValidate(r);
     run.summarize(r, nullptr);
+    describeRung(r, cases[0].model);
     d.ladder.push_back(std::move(r));
   }
 
-  // 2-4. the rungs
-  std::vector<std::string> set;
-  for (int rung = 0; rung < opt.maxRungs; ++rung) {
-    DatasetRung& cur = d.ladder.back();
-    std::vector<DatasetCandidate> tried;
-    std::vector<FitResult> fits;
-    int n = 0, todo = 0;
-    const Clock::time_point rungStart = Clock::now();  // for the estimate of the time left only
-    for (const std::string& c : d.candidates)
-      if (std::all_of(set.begin(), set.end(), [&](const std::string& s) { return diagnosis::compatible(s, c); }))
-        ++todo;
-    for (const std::string& c : d.candidates) {
-      if (!std::all_of(set.begin(), set.end(), [&](const std::string& s) { return diagnosis::compatible(s, c); }))
-        continue;
-      std::vector<std::string> with = set;
-      with.push_back(c);
-      // screened by a full fit on the subset (all shots when the dataset is small)
-      FitResult f = run.fit(run.subset, with, set, cur.fit, run.subset.size() < cases.size() ? &run.quick : nullptr);
-      DatasetCandidate dc;
-      dc.name = c;
-      dc.set = with;
-      ++n;
-      // evidence on the subset, against the rung's fit on the same shots
-      double refRss = 0.0;
-      for (size_t i : run.subset) refRss += cur.fit.cases[i].rmse * cur.fit.cases[i].rmse * cur.fit.cases[i].samples;
-      const double nEff = f.effectiveResiduals();
-      const int added = int(f.params.size()) - int(cur.fit.params.size());
-      dc.screenBic = nEff * std::log(std::max(f.rss, 1e-300) / std::max(refRss, 1e-300)) + added * std::log(nEff);
-      const double refRmse = std::sqrt(refRss / std::max(1.0, double(f.residuals / 2)));
-      dc.screenRmse = f.rmse;
-      dc.screenRefRmse = refRmse;
-      const double spent = std::chrono::duration<double>(Clock::now() - rungStart).count();
-      char buf[220];
-      std::snprintf(buf, sizeof buf,
-                    "rung %d, screening %d/%d %s on %zu shots: RMSE %.2f -> %.2f mm, dBIC %+.1f; about %.0f s left in "
-                    "the screening",
-                    rung + 1, n, todo, c.c_str(), run.subset.size(), refRmse * 1e3, f.rmse * 1e3, dc.screenBic,
-                    spent / n * (todo - n));
-      run.progress(buf);
-      // on every shot already (a small dataset): the screening is the full fit
-      if (run.subset.size() == cases.size()) run.score(dc, f, cur.fit);
-      else dc.rmseAfter = NAN, dc.params = Run::valuesOf(f);
-      tried.push_back(std::move(dc));
-      fits.push_back(std::move(f));
-    }
-    // the best screened candidates fitted fully over every shot, in order of evidence
-    if (run.subset.size() < cases.size()) {
-      std::vector<size_t> screened(tried.size());
-      for (size_t i = 0; i < screened.size(); ++i) screened[i] = i;
-      std::stable_sort(screened.begin(), screened.end(),
-                       [&](size_t a, size_t b) { return tried[a].screenBic < tried[b].screenBic; });
-      int full = 0;
-      for (size_t i : screened) {
-        // ranked by the screening, judged on every shot: 16 shots hold far fewer independent
-        // residuals than the dataset, so the screening's evidence ranks but does not decide
-        if (!(tried[i].screenRmse < tried[i].screenRefRmse) || full >= T.forwardCandidates) continue;
-        ++full;
-        fits[i] = run.fit(run.allShots(), tried[i].set, set, cur.fit);
-        run.score(tried[i], fits[i], cur.fit);
-        char buf[200];
-        std::snprintf(buf, sizeof buf, "rung %d, full fit of %s: RMSE %.2f mm, dBIC %+.1f%s", rung + 1,
-                      tried[i].name.c_str(), fits[i].rmse * 1e3, tried[i].deltaBic,
-                      tried[i].decisive ? " (decisive)" : "");
-        run.progress(buf);
-      }
-    }
-    // best first
-    std::vector<size_t> order(tried.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    // fully fitted first (by their evidence over all shots), then the rest by the screening's
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-      if (tried[a].fullFit != tried[b].fullFit) return tried[a].fullFit;
-      return tried[a].fullFit ? tried[a].deltaBic < tried[b].deltaBic : tried[a].screenBic < tried[b].screenBic;
-    });
-    // the best decisive ones, taken only when the held-out error falls too
-    std::optional<DatasetRung> next;
-    int checked = 0;
-    for (size_t oi : order) {
-      DatasetCandidate& dc = tried[oi];
-      if (!dc.decisive || !dc.fullFit || checked >= T.forwardCandidates) continue;
-      ++checked;
-      DatasetRung r;
-      r.laws = dc.set;
-      r.added = dc.name;
-      r.fit = fits[oi];
-      r.evidence = dc.deltaBic;
-      run.scoreInSample(r);
-      run.crossValidate(r);
-      run.summarize(r, &d.ladder.front());
-      dc.heldOutChecked = true;
-      dc.heldOutCueMedian = r.cueHeldOut.median;
-      std::vector<double> before, after;
-      for (size_t i = 0; i < cases.size(); ++i)
-        before.push_back(cur.shots[i].cueHeldOut), after.push_back(r.shots[i].cueHeldOut);
-      dc.gate = pairedGate(before, after, T.gateMarginFloors * run.floor);
-      if (dc.gate.passed) {
-        next = std::move(r);
-        break;
-      }
-    }
-    std::vector<DatasetCandidate> sorted;
-    for (size_t oi : order) sorted.push_back(tried[oi]);
-    cur.tried = std::move(sorted);
-    if (!next) break;
-
-    // backward step: an earlier member no longer decisive with the new one in is dropped
-    for (size_t m = 0; next->laws.size() > 1 && m + 1 < next->laws.size();) {
-      std::vector<std::string> without = next->laws;
-      without.erase(without.begin() + long(m));
-      FitResult f = run.fit(run.allShots(), without, next->laws, next->fit);
-      run.progress("backward step: " + joined(without));
-      if (run.decisive(next->fit, f)) {
-        ++m;
-        continue;
-      }
-      next->dropped.push_back(next->laws[m]);
-      next->laws = without;
-      next->fit = std::move(f);
-      run.scoreInSample(*next);
-      run.crossValidate(*next);
-      run.summarize(*next, &d.ladder.front());
-    }
-    if (opt.reprofile && run.reprofile(*next)) {
-      next->evidence = deltaBicEffective(next->fit, cur.fit);
-      run.scoreInSample(*next);
-      run.crossValidate(*next);
-      run.summarize(*next, &d.ladder.front());
-    }
-    set = next->laws;
-    d.ladder.push_back(std::move(*next));
-  }
-  d.set = set;
+  // 2-4. the rungs: forward steps, each with its held-out gate and backward step
+  ladder::climb(run, d.ladder, d.candidates, opt.maxRungs);
+  d.set = d.ladder.back().laws;
 
   // 5. the verdict
-  const DatasetRung& base = d.ladder.front();
-  const DatasetRung& last = d.ladder.back();
-  const double floors = d.noiseFloor > 0.0 ? last.fit.rmse / d.noiseFloor : INFINITY;
-  char buf[512];
-  if (set.empty()) {
-    if (base.fit.rmse <= T.floorFactor * d.noiseFloor) {
-      d.verdict = "no missing effect";
-      std::snprintf(buf, sizeof buf,
-                    "The baseline is at the noise floor over the %zu shots (RMSE %.2f mm, floor %.2f mm) and no "
-                    "candidate passes the evidence threshold.",
-                    cases.size(), base.fit.rmse * 1e3, d.noiseFloor * 1e3);
-    } else {
-      std::snprintf(buf, sizeof buf, "no candidate explains the error (RMSE %.1f mm, %.0f noise floors)",
-                    base.fit.rmse * 1e3, floors);
-      d.verdict = buf;
-      std::snprintf(buf, sizeof buf,
-                    "No candidate is decisive and passes the held-out gate: the baseline leaves %.1f mm (%.0f noise "
-                    "floors) over the %zu shots, median cue-ball RMSE %.1f cm.",
-                    base.fit.rmse * 1e3, floors, cases.size(), base.cue.median * 100);
-    }
-  } else {
-    d.verdict = "most likely missing: " + joined(set);
-    std::snprintf(
-        buf, sizeof buf,
-        "%s over the %zu shots: median cue-ball RMSE %.1f -> %.1f cm in sample, %.1f -> %.1f cm in the choice "
-        "folds' validation (%d folds)%s.",
-        joined(set).c_str(), cases.size(), base.cue.median * 100, last.cue.median * 100, base.cueHeldOut.median * 100,
-        last.cueHeldOut.median * 100, d.folds,
-        last.fit.rmse > T.floorFactor * d.noiseFloor
-            ? (", it explains part: " + std::to_string(int(std::lround(floors))) + " noise floors remain").c_str()
-            : "");
-  }
-  d.sentence = buf;
+  d.verdict = verdictOf(d.ladder, run.ladderRules, cases[0].model, cases.size(),
+                        [](const Rung& r) { return std::isfinite(r.all.median) ? r.all.median : r.fit.rmse; });
   // the cases get the final physics and strikes
   {
     std::vector<FreeParam> params;
-    std::vector<FitCase> cs = run.casesAt(run.allShots(), set, &last.fit, set, params);
+    std::vector<FitCase> cs = run.casesAt(run.allShots(), d.set, &d.ladder.back().fit, d.set, params);
     for (size_t i = 0; i < cases.size(); ++i) cases[i].model = cs[i].model;
   }
   d.seconds = std::chrono::duration<double>(Clock::now() - run.start).count();
@@ -636,7 +548,7 @@ void nestedValidation(std::vector<FitCase>& cases, const DatasetDiagnoseOptions&
       }
     }
     if (opt.progress)
-      std::fprintf(stderr, "diagnose: %s%s; %zu held-out shots scored\n", tag.c_str(), sub.verdict.c_str(), test.size());
+      std::fprintf(stderr, "diagnose: %s%s; %zu held-out shots scored\n", tag.c_str(), verdictLine(sub.verdict).c_str(), test.size());
   }
   nv.refitQ = quartilesOf(nv.refit), nv.predictQ = quartilesOf(nv.predict);
   nv.refitBaseQ = quartilesOf(nv.refitBase), nv.predictBaseQ = quartilesOf(nv.predictBase);

@@ -23,7 +23,7 @@ json quartilesJson(const Quartiles& q) {
   return {{"q1_m", jsonNumber(q.q1)}, {"median_m", jsonNumber(q.median)}, {"q3_m", jsonNumber(q.q3)}};
 }
 
-std::string rungName(const DatasetRung& r) {
+std::string rungName(const Rung& r) {
   if (r.laws.empty()) return "baseline";
   std::string s;
   for (const std::string& l : r.laws) s += (s.empty() ? "" : " + ") + l;
@@ -32,7 +32,7 @@ std::string rungName(const DatasetRung& r) {
 
 // the cases ordered from the worst final cue-ball RMSE down
 std::vector<size_t> worstFirst(const DatasetDiagnosis& d) {
-  const DatasetRung& last = d.ladder.back();
+  const Rung& last = d.ladder.back();
   std::vector<size_t> order(last.shots.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
@@ -42,20 +42,67 @@ std::vector<size_t> worstFirst(const DatasetDiagnosis& d) {
 
 }  // namespace
 
+std::string datasetSentence(const DatasetDiagnosis& d) {
+  const Verdict& v = d.verdict;
+  const Rung& base = d.ladder.front();
+  const Rung& last = d.ladder.back();
+  char buf[512];
+  switch (v.kind) {
+    case VerdictKind::NoMissingEffect:
+      std::snprintf(buf, sizeof buf,
+                    "The baseline is at the noise floor over the %zu shots (RMSE %.2f mm, floor %.2f mm) and no "
+                    "candidate passes the evidence threshold.",
+                    v.cases, v.baselineRmse * 1e3, v.floor * 1e3);
+      break;
+    case VerdictKind::Unexplained:
+      if (!v.partialSet.empty()) {
+        std::snprintf(buf, sizeof buf,
+                      "No candidate explains the error: the best set found, %s, still leaves a median shot RMSE of "
+                      "%.2f mm (%.1f noise floors) over the %zu shots and explains %.0f %% of the error above the "
+                      "noise; median cue-ball RMSE %.1f -> %.1f cm in sample, %.1f -> %.1f cm in the choice folds' "
+                      "validation (%d folds).",
+                      joinedSet(v.partialSet).c_str(), v.finalError * 1e3, v.finalError / v.floor, v.cases,
+                      100.0 * v.explainedShare, base.cue.median * 100, last.cue.median * 100,
+                      base.cueHeldOut.median * 100, last.cueHeldOut.median * 100, d.folds);
+        break;
+      }
+      std::snprintf(buf, sizeof buf,
+                    "No candidate is decisive and passes the held-out gate: the baseline leaves %.1f mm (%.0f noise "
+                    "floors) over the %zu shots, median cue-ball RMSE %.1f cm.",
+                    v.baselineRmse * 1e3, v.floors(), v.cases, base.cue.median * 100);
+      break;
+    case VerdictKind::Missing:
+      std::snprintf(
+          buf, sizeof buf,
+          "%s over the %zu shots: median cue-ball RMSE %.1f -> %.1f cm in sample, %.1f -> %.1f cm in the choice "
+          "folds' validation (%d folds)%s.",
+          joinedSet(v.set).c_str(), v.cases, base.cue.median * 100, last.cue.median * 100,
+          base.cueHeldOut.median * 100, last.cueHeldOut.median * 100, d.folds,
+          v.partial ? (", it explains part: " + std::to_string(int(std::lround(v.floors()))) + " noise floors remain").c_str()
+                    : "");
+      break;
+  }
+  return buf;
+}
+
 json datasetDiagnosisJson(const DatasetDiagnosis& d) {
   json j;
-  j["verdict"] = d.verdict;
-  j["sentence"] = d.sentence;
+  j["verdict"] = verdictLine(d.verdict);
+  j["sentence"] = datasetSentence(d);
   j["shots"] = d.shots.size();
   j["folds"] = d.folds;
   j["noise_floor_m"] = d.noiseFloor;
   j["evidence_threshold"] = kDiagnoseTuning.decisiveEvidence;
   j["chosen"] = d.set;
+  if (!d.verdict.partialSet.empty()) {
+    j["partial_set"] = d.verdict.partialSet;
+    j["explained_share"] = d.verdict.explainedShare;
+  }
   j["candidates"] = d.candidates;
   j["not_tested"] = d.notTested;
   j["simulations"] = d.evals;
   j["ladder"] = json::array();
-  for (const DatasetRung& r : d.ladder) {
+  for (const Rung& r : d.ladder) {
     json e;
     e["laws"] = r.laws;
     e["added"] = r.added;
@@ -79,7 +126,7 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
     e["validation_all_balls_rmse"] = quartilesJson(r.allHeldOut);
     e["shots_improved"] = r.improved;
     e["tried"] = json::array();
-    for (const DatasetCandidate& c : r.tried) {
+    for (const Candidate& c : r.tried) {
       json t = {{"law", c.name},
                 {"rmse_m", c.rmseAfter},
                 {"delta_bic", c.deltaBic},
@@ -100,7 +147,7 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
                   {"rmse_m", jsonNumber(c.screenRmse)},
                   {"rung_rmse_m", jsonNumber(c.screenRefRmse)}}}};
       t["params"] = json::object();
-      for (const auto& [n, v] : c.params) t["params"][n] = v;
+      for (size_t k = 0; k < c.paramNames.size(); ++k) t["params"][c.paramNames[k]] = c.values[k];
       e["tried"].push_back(t);
     }
     j["ladder"].push_back(e);
@@ -119,7 +166,7 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
     h["prediction_better_than_baseline"] = nv.predictBetter;
     h["folds"] = json::array();
     for (const NestedValidation::Fold& f : nv.perFold) {
-      json e = {{"chosen", f.set}, {"verdict", f.verdict}, {"params", json::object()}};
+      json e = {{"chosen", f.set}, {"verdict", verdictLine(f.verdict)}, {"params", json::object()}};
       for (const auto& [n, v] : f.params) e["params"][n] = v;
       h["folds"].push_back(e);
     }
@@ -144,7 +191,7 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
                        {"baseline_refit_cue_ball_rmse_m", jsonNumber(nv.refitBase[i])},
                        {"baseline_prediction_cue_ball_rmse_m", jsonNumber(nv.predictBase[i])}};
     s["rungs"] = json::array();
-    for (const DatasetRung& r : d.ladder)
+    for (const Rung& r : d.ladder)
       s["rungs"].push_back({{"cue_ball_rmse_m", jsonNumber(r.shots[i].cue)},
                             {"all_balls_rmse_m", jsonNumber(r.shots[i].all)},
                             {"validation_cue_ball_rmse_m", jsonNumber(r.shots[i].cueHeldOut)},
@@ -184,14 +231,14 @@ plot::Figure ladderCdfFigure(const DatasetDiagnosis& d) {
     fig.series.push_back(std::move(s));
   };
   for (size_t k = 0; k < d.ladder.size(); ++k) {
-    const DatasetRung& r = d.ladder[k];
+    const Rung& r = d.ladder[k];
     std::vector<double> v;
     for (const ShotScore& s : r.shots) v.push_back(s.cue);
     cdf(v, (k == 0 ? "baseline" : "+ " + r.added) + " (median " + fmt("%.1f", r.cue.median * 100, "-") + " cm)",
         plot::SeriesStyle::Line, k);
   }
   if (d.ladder.size() > 1) {
-    const DatasetRung& r = d.ladder.back();
+    const Rung& r = d.ladder.back();
     std::vector<double> v;
     for (const ShotScore& s : r.shots) v.push_back(s.cueHeldOut);
     cdf(v, "last rung, validation (median " + fmt("%.1f", r.cueHeldOut.median * 100, "-") + " cm)",
@@ -209,7 +256,7 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
                                  const PlotPngWriter& png) {
   const fs::path D(dir);
   fs::create_directories(D);
-  const DatasetRung& last = d.ladder.back();
+  const Rung& last = d.ladder.back();
   const json fit = fitJson(last.fit, cases);
   writeJsonFile((D / "fit.json").string(), fit);
   json rj = datasetDiagnosisJson(d);
@@ -228,8 +275,8 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
 
   writeFileAtomic((D / "report.md").string(), [&](std::ostream& o) {
     o << "# Diagnosis of a dataset: " << d.shots.size() << " shots\n\n";
-    o << "**" << d.sentence << "**\n\n";
-    o << "Verdict: `" << d.verdict << "`.\n\n";
+    o << "**" << datasetSentence(d) << "**\n\n";
+    o << "Verdict: `" << verdictLine(d.verdict) << "`.\n\n";
     o << "Physics shared by every shot, each shot with its own strike; every rung refitted jointly. Evidence: the "
          "fall of the effective BIC of the joint fit (decisive below -"
       << fmt("%.0f", kDiagnoseTuning.decisiveEvidence, "-")
@@ -285,7 +332,7 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
     o << "| rung | fitted (shared) | cue-ball RMSE, median (quartiles) | validation | all balls (median) | validation | "
          "shots improved | BIC | evidence |\n|---|---|---|---|---|---|---|---|---|\n";
     for (size_t k = 0; k < d.ladder.size(); ++k) {
-      const DatasetRung& r = d.ladder[k];
+      const Rung& r = d.ladder[k];
       std::string params;
       for (size_t p = 0; p < r.fit.params.size(); ++p) {
         params += (params.empty() ? "" : ", ") + r.fit.params[p].name + " = " +
@@ -305,7 +352,7 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
         << (k == 0 ? "-" : std::to_string(r.improved)) << " | " << fmt("%.0f", r.fit.bic(), "-") << " | "
         << (k == 0 ? "-" : fmt("%+.1f", r.evidence, "-")) << " |\n";
     }
-    for (const DatasetRung& r : d.ladder)
+    for (const Rung& r : d.ladder)
       if (!r.reprofiled.empty()) {
         std::string names;
         for (const std::string& x : r.reprofiled) names += (names.empty() ? "" : ", ") + x;
@@ -320,13 +367,13 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
         << " for the model error (residual autocorrelation " << fmt("%.3f", last.fit.rho, "-") << ").\n\n";
     o << "## Candidates tried at each rung\n\n";
     for (size_t k = 0; k < d.ladder.size(); ++k) {
-      const DatasetRung& r = d.ladder[k];
+      const Rung& r = d.ladder[k];
       if (r.tried.empty()) continue;
       o << "From " << rungName(r) << " (screened on a subset of shots, the best fitted over every shot):\n\n"
         << "| candidate | screening: RMSE (mm) | screening dBIC | every shot: RMSE (mm) | dBIC | decisive | held-out "
            "cue "
            "median |\n|---|---|---|---|---|---|---|\n";
-      for (const DatasetCandidate& c : r.tried)
+      for (const Candidate& c : r.tried)
         o << "| " << c.name << (c.failed ? " (failed fit)" : "") << " | " << fmt("%.2f", c.screenRefRmse * 1e3, "-")
           << " -> " << fmt("%.2f", c.screenRmse * 1e3, "-") << " | " << fmt("%+.1f", c.screenBic, "-") << " | "
           << (c.fullFit ? fmt("%.2f", c.rmseAfter * 1e3, "-") : "-") << " | "
@@ -348,7 +395,7 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
     o << "---|---|\n";
     for (size_t i = 0; i < d.shots.size(); ++i) {
       o << "| " << d.shots[i] << " | " << d.cueBall[i] << " | " << d.fold[i] << " |";
-      for (const DatasetRung& r : d.ladder) o << " " << fmt("%.1f", r.shots[i].cue * 100, "-") << " |";
+      for (const Rung& r : d.ladder) o << " " << fmt("%.1f", r.shots[i].cue * 100, "-") << " |";
       const bool bad = std::find(worst.begin(), worst.end(), i) != worst.end();
       o << " " << fmt("%.1f", last.shots[i].cueHeldOut * 100, "-") << " | "
         << (bad ? "[worst](worst/" + d.shots[i] + "/report.md)" : "") << " |\n";

@@ -168,30 +168,11 @@ const FitResult& Context::fitSet(const std::vector<std::string>& set, const std:
   return fits[k] = std::move(best);
 }
 
-ParamStatus Context::statusOf(const FitResult& fit, size_t k) const {
-  const ParamStatus st = k < fit.status.size() ? fit.status[k] : ParamStatus::Free;
-  if (st != ParamStatus::Unmoved) return st;
-  const FreeParam& p = fit.params[k];
-  Model m = shot.model;
-  // a baseline parameter by its name, a law's by the law (all its parameters, matched by index)
-  const std::vector<std::string> name = {p.law.empty() ? p.name : p.law};
-  double def = NAN;
-  try {
-    for (const FreeParam& q : resolveFreeParams(m, name, "diagnose"))
-      if (q.law == p.law && q.index == p.index) def = getParam(m, q);
-  } catch (const InputError&) {}
-  const double v = fit.value[Eigen::Index(k)];
-  return std::isfinite(def) && std::abs(v - def) <= kFitTuning.unmovedShare * (p.hi - p.lo) ? ParamStatus::Unmoved
-                                                                                            : ParamStatus::Free;
-}
+ParamStatus Context::statusOf(const FitResult& fit, size_t k) const { return ladderStatus(shot.model, fit, k); }
 
-double Context::evidence(const FitResult& fit, const FitResult& ref) const { return deltaBicEffective(fit, ref); }
+double Context::evidence(const FitResult& fit, const FitResult& ref) const { return rules().evidence(fit, ref); }
 
-bool Context::decisive(const FitResult& fit, const FitResult& ref) const {
-  const DiagnoseTuning& T = kDiagnoseTuning;
-  const double explained = std::sqrt(std::max(0.0, ref.rmse * ref.rmse - fit.rmse * fit.rmse));
-  return evidence(fit, ref) < -T.decisiveEvidence && explained >= T.minExplainedFloors * floor;
-}
+bool Context::decisive(const FitResult& fit, const FitResult& ref) const { return rules().decisive(fit, ref); }
 
 }  // namespace diagnosis
 

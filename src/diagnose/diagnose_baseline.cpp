@@ -49,19 +49,12 @@ void baseline(Context& c) {
   d.evals += c.base.evals;
   c.fits[""] = c.base;
   d.baselineRmse = c.base.rmse;
-  d.finalRmse = c.base.rmse;
-  d.rungFits.push_back(c.base);
   d.baselineModel = c.modelAt({}, c.base);
   d.finalModel = d.baselineModel;
   Rung r;
-  r.rmse = c.base.rmse;
-  r.bic = c.base.bic();
-  for (size_t k = 0; k < c.base.params.size(); ++k) {
-    r.params.push_back({c.base.params[k].name, c.base.value[Eigen::Index(k)]});
-    r.stdErr.push_back(c.base.stdErr[Eigen::Index(k)]);
-    r.status.push_back(c.base.status[k]);
-    r.units.push_back(c.base.params[k].unit);
-  }
+  r.fit = c.base;
+  describeRung(r, c.shot.model);
+  r.status = c.base.status;  // the scene's own laws, as the fit found them
   d.ladder.push_back(r);
   if (c.opt.progress)
     std::fprintf(stderr, "diagnose: baseline RMSE %.2f mm, noise floor %.2f mm, %zu candidates\n", c.base.rmse * 1e3,

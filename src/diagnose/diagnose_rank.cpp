@@ -44,8 +44,8 @@ FitResult fitFrom(Context& c, const std::string& name, const Model& model, const
 }
 
 // the candidate's own parameters of a fit, for the ranking
-CandidateResult resultOf(const Context& c, const std::string& name, const FitResult& f) {
-  CandidateResult r;
+Candidate resultOf(const Context& c, const std::string& name, const FitResult& f) {
+  Candidate r;
   r.name = name;
   r.isParameter = findLaw(name) == nullptr;
   Model m = c.shot.model;
@@ -93,7 +93,7 @@ FitResult fitCandidate(Context& c, const std::string& name) {
 }
 
 // two candidates' fits end about equally well: the data cannot tell them apart
-bool closeFits(const Context& c, const CandidateResult& a, const CandidateResult& b) {
+bool closeFits(const Context& c, const Candidate& a, const Candidate& b) {
   return std::abs(a.rmseAfter - b.rmseAfter) <
       kDiagnoseTuning.confoundedGap * std::min(a.rmseAfter, b.rmseAfter) + 0.1 * c.floor;
 }
@@ -134,19 +134,19 @@ void profileLeader(Context& c, const std::string& name, size_t candidateParams) 
 void rank(Context& c) {
   const DiagnoseTuning& T = kDiagnoseTuning;
   Diagnosis& d = c.d;
-  std::vector<CandidateResult> all;
+  std::vector<Candidate> all;
   for (size_t k = 0; k < c.names.size(); ++k) {
     const auto t0 = std::chrono::steady_clock::now();  // reported only
     const std::string& name = c.names[k];
     c.fits[Context::key({name})] = fitCandidate(c, name);
-    CandidateResult r = resultOf(c, name, c.fits[Context::key({name})]);
+    Candidate r = resultOf(c, name, c.fits[Context::key({name})]);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (c.opt.progress)
       std::fprintf(stderr, "diagnose: [%zu/%zu] %-26s RMSE %.2f -> %.2f mm, dBIC %+.1f (%.2f s)\n", k + 1,
                    c.names.size(), r.name.c_str(), r.rmseBefore * 1e3, r.rmseAfter * 1e3, r.deltaBic, r.seconds);
     all.push_back(r);
   }
-  auto byEvidence = [](const CandidateResult& a, const CandidateResult& b) { return a.deltaBic < b.deltaBic; };
+  auto byEvidence = [](const Candidate& a, const Candidate& b) { return a.deltaBic < b.deltaBic; };
   std::stable_sort(all.begin(), all.end(), byEvidence);
   // the leaders above the floor: a profile of the strike
   for (size_t q = 0, done = 0; q < all.size() && done < size_t(T.profiledLeaders); ++q) {
@@ -164,7 +164,7 @@ void rank(Context& c) {
   // candidate is scored against it (else the missed basin is credited to a candidate).
   {
     std::vector<std::pair<double, std::string>> best;
-    for (const CandidateResult& r : all) best.push_back({r.rmseAfter, r.name});
+    for (const Candidate& r : all) best.push_back({r.rmseAfter, r.name});
     std::stable_sort(best.begin(), best.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     bool changed = false;
     for (size_t q = 0; q < best.size() && int(q) < T.baselineRestarts; ++q) {
@@ -185,23 +185,18 @@ void rank(Context& c) {
     }
     if (changed) {
       c.fits[""] = c.base;
-      d.baselineRmse = d.finalRmse = c.base.rmse;
-      d.rungFits.front() = c.base;
+      d.baselineRmse = c.base.rmse;
       d.baselineModel = d.finalModel = c.modelAt({}, c.base);
       Rung& r0 = d.ladder.front();
-      r0.rmse = c.base.rmse;
-      r0.bic = c.base.bic();
-      for (size_t k = 0; k < r0.params.size() && k < size_t(c.base.value.size()); ++k) {
-        r0.params[k].second = c.base.value[Eigen::Index(k)];
-        r0.stdErr[k] = c.base.stdErr[Eigen::Index(k)];
-        r0.status[k] = c.base.status[k];
-      }
+      r0.fit = c.base;
+      describeRung(r0, c.shot.model);
+      r0.status = c.base.status;  // the scene's own laws, as the fit found them
       // a candidate that does not beat the new baseline decisively was fitted in the basins the
       // baseline has now left: it is refitted from the new baseline (its strike, the candidate at
       // its starting values), so that no candidate loses to the baseline it nests only because it
       // started elsewhere (a decisive one found a basin of its own and keeps it)
       const Model start = c.modelAt({}, c.base);
-      for (CandidateResult& r : all) {
+      for (Candidate& r : all) {
         const double secs = r.seconds;
         FitResult& f = c.fits.at(Context::key({r.name}));
         if (!c.decisive(f, c.base)) {
@@ -240,7 +235,7 @@ void rank(Context& c) {
       }
     }
     if (moved) {
-      for (CandidateResult& r : all) {
+      for (Candidate& r : all) {
         const double secs = r.seconds;
         r = resultOf(c, r.name, c.fits.at(Context::key({r.name})));
         r.seconds = secs;
@@ -249,7 +244,7 @@ void rank(Context& c) {
     }
   }
   // a fit that ends worse than the baseline failed (its start was worse and it did not recover)
-  for (const CandidateResult& r : all)
+  for (const Candidate& r : all)
     (r.rmseAfter > c.base.rmse * (1.0 + T.failedFitShare) ? d.failed : d.ranking).push_back(r);
   // decisive candidates that fit about equally well as the best: the data cannot tell them apart
   if (d.ranking.size() >= 2 && d.ranking[0].decisive)

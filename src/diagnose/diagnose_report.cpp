@@ -79,19 +79,79 @@ plot::Figure ladderFigure(const Diagnosis& d) {
   return fig;
 }
 
+namespace {
+// "c_drag = 4.28e-03 +- 2.1e-04 1/m", or the flag instead of a meaningless error (a value on a
+// profile grid point keeps the profile's error and says where it stands)
+std::string valueText(const VerdictValue& p) {
+  std::string s = p.name + " = " + fmt("%.4g", p.value);
+  if (p.status == ParamStatus::AtBound) return s + " " + p.unit + " (on its bound)";
+  if (p.status == ParamStatus::Unmoved) return s + " " + p.unit + " (did not move from its start)";
+  s += (std::isfinite(p.stdErr) ? " +- " + fmt("%.2g", p.stdErr) : "") + " " + p.unit;
+  if (p.status == ParamStatus::OnGrid) s += " (on a profile grid point: the refinement did not move it)";
+  return s;
+}
+}  // namespace
+
+std::string diagnosisSentence(const Diagnosis& d) {
+  const Verdict& v = d.verdict;
+  char b[900];
+  switch (v.kind) {
+    case VerdictKind::NoMissingEffect:
+      std::snprintf(b, sizeof b,
+                    "no missing effect: the error is at the noise floor (RMSE %.2f mm, floor %.2f mm) and no "
+                    "candidate's evidence passes the threshold",
+                    v.baselineRmse * 1e3, v.floor * 1e3);
+      return b;
+    case VerdictKind::Unexplained:
+      if (!v.partialSet.empty()) break;
+      return verdictLine(v) +
+          ": something is missing that no candidate covers; see the localization below and the "
+          "baseline's comparison report";
+    case VerdictKind::Missing: break;
+  }
+  std::string detail;
+  for (const VerdictValue& p : v.values) detail += (detail.empty() ? "" : ", ") + valueText(p);
+  if (v.kind == VerdictKind::Unexplained) {
+    std::snprintf(b, sizeof b,
+                  ": the best set found, %s (%s), still leaves %.2f mm (%.1f noise floors) and explains %.0f %% of "
+                  "the error above the noise; something is missing that no candidate covers, or the set is wrong "
+                  "(see the localization below and the last rung's comparison report)",
+                  joinedSet(v.partialSet).c_str(), detail.c_str(), v.finalRmse * 1e3, v.finalRmse / v.floor,
+                  100.0 * v.explainedShare);
+    return verdictLine(v) + b;
+  }
+  std::snprintf(b, sizeof b, "most likely missing: %s%s (%s; error %.2f -> %.2f mm, evidence %.0f)",
+                joinedSet(v.set).c_str(), v.smallButDecisive ? ", small but decisive" : "", detail.c_str(),
+                v.baselineRmse * 1e3, v.finalRmse * 1e3, v.evidence);
+  std::string s = b;
+  if (v.partial) {
+    std::snprintf(b, sizeof b, "; it explains part: %.1f mm remain, %.1f noise floors", v.finalRmse * 1e3, v.floors());
+    s += b;
+  }
+  if (v.modelError) {
+    std::snprintf(b, sizeof b, "; standard errors scaled x%.1f for the model error left", v.seScale);
+    s += b;
+  }
+  return s;
+}
+
 nlohmann::json diagnosisJson(const Diagnosis& d) {
   using nlohmann::json;
   json j;
-  j["verdict"] = d.verdict;
-  j["sentence"] = d.sentence;
+  j["verdict"] = verdictLine(d.verdict);
+  j["sentence"] = diagnosisSentence(d);
   j["noise_floor_m"] = d.noiseFloor;
   j["baseline_rmse_m"] = d.baselineRmse;
-  j["chosen"] = d.chosen;
-  j["final_rmse_m"] = d.finalRmse;
-  j["small_but_decisive"] = d.smallButDecisive;
+  j["chosen"] = d.verdict.set;
+  j["final_rmse_m"] = d.verdict.finalRmse;
+  j["small_but_decisive"] = d.verdict.smallButDecisive;
+  if (!d.verdict.partialSet.empty()) {
+    j["partial_set"] = d.verdict.partialSet;
+    j["explained_share"] = d.verdict.explainedShare;
+  }
   j["evidence_threshold"] = kDiagnoseTuning.decisiveEvidence;
   j["ranking"] = json::array();
-  auto candidate = [&](const CandidateResult& r) {
+  auto candidate = [&](const Candidate& r) {
     json e;
     e["law"] = r.name;
     e["kind"] = r.isParameter ? "parameter" : "law";
@@ -113,9 +173,9 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
     e["decisive"] = r.decisive;
     return e;
   };
-  for (const CandidateResult& r : d.ranking) j["ranking"].push_back(candidate(r));
+  for (const Candidate& r : d.ranking) j["ranking"].push_back(candidate(r));
   j["failed_fits"] = json::array();
-  for (const CandidateResult& r : d.failed) j["failed_fits"].push_back(candidate(r));
+  for (const Candidate& r : d.failed) j["failed_fits"].push_back(candidate(r));
   j["ladder"] = json::array();
   for (const Rung& r : d.ladder) {
     json e;
@@ -178,15 +238,15 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
   plot::writeSvg(ladder, (D / "ladder.svg").string());
   if (png) png(ladder, (D / "ladder.png").string());
   // the comparison of the first and the last rung
-  if (!d.rungFits.empty()) {
-    writeRungReport((D / "baseline").string(), d.baselineModel, d.rungFits.front(), shot, sceneFile, measuredFile,
+  if (!d.ladder.empty()) {
+    writeRungReport((D / "baseline").string(), d.baselineModel, d.ladder.front().fit, shot, sceneFile, measuredFile,
                     figures);
-    if (d.rungFits.size() > 1)
-      writeRungReport((D / "final").string(), d.finalModel, d.rungFits.back(), shot, sceneFile, measuredFile, figures);
+    if (d.ladder.size() > 1)
+      writeRungReport((D / "final").string(), d.finalModel, d.ladder.back().fit, shot, sceneFile, measuredFile, figures);
   }
   writeFileAtomic((D / "report.md").string(), [&](std::ostream& o) {
     o << "# Diagnosis: " << sceneFile << " against " << measuredFile << "\n\n";
-    o << "**" << d.sentence << "**\n\n";
+    o << "**" << diagnosisSentence(d) << "**\n\n";
     o << "Noise floor (estimated from the data): " << fmt("%.2f", d.noiseFloor * 1e3) << " mm. Baseline RMSE with the "
       << "initial state fitted: " << fmt("%.2f", d.baselineRmse * 1e3) << " mm.\n\n";
     o << "## Where the baseline leaves the data\n\n";
@@ -206,7 +266,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
       << " and a visible fall of the error.\n\n| rank | candidate | fitted | RMSE before (mm) | RMSE after (mm) | ΔBIC "
          "| decisive |\n|---:|---|---|---:|---:|---:|:---:|\n";
     int rank = 1;
-    for (const CandidateResult& r : d.ranking) {
+    for (const Candidate& r : d.ranking) {
       std::string p;
       for (size_t k = 0; k < r.paramNames.size(); ++k) {
         char b[160];
@@ -226,7 +286,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
     }
     if (!d.failed.empty()) {
       o << "\nFailed fits (ended worse than the baseline, not ranked):";
-      for (const CandidateResult& r : d.failed) o << " " << r.name << " (" << fmt("%.2f", r.rmseAfter * 1e3) << " mm);";
+      for (const Candidate& r : d.failed) o << " " << r.name << " (" << fmt("%.2f", r.rmseAfter * 1e3) << " mm);";
       o << "\n";
     }
     if (!d.confounded.empty()) {
@@ -251,7 +311,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
     o << "\n![RMSE per rung](" << (png ? "ladder.png" : "ladder.svg") << ")\n\n";
     if (png) o << "(also as [ladder.svg](ladder.svg))\n\n";
     o << "Comparison of the baseline: [baseline/report.md](baseline/report.md)";
-    if (d.rungFits.size() > 1) o << "; of the last rung: [final/report.md](final/report.md)";
+    if (d.ladder.size() > 1) o << "; of the last rung: [final/report.md](final/report.md)";
     o << " (path overlays and error against time in each).\n\n";
     o << d.evals << " simulations.\n";
   });

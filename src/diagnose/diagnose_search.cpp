@@ -25,6 +25,7 @@
 #include "carom/diagnose/fit_initial.h"
 #include "carom/diagnose/tuning.h"
 #include "diagnose/diagnose_stages.h"
+#include "diagnose/ladder_climb.h"
 
 namespace carom::diagnosis {
 namespace {
@@ -33,31 +34,9 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
-// Whether a member of a fitted set did nothing: every parameter of it did not move from its
-// start, or lies within DiagnoseTuning::inertErrors standard errors of its null value (the value
-// at which its effect vanishes, ParamSpec::nullValue: mu_ball 0, not the law's default 0.06;
-// the default where the law states none). The fall of the error
-// is then the strike's (the set's fit found a better strike than its subset's fit), not the
-// member's, and it must not count as evidence for the member.
+// whether a member of a fitted set did nothing (inertMember, ladder.h)
 bool inert(const Context& c, const FitResult& f, const std::string& member) {
-  Model m = c.shot.model;
-  const std::vector<FreeParam> mine = resolveFreeParams(m, {member}, "diagnose");
-  for (const FreeParam& p : mine)
-    for (size_t k = 0; k < f.params.size(); ++k) {
-      if (f.params[k].law != p.law || f.params[k].index != p.index || (p.law.empty() && f.params[k].name != p.name))
-        continue;
-      if (c.statusOf(f, k) == ParamStatus::Unmoved) continue;
-      const double se = f.stdErr[Eigen::Index(k)];
-      double null = getParam(m, p);
-      for (const ActiveLaw& a : m.laws)
-        if (!p.law.empty() && a.label == p.law && a.law && p.index >= 0 && size_t(p.index) < a.law->params.size() &&
-            std::isfinite(a.law->params[size_t(p.index)].nullValue))
-          null = a.law->params[size_t(p.index)].nullValue;
-      if (std::isfinite(se) && std::abs(f.value[Eigen::Index(k)] - null) <= kDiagnoseTuning.inertErrors * se)
-        continue;
-      return false;
-    }
-  return true;
+  return inertMember(c.shot.model, f, member);
 }
 
 // keys of the largest fitted subsets of `set` (at most two), to start its fit from
@@ -76,29 +55,24 @@ std::vector<std::string> subsetStarts(const Context& c, const std::vector<std::s
   return out;
 }
 
+// the progress line of a rung taken
+void sayRung(const Context& c, const Rung& r, size_t index) {
+  if (c.opt.progress)
+    std::fprintf(stderr, "diagnose: rung %zu: %s, RMSE %.2f mm (evidence %+.1f)\n", index,
+                 r.laws.empty() ? "" : joinedSet(r.laws).c_str(), r.rmse * 1e3, r.evidence);
+}
+
 void addRung(Context& c, const std::vector<std::string>& set, const std::string& added,
              const std::vector<std::string>& dropped, const FitResult& f, const FitResult& before) {
   Rung r;
   r.laws = set;
   r.added = added;
   r.dropped = dropped;
-  r.rmse = f.rmse;
-  r.bic = f.bic();
+  r.fit = f;
+  describeRung(r, c.shot.model);
   r.evidence = c.evidence(f, before);
-  for (size_t k = 0; k < f.params.size(); ++k) {
-    r.params.push_back({f.params[k].name, f.value[Eigen::Index(k)]});
-    r.stdErr.push_back(f.stdErr[Eigen::Index(k)]);
-    r.status.push_back(c.statusOf(f, k));
-    r.units.push_back(f.params[k].unit);
-  }
   c.d.ladder.push_back(r);
-  c.d.rungFits.push_back(f);
-  if (c.opt.progress) {
-    std::string s;
-    for (const std::string& n : set) s += (s.empty() ? "" : "+") + n;
-    std::fprintf(stderr, "diagnose: rung %zu: %s, RMSE %.2f mm (evidence %+.1f)\n", c.d.ladder.size() - 1, s.c_str(),
-                 f.rmse * 1e3, r.evidence);
-  }
+  sayRung(c, r, c.d.ladder.size() - 1);
 }
 
 // `without` (a set less some members) refitted from the fuller set's fit `withFit`: its strike,
@@ -118,13 +92,7 @@ const FitResult& thorough(Context& c, const std::vector<std::string>& set) {
   return c.fitSet(set, {Context::key(set)}, &more);
 }
 
-// Whether a fit leaves anything a further effect could visibly explain: no fit goes below the
-// noise, so when the RMSE is within the size floor of it (sqrt(floor^2 + (share floor)^2)) no
-// addition can be decisive, and trying one only costs simulations.
-bool roomLeft(const Context& c, const FitResult& f) {
-  const double share = kDiagnoseTuning.minExplainedFloors;
-  return f.rmse * f.rmse > c.floor * c.floor * (1.0 + share * share);
-}
+bool roomLeft(const Context& c, const FitResult& f) { return c.rules().roomLeft(f); }
 
 // Candidates that could join `set`, screened cheaply, best first. Which candidates: while the
 // set stays above the floor, every compatible one — an effect hidden beside another may do
@@ -145,7 +113,7 @@ struct Screened {
   InitialFit init;
 };
 
-std::vector<Screened> screen(Context& c, const std::vector<std::string>& set) {
+std::vector<Screened> screen(Context& c, const std::vector<std::string>& set, const std::vector<std::string>& open) {
   const DiagnoseTuning& T = kDiagnoseTuning;
   FitOptions cheap = c.opt.fit;
   cheap.starts = 1;
@@ -158,14 +126,11 @@ std::vector<Screened> screen(Context& c, const std::vector<std::string>& set) {
   const FitResult& from = c.fits.at(Context::key(set));
   const bool wide = from.rmse > T.floorFactor * c.floor;
   std::vector<Screened> out;
-  for (const std::string& name : c.names) {
+  for (const std::string& name : open) {
     bool decisive = false;
-    for (const CandidateResult& x : c.d.ranking)
+    for (const Candidate& x : c.d.ranking)
       if (x.name == name) decisive = x.decisive;
-    if (contains(set, name) || !(wide || decisive)) continue;
-    bool ok = true;
-    for (const std::string& m : set) ok = ok && compatible(m, name);
-    if (!ok) continue;
+    if (!(wide || decisive)) continue;
     std::vector<std::string> with = set;
     with.push_back(name);
     Screened sc;
@@ -213,6 +178,62 @@ const FitResult& fitWith(Context& c, const std::vector<std::string>& set, const 
   return c.fits.at(Context::key(with));
 }
 
+// One shot's scorer for the ladder (ladder_climb.h): fits of sets memoised in the Context, the
+// screen above, no held-out gate (one shot has no folds to hold out).
+class ShotScorer final : public ladder::Scorer {
+ public:
+  explicit ShotScorer(Context& c) : c_(c), rules_(c.rules()) {}
+  const LadderRules& rules() const override { return rules_; }
+  bool worthStep(const Rung& cur) const override { return roomLeft(c_, cur.fit); }
+  // the candidates screened with the set by a cheap fit (the order of the singles alone says
+  // little about what helps once the set is in), the best few fitted fully
+  std::vector<ladder::Option> forward(Rung& cur, const std::vector<std::string>& open) override {
+    screened_ = screen(c_, cur.laws, open);
+    return fitted(cur, 0, size_t(kDiagnoseTuning.forwardCandidates));
+  }
+  std::vector<ladder::Option> forwardRest(Rung& cur) override {
+    return fitted(cur, size_t(kDiagnoseTuning.forwardCandidates), screened_.size());
+  }
+  bool inert(const FitResult& f, const std::string& member) const override { return inertMember(c_.shot.model, f, member); }
+  Rung rungOf(const ladder::Option& o, const Rung&) override {
+    Rung r;
+    r.laws = o.set;
+    r.added = o.name;
+    r.fit = o.fit;
+    return r;
+  }
+  bool accept(const Rung&, Rung&, const std::string&) override { return true; }
+  // from its fitted subsets, and from the set's own fit with the member taken out (its strike,
+  // the others' values): a member whose parameters went back to no effect is then dropped
+  // whatever the subsets' fits reached
+  FitResult without(const Rung& next, const std::vector<std::string>& less) override {
+    c_.fitSet(less, subsetStarts(c_, less));
+    return refitOutOf(c_, less, c_.fits.at(Context::key(next.laws)));
+  }
+  void finish(Rung& next, const Rung& cur, bool) override {
+    next.fit = thorough(c_, next.laws);
+    describeRung(next, c_.shot.model);
+    next.evidence = c_.evidence(next.fit, cur.fit);
+    sayRung(c_, next, c_.d.ladder.size());
+  }
+  void progress(const std::string&) override {}  // one shot prints its rungs only
+
+ private:
+  // the screened candidates [from, to) fitted fully with the set
+  std::vector<ladder::Option> fitted(const Rung& cur, size_t from, size_t to) {
+    std::vector<ladder::Option> out;
+    for (size_t q = from; q < screened_.size() && q < to; ++q) {
+      std::vector<std::string> with = cur.laws;
+      with.push_back(screened_[q].name);
+      out.push_back({screened_[q].name, with, fitWith(c_, cur.laws, screened_[q])});
+    }
+    return out;
+  }
+  Context& c_;
+  LadderRules rules_;
+  std::vector<Screened> screened_;  // the last forward step's screen, best first
+};
+
 }  // namespace
 
 void search(Context& c) {
@@ -225,7 +246,7 @@ void search(Context& c) {
     double evidence;
   };
   std::vector<Option> options;
-  for (const CandidateResult& r : d.ranking)
+  for (const Candidate& r : d.ranking)
     if (r.decisive) options.push_back({{r.name}, r.deltaBic});
   // a pair with one inert member is a better fit of the other alone (its strike): that single is
   // refitted from it and, when decisive, is an option with the evidence it then has
@@ -241,7 +262,7 @@ void search(Context& c) {
     }
   };
   std::vector<std::string> top;
-  for (const CandidateResult& r : d.ranking)
+  for (const Candidate& r : d.ranking)
     if (r.deltaBic < 0.0 && int(top.size()) < T.pairCandidates) top.push_back(r.name);
   for (size_t a = 0; a < top.size(); ++a)
     for (size_t b = a + 1; b < top.size(); ++b) {
@@ -258,16 +279,17 @@ void search(Context& c) {
         options.push_back({pair, c.evidence(f, c.base)});
       else singleFromPair(pair, f);
     }
-  // the best single's partners beyond the few best singles, when it stays above the floor: the
-  // partner of a hidden pair may do nothing alone (screen above)
+  // the best single's partners beyond the few best singles, when it stays above the floor: every
+  // compatible candidate, fitted fully with it, before the search may stop above the floor (the
+  // partner of a hidden pair may do nothing alone, and a strike refitted for the single may
+  // absorb it: screen above)
   if (!d.ranking.empty() && d.ranking[0].decisive) {
     const std::vector<std::string> best = {d.ranking[0].name};
     const FitResult& single = c.fits.at(Context::key(best));
     if (single.rmse > T.floorFactor * c.floor) {
-      const std::vector<Screened> partners = screen(c, best);
-      for (size_t q = 0, tried = 0; q < partners.size() && int(tried) < T.forwardCandidates; ++q) {
+      const std::vector<Screened> partners = screen(c, best, openCandidates(c.names, best));
+      for (size_t q = 0; q < partners.size(); ++q) {
         if (contains(top, partners[q].name)) continue;  // fitted as a pair of the best above
-        ++tried;
         const std::vector<std::string> pair = {best[0], partners[q].name};
         const FitResult& f = fitWith(c, best, partners[q]);
         const auto other = c.fits.find(Context::key({partners[q].name}));
@@ -306,45 +328,9 @@ void search(Context& c) {
     addRung(c, set, dropped.empty() ? added : set[0], dropped, thorough(c, set), c.base);
   }
 
-  // 2-3. forward steps, each followed by a backward step
-  // each step adds one candidate and may drop others: a cap on the steps ends any cycle
-  for (int step = 0; int(set.size()) < c.opt.maxRungs && step < 2 * c.opt.maxRungs; ++step) {
-    const FitResult current = c.fits.at(Context::key(set));
-    if (!roomLeft(c, current)) break;
-    // screen the candidates with the set by a cheap fit (the order of the singles alone says
-    // little about what helps once the set is in), then fit the best few fully
-    const std::vector<Screened> screened = screen(c, set);
-    std::string bestName;
-    double bestEvidence = 0.0;
-    for (size_t q = 0; q < screened.size() && int(q) < T.forwardCandidates; ++q) {
-      const FitResult& f = fitWith(c, set, screened[q]);
-      const double e = c.evidence(f, current);
-      if (c.decisive(f, current) && !inert(c, f, screened[q].name) && (bestName.empty() || e < bestEvidence))
-        bestName = screened[q].name, bestEvidence = e;
-    }
-    if (bestName.empty()) break;
-    std::vector<std::string> with = set;
-    with.push_back(bestName);
-    // backward: drop members no longer needed
-    std::vector<std::string> dropped;
-    for (const std::string& m : set) {
-      std::vector<std::string> without;
-      for (const std::string& n : with)
-        if (n != m) without.push_back(n);
-      // from its fitted subsets, and from the set's own fit with the member taken out (its
-      // strike, the others' values): a member whose parameters went back to no effect is then
-      // dropped whatever the subsets' fits reached
-      c.fitSet(without, subsetStarts(c, without));
-      const FitResult& withFit = c.fits.at(Context::key(with));
-      const FitResult& fw = refitOutOf(c, without, withFit);
-      if (!c.decisive(c.fits.at(Context::key(with)), fw)) {
-        dropped.push_back(m);
-        with = without;
-      }
-    }
-    set = with;
-    addRung(c, set, bestName, dropped, thorough(c, set), current);
-  }
+  // 2-3. forward steps, each followed by a backward step: the ladder's climb (ladder.cpp)
+  ShotScorer scorer(c);
+  ladder::climb(scorer, d.ladder, c.names, c.opt.maxRungs);
 }
 
 }  // namespace carom::diagnosis

@@ -41,13 +41,10 @@ struct Context {
   // the scene's model with `set` (and the scene's own laws) at the values of `fit`
   Model modelAt(const std::vector<std::string>& set, const FitResult& fit) const;
 
-  // The status of parameter k of a fit of the set: a fit of a set starts from an earlier fit's
-  // values, so "did not move" is judged against the parameter's own default (the scene's value or
-  // the law's), not against that chained start.
-  ParamStatus statusOf(const FitResult& fit, size_t k) const;
-  // evidence of `fit` against `ref`: effective delta BIC (< 0 favours fit)
+  // the ladder's rules (ladder.h) at this shot's noise floor, and their answers
+  LadderRules rules() const { return LadderRules{floor}; }
+  ParamStatus statusOf(const FitResult& fit, size_t k) const;  // ladderStatus
   double evidence(const FitResult& fit, const FitResult& ref) const;
-  // decisive: the evidence passes the threshold and the fall of the RMS error is visible
   bool decisive(const FitResult& fit, const FitResult& ref) const;
 };
 

@@ -141,34 +141,44 @@ TEST_CASE("diagnose battery: the scorer classifies verdicts against the hidden s
   pair.hidden = {parseHiddenEffect("M_R=6e-4"), parseHiddenEffect("e_ball=0.9")};
   pair.expected = {"M_R", "e_ball"};
 
-  CHECK(verdictNames("most likely missing: M_R+e_ball") == std::vector<std::string>{"M_R", "e_ball"});
-  CHECK(verdictNames("no missing effect").empty());
-  const std::string none = "no candidate explains the error (RMSE 9.1 mm, 6.0 noise floors)";
-  CHECK(verdictNoCandidate(none));
+  // verdicts as the ladder gives them: the kind and the set named
+  auto missing = [](std::vector<std::string> set) {
+    Verdict v;
+    v.kind = VerdictKind::Missing;
+    v.set = std::move(set);
+    return v;
+  };
+  Verdict atFloor;  // no missing effect
+  Verdict none;
+  none.kind = VerdictKind::Unexplained;
+  none.baselineRmse = 9.1e-3, none.floor = 9.1e-3 / 6.0;
+  CHECK(verdictLine(missing({"M_R", "e_ball"})) == "most likely missing: M_R+e_ball");
+  CHECK(verdictLine(atFloor) == "no missing effect");
+  CHECK(verdictLine(none) == "no candidate explains the error (RMSE 9.1 mm, 6.0 noise floors)");
 
-  CHECK(scoreVerdict(control, "no missing effect", {}).outcome == BatteryOutcome::Right);
-  CHECK(scoreVerdict(control, "most likely missing: eps", {}).outcome == BatteryOutcome::FalsePositive);
+  CHECK(scoreVerdict(control, atFloor, {}).outcome == BatteryOutcome::Right);
+  CHECK(scoreVerdict(control, missing({"eps"}), {}).outcome == BatteryOutcome::FalsePositive);
   CHECK(scoreVerdict(control, none, {}).outcome == BatteryOutcome::NoCandidate);
-  CHECK(scoreVerdict(single, "no missing effect", {}).outcome == BatteryOutcome::Missed);
-  CHECK(scoreVerdict(single, "most likely missing: M_R", {}).outcome == BatteryOutcome::Wrong);
-  CHECK(scoreVerdict(single, "most likely missing: table_slope+M_R", {}).outcome == BatteryOutcome::Partial);
-  CHECK(scoreVerdict(pair, "most likely missing: e_ball", {}).outcome == BatteryOutcome::Partial);
-  CHECK(scoreVerdict(pair, "most likely missing: e_ball+M_R", {}).outcome == BatteryOutcome::Right);
+  CHECK(scoreVerdict(single, atFloor, {}).outcome == BatteryOutcome::Missed);
+  CHECK(scoreVerdict(single, missing({"M_R"}), {}).outcome == BatteryOutcome::Wrong);
+  CHECK(scoreVerdict(single, missing({"table_slope", "M_R"}), {}).outcome == BatteryOutcome::Partial);
+  CHECK(scoreVerdict(pair, missing({"e_ball"}), {}).outcome == BatteryOutcome::Partial);
+  CHECK(scoreVerdict(pair, missing({"e_ball", "M_R"}), {}).outcome == BatteryOutcome::Right);
   CHECK(scoreVerdict(pair, none, {}).outcome == BatteryOutcome::NoCandidate);
 
   // recovery from the last rung, a law's parameter found also as "law.param"
-  const CaseScore s = scoreVerdict(single, "most likely missing: table_slope",
+  const CaseScore s = scoreVerdict(single, missing({"table_slope"}),
                                    {{"table_slope.slope_x", 1e-5}, {"table_slope.slope_y", 4.4e-4}});
   REQUIRE(s.recovery.size() == 1);
   CHECK(s.recovery[0].name == "slope_y");
   CHECK(s.recovery[0].relError == Approx(0.1));
-  const CaseScore p = scoreVerdict(pair, "most likely missing: e_ball+M_R", {{"e_ball", 0.9}, {"M_R", 3e-4}});
+  const CaseScore p = scoreVerdict(pair, missing({"e_ball", "M_R"}), {{"e_ball", 0.9}, {"M_R", 3e-4}});
   REQUIRE(p.recovery.size() == 2);
   CHECK(p.recovery[0].relError == Approx(0.5));
   CHECK(p.recovery[1].relError == Approx(0.0).margin(1e-12));
 
   const BatterySummary sum = summarizeBattery(
-      {scoreVerdict(control, "no missing effect", {}), scoreVerdict(control, "most likely missing: eps", {}), s, p});
+      {scoreVerdict(control, atFloor, {}), scoreVerdict(control, missing({"eps"}), {}), s, p});
   CHECK(sum.controls.cases == 2);
   CHECK(sum.controls.right == 1);
   CHECK(sum.falsePositives == 1);
@@ -192,7 +202,7 @@ TEST_CASE("diagnose battery: a fixed subset is diagnosed right", "[diagnose][bat
     const CaseScore s = scoreCase(c, d);
     INFO("case " << i << " (" << batteryKindName(c.kind) << "): hidden " << batteryLabel(c.expected) << " ["
                  << c.hiddenSpec() << "], " << c.scene.model.table.preset << ", " << c.sampling.fps << " fps, "
-                 << c.sampling.noise * 1e3 << " mm; verdict \"" << d.verdict << "\" (" << batteryOutcomeName(s.outcome)
+                 << c.sampling.noise * 1e3 << " mm; verdict \"" << verdictLine(d.verdict) << "\" (" << batteryOutcomeName(s.outcome)
                  << "), baseline " << d.baselineRmse * 1e3 << " mm -> " << s.finalRmse * 1e3 << " mm, floor "
                  << d.noiseFloor * 1e3 << " mm");
     CHECK(s.outcome == BatteryOutcome::Right);

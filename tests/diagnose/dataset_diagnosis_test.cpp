@@ -33,9 +33,9 @@ TEST_CASE("diagnose a dataset: a hidden shared rail restitution is named with it
   std::vector<FitCase> one = dataset("e_rail=0.85");
   opt.jobs = 2;
   const DatasetDiagnosis a = diagnoseDataset(one, opt);
-  REQUIRE(a.verdict == "most likely missing: e_rail");
+  REQUIRE(verdictLine(a.verdict) == "most likely missing: e_rail");
   REQUIRE(a.ladder.size() == 2);
-  const DatasetRung& last = a.ladder.back();
+  const Rung& last = a.ladder.back();
   REQUIRE(last.fit.params.size() == 1);
   CHECK(last.fit.value[0] == Approx(0.85).margin(0.02));
   // the held-out error fell too, and every shot was held out once
@@ -83,8 +83,8 @@ TEST_CASE("diagnose a dataset: an earlier rung's parameter is profiled again whe
   std::vector<FitCase> cs = shots();
   const DatasetDiagnosis d = diagnoseDataset(cs, opt);
   REQUIRE(d.ladder.size() == 3);
-  const DatasetRung& last = d.ladder.back();
-  INFO(d.verdict << ": e_rail " << value(d, "e_rail") << ", mu_cloth " << value(d, "mu_cloth") << ", RMSE "
+  const Rung& last = d.ladder.back();
+  INFO(verdictLine(d.verdict) << ": e_rail " << value(d, "e_rail") << ", mu_cloth " << value(d, "mu_cloth") << ", RMSE "
                  << last.rmseBeforeReprofile << " -> " << last.fit.rmse << " m");
   CHECK(d.set.size() == 2);
   // the first member was profiled again once the second came in, and that lowered the error
@@ -115,7 +115,7 @@ TEST_CASE("diagnose a dataset: shots with nothing hidden get no missing effect",
   std::vector<FitCase> cs = dataset("");
   cs.resize(3);
   const DatasetDiagnosis d = diagnoseDataset(cs, opt);
-  CHECK(d.verdict == "no missing effect");
+  CHECK(verdictLine(d.verdict) == "no missing effect");
   CHECK(d.ladder.size() == 1);
 }
 

@@ -15,8 +15,8 @@ Diagnosis ladder() {
   Diagnosis d;
   d.noiseFloor = 0.0004;
   d.baselineRmse = 0.25;
-  d.verdict = "table_slope";
-  d.sentence = "most likely missing: table_slope";
+  d.verdict.kind = VerdictKind::Missing;
+  d.verdict.set = {"table_slope"};
   Rung base;
   base.rmse = 0.25;
   Rung slope;

@@ -31,7 +31,7 @@ FitCase syntheticCase(const std::string& hidden, double noise = 0.001, double fp
   return c;
 }
 
-double paramOf(const CandidateResult& r, const std::string& name) {
+double paramOf(const Candidate& r, const std::string& name) {
   for (size_t k = 0; k < r.paramNames.size(); ++k)
     if (r.paramNames[k] == name) return r.values[k];
   return NAN;
@@ -100,7 +100,7 @@ TEST_CASE("fit recovers a hidden slope with its initial state, and fit.json hold
 TEST_CASE("diagnose: no hidden effect gives no verdict", "[diagnose][slow]") {
   const FitCase c = syntheticCase("");
   const Diagnosis d = diagnose(c);
-  CHECK(d.verdict == "no missing effect");
+  CHECK(verdictLine(d.verdict) == "no missing effect");
   CHECK(d.ladder.size() == 1);
   CHECK(d.baselineRmse < 1.5 * d.noiseFloor);
 }
@@ -122,7 +122,7 @@ void checkFound(const Hidden& h) {
   REQUIRE_FALSE(d.ranking.empty());
   CHECK(d.ranking[0].name == h.name);
   CHECK(paramOf(d.ranking[0], h.param) == Approx(h.value).epsilon(0.15));
-  CHECK(d.verdict == std::string("most likely missing: ") + h.name);
+  CHECK(verdictLine(d.verdict) == std::string("most likely missing: ") + h.name);
   CHECK(d.ladder.back().rmse < 1.5 * d.noiseFloor);
   CHECK(d.ladder.front().rmse > 2.0 * d.noiseFloor);  // the baseline alone does not explain it
 }

@@ -113,15 +113,10 @@ struct CaseScore {
   double seconds = 0.0;                                          // of the diagnosis, s
 };
 
-// The names a verdict gives: "most likely missing: A+B" -> {A, B}; anything else -> {}.
-std::vector<std::string> verdictNames(const std::string& verdict);
-// Whether the verdict is "no candidate explains the error ...".
-bool verdictNoCandidate(const std::string& verdict);
-
 // Scores one diagnosis of one case (`verdict`, the last rung's params and RMSEs).
 CaseScore scoreCase(const BatteryCase& c, const Diagnosis& d);
-// The same from the verdict and the last rung alone (what a stored run keeps).
-CaseScore scoreVerdict(const BatteryCase& c, const std::string& verdict,
+// The same from the verdict's data (its kind and the set it names) and the last rung's values.
+CaseScore scoreVerdict(const BatteryCase& c, const Verdict& verdict,
                        const std::vector<std::pair<std::string, double>>& lastRungParams);
 
 struct BatterySummary {

@@ -29,6 +29,7 @@
 
 #include "carom/diagnose/diagnose.h"
 #include "carom/diagnose/fit.h"
+#include "carom/diagnose/ladder.h"
 
 namespace carom {
 
@@ -58,65 +59,6 @@ struct DatasetDiagnoseOptions {
   FitOptions fit;  // options of every fit (jobs is set from `jobs`)
 };
 
-// Median and quartiles of a per-shot error, m.
-struct Quartiles {
-  double q1 = NAN, median = NAN, q3 = NAN;
-};
-Quartiles quartilesOf(std::vector<double> v);
-
-// One shot's errors under a rung's physics.
-struct ShotScore {
-  double cue = NAN;         // cue-ball RMSE with the strike fitted under the rung's physics (in sample), m
-  double all = NAN;         // all balls, in sample, m
-  double cueHeldOut = NAN;  // cue-ball RMSE with the physics fitted without the shot's fold, m
-  double allHeldOut = NAN;  // all balls, held out, m
-};
-
-// The paired gate of a rung against the one before, over shots scored held out in both: a shot
-// counts as better (worse) when its cue-ball RMSE falls (rises) by more than `margin`; the
-// one-sided sign test's p-value of that many better among the shots that changed.
-struct PairedGate {
-  int better = 0, worse = 0;
-  double margin = 0.0;  // m
-  double p = 1.0;
-  bool paired = false;  // enough shots for the test (DiagnoseTuning::minGateShots); else the median rule
-  bool passed = false;
-};
-PairedGate pairedGate(const std::vector<double>& before, const std::vector<double>& after, double margin);
-
-struct DatasetCandidate {
-  std::string name;
-  std::vector<std::string> set;  // the set it was fitted in (the rung's set plus this one)
-  double rmseAfter = 0.0;        // in sample, all shots and balls, m (NaN when only screened)
-  double deltaBic = 0.0;         // effective BIC against the rung before (< 0 is better)
-  bool decisive = false;
-  bool failed = false;            // the fit ended worse than the rung before
-  bool fullFit = false;           // fitted over every shot (else only screened on the subset)
-  double screenBic = 0.0;         // effective delta BIC on the screening subset (ranks the candidates)
-  double screenRmse = NAN;        // RMSE of the screening fit, m
-  double screenRefRmse = NAN;     // the rung's RMSE on the same shots, m
-  bool heldOutChecked = false;    // its cross-validation ran
-  double heldOutCueMedian = NAN;  // held-out median cue-ball RMSE, m (when checked)
-  PairedGate gate;                // the held-out gate against the rung (when checked)
-  std::vector<std::pair<std::string, double>> params;  // fitted values
-};
-
-struct DatasetRung {
-  std::vector<std::string> laws;     // the candidate set (empty: the baseline)
-  std::string added;                 // "" for the baseline
-  std::vector<std::string> dropped;  // dropped by the backward step at this rung
-  // earlier members profiled again with this rung's set in whose profile lowered the RMSE, in
-  // order, and the set's in-sample RMSE before that (NaN: nothing moved), m
-  std::vector<std::string> reprofiled;
-  double rmseBeforeReprofile = NAN;
-  FitResult fit;                               // in sample, every shot
-  double evidence = 0.0;                       // effective delta BIC against the rung before
-  std::vector<ShotScore> shots;                // per shot, in case order
-  Quartiles cue, all, cueHeldOut, allHeldOut;  // over shots, m
-  int improved = 0;                            // shots whose in-sample cue-ball RMSE fell against the baseline
-  std::vector<DatasetCandidate> tried;         // the candidates tried for the next rung, best first
-};
-
 // The nested validation's result: scores of shots that no choice used.
 struct NestedValidation {
   int folds = 0;  // 0: not run
@@ -125,7 +67,7 @@ struct NestedValidation {
   struct Fold {
     std::vector<std::string> set;                        // what the ladder chose without this fold
     std::vector<std::pair<std::string, double>> params;  // its fitted values
-    std::string verdict;
+    Verdict verdict;
   };
   std::vector<Fold> perFold;
   // per shot, held out: cue-ball RMSE under the physics of the ladder without its fold, the
@@ -163,10 +105,10 @@ struct DatasetDiagnosis {
   double noiseFloor = 0.0;  // sample-weighted over shots, m
   std::vector<std::string> candidates;
   std::vector<std::string> notTested;
-  std::vector<DatasetRung> ladder;  // the rungs taken, baseline first
-  std::vector<std::string> set;     // the final candidate set
-  std::string verdict;              // last stdout line, as diagnose()'s
-  std::string sentence;             // the verdict explained
+  std::vector<Rung> ladder;       // the rungs taken, baseline first (ladder.h)
+  std::vector<std::string> set;   // the final candidate set
+  // the verdict as data: its words are verdictLine and datasetSentence (dataset_diagnosis_report.h)
+  Verdict verdict;
   NestedValidation nested;  // the held-out scores (outer folds), when run
   int evals = 0;
   double seconds = 0.0;  // wall time (reported only)

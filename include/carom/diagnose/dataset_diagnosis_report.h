@@ -21,6 +21,10 @@ namespace carom {
 
 nlohmann::json datasetDiagnosisJson(const DatasetDiagnosis& d);
 
+// The verdict explained in one sentence, with the dataset's numbers (report.md, report.json and
+// the command's output).
+std::string datasetSentence(const DatasetDiagnosis& d);
+
 // Cumulative share of shots against cue-ball RMSE (cm), one line per rung (in sample), the last
 // rung held out dashed.
 plot::Figure ladderCdfFigure(const DatasetDiagnosis& d);

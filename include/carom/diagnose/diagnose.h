@@ -8,8 +8,9 @@
 //     with the number of independent residuals, so smooth model-error residuals do not count as
 //     thousands of independent measurements);
 //  4. search (diagnose_search.cpp): a set of candidates chosen by evidence, not greedily:
-//     singles, pairs of the best few, forward steps refitted jointly with the set, and a backward
-//     step that drops any member no longer needed;
+//     singles, pairs of the best few (and of the best single with every candidate while it stays
+//     above the floor), then the ladder's forward steps refitted jointly with the set and
+//     backward steps that drop any member no longer needed (ladder.h, one shot's scorer);
 //  5. verdict (diagnose_verdict.cpp).
 //
 // What the verdict means, and nothing else (docs/diagnosis.md):
@@ -18,7 +19,9 @@
 //    validation battery); the numbers printed are the last rung's;
 //  - "no missing effect": the baseline sits at the noise floor and no candidate passes it;
 //  - "no candidate explains the error (RMSE X mm, N noise floors)": the baseline is above the
-//    floor and no candidate passes it.
+//    floor and no candidate passes it; with "; best partial set A+B explains S % of it" when a
+//    set passed but its last rung still leaves more than DiagnoseTuning::partialFloors floors.
+// The search's forward and backward steps are the ladder's (ladder.h), shared with a dataset.
 // Two decisive candidates whose fits end about equally well are reported as confounded.
 //
 // Cue-strike effects (cue squirt) are not candidates when the initial state is fitted: the fitted
@@ -32,6 +35,7 @@
 
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/fit.h"
+#include "carom/diagnose/ladder.h"
 #include "carom/measure/track.h"
 #include "carom/physics/model.h"
 
@@ -50,35 +54,6 @@ struct DiagnoseOptions {
   const Scene* scene = nullptr;
 };
 
-struct CandidateResult {
-  std::string name;  // law name or baseline parameter
-  bool isParameter = false;
-  std::vector<std::string> paramNames;
-  std::vector<double> values, stdErr;
-  std::vector<std::string> units;
-  double rmseBefore = 0.0, rmseAfter = 0.0;  // m
-  std::vector<ParamStatus> status;           // per parameter: free, on a bound, or unmoved
-  double deltaBic = 0.0;                     // effective BIC(candidate) - BIC(baseline); < 0 is better
-  double plainDeltaBic = 0.0;                // the same with every residual counted as independent
-  bool decisive = false;                     // passes DiagnoseTuning::decisiveEvidence and the size floor
-  double seconds = 0.0;                      // wall time (reported only)
-};
-
-struct Rung {
-  std::vector<std::string> laws;     // the candidate set of this rung (empty: the baseline)
-  std::string added;                 // the candidate this rung added ("" for the baseline)
-  std::vector<std::string> dropped;  // candidates the backward step dropped at this rung
-  double rmse = 0.0;                 // m
-  double bic = 0.0;                  // BIC of the rung's fit (every residual counted)
-  double evidence = 0.0;             // effective delta BIC against the rung before (< 0 better)
-  // fitted values of every free parameter of the rung (the scene's own laws and the set), with
-  // standard errors (scaled for model error, see fit.h) and their status
-  std::vector<std::pair<std::string, double>> params;
-  std::vector<double> stdErr;
-  std::vector<ParamStatus> status;
-  std::vector<std::string> units;
-};
-
 // Where the residual of the baseline leaves the noise floor, and its character.
 struct Localized {
   std::string ball, from, to;             // segment between two events
@@ -94,25 +69,21 @@ struct Localized {
 struct Diagnosis {
   double noiseFloor = 0.0;               // m (2-D RMS)
   double baselineRmse = 0.0;             // m, initial state fitted
-  std::vector<CandidateResult> ranking;  // best first
-  std::vector<Rung> ladder;              // baseline first
+  std::vector<Candidate> ranking;        // every single against the baseline, best first
+  std::vector<Rung> ladder;              // baseline first, each with its fit
   std::vector<Localized> localization;
   std::optional<Divergence> firstDivergence;  // of the baseline
   bool localizedOnScene = false;              // localization and firstDivergence come from the
                                               // scene's own state (else: the refitted strike)
   std::string localizedOn;                    // that, in words, for the report
   std::vector<std::pair<std::string, std::string>> confounded;
-  std::vector<std::string> notTested;   // candidates left out, with the reason
-  std::vector<CandidateResult> failed;  // candidates whose fit ended worse than the baseline
-  std::vector<std::string> chosen;      // the verdict's candidate set
-  double finalRmse = 0.0;               // m, the last rung's
-  bool smallButDecisive = false;        // named although the baseline was within the floor
-  std::string verdict;                  // "most likely missing: A+B", "no missing effect" or
-                                        // "no candidate explains the error (...)"
-  std::string sentence;                 // the verdict with numbers
-  Model baselineModel;                  // the scene's model, its own laws at their fitted values
-  Model finalModel;                     // the model of the last rung
-  std::vector<FitResult> rungFits;      // one per rung
+  std::vector<std::string> notTested;  // candidates left out, with the reason
+  std::vector<Candidate> failed;       // candidates whose fit ended worse than the baseline
+  // the verdict as data (ladder.h): its words are verdictLine and diagnosisSentence
+  // (diagnose_report.h); the set it names is verdict.set
+  Verdict verdict;
+  Model baselineModel;  // the scene's model, its own laws at their fitted values
+  Model finalModel;     // the model of the last rung
   int evals = 0;
   double seconds = 0.0;  // wall time (reported only)
 };

@@ -15,6 +15,10 @@ namespace carom {
 
 nlohmann::json diagnosisJson(const Diagnosis& d);
 
+// The verdict explained in one sentence, with the last rung's numbers (report.md, report.json
+// and the command's output): the values of the set named, the fall of the error, the evidence.
+std::string diagnosisSentence(const Diagnosis& d);
+
 // Writes a figure as PNG to a path (the renderer's render::writeFigurePng).
 using PlotPngWriter = std::function<void(const plot::Figure& fig, const std::string& path)>;
 

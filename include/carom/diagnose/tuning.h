@@ -122,6 +122,12 @@ struct DiagnoseTuning {
   // "At the noise floor": the RMSE within this many noise floors (the floor is estimated from
   // the data, its own error is about 10-20 % on short tracks).
   double floorFactor = 1.5;
+  // A set whose last rung still leaves more than this many noise floors (one shot's RMSE; a
+  // dataset's median shot RMSE) is not named as what is missing: the verdict says no candidate
+  // explains the error and names the set as the best partial one with its share. "A few" floors:
+  // on the validation battery every right verdict ended within 1.3 floors and every verdict
+  // whose last rung ended above 2.2 floors was wrong, partial or a false positive (docs/diagnosis.md)
+  double partialFloors = 3.0;
   // Decisive evidence: an effect is taken when it lowers the effective BIC by more than this
   // (2 ln of the Bayes factor; above 10 is "very strong" on the Kass-Raftery scale). The
   // validation battery's controls (docs/diagnosis.md) check that shots with nothing hidden stay
