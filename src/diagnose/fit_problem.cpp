@@ -13,19 +13,19 @@
 
 namespace carom::fitting {
 
-VecX strikeVector(const InitialFit& f) {
-  VecX x(kStrikeDims);
+StrikeVector strikeVector(const InitialFit& f) {
+  StrikeVector x(StrikeVector::kDims);
   x << *f.strike.speed, f.strike.aimDeg, f.strike.side, f.strike.height, f.timeOffset;
   return x;
 }
 
-Strike strikeOf(const StrikeBox& sb, const VecX& x) {
+Strike strikeOf(const StrikeBox& sb, const StrikeVector& x) {
   Strike s;
   s.ball = sb.ball;
-  s.speed = x[0];
-  s.aimDeg = x[1];
-  s.side = x[2];
-  s.height = x[3];
+  s.speed = x.speed();
+  s.aimDeg = x.aimDeg();
+  s.side = x.side();
+  s.height = x.height();
   const double r = std::hypot(s.side, s.height);
   if (r > sb.maxOffset) s.side *= sb.maxOffset / r, s.height *= sb.maxOffset / r;
   s.elevationDeg = sb.elevationDeg;
@@ -38,8 +38,8 @@ StrikeBox strikeBoxAround(const InitialFit& f, const InitialFitOptions& o) {
   sb.ball = f.ball;
   sb.elevationDeg = f.strike.elevationDeg;
   const double v = *f.strike.speed;
-  sb.box.lo = VecX(kStrikeDims);
-  sb.box.hi = VecX(kStrikeDims);
+  sb.box.lo = VecX(StrikeVector::kDims);
+  sb.box.hi = VecX(StrikeVector::kDims);
   sb.box.lo << std::max(0.02, 0.6 * v), f.strike.aimDeg - 8.0, -o.maxOffset, -o.maxOffset, f.timeOffset - 0.05;
   sb.box.hi << std::min(o.maxSpeed, 1.5 * v + 0.1), f.strike.aimDeg + 8.0, o.maxOffset, o.maxOffset,
       f.timeOffset + 0.05;
@@ -54,7 +54,7 @@ FitProblem::FitProblem(std::vector<FitCase>& cases, const std::vector<FreeParam>
     : params(ps), opt(o) {
   const FitTuning& T = kFitTuning;
   np = int(params.size());
-  ns = opt.holdStrike ? 1 : kStrikeDims;
+  ns = opt.holdStrike ? 1 : StrikeVector::kDims;
   // parameters whose default is an empirical law (NaN: e_rail, mu_rail) start from a constant
   for (FitCase& c : cases)
     for (const FreeParam& fp : params)
@@ -118,10 +118,10 @@ FitProblem::FitProblem(std::vector<FitCase>& cases, const std::vector<FreeParam>
 
 VecX FitProblem::freeStrike(const CaseData& d, const VecX& x) const { return d.held ? VecX(x.tail(1)) : x; }
 
-VecX FitProblem::fullStrike(const CaseData& d, const VecX& f) const {
+StrikeVector FitProblem::fullStrike(const CaseData& d, const VecX& f) const {
   if (!d.held) return f;
-  VecX x = d.x;
-  x[4] = f[0];
+  StrikeVector x = d.x;
+  x.clock() = f[0];
   return x;
 }
 
@@ -135,18 +135,18 @@ void FitProblem::setPhysics(const VecX& x) {
     for (size_t k = 0; k < params.size(); ++k) setParam(d.c->model, params[k], x[int(k)]);
 }
 
-void FitProblem::caseResiduals(const CaseData& d, const VecX& xs, VecX& r) {
+void FitProblem::caseResiduals(const CaseData& d, const StrikeVector& xs, VecX& r) {
   ++evals;
   State s = d.c->before;
   applyStrike(d.c->model, strikeOf(d.sb, xs), s, "fit");
   Simulation shot;
   try {
-    shot = simulateStruck(d.c->model, s, d.sb.ball, d.tEnd - xs[4] + 0.05);
+    shot = simulateStruck(d.c->model, s, d.sb.ball, d.tEnd - xs.clock() + 0.05);
   } catch (const FormulaRangeError& e) {  // a trial that gives a formula law an unphysical value
     infeasibleResiduals(d.c->model, Eigen::Index(2 * d.samples.t.size()), e.excess(), r);
     return;
   }
-  positionResiduals(d.c->model, shot, d.samples, xs[4], r);
+  positionResiduals(d.c->model, shot, d.samples, xs.clock(), r);
 }
 
 void FitProblem::physicsResiduals(const VecX& x, VecX& r) {
@@ -180,7 +180,7 @@ void FitProblem::refitStrikes(int maxIterations) {
 
 void FitProblem::setWindow(double frac) {
   for (CaseData& d : cs) {
-    const double t0 = d.x[4], t1 = d.c->measured.t1();
+    const double t0 = d.x.clock(), t1 = d.c->measured.t1();
     d.tEnd = frac >= 1.0 ? t1 : t0 + frac * (t1 - t0);
     d.samples = flattenSamples(d.c->measured, d.c->before.ids, frac >= 1.0 ? INFINITY : d.tEnd);
   }

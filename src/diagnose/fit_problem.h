@@ -8,12 +8,12 @@
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/fit.h"
 #include "carom/diagnose/optimize.h"
+#include "diagnose/strike_vector.h"
 
 namespace carom::fitting {
 
-constexpr int kStrikeDims = 5;  // speed, aim, side, height, clock offset
-
-// the strike of one shot as a point in the joint search
+// the strike of one shot as a point in the joint search (a StrikeVector of StrikeVector::kDims:
+// the elevation is not fitted here)
 struct StrikeBox {
   Box box;
   double maxOffset = 0.8;
@@ -21,8 +21,8 @@ struct StrikeBox {
   double elevationDeg = 0.0;  // kept from the initial fit (not fitted here)
 };
 
-VecX strikeVector(const InitialFit& f);
-Strike strikeOf(const StrikeBox& sb, const VecX& x);
+StrikeVector strikeVector(const InitialFit& f);
+Strike strikeOf(const StrikeBox& sb, const StrikeVector& x);
 StrikeBox strikeBoxAround(const InitialFit& f, const InitialFitOptions& o);
 
 struct CaseData {
@@ -30,16 +30,16 @@ struct CaseData {
   SampleSet samples;      // the current window's samples
   size_t allSamples = 0;  // samples over the whole measurement
   StrikeBox sb;
-  VecX x;             // current strike vector
+  StrikeVector x;     // current strike
   double tEnd = 0.0;  // end of the current window, measurement clock, s
-  bool held = false;  // only the clock offset (x[4]) is free
+  bool held = false;  // only the clock offset (x.clock()) is free
 };
 
 // where the fit stands: physics and every strike
 struct Snapshot {
   double rmse = INFINITY;  // over all the data
   VecX p;
-  std::vector<VecX> x;
+  std::vector<StrikeVector> x;
   std::vector<StrikeBox> sb;
 };
 
@@ -72,12 +72,12 @@ struct FitProblem {
 
   // the free part of a strike vector and back
   VecX freeStrike(const CaseData& d, const VecX& x) const;
-  VecX fullStrike(const CaseData& d, const VecX& f) const;
+  StrikeVector fullStrike(const CaseData& d, const VecX& f) const;
   Box freeBox(const CaseData& d) const;
 
   void setPhysics(const VecX& x);
   // residuals of one shot for a strike vector (the shot's model holds the physics)
-  void caseResiduals(const CaseData& d, const VecX& xs, VecX& r);
+  void caseResiduals(const CaseData& d, const StrikeVector& xs, VecX& r);
   // residuals of every shot for physics x, strikes held
   void physicsResiduals(const VecX& x, VecX& r);
   // one shot: physics then its free strike numbers

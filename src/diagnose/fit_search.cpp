@@ -109,7 +109,7 @@ void refitFromScratch(FitProblem& pb, CaseData& d, InitialFitOptions io, double&
   if (!f.ok) return;
   CaseData trial = d;
   trial.sb = strikeBoxAround(f, pb.opt.initial);
-  const VecX x = strikeVector(f);
+  const StrikeVector x = strikeVector(f);
   VecX r;
   pb.caseResiduals(trial, x, r);
   if (r.allFinite() && r.squaredNorm() < ss) ss = r.squaredNorm(), d.x = x, d.sb = trial.sb;
@@ -121,7 +121,7 @@ InitialFit initialOf(const CaseData& d) {
   f.ok = true;
   f.ball = d.sb.ball;
   f.strike = strikeOf(d.sb, d.x);
-  f.timeOffset = d.x[4];
+  f.timeOffset = d.x.clock();
   f.state = d.c->before;
   applyStrike(d.c->model, f.strike, f.state, "fit");
   return f;

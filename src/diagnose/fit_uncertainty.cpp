@@ -206,7 +206,7 @@ void finish(FitProblem& pb, FitResult& res) {
   // complement  S = Jp^T Jp - sum_c (Jp_c^T Js_c) (Js_c^T Js_c)^+ (Js_c^T Jp_c),  so the strike
   // blocks are eliminated shot by shot and the full N x (np + 5 n) matrix is never formed.
   const int nc = int(pb.cs.size());
-  const int nAll = np + kStrikeDims * nc;
+  const int nAll = np + StrikeVector::kDims * nc;
   Eigen::MatrixXd Jp(Eigen::Index(N), np);
   VecX rt;
   for (int k = 0; k < np; ++k) {
@@ -228,11 +228,11 @@ void finish(FitProblem& pb, FitResult& res) {
   parallelFor(size_t(nc), pb.opt.jobs, [&](size_t c) {
     CaseData& d = pb.cs[c];
     const Eigen::Index len = Eigen::Index(2 * d.samples.t.size());
-    Eigen::MatrixXd Js = Eigen::MatrixXd::Zero(len, kStrikeDims);
+    Eigen::MatrixXd Js = Eigen::MatrixXd::Zero(len, StrikeVector::kDims);
     VecX rs;
-    for (int j = d.held ? 4 : 0; j < kStrikeDims; ++j) {
+    for (int j = d.held ? int(StrikeVector::kClock) : 0; j < StrikeVector::kDims; ++j) {
       const double h = T.strikeStep * (d.sb.box.hi[j] - d.sb.box.lo[j]);
-      VecX xs = d.x;
+      StrikeVector xs = d.x;
       const double step = (xs[j] + h > d.sb.box.hi[j]) ? -h : h;
       xs[j] += step;
       pb.caseResiduals(d, xs, rs);
