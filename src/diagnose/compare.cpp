@@ -107,28 +107,57 @@ void infeasibleResiduals(const Model& model, Eigen::Index n, double excess, Eige
   r.setConstant(n, (model.table.length + model.table.width) * (1.0 + excess));
 }
 
-Comparison compareShot(const Model& model, const Simulation& shot, const Measurement& m, const CompareOptions& opt) {
-  Comparison c;
-  c.ids = shot.ids;
-  c.timeOffset = opt.timeOffset;
-  const double off = opt.timeOffset;
-  const int nb = int(shot.ids.size());
-  auto indexOf = [&](const std::string& id) {
-    for (int i = 0; i < nb; ++i)
-      if (shot.ids[size_t(i)] == id) return i;
-    return -1;
-  };
+namespace {
+// The tuning of the comparison, in one place.
+struct CompareTuning {
+  // outgoing motion after an event: the mean velocity from this long after it (the contact
+  // itself and a frame of tracking lag are not the outgoing line), s ...
+  double outStart = 0.005;
+  // ... over at most this long (the slide-to-roll bend grows after it), ending this long before
+  // the ball's next event, and not at all when less than outMinSpan is left, s
+  double outMaxSpan = 0.15, outGap = 0.01, outMinSpan = 0.02;
+  // a direction needs a moving ball: both speeds above this, m/s
+  double outMinSpeed = 1e-3;
+  // an event counts as the ball's next one only this long after the current one, s (the same
+  // event read twice, on the measurement clock and on the simulated one shifted by the offset)
+  double nextEventGap = 1e-6;
+  // the last segment of a ball ends just after its last sample, so that sample is counted, s
+  double endSlack = 1e-9;
+  // divergence: the running RMS over this many samples stays above the threshold for as many
+  // in a row (one noisy sample is not a divergence, three in a row are)
+  int runSamples = 3;
+  // the error is "still within the noise" up to this many noise floors, at least this share of
+  // the threshold, at most the threshold (compare.h)
+  double okFloors = 1.5, okThresholdShare = 0.5;
+  // an event is blamed up to this many sample spacings after the error was last within the
+  // noise (the error needs a sample or two to show), and a ball with one sample is taken as
+  // sampled at this spacing, s
+  double blameSpacings = 2.0, defaultSpacing = 0.02;
+  // the sentence names a speed error when the speeds differ by at least this share
+  double speedShare = 0.05;
+  // a scene's own strike is aligned in time on the struck ball's first free run, at most this
+  // long and at least this long, s (compareScene; alignTime)
+  double alignCap = 0.5, alignMinWindow = 0.05;
+};
+constexpr CompareTuning kTune;
 
-  // noise floor and threshold
-  const NoiseEstimate noise = estimateNoise(m);
-  c.noiseFloor = noise.rms;
-  c.noiseSigma = noise.sigma;
-  c.threshold = std::max(opt.divergenceFactor * c.noiseFloor, opt.minThreshold);
+// index of ball `id` in the shot, -1 when the shot has no such ball
+int indexOf(const Simulation& shot, const std::string& id) {
+  for (int i = 0; i < int(shot.ids.size()); ++i)
+    if (shot.ids[size_t(i)] == id) return i;
+  return -1;
+}
 
-  // errors per ball
+// measurement time of a matched event (the measured one's, else the simulated one's)
+double eventTime(const EventMatch& e, double off) { return e.measured ? e.measured->t : e.simulated->t + off; }
+
+// Errors per ball: every measured sample against the simulated centre at that time, each ball's
+// RMSE, largest error and rest error, and the RMSE over every sample of every ball.
+void ballErrors(const Model& model, const Simulation& shot, const Measurement& m, Comparison& c) {
+  const double off = c.timeOffset;
   double sse = 0.0;
   for (const Track& tr : m.tracks) {
-    const int b = indexOf(tr.ball);
+    const int b = indexOf(shot, tr.ball);
     if (b < 0 || tr.empty()) continue;
     BallErrors be;
     be.ball = tr.ball;
@@ -151,23 +180,41 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
     c.balls.push_back(std::move(be));
   }
   c.rmse = c.samples > 0 ? std::sqrt(sse / c.samples) : 0.0;
+}
 
-  // cue ball: the scene's strike ball, else the first mover in the data
-  c.cueBall = opt.cueBall;
+// the cue ball: the one asked for, else the scene's strike ball, else the first mover in the data
+int cueBallOf(const Simulation& shot, const Measurement& m, const CompareOptions& opt, double sigma) {
+  int cue = opt.cueBall;
   for (const Event& e : shot.events)
-    if (c.cueBall < 0 && e.type == EventType::Strike) c.cueBall = e.ball;
-  if (c.cueBall < 0) {
-    StrikeEstimate st = estimateStrike(m, shot.ids, noise.sigma);
-    c.cueBall = st.found ? st.ball : 0;
+    if (cue < 0 && e.type == EventType::Strike) cue = e.ball;
+  if (cue < 0) {
+    StrikeEstimate st = estimateStrike(m, shot.ids, sigma);
+    cue = st.found ? st.ball : 0;
   }
+  return cue;
+}
 
-  // measured events and their simulated partners
-  c.measuredEvents = detectEvents(m, model, shot.ids, noise.sigma);
-  std::vector<Event> simEvents;
+// The simulated impacts and their labels (segments are cut at them).
+struct SimulatedImpacts {
+  std::vector<Event> events;
+  std::vector<std::string> labels;
+};
+
+// Event matching: the events detected in the data and the simulated impacts paired greedily by
+// time difference (same type, same ball and cushion or the same pair of balls, within
+// matchWindow), the unmatched of either side kept, all in time order. A matched pair takes the
+// simulated event's label (its ordinals count what the model did).
+SimulatedImpacts matchEvents(const Model& model, const Simulation& shot, const Measurement& m,
+                             const CompareOptions& opt, Comparison& c) {
+  const double off = c.timeOffset;
+  c.measuredEvents = detectEvents(m, model, shot.ids, c.noiseSigma);
+  SimulatedImpacts sim;
+  std::vector<Event>& simEvents = sim.events;
   for (const Event& e : shot.events)
     if (isImpact(e)) simEvents.push_back(e);
   const auto mLabels = eventLabels(c.measuredEvents, shot.ids);
-  const auto sLabels = eventLabels(simEvents, shot.ids);
+  sim.labels = eventLabels(simEvents, shot.ids);
+  const std::vector<std::string>& sLabels = sim.labels;
   struct Cand {
     size_t i, j;
     double dt;
@@ -210,29 +257,46 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
       em.label = sLabels[j];
       c.events.push_back(em);
     }
-  auto eventTime = [&](const EventMatch& e) { return e.measured ? e.measured->t : e.simulated->t + off; };
   std::stable_sort(c.events.begin(), c.events.end(),
-                   [&](const EventMatch& a, const EventMatch& b) { return eventTime(a) < eventTime(b); });
+                   [&](const EventMatch& a, const EventMatch& b) { return eventTime(a, off) < eventTime(b, off); });
+  return sim;
+}
 
-  // outgoing motion after each event, measured vs simulated
-  auto nextEventOf = [&](int b, double t) {
+// The outgoing motion of one ball after an event, measured and simulated: mean velocities over
+// the same stretch of measurement time after the event (measured from tMeas, simulated from
+// tSim), short of the ball's next matched event.
+struct Outgoing {
+  const Model& model;
+  const Simulation& shot;
+  const Measurement& m;
+  const Comparison& c;
+
+  // the ball's next event after t (measurement clock), INFINITY when none
+  double nextEventOf(int b, double t) const {
     double tn = INFINITY;
     for (const EventMatch& e : c.events) {
       const Event& ev = e.measured ? *e.measured : *e.simulated;
-      const double te = eventTime(e);
-      if (te > t + 1e-6 && involves(ev, b)) tn = std::min(tn, te);
+      const double te = eventTime(e, c.timeOffset);
+      if (te > t + kTune.nextEventGap && involves(ev, b)) tn = std::min(tn, te);
     }
     return tn;
-  };
-  auto outgoing = [&](int b, double tMeas, double tSim, Vec2& vm, Vec2& vs) {
+  }
+  // false when there is too little track, or either ball hardly moves
+  bool operator()(int b, double tMeas, double tSim, Vec2& vm, Vec2& vs) const {
     const Track* tr = m.find(shot.ids[size_t(b)]);
     if (!tr) return false;
-    const double span = std::min(0.15, nextEventOf(b, tMeas) - tMeas - 0.01);
-    if (span < 0.02) return false;
-    if (!trackVelocity(*tr, tMeas + 0.005, tMeas + span, vm)) return false;
-    vs = simVelocity(model, shot, b, tSim + 0.005, tSim + span, off);
-    return vm.norm() > 1e-3 && vs.norm() > 1e-3;
-  };
+    const double span = std::min(kTune.outMaxSpan, nextEventOf(b, tMeas) - tMeas - kTune.outGap);
+    if (span < kTune.outMinSpan) return false;
+    if (!trackVelocity(*tr, tMeas + kTune.outStart, tMeas + span, vm)) return false;
+    vs = simVelocity(model, shot, b, tSim + kTune.outStart, tSim + span, c.timeOffset);
+    return vm.norm() > kTune.outMinSpeed && vs.norm() > kTune.outMinSpeed;
+  }
+};
+
+// Each matched event's outgoing direction and speed error (the struck ball's, or for a ball
+// contact the other ball's when the struck one shows no outgoing line).
+void outgoingErrors(const Outgoing& outgoing, Comparison& c) {
+  const double off = c.timeOffset;
   for (EventMatch& e : c.events) {
     if (!e.measured || !e.simulated) continue;
     Vec2 vm, vs;
@@ -250,19 +314,23 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
     }
     e.speedRatio = vs.norm() / vm.norm();
   }
+}
 
-  // segments between each ball's simulated impacts
+// Segment errors: each ball's samples cut at its simulated impacts (and the cue ball's strike),
+// the RMSE of each piece.
+void segmentErrors(const Simulation& shot, const SimulatedImpacts& sim, Comparison& c) {
+  const double off = c.timeOffset;
   for (const BallErrors& be : c.balls) {
-    const int b = indexOf(be.ball);
+    const int b = indexOf(shot, be.ball);
     std::vector<std::pair<double, std::string>> cuts;
-    cuts.push_back({be.t.front(), b == c.cueBall ? "start" : "start"});
+    cuts.push_back({be.t.front(), "start"});
     if (b == c.cueBall && off > be.t.front() && off < be.t.back()) cuts.push_back({off, "strike"});
-    for (size_t j = 0; j < simEvents.size(); ++j)
-      if (involves(simEvents[j], b)) {
-        const double t = simEvents[j].t + off;
-        if (t > cuts.back().first && t < be.t.back()) cuts.push_back({t, sLabels[j]});
+    for (size_t j = 0; j < sim.events.size(); ++j)
+      if (involves(sim.events[j], b)) {
+        const double t = sim.events[j].t + off;
+        if (t > cuts.back().first && t < be.t.back()) cuts.push_back({t, sim.labels[j]});
       }
-    cuts.push_back({be.t.back() + 1e-9, "end"});
+    cuts.push_back({be.t.back() + kTune.endSlack, "end"});
     for (size_t k = 0; k + 1 < cuts.size(); ++k) {
       SegmentErrors sg;
       sg.ball = b;
@@ -277,106 +345,122 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
       c.segments.push_back(sg);
     }
   }
+}
 
-  // first divergence
-  struct Hit {
-    double t, tOk;
-    int ball;
-  };
-  std::optional<Hit> first;
+// where the first ball left the data: the time, the last time it was still within the noise, the ball
+struct DivergenceHit {
+  double t, tOk;
+  int ball;
+};
+
+// Divergence, the time: for each ball the first sample from which the running RMS of its error
+// over runSamples samples stays above the threshold for runSamples samples; the earliest of all
+// balls, with the last time before it that the ball's error was still within the noise.
+std::optional<DivergenceHit> firstHit(const Simulation& shot, const Comparison& c) {
+  const int w = kTune.runSamples;
+  std::optional<DivergenceHit> first;
   for (const BallErrors& be : c.balls) {
-    const int b = indexOf(be.ball);
+    const int b = indexOf(shot, be.ball);
     const size_t n = be.err.size();
     std::vector<double> run(n);
     for (size_t i = 0; i < n; ++i) {
       double s2 = 0.0;
       int k = 0;
-      for (size_t j = i >= 2 ? i - 2 : 0; j <= i; ++j) s2 += be.err[j] * be.err[j], ++k;
+      for (size_t j = i >= size_t(w - 1) ? i - size_t(w - 1) : 0; j <= i; ++j) s2 += be.err[j] * be.err[j], ++k;
       run[i] = std::sqrt(s2 / k);
     }
     for (size_t i = 0; i < n; ++i) {
       bool above = true;
-      for (size_t j = i; j < std::min(n, i + 3); ++j) above = above && run[j] > c.threshold;
+      for (size_t j = i; j < std::min(n, i + size_t(w)); ++j) above = above && run[j] > c.threshold;
       if (!above) continue;
-      // the last time this ball was still within 1.5 noise floors (or the threshold, whichever is less)
-      const double ok = std::min(c.threshold, std::max(1.5 * c.noiseFloor, 0.5 * c.threshold));
+      // the last time this ball was still within okFloors noise floors (or the threshold, whichever is less)
+      const double ok = std::min(c.threshold, std::max(kTune.okFloors * c.noiseFloor, kTune.okThresholdShare * c.threshold));
       double tOk = be.t.front();
       for (size_t j = i + 1; j-- > 0;)
         if (be.err[j] <= ok) {
           tOk = be.t[j];
           break;
         }
-      if (!first || be.t[i] < first->t) first = Hit{be.t[i], tOk, b};
+      if (!first || be.t[i] < first->t) first = DivergenceHit{be.t[i], tOk, b};
       break;
     }
   }
-  if (first) {
-    Divergence d;
-    d.t = first->t;
-    d.ball = first->ball;
-    const std::string& id = shot.ids[size_t(d.ball)];
-    // candidate events of that ball: strike (cue ball) and every impact involving it
-    double spacing = 0.02;
-    for (const BallErrors& be : c.balls)
-      if (indexOf(be.ball) == d.ball && be.t.size() > 1)
-        spacing = (be.t.back() - be.t.front()) / double(be.t.size() - 1);
-    const double limit = first->tOk + 2.0 * spacing;
-    int pick = -2;  // -1: strike
-    double pickT = -INFINITY;
-    if (d.ball == c.cueBall) pick = -1, pickT = off;
-    int firstOfBall = -2;
-    for (size_t k = 0; k < c.events.size(); ++k) {
-      const EventMatch& e = c.events[k];
-      const Event& ev = e.measured ? *e.measured : *e.simulated;
-      if (!involves(ev, d.ball) && !(e.simulated && involves(*e.simulated, d.ball))) continue;
-      const double te = eventTime(e);
-      if (firstOfBall == -2) firstOfBall = int(k);
-      if (te <= limit && te >= pickT) pick = int(k), pickT = te;
-    }
-    if (pick == -2) pick = firstOfBall, pickT = pick >= 0 ? eventTime(c.events[size_t(pick)]) : off;
-    d.match = pick;
-    d.eventTime = pickT;
-    d.event = pick == -1 ? "strike of " + id : c.events[size_t(pick)].label;
-    // what differs right after that event
-    std::string after;
-    Vec2 vm, vs;
-    const double tSim =
-        pick >= 0 && c.events[size_t(pick)].simulated ? c.events[size_t(pick)].simulated->t + off : pickT;
-    const bool haveMotion = outgoing(d.ball, pickT, tSim, vm, vs);
-    if (pick >= 0 && !c.events[size_t(pick)].simulated) {
-      after = "; the simulated shot has no such event";
-    } else if (pick >= 0 && !c.events[size_t(pick)].measured) {
-      after = "; the measured ball shows no such event";
-    } else if (haveMotion) {
-      const EventMatch* e = pick >= 0 ? &c.events[size_t(pick)] : nullptr;
-      double ang;
-      std::string what;
-      if (e && e->measured->type == EventType::BallCushion && e->measured->ball == d.ball) {
-        const Vec2 in = -cushionNormal(e->measured->cushion);
-        ang = std::abs(signedAngle(in, vs)) - std::abs(signedAngle(in, vm));
-        what = "the rebound is " + fmt("%.1f", std::abs(ang)) + " deg too " + (ang > 0 ? "wide" : "narrow");
-      } else {
-        ang = signedAngle(vm, vs);
-        what = id + " leaves " + fmt("%.1f", std::abs(ang)) + " deg " + (ang > 0 ? "counter-clockwise" : "clockwise") +
-            " of the measured direction";
-      }
-      const double ratio = vs.norm() / vm.norm();
-      if (std::abs(ratio - 1.0) >= 0.05)
-        what += " and " + fmt("%.0f", std::abs(ratio - 1.0) * 100.0) + " % too " + (ratio > 1.0 ? "fast" : "slow");
-      after = "; from there " + what;
-    }
-    if (pick == -1)
-      d.sentence = "the model leaves the data right after the strike of " + id + " at t = " + fmt("%.2f", pickT) +
-          " s" + after + " (the error passes " + fmt("%.1f", c.threshold * 1e3) + " mm at t = " + fmt("%.2f", d.t) +
-          " s)";
-    else
-      d.sentence = "the model follows the data until the " + d.event + " at t = " + fmt("%.2f", pickT) + " s" + after +
-          " (the error of " + id + " passes " + fmt("%.1f", c.threshold * 1e3) + " mm at t = " + fmt("%.2f", d.t) +
-          " s)";
-    c.firstDivergence = d;
-  }
+  return first;
+}
 
-  // three-cushion readings, measured and simulated
+// Divergence, the event blamed: the last event of the ball (its strike, or any impact involving
+// it) at or before a couple of sample spacings after the error was last within the noise, else
+// the ball's first event; the sentence says how the motion right after it differs.
+Divergence blame(const Simulation& shot, const Outgoing& outgoing, const DivergenceHit& hit, const Comparison& c) {
+  const double off = c.timeOffset;
+  Divergence d;
+  d.t = hit.t;
+  d.ball = hit.ball;
+  const std::string& id = shot.ids[size_t(d.ball)];
+  // candidate events of that ball: strike (cue ball) and every impact involving it
+  double spacing = kTune.defaultSpacing;
+  for (const BallErrors& be : c.balls)
+    if (indexOf(shot, be.ball) == d.ball && be.t.size() > 1)
+      spacing = (be.t.back() - be.t.front()) / double(be.t.size() - 1);
+  const double limit = hit.tOk + kTune.blameSpacings * spacing;
+  int pick = -2;  // -1: strike
+  double pickT = -INFINITY;
+  if (d.ball == c.cueBall) pick = -1, pickT = off;
+  int firstOfBall = -2;
+  for (size_t k = 0; k < c.events.size(); ++k) {
+    const EventMatch& e = c.events[k];
+    const Event& ev = e.measured ? *e.measured : *e.simulated;
+    if (!involves(ev, d.ball) && !(e.simulated && involves(*e.simulated, d.ball))) continue;
+    const double te = eventTime(e, off);
+    if (firstOfBall == -2) firstOfBall = int(k);
+    if (te <= limit && te >= pickT) pick = int(k), pickT = te;
+  }
+  if (pick == -2) pick = firstOfBall, pickT = pick >= 0 ? eventTime(c.events[size_t(pick)], off) : off;
+  d.match = pick;
+  d.eventTime = pickT;
+  d.event = pick == -1 ? "strike of " + id : c.events[size_t(pick)].label;
+  // what differs right after that event
+  std::string after;
+  Vec2 vm, vs;
+  const double tSim =
+      pick >= 0 && c.events[size_t(pick)].simulated ? c.events[size_t(pick)].simulated->t + off : pickT;
+  const bool haveMotion = outgoing(d.ball, pickT, tSim, vm, vs);
+  if (pick >= 0 && !c.events[size_t(pick)].simulated) {
+    after = "; the simulated shot has no such event";
+  } else if (pick >= 0 && !c.events[size_t(pick)].measured) {
+    after = "; the measured ball shows no such event";
+  } else if (haveMotion) {
+    const EventMatch* e = pick >= 0 ? &c.events[size_t(pick)] : nullptr;
+    double ang;
+    std::string what;
+    if (e && e->measured->type == EventType::BallCushion && e->measured->ball == d.ball) {
+      const Vec2 in = -cushionNormal(e->measured->cushion);
+      ang = std::abs(signedAngle(in, vs)) - std::abs(signedAngle(in, vm));
+      what = "the rebound is " + fmt("%.1f", std::abs(ang)) + " deg too " + (ang > 0 ? "wide" : "narrow");
+    } else {
+      ang = signedAngle(vm, vs);
+      what = id + " leaves " + fmt("%.1f", std::abs(ang)) + " deg " + (ang > 0 ? "counter-clockwise" : "clockwise") +
+          " of the measured direction";
+    }
+    const double ratio = vs.norm() / vm.norm();
+    if (std::abs(ratio - 1.0) >= kTune.speedShare)
+      what += " and " + fmt("%.0f", std::abs(ratio - 1.0) * 100.0) + " % too " + (ratio > 1.0 ? "fast" : "slow");
+    after = "; from there " + what;
+  }
+  if (pick == -1)
+    d.sentence = "the model leaves the data right after the strike of " + id + " at t = " + fmt("%.2f", pickT) +
+        " s" + after + " (the error passes " + fmt("%.1f", c.threshold * 1e3) + " mm at t = " + fmt("%.2f", d.t) +
+        " s)";
+  else
+    d.sentence = "the model follows the data until the " + d.event + " at t = " + fmt("%.2f", pickT) + " s" + after +
+        " (the error of " + id + " passes " + fmt("%.1f", c.threshold * 1e3) + " mm at t = " + fmt("%.2f", d.t) +
+        " s)";
+  return d;
+}
+
+// Summary: the three-cushion readings, measured and simulated, and the paragraph in words (the
+// error, the noise floor, both cushion sequences, the divergence).
+void summarize(const Model& model, const Simulation& shot, Comparison& c) {
   Simulation measuredShot;
   measuredShot.ids = shot.ids;
   measuredShot.events = c.measuredEvents;
@@ -384,7 +468,6 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
   c.simulatedReading = readThreeCushion(model, shot, c.cueBall);
   c.sequenceMatches = c.measuredReading.cushionSequence() == c.simulatedReading.cushionSequence();
 
-  // summary
   const std::string cue = shot.ids[size_t(c.cueBall)];
   auto seq = [](const ThreeCushionReading& r) {
     return r.cushions.empty() ? std::string("none") : r.cushionSequence();
@@ -397,6 +480,28 @@ Comparison compareShot(const Model& model, const Simulation& shot, const Measure
                c.firstDivergence->sentence.substr(1) + "."
                          : "The model stays within " + fmt("%.1f", c.threshold * 1e3) +
                " mm of the data (the divergence threshold) to the end.");
+}
+}  // namespace
+
+// The stages in order: the noise floor and threshold, errors per ball, the cue ball, event
+// matching, the outgoing errors at each matched event, segment errors, the first divergence and
+// the summary.
+Comparison compareShot(const Model& model, const Simulation& shot, const Measurement& m, const CompareOptions& opt) {
+  Comparison c;
+  c.ids = shot.ids;
+  c.timeOffset = opt.timeOffset;
+  const NoiseEstimate noise = estimateNoise(m);
+  c.noiseFloor = noise.rms;
+  c.noiseSigma = noise.sigma;
+  c.threshold = std::max(opt.divergenceFactor * c.noiseFloor, opt.minThreshold);
+  ballErrors(model, shot, m, c);
+  c.cueBall = cueBallOf(shot, m, opt, noise.sigma);
+  const SimulatedImpacts sim = matchEvents(model, shot, m, opt, c);
+  const Outgoing outgoing{model, shot, m, c};
+  outgoingErrors(outgoing, c);
+  segmentErrors(shot, sim, c);
+  if (const std::optional<DivergenceHit> hit = firstHit(shot, c)) c.firstDivergence = blame(shot, outgoing, *hit, c);
+  summarize(model, shot, c);
   return c;
 }
 
@@ -421,7 +526,7 @@ CompareRun compareScene(const Scene& sc, const Measurement& m, const CompareRunO
     // over the struck ball's first free run only: an error at its first event is the physics
     // under test and must not shift the strike
     const std::vector<Event> evs = detectEvents(m, sc.model, sc.initial.ids, noise.sigma);
-    const double window = std::max(firstRunEnd(evs, moving, off0, 0.5) - off0, 0.05);
+    const double window = std::max(firstRunEnd(evs, moving, off0, kTune.alignCap) - off0, kTune.alignMinWindow);
     off0 = alignTime(sc.model, shot0, m, moving, off0, window);
   }
   CompareOptions co = opt.compare;
