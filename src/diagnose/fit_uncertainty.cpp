@@ -135,16 +135,13 @@ ProfileErrors profileErrors(const ProfileRecord& rec, int np, double s2) {
   return out;
 }
 
-}  // namespace
-
-void finish(FitProblem& pb, FitResult& res) {
+// The per-shot results: every shot's residuals (into rAll, in shot order) and noise floor on
+// the worker threads, then each shot's RMSE, per-ball RMSE and strike; the fit's RSS, RMSE, noise
+// floor and residual correlation over all of them.
+void caseResults(FitProblem& pb, FitResult& res, VecX& rAll) {
   const FitTuning& T = kFitTuning;
-  const int np = pb.np;
-  pb.setWindow(1.0);
   const size_t N = pb.residualCount();
-  res.residuals = int(N);
-  res.dof = np + pb.ns * int(pb.cs.size());
-  VecX rAll = VecX::Zero(Eigen::Index(N));
+  rAll = VecX::Zero(Eigen::Index(N));
   double floorSs = 0.0, floorN = 0.0;
   {
     // every shot's residuals and noise floor on the worker threads, then assembled in order
@@ -186,6 +183,13 @@ void finish(FitProblem& pb, FitResult& res) {
   res.modelError = res.rmse > T.modelErrorFloors * res.noiseFloor;
   res.rho = residualRho(pb.cs, rAll);
   res.seScale = std::sqrt((1.0 + res.rho) / (1.0 - res.rho));
+}
+
+// Each parameter's flag before the errors: unmoved from its start, at a bound, on a grid point of
+// the profile, else free.
+void statusFlags(const FitProblem& pb, FitResult& res) {
+  const FitTuning& T = kFitTuning;
+  const int np = pb.np;
   res.value = pb.p;
   res.stdErr = VecX::Constant(np, NAN);
   res.stdErrJacobian = VecX::Constant(np, NAN);
@@ -199,8 +203,16 @@ void finish(FitProblem& pb, FitResult& res) {
       res.status[size_t(k)] = ParamStatus::AtBound;
     else if (onProfileGrid(pb.profiled, k, pb.p[k], T.onGridShare * range)) res.status[size_t(k)] = ParamStatus::OnGrid;
   }
-  if (np == 0) return;
+}
 
+// The Gauss-Newton errors (stdErrJacobian, corr) and, over enough shots, the shot-resampling ones
+// (stdErrShots), from the Jacobian at the fit. Returns the variance scale of the residuals (their
+// mean square per degree of freedom times the correlation's inflation), which the profile's
+// errors share.
+double jacobianErrors(FitProblem& pb, FitResult& res, const VecX& rAll) {
+  const FitTuning& T = kFitTuning;
+  const int np = pb.np;
+  const size_t N = pb.residualCount();
   // Jacobian of all residuals by physics (Jp, N x np) and by every shot's strike (a block
   // diagonal of N_c x 5 blocks Js_c). The physics block of (J^T J)^-1 is the inverse of the Schur
   // complement  S = Jp^T Jp - sum_c (Jp_c^T Js_c) (Js_c^T Js_c)^+ (Js_c^T Jp_c),  so the strike
@@ -269,13 +281,21 @@ void finish(FitProblem& pb, FitResult& res) {
       const double den = std::sqrt(cov(a, a) * cov(b, b));
       res.corr(a, b) = den > 0.0 ? cov(a, b) / den : (a == b ? 1.0 : 0.0);
     }
+  return s2 * res.seScale * res.seScale;
+}
 
+// The error reported for each parameter (FitResult::stdErr) from the Jacobian's, the profile's
+// and the shot-resampling ones; `scale` is jacobianErrors' variance scale.
+void chooseErrors(const FitProblem& pb, FitResult& res, double scale) {
+  const FitTuning& T = kFitTuning;
+  const int np = pb.np;
+  const int nc = int(pb.cs.size());
   // the profile's errors on the same chi-square scale; the one to report (FitResult::stdErr): the
   // profile's for a value on its grid and for a free one whose profile is clearly wider (a value
   // on a bound or unmoved keeps its flag and the Jacobian's number)
   // An on-grid value is the grid point, not the quadratic's minimum: their offset is added in
   // quadrature (on precise data the grid, not the noise, limits what the value says).
-  const ProfileErrors pe = profileErrors(pb.profiled, np, s2 * res.seScale * res.seScale);
+  const ProfileErrors pe = profileErrors(pb.profiled, np, scale);
   res.stdErrProfile = pe.se;
   res.stdErr = res.stdErrJacobian;
   std::vector<bool> fromProfile(size_t(np), false);
@@ -314,6 +334,20 @@ void finish(FitProblem& pb, FitResult& res) {
     const int a = pb.profiled.dims[0], b = pb.profiled.dims[1];
     if (fromProfile[size_t(a)] && fromProfile[size_t(b)]) res.corr(a, b) = res.corr(b, a) = pe.corr;
   }
+}
+}  // namespace
+
+void finish(FitProblem& pb, FitResult& res) {
+  pb.setWindow(1.0);
+  const size_t N = pb.residualCount();
+  res.residuals = int(N);
+  res.dof = pb.np + pb.ns * int(pb.cs.size());
+  VecX rAll;
+  caseResults(pb, res, rAll);
+  statusFlags(pb, res);
+  if (pb.np == 0) return;
+  const double scale = jacobianErrors(pb, res, rAll);
+  chooseErrors(pb, res, scale);
 }
 
 }  // namespace carom::fitting
