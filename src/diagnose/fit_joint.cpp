@@ -53,42 +53,48 @@ struct Block {
 
 double meanSquare(const VecX& r) { return r.size() && r.allFinite() ? r.squaredNorm() / double(r.size() / 2) : INFINITY; }
 
-}  // namespace
-
-double jointRefine(FitProblem& pb, int maxIterations) {
+// The joint problem over every shot: the point (physics p, each shot's free strike numbers x),
+// the residuals there and the robust objective.
+struct Joint {
+  FitProblem& pb;
   const FitTuning& T = kFitTuning;
-  const int np = pb.np, ns = pb.ns;
-  const size_t S = pb.cs.size();
-  if (np == 0 || S == 0) return INFINITY;
-  const VecX prange = pb.pbox.range();
-  std::vector<Box> sbox(S);
-  std::vector<VecX> x(S);
-  for (size_t i = 0; i < S; ++i) sbox[i] = pb.freeBox(pb.cs[i]), x[i] = pb.freeStrike(pb.cs[i], pb.cs[i].x);
-  VecX p = pb.p;
+  int np = pb.np, ns = pb.ns;
+  size_t S = pb.cs.size();
+  VecX prange;              // physics box ranges
+  std::vector<Box> sbox;    // each shot's box of free strike numbers
+  std::vector<VecX> x;      // each shot's free strike numbers
+  VecX p;                   // physics
+  std::vector<VecX> rs;     // each shot's residuals at (p, x)
+  double c2 = 0.0;          // the Cauchy scale, squared, m^2
+
+  explicit Joint(FitProblem& problem) : pb(problem), prange(problem.pbox.range()), sbox(S), x(S), p(problem.p) {
+    for (size_t i = 0; i < S; ++i) sbox[i] = pb.freeBox(pb.cs[i]), x[i] = pb.freeStrike(pb.cs[i], pb.cs[i].x);
+  }
 
   // residuals of shot i at physics q and free strike xi (the shot's own model holds q)
-  auto residuals = [&](size_t i, const VecX& q, const VecX& xi, VecX& r) {
+  void residuals(size_t i, const VecX& q, const VecX& xi, VecX& r) {
     CaseData& d = pb.cs[i];
     for (int k = 0; k < np; ++k) setParam(d.c->model, pb.params[size_t(k)], q[k]);
     pb.caseResiduals(d, pb.fullStrike(d, xi), r);
-  };
-  // every shot's residuals at (q, xs); their mean squares
-  auto evaluate = [&](const VecX& q, const std::vector<VecX>& xs, std::vector<VecX>& rs) {
-    rs.assign(S, VecX());
-    parallelFor(S, pb.opt.jobs, [&](size_t i) { residuals(i, q, xs[i], rs[i]); });
-  };
-  std::vector<VecX> rs;
-  evaluate(p, x, rs);
-
-  // the robust scale: the median shot RMS at the start
-  std::vector<double> rms;
-  for (const VecX& r : rs)
-    if (std::isfinite(meanSquare(r))) rms.push_back(std::sqrt(meanSquare(r)));
-  if (rms.empty()) return INFINITY;
-  std::nth_element(rms.begin(), rms.begin() + long(rms.size() / 2), rms.end());
-  const double c2 = std::pow(T.jointRobustScale * std::max(rms[rms.size() / 2], 1e-6), 2);
+  }
+  // every shot's residuals at (q, xs)
+  void evaluate(const VecX& q, const std::vector<VecX>& xs, std::vector<VecX>& out) {
+    out.assign(S, VecX());
+    parallelFor(S, pb.opt.jobs, [&](size_t i) { residuals(i, q, xs[i], out[i]); });
+  }
+  // the robust scale: jointRobustScale times the median shot RMS at the start; false when no
+  // shot has a finite one
+  bool robustScale() {
+    std::vector<double> rms;
+    for (const VecX& r : rs)
+      if (std::isfinite(meanSquare(r))) rms.push_back(std::sqrt(meanSquare(r)));
+    if (rms.empty()) return false;
+    std::nth_element(rms.begin(), rms.begin() + long(rms.size() / 2), rms.end());
+    c2 = std::pow(T.jointRobustScale * std::max(rms[rms.size() / 2], 1e-6), 2);
+    return true;
+  }
   // robust objective: each shot's samples times c^2 ln(1 + ms / c^2); +inf when any shot fails
-  auto objective = [&](const std::vector<VecX>& r) {
+  double objective(const std::vector<VecX>& r) const {
     double f = 0.0;
     for (const VecX& ri : r) {
       const double ms = meanSquare(ri);
@@ -96,16 +102,11 @@ double jointRefine(FitProblem& pb, int maxIterations) {
       f += double(ri.size() / 2) * c2 * std::log1p(ms / c2);
     }
     return f;
-  };
-  double f = objective(rs);
-  if (!std::isfinite(f)) return f;
+  }
 
-  double lambda = T.jointLambda0;
-  std::vector<Block> blk(S);
-  const double f0 = f;
-  int it = 0, rejected = 0;
-  for (; it < maxIterations; ++it) {
-    // the Jacobian blocks, forward differences stepping inwards at the upper bound
+  // The Jacobian blocks of every shot at the current point: forward differences stepping
+  // inwards at the upper bound, each coordinate scaled by its box range.
+  void linearise(std::vector<Block>& blk) {
     parallelFor(S, pb.opt.jobs, [&](size_t i) {
       Block& b = blk[i];
       b.r = rs[i];
@@ -131,72 +132,116 @@ double jointRefine(FitProblem& pb, int maxIterations) {
       }
       b.ok = b.A.allFinite() && b.B.allFinite();
     });
-    // per shot: the Cauchy weight of its mean square (IRLS), the normal-equation blocks
-    std::vector<MatX> U(S), W(S);
-    std::vector<VecX> gb(S);
-    MatX V = MatX::Zero(np, np);
-    VecX ga = VecX::Zero(np);
-    for (size_t i = 0; i < S; ++i) {
+  }
+};
+
+// The normal equations of one linearisation: per shot the Cauchy weight of its mean square (IRLS)
+// times its blocks U = B'B, W = A'B, gb = B'r; over all shots V = sum A'A and ga = sum A'r.
+struct Normal {
+  std::vector<MatX> U, W;
+  std::vector<VecX> gb;
+  MatX V;
+  VecX ga;
+
+  Normal(const Joint& J, const std::vector<Block>& blk)
+      : U(J.S), W(J.S), gb(J.S), V(MatX::Zero(J.np, J.np)), ga(VecX::Zero(J.np)) {
+    const int np = J.np, ns = J.ns;
+    for (size_t i = 0; i < J.S; ++i) {
       const Block& b = blk[i];
       if (!b.ok) {
         U[i] = MatX::Identity(ns, ns), W[i] = MatX::Zero(np, ns), gb[i] = VecX::Zero(ns);
         continue;
       }
-      const double w = 1.0 / (1.0 + meanSquare(b.r) / c2);
+      const double w = 1.0 / (1.0 + meanSquare(b.r) / J.c2);
       U[i] = w * b.B.transpose() * b.B;
       W[i] = w * b.A.transpose() * b.B;
       gb[i] = w * b.B.transpose() * b.r;
       V += w * b.A.transpose() * b.A;
       ga += w * b.A.transpose() * b.r;
     }
+  }
+};
+
+// A trial step at damping `lambda`: the reduced system for dp, then each shot's dx, both limited
+// to jointMaxStep of their boxes; each shot then takes its strike step or keeps its strike under
+// the new physics, whichever fits it better (a shot whose linearisation fails, an event
+// appearing, does not spoil the step of the others). False when the step is not finite (pn, xn,
+// rn are then unset).
+bool trialStep(Joint& J, const Normal& ne, double lambda, VecX& pn, std::vector<VecX>& xn, std::vector<VecX>& rn) {
+  const FitTuning& T = J.T;
+  const int np = J.np, ns = J.ns;
+  const size_t S = J.S;
+  MatX Sm = ne.V;
+  VecX g = ne.ga;
+  std::vector<Eigen::LDLT<MatX>> Ui(S);
+  for (size_t i = 0; i < S; ++i) {
+    // Marquardt's damping, with a floor of a share of the block's mean curvature: a strike
+    // number the window hardly sees (a flat direction) must not take a step across its box
+    MatX Ud = ne.U[i];
+    const double floorU = T.jointDampingFloor * std::max(ne.U[i].trace() / ns, 1e-300);
+    for (int j = 0; j < ns; ++j) Ud(j, j) += lambda * std::max(ne.U[i](j, j), floorU);
+    Ui[i].compute(Ud);
+    Sm -= ne.W[i] * Ui[i].solve(ne.W[i].transpose());
+    g -= ne.W[i] * Ui[i].solve(ne.gb[i]);
+  }
+  const double floorV = T.jointDampingFloor * std::max(ne.V.trace() / np, 1e-300);
+  for (int k = 0; k < np; ++k) Sm(k, k) += lambda * std::max(ne.V(k, k), floorV);
+  VecX dp = Sm.ldlt().solve(-g);
+  if (!dp.allFinite()) return false;
+  if (dp.cwiseAbs().maxCoeff() > T.jointMaxStep) dp *= T.jointMaxStep / dp.cwiseAbs().maxCoeff();
+  pn = J.pb.pbox.clamp(J.p + dp.cwiseProduct(J.prange));
+  xn.assign(S, VecX());
+  for (size_t i = 0; i < S; ++i) {
+    VecX dx = Ui[i].solve(-(ne.gb[i] + ne.W[i].transpose() * dp));
+    if (!dx.allFinite()) dx = VecX::Zero(ns);
+    // at most jointMaxStep of the box in any strike number (a trust region)
+    const double big = dx.cwiseAbs().maxCoeff();
+    if (big > T.jointMaxStep) dx *= T.jointMaxStep / big;
+    xn[i] = J.sbox[i].clamp(J.x[i] + dx.cwiseProduct(J.sbox[i].range()));
+  }
+  rn.assign(S, VecX());
+  std::vector<VecX> rk(S);
+  parallelFor(S, J.pb.opt.jobs, [&](size_t i) {
+    J.residuals(i, pn, xn[i], rn[i]);
+    J.residuals(i, pn, J.x[i], rk[i]);
+    if (meanSquare(rk[i]) < meanSquare(rn[i])) rn[i] = rk[i], xn[i] = J.x[i];
+  });
+  return true;
+}
+
+}  // namespace
+
+double jointRefine(FitProblem& pb, int maxIterations) {
+  const FitTuning& T = kFitTuning;
+  if (pb.np == 0 || pb.cs.empty()) return INFINITY;
+  Joint J(pb);
+  J.evaluate(J.p, J.x, J.rs);
+  if (!J.robustScale()) return INFINITY;
+  double f = J.objective(J.rs);
+  if (!std::isfinite(f)) return f;
+
+  // Levenberg-Marquardt on the robust objective: x1/3 damping after a success, x4 after a
+  // failure, at most jointMaxTries failures per iteration
+  double lambda = T.jointLambda0;
+  std::vector<Block> blk(J.S);
+  const double f0 = f;
+  int it = 0, rejected = 0;
+  for (; it < maxIterations; ++it) {
+    J.linearise(blk);
+    const Normal ne(J, blk);
     bool stepped = false, converged = false;
     for (int tries = 0; tries < T.jointMaxTries; ++tries) {
-      // the reduced system for dp, then each shot's dx
-      MatX Sm = V;
-      VecX g = ga;
-      std::vector<Eigen::LDLT<MatX>> Ui(S);
-      for (size_t i = 0; i < S; ++i) {
-        // Marquardt's damping, with a floor of a share of the block's mean curvature: a strike
-        // number the window hardly sees (a flat direction) must not take a step across its box
-        MatX Ud = U[i];
-        const double floorU = T.jointDampingFloor * std::max(U[i].trace() / ns, 1e-300);
-        for (int j = 0; j < ns; ++j) Ud(j, j) += lambda * std::max(U[i](j, j), floorU);
-        Ui[i].compute(Ud);
-        Sm -= W[i] * Ui[i].solve(W[i].transpose());
-        g -= W[i] * Ui[i].solve(gb[i]);
-      }
-      const double floorV = T.jointDampingFloor * std::max(V.trace() / np, 1e-300);
-      for (int k = 0; k < np; ++k) Sm(k, k) += lambda * std::max(V(k, k), floorV);
-      VecX dp = Sm.ldlt().solve(-g);
-      if (!dp.allFinite()) {
+      VecX pn;
+      std::vector<VecX> xn, rn;
+      if (!trialStep(J, ne, lambda, pn, xn, rn)) {
         lambda *= 4.0;
         continue;
       }
-      if (dp.cwiseAbs().maxCoeff() > T.jointMaxStep) dp *= T.jointMaxStep / dp.cwiseAbs().maxCoeff();
-      const VecX pn = pb.pbox.clamp(p + dp.cwiseProduct(prange));
-      std::vector<VecX> xn(S);
-      for (size_t i = 0; i < S; ++i) {
-        VecX dx = Ui[i].solve(-(gb[i] + W[i].transpose() * dp));
-        if (!dx.allFinite()) dx = VecX::Zero(ns);
-        // at most jointMaxStep of the box in any strike number (a trust region)
-        const double big = dx.cwiseAbs().maxCoeff();
-        if (big > T.jointMaxStep) dx *= T.jointMaxStep / big;
-        xn[i] = sbox[i].clamp(x[i] + dx.cwiseProduct(sbox[i].range()));
-      }
-      // each shot takes its strike step or keeps its strike under the new physics, whichever
-      // fits it better: a shot whose linearisation fails (an event appearing) does not spoil the
-      // step of the others
-      std::vector<VecX> rn(S), rk(S);
-      parallelFor(S, pb.opt.jobs, [&](size_t i) {
-        residuals(i, pn, xn[i], rn[i]);
-        residuals(i, pn, x[i], rk[i]);
-        if (meanSquare(rk[i]) < meanSquare(rn[i])) rn[i] = rk[i], xn[i] = x[i];
-      });
-      const double fn = objective(rn);
+      const double fn = J.objective(rn);
       if (fn < f) {
         const double gain = (f - fn) / std::max(f, 1e-300);
-        double stepSize = ((pn - p).cwiseAbs().cwiseQuotient(prange)).maxCoeff();
-        p = pn, x = std::move(xn), rs = std::move(rn), f = fn;
+        double stepSize = ((pn - J.p).cwiseAbs().cwiseQuotient(J.prange)).maxCoeff();
+        J.p = pn, J.x = std::move(xn), J.rs = std::move(rn), f = fn;
         lambda = std::max(lambda / 3.0, 1e-12);
         stepped = true;
         converged = gain < T.jointFTol || stepSize < T.jointXTol;
@@ -211,9 +256,9 @@ double jointRefine(FitProblem& pb, int maxIterations) {
     std::fprintf(stderr, "fit: joint refinement: %d iteration(s), %d rejected step(s), robust objective %.4g -> %.4g m^2\n",
                  it + 1, rejected, f0, f);
   // the problem takes the point reached
-  pb.p = p;
-  for (size_t i = 0; i < S; ++i) pb.cs[i].x = pb.fullStrike(pb.cs[i], x[i]);
-  pb.setPhysics(p);
+  pb.p = J.p;
+  for (size_t i = 0; i < J.S; ++i) pb.cs[i].x = pb.fullStrike(pb.cs[i], J.x[i]);
+  pb.setPhysics(J.p);
   return f;
 }
 
