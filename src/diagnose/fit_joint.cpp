@@ -90,7 +90,7 @@ struct Joint {
       if (std::isfinite(meanSquare(r))) rms.push_back(std::sqrt(meanSquare(r)));
     if (rms.empty()) return false;
     std::nth_element(rms.begin(), rms.begin() + long(rms.size() / 2), rms.end());
-    c2 = std::pow(T.jointRobustScale * std::max(rms[rms.size() / 2], 1e-6), 2);
+    c2 = std::pow(T.jointRobustScale * std::max(rms[rms.size() / 2], T.jointMinRms), 2);
     return true;
   }
   // robust objective: each shot's samples times c^2 ln(1 + ms / c^2); +inf when any shot fails
@@ -220,8 +220,8 @@ double jointRefine(FitProblem& pb, int maxIterations) {
   double f = J.objective(J.rs);
   if (!std::isfinite(f)) return f;
 
-  // Levenberg-Marquardt on the robust objective: x1/3 damping after a success, x4 after a
-  // failure, at most jointMaxTries failures per iteration
+  // Levenberg-Marquardt on the robust objective: the damping divided by jointLambdaDown after a
+  // success, multiplied by jointLambdaUp after a failure, at most jointMaxTries failures per iteration
   double lambda = T.jointLambda0;
   std::vector<Block> blk(J.S);
   const double f0 = f;
@@ -234,7 +234,7 @@ double jointRefine(FitProblem& pb, int maxIterations) {
       VecX pn;
       std::vector<VecX> xn, rn;
       if (!trialStep(J, ne, lambda, pn, xn, rn)) {
-        lambda *= 4.0;
+        lambda *= T.jointLambdaUp;
         continue;
       }
       const double fn = J.objective(rn);
@@ -242,12 +242,12 @@ double jointRefine(FitProblem& pb, int maxIterations) {
         const double gain = (f - fn) / std::max(f, 1e-300);
         double stepSize = ((pn - J.p).cwiseAbs().cwiseQuotient(J.prange)).maxCoeff();
         J.p = pn, J.x = std::move(xn), J.rs = std::move(rn), f = fn;
-        lambda = std::max(lambda / 3.0, 1e-12);
+        lambda = std::max(lambda / T.jointLambdaDown, T.jointLambdaMin);
         stepped = true;
         converged = gain < T.jointFTol || stepSize < T.jointXTol;
         break;
       }
-      lambda *= 4.0;
+      lambda *= T.jointLambdaUp;
       ++rejected;
     }
     if (!stepped || converged) break;

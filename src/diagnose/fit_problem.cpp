@@ -37,12 +37,14 @@ StrikeBox strikeBoxAround(const InitialFit& f, const InitialFitOptions& o) {
   sb.maxOffset = o.maxOffset;
   sb.ball = f.ball;
   sb.elevationDeg = f.strike.elevationDeg;
+  const FitTuning& T = kFitTuning;
   const double v = *f.strike.speed;
   sb.box.lo = VecX(StrikeVector::kDims);
   sb.box.hi = VecX(StrikeVector::kDims);
-  sb.box.lo << std::max(0.02, 0.6 * v), f.strike.aimDeg - 8.0, -o.maxOffset, -o.maxOffset, f.timeOffset - 0.05;
-  sb.box.hi << std::min(o.maxSpeed, 1.5 * v + 0.1), f.strike.aimDeg + 8.0, o.maxOffset, o.maxOffset,
-      f.timeOffset + 0.05;
+  sb.box.lo << std::max(T.strikeBoxSpeedFloor, T.strikeBoxSpeedLow * v), f.strike.aimDeg - T.strikeBoxAim,
+      -o.maxOffset, -o.maxOffset, f.timeOffset - T.strikeBoxClock;
+  sb.box.hi << std::min(o.maxSpeed, T.strikeBoxSpeedHigh * v + T.strikeBoxSpeedSlack), f.strike.aimDeg + T.strikeBoxAim,
+      o.maxOffset, o.maxOffset, f.timeOffset + T.strikeBoxClock;
   // a stored strike may sit outside the box it would get today: widen, never clamp it
   sb.box.lo = sb.box.lo.cwiseMin(strikeVector(f));
   sb.box.hi = sb.box.hi.cwiseMax(strikeVector(f));
@@ -141,7 +143,7 @@ void FitProblem::caseResiduals(const CaseData& d, const StrikeVector& xs, VecX& 
   applyStrike(d.c->model, strikeOf(d.sb, xs), s, "fit");
   Simulation shot;
   try {
-    shot = simulateStruck(d.c->model, s, d.sb.ball, d.tEnd - xs.clock() + 0.05);
+    shot = simulateStruck(d.c->model, s, d.sb.ball, d.tEnd - xs.clock() + kFitTuning.simMargin);
   } catch (const FormulaRangeError& e) {  // a trial that gives a formula law an unphysical value
     infeasibleResiduals(d.c->model, Eigen::Index(2 * d.samples.t.size()), e.excess(), r);
     return;
@@ -171,7 +173,7 @@ void FitProblem::refitStrikes(int maxIterations) {
     CaseData& d = cs[i];
     LevenbergMarquardtOptions lo;
     lo.maxIterations = maxIterations;
-    lo.maxEvals = 20 * maxIterations;
+    lo.maxEvals = kFitTuning.strikeRefitEvalsPerIteration * maxIterations;
     const OptimizeResult o = levenbergMarquardt(
         [&](const VecX& xs, VecX& r) { caseResiduals(d, fullStrike(d, xs), r); }, freeStrike(d, d.x), freeBox(d), lo);
     d.x = fullStrike(d, o.x);

@@ -38,9 +38,9 @@ void globalSearch(FitProblem& pb, double frac) {
   }
   NelderMeadOptions nm;
   nm.maxEvals = pb.opt.globalEvals;
-  nm.initialStep = 0.1;
-  nm.xTol = 1e-4;
-  nm.maxRestarts = 1;
+  nm.initialStep = kFitTuning.globalStep;
+  nm.xTol = kFitTuning.globalTol;
+  nm.maxRestarts = kFitTuning.globalRestarts;
   const OptimizeResult g = nelderMeadMultiStart(f, starts, pb.searchBox, nm);
   pb.p = g.x;
   if (pb.opt.progress)
@@ -70,7 +70,7 @@ void refine(FitProblem& pb, double frac) {
   // (fit_joint.cpp: refining them in turns stalls where a strike number trades with a parameter)
   const int rounds = frac < 1.0 ? 1 : pb.opt.rounds;
   for (int round = 0; round < rounds; ++round) {
-    pb.refitStrikes(frac < 1.0 ? 5 : 8);
+    pb.refitStrikes(frac < 1.0 ? kFitTuning.strikeRefitIterations : kFitTuning.strikeRefitIterationsFull);
     jointRefine(pb, frac < 1.0 ? kFitTuning.jointIterations : kFitTuning.jointIterationsFull);
   }
 }
@@ -84,7 +84,7 @@ void searchWindows(FitProblem& pb, bool wholeOnly, bool global) {
     pb.setWindow(frac);
     if (pb.residualCount() == 0) continue;
     if (pb.np == 0) {
-      pb.refitStrikes(frac < 1.0 ? 8 : 15);
+      pb.refitStrikes(frac < 1.0 ? kFitTuning.strikeOnlyIterations : kFitTuning.strikeOnlyIterationsFull);
       continue;
     }
     if (first) globalSearch(pb, frac), first = false;

@@ -34,6 +34,28 @@ struct FitTuning {
   // ... or, when asked (FitOptions::profileStrikes, over many shots), Levenberg-Marquardt
   // iterations refining every strike from the current one at each grid point.
   int profileRefineIterations = 5;
+  // Each shot's strike box in a fit of the physics, around the strike its initial fit found
+  // (strikeBoxAround): the physics moves a strike by little, so the box is narrower than the
+  // initial fit's: the speed from strikeBoxSpeedLow times it (at least strikeBoxSpeedFloor, m/s)
+  // to strikeBoxSpeedHigh times it plus strikeBoxSpeedSlack (m/s), the aim within strikeBoxAim
+  // deg, the clock offset within strikeBoxClock s (a few frames at 50 Hz). A stored strike
+  // outside it widens it.
+  double strikeBoxSpeedFloor = 0.02, strikeBoxSpeedLow = 0.6, strikeBoxSpeedHigh = 1.5, strikeBoxSpeedSlack = 0.1;
+  double strikeBoxAim = 8.0, strikeBoxClock = 0.05;
+  // seconds simulated past a window's last sample (its sample times move with the clock offset)
+  double simMargin = 0.05;
+  // Strike refits with the physics held (FitProblem::refitStrikes): Levenberg-Marquardt
+  // iterations in a growing window and on the whole data, between the joint steps of a fit with
+  // free physics, and where nothing but the strikes is free (the strikes are the whole problem
+  // then, so more); evaluations allowed per iteration (a Jacobian of five numbers and a few trials)
+  int strikeRefitIterations = 5, strikeRefitIterationsFull = 8;
+  int strikeOnlyIterations = 8, strikeOnlyIterationsFull = 15;
+  int strikeRefitEvalsPerIteration = 20;
+  // Global search (Nelder-Mead from several starts over the search box, on the first window):
+  // first simplex edge and size tolerance, shares of the search box, and one restart (the search
+  // box is wide; the refinement that follows makes the value precise)
+  double globalStep = 0.1, globalTol = 1e-4;
+  int globalRestarts = 1;
   // Flags. A value closer than this share of its range to a bound is "at a bound"; one that
   // moved less than this share from its start "did not move": its standard error says nothing.
   double boundShare = 1e-3;
@@ -97,6 +119,10 @@ struct FitTuning {
   double jointFTol = 1e-6;
   double jointXTol = 1e-7;
   int jointMaxTries = 6;
+  double jointLambdaDown = 3.0, jointLambdaUp = 4.0, jointLambdaMin = 1e-12;
+  // the median shot RMS the Cauchy scale is taken from is at least this, m (shots fitted to the
+  // exact solution of noise-free data must not make the scale zero)
+  double jointMinRms = 1e-6;
   // Safeguards of the joint step: a floor of the damping at this share of a block's mean
   // curvature (a direction the data hardly see must not take a step across its box), and at most
   // this share of the box for any number in one step (a trust region).
