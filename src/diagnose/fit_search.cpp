@@ -59,9 +59,9 @@ void globalSearch(FitProblem& pb, double frac) {
   }
   NelderMeadOptions nm;
   nm.maxEvals = pb.opt.globalEvals;
-  nm.initialStep = 0.1;
-  nm.xTol = 1e-4;
-  nm.maxRestarts = 1;
+  nm.initialStep = kFitTuning.globalStep;
+  nm.xTol = kFitTuning.globalTol;
+  nm.maxRestarts = kFitTuning.globalRestarts;
   const OptimizeResult g = nelderMeadMultiStart(f, starts, pb.searchBox, nm);
   pb.p = g.x;
   if (strikeIterations > 0) f(g.x);  // the strike that goes with the physics found
@@ -92,7 +92,7 @@ void refine(FitProblem& pb, double frac) {
   // (fit_joint.cpp: refining them in turns stalls where a strike number trades with a parameter)
   const int rounds = frac < 1.0 ? 1 : pb.opt.rounds;
   for (int round = 0; round < rounds; ++round) {
-    pb.refitStrikes(frac < 1.0 ? 5 : 8);
+    pb.refitStrikes(frac < 1.0 ? kFitTuning.strikeRefitIterations : kFitTuning.strikeRefitIterationsFull);
     jointRefine(pb, frac < 1.0 ? kFitTuning.jointIterations : kFitTuning.jointIterationsFull);
   }
 }
@@ -106,7 +106,7 @@ void searchWindows(FitProblem& pb, bool wholeOnly, bool global) {
     pb.setWindow(frac);
     if (pb.residualCount() == 0) continue;
     if (pb.np == 0) {
-      pb.refitStrikes(frac < 1.0 ? 8 : 15);
+      pb.refitStrikes(frac < 1.0 ? kFitTuning.strikeOnlyIterations : kFitTuning.strikeOnlyIterationsFull);
       continue;
     }
     if (first) globalSearch(pb, frac), first = false;
@@ -131,7 +131,7 @@ void refitFromScratch(FitProblem& pb, CaseData& d, InitialFitOptions io, double&
   if (!f.ok) return;
   CaseData trial = d;
   trial.sb = strikeBoxAround(f, pb.opt.initial);
-  const VecX x = strikeVector(f);
+  const StrikeVector x = strikeVector(f);
   VecX r;
   pb.caseResiduals(trial, x, r);
   if (r.allFinite() && r.squaredNorm() < ss) ss = r.squaredNorm(), d.x = x, d.sb = trial.sb;
@@ -143,7 +143,7 @@ InitialFit initialOf(const CaseData& d) {
   f.ok = true;
   f.ball = d.sb.ball;
   f.strike = strikeOf(d.sb, d.x);
-  f.timeOffset = d.x[4];
+  f.timeOffset = d.x.clock();
   f.state = d.c->before;
   applyStrike(d.c->model, f.strike, f.state, "fit");
   return f;
