@@ -70,6 +70,7 @@ int runFit(const FitCliOptions& o) {
   fo.starts = o.starts;
   fo.initial.fitElevation = o.elevation;
   fo.jobs = o.jobs > 0 ? o.jobs : hardwareJobs();
+  fo.refitStrikeInSearch = true;  // a user's start may be far from the truth
   std::vector<InitialFit> held;
   const bool hold = o.dataset.empty() && !o.initial;
   if (hold) {

@@ -36,7 +36,8 @@ void globalSearch(FitProblem& pb, double frac) {
   VecX r;
   // one shot with a free strike: each trial physics judged with the strike refitted from the
   // start's (kSearchStrikeIterations: a held strike carries the start's physics error)
-  const int strikeIterations = pb.cs.size() == 1 && !pb.cs[0].held ? kSearchStrikeIterations : 0;
+  const int strikeIterations =
+      pb.opt.refitStrikeInSearch && pb.cs.size() == 1 && !pb.cs[0].held ? kSearchStrikeIterations : 0;
   const VecX held = pb.cs.empty() ? VecX() : pb.cs[0].x;
   const Objective f = [&](const VecX& x) {
     if (strikeIterations > 0) {

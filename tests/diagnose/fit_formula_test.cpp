@@ -100,7 +100,9 @@ TEST_CASE("diagnose rail_formula: from a constant restitution the fits of 8 nois
     cs[0].model = sc.model;
     cs[0].before = sc.initial;
     cs[0].measured = synthesize(truth.model, shot, so);
-    const FitResult r = fitPhysics(cs, resolveFreeParams(cs[0].model, {"e0", "k"}));
+    FitOptions fo;
+    fo.refitStrikeInSearch = true;  // as carom fit asks
+    const FitResult r = fitPhysics(cs, resolveFreeParams(cs[0].model, {"e0", "k"}), fo);
     reached += std::abs(r.value[0] - kE0) < 0.005 && std::abs(r.value[1] - kK) < 0.005 && r.rmse < 0.0015;
   }
   CHECK(reached >= 7);

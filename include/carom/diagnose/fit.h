@@ -99,6 +99,12 @@ struct FitOptions {
   // fitted on a few disjoint subsets of the shots, and the windowed search starts from the best
   // of those (false: from the start values; subsets are fitted without it)
   bool subsetStarts = true;
+  // one shot with a free strike: the global search refits the strike at every physics it tries
+  // (a few Levenberg-Marquardt iterations, fit_search.cpp), so that a far start does not leave it
+  // in a valley the start's strike made. `carom fit` and the Python fit turn it on; the
+  // diagnosis's candidate fits start at their laws' defaults and leave it off (it about doubles
+  // their simulations)
+  bool refitStrikeInSearch = false;
   InitialFitOptions initial;
 };
 
