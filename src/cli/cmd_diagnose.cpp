@@ -156,6 +156,7 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
         "prediction %.1f cm; under the scenes' physics %.1f / %.1f cm (prediction better on %d of %zu shots)\n",
         nv.folds, nv.refitQ.median * 100, nv.predictQ.median * 100, nv.refitBaseQ.median * 100,
         nv.predictBaseQ.median * 100, nv.predictBetter, cases.size());
+  for (const LocalEffect& e : d.local) std::printf("local effect: %s\n", e.sentence.c_str());
   std::printf("%s\nreport: %s/report.md (%d simulations, %.0f s)\n", d.sentence.c_str(), o.report.c_str(), d.evals,
               d.seconds);
   std::printf("%s\n", d.verdict.c_str());  // the verdict is always the last line
@@ -200,7 +201,9 @@ int runDiagnose(const DiagnoseCliOptions& o) {
     for (const std::string& n : r.dropped) dropped += " -" + n;
     std::printf(" %s%s %.2f mm;", r.laws.empty() ? "baseline" : ("+" + r.added).c_str(), dropped.c_str(), r.rmse * 1e3);
   }
-  std::printf("\n%s\nreport: %s/report.md (%.1f s)\n", d.sentence.c_str(), o.report.c_str(), d.seconds);
+  std::printf("\n");
+  for (const LocalEffect& e : d.local) std::printf("local effect: %s\n", e.sentence.c_str());
+  std::printf("%s\nreport: %s/report.md (%.1f s)\n", d.sentence.c_str(), o.report.c_str(), d.seconds);
   std::printf("%s\n", d.verdict.c_str());  // the verdict is always the last line
   return 0;
 }

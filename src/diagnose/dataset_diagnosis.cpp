@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "carom/core/error.h"
+#include "carom/diagnose/candidate_seeds.h"
 #include "carom/diagnose/prediction.h"
 #include "carom/diagnose/tuning.h"
 #include "carom/physics/law.h"
@@ -221,9 +222,35 @@ struct Run {
       for (int k = 0; k < int(params.size()); ++k)
         if (std::find(old.begin(), old.end(), k) == old.end()) o.profileOnly.push_back(k);
     }
+    const std::vector<FitCase> unfitted = seeded(set, kept) ? cs : std::vector<FitCase>{};
     FitResult r = fitPhysics(cs, params, o, &strikes);
     d.evals += r.evals;
+    // a local candidate the set adds starts where the data point to it as well (candidate_seeds.h)
+    for (const std::string& m : set)
+      if (seededCandidate(m) && std::find(kept.begin(), kept.end(), m) == kept.end()) {
+        std::vector<FitCase> starts = unfitted;
+        r = fitFromStarts(starts, params, o, strikes, m, hintsOf(), std::move(r), d.evals);
+      }
     return r;
+  }
+
+  // the data's hints for local candidates (candidate_seeds.h): the hotspots of these shots and
+  // where the baseline leaves them, read once
+  CandidateHints hints;
+  bool hintsRead = false;
+  const CandidateHints& hintsOf() {
+    if (!hintsRead && !d.ladder.empty()) {
+      std::vector<InitialFit> base;
+      for (const CaseFit& cf : d.ladder.front().fit.cases) base.push_back(cf.initial);
+      hints = hintsFromData(cases, &base, floor);
+      hintsRead = true;
+    }
+    return hints;
+  }
+  static bool seeded(const std::vector<std::string>& set, const std::vector<std::string>& kept) {
+    for (const std::string& m : set)
+      if (seededCandidate(m) && std::find(kept.begin(), kept.end(), m) == kept.end()) return true;
+    return false;
   }
 
   // The earlier members of a rung's set profiled again with the rest of the set in, one member
@@ -558,6 +585,7 @@ DatasetDiagnosis climb(std::vector<FitCase>& cases, const DatasetDiagnoseOptions
     std::vector<FitCase> cs = run.casesAt(run.allShots(), set, &last.fit, set, params);
     for (size_t i = 0; i < cases.size(); ++i) cases[i].model = cs[i].model;
   }
+  if (!cases.empty()) d.local = localEffects(cases[0].model, set, &last.fit);
   d.seconds = std::chrono::duration<double>(Clock::now() - run.start).count();
   return d;
 }

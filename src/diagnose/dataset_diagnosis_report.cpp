@@ -46,6 +46,7 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
   json j;
   j["verdict"] = d.verdict;
   j["sentence"] = d.sentence;
+  j["local_effects"] = localEffectsJson(d.local);
   j["shots"] = d.shots.size();
   j["folds"] = d.folds;
   j["noise_floor_m"] = d.noiseFloor;
@@ -230,6 +231,7 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
     o << "# Diagnosis of a dataset: " << d.shots.size() << " shots\n\n";
     o << "**" << d.sentence << "**\n\n";
     o << "Verdict: `" << d.verdict << "`.\n\n";
+    if (!d.local.empty()) o << localEffectsMarkdown(d.local) << "\n";
     o << "Physics shared by every shot, each shot with its own strike; every rung refitted jointly. Evidence: the "
          "fall of the effective BIC of the joint fit (decisive below -"
       << fmt("%.0f", kDiagnoseTuning.decisiveEvidence, "-")

@@ -118,7 +118,9 @@ FitResult Context::fitOnce(const std::vector<std::string>& set, const std::strin
                            const FitOptions& options) {
   const FitResult& from = fits.at(startKey);
   // the start's values, the new members at their starting values
-  return fitFromModel(set, modelAt(members(startKey), from), from.cases[0].initial, options);
+  Model start = modelAt(members(startKey), from);
+  startSeededMembers(*this, set, startKey, start);
+  return fitFromModel(set, start, from.cases[0].initial, options);
 }
 
 FitResult Context::fitFromModel(const std::vector<std::string>& set, const Model& model, const InitialFit& init,
@@ -204,6 +206,7 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   diagnosis::localize(c);
   diagnosis::search(c);
   diagnosis::verdict(c);
+  d.local = localEffects(d.finalModel, d.chosen, d.rungFits.empty() ? nullptr : &d.rungFits.back());
   d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return d;
 }

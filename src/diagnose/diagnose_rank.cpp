@@ -89,6 +89,8 @@ FitResult fitCandidate(Context& c, const std::string& name) {
     FitResult f2 = fitFrom(c, name, start, c.base.cases[0].initial, c.opt.fit);
     if (f2.rss < f.rss) f = std::move(f2);
   }
+  // a local candidate also starts where the data point to it (candidate_seeds.h)
+  if (seededCandidate(name)) f = seededFit(c, name, start, std::move(f));
   return f;
 }
 

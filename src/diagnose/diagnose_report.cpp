@@ -87,6 +87,7 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
   j["noise_floor_m"] = d.noiseFloor;
   j["baseline_rmse_m"] = d.baselineRmse;
   j["chosen"] = d.chosen;
+  j["local_effects"] = localEffectsJson(d.local);
   j["final_rmse_m"] = d.finalRmse;
   j["small_but_decisive"] = d.smallButDecisive;
   j["evidence_threshold"] = kDiagnoseTuning.decisiveEvidence;
@@ -187,6 +188,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
   writeFileAtomic((D / "report.md").string(), [&](std::ostream& o) {
     o << "# Diagnosis: " << sceneFile << " against " << measuredFile << "\n\n";
     o << "**" << d.sentence << "**\n\n";
+    if (!d.local.empty()) o << localEffectsMarkdown(d.local) << "\n";
     o << "Noise floor (estimated from the data): " << fmt("%.2f", d.noiseFloor * 1e3) << " mm. Baseline RMSE with the "
       << "initial state fitted: " << fmt("%.2f", d.baselineRmse * 1e3) << " mm.\n\n";
     o << "## Where the baseline leaves the data\n\n";

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "carom/diagnose/candidate_seeds.h"
 #include "carom/diagnose/diagnose.h"
 
 namespace carom::diagnosis {
@@ -20,6 +21,10 @@ struct Context {
   InitialFit fresh;                // strike fitted from scratch under the scene's physics
   FitResult base;                  // the baseline fit
   double floor = 0.0;              // noise floor, m
+
+  // where the data point a local candidate to (candidate_seeds.h), read once when first asked
+  CandidateHints hints;
+  bool hintsRead = false;
 
   // fits of candidate sets (key: the sorted names joined by '+'; "" is the baseline)
   std::map<std::string, FitResult> fits;
@@ -61,6 +66,12 @@ std::vector<std::string> onlyCandidates(const std::vector<std::string>& names, c
 
 // one rule per impact kind: candidates that replace the same impact rule cannot be combined
 bool compatible(const std::string& a, const std::string& b);
+
+// seeded candidates (candidate_seeds.h; diagnose_seeded.cpp): the candidate fitted from each of
+// its starts in the data as well, the best of those and `best` (its fit from `start`) returned
+FitResult seededFit(Context& c, const std::string& name, const Model& start, FitResult best);
+// a seeded candidate that joins a set starts at the values of its own fit alone, not its defaults
+void startSeededMembers(const Context& c, const std::vector<std::string>& set, const std::string& startKey, Model& m);
 
 void baseline(Context& c);
 void localize(Context& c);

@@ -167,6 +167,7 @@ struct DatasetDiagnosis {
   std::vector<std::string> set;     // the final candidate set
   std::string verdict;              // last stdout line, as diagnose()'s
   std::string sentence;             // the verdict explained
+  std::vector<LocalEffect> local;   // the final set's local laws read as places (candidate_seeds.h)
   NestedValidation nested;  // the held-out scores (outer folds), when run
   int evals = 0;
   double seconds = 0.0;  // wall time (reported only)

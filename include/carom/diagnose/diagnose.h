@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "carom/diagnose/candidate_seeds.h"
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/fit.h"
 #include "carom/measure/track.h"
@@ -110,6 +111,7 @@ struct Diagnosis {
   std::string verdict;                  // "most likely missing: A+B", "no missing effect" or
                                         // "no candidate explains the error (...)"
   std::string sentence;                 // the verdict with numbers
+  std::vector<LocalEffect> local;       // the verdict's local laws read as places (candidate_seeds.h)
   Model baselineModel;                  // the scene's model, its own laws at their fitted values
   Model finalModel;                     // the model of the last rung
   std::vector<FitResult> rungFits;      // one per rung

@@ -41,6 +41,15 @@ struct BallView {
   double t;  // time, s
 };
 
+// Motion: a local shape of the bed (bed_dip): which of the law's parameters hold its centre,
+// depth and width, so the diagnosis can start its fit where the data show a local force
+// (candidate_seeds.h) and read a verdict naming it as a place on the table.
+struct LocalBed {
+  int x0 = -1, y0 = -1;  // centre, m
+  int depth = -1;        // depth at the centre, m (< 0: a bump)
+  int sigma = -1;        // width, m
+};
+
 struct Law {
   const char* name;
   const char* summary;
@@ -72,6 +81,8 @@ struct Law {
   // such as rail_quadratic from `carom empirical --fit`, whose many coefficients a global fit
   // of one shot cannot pin down)
   bool candidate = true;
+  // Motion: the law is a local shape of the bed (its parameters' roles); nullptr: it is not
+  const LocalBed* local = nullptr;
 };
 
 // A parameter of an enabled law: its name, unit and bounds (from the law's ParamSpec table, or

@@ -24,6 +24,8 @@ Wrench apply(const BallView& b, const double* p, const void*) {
   const double k = -b.m * b.g * p[0] / s2 * std::exp(-0.5 * d.squaredNorm() / s2);
   return {Vec3(k * d.x(), k * d.y(), 0.0), Vec3::Zero()};
 }
+
+constexpr LocalBed kLocal{.x0 = 1, .y0 = 2, .depth = 0, .sigma = 3};
 }  // namespace
 
 extern const Law bed_dip{.name = "bed_dip",
@@ -35,8 +37,9 @@ extern const Law bed_dip{.name = "bed_dip",
                          .source = "a local unevenness of the slate or cloth, as the hotspots of carom empirical",
                          .motion = apply,
                          .dissipative = false,
-                         // not yet a diagnosis candidate: its centre needs a start near the
-                         // hotspot `carom empirical` finds (a fit from the table's centre
-                         // stays in the nearest local minimum); scenes and the fits use it
-                         .candidate = false};
+                         // a diagnosis candidate whose fit starts at the data's hotspots and
+                         // where the baseline leaves the data (candidate_seeds.h): a fit from
+                         // the table's centre alone stays in the nearest local minimum
+                         .candidate = true,
+                         .local = &kLocal};
 }  // namespace carom::laws

@@ -1,0 +1,63 @@
+// A local candidate in the one-shot diagnosis (candidate_seeds.h): fitted from the starts the
+// data give as well as from its defaults, and carried into the sets the search builds at the
+// values of its own fit.
+//
+// Each start is screened by the error it gives with the baseline's strike (one simulation);
+// the best few are fitted fully, as the candidate's default start is, and the best fit of all is
+// kept. The evidence of the result is the ordinary one (an effective BIC counting all of the
+// candidate's parameters): the starts only decide where the fit begins.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "diagnose/diagnose_stages.h"
+
+namespace carom::diagnosis {
+namespace {
+// starts fitted fully, after the screen (each costs about as much as the candidate's own fit)
+constexpr size_t kSeedFits = 2;
+}  // namespace
+
+FitResult seededFit(Context& c, const std::string& name, const Model& start, FitResult best) {
+  if (!c.hintsRead) {
+    std::vector<FitCase> cs = {c.shot};
+    cs[0].model = c.d.baselineModel;
+    const std::vector<InitialFit> base = {c.base.cases[0].initial};
+    c.hints = hintsFromData(cs, &base, c.floor);
+    c.hintsRead = true;
+  }
+  const std::vector<Model> starts = candidateStarts(start, name, c.hints);
+  std::vector<std::pair<double, size_t>> screen;
+  for (size_t k = 0; k < starts.size(); ++k)
+    screen.push_back({rmseUnder(starts[k], c.shot, c.base.cases[0].initial), k});
+  std::stable_sort(screen.begin(), screen.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (size_t q = 0; q < screen.size() && q < kSeedFits; ++q) {
+    const size_t k = screen[q].second;
+    FitResult f = c.fitFromModel({name}, starts[k], c.base.cases[0].initial, c.opt.fit);
+    if (c.opt.progress)
+      std::fprintf(stderr, "diagnose: %s from the %s at (%.2f, %.2f): RMSE %.2f -> %.2f mm\n", name.c_str(),
+                   c.hints.local[k].from.c_str(), c.hints.local[k].c.x(), c.hints.local[k].c.y(),
+                   screen[q].first * 1e3, f.rmse * 1e3);
+    if (f.rss < best.rss) best = std::move(f);
+  }
+  return best;
+}
+
+void startSeededMembers(const Context& c, const std::vector<std::string>& set, const std::string& startKey, Model& m) {
+  const std::vector<std::string> had = Context::members(startKey);
+  for (const std::string& name : set) {
+    if (!seededCandidate(name) || std::find(had.begin(), had.end(), name) != had.end()) continue;
+    const auto own = c.fits.find(Context::key({name}));
+    if (own == c.fits.end()) continue;
+    const Model alone = c.modelAt({name}, own->second);
+    for (const ActiveLaw& a : alone.laws) {
+      if (a.law != findLaw(name)) continue;
+      bool on = false;
+      for (ActiveLaw& b : m.laws)
+        if (b.law == a.law) b.params = a.params, on = true;
+      if (!on) m.laws.push_back(a);
+    }
+  }
+}
+
+}  // namespace carom::diagnosis
