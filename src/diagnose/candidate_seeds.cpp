@@ -91,6 +91,10 @@ CandidateHints hintsFromData(const std::vector<FitCase>& cases, const std::vecto
     if (!departure(cases[i], cases[i].model, (*baseline)[i], floor, when, at, before)) continue;
     for (const Vec2& p : {before, at}) {
       if (places >= kMaxPlaces) break;
+      // a place already held (the error showed within a dip width of the track's start)
+      bool held = false;
+      for (const LocalHint& q : h.local) held = held || (q.c - p).norm() < 0.02;
+      if (held) continue;
       for (double sign : {1.0, -1.0}) h.local.push_back({p, kPlaceSigma, sign * kPlaceDepth, 0.0, "localisation"});
       ++places;
     }

@@ -2,9 +2,9 @@
 // data give as well as from its defaults, and carried into the sets the search builds at the
 // values of its own fit.
 //
-// Each start is screened by the error it gives with the baseline's strike (one simulation);
-// the best few are fitted fully, as the candidate's default start is, and the best fit of all is
-// kept. The evidence of the result is the ordinary one (an effective BIC counting all of the
+// Each start is screened by a cheap joint fit with the strike (one Nelder-Mead start of 40
+// evaluations, no profile); the best two are fitted fully from there, as the candidate's default
+// start is, and the best fit of all is kept. The evidence of the result is the ordinary one (an effective BIC counting all of the
 // candidate's parameters): the starts only decide where the fit begins.
 #include <algorithm>
 #include <cmath>
@@ -16,6 +16,8 @@ namespace carom::diagnosis {
 namespace {
 // starts fitted fully, after the screen (each costs about as much as the candidate's own fit)
 constexpr size_t kSeedFits = 2;
+// Nelder-Mead evaluations of a start's screening fit (the search's cheap fit: one start, no profile)
+constexpr int kSeedScreenEvals = 40;
 }  // namespace
 
 FitResult seededFit(Context& c, const std::string& name, const Model& start, FitResult best) {
@@ -27,17 +29,25 @@ FitResult seededFit(Context& c, const std::string& name, const Model& start, Fit
     c.hintsRead = true;
   }
   const std::vector<Model> starts = candidateStarts(start, name, c.hints);
+  // the screen: a cheap joint fit from each start (the strike moves with the dip: the baseline's
+  // strike alone scores a start near the truth worse than none on a chaotic shot)
+  FitOptions cheap = c.opt.fit;
+  cheap.starts = 1, cheap.globalEvals = kSeedScreenEvals, cheap.profile = false, cheap.polish = false;
   std::vector<std::pair<double, size_t>> screen;
-  for (size_t k = 0; k < starts.size(); ++k)
-    screen.push_back({rmseUnder(starts[k], c.shot, c.base.cases[0].initial), k});
+  std::vector<FitResult> screened;
+  for (size_t k = 0; k < starts.size(); ++k) {
+    screened.push_back(c.fitFromModel({name}, starts[k], c.base.cases[0].initial, cheap));
+    screen.push_back({screened.back().rss, k});
+  }
   std::stable_sort(screen.begin(), screen.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (size_t q = 0; q < screen.size() && q < kSeedFits; ++q) {
     const size_t k = screen[q].second;
-    FitResult f = c.fitFromModel({name}, starts[k], c.base.cases[0].initial, c.opt.fit);
+    const FitResult& sc = screened[k];
+    FitResult f = c.fitFromModel({name}, c.modelAt({name}, sc), sc.cases[0].initial, c.opt.fit);
     if (c.opt.progress)
-      std::fprintf(stderr, "diagnose: %s from the %s at (%.2f, %.2f): RMSE %.2f -> %.2f mm\n", name.c_str(),
-                   c.hints.local[k].from.c_str(), c.hints.local[k].c.x(), c.hints.local[k].c.y(),
-                   screen[q].first * 1e3, f.rmse * 1e3);
+      std::fprintf(stderr, "diagnose: %s from the %s at (%.2f, %.2f): RMSE %.2f (screen) -> %.2f mm\n", name.c_str(),
+                   c.hints.local[k].from.c_str(), c.hints.local[k].c.x(), c.hints.local[k].c.y(), sc.rmse * 1e3,
+                   f.rmse * 1e3);
     if (f.rss < best.rss) best = std::move(f);
   }
   return best;
