@@ -149,6 +149,7 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
     j["partial_set"] = d.verdict.partialSet;
     j["explained_share"] = d.verdict.explainedShare;
   }
+  j["local_effects"] = localEffectsJson(d.local);
   j["evidence_threshold"] = kDiagnoseTuning.decisiveEvidence;
   j["ranking"] = json::array();
   auto candidate = [&](const Candidate& r) {
@@ -247,6 +248,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
   writeFileAtomic((D / "report.md").string(), [&](std::ostream& o) {
     o << "# Diagnosis: " << sceneFile << " against " << measuredFile << "\n\n";
     o << "**" << diagnosisSentence(d) << "**\n\n";
+    if (!d.local.empty()) o << localEffectsMarkdown(d.local) << "\n";
     o << "Noise floor (estimated from the data): " << fmt("%.2f", d.noiseFloor * 1e3) << " mm. Baseline RMSE with the "
       << "initial state fitted: " << fmt("%.2f", d.baselineRmse * 1e3) << " mm.\n\n";
     o << "## Where the baseline leaves the data\n\n";

@@ -109,6 +109,7 @@ struct DatasetDiagnosis {
   std::vector<std::string> set;   // the final candidate set
   // the verdict as data: its words are verdictLine and datasetSentence (dataset_diagnosis_report.h)
   Verdict verdict;
+  std::vector<LocalEffect> local;   // the final set's local laws read as places (candidate_seeds.h)
   NestedValidation nested;  // the held-out scores (outer folds), when run
   int evals = 0;
   double seconds = 0.0;  // wall time (reported only)

@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "carom/diagnose/candidate_seeds.h"
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/fit.h"
 #include "carom/diagnose/ladder.h"
@@ -84,6 +85,7 @@ struct Diagnosis {
   Verdict verdict;
   Model baselineModel;  // the scene's model, its own laws at their fitted values
   Model finalModel;     // the model of the last rung
+  std::vector<LocalEffect> local;       // the verdict's local laws read as places (candidate_seeds.h)
   int evals = 0;
   double seconds = 0.0;  // wall time (reported only)
 };
