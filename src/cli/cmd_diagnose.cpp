@@ -11,6 +11,7 @@
 
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/diagnose_report.h"
+#include "carom/io/scene_writer.h"
 #include "carom/diagnose/tuning.h"
 #include "carom/io/scene_json.h"
 #include "cli/commands.h"
@@ -28,7 +29,8 @@ namespace carom::cli {
 namespace {
 struct DiagnoseCliOptions {
   std::string scene, measured, report, only, dataset, shots;
-  bool quiet = false, skipBad = false, elevation = false;
+  bool quiet = false, skipBad = false, elevation = false, holdInitial = false, whiteFloor = false;
+  std::string writeScene;  // --write-scene OUT.json: the scene with the verdict's physics
   int rungs = 3, limit = 0, folds = -1, choiceFolds = 2, jobs = 0;  // folds -1: 5, fewer on small datasets
   std::string foldBy = "contiguous";
   double scoreWindow = 0.0;
@@ -77,6 +79,10 @@ std::vector<std::string> foldKeysFrom(const std::string& dir, const std::string&
 int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
   if (!o.scene.empty() || !o.measured.empty())
     throw UsageError("--dataset: give either SCENE MEASURED or --dataset DIR, not both");
+  if (o.holdInitial || !o.writeScene.empty())
+    throw UsageError(std::string(o.holdInitial ? "--hold-initial" : "--write-scene") +
+                     " is for one shot (a dataset's diagnosis writes fit.json; carom fit --dataset --physics "
+                     "OUT/fit.json --write-scenes DIR writes its scenes)");
   StagedFolder report(o.report);  // the report appears whole, or not at all
   std::vector<std::string> skipped;
   std::vector<FitCase> cases = loadDataset(o.dataset, o.limit, splitList(o.shots), o.skipBad ? &skipped : nullptr);
@@ -174,6 +180,12 @@ int runDiagnose(const DiagnoseCliOptions& o) {
   opt.maxRungs = o.rungs;
   opt.only = splitList(o.only);
   opt.fit.initial.fitElevation = o.elevation;
+  opt.correlatedNoise = !o.whiteFloor;
+  if (o.holdInitial) {
+    // the scene's strike, or its balls' given velocities and spins, held in every fit
+    opt.fit.holdStrike = true;
+    opt.fit.initial.hold = std::make_shared<const InitialFit>(sceneStrikeFit(scene, shot, true));
+  }
   const Diagnosis d = diagnose(shot, opt);
 #ifdef CAROM_HAVE_RENDER
   writeDiagnosisReport(report.str(), d, shot, o.scene, o.measured, render::drawCompareFigures,
@@ -181,9 +193,28 @@ int runDiagnose(const DiagnoseCliOptions& o) {
 #else
   writeDiagnosisReport(report.str(), d, shot, o.scene, o.measured);
 #endif
+  // fit.json of the last rung, as carom fit writes it: `fit --physics` and `compare --physics` hold it
+  if (!d.rungFits.empty()) {
+    std::vector<FitCase> final = {shot};
+    final[0].model = d.finalModel;
+    nlohmann::json j = fitJson(d.rungFits.back(), final);
+    j["baseline_rmse_m"] = d.baselineRmse;
+    j["worse_than_baseline"] = d.finalRmse > d.baselineRmse;
+    writeFileAtomic((std::filesystem::path(report.str()) / "fit.json").string(),
+                    [&](std::ostream& s) { s << j.dump(2) << "\n"; });
+  }
   report.commit();
-  std::printf("noise floor %.2f mm, baseline RMSE %.2f mm (initial state fitted)\n", d.noiseFloor * 1e3,
-              d.baselineRmse * 1e3);
+  // the scene with the verdict's physics: its held start as it was, else the last rung's strike
+  if (!o.writeScene.empty() && !d.rungFits.empty() && !d.rungFits.back().cases.empty()) {
+    const InitialFit& f = d.rungFits.back().cases[0].initial;
+    if (f.stateGiven || o.holdInitial) writeSceneWithPhysics(o.scene, o.writeScene, d.finalModel);
+    else writeSceneWithStrike(o.scene, o.writeScene, d.finalModel, shot.before.ids, f.strike);
+  }
+  std::printf("noise floor %.2f mm, baseline RMSE %.2f mm (%s)\n", d.noiseFloor * 1e3, d.baselineRmse * 1e3,
+              o.holdInitial ? "the scene's initial state held" : "initial state fitted");
+  if (d.correlatedNoise.found)
+    std::printf("the floor includes a time-correlated tracking error: %.2f mm per axis, correlation time %.2f s\n",
+                d.correlatedNoise.sd * 1e3, d.correlatedNoise.tau);
   if (d.firstDivergence) std::printf("%s\n", d.firstDivergence->sentence.c_str());
   std::printf("ranking (dBIC < 0 is better; decisive below -%.0f):\n", kDiagnoseTuning.decisiveEvidence);
   for (size_t k = 0; k < d.ranking.size() && k < 6; ++k)
@@ -201,6 +232,12 @@ int runDiagnose(const DiagnoseCliOptions& o) {
     std::printf(" %s%s %.2f mm;", r.laws.empty() ? "baseline" : ("+" + r.added).c_str(), dropped.c_str(), r.rmse * 1e3);
   }
   std::printf("\n%s\nreport: %s/report.md (%.1f s)\n", d.sentence.c_str(), o.report.c_str(), d.seconds);
+  if (!o.writeScene.empty())
+    std::printf("wrote %s: the scene with the last rung's physics%s\n", o.writeScene.c_str(),
+                o.holdInitial ? "" : " and strike");
+  if (d.finalRmse > d.baselineRmse)
+    std::printf("the diagnosis ends worse than its baseline: RMSE %.2f mm against %.2f mm\n", d.finalRmse * 1e3,
+                d.baselineRmse * 1e3);
   std::printf("%s\n", d.verdict.c_str());  // the verdict is always the last line
   return 0;
 }
@@ -237,6 +274,16 @@ std::function<int()> setupDiagnose(CLI::App& sub) {
                "with --dataset: leave out shots that fail to load (listed in the report) "
                "instead of stopping");
   sub.add_flag("--elevation", o->elevation, "fit the cue elevation of every strike too (masse, swerve)");
+  sub.add_flag("--hold-initial", o->holdInitial,
+               "hold the scene's initial state (its shot, or the balls' given vel and spin) in every fit, only the "
+               "clock offset fitted; the sensible default when the start is known: a simulated or synthetic shot, "
+               "a scene written by --write-scene or carom fit --write-scenes (without it the strike is fitted anew)");
+  sub.add_flag("--white-floor", o->whiteFloor,
+               "the noise floor and the evidence from the white noise alone (no time-correlated tracking error "
+               "looked for on the baseline's rolling and resting windows)");
+  sub.add_option("--write-scene", o->writeScene,
+                 "write the scene with the verdict's physics (the last rung's) and its fitted strike (or the held "
+                 "start) to this file, e.g. to compare, fit or simulate it next");
   sub.add_option("--report", o->report,
                  "folder for report.md, report.json, ladder.svg, baseline/ and final/ (with --dataset: fit.json, "
                  "report.json, report.md, ladder_cdf.png and worst/NNN/)")

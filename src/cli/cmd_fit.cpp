@@ -26,7 +26,7 @@ namespace {
 
 struct FitCliOptions {
   std::string scene, measured, dataset, physics, out, params, writeScenes;
-  bool initial = false, elevation = false;
+  bool initial = false, elevation = false, holdInitial = false;
   int limit = 0;
   std::string shots;
   int starts = 3;
@@ -71,9 +71,15 @@ int runFit(const FitCliOptions& o) {
   fo.initial.fitElevation = o.elevation;
   fo.jobs = o.jobs > 0 ? o.jobs : hardwareJobs();
   std::vector<InitialFit> held;
-  const bool hold = o.dataset.empty() && !o.initial;
+  if (o.holdInitial && o.initial) throw UsageError("--hold-initial holds the initial state, --initial fits it: give one");
+  const bool hold = (o.dataset.empty() && !o.initial) || o.holdInitial;
   if (hold) {
-    held.push_back(sceneStrikeFit(loadScene(o.scene), cases[0]));
+    // each scene's strike, or (--hold-initial) its balls' given velocities and spins
+    for (const FitCase& c : cases)
+      held.push_back(sceneStrikeFit(
+          loadScene(o.dataset.empty() ? o.scene
+                                      : (std::filesystem::path(o.dataset) / "shots" / c.name / "scene.json").string()),
+          c, o.holdInitial));
     fo.holdStrike = true;
   } else if (!o.physics.empty()) {
     // the strikes and clock offsets of that fit are the start (the error it reported is
@@ -191,6 +197,10 @@ std::function<int()> setupFit(CLI::App& sub) {
   sub.add_flag("--initial", o->initial,
                "fit the initial state (strike and clock offset) as well; without it a "
                "single shot keeps the scene's strike (always on with --dataset)");
+  sub.add_flag("--hold-initial", o->holdInitial,
+               "hold each scene's initial state: its shot, or the balls' given vel and spin (only the clock offset "
+               "fitted; with --dataset too); the sensible default when the start is known (a simulated or synthetic "
+               "shot, a scene written by --write-scenes or diagnose --write-scene)");
   sub.add_flag("--elevation", o->elevation, "fit the cue elevation of every strike too (masse, swerve)");
   sub.add_option("--physics", o->physics,
                  "fit.json of an earlier fit: its parameters are set and held "

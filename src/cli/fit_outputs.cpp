@@ -83,7 +83,9 @@ std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult&
     for (size_t i = 0; i < r.cases.size(); ++i) {
       const std::string path = (fs::path(out.scenesDir) / (r.cases[i].name + ".json")).string();
       if (r.cases[i].initial.ball < 0) continue;
-      writeSceneWithStrike(out.scenePaths[i], path, cases[i].model, cases[i].before.ids, r.cases[i].initial.strike);
+      // a held given state stays as the scene gives it; a strike is written as the shot
+      if (r.cases[i].initial.stateGiven) writeSceneWithPhysics(out.scenePaths[i], path, cases[i].model);
+      else writeSceneWithStrike(out.scenePaths[i], path, cases[i].model, cases[i].before.ids, r.cases[i].initial.strike);
       scenes.push_back(out.scenesDirShown.empty()
                            ? path
                            : (fs::path(out.scenesDirShown) / (r.cases[i].name + ".json")).string());

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "carom/core/bounds.h"
@@ -167,6 +168,8 @@ nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases) {
                    {"height", f.strike.height},
                    {"elevation_deg", f.strike.elevationDeg}};
     s["time_offset_s"] = f.timeOffset;
+    // a held given state: "strike" only names the moving ball, initial_state is the start
+    if (f.stateGiven) s["state_given"] = true;
     j["shots"][c.name] = s;
   }
   return j;
@@ -195,6 +198,8 @@ std::vector<InitialFit> readFitStrikes(const std::string& path, const std::vecto
     const FitCase& c = cases[i];
     if (!j["shots"].contains(c.name)) continue;
     const auto& s = j["shots"][c.name];
+    // a held given state is no strike to start from: that shot is fitted anew (or held again)
+    if (s.is_object() && s.contains("state_given") && s["state_given"] == true) continue;
     const std::string where = "shots." + c.name;
     if (!s.is_object() || !s.contains("strike") || !s["strike"].is_object() || !s.contains("time_offset_s") ||
         !s["time_offset_s"].is_number())
@@ -250,16 +255,34 @@ std::vector<std::string> applyFitPhysics(Model& model, const std::string& path) 
   return names;
 }
 
-InitialFit sceneStrikeFit(const Scene& sc, const FitCase& c) {
-  if (!sc.strike) throw InputError(sc.source, "no \"shot\" to hold: use --initial to fit the initial state");
+InitialFit sceneStrikeFit(const Scene& sc, const FitCase& c, bool givenState) {
   InitialFit f;
   f.ok = true;
-  f.ball = sc.strike->ball;
-  f.strike = *sc.strike;
-  f.state = sc.struck();
-  f.strike.speed = f.state.balls[size_t(f.ball)].v.norm();
-  f.strike.cueSpeed.reset();
-  f.strike.impulse.reset();
+  if (!sc.strike) {
+    // the balls' given velocities and spins, held as they are
+    int moving = -1;
+    for (size_t b = 0; b < sc.initial.balls.size() && moving < 0; ++b)
+      if (sc.initial.balls[b].v.norm() > 0.0 || sc.initial.balls[b].w.norm() > 0.0) moving = int(b);
+    if (!givenState || moving < 0)
+      throw InputError(sc.source, givenState ? "no \"shot\" and no ball with a velocity or spin: nothing to hold "
+                                               "(leave out --hold-initial to fit the initial state)"
+                                             : "no \"shot\" to hold: use --initial to fit the initial state, or "
+                                               "--hold-initial to hold the balls' given velocities and spins");
+    f.ball = moving;
+    f.state = sc.initial;
+    f.stateGiven = true;
+    const Vec2 v = f.state.balls[size_t(moving)].v;
+    f.strike.ball = moving;
+    f.strike.speed = v.norm();
+    f.strike.aimDeg = v.norm() > 0.0 ? std::atan2(v.y(), v.x()) * 180.0 / std::numbers::pi : 0.0;
+  } else {
+    f.ball = sc.strike->ball;
+    f.strike = *sc.strike;
+    f.state = sc.struck();
+    f.strike.speed = f.state.balls[size_t(f.ball)].v.norm();
+    f.strike.cueSpeed.reset();
+    f.strike.impulse.reset();
+  }
   const NoiseEstimate ne = estimateNoise(c.measured);
   const StrikeEstimate st = estimateStrike(c.measured, c.before.ids, ne.sigma);
   f.timeOffset = st.found ? st.t : 0.0;

@@ -185,7 +185,9 @@ ParamStatus Context::statusOf(const FitResult& fit, size_t k) const {
                                                                                             : ParamStatus::Free;
 }
 
-double Context::evidence(const FitResult& fit, const FitResult& ref) const { return deltaBicEffective(fit, ref); }
+double Context::evidence(const FitResult& fit, const FitResult& ref) const {
+  return deltaBicEffective(fit, ref, noiseCorrelation);
+}
 
 bool Context::decisive(const FitResult& fit, const FitResult& ref) const {
   const DiagnoseTuning& T = kDiagnoseTuning;

@@ -6,6 +6,7 @@
 
 #include "carom/core/error.h"
 #include "carom/diagnose/noise.h"
+#include "carom/io/simulate_scene.h"
 #include "carom/physics/law.h"
 #include "diagnose/diagnose_stages.h"
 
@@ -28,6 +29,46 @@ std::vector<std::string> onlyCandidates(const std::vector<std::string>& names, c
   return keep;
 }
 
+namespace {
+// where the baseline's simulation has a ball rolling or at rest (its centre moving with constant
+// acceleration, Han Eq. 7-8), kept kQuietMargin clear of the events that bound each piece: the
+// quiet windows the correlated error is read on (noise.h)
+constexpr double kQuietMargin = 0.1;  // s: the measured events may sit a few frames from the model's
+
+std::vector<QuietWindow> quietWindows(const Model& model, const FitCase& shot, const InitialFit& f) {
+  std::vector<QuietWindow> out;
+  const double tEnd = shot.measured.t1() - f.timeOffset + 0.05;
+  const Simulation sim = simulateStruck(model, f.state, f.ball, tEnd);
+  for (size_t b = 0; b < sim.paths.size() && b < sim.ids.size(); ++b) {
+    size_t track = shot.measured.tracks.size();
+    for (size_t k = 0; k < shot.measured.tracks.size(); ++k)
+      if (shot.measured.tracks[k].ball == sim.ids[b]) track = k;
+    if (track == shot.measured.tracks.size()) continue;
+    const std::vector<Segment>& segs = sim.paths[b];
+    for (size_t k = 0; k < segs.size(); ++k) {
+      if (segs[k].s.phase == Phase::Sliding) continue;
+      const double t0 = segs[k].t0, t1 = k + 1 < segs.size() ? segs[k + 1].t0 : tEnd;
+      // each piece alone: a ball that stops leaves its quadratic (the deceleration ends)
+      const QuietWindow w{track, t0 + f.timeOffset + kQuietMargin, t1 + f.timeOffset - kQuietMargin};
+      if (w.t1 > w.t0) out.push_back(w);
+    }
+  }
+  return out;
+}
+
+// the tracker's correlated error on the baseline's quiet windows; when found, the floor takes its
+// share and the evidence counts the residuals it correlates as fewer
+void correlatedFloor(Context& c) {
+  if (!c.opt.correlatedNoise) return;
+  const CorrelatedError ce =
+      estimateCorrelatedError(c.shot.measured, quietWindows(c.modelAt({}, c.base), c.shot, c.base.cases[0].initial));
+  c.d.correlatedNoise = ce;
+  if (!ce.found) return;
+  c.d.noiseFloor = c.floor = ce.floorRms(estimateNoise(c.shot.measured));
+  c.noiseCorrelation = ce.correlationSamples();
+}
+}  // namespace
+
 void baseline(Context& c) {
   Diagnosis& d = c.d;
   d.noiseFloor = c.floor = estimateNoise(c.shot.measured).rms;
@@ -47,6 +88,7 @@ void baseline(Context& c) {
   const std::vector<InitialFit> freshInit = {c.fresh};
   c.base = fitPhysics(base, ownParams, c.opt.fit, &freshInit);
   d.evals += c.base.evals;
+  correlatedFloor(c);
   c.fits[""] = c.base;
   d.baselineRmse = c.base.rmse;
   d.finalRmse = c.base.rmse;

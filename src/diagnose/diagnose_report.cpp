@@ -88,6 +88,14 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
   j["baseline_rmse_m"] = d.baselineRmse;
   j["chosen"] = d.chosen;
   j["final_rmse_m"] = d.finalRmse;
+  j["worse_than_baseline"] = d.finalRmse > d.baselineRmse;
+  if (d.correlatedNoise.found)
+    j["correlated_noise"] = {{"sd_m", d.correlatedNoise.sd},
+                             {"tau_s", d.correlatedNoise.tau},
+                             {"white_sd_m", d.correlatedNoise.whiteSd},
+                             {"windows", d.correlatedNoise.windows},
+                             {"log_likelihood_gain", d.correlatedNoise.logLikelihood},
+                             {"correlation_samples", d.correlatedNoise.correlationSamples()}};
   j["small_but_decisive"] = d.smallButDecisive;
   j["evidence_threshold"] = kDiagnoseTuning.decisiveEvidence;
   j["ranking"] = json::array();
@@ -189,6 +197,15 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
     o << "**" << d.sentence << "**\n\n";
     o << "Noise floor (estimated from the data): " << fmt("%.2f", d.noiseFloor * 1e3) << " mm. Baseline RMSE with the "
       << "initial state fitted: " << fmt("%.2f", d.baselineRmse * 1e3) << " mm.\n\n";
+    if (d.correlatedNoise.found)
+      o << "The floor includes a time-correlated tracking error found on " << d.correlatedNoise.windows
+        << " quiet windows (rolling or at rest): " << fmt("%.2f", d.correlatedNoise.sd * 1e3)
+        << " mm per axis, correlation time " << fmt("%.2f", d.correlatedNoise.tau)
+        << " s; the evidence counts its residuals as " << fmt("%.1f", d.correlatedNoise.correlationSamples())
+        << " times fewer.\n\n";
+    if (d.finalRmse > d.baselineRmse)
+      o << "**The last rung ends worse than the baseline** (" << fmt("%.2f", d.finalRmse * 1e3) << " against "
+        << fmt("%.2f", d.baselineRmse * 1e3) << " mm).\n\n";
     o << "## Where the baseline leaves the data\n\n";
     if (!d.localizedOn.empty()) o << "Read from " << d.localizedOn << ".\n\n";
     if (d.firstDivergence) o << d.firstDivergence->sentence << "\n\n";

@@ -20,6 +20,7 @@ struct Context {
   InitialFit fresh;                // strike fitted from scratch under the scene's physics
   FitResult base;                  // the baseline fit
   double floor = 0.0;              // noise floor, m
+  double noiseCorrelation = 1.0;   // integrated autocorrelation time of the measurement error, samples
 
   // fits of candidate sets (key: the sorted names joined by '+'; "" is the baseline)
   std::map<std::string, FitResult> fits;

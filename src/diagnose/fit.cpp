@@ -48,13 +48,16 @@ double FitResult::halfWidth95(int k) const {
   return (shots ? studentT975(shotsDof) : 1.959964) * stdErr[k];
 }
 
-double FitResult::effectiveResiduals() const {
+double FitResult::effectiveResiduals(double noiseCorrelation) const {
   const double N = std::max(1, residuals);
-  return std::max(1.0, N * (1.0 - rho) / (1.0 + rho));
+  const double fromResiduals = N * (1.0 - rho) / (1.0 + rho);
+  // white noise (1) leaves the residuals' own count as it is
+  const double n = noiseCorrelation > 1.0 ? std::min(fromResiduals, N / noiseCorrelation) : fromResiduals;
+  return std::max(1.0, n);
 }
 
-double deltaBicEffective(const FitResult& fit, const FitResult& reference) {
-  const double n = fit.effectiveResiduals();
+double deltaBicEffective(const FitResult& fit, const FitResult& reference, double noiseCorrelation) {
+  const double n = fit.effectiveResiduals(noiseCorrelation);
   return n * std::log(std::max(fit.rss, 1e-300) / std::max(reference.rss, 1e-300)) +
       double(fit.dof - reference.dof) * std::log(n);
 }

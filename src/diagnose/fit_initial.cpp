@@ -185,6 +185,7 @@ std::vector<VecX> bestDistinct(std::vector<std::pair<double, VecX>> pts, const B
 
 InitialFit fitInitialState(const Model& model, const State& before, const Measurement& m,
                            const InitialFitOptions& opt) {
+  if (opt.hold) return holdInitialState(model, before, m, *opt.hold, opt);
   const auto start = std::chrono::steady_clock::now();
   InitialFit out;
   const NoiseEstimate noise = estimateNoise(m);

@@ -93,6 +93,7 @@ FitProblem::FitProblem(std::vector<FitCase>& cases, const std::vector<FreeParam>
     d.sb = strikeBoxAround(f, opt.initial);
     d.x = strikeVector(f);
     d.held = opt.holdStrike;
+    if (d.held && f.stateGiven) d.given = f.state;
     d.tEnd = c.measured.t1();
     cs.push_back(std::move(d));
     if (opt.progress && !(initial && i < initial->size() && (*initial)[i].ok))
@@ -137,8 +138,8 @@ void FitProblem::setPhysics(const VecX& x) {
 
 void FitProblem::caseResiduals(const CaseData& d, const VecX& xs, VecX& r) {
   ++evals;
-  State s = d.c->before;
-  applyStrike(d.c->model, strikeOf(d.sb, xs), s, "fit");
+  State s = d.given ? *d.given : d.c->before;
+  if (!d.given) applyStrike(d.c->model, strikeOf(d.sb, xs), s, "fit");
   Simulation shot;
   try {
     shot = simulateStruck(d.c->model, s, d.sb.ball, d.tEnd - xs[4] + 0.05);

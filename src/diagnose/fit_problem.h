@@ -3,6 +3,7 @@
 // physics parameters with their validity and search boxes, and the residuals of both.
 #pragma once
 #include <atomic>
+#include <optional>
 #include <vector>
 
 #include "carom/diagnose/compare.h"
@@ -33,6 +34,9 @@ struct CaseData {
   VecX x;             // current strike vector
   double tEnd = 0.0;  // end of the current window, measurement clock, s
   bool held = false;  // only the clock offset (x[4]) is free
+  // held: the scene's given state (balls' velocities and spins), simulated as it is instead of
+  // the strike x describes (InitialFit::stateGiven)
+  std::optional<State> given;
 };
 
 // where the fit stands: physics and every strike

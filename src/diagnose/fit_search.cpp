@@ -122,8 +122,9 @@ InitialFit initialOf(const CaseData& d) {
   f.ball = d.sb.ball;
   f.strike = strikeOf(d.sb, d.x);
   f.timeOffset = d.x[4];
-  f.state = d.c->before;
-  applyStrike(d.c->model, f.strike, f.state, "fit");
+  f.state = d.given ? *d.given : d.c->before;
+  f.stateGiven = d.given.has_value();
+  if (!d.given) applyStrike(d.c->model, f.strike, f.state, "fit");
   return f;
 }
 

@@ -142,4 +142,145 @@ NoiseEstimate estimateNoise(const Measurement& m, double maxWindow) {
   return e;
 }
 
+// --- the correlated error (noise.h, CorrelatedError) ---
+namespace {
+// the grid the REML likelihood is maximised over: correlation times (s) and correlated shares
+constexpr double kTaus[] = {0.02, 0.03, 0.05, 0.08, 0.12, 0.18, 0.27, 0.4, 0.6, 0.9, 1.35, 2.0, 3.0};
+constexpr double kLambdas[] = {0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55,
+                               0.6,  0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.93, 0.96, 0.98};
+// fewest samples of a window, and most (longer windows are thinned evenly: the cost is cubic)
+constexpr size_t kMinWindowSamples = 8, kMaxWindowSamples = 40;
+// a window whose residual RMS exceeds this many times the median window's holds an event
+constexpr double kOutlierWindowFactor = 4.0;
+// the REML log-likelihood gain over white noise that counts as found: with the correlation
+// time a free nuisance parameter, a gain of 12 (a likelihood ratio of e^12) is never reached by
+// white noise on the bundled shots and the battery's controls
+constexpr double kFoundLogLikelihood = 12.0;
+// the least correlated variance that changes a floor: a sixth of the white variance (the floor
+// then grows by 8 %)
+constexpr double kMinCorrelatedShare = 1.0 / 6.0;
+
+struct Window {
+  std::vector<double> t;  // s, relative to the window's centre
+  Eigen::MatrixXd z;      // (n - 3) x 2: the contrasts of x and y orthogonal to the quadratic
+  Eigen::MatrixXd Q;      // n x (n - 3)
+};
+
+bool makeWindow(const Track& tr, double t0, double t1, Window& w) {
+  std::vector<const TrackSample*> in;
+  for (const TrackSample& s : tr.samples)
+    if (s.t >= t0 && s.t <= t1) in.push_back(&s);
+  if (in.size() < kMinWindowSamples) return false;
+  if (in.size() > kMaxWindowSamples) {
+    std::vector<const TrackSample*> thin;
+    for (size_t k = 0; k < kMaxWindowSamples; ++k)
+      thin.push_back(in[k * (in.size() - 1) / (kMaxWindowSamples - 1)]);
+    in = thin;
+  }
+  const Eigen::Index n = Eigen::Index(in.size());
+  const double tc = 0.5 * (in.front()->t + in.back()->t), half = std::max(1e-9, 0.5 * (in.back()->t - in.front()->t));
+  Eigen::MatrixXd A(n, 3), P(n, 2);
+  w.t.clear();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double u = (in[size_t(k)]->t - tc) / half;
+    A.row(k) << 1.0, u, u * u;
+    P.row(k) = in[size_t(k)]->p.transpose();
+    w.t.push_back(in[size_t(k)]->t - tc);
+  }
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
+  const Eigen::MatrixXd full = qr.householderQ() * Eigen::MatrixXd::Identity(n, n);
+  w.Q = full.rightCols(n - 3);
+  w.z = w.Q.transpose() * P;
+  return true;
+}
+}  // namespace
+
+double CorrelatedError::floorRms(const NoiseEstimate& white) const {
+  return found ? std::sqrt(white.rms * white.rms + 2.0 * sd * sd) : white.rms;
+}
+
+double CorrelatedError::correlationSamples() const {
+  if (!found || !(tau > 0.0) || !(step > 0.0)) return 1.0;
+  const double lambda = sd * sd / (sd * sd + whiteSd * whiteSd), phi = std::exp(-step / tau);
+  return 1.0 + 2.0 * lambda * phi / (1.0 - phi);
+}
+
+CorrelatedError estimateCorrelatedError(const Measurement& m, const std::vector<QuietWindow>& quiet,
+                                        double minWindow, double maxWindow) {
+  CorrelatedError out;
+  // the windows, long ones cut into pieces
+  std::vector<Window> ws;
+  std::vector<double> steps;
+  for (const QuietWindow& q : quiet) {
+    if (q.track >= m.tracks.size() || !(q.t1 - q.t0 >= minWindow)) continue;
+    const int pieces = int(std::ceil((q.t1 - q.t0) / maxWindow));
+    const double len = (q.t1 - q.t0) / pieces;
+    for (int k = 0; k < pieces; ++k) {
+      Window w;
+      if (!makeWindow(m.tracks[q.track], q.t0 + k * len, q.t0 + (k + 1) * len, w)) continue;
+      ws.push_back(std::move(w));
+    }
+    const auto& s = m.tracks[q.track].samples;
+    for (size_t k = 1; k < s.size(); ++k)
+      if (s[k].t >= q.t0 && s[k].t <= q.t1 && s[k].t > s[k - 1].t) steps.push_back(s[k].t - s[k - 1].t);
+  }
+  // windows holding an event: residual RMS far above the median window's
+  if (ws.empty()) return out;
+  std::vector<double> rms;
+  for (const Window& w : ws) rms.push_back(std::sqrt(w.z.squaredNorm() / double(w.z.size())));
+  std::vector<double> sorted = rms;
+  std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
+  const double cut = kOutlierWindowFactor * sorted[sorted.size() / 2];
+  std::vector<Window> keep;
+  for (size_t k = 0; k < ws.size(); ++k)
+    if (rms[k] <= cut) keep.push_back(std::move(ws[k]));
+  double M = 0.0, zz = 0.0;
+  for (const Window& w : keep) M += double(w.z.size()), zz += w.z.squaredNorm();
+  out.windows = int(keep.size());
+  out.samples = int(M / 2.0) + 3 * out.windows;
+  if (M < 40.0 || !(zz > 0.0)) return out;
+  // white noise alone: the REML log-likelihood (constants dropped) and its variance
+  const double l0 = -0.5 * M * std::log(zz / M);
+  double best = l0, bestTau = 0.0, bestLambda = 0.0, bestS2 = zz / M;
+  for (const double tau : kTaus) {
+    // Q^T R Q per window for this correlation time
+    std::vector<Eigen::MatrixXd> qrq;
+    for (const Window& w : keep) {
+      const Eigen::Index n = Eigen::Index(w.t.size());
+      Eigen::MatrixXd R(n, n);
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index j = 0; j < n; ++j) R(i, j) = std::exp(-std::abs(w.t[size_t(i)] - w.t[size_t(j)]) / tau);
+      qrq.push_back(w.Q.transpose() * R * w.Q);
+    }
+    for (const double lambda : kLambdas) {
+      double quad = 0.0, logdet = 0.0;
+      bool ok = true;
+      for (size_t k = 0; k < keep.size() && ok; ++k) {
+        const Eigen::Index r = qrq[k].rows();
+        const Eigen::MatrixXd C = (1.0 - lambda) * Eigen::MatrixXd::Identity(r, r) + lambda * qrq[k];
+        const Eigen::LLT<Eigen::MatrixXd> llt(C);
+        if (llt.info() != Eigen::Success) ok = false;
+        else {
+          const Eigen::MatrixXd L = llt.matrixL();
+          for (Eigen::Index i = 0; i < r; ++i) logdet += 2.0 * 2.0 * std::log(L(i, i));  // two axes
+          quad += (llt.matrixL().solve(keep[k].z)).squaredNorm();
+        }
+      }
+      if (!ok) continue;
+      const double l = -0.5 * (M * std::log(quad / M) + logdet);
+      if (l > best) best = l, bestTau = tau, bestLambda = lambda, bestS2 = quad / M;
+    }
+  }
+  std::sort(steps.begin(), steps.end());
+  out.step = steps.empty() ? 0.0 : steps[steps.size() / 2];
+  out.logLikelihood = best - l0;
+  out.tau = bestTau;
+  out.sd = std::sqrt(bestLambda * bestS2);
+  out.whiteSd = std::sqrt((1.0 - bestLambda) * bestS2);
+  out.found = out.logLikelihood >= kFoundLogLikelihood && bestLambda > 0.0 &&
+              bestLambda * bestS2 >= kMinCorrelatedShare * (1.0 - bestLambda) * bestS2;
+  if (!out.found) out.sd = 0.0, out.tau = 0.0, out.whiteSd = std::sqrt(zz / M);
+  return out;
+}
+
 }  // namespace carom

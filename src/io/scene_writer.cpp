@@ -84,13 +84,31 @@ json sceneWithStrike(const std::string& sceneText, const std::string& source, co
   return j;
 }
 
-void writeSceneWithStrike(const std::string& scenePath, const std::string& outPath, const Model& model,
-                          const std::vector<std::string>& ids, const Strike& strike) {
+namespace {
+std::string readSceneText(const std::string& scenePath) {
   std::ifstream in(scenePath, std::ios::binary);
   if (!in) throw InputError(scenePath, "cannot open scene file");
   std::stringstream ss;
   ss << in.rdbuf();
-  const json j = sceneWithStrike(ss.str(), scenePath, model, ids, strike);
+  return ss.str();
+}
+}  // namespace
+
+void writeSceneWithStrike(const std::string& scenePath, const std::string& outPath, const Model& model,
+                          const std::vector<std::string>& ids, const Strike& strike) {
+  const json j = sceneWithStrike(readSceneText(scenePath), scenePath, model, ids, strike);
+  writeFileAtomic(outPath, [&](std::ostream& s) { s << j.dump(2) << "\n"; });
+}
+
+json sceneWithPhysics(const std::string& sceneText, const std::string& source, const Model& model) {
+  json j = json::parse(sceneText, nullptr, false);
+  if (!j.is_object()) throw InputError(source, "not a scene (expected a JSON object)");
+  j["physics"] = physicsJson(model, j.contains("physics") ? j["physics"] : json::object());
+  return j;
+}
+
+void writeSceneWithPhysics(const std::string& scenePath, const std::string& outPath, const Model& model) {
+  const json j = sceneWithPhysics(readSceneText(scenePath), scenePath, model);
   writeFileAtomic(outPath, [&](std::ostream& s) { s << j.dump(2) << "\n"; });
 }
 

@@ -34,8 +34,10 @@ std::vector<InitialFit> readFitStrikes(const std::string& fitJsonPath, const std
 
 // The scene's own strike as an initial state a fit holds or starts from: the state right after
 // it, its speed as the strike's strength, and the clock offset found in the case's measurement
-// (estimateStrike; 0 when none is found). Throws InputError naming the scene when it has no strike.
-InitialFit sceneStrikeFit(const Scene& scene, const FitCase& c);
+// (estimateStrike; 0 when none is found). Throws InputError naming the scene when it has no strike,
+// unless `givenState`: a scene without a strike whose balls are given velocities or spins then
+// gives that state as it is (InitialFit::stateGiven; the first moving ball named as struck).
+InitialFit sceneStrikeFit(const Scene& scene, const FitCase& c, bool givenState = false);
 
 // Sets the parameter values of an earlier fit.json on a model (turning on the laws they belong
 // to). Returns the names set. Throws InputError naming the file for a bad or unknown entry.

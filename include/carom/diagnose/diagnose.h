@@ -32,6 +32,7 @@
 
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/fit.h"
+#include "carom/diagnose/noise.h"
 #include "carom/measure/track.h"
 #include "carom/physics/model.h"
 
@@ -48,6 +49,9 @@ struct DiagnoseOptions {
   // baseline leaves the data is read from the scene's own state, as `carom compare` reads it;
   // otherwise from the baseline's refitted first run (Diagnosis::localizedOn says which)
   const Scene* scene = nullptr;
+  // the noise floor and the evidence see a tracker's time-correlated error, estimated on the
+  // baseline's quiet windows (noise.h, CorrelatedError; false: the white noise alone)
+  bool correlatedNoise = true;
 };
 
 struct CandidateResult {
@@ -92,7 +96,8 @@ struct Localized {
 };
 
 struct Diagnosis {
-  double noiseFloor = 0.0;               // m (2-D RMS)
+  double noiseFloor = 0.0;               // m (2-D RMS; with a correlated error found, its share included)
+  CorrelatedError correlatedNoise;       // the tracker's time-correlated error (found or not)
   double baselineRmse = 0.0;             // m, initial state fitted
   std::vector<CandidateResult> ranking;  // best first
   std::vector<Rung> ladder;              // baseline first

@@ -162,14 +162,18 @@ struct FitResult {
   double startRmse = 0.0;           // RMSE at the start (strikes and physics as given), m
   // BIC of the fit: N ln(RSS / N) + k ln N with N residuals and k free numbers
   double bic() const;
-  // the number of independent residuals: N (1 - rho) / (1 + rho)
-  double effectiveResiduals() const;
+  // the number of independent residuals: N (1 - rho) / (1 + rho), or fewer when the measurement
+  // error itself is time-correlated: N / noiseCorrelation, noiseCorrelation the integrated
+  // autocorrelation time of the error in samples (CorrelatedError::correlationSamples in
+  // noise.h; 1: white noise), whichever is smaller
+  double effectiveResiduals(double noiseCorrelation = 1.0) const;
 };
 
 // Evidence for `fit` against `reference` (nested or not) as a fall of an effective BIC:
 // N_eff ln(RSS_fit / RSS_ref) + (k_fit - k_ref) ln N_eff, with N_eff the fit's number of
-// independent residuals (both fits over the same data). < 0 favours `fit`.
-double deltaBicEffective(const FitResult& fit, const FitResult& reference);
+// independent residuals (both fits over the same data; effectiveResiduals(noiseCorrelation)).
+// < 0 favours `fit`.
+double deltaBicEffective(const FitResult& fit, const FitResult& reference, double noiseCorrelation = 1.0);
 
 // Fits `params` (which may be empty: initial states only). The cases' models get the fitted
 // values. Initial states are fitted from scratch unless `initial` gives them (one per case).

@@ -28,6 +28,7 @@
 // default budget, most of them short; 0.03-0.2 s for a 13 s real shot.
 // The side spin sign is free (docs/conventions.md §6: the y axis of a recording may be mirrored).
 #pragma once
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,8 @@
 #include "carom/physics/strike.h"
 
 namespace carom {
+
+struct InitialFit;
 
 struct InitialFitOptions {
   int ball = -1;                     // struck ball (scene index), -1: the first ball that moves in the data
@@ -69,6 +72,10 @@ struct InitialFitOptions {
   // shots have many basins: fits that fit nothing but the strikes take more of them
   // (FitTuning::strikeOnlyBasinStarts)
   int basinStarts = 3, windowStarts = 2;
+  // an initial state to hold instead of fitting one (the scene's own strike, or its balls' given
+  // velocities and spins: sceneStrikeFit in dataset.h); fitInitialState then returns it under the
+  // model it is called with, only the clock offset fitted (holdInitialState)
+  std::shared_ptr<const InitialFit> hold;
 };
 
 struct InitialFit {
@@ -89,10 +96,22 @@ struct InitialFit {
   int evals = 0;              // simulations run
   double seconds = 0.0;       // wall time of the fit, s
   std::string message;        // why ok is false
+  // the state is the scene's own (the balls' velocities and spins as given, no strike made it): a
+  // fit that holds it simulates from `state` as it is, and `strike` only names the first moving
+  // ball with its speed and direction (no tip offset)
+  bool stateGiven = false;
 };
 
 // `before` = the scene's state before any strike (balls at rest where the data starts).
+// With opt.hold set, returns holdInitialState(model, before, m, *opt.hold, opt).
 InitialFit fitInitialState(const Model& model, const State& before, const Measurement& m,
                            const InitialFitOptions& opt = {});
+
+// A held initial state under `model`: a held strike applied to `before` (a given state kept as it
+// is), the clock offset fitted to the whole measurement by Levenberg-Marquardt within 0.05 s of
+// the held one (one simulation: the offset only shifts the sampling), unless opt.timeOffset gives
+// it or opt.fitTimeOffset is false.
+InitialFit holdInitialState(const Model& model, const State& before, const Measurement& m, const InitialFit& held,
+                            const InitialFitOptions& opt = {});
 
 }  // namespace carom

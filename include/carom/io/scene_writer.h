@@ -28,4 +28,12 @@ nlohmann::json sceneWithStrike(const std::string& sceneText, const std::string& 
 void writeSceneWithStrike(const std::string& scenePath, const std::string& outPath, const Model& model,
                           const std::vector<std::string>& ids, const Strike& strike);
 
+// The scene as read with only its "physics" replaced by the model's (as above): its balls, their
+// velocities and spins and its "shot" kept, for a start that was held as given.
+nlohmann::json sceneWithPhysics(const std::string& sceneText, const std::string& source, const Model& model);
+
+// Reads the scene file at `scenePath` and writes sceneWithPhysics(...) to `outPath` (under a
+// temporary name, renamed when complete).
+void writeSceneWithPhysics(const std::string& scenePath, const std::string& outPath, const Model& model);
+
 }  // namespace carom
