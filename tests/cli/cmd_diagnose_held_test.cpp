@@ -73,7 +73,8 @@ TEST_CASE("diagnose: a control with a tracker's time-correlated error reads no m
                    "--ar-tau 0.3 --seed 2 -o " + m,
                    dir)
               .rc == 0);
-  const CliRun r = runCarom("diagnose " + scene + " " + m + " -q --report " + (dir / "report").string(), dir);
+  // the strike held as the scene gives it (the drift of the balls at rest would mislead a strike fit)
+  const CliRun r = runCarom("diagnose " + scene + " " + m + " --hold-initial -q --report " + (dir / "report").string(), dir);
   INFO(r.out << r.err);
   REQUIRE(r.rc == 0);
   CHECK(lastLine(r.out) == "no missing effect");
