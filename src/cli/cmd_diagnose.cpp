@@ -194,10 +194,10 @@ int runDiagnose(const DiagnoseCliOptions& o) {
   writeDiagnosisReport(report.str(), d, shot, o.scene, o.measured);
 #endif
   // fit.json of the last rung, as carom fit writes it: `fit --physics` and `compare --physics` hold it
-  if (!d.rungFits.empty()) {
+  if (!d.ladder.empty()) {
     std::vector<FitCase> final = {shot};
     final[0].model = d.finalModel;
-    nlohmann::json j = fitJson(d.rungFits.back(), final);
+    nlohmann::json j = fitJson(d.ladder.back().fit, final);
     j["baseline_rmse_m"] = d.baselineRmse;
     j["worse_than_baseline"] = d.verdict.finalRmse > d.baselineRmse;
     writeFileAtomic((std::filesystem::path(report.str()) / "fit.json").string(),
@@ -205,8 +205,8 @@ int runDiagnose(const DiagnoseCliOptions& o) {
   }
   report.commit();
   // the scene with the verdict's physics: its held start as it was, else the last rung's strike
-  if (!o.writeScene.empty() && !d.rungFits.empty() && !d.rungFits.back().cases.empty()) {
-    const InitialFit& f = d.rungFits.back().cases[0].initial;
+  if (!o.writeScene.empty() && !d.ladder.empty() && !d.ladder.back().fit.cases.empty()) {
+    const InitialFit& f = d.ladder.back().fit.cases[0].initial;
     if (f.stateGiven || o.holdInitial) writeSceneWithPhysics(o.scene, o.writeScene, d.finalModel);
     else writeSceneWithStrike(o.scene, o.writeScene, d.finalModel, shot.before.ids, f.strike);
   }
