@@ -21,6 +21,7 @@ struct Context {
   InitialFit fresh;                // strike fitted from scratch under the scene's physics
   FitResult base;                  // the baseline fit
   double floor = 0.0;              // noise floor, m
+  double noiseCorrelation = 1.0;   // integrated autocorrelation time of the measurement error, samples
 
   // where the data point a local candidate to (candidate_seeds.h), read once when first asked
   CandidateHints hints;
@@ -47,7 +48,7 @@ struct Context {
   Model modelAt(const std::vector<std::string>& set, const FitResult& fit) const;
 
   // the ladder's rules (ladder.h) at this shot's noise floor, and their answers
-  LadderRules rules() const { return LadderRules{floor}; }
+  LadderRules rules() const { return LadderRules{floor, noiseCorrelation}; }
   ParamStatus statusOf(const FitResult& fit, size_t k) const;  // ladderStatus
   double evidence(const FitResult& fit, const FitResult& ref) const;
   bool decisive(const FitResult& fit, const FitResult& ref) const;

@@ -576,6 +576,7 @@ Branch fitFrom(StrikeFit& f, const Guess& g) {
 
 InitialFit fitInitialState(const Model& model, const State& before, const Measurement& m,
                            const InitialFitOptions& opt) {
+  if (opt.hold) return holdInitialState(model, before, m, *opt.hold, opt);
   const auto start = std::chrono::steady_clock::now();
   InitialFit out;
   const NoiseEstimate noise = estimateNoise(m);

@@ -56,7 +56,9 @@ PairedGate pairedGate(const std::vector<double>& before, const std::vector<doubl
 }
 
 
-double LadderRules::evidence(const FitResult& fit, const FitResult& ref) const { return deltaBicEffective(fit, ref); }
+double LadderRules::evidence(const FitResult& fit, const FitResult& ref) const {
+  return deltaBicEffective(fit, ref, noiseCorrelation);
+}
 
 bool LadderRules::decisive(const FitResult& fit, const FitResult& ref) const {
   const DiagnoseTuning& T = kDiagnoseTuning;

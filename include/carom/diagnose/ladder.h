@@ -104,6 +104,10 @@ struct Rung {
 // The rules every choice of a ladder uses, one shot or many.
 struct LadderRules {
   double floor = 0.0;  // the noise floor of the cases, m
+  // integrated autocorrelation time of the measurement error, samples (noise.h,
+  // CorrelatedError::correlationSamples; 1: white noise): the evidence counts the residuals it
+  // correlates as fewer
+  double noiseCorrelation = 1.0;
   // effective delta BIC of `fit` against `ref` (< 0 favours `fit`; deltaBicEffective in fit.h)
   double evidence(const FitResult& fit, const FitResult& ref) const;
   // the evidence passes DiagnoseTuning::decisiveEvidence and the fall of the RMS error is visible
