@@ -93,16 +93,26 @@ carom_module(stress MODULES core table physics)
 if(CAROM_WITH_RENDER)
   include(cmake/render.cmake OPTIONAL RESULT_VARIABLE CAROM_RENDER_CMAKE)
 endif()
+# every report and every figure of one (what compare, fit, diagnose, empirical and law --plot
+# write), handed to one figure sink (report/figure_sink.h): SVG always, PNG through the renderer
+# when the build has it (CAROM_HAVE_RENDER; render counts as linked either way, as for the CLI)
+carom_module(report MODULES core table physics io measure plot diagnose
+  PUBLIC_LIBS nlohmann_json::nlohmann_json)
+if(TARGET carom_render)
+  target_link_libraries(carom_report PUBLIC carom_render)
+  target_compile_definitions(carom_report PRIVATE CAROM_HAVE_RENDER=1)
+endif()
+set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_report core table physics io measure plot diagnose render)
 
 # the command line: a table of subcommands on top of the libraries, no physics of its own
 file(GLOB CAROM_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(carom ${CAROM_CLI_SOURCES})
 target_include_directories(carom PRIVATE src)
-target_link_libraries(carom PRIVATE carom_io carom_measure carom_diagnose carom_stress carom_plot
+target_link_libraries(carom PRIVATE carom_io carom_measure carom_diagnose carom_report carom_stress carom_plot
   CLI11::CLI11 carom_warnings)
 # render counts as linked even when the build leaves it out: the CLI's render commands are then
 # compiled out (CAROM_HAVE_RENDER)
-set(CAROM_CLI_MODULES core table physics io measure plot diagnose stress render)
+set(CAROM_CLI_MODULES core table physics io measure plot diagnose report stress render)
 if(TARGET carom_render)
   target_link_libraries(carom PRIVATE carom_render)
   target_compile_definitions(carom PRIVATE CAROM_HAVE_RENDER=1)
@@ -113,14 +123,14 @@ set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_cli ${CAROM_CLI_MODULES})
 # the Python module (src/python/, python/carom/, added below with the tests): linked like the
 # CLI, on top of the libraries; checked against this link graph even when the build leaves it out
 set_property(GLOBAL APPEND PROPERTY CAROM_MODULE_NAMES python)
-set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_python core table physics io measure plot diagnose render)
+set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_python core table physics io measure plot diagnose report render)
 
 # the link graph as the include check reads it (a module the build leaves out, such as render
 # without OSMesa, is still checked against what it would link)
 get_property(CAROM_MODULE_NAMES GLOBAL PROPERTY CAROM_MODULE_NAMES)
 if(NOT render IN_LIST CAROM_MODULE_NAMES)
   list(APPEND CAROM_MODULE_NAMES render)
-  set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_render core table physics io measure plot diagnose)
+  set_property(GLOBAL PROPERTY CAROM_MODULE_DEPS_render core table physics measure plot)
 endif()
 set(CAROM_MODULES_FILE ${CMAKE_BINARY_DIR}/carom_modules.cmake)
 set(modules_text "# written by CMakeLists.txt: each module and the modules it links\n")
@@ -148,10 +158,12 @@ list(FILTER CAROM_TEST_SOURCES EXCLUDE REGEX "tests/fuzz/")
 if(NOT TARGET carom_render)
   list(FILTER CAROM_TEST_SOURCES EXCLUDE REGEX "tests/render/")
   list(FILTER CAROM_TEST_SOURCES EXCLUDE REGEX "tests/examples/")
+  # the report pictures drawn with the renderer's font
+  list(FILTER CAROM_TEST_SOURCES EXCLUDE REGEX "tests/report/(compare_figures|empirical_field_map)_test")
 endif()
 add_executable(carom_tests ${CAROM_TEST_SOURCES})
 target_include_directories(carom_tests PRIVATE tests src)
-target_link_libraries(carom_tests PRIVATE carom_io carom_measure carom_diagnose carom_stress
+target_link_libraries(carom_tests PRIVATE carom_io carom_measure carom_diagnose carom_report carom_stress
   carom_plot nlohmann_json::nlohmann_json Catch2::Catch2 carom_warnings)
 target_compile_definitions(carom_tests PRIVATE
   CAROM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -218,7 +230,7 @@ endif()
 
 # install: headers, libraries and the CLI, with carom::<module> targets for find_package(carom)
 set(CAROM_INSTALL_TARGETS carom_warnings carom_core carom_table carom_physics carom_io carom_measure
-  carom_plot carom_diagnose carom_stress)
+  carom_plot carom_diagnose carom_report carom_stress)
 if(TARGET carom_render)
   list(APPEND CAROM_INSTALL_TARGETS carom_render)
   set(CAROM_HAVE_RENDER ON)

@@ -49,7 +49,7 @@ add_custom_command(OUTPUT ${CAROM_SHADER_CPP}
   COMMENT "embedding shaders" VERBATIM)
 
 # the library: every .cpp under src/render/ plus the embedded shaders (carom_module, top level)
-carom_module(render MODULES core table physics io measure plot diagnose EXTRA_SOURCES ${CAROM_SHADER_CPP}
+carom_module(render MODULES core table physics measure plot EXTRA_SOURCES ${CAROM_SHADER_CPP}
   PRIVATE_LIBS PkgConfig::OSMESA ZLIB::ZLIB Threads::Threads nlohmann_json::nlohmann_json)
 target_include_directories(carom_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 if(GLM_INCLUDE_DIR)

@@ -6,7 +6,7 @@ file(GLOB CAROM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/python/
 # NO_EXTRAS: no link-time optimisation (the physics is in the static libraries, not LTO-built)
 pybind11_add_module(_carom NO_EXTRAS ${CAROM_PYTHON_SOURCES})
 target_include_directories(_carom PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(_carom PRIVATE carom_io carom_measure carom_diagnose carom_plot carom_warnings
+target_link_libraries(_carom PRIVATE carom_io carom_measure carom_diagnose carom_report carom_plot carom_warnings
   Python3::NumPy)
 if(TARGET carom_render)
   target_link_libraries(_carom PRIVATE carom_render)

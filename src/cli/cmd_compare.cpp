@@ -12,14 +12,14 @@
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/fit_initial.h"
 #include "carom/diagnose/noise.h"
-#include "carom/diagnose/report.h"
+#include "carom/report/compare_report.h"
 #include "carom/io/scene_json.h"
 #include "carom/io/scene_writer.h"
 #include "carom/measure/formats.h"
 #include "carom/measure/plausibility.h"
 #include "cli/commands.h"
 #ifdef CAROM_HAVE_RENDER
-#include "carom/render/compare_figures.h"
+#include "carom/report/compare_figures.h"
 #endif
 
 namespace carom::cli {

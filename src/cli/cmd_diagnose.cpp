@@ -6,16 +6,16 @@
 #include "carom/core/error.h"
 #include "carom/core/parallel.h"
 #include "carom/core/atomic_file.h"
-#include "carom/diagnose/dataset_diagnosis_report.h"
-#include "cli/fit_outputs.h"
+#include "carom/report/dataset_diagnosis_report.h"
+#include "carom/report/fit_report.h"
 
 #include "carom/diagnose/dataset.h"
-#include "carom/diagnose/diagnose_report.h"
+#include "carom/report/diagnose_report.h"
 #include "carom/diagnose/tuning.h"
 #include "carom/io/scene_json.h"
 #include "cli/commands.h"
 #ifdef CAROM_HAVE_RENDER
-#include "carom/render/compare_figures.h"
+#include "carom/report/compare_figures.h"
 #include "carom/render/figure_png.h"
 #endif
 #include "cli/lists.h"

@@ -12,12 +12,12 @@
 #include "carom/core/error.h"
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/empirical.h"
-#include "carom/diagnose/empirical_figures.h"
+#include "carom/report/empirical_figures.h"
 #include "carom/io/scene_json.h"
 #include "cli/commands.h"
 #include "cli/lists.h"
 #ifdef CAROM_HAVE_RENDER
-#include "carom/render/empirical_field_map.h"
+#include "carom/report/empirical_field_map.h"
 #endif
 
 namespace carom::cli {

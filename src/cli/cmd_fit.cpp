@@ -18,7 +18,7 @@
 #include "carom/io/scene_json.h"
 #include "carom/measure/plausibility.h"
 #include "cli/commands.h"
-#include "cli/fit_outputs.h"
+#include "carom/report/fit_report.h"
 #include "cli/lists.h"
 
 namespace carom::cli {

@@ -10,7 +10,7 @@
 
 #include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
-#include "carom/diagnose/law_figure.h"
+#include "carom/report/law_figure.h"
 #include "carom/io/law_csv.h"
 #include "carom/physics/law.h"
 #include "carom/physics/law_table.h"

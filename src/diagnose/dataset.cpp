@@ -14,7 +14,7 @@
 #include "carom/io/scene_json.h"
 #include "carom/io/simulate_scene.h"
 #include "carom/measure/formats.h"
-#include "diagnose/json_report.h"
+#include "carom/diagnose/json_report.h"
 
 namespace fs = std::filesystem;
 

@@ -9,7 +9,7 @@
 #include "carom/core/atomic_file.h"
 #include "carom/core/format.h"
 #include "carom/diagnose/empirical.h"
-#include "diagnose/json_report.h"
+#include "carom/diagnose/json_report.h"
 
 namespace carom {
 namespace {

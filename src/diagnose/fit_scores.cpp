@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "carom/diagnose/prediction.h"
-#include "diagnose/json_report.h"
+#include "carom/diagnose/json_report.h"
 
 namespace carom {
 

@@ -12,7 +12,7 @@
 #include "carom/io/simulate_scene.h"
 #include "carom/measure/formats.h"
 #include "carom/physics/law.h"
-#include "diagnose/json_report.h"
+#include "carom/diagnose/json_report.h"
 
 namespace fs = std::filesystem;
 

@@ -11,11 +11,11 @@
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/fit_scores.h"
-#include "carom/diagnose/dataset_diagnosis_report.h"
-#include "carom/diagnose/diagnose_report.h"
+#include "carom/report/dataset_diagnosis_report.h"
+#include "carom/report/diagnose_report.h"
 #include "carom/diagnose/empirical.h"
-#include "carom/diagnose/empirical_figures.h"
-#include "carom/diagnose/report.h"
+#include "carom/report/empirical_figures.h"
+#include "carom/report/compare_report.h"
 #include "carom/diagnose/synth.h"
 #include "carom/io/input_limits.h"
 #include "carom/io/scene_writer.h"
@@ -23,8 +23,8 @@
 #include "carom/measure/plausibility.h"
 #include "python/bindings.h"
 #ifdef CAROM_HAVE_RENDER
-#include "carom/render/compare_figures.h"
-#include "carom/render/empirical_field_map.h"
+#include "carom/report/compare_figures.h"
+#include "carom/report/empirical_field_map.h"
 #include "carom/render/figure_png.h"
 #endif
 

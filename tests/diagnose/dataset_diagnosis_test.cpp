@@ -6,7 +6,7 @@
 
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/dataset_diagnosis.h"
-#include "carom/diagnose/dataset_diagnosis_report.h"
+#include "carom/report/dataset_diagnosis_report.h"
 #include "carom/diagnose/synth.h"
 #include "carom/io/scene_json.h"
 #include "carom/io/simulate_scene.h"

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "carom/diagnose/diagnose_report.h"
+#include "carom/report/diagnose_report.h"
 #include "carom/plot/layout.h"
 #include "fixtures.h"
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "carom/diagnose/empirical_figures.h"
+#include "carom/report/empirical_figures.h"
 #include "fixtures.h"
 
 using namespace carom;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "diagnose/json_report.h"
+#include "carom/diagnose/json_report.h"
 #include "fixtures.h"
 
 using namespace carom;

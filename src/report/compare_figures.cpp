@@ -1,6 +1,6 @@
 // The comparison figures: the paths through the renderer's draw list (render/draw_list.h), the
 // error against time as a plot::Figure (SVG and PNG from one description).
-#include "carom/render/compare_figures.h"
+#include "carom/report/compare_figures.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // The figures of `carom empirical` as plot descriptions (empirical_figures.h).
-#include "carom/diagnose/empirical_figures.h"
+#include "carom/report/empirical_figures.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // field.png's draw list: one arrow per bin with windows, one ring per hotspot (no GL).
 #include <catch2/catch.hpp>
 
-#include "carom/render/empirical_field_map.h"
+#include "carom/report/empirical_field_map.h"
 #include "fixtures.h"
 
 using namespace carom;

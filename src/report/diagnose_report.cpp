@@ -1,4 +1,4 @@
-#include "carom/diagnose/diagnose_report.h"
+#include "carom/report/diagnose_report.h"
 
 #include <cmath>
 #include <cstdio>
@@ -11,7 +11,7 @@
 #include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 #include "carom/plot/figure.h"
-#include "diagnose/json_report.h"
+#include "carom/diagnose/json_report.h"
 
 namespace fs = std::filesystem;
 

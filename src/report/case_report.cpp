@@ -1,7 +1,7 @@
 // One shot of a fit, compared under the fitted physics and its fitted strike (report.h).
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/fit.h"
-#include "carom/diagnose/report.h"
+#include "carom/report/compare_report.h"
 #include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "carom/diagnose/report.h"
+#include "carom/report/compare_report.h"
 #include "carom/plot/figure.h"
 #include "carom/render/camera.h"
 #include "carom/render/draw_list.h"

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "carom/diagnose/fit.h"
-#include "carom/diagnose/report.h"
+#include "carom/report/compare_report.h"
 
 namespace carom::cli {
 

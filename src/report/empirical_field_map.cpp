@@ -1,11 +1,11 @@
 // field.png of `carom empirical` as a draw list (empirical_field_map.h).
-#include "carom/render/empirical_field_map.h"
+#include "carom/report/empirical_field_map.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "carom/core/format.h"
-#include "carom/diagnose/empirical_figures.h"
+#include "carom/report/empirical_figures.h"
 #include "carom/render/figure_png.h"
 #include "carom/render/png.h"
 #include "carom/render/renderer.h"

@@ -1,4 +1,4 @@
-#include "cli/fit_outputs.h"
+#include "carom/report/fit_report.h"
 
 #include <cmath>
 #include <cstdio>
@@ -8,10 +8,10 @@
 #include "carom/core/atomic_file.h"
 #include "carom/core/format.h"
 #include "carom/diagnose/compare.h"
-#include "carom/diagnose/report.h"
+#include "carom/report/compare_report.h"
 #include "carom/io/scene_writer.h"
 #ifdef CAROM_HAVE_RENDER
-#include "carom/render/compare_figures.h"
+#include "carom/report/compare_figures.h"
 #endif
 
 namespace carom::cli {

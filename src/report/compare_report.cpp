@@ -1,5 +1,5 @@
 // Report writer: JSON and Markdown; the figures come from a FigureWriter (report.h).
-#include "carom/diagnose/report.h"
+#include "carom/report/compare_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "carom/core/atomic_file.h"
 #include "carom/core/error.h"
 #include "carom/core/format.h"
-#include "diagnose/json_report.h"
+#include "carom/diagnose/json_report.h"
 
 namespace carom {
 using nlohmann::json;

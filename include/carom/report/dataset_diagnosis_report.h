@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "carom/diagnose/dataset_diagnosis.h"
-#include "carom/diagnose/diagnose_report.h"
-#include "carom/diagnose/report.h"
+#include "carom/report/diagnose_report.h"
+#include "carom/report/compare_report.h"
 #include "carom/plot/figure.h"
 
 namespace carom {

@@ -1,4 +1,4 @@
-#include "carom/diagnose/law_figure.h"
+#include "carom/report/law_figure.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "carom/diagnose/diagnose.h"
-#include "carom/diagnose/report.h"
+#include "carom/report/compare_report.h"
 #include "carom/plot/figure.h"
 
 namespace carom {

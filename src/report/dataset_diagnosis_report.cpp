@@ -1,4 +1,4 @@
-#include "carom/diagnose/dataset_diagnosis_report.h"
+#include "carom/report/dataset_diagnosis_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "carom/core/format.h"
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/tuning.h"
-#include "diagnose/json_report.h"
+#include "carom/diagnose/json_report.h"
 
 namespace fs = std::filesystem;
 

@@ -10,7 +10,7 @@
 
 #include "carom/diagnose/compare.h"
 #include "carom/plot/layout.h"
-#include "carom/render/compare_figures.h"
+#include "carom/report/compare_figures.h"
 #include "carom/render/shot_drawing.h"
 #include "fixtures.h"
 
