@@ -86,7 +86,7 @@ carom_module(io MODULES core table physics PRIVATE_LIBS nlohmann_json::nlohmann_
 carom_module(measure MODULES core table physics PRIVATE_LIBS nlohmann_json::nlohmann_json)
 # figures as SVG or PNG, no GL
 carom_module(plot MODULES core)
-carom_module(diagnose MODULES core table physics io measure plot
+carom_module(diagnose MODULES core table physics io measure
   PUBLIC_LIBS nlohmann_json::nlohmann_json)
 # the robustness harness: random and adversarial shots, the exact invariant checker
 carom_module(stress MODULES core table physics)

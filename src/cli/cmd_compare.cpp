@@ -13,14 +13,12 @@
 #include "carom/diagnose/fit_initial.h"
 #include "carom/diagnose/noise.h"
 #include "carom/report/compare_report.h"
+#include "carom/report/figure_sink.h"
 #include "carom/io/scene_json.h"
 #include "carom/io/scene_writer.h"
 #include "carom/measure/formats.h"
 #include "carom/measure/plausibility.h"
 #include "cli/commands.h"
-#ifdef CAROM_HAVE_RENDER
-#include "carom/report/compare_figures.h"
-#endif
 
 namespace carom::cli {
 namespace {
@@ -119,11 +117,8 @@ int runCompare(const CompareCliOptions& o) {
   in.fit = fit;
   in.usedFit = run.usedFit;
   if (fit) in.rmseBeforeFit = run.rmseScene;
-#ifdef CAROM_HAVE_RENDER
-  writeReport(report.str(), in, render::drawCompareFigures);
-#else
-  writeReport(report.str(), in);
-#endif
+  FigureSink sink;
+  writeReport(report.str(), in, sink);
   // the scene with the strike compared (fitted or the scene's own) and the physics held
   if (!o.writeScene.empty()) {
     const std::optional<Strike> strike = run.usedFit ? std::optional<Strike>(fit->strike) : sc.strike;

@@ -7,17 +7,12 @@
 #include "carom/core/parallel.h"
 #include "carom/core/atomic_file.h"
 #include "carom/report/dataset_diagnosis_report.h"
-#include "carom/report/fit_report.h"
 
 #include "carom/diagnose/dataset.h"
 #include "carom/report/diagnose_report.h"
 #include "carom/diagnose/tuning.h"
 #include "carom/io/scene_json.h"
 #include "cli/commands.h"
-#ifdef CAROM_HAVE_RENDER
-#include "carom/report/compare_figures.h"
-#include "carom/render/figure_png.h"
-#endif
 #include "cli/lists.h"
 
 #include <fstream>
@@ -127,12 +122,8 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
     files.scenePaths.push_back((shot / "scene.json").string());
     files.measuredPaths.push_back((shot / "measured.csv").string());
   }
-#ifdef CAROM_HAVE_RENDER
-  writeDatasetDiagnosisReport(report.str(), d, cases, files, compareFigures(),
-                              [](const plot::Figure& f, const std::string& path) { render::writeFigurePng(f, path); });
-#else
-  writeDatasetDiagnosisReport(report.str(), d, cases, files, compareFigures());
-#endif
+  FigureSink sink;
+  writeDatasetDiagnosisReport(report.str(), d, cases, files, sink);
   report.commit();
   std::printf("%zu shots, %d folds, noise floor %.2f mm\n", cases.size(), d.folds, d.noiseFloor * 1e3);
   std::printf("ladder (median cue-ball RMSE, in sample / choice folds' validation):\n");
@@ -175,12 +166,8 @@ int runDiagnose(const DiagnoseCliOptions& o) {
   opt.only = splitList(o.only);
   opt.fit.initial.fitElevation = o.elevation;
   const Diagnosis d = diagnose(shot, opt);
-#ifdef CAROM_HAVE_RENDER
-  writeDiagnosisReport(report.str(), d, shot, o.scene, o.measured, render::drawCompareFigures,
-                       [](const plot::Figure& f, const std::string& path) { render::writeFigurePng(f, path); });
-#else
-  writeDiagnosisReport(report.str(), d, shot, o.scene, o.measured);
-#endif
+  FigureSink sink;
+  writeDiagnosisReport(report.str(), d, shot, o.scene, o.measured, sink);
   report.commit();
   std::printf("noise floor %.2f mm, baseline RMSE %.2f mm (initial state fitted)\n", d.noiseFloor * 1e3,
               d.baselineRmse * 1e3);

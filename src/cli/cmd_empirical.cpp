@@ -16,9 +16,6 @@
 #include "carom/io/scene_json.h"
 #include "cli/commands.h"
 #include "cli/lists.h"
-#ifdef CAROM_HAVE_RENDER
-#include "carom/report/empirical_field_map.h"
-#endif
 
 namespace carom::cli {
 namespace {
@@ -90,11 +87,8 @@ int runEmpirical(const EmpiricalCliOptions& o) {
   std::vector<std::string> figures;
   try {
     writeEmpirics(r, cases.front().model, tmp.string());
-#ifdef CAROM_HAVE_RENDER
-    figures = render::writeEmpiricalFigures(r, cases.front().model, tmp.string());
-#else
-    figures = writeEmpiricalSvgFigures(r, cases.front().model, tmp.string());
-#endif
+    FigureSink sink;
+    figures = writeEmpiricalFigures(sink, r, cases.front().model, tmp.string());
     publish(tmp, out);
   } catch (...) {
     std::error_code ec;
@@ -162,9 +156,8 @@ int runEmpirical(const EmpiricalCliOptions& o) {
   std::string list;
   for (const std::string& name : figures) list += (list.empty() ? "" : ", ") + name;
   std::printf("figures: %s\n", list.c_str());
-#ifndef CAROM_HAVE_RENDER
-  std::printf("  built without the renderer: the figures are SVG, and field.png (the table map) is not drawn\n");
-#endif
+  if (!FigureSink::drawsPng())
+    std::printf("  built without the renderer: the figures are SVG, and field.png (the table map) is not drawn\n");
   std::printf("wrote %s\n", o.out.c_str());
   return 0;
 }

@@ -163,7 +163,8 @@ int runFit(const FitCliOptions& o) {
       fo2.scenePaths.push_back(o.dataset.empty() ? o.scene : (shot / "scene.json").string());
       fo2.measuredPaths.push_back(o.dataset.empty() ? o.measured : (shot / "measured.csv").string());
     }
-    const std::vector<std::string> scenes = writeFitOutputs(fo2, r, cases);
+    FigureSink sink;
+    const std::vector<std::string> scenes = writeFitOutputs(fo2, r, cases, sink);
     if (outDir) outDir->commit();
     if (scenesDir) scenesDir->commit();
     if (!o.out.empty())

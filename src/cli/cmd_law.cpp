@@ -1,6 +1,7 @@
 // carom law NAME --sweep [--speed LIST] [--angles LIST] [--spins LIST] [--top LIST] --out CSV
 //                [--plot SVG] [--param k=v ...] [--table PRESET]
-//   (--plot also writes the figure as PNG beside the SVG when carom is built with the renderer)
+//   (--plot also writes the figure as PNG beside the SVG when carom is built with the renderer:
+//   report/figure_sink.h)
 // carom law NAME --states IN.csv --out OUT.csv [--param k=v ...] [--table PRESET]
 // carom law --list
 #include <cstdio>
@@ -16,9 +17,7 @@
 #include "carom/physics/law_table.h"
 #include "carom/physics/model.h"
 #include "carom/plot/figure.h"
-#ifdef CAROM_HAVE_RENDER
-#include "carom/render/figure_png.h"
-#endif
+#include "carom/report/figure_sink.h"
 #include "cli/commands.h"
 #include "cli/lists.h"
 #include "cli/number_list.h"
@@ -107,14 +106,8 @@ int runLaw(const LawOptions& o) {
   writeFileAtomic(o.out, [&](std::ostream& s) { writeSweepCsv(s, kind, rows); });
   std::string figures;
   if (!o.plot.empty()) {
-    const plot::FigureGrid fig = lawSweepFigure(kind, rows);
-    plot::writeSvg(fig, o.plot);
-    figures = ", " + o.plot;
-#ifdef CAROM_HAVE_RENDER
-    const std::string png = std::filesystem::path(o.plot).replace_extension(".png").string();
-    render::writeFigurePng(fig, png);
-    figures += ", " + png;
-#endif
+    FigureSink sink;
+    for (const std::string& path : sink.chart(lawSweepFigure(kind, rows), o.plot)) figures += ", " + path;
   }
   std::printf("sweep:  %s, %zu rows -> %s%s\n", o.name.c_str(), rows.size(), o.out.c_str(), figures.c_str());
   return 0;

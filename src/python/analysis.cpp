@@ -22,11 +22,6 @@
 #include "carom/io/simulate_scene.h"
 #include "carom/measure/plausibility.h"
 #include "python/bindings.h"
-#ifdef CAROM_HAVE_RENDER
-#include "carom/report/compare_figures.h"
-#include "carom/report/empirical_field_map.h"
-#include "carom/render/figure_png.h"
-#endif
 
 namespace carom::python {
 namespace {
@@ -35,22 +30,6 @@ namespace fs = std::filesystem;
 nlohmann::json readJson(const fs::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);
-}
-
-FigureWriter figureWriter() {
-#ifdef CAROM_HAVE_RENDER
-  return render::drawCompareFigures;
-#else
-  return nullptr;
-#endif
-}
-
-PlotPngWriter pngWriter() {
-#ifdef CAROM_HAVE_RENDER
-  return [](const plot::Figure& f, const std::string& path) { render::writeFigurePng(f, path); };
-#else
-  return nullptr;
-#endif
 }
 
 // a shot to fit: the scene's model and balls with the measurement checked against them
@@ -126,7 +105,8 @@ py::dict compare(const SceneHandle& s, const MeasurementHandle& mh, bool fitInit
   if (run.fit) in.rmseBeforeFit = run.rmseScene;
   nlohmann::json j;
   if (!report.empty()) {
-    writeReport(report, in, figureWriter());
+    FigureSink sink;
+    writeReport(report, in, sink);
     j = readJson(fs::path(report) / "report.json");
   } else {
     j = reportJson(in);
@@ -218,7 +198,8 @@ py::object diagnoseShot(const SceneHandle& s, const MeasurementHandle& mh, const
     d = diagnose(shot, opt);
   }
   if (report.empty()) return toPython(diagnosisJson(d));
-  writeDiagnosisReport(report, d, shot, s.scene->source, mh.m->source, figureWriter(), pngWriter());
+  FigureSink sink;
+  writeDiagnosisReport(report, d, shot, s.scene->source, mh.m->source, sink);
   return toPython(readJson(fs::path(report) / "report.json"));
 }
 
@@ -254,7 +235,8 @@ py::object diagnoseDatasetDir(const std::string& dir, int limit, const std::vect
     files.scenePaths.push_back((shot / "scene.json").string());
     files.measuredPaths.push_back((shot / "measured.csv").string());
   }
-  writeDatasetDiagnosisReport(report, d, cases, files, figureWriter(), pngWriter());
+  FigureSink sink;
+  writeDatasetDiagnosisReport(report, d, cases, files, sink);
   return toPython(readJson(fs::path(report) / "report.json"));
 }
 
@@ -282,11 +264,8 @@ py::dict empirical(const std::vector<std::tuple<SceneHandle, MeasurementHandle, 
   if (!out.empty()) {
     fs::create_directories(out);
     writeEmpirics(r, model, out);
-#ifdef CAROM_HAVE_RENDER
-    for (const std::string& f : render::writeEmpiricalFigures(r, model, out)) figures.append(f);
-#else
-    for (const std::string& f : writeEmpiricalSvgFigures(r, model, out)) figures.append(f);
-#endif
+    FigureSink sink;
+    for (const std::string& f : writeEmpiricalFigures(sink, r, model, out)) figures.append(f);
   }
   d["summary"] = toPython(empiricalSummary(r, model));
   d["physics"] = r.lawsFitted ? toPython(empiricalPhysics(r)) : py::object(py::none());

@@ -1,6 +1,7 @@
-// One shot of a fit, compared under the fitted physics and its fitted strike (report.h).
+// One shot of a fit, compared under the fitted physics and its fitted strike (compare_report.h).
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/fit.h"
+#include "carom/report/compare_figures.h"
 #include "carom/report/compare_report.h"
 #include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
@@ -27,6 +28,11 @@ void writeFitCaseReport(const std::string& dir, const FitCase& c, const CaseFit&
   in.fit = cf.initial;
   in.usedFit = true;
   writeReport(dir, in, figures);
+}
+
+void writeFitCaseReport(const std::string& dir, const FitCase& c, const CaseFit& cf, const std::string& scenePath,
+                        const std::string& measuredPath, FigureSink& sink) {
+  writeFitCaseReport(dir, c, cf, scenePath, measuredPath, comparisonFigures(sink));
 }
 
 }  // namespace carom

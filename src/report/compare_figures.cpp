@@ -1,7 +1,11 @@
-// The comparison figures: the paths through the renderer's draw list (render/draw_list.h), the
-// error against time as a plot::Figure (SVG and PNG from one description).
+// The comparison figures: the paths as draw lists (a render::Picture), the error against time as
+// a plot::Figure (SVG and PNG from one description), both handed to the figure sink. The paths
+// measure their text with the renderer's font and colour the balls as its shot drawings do, so
+// this file is compiled with the renderer only; a build without it writes no comparison figures
+// (the report says why).
 #include "carom/report/compare_figures.h"
 
+#ifdef CAROM_HAVE_RENDER
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,14 +13,16 @@
 #include "carom/core/format.h"
 #include "carom/render/camera.h"
 #include "carom/render/draw_list.h"
-#include "carom/render/figure_png.h"
 #include "carom/render/label_placement.h"
-#include "carom/render/png.h"
+#include "carom/render/picture.h"
 #include "carom/render/renderer.h"
 #include "carom/render/scale_bar.h"
 #include "carom/render/shot_drawing.h"
+#endif
 
-namespace carom::render {
+namespace carom {
+#ifdef CAROM_HAVE_RENDER
+using namespace render;
 
 namespace {
 int indexOf(const std::vector<std::string>& ids, const std::string& id) {
@@ -502,11 +508,17 @@ PathsFigure pathsFigure(const ReportInput& in) {
   return f;
 }
 
-Image drawPathsFigure(Renderer& r, const PathsFigure& f) {
-  Image img = r.render(f.main, f.camera);
-  if (f.zoom) blit(r.render(f.inset, f.insetCamera), img, f.insetX, f.insetY);
-  return img;
+namespace {
+Picture toPicture(PathsFigure f) {
+  Picture p{f.camera, std::move(f.main), {}};
+  if (f.zoom) p.insets.push_back({f.insetCamera, std::move(f.inset), f.insetX, f.insetY});
+  return p;
 }
+}  // namespace
+
+std::optional<Picture> pathsPicture(const ReportInput& in) { return toPicture(pathsFigure(in)); }
+
+Image drawPathsFigure(Renderer& r, const PathsFigure& f) { return renderPicture(r, toPicture(f)); }
 
 plot::Figure errorFigure(const Comparison& c) {
   plot::Figure f;
@@ -583,25 +595,26 @@ plot::Figure errorFigure(const Comparison& c) {
   return f;
 }
 
-std::vector<carom::Figure> drawCompareFigures(const std::string& dir, const ReportInput& in) {
-  Renderer r;
-  std::vector<carom::Figure> out;
-  {
-    writePng(dir + "/paths.png", drawPathsFigure(r, pathsFigure(in)));
+std::vector<Figure> writeCompareFigures(FigureSink& sink, const std::string& dir, const ReportInput& in) {
+  std::vector<Figure> out;
+  if (sink.picture(*pathsPicture(in), dir + "/paths.png"))
     out.push_back({"paths.png",
                    "measured samples (rings) and simulated paths (lines) in each ball's colour, error ticks "
                    "joining them at equal times, faded discs at the start positions, the divergence marked "
                    "and zoomed in an inset"});
-  }
-  {
-    const plot::Figure f = errorFigure(*in.comparison);
-    writeFigurePng(r, f, dir + "/error.png");
-    plot::writeSvg(f, dir + "/error.svg");
-    out.push_back({"error.png",
-                   "error against time per ball (log scale), every event labelled, the noise floor and "
-                   "the divergence threshold (also error.svg)"});
-  }
+  sink.chart(errorFigure(*in.comparison), dir + "/error.svg");
+  out.push_back({"error.png",
+                 "error against time per ball (log scale), every event labelled, the noise floor and "
+                 "the divergence threshold (also error.svg)"});
   return out;
 }
+#else
+std::optional<render::Picture> pathsPicture(const ReportInput&) { return std::nullopt; }
+std::vector<Figure> writeCompareFigures(FigureSink&, const std::string&, const ReportInput&) { return {}; }
+#endif
 
-}  // namespace carom::render
+FigureWriter comparisonFigures(FigureSink& sink) {
+  return [&sink](const std::string& dir, const ReportInput& in) { return writeCompareFigures(sink, dir, in); };
+}
+
+}  // namespace carom

@@ -1,4 +1,5 @@
-// Report writer: JSON and Markdown; the figures come from a FigureWriter (report.h).
+// The comparison report: JSON and Markdown; the figures come from a FigureWriter, or from the
+// comparison figures through a figure sink (compare_report.h).
 #include "carom/report/compare_report.h"
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include "carom/core/error.h"
 #include "carom/core/format.h"
 #include "carom/diagnose/json_report.h"
+#include "carom/report/compare_figures.h"
 
 namespace carom {
 using nlohmann::json;
@@ -239,6 +241,10 @@ void writeReport(const std::string& dir, const ReportInput& in, const FigureWrit
          "(docs/measurements.md). Divergence threshold: "
       << fmt("%.1f", c.threshold * 1e3) << " mm.\n";
   });
+}
+
+void writeReport(const std::string& dir, const ReportInput& in, FigureSink& sink) {
+  writeReport(dir, in, comparisonFigures(sink));
 }
 
 }  // namespace carom

@@ -1,18 +1,20 @@
-// field.png of `carom empirical` as a draw list (empirical_field_map.h).
+// field.png of `carom empirical` as a draw list (empirical_field_map.h); compiled with the
+// renderer only, whose font measures its text.
 #include "carom/report/empirical_field_map.h"
 
+#ifdef CAROM_HAVE_RENDER
 #include <algorithm>
 #include <cmath>
 
 #include "carom/core/format.h"
 #include "carom/report/empirical_figures.h"
-#include "carom/render/figure_png.h"
-#include "carom/render/png.h"
-#include "carom/render/renderer.h"
 #include "carom/render/scale_bar.h"
 #include "carom/render/shot_drawing.h"
+#endif
 
-namespace carom::render {
+namespace carom {
+#ifdef CAROM_HAVE_RENDER
+using namespace render;
 namespace {
 const Rgba kInk = Rgba::hex(0x1a1a1a);
 const Rgba kArrow = Rgba::hex(0xffffff);
@@ -191,23 +193,12 @@ FieldMapFigure fieldMapFigure(const MotionField& field, const Model& model, cons
   return f;
 }
 
-std::vector<std::string> writeEmpiricalFigures(const EmpiricalResult& r, const Model& model, const std::string& dir) {
-  const std::string d = dir + "/";
-  std::vector<std::string> names;
-  Renderer renderer;
-  writeFigurePng(renderer, reboundRatioFigure(r, model), d + "rebound_ratio.png");
-  names.push_back("rebound_ratio.png");
-  const FieldMapFigure map = fieldMapFigure(r.field, model);
-  writePng(d + "field.png", renderer.render(map.list, map.camera));
-  names.push_back("field.png");
-  const std::pair<const char*, plot::Figure> plots[] = {{"rebound_angle", reboundAngleFigure(r, model)},
-                                                        {"throw", throwFigure(r, model)},
-                                                        {"deceleration", decelerationFigure(r, model)}};
-  for (const auto& [name, fig] : plots) {
-    writeFigurePng(renderer, fig, d + name + ".png");
-    names.push_back(std::string(name) + ".png");
-  }
-  return names;
+std::optional<Picture> fieldMapPicture(const MotionField& field, const Model& model) {
+  FieldMapFigure f = fieldMapFigure(field, model);
+  return Picture{f.camera, std::move(f.list), {}};
 }
+#else
+std::optional<render::Picture> fieldMapPicture(const MotionField&, const Model&) { return std::nullopt; }
+#endif
 
-}  // namespace carom::render
+}  // namespace carom

@@ -1,8 +1,10 @@
-// The figures of `carom empirical` as plot descriptions (empirical_figures.h).
+// The figures of `carom empirical` as plot descriptions, and their writer (empirical_figures.h).
 #include "carom/report/empirical_figures.h"
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <optional>
 
 #include "carom/core/format.h"
 #include "carom/physics/contact.h"
@@ -10,6 +12,8 @@
 #include "carom/physics/law.h"
 #include "carom/physics/motion.h"
 #include "carom/plot/ticks.h"
+#include "carom/render/picture.h"
+#include "carom/report/empirical_field_map.h"
 
 namespace carom {
 namespace {
@@ -466,19 +470,21 @@ plot::Figure decelerationFigure(const EmpiricalResult& r, const Model& model, co
   return f;
 }
 
-std::vector<std::string> writeEmpiricalSvgFigures(const EmpiricalResult& r, const Model& model,
-                                                  const std::string& dir) {
+std::vector<std::string> writeEmpiricalFigures(FigureSink& sink, const EmpiricalResult& r, const Model& model,
+                                               const std::string& dir) {
   const std::string d = dir + "/";
   std::vector<std::string> names;
-  plot::writeSvg(reboundRatioFigure(r, model), d + "rebound_ratio.svg");
-  names.push_back("rebound_ratio.svg");
+  auto add = [&](const std::vector<std::string>& written) {
+    for (const std::string& path : written) names.push_back(std::filesystem::path(path).filename().string());
+  };
+  add(sink.chart(reboundRatioFigure(r, model), d + "rebound_ratio.svg", ChartFiles::PngOrSvg));
+  if (const std::optional<render::Picture> map = fieldMapPicture(r.field, model);
+      map && sink.picture(*map, d + "field.png"))
+    names.push_back("field.png");
   const std::pair<const char*, plot::Figure> plots[] = {{"rebound_angle", reboundAngleFigure(r, model)},
                                                         {"throw", throwFigure(r, model)},
                                                         {"deceleration", decelerationFigure(r, model)}};
-  for (const auto& [name, fig] : plots) {
-    plot::writeSvg(fig, d + name + ".svg");
-    names.push_back(std::string(name) + ".svg");
-  }
+  for (const auto& [name, fig] : plots) add(sink.chart(fig, d + name + ".svg", ChartFiles::PngOrSvg));
   return names;
 }
 

@@ -1,3 +1,4 @@
+// The report of `carom fit` (fit_report.h).
 #include "carom/report/fit_report.h"
 
 #include <cmath>
@@ -8,27 +9,13 @@
 #include "carom/core/atomic_file.h"
 #include "carom/core/format.h"
 #include "carom/diagnose/compare.h"
-#include "carom/report/compare_report.h"
 #include "carom/io/scene_writer.h"
-#ifdef CAROM_HAVE_RENDER
-#include "carom/report/compare_figures.h"
-#endif
+#include "carom/report/compare_report.h"
 
-namespace carom::cli {
+namespace carom {
 namespace {
 namespace fs = std::filesystem;
 
-}  // namespace
-
-FigureWriter compareFigures() {
-#ifdef CAROM_HAVE_RENDER
-  return render::drawCompareFigures;
-#else
-  return nullptr;
-#endif
-}
-
-namespace {
 std::string fitReportMd(const FitOutputs& out, const FitResult& r, const std::vector<FitCase>& cases,
                         const std::vector<std::string>& scenes) {
   std::ostringstream md;
@@ -76,7 +63,8 @@ std::string fitReportMd(const FitOutputs& out, const FitResult& r, const std::ve
 }
 }  // namespace
 
-std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult& r, const std::vector<FitCase>& cases) {
+std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult& r, const std::vector<FitCase>& cases,
+                                         FigureSink& sink) {
   std::vector<std::string> scenes;
   if (!out.scenesDir.empty()) {
     fs::create_directories(out.scenesDir);
@@ -93,7 +81,7 @@ std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult&
     for (size_t i = 0; i < r.cases.size(); ++i)
       if (r.cases[i].initial.ok)
         writeFitCaseReport((fs::path(out.reportDir) / "shots" / r.cases[i].name).string(), cases[i], r.cases[i],
-                           out.scenePaths[i], out.measuredPaths[i], compareFigures());
+                           out.scenePaths[i], out.measuredPaths[i], sink);
     const std::string md =
         fitReportMd(out, r, cases, scenes.size() == r.cases.size() ? scenes : std::vector<std::string>{});
     writeFileAtomic((fs::path(out.reportDir) / "report.md").string(), [&](std::ostream& s) { s << md; });
@@ -101,4 +89,4 @@ std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult&
   return scenes;
 }
 
-}  // namespace carom::cli
+}  // namespace carom

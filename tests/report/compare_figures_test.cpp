@@ -11,6 +11,7 @@
 #include "carom/diagnose/compare.h"
 #include "carom/plot/layout.h"
 #include "carom/report/compare_figures.h"
+#include "carom/render/renderer.h"
 #include "carom/render/shot_drawing.h"
 #include "fixtures.h"
 
@@ -63,7 +64,7 @@ Comparison comparison() {
 }  // namespace
 
 TEST_CASE("the error figure draws sparse samples as points and labels every event", "[plot]") {
-  const plot::Figure f = render::errorFigure(comparison());
+  const plot::Figure f = errorFigure(comparison());
   CHECK(f.y.scale == plot::AxisScale::Log);
   CHECK(f.y.label.find("mm") != std::string::npos);
   CHECK(f.x.label.find("(s)") != std::string::npos);
@@ -102,7 +103,7 @@ TEST_CASE("the error figure draws sparse samples as points and labels every even
 }
 
 TEST_CASE("the error figure's noise-floor label covers no data point and every event has its label", "[plot]") {
-  const plot::Figure f = render::errorFigure(comparison());
+  const plot::Figure f = errorFigure(comparison());
   const plot::FigureLayout lay = plot::layoutFigure(f);
   const plot::LaidText* floor = nullptr;
   size_t eventLabels = 0;
@@ -189,7 +190,7 @@ TEST_CASE("paths.png: measured samples as dots, simulated as lines, error ticks,
   const Case k = divergingCase();
   REQUIRE(k.c.firstDivergence);
   REQUIRE(k.c.firstDivergence->ball == 0);
-  const render::PathsFigure f = render::pathsFigure(k.in());
+  const PathsFigure f = pathsFigure(k.in());
   const render::Rgba white = render::pathColour("white", 0);
   const BallErrors& be = k.c.balls[0];
   REQUIRE(be.ball == "white");
@@ -199,7 +200,7 @@ TEST_CASE("paths.png: measured samples as dots, simulated as lines, error ticks,
   float dotSize = 0;
   for (const render::Marker& mk : f.main.markers)
     if (mk.shape == render::MarkerShape::Ring && same(mk.fill, white)) ++dots, dotSize = mk.size;
-  const size_t drawn = render::thinnedSamples(k.m.tracks[0], f.sampleSpacing).size();
+  const size_t drawn = thinnedSamples(k.m.tracks[0], f.sampleSpacing).size();
   CHECK(dots >= drawn);
   CHECK(dots <= drawn + 16);  // and the sample of each error tick
   CHECK(drawn >= 50);                              // the path is drawn all along
@@ -274,16 +275,16 @@ TEST_CASE("paths.png: measured samples as dots, simulated as lines, error ticks,
 
 TEST_CASE("paths.png pixels: a measured dot where the sample is, the inset's frame and its dots", "[render][gl]") {
   const Case k = divergingCase();
-  const render::PathsFigure f = render::pathsFigure(k.in());
+  const PathsFigure f = pathsFigure(k.in());
   static render::Renderer r;
-  const render::Image img = render::drawPathsFigure(r, f);
+  const render::Image img = drawPathsFigure(r, f);
   REQUIRE(img.width == f.camera.width);
   // a late white sample drawn, several cm off the simulated line: its ring is white on the
   // cloth, and its hole shows the cloth (a line or a ring beneath would show through)
   const BallErrors& be = k.c.balls[0];
   const Track& tr = k.m.tracks[0];
   int checked = 0;
-  for (size_t i : render::thinnedSamples(tr, f.sampleSpacing)) {
+  for (size_t i : thinnedSamples(tr, f.sampleSpacing)) {
     if (checked == 5) break;
     const Vec2 p = tr.samples[i].p;
     if ((tr.samples[i].p - be.sim[i]).norm() < 0.04) continue;
@@ -317,7 +318,7 @@ TEST_CASE("paths.png pixels: a measured dot where the sample is, the inset's fra
 
 TEST_CASE("paths.png at 6000 frames/s: the rings stay apart, so the simulated line shows between them", "[render]") {
   const Case sparse = divergingCase(0.02), dense = divergingCase(1.0 / 6000.0);
-  const render::PathsFigure fs = render::pathsFigure(sparse.in()), fd = render::pathsFigure(dense.in());
+  const PathsFigure fs = pathsFigure(sparse.in()), fd = pathsFigure(dense.in());
   const render::Rgba white = render::pathColour("white", 0);
   auto rings = [&](const render::DrawList& dl) {
     std::vector<Vec2> out;
@@ -331,7 +332,7 @@ TEST_CASE("paths.png at 6000 frames/s: the rings stay apart, so the simulated li
   CHECK(dense.m.tracks[0].samples.size() > 100 * rd.size() / 2);
   CHECK(rd.size() < 2 * rs.size() + 20);  // about as many rings as at a tracker's rate
   // the thinned rings are a spacing apart along the track (the ticks' own samples aside)
-  const std::vector<size_t> kept = render::thinnedSamples(dense.m.tracks[0], fd.sampleSpacing);
+  const std::vector<size_t> kept = thinnedSamples(dense.m.tracks[0], fd.sampleSpacing);
   for (size_t j = 1; j + 1 < kept.size(); ++j)
     CHECK((dense.m.tracks[0].samples[kept[j]].p - dense.m.tracks[0].samples[kept[j - 1]].p).norm() >=
           fd.sampleSpacing - 1e-12);
@@ -340,13 +341,13 @@ TEST_CASE("paths.png at 6000 frames/s: the rings stay apart, so the simulated li
   for (const render::Marker& mk : fd.inset.markers) insetRings += mk.shape == render::MarkerShape::Ring;
   CHECK(insetRings < 3000);
   // and the error figure keeps a bounded envelope of each ball's error
-  const plot::Figure ef = render::errorFigure(dense.c);
+  const plot::Figure ef = errorFigure(dense.c);
   for (const plot::Series& ser : ef.series) CHECK(ser.x.size() <= 2 * 700 + 200);
 }
 
 TEST_CASE("error ticks longer than the cap end in an arrow head at the cap", "[render]") {
   const Case k = divergingCase();
-  const render::PathsFigure f = render::pathsFigure(k.in());
+  const PathsFigure f = pathsFigure(k.in());
   REQUIRE(f.tickCap > 0.0);
   int capped = 0;
   for (size_t j = 0; j + 1 < f.main.lines.size(); ++j) {
@@ -377,7 +378,7 @@ TEST_CASE("the error figure spans the data and labels the blamed event once", "[
     if (e.simulated) e.simulated->t += 5.0;
   }
   c.firstDivergence->eventTime += 5.0;
-  const plot::Figure f = render::errorFigure(c);
+  const plot::Figure f = errorFigure(c);
   int mentions = 0;
   for (const plot::RefLine& r : f.refs) mentions += r.label.find("white hits yellow") != std::string::npos;
   CHECK(mentions == 1);

@@ -25,8 +25,8 @@ TEST_CASE("field map: one arrow per bin with windows, faded when few, a ring per
   f.uniform = Vec2(0.02, 0.0);
   f.hotspots = {Hotspot{1.2, 0.6, 0.05, 0.12, true, 0.0008, 8.0, 10},
                 Hotspot{0.5, 0.3, 0.04, 0.09, false, 0.0005, 6.5, 7}};
-  render::FieldMapTuning tu;
-  const render::FieldMapFigure m = render::fieldMapFigure(f, model, tu);
+  FieldMapTuning tu;
+  const FieldMapFigure m = fieldMapFigure(f, model, tu);
   CHECK(m.arrows == withSamples);
   CHECK(m.faded == withSamples - 1);  // every bin but (5, 5) has fewer than 3 windows
   CHECK(m.hotspots == 2);
@@ -44,7 +44,7 @@ TEST_CASE("field map: one arrow per bin with windows, faded when few, a ring per
   CHECK(shafts == withSamples + 1);
   // a uniform part too short to see is a dot alone
   f.uniform = Vec2(1e-6, 0.0);
-  CHECK(!render::fieldMapFigure(f, model, tu).uniformArrow);
+  CHECK(!fieldMapFigure(f, model, tu).uniformArrow);
   // an arrow's length is proportional to its bin's residual: |a| x metresPerAccel
   CHECK(m.metresPerAccel > 0);
   CHECK(m.scaleValue > 0);

@@ -1,8 +1,8 @@
 // The comparison report: report.md (tables and figures, readable by itself), report.json (every
 // number) and two figures: paths (measured vs simulated paths on the table, the divergence
-// marked) and error (error versus time per ball with event lines and the noise floor).
-// The figures are drawn by a FigureWriter (the CLI passes the renderer's, which writes PNGs
-// through the draw list); without one the report says it has no figures and why.
+// marked) and error (error versus time per ball with event lines and the noise floor), described
+// in report/compare_figures.h and written through a figure sink (report/figure_sink.h). Without
+// figures the report says it has none and why.
 #pragma once
 #include <functional>
 #include <optional>
@@ -17,6 +17,8 @@
 #include "carom/physics/evolve.h"
 
 namespace carom {
+
+class FigureSink;
 
 struct ReportInput {
   std::string sceneFile;
@@ -36,7 +38,9 @@ struct Figure {
   std::string file;     // name inside the report folder ("paths.png")
   std::string caption;  // one line
 };
-// Draws the figures into `dir`; may throw (the report then says why it has none).
+// Draws the figures into `dir`; may throw (the report then says why it has none). The one
+// writer is comparisonFigures(sink) (report/compare_figures.h), which the diagnosis reports hand
+// on to each comparison they write.
 using FigureWriter = std::function<std::vector<Figure>(const std::string& dir, const ReportInput& in)>;
 
 // Every number of the comparison as JSON (the keys of docs/measurements.md).
@@ -46,6 +50,8 @@ nlohmann::json reportJson(const ReportInput& in);
 // figures of `figures`; `noFigures` says why there are none when figures is empty. Creates DIR.
 void writeReport(const std::string& dir, const ReportInput& in, const FigureWriter& figures = nullptr,
                  const std::string& noFigures = "carom was built without the renderer");
+// The same with the comparison figures handed to `sink`.
+void writeReport(const std::string& dir, const ReportInput& in, FigureSink& sink);
 
 struct FitCase;
 struct CaseFit;
@@ -53,5 +59,7 @@ struct CaseFit;
 // as `carom compare` writes it: DIR/report.md, report.json and the figures of `figures`.
 void writeFitCaseReport(const std::string& dir, const FitCase& c, const CaseFit& cf, const std::string& scenePath,
                         const std::string& measuredPath, const FigureWriter& figures = nullptr);
+void writeFitCaseReport(const std::string& dir, const FitCase& c, const CaseFit& cf, const std::string& scenePath,
+                        const std::string& measuredPath, FigureSink& sink);
 
 }  // namespace carom

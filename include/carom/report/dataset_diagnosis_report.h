@@ -36,5 +36,8 @@ struct DatasetReportFiles {
 void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis& d, const std::vector<FitCase>& cases,
                                  const DatasetReportFiles& files, const FigureWriter& figures = nullptr,
                                  const PlotPngWriter& png = nullptr);
+// The same with every figure handed to `sink` (comparisonFigures(sink), pngCharts(sink)).
+void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis& d, const std::vector<FitCase>& cases,
+                                 const DatasetReportFiles& files, FigureSink& sink);
 
 }  // namespace carom

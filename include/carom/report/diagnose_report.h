@@ -1,7 +1,8 @@
 // The diagnosis report: DIR/report.json (verdict, ranking, ladder, localization and every
 // number), DIR/report.md (readable by itself), DIR/ladder.svg and DIR/ladder.png (RMSE per rung
-// against the noise floor, log scale; the PNG when a PNG writer is given) and the comparison reports of the first and last rung in DIR/baseline/ and DIR/final/
-// (their path overlays among their figures).
+// against the noise floor, log scale; the PNG when a PNG writer is given) and the comparison
+// reports of the first and last rung in DIR/baseline/ and DIR/final/ (their path overlays among
+// their figures). Callers hand a figure sink (report/figure_sink.h).
 #pragma once
 #include <string>
 
@@ -9,14 +10,17 @@
 
 #include "carom/diagnose/diagnose.h"
 #include "carom/report/compare_report.h"
+#include "carom/report/figure_sink.h"
 #include "carom/plot/figure.h"
 
 namespace carom {
 
 nlohmann::json diagnosisJson(const Diagnosis& d);
 
-// Writes a figure as PNG to a path (the renderer's render::writeFigurePng).
+// Writes a chart as PNG to a path: pngCharts(sink), the sink's PNG half (empty without the
+// renderer), which the diagnosis reports call beside the SVG they write.
 using PlotPngWriter = std::function<void(const plot::Figure& fig, const std::string& path)>;
+PlotPngWriter pngCharts(FigureSink& sink);
 
 // The ladder figure: RMSE (mm, log scale) of each rung, the noise floor as a labelled line.
 plot::Figure ladderFigure(const Diagnosis& d);
@@ -26,5 +30,8 @@ plot::Figure ladderFigure(const Diagnosis& d);
 void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot, const std::string& sceneFile,
                           const std::string& measuredFile, const FigureWriter& figures = nullptr,
                           const PlotPngWriter& png = nullptr);
+// The same with every figure handed to `sink` (comparisonFigures(sink), pngCharts(sink)).
+void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot, const std::string& sceneFile,
+                          const std::string& measuredFile, FigureSink& sink);
 
 }  // namespace carom

@@ -3,13 +3,18 @@
 // proportional to the bin's mean residual acceleration of rolling balls (measured minus the
 // model's rolling deceleration), a scale arrow with its value beneath the table, the uniform
 // part (the bed slope estimate) as one arrow at the table's centre on the same scale, and a ring
-// at each hotspot's centre labelled with its rank (1 = strongest evidence).
+// at each hotspot's centre labelled with its rank (1 = strongest evidence). Its text is measured
+// with the renderer's font: a build without the renderer has no table map (fieldMapPicture says
+// none).
 #pragma once
+#include <optional>
+
 #include "carom/diagnose/empirical.h"
 #include "carom/render/camera.h"
 #include "carom/render/draw_list.h"
+#include "carom/render/picture.h"
 
-namespace carom::render {
+namespace carom {
 
 // Tuning constants of the field map, each with why it has its value.
 struct FieldMapTuning {
@@ -29,8 +34,8 @@ struct FieldMapTuning {
 };
 
 struct FieldMapFigure {
-  Camera camera;  // top-down, the table above the legend
-  DrawList list;
+  render::Camera camera;  // top-down, the table above the legend
+  render::DrawList list;
   double metresPerAccel = 0.0;  // arrow length on the table per m/s^2 of residual acceleration, m / (m/s^2)
   double scaleValue = 0.0;      // the scale arrow's value, m/s^2
   int arrows = 0;               // bins drawn (one arrow each: every bin with a window)
@@ -42,8 +47,7 @@ struct FieldMapFigure {
 
 FieldMapFigure fieldMapFigure(const MotionField& field, const Model& model, const FieldMapTuning& tu = {});
 
-// Every figure of `carom empirical` as PNG in folder `dir` (docs/empirical.md): rebound_ratio,
-// field (this table map), rebound_angle, throw, deceleration .png; returns the names written.
-std::vector<std::string> writeEmpiricalFigures(const EmpiricalResult& r, const Model& model, const std::string& dir);
+// The map as a picture for the figure sink; none in a build without the renderer.
+std::optional<render::Picture> fieldMapPicture(const MotionField& field, const Model& model);
 
-}  // namespace carom::render
+}  // namespace carom

@@ -1,6 +1,7 @@
-// The figures of `carom empirical` (docs/empirical.md), as plot descriptions: no GL, no files.
-// The CLI writes them as PNG through the renderer (or as SVG in a build without it); the table
-// map of the residual acceleration is a draw list and lives in render/empirical_field_map.h.
+// The figures of `carom empirical` (docs/empirical.md), as plot descriptions (no GL), and their
+// writer, which hands them to the figure sink: PNG when carom is built with the renderer, SVG
+// without it. The table map of the residual acceleration is a draw list
+// (report/empirical_field_map.h).
 //
 // Every figure shows the measured contacts or windows as dots (with their 1-sigma error bars
 // where the measurement states one), their binned medians as larger markers, and the model's
@@ -12,6 +13,7 @@
 #include <vector>
 #include "carom/diagnose/empirical.h"
 #include "carom/plot/figure.h"
+#include "carom/report/figure_sink.h"
 
 namespace carom {
 
@@ -73,8 +75,10 @@ double modelRollingDecel(const Model& model, double v);
 // bars), the binned medians and the model's rolling deceleration.
 plot::Figure decelerationFigure(const EmpiricalResult& r, const Model& model, const EmpiricalFigureTuning& tu = {});
 
-// The four plots above as SVG files in folder `dir` (rebound_ratio, rebound_angle, throw,
-// deceleration .svg: what a build without the renderer writes); returns the names written.
-std::vector<std::string> writeEmpiricalSvgFigures(const EmpiricalResult& r, const Model& model, const std::string& dir);
+// Every figure of `carom empirical` into folder `dir` through `sink`: rebound_ratio, field (the
+// table map), rebound_angle, throw and deceleration as PNG with the renderer; without it the
+// four plots as SVG and no table map. Returns the names written, in that order.
+std::vector<std::string> writeEmpiricalFigures(FigureSink& sink, const EmpiricalResult& r, const Model& model,
+                                               const std::string& dir);
 
 }  // namespace carom

@@ -1,14 +1,15 @@
 // What `carom fit` writes beside fit.json: a report of the fit (DIR/report.md), every shot's
-// comparison report under the fitted physics (DIR/shots/NAME/), and, on request, every shot's
-// scene with its fitted strike and the fitted physics.
+// comparison report under the fitted physics (DIR/shots/NAME/, its figures through the figure
+// sink), and, on request, every shot's scene with its fitted strike and the fitted physics.
 #pragma once
 #include <string>
 #include <vector>
 
 #include "carom/diagnose/fit.h"
 #include "carom/report/compare_report.h"
+#include "carom/report/figure_sink.h"
 
-namespace carom::cli {
+namespace carom {
 
 struct FitOutputs {
   std::string reportDir;                // "" = no report
@@ -20,10 +21,8 @@ struct FitOutputs {
   std::string physicsFile;  // --physics of the fit, "" if none (named in the report)
 };
 
-// The renderer's comparison figures (none when carom is built without it).
-FigureWriter compareFigures();
-
 // The cases carry the fitted physics (fitPhysics sets it). Returns the scene files written.
-std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult& r, const std::vector<FitCase>& cases);
+std::vector<std::string> writeFitOutputs(const FitOutputs& out, const FitResult& r, const std::vector<FitCase>& cases,
+                                         FigureSink& sink);
 
-}  // namespace carom::cli
+}  // namespace carom
