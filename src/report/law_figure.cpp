@@ -1,3 +1,4 @@
+// The figure of an impact-law sweep, as a plot::FigureGrid (law_figure.h).
 #include "carom/report/law_figure.h"
 
 #include <algorithm>

@@ -3,6 +3,7 @@
 // free of the diagnosis and the reports in one module.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -79,7 +80,7 @@ TEST_CASE("the figure sink writes one file for PngOrSvg and for Png", "[report][
   CHECK(filesIn(dir) == one.size() + png.size());
 }
 
-TEST_CASE("the renderer links no diagnosis, and only the CLI and the Python module link the reports", "[report]") {
+TEST_CASE("the renderer links no diagnosis and only the CLI and the Python module link the reports", "[report]") {
   // the link graph as CMakeLists.txt wrote it beside the build
   const std::string path = std::filesystem::path(CAROM_BINARY).parent_path().string() + "/carom_modules.cmake";
   std::istringstream in(test::slurp(path));
@@ -88,7 +89,9 @@ TEST_CASE("the renderer links no diagnosis, and only the CLI and the Python modu
   for (std::string l; std::getline(in, l);) {
     std::smatch m;
     if (!std::regex_search(l, m, line)) continue;
-    std::istringstream words(m[2].str());
+    std::string list = m[2].str();  // a CMake list: names between semicolons
+    std::replace(list.begin(), list.end(), ';', ' ');
+    std::istringstream words(list);
     for (std::string w; words >> w;) deps[m[1].str()].insert(w);
   }
   REQUIRE(deps.count("render"));
