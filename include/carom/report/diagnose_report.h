@@ -17,6 +17,10 @@ namespace carom {
 
 nlohmann::json diagnosisJson(const Diagnosis& d);
 
+// The verdict explained in one sentence, with the last rung's numbers (report.md, report.json
+// and the command's output): the values of the set named, the fall of the error, the evidence.
+std::string diagnosisSentence(const Diagnosis& d);
+
 // Writes a chart as PNG to a path: pngCharts(sink), the sink's PNG half (empty without the
 // renderer), which the diagnosis reports call beside the SVG they write.
 using PlotPngWriter = std::function<void(const plot::Figure& fig, const std::string& path)>;
