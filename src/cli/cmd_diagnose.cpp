@@ -6,19 +6,14 @@
 #include "carom/core/error.h"
 #include "carom/core/parallel.h"
 #include "carom/core/atomic_file.h"
-#include "carom/diagnose/dataset_diagnosis_report.h"
-#include "cli/fit_outputs.h"
+#include "carom/report/dataset_diagnosis_report.h"
 
 #include "carom/diagnose/dataset.h"
-#include "carom/diagnose/diagnose_report.h"
+#include "carom/report/diagnose_report.h"
 #include "carom/io/scene_writer.h"
 #include "carom/diagnose/tuning.h"
 #include "carom/io/scene_json.h"
 #include "cli/commands.h"
-#ifdef CAROM_HAVE_RENDER
-#include "carom/render/compare_figures.h"
-#include "carom/render/figure_png.h"
-#endif
 #include "cli/lists.h"
 
 #include <fstream>
@@ -133,12 +128,8 @@ int runDatasetDiagnosis(const DiagnoseCliOptions& o) {
     files.scenePaths.push_back((shot / "scene.json").string());
     files.measuredPaths.push_back((shot / "measured.csv").string());
   }
-#ifdef CAROM_HAVE_RENDER
-  writeDatasetDiagnosisReport(report.str(), d, cases, files, compareFigures(),
-                              [](const plot::Figure& f, const std::string& path) { render::writeFigurePng(f, path); });
-#else
-  writeDatasetDiagnosisReport(report.str(), d, cases, files, compareFigures());
-#endif
+  FigureSink sink;
+  writeDatasetDiagnosisReport(report.str(), d, cases, files, sink);
   report.commit();
   std::printf("%zu shots, %d folds, noise floor %.2f mm\n", cases.size(), d.folds, d.noiseFloor * 1e3);
   std::printf("ladder (median cue-ball RMSE, in sample / choice folds' validation):\n");
@@ -188,12 +179,8 @@ int runDiagnose(const DiagnoseCliOptions& o) {
     opt.fit.initial.hold = std::make_shared<const InitialFit>(sceneStrikeFit(scene, shot, true));
   }
   const Diagnosis d = diagnose(shot, opt);
-#ifdef CAROM_HAVE_RENDER
-  writeDiagnosisReport(report.str(), d, shot, o.scene, o.measured, render::drawCompareFigures,
-                       [](const plot::Figure& f, const std::string& path) { render::writeFigurePng(f, path); });
-#else
-  writeDiagnosisReport(report.str(), d, shot, o.scene, o.measured);
-#endif
+  FigureSink sink;
+  writeDiagnosisReport(report.str(), d, shot, o.scene, o.measured, sink);
   // fit.json of the last rung, as carom fit writes it: `fit --physics` and `compare --physics` hold it
   if (!d.ladder.empty()) {
     std::vector<FitCase> final = {shot};

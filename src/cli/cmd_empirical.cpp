@@ -12,13 +12,10 @@
 #include "carom/core/error.h"
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/empirical.h"
-#include "carom/diagnose/empirical_figures.h"
+#include "carom/report/empirical_figures.h"
 #include "carom/io/scene_json.h"
 #include "cli/commands.h"
 #include "cli/lists.h"
-#ifdef CAROM_HAVE_RENDER
-#include "carom/render/empirical_field_map.h"
-#endif
 
 namespace carom::cli {
 namespace {
@@ -62,11 +59,8 @@ int runEmpirical(const EmpiricalCliOptions& o) {
   StagedFolder staged(o.out);
   std::vector<std::string> figures;
   writeEmpirics(r, cases.front().model, staged.str());
-#ifdef CAROM_HAVE_RENDER
-  figures = render::writeEmpiricalFigures(r, cases.front().model, staged.str());
-#else
-  figures = writeEmpiricalSvgFigures(r, cases.front().model, staged.str());
-#endif
+  FigureSink sink;
+  figures = writeEmpiricalFigures(sink, r, cases.front().model, staged.str());
   staged.commit();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -129,9 +123,8 @@ int runEmpirical(const EmpiricalCliOptions& o) {
   std::string list;
   for (const std::string& name : figures) list += (list.empty() ? "" : ", ") + name;
   std::printf("figures: %s\n", list.c_str());
-#ifndef CAROM_HAVE_RENDER
-  std::printf("  built without the renderer: the figures are SVG, and field.png (the table map) is not drawn\n");
-#endif
+  if (!FigureSink::drawsPng())
+    std::printf("  built without the renderer: the figures are SVG, and field.png (the table map) is not drawn\n");
   std::printf("wrote %s\n", o.out.c_str());
   return 0;
 }

@@ -1,4 +1,5 @@
-#include "carom/diagnose/law_figure.h"
+// The figure of an impact-law sweep, as a plot::FigureGrid (law_figure.h).
+#include "carom/report/law_figure.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "carom/diagnose/dataset_diagnosis.h"
-#include "carom/diagnose/diagnose_report.h"
-#include "carom/diagnose/report.h"
+#include "carom/report/diagnose_report.h"
+#include "carom/report/compare_report.h"
 #include "carom/plot/figure.h"
 
 namespace carom {
@@ -40,5 +40,8 @@ struct DatasetReportFiles {
 void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis& d, const std::vector<FitCase>& cases,
                                  const DatasetReportFiles& files, const FigureWriter& figures = nullptr,
                                  const PlotPngWriter& png = nullptr);
+// The same with every figure handed to `sink` (comparisonFigures(sink), pngCharts(sink)).
+void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis& d, const std::vector<FitCase>& cases,
+                                 const DatasetReportFiles& files, FigureSink& sink);
 
 }  // namespace carom
