@@ -11,7 +11,9 @@
 // (estimate - truth) / sigma of vin, vout (per component), e and mu (sliding readings).
 //
 //   empirical_contacts [--shots N] [--seed S] [--balls 1|2] [--csv FILE] [--effect SPEC]...
-//                      [--cloth-penalty X] [--window S] [--no-locate]
+//                      [--cloth-penalty X] [--window S] [--no-locate] [--only COND] [--misses]
+// (--only: one condition, by its name in the table; --misses: every true contact not read
+// "good", with its reading, on stderr)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -84,12 +86,16 @@ int main(int argc, char** argv) {
   std::string csv;
   EmpiricalTuning tune;
   std::vector<HiddenEffect> hidden;  // switched on in the data only (the analysis keeps the preset)
+  std::string only;
+  bool misses = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--shots") && i + 1 < argc) shots = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = std::strtoull(argv[++i], nullptr, 10);
     else if (!std::strcmp(argv[i], "--balls") && i + 1 < argc) balls = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
     else if (!std::strcmp(argv[i], "--no-locate")) tune.locateSpan = 0.0;
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    else if (!std::strcmp(argv[i], "--misses")) misses = true;
     else if (!std::strcmp(argv[i], "--window") && i + 1 < argc) tune.contactWindow = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--line-sigma") && i + 1 < argc) tune.contactLineSigma = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--cloth-penalty") && i + 1 < argc) tune.clothScalePenalty = std::atof(argv[++i]);
@@ -116,6 +122,7 @@ int main(int argc, char** argv) {
     eo.strikeBall = sc.strike ? sc.strike->ball : -1;
     const Simulation truth = simulate(tsc.model, tsc.struck(), eo);
     for (const Condition& cd : conds) {
+      if (!only.empty() && only != cd.name) continue;
       SynthOptions so;
       so.fps = cd.fps, so.noise = cd.noise, so.seed = seed * 1000 + std::uint64_t(s);
       if (cd.tracking) so.round = 0.001, so.minMove = 0.002;
@@ -184,6 +191,24 @@ int main(int argc, char** argv) {
             if (!truthSticks && std::isfinite(k.mu) && !k.muLower && k.muSigma > 0)
               r.pullMu = (k.mu - muTrue) / k.muSigma;
           }
+        }
+        if (misses && (!r.good || std::abs(r.pullE) > 5.0) && r.speedIn >= 0.2) {
+          std::fprintf(stderr, "miss %s shot %d t %.4f cushion %d vn %.3f: in (%.4f %.4f) out (%.4f %.4f) w (%.1f %.1f %.1f) slip in %.4f",
+                       cd.name, s, ev.t, int(ev.cushion), r.vnIn, vin.x(), vin.y(), vout.x(), vout.y(), b0.w.x(),
+                       b0.w.y(), b0.w.z(), std::hypot(vin.x() - sc.model.ball.R * b0.w.y(), vin.y() + sc.model.ball.R * b0.w.x()));
+          if (best)
+            std::fprintf(stderr,
+                         "\n   read t %+.4f in (%.4f %.4f) s %.4f n %d out (%.4f %.4f) s %.4f n %d corner %d flag '%s' "
+                         "cloth %.1f e %.3f (%.3f) win (%.1f %.1f %.1f)",
+                         best->t - ev.t, best->in.v.x(), best->in.v.y(), best->in.sigma, best->in.samples,
+                         best->out.v.x(), best->out.v.y(), best->out.sigma, best->out.samples, best->corner,
+                         best->flag.c_str(), e.clothScale, best->e, best->eSigma, best->wIn.x(), best->wIn.y(),
+                         best->wIn.z());
+          std::fprintf(stderr, "\n   events:");
+          for (const Event& o : truth.events)
+            if ((o.ball == ev.ball || o.other == ev.ball) && std::abs(o.t - ev.t) < 0.6)
+              std::fprintf(stderr, " %s@%+.3f", eventTypeName(o.type), o.t - ev.t);
+          std::fprintf(stderr, "\n");
         }
         rows.push_back(r);
       }

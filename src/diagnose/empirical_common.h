@@ -43,10 +43,12 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
                                          const std::vector<Event>& events, const Model& model, double sigma,
                                          const EmpiricalTuning& tu, std::vector<CornerSide>* corners = nullptr);
 
-// stage 1 (empirical_contacts.cpp): one measured contact; `all` = every detected event of the shot
+// stage 1 (empirical_contacts.cpp): one measured contact; `all` = every detected event of the shot;
+// `joint` false: each side held to the located point on its own (cheaper; what the choice of the
+// shot's cloth compares), true: both sides read at once with the contact time refined
 MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
                                              const Model& model, double sigma, const EmpiricalTuning& tu,
-                                             const CornerSide& corner = {});
+                                             const CornerSide& corner = {}, bool joint = true);
 // the model's outgoing velocity and Han's law inverted for contact k with its incoming spin k.wIn
 void predictCushionContact(const Model& model, MeasuredCushionContact& k, const EmpiricalTuning& tu);
 // k.flag from its readings: `side` (a side without a velocity), `ratio` (the normal rebound ratio

@@ -163,6 +163,156 @@ void invertCushion(const Model& model, MeasuredCushionContact& k, const Vec2& n,
   k.eSigma = std::max(0.5 * (eHi - eLo), 0.005);
 }
 
+// Both sides of a cushion contact read at once. The centre does not jump at an impact: the
+// incoming and the outgoing path meet at one point P at the contact time tc, and P lies on the
+// contact line (to `contactLineSigma`: the nose as the table gives it). For a trial tc each side
+// is fitted on its own (fitContactSide, P free), which gives its velocity and where it puts the
+// centre at tc with that point's marginalised 1-sigma; the joint cost is both sides' residuals
+// plus the disagreement of the two points and the line (chi^2 per axis, in noise variances).
+// tc is searched on a grid of a quarter spacing (at most 0.5 ms) around the located time, the
+// samples fixed (their union) so the costs compare. At the best tc each side is refitted held to
+// the point the other side and the line give: a slow rebound's outgoing velocity rests on where
+// its slide began (an error of 1 mm in that point is 0.014 m/s at a 0.07 s slide), and the
+// incoming side, a long straight roll, puts it there to a fraction of a millimetre, where the
+// located point (quadratic sides, the line taken as exact) and a one-noise-sigma slack along the
+// cushion did not. The contact time's own uncertainty (the weighted spread of tc over the grid)
+// is carried into each side's sigma by refitting at tc -+ that spread (its point moved with the
+// other side's velocity): at 50 Hz a millisecond of tc is 2 mm of a 2 m/s ball.
+struct JointSides {
+  bool ok = false;
+  double t = 0.0;
+  Vec2 p = Vec2::Zero();
+  SideVelocity in, out;
+};
+
+// the product of Gaussians on one axis: (mean, sigma) of the means m with sigmas sg, and the
+// chi^2 of their disagreement
+struct Combined {
+  double mean = 0.0, sigma = INFINITY, chi2 = 0.0;
+};
+Combined combine(std::initializer_list<std::pair<double, double>> parts) {
+  Combined c;
+  double W = 0.0, S = 0.0;
+  for (const auto& [m, sg] : parts)
+    if (std::isfinite(sg) && sg > 0.0) W += 1.0 / (sg * sg), S += m / (sg * sg);
+  if (!(W > 0.0)) return c;
+  c.mean = S / W, c.sigma = 1.0 / std::sqrt(W);
+  for (const auto& [m, sg] : parts)
+    if (std::isfinite(sg) && sg > 0.0) c.chi2 += (m - c.mean) * (m - c.mean) / (sg * sg);
+  return c;
+}
+
+SideVelocity asSide(const LocalFit& f, const EmpiricalTuning& tu) {
+  SideVelocity sv;
+  if (!f.ok || f.n < tu.minContactSamples) return sv;
+  sv.ok = true, sv.v = f.v, sv.sigma = f.sigmaV, sv.samples = f.n, sv.rss = f.rms * f.rms * 2.0 * f.n;
+  return sv;
+}
+
+JointSides jointSides(const Track& tr, double t0, double lo, double hi, const Vec2& line, const Vec2& n, double sigma,
+                      const Model& model, const EmpiricalTuning& tu, const NoseCtx& nose, double spacing) {
+  JointSides js;
+  std::vector<TrackSample> all;
+  for (const TrackSample& x : tr.samples)
+    if (x.t >= lo && x.t <= hi && offTheNose(x, &nose)) all.push_back(x);
+  const int nAx = n.x() != 0.0 ? 0 : 1;  // the table axis across the cushion
+  const double s2 = std::max(sigma, 1e-4) * std::max(sigma, 1e-4);
+  auto fitSide = [&](double tc, bool after, const Vec2* anchor, const Vec2& anchorSigma) {
+    std::vector<TrackSample> s;
+    for (const TrackSample& x : all)
+      if (after ? x.t > tc : x.t < tc) s.push_back(x);
+    return fitContactSide(s, tc, sigma, model.slideDecel(), model.rollDecel(), after, tu.clothScalePenalty, anchor,
+                          anchorSigma, tu.clothScale);
+  };
+  // where the line and one side put the centre at tc, per axis, for the other side's anchor
+  auto anchorFrom = [&](const LocalFit& f, Vec2& m, Vec2& sg) {
+    for (int a = 0; a < 2; ++a) {
+      const Combined c = a == nAx ? combine({{f.p[a], f.pSigma[a]}, {line[a], tu.contactLineSigma}})
+                                  : combine({{f.p[a], f.pSigma[a]}});
+      m[a] = c.mean, sg[a] = c.sigma;
+    }
+  };
+  struct Trial {
+    double tc, cost;
+  };
+  std::vector<Trial> grid;
+  auto jointCost = [&](double tc) -> double {
+    const LocalFit fi = fitSide(tc, false, nullptr, Vec2::Zero()), fo = fitSide(tc, true, nullptr, Vec2::Zero());
+    if (!fi.ok || !fo.ok || fi.n < tu.minContactSamples || fo.n < tu.minContactSamples) return INFINITY;
+    double chi2 = 0.0;
+    for (int a = 0; a < 2; ++a)
+      chi2 += (a == nAx ? combine({{fi.p[a], fi.pSigma[a]}, {fo.p[a], fo.pSigma[a]}, {line[a], tu.contactLineSigma}})
+                        : combine({{fi.p[a], fi.pSigma[a]}, {fo.p[a], fo.pSigma[a]}}))
+                  .chi2;
+    return fi.rms * fi.rms * 2.0 * fi.n + fo.rms * fo.rms * 2.0 * fo.n + s2 * chi2;
+  };
+  // the grid, widened while its least cost lies on an edge
+  const double step = std::min(0.25 * spacing, 5e-4);
+  int kLo = -4, kHi = 4;
+  for (int k = kLo; k <= kHi; ++k) grid.push_back({t0 + k * step, jointCost(t0 + k * step)});
+  for (int widen = 0; widen < 8; ++widen) {
+    const auto best = std::min_element(grid.begin(), grid.end(), [](const Trial& a, const Trial& b) { return a.cost < b.cost; });
+    if (!std::isfinite(best->cost)) return js;
+    if (best == grid.begin()) {
+      for (int k = 1; k <= 4; ++k) grid.insert(grid.begin(), {t0 + (kLo - k) * step, jointCost(t0 + (kLo - k) * step)});
+      kLo -= 4;
+    } else if (best == grid.end() - 1) {
+      for (int k = 1; k <= 4; ++k) grid.push_back({t0 + (kHi + k) * step, jointCost(t0 + (kHi + k) * step)});
+      kHi += 4;
+    } else {
+      break;
+    }
+  }
+  size_t bi = 0;
+  for (size_t g = 0; g < grid.size(); ++g)
+    if (grid[g].cost < grid[bi].cost) bi = g;
+  if (bi == 0 || bi + 1 == grid.size()) return js;
+  // the best time refined by a parabola, and the spread of tc the costs allow
+  double tc = grid[bi].tc;
+  {
+    const double cm = grid[bi - 1].cost, c0 = grid[bi].cost, cp = grid[bi + 1].cost, den = cm - 2.0 * c0 + cp;
+    if (std::isfinite(cm) && std::isfinite(cp) && den > 0.0) tc += std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5) * step;
+  }
+  double W = 0.0, m1 = 0.0, m2 = 0.0;
+  for (const Trial& g : grid)
+    if (std::isfinite(g.cost)) {
+      const double w = std::exp(-0.5 * (g.cost - grid[bi].cost) / s2);
+      W += w, m1 += w * g.tc, m2 += w * g.tc * g.tc;
+    }
+  // (a grid of one point's width carries the step's own uniform spread)
+  const double sigmaT = std::sqrt(std::max(m2 / W - (m1 / W) * (m1 / W), 0.0) + step * step / 12.0);
+  // each side held to the point the other side and the line give
+  const LocalFit fi = fitSide(tc, false, nullptr, Vec2::Zero()), fo = fitSide(tc, true, nullptr, Vec2::Zero());
+  if (!fi.ok || !fo.ok) return js;
+  Vec2 mIn, sIn, mOut, sOut;
+  anchorFrom(fo, mIn, sIn);
+  anchorFrom(fi, mOut, sOut);
+  const LocalFit in = fitSide(tc, false, &mIn, sIn), out = fitSide(tc, true, &mOut, sOut);
+  js.in = asSide(in, tu), js.out = asSide(out, tu);
+  if (!js.in.ok || !js.out.ok) return js;
+  // the contact time's uncertainty: both sides refitted at tc -+ sigmaT, each anchor moved with
+  // the other side's velocity over that time
+  Vec2 dIn = Vec2::Zero(), dOut = Vec2::Zero();
+  for (int sgn : {-1, 1}) {
+    const double dt = sgn * sigmaT;
+    const Vec2 aIn = mIn + out.v * dt, aOut = mOut + in.v * dt;
+    const LocalFit ti = fitSide(tc + dt, false, &aIn, sIn), to = fitSide(tc + dt, true, &aOut, sOut);
+    if (ti.ok) dIn += 0.5 * sgn * (ti.v - in.v);
+    if (to.ok) dOut += 0.5 * sgn * (to.v - out.v);
+  }
+  js.in.sigma = std::hypot(js.in.sigma, dIn.cwiseAbs().maxCoeff());
+  js.out.sigma = std::hypot(js.out.sigma, dOut.cwiseAbs().maxCoeff());
+  js.t = tc;
+  Vec2 p;
+  for (int a = 0; a < 2; ++a)
+    p[a] = (a == nAx ? combine({{fi.p[a], fi.pSigma[a]}, {fo.p[a], fo.pSigma[a]}, {line[a], tu.contactLineSigma}})
+                     : combine({{fi.p[a], fi.pSigma[a]}, {fo.p[a], fo.pSigma[a]}}))
+               .mean;
+  js.p = p;
+  js.ok = true;
+  return js;
+}
+
 // neighbouring contact times of `ball` around t (any kind), for the windows
 void neighbours(const std::vector<Event>& ev, int ball, double t, double& prev, double& next) {
   prev = -1e300, next = 1e300;
@@ -176,7 +326,7 @@ void neighbours(const std::vector<Event>& ev, int ball, double t, double& prev, 
 
 MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, const std::vector<Event>& all,
                                              const Model& model, double sigma, const EmpiricalTuning& tu,
-                                             const CornerSide& corner) {
+                                             const CornerSide& corner, bool joint) {
   MeasuredCushionContact k;
   k.t = ev.t;
   k.ball = ev.ball;
@@ -198,12 +348,20 @@ MeasuredCushionContact measureCushionContact(const Track& tr, const Event& ev, c
   const double along = tu.contactAnchor * std::max(sigma, 1e-4);
   const Vec2 as = n.x() != 0.0 ? Vec2(tu.contactLineSigma, along) : Vec2(along, tu.contactLineSigma);
   // a corner's middle side is the corner fit's; the side away from the corner is fitted as any
-  // (its guard against the partner, on the other side, does not cut it)
+  // (its guard against the partner, on the other side, does not cut it). Otherwise both sides
+  // are read at once (jointSides), unless `joint` is off (the cloth choice compares residuals only)
   k.corner = corner.corner;
-  k.in = corner.in.ok ? corner.in : sideVelocity(tr, lo, k.t - 1e-9, k.t, sigma, model, tu, &nose, &fin, &anchor, as);
-  k.out = corner.out.ok ? corner.out
-                        : sideVelocity(tr, k.t + 1e-9, hi, k.t, sigma, model, tu, &nose, &fout, &anchor, as);
-  k.p = tr.positionAt(k.t);
+  JointSides js;
+  if (joint && !corner.in.ok && !corner.out.ok)
+    js = jointSides(tr, k.t, lo, hi, anchor, n, sigma, model, tu, nose, spacing);
+  if (js.ok) {
+    k.t = js.t, k.in = js.in, k.out = js.out;
+  } else {
+    k.in = corner.in.ok ? corner.in : sideVelocity(tr, lo, k.t - 1e-9, k.t, sigma, model, tu, &nose, &fin, &anchor, as);
+    k.out = corner.out.ok ? corner.out
+                          : sideVelocity(tr, k.t + 1e-9, hi, k.t, sigma, model, tu, &nose, &fout, &anchor, as);
+  }
+  k.p = js.ok ? js.p : tr.positionAt(k.t);
   k.p -= n * contactDistance(model, ev.cushion, k.p);
   k.diamond = model.table.diamond(ev.cushion, k.p);
   if (!k.in.ok || !k.out.ok) {

@@ -86,7 +86,7 @@ ShotEmpirics measureShot(const FitCase& c, const EmpiricalTuning& tu, const Stri
           continue;
         }
         const MeasuredCushionContact k =
-            empirical::measureCushionContact(*tr, events[i], events, c.model, out.sigma, tuc, corners[i]);
+            empirical::measureCushionContact(*tr, events[i], events, c.model, out.sigma, tuc, corners[i], false);
         if (!k.in.ok || !k.out.ok) all[i] = false;
         rss[j][i] = (corners[i].in.ok ? 0.0 : k.in.rss) + (corners[i].out.ok ? 0.0 : k.out.rss);
       }

@@ -126,7 +126,11 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   std::vector<Vec2> known(s.size());
   // every trial's cost and velocity, for the profile of the velocity over direction, cloth scale
   // and switch time (which trade with it: the straight-line error alone is several times too small)
-  std::vector<std::pair<double, Vec2>> tried;
+  struct Tried {
+    double cost;
+    Vec2 v, p;
+  };
+  std::vector<Tried> tried;
   tried.reserve(1 + 5 * 48 * switches.size() + 17);  // the trials below
   auto trial = [&](double phi, double scale, double tauS) {
     const Vec2 aSlide = scale * slideDecel * Vec2(std::cos(phi), std::sin(phi));
@@ -136,7 +140,7 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
     Vec2 p, v;
     const double rss = linearFit(s, tau, known, p, v, a0, w);
     const double cost = rss + (fixedScale <= 0.0 && scale != 0.0 && scale != 1.0 ? price : 0.0);
-    tried.push_back({cost, v});
+    tried.push_back({cost, v, p});
     if (cost < bestCost) {
       bestCost = cost, bestRss = rss, bestPhi = phi, bestScale = scale, bestSwitch = tauS;
       best.p = p, best.v = v, best.a = aNear;
@@ -159,6 +163,11 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   for (double t : tau) st += t, stt += t * t;
   const double n = double(s.size()), var = stt - st * st / (n + std::min(w[0], w[1]));
   best.sigmaV = var > 0 ? std::max(sigma, 1e-5) / std::sqrt(var) : 0.0;
+  // ... and the position's at tRef, per axis (the anchor's weight counts as samples there)
+  for (int a = 0; a < 2; ++a) {
+    const double den = (n + w[a]) * stt - st * st;
+    best.pSigma[a] = den > 0 ? std::max(sigma, 1e-5) * std::sqrt(stt / den) : INFINITY;
+  }
   // the velocity's error over the slide's direction, cloth scale and switch time marginalised
   // rather than profiled: each trial weighs exp(-(cost - best) / (2 sigma^2)) (a flat prior over
   // the grid); the weighted spread about the weighted mean, and the mean's distance from the
@@ -170,16 +179,21 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   {
     const double s2 = std::max(sigma, 1e-5) * std::max(sigma, 1e-5);
     double W = 0.0;
-    Vec2 mean = Vec2::Zero(), m2 = Vec2::Zero();
-    for (const auto& [c, v] : tried) {
-      const double wt = std::exp(-0.5 * (c - bestCost) / s2);
-      W += wt, mean += wt * v;
+    Vec2 mean = Vec2::Zero(), m2 = Vec2::Zero(), pMean = Vec2::Zero(), p2 = Vec2::Zero();
+    for (const Tried& x : tried) {
+      const double wt = std::exp(-0.5 * (x.cost - bestCost) / s2);
+      W += wt, mean += wt * x.v, pMean += wt * x.p;
     }
     if (W > 0.0) {
-      mean /= W;
-      for (const auto& [c, v] : tried) m2 += std::exp(-0.5 * (c - bestCost) / s2) * (v - mean).cwiseAbs2();
-      m2 /= W;
+      mean /= W, pMean /= W;
+      for (const Tried& x : tried) {
+        const double wt = std::exp(-0.5 * (x.cost - bestCost) / s2);
+        m2 += wt * (x.v - mean).cwiseAbs2(), p2 += wt * (x.p - pMean).cwiseAbs2();
+      }
+      m2 /= W, p2 /= W;
       best.sigmaV = std::sqrt(best.sigmaV * best.sigmaV + (m2 + (mean - best.v).cwiseAbs2()).maxCoeff());
+      best.pSigma =
+          (best.pSigma.cwiseAbs2() + p2 + (pMean - best.p).cwiseAbs2()).cwiseSqrt();
     }
   }
   best.rms = std::sqrt(bestRss / (2.0 * n));
@@ -188,7 +202,7 @@ LocalFit fitContactSide(const std::vector<TrackSample>& s, double tRef, double s
   // the samples' degrees of freedom), so its sigma says what the misfit costs
   const double dof = std::max(2.0 * n - 4.0, 1.0);
   const double birge = std::sqrt(std::max(bestRss, 0.0) / dof) / std::max(sigma, 1e-5);
-  if (birge > 1.0) best.sigmaV *= birge;
+  if (birge > 1.0) best.sigmaV *= birge, best.pSigma *= birge;
   best.ok = std::isfinite(best.v.x()) && std::isfinite(best.v.y());
   return best;
 }

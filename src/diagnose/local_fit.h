@@ -19,7 +19,10 @@ struct LocalFit {
   double sigmaP = 0.0, sigmaV = 0.0, sigmaA = 0.0;            // 1-sigma per component
   int n = 0;                                                  // samples used
   double rms = 0.0;                                           // RMS residual per component, m
+  // fitContactSide: 1-sigma of p per table axis (x, y), m, with the searched slides marginalised
+  Vec2 pSigma = Vec2::Zero();
 };
+
 
 // Samples with t in [t0, t1] for which `keep` (if given) is true.
 LocalFit fitLocal(const Track& tr, double t0, double t1, double tRef, double sigma, const Vec2& aPrior, double aSigma,

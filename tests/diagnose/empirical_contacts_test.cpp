@@ -184,3 +184,46 @@ TEST_CASE("empirical: a dip hidden with bed_dip is a hotspot at its place with i
   CHECK(std::hypot(h.x - 1.60, h.y - 0.55) < 0.15);
   CHECK(h.depth == Approx(0.0015).epsilon(0.3));
 }
+
+TEST_CASE("empirical: slow rebounds read from the point where both sides meet (600 fps, 1 mm)", "[diagnose][empirical]") {
+  // six contacts of the contact table (bench/empirical_contacts.cpp --seed 7, shots 3, 6, 12, 20,
+  // 22, 37) leaving the cushion at 0.13-0.21 m/s, each side then held to the located point with a
+  // noise sigma of slack along the cushion: every outgoing velocity 2-3 deg or 3.8-4.1 % off (a
+  // 1 mm error in where a 0.07 s slide began is 0.014 m/s). Read from the point the incoming roll
+  // and the contact line give, at the time the joint cost of both sides puts it
+  const struct {
+    double x, y, speed, aim;
+    const char* cp;
+    int shot;
+    double t;
+  } cases[] = {{0.8506, 1.0659, 3.113, 357.71, "R", 3, 7.7703},  {1.2701, 0.2155, 2.639, 97.51, "C", 6, 4.0267},
+               {0.4056, 0.8869, 1.472, 191.81, "RF", 12, 4.8882}, {0.2993, 0.2068, 2.337, 300.63, "D", 20, 4.6495},
+               {2.3144, 0.2223, 2.074, 233.10, "LF", 22, 5.2499}, {1.1635, 0.8130, 1.250, 91.47, "RD", 37, 3.6032}};
+  int good = 0;
+  for (const auto& cs : cases) {
+    const Scene sc = parseScene(shotScene(cs.x, cs.y, cs.speed, cs.aim, cs.cp), "test.json");
+    EvolveOptions eo;
+    eo.strikeBall = sc.strike->ball;
+    const Simulation truth = simulate(sc.model, sc.struck(), eo);
+    SynthOptions so;
+    so.fps = 600.0, so.noise = 0.001, so.seed = 7000 + std::uint64_t(cs.shot);
+    FitCase c;
+    c.name = "shot";
+    c.model = sc.model;
+    c.before = sc.initial;
+    c.measured = synthesize(sc.model, truth, so);
+    const ShotEmpirics e = measureShot(c, {}, &*sc.strike);
+    for (const Event& ev : truth.events) {
+      if (ev.type != EventType::BallCushion || std::abs(ev.t - cs.t) > 1e-3) continue;
+      const Vec2 vin = truth.stateBefore(sc.model, ev.ball, ev.t).v, vout = truth.stateAt(sc.model, ev.ball, ev.t).v;
+      for (const MeasuredCushionContact& k : e.cushions) {
+        if (k.cushion != ev.cushion || std::abs(k.t - ev.t) > 0.1) continue;
+        INFO("shot " << cs.shot << ": out " << k.out.v.transpose() << " (truth " << vout.transpose() << ")");
+        const bool ok = k.in.ok && k.out.ok && std::abs(k.t - ev.t) < 0.005 && close(k.in.v, vin) && close(k.out.v, vout);
+        CHECK(ok);
+        good += ok;
+      }
+    }
+  }
+  CHECK(good == 6);
+}
