@@ -5,11 +5,11 @@
 // cloth in the fit (fitContactSide, local_fit.h): before the contact the ball rolls up to it and
 // may have slid earlier, after it the ball slides at mu g in a direction the data choose and
 // then rolls. Samples on the nose (closer than `noseGuard` to the contact line within a frame of
-// the contact) are left out. The contact time is refined once: the mean of where the incoming
-// and outgoing fits cross the contact line. Then the sides are joined: the better-read side
-// gives the time it reaches the contact line and its point there, and the other is refitted
-// through that point (the centre does not jump at an impact; without the pin the outgoing slide's
-// direction and length traded with the velocity). A ball with no sample for two spacings before a
+// the contact) are left out. Both sides of a cushion contact are read at once (jointSides):
+// they meet at one point at the contact time, which the joint cost of both sides and the contact
+// line places, and each side is refitted held to the point the other side gives (the centre does
+// not jump at an impact; without the pin the outgoing slide's direction and length traded with
+// the velocity). A ball with no sample for two spacings before a
 // ball-ball contact was at rest (the tracker keeps a point only when the ball moved).
 // Failure modes: two contacts closer than the guard (a corner) leave too few samples and give
 // no velocity; a slow rebound (under about 0.3 m/s) slides through most of its window and its

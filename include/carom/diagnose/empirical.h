@@ -93,8 +93,10 @@ struct EmpiricalTuning {
   // least sliding contacts (values of mu, not bounds) for a measured mu(theta): with fewer the
   // censored fit rests on one or two points and the bounds, and --fit keeps Han's Eq. 27
   int muMinSliding = 4;
-  // both sides of a cushion contact are held to pass through its point on the contact line at
-  // its time (locateCushionContacts), with this many noise sigmas of slack along the cushion
+  // a side fitted on its own (the cloth choice, a corner's outer side) is held to pass through
+  // the contact's located point (locateCushionContacts) with this many noise sigmas of slack
+  // along the cushion (both sides read at once meet at the point the incoming side, the outgoing
+  // side and the contact line give)
   double contactAnchor = 1.0;
   // ... and this slack across it, m: the contact line lies R from the nose, which the table
   // gives (a real cushion's nose and the tracker's homography are good to about this)
