@@ -166,14 +166,14 @@ double displacement(const Model& ma, const Simulation& a, const Model& mb, const
 
 // mean distance of a constant rail restitution or friction to Han's Eq. 26 / 27 over the
 // cushion impacts of `shot` (under the preset's physics)
-double railGap(const std::string& param, double value, const Model& model, const Simulation& shot) {
+double railGap(HanRailLaw hanLaw, double value, const Model& model, const Simulation& shot) {
   double sum = 0.0;
   int n = 0;
   for (const Event& e : shot.events) {
     if (e.type != EventType::BallCushion) continue;
     const Vec2 v = shot.stateBefore(model, e.ball, e.t).v;
     const double vn = e.speed, vt = std::sqrt(std::max(0.0, v.squaredNorm() - vn * vn));
-    const double law = param == "e_rail" ? hanRailRestitution(vn) : hanRailFriction(std::atan2(vt, std::max(vn, 0.0)));
+    const double law = hanRailLaw(hanLaw, vn, vt);
     sum += std::abs(value - law);
     ++n;
   }
@@ -311,8 +311,9 @@ BatteryCase makeBatteryCase(int index, const BatteryOptions& opt) {
       least = std::min(least, d);
       if (!(d >= visible)) shows = false;
       const BatteryEffect& e = *effects[k];
-      if (std::string(e.param) == "e_rail" || std::string(e.param) == "mu_rail")
-        if (railGap(e.param, hidden[k].params[0].second, sc.model, base) < e.margin) shows = false;
+      const BaselineParam* b = e.law[0] ? nullptr : findBaselineParam(e.param);
+      if (b && b->nanLaw != HanRailLaw::None)
+        if (railGap(b->nanLaw, hidden[k].params[0].second, sc.model, base) < e.margin) shows = false;
     }
     if (!shows) continue;
 

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 #include "carom/core/error.h"
 #include "carom/core/format.h"
+#include "carom/core/units.h"
 #include "carom/diagnose/align.h"
 #include "carom/diagnose/detect_events.h"
 #include "carom/diagnose/noise.h"
@@ -15,7 +15,6 @@
 
 namespace carom {
 namespace {
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 bool involves(const Event& e, int b) { return e.ball == b || (e.type == EventType::BallBall && e.other == b); }
 bool isImpact(const Event& e) { return e.type == EventType::BallBall || e.type == EventType::BallCushion; }
@@ -53,7 +52,7 @@ Vec2 simVelocity(const Model& model, const Simulation& shot, int ball, double t0
 }
 
 double signedAngle(const Vec2& from, const Vec2& to) {
-  return std::atan2(from.x() * to.y() - from.y() * to.x(), from.dot(to)) * kDeg;
+  return std::atan2(from.x() * to.y() - from.y() * to.x(), from.dot(to)) * kDegPerRad;
 }
 }  // namespace
 

@@ -34,15 +34,6 @@ bool lineFit(const Track& tr, double t0, double t1, Vec2& v, Vec2& pRef, double 
   return true;
 }
 
-// median time between samples of a track, s (0.02 when too few)
-double medianSpacing(const Track& tr) {
-  std::vector<double> d;
-  for (size_t i = 1; i < tr.samples.size(); ++i) d.push_back(tr.samples[i].t - tr.samples[i - 1].t);
-  if (d.empty()) return 0.02;
-  std::nth_element(d.begin(), d.begin() + long(d.size() / 2), d.end());
-  return std::max(d[d.size() / 2], 1e-4);
-}
-
 // the centre at t, reading a long gap as rest: trackers that keep a point only when the ball has
 // moved leave a ball at rest without samples, so across a gap longer than two spacings the ball
 // stays where it was until one spacing before the next sample

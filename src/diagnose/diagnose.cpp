@@ -15,10 +15,6 @@
 
 namespace carom {
 namespace {
-// every parameter a scene can set that the data can show (g is known; cue_mass and e_tip only
-// change the strike, which is fitted)
-constexpr const char* kParamCandidates[] = {"mu_cloth", "M_R", "M_z", "e_ball", "eps", "e_rail", "mu_rail"};
-
 bool lawIsOn(const Model& m, const Law* l) {
   for (const ActiveLaw& a : m.laws)
     if (a.law == l) return true;
@@ -29,15 +25,16 @@ bool kindReplaced(const Model& m, LawKind k) {
     if (a.law && a.law->kind == k) return true;
   return false;
 }
-// the impact rule a candidate changes ("" for none)
-std::string impactGroup(const std::string& name) {
-  if (name == "e_rail" || name == "mu_rail") return "cushion";
+// the impact rule a candidate changes (a baseline parameter's row, a law's kind)
+ImpactGroup impactGroup(const std::string& name) {
+  if (const BaselineParam* b = findBaselineParam(name)) return b->group;
   const Law* l = findLaw(name);
-  if (!l) return "";
-  if (l->kind == LawKind::CushionImpact) return "cushion";
-  if (l->kind == LawKind::BallImpact) return "ball";
-  return "";
+  if (!l) return ImpactGroup::None;
+  if (l->kind == LawKind::CushionImpact) return ImpactGroup::Cushion;
+  if (l->kind == LawKind::BallImpact) return ImpactGroup::Ball;
+  return ImpactGroup::None;
 }
+LawKind lawKindOf(ImpactGroup g) { return g == ImpactGroup::Ball ? LawKind::BallImpact : LawKind::CushionImpact; }
 }  // namespace
 
 std::vector<std::string> candidateNames(const Model& model, std::vector<std::string>* notTested) {
@@ -63,10 +60,13 @@ std::vector<std::string> candidateNames(const Model& model, std::vector<std::str
     }
     out.push_back(l->name);
   }
-  for (const char* p : kParamCandidates) {
-    const std::string n = p;
-    if ((n == "e_rail" || n == "mu_rail") && kindReplaced(model, LawKind::CushionImpact)) {
-      if (notTested) notTested->push_back(n + ": a law replaces the cushion rule, which then does not use it");
+  // the baseline parameters the data can show (baseline_param_list.inc's candidates)
+  for (const BaselineParam* b : baselineCandidates()) {
+    const std::string n = b->spec.name;
+    if (b->group != ImpactGroup::None && kindReplaced(model, lawKindOf(b->group))) {
+      if (notTested)
+        notTested->push_back(n + ": a law replaces the " + (b->group == ImpactGroup::Ball ? "ball-ball" : "cushion") +
+                             " rule, which then does not use it");
       continue;
     }
     out.push_back(n);
@@ -78,8 +78,8 @@ namespace diagnosis {
 
 bool compatible(const std::string& a, const std::string& b) {
   if (a == b) return false;
-  const std::string ga = impactGroup(a), gb = impactGroup(b);
-  return ga.empty() || ga != gb;
+  const ImpactGroup ga = impactGroup(a), gb = impactGroup(b);
+  return ga == ImpactGroup::None || ga != gb;
 }
 
 std::string Context::key(std::vector<std::string> set) {

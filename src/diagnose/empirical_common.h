@@ -1,33 +1,18 @@
 // Pieces the stages of the empirical analysis share (empirical.h); private to src/diagnose.
 #pragma once
-#include <algorithm>
 #include <vector>
 
 #include "carom/diagnose/empirical.h"
 #include "carom/diagnose/fit_initial.h"
+#include "carom/physics/cushion_geometry.h"
 #include "carom/physics/events.h"
 
 namespace carom::empirical {
 
-// distance from the centre to the contact line of cushion c (R from the nose), m, >= 0 on the table
+// distance from the centre to the contact line of cushion c (R from the nose), m, >= 0 on the
+// table: the physics' noseGap (cushion_geometry.h)
 inline double contactDistance(const Model& model, Cushion c, const Vec2& p) {
-  const double R = model.ball.R, L = model.table.length, W = model.table.width;
-  switch (c) {
-    case Cushion::Bottom: return p.y() - R;
-    case Cushion::Right: return L - R - p.x();
-    case Cushion::Top: return W - R - p.y();
-    case Cushion::Left: return p.x() - R;
-  }
-  return 0.0;
-}
-
-// median time between samples of a track, s (0.02 when too few)
-inline double medianSpacing(const Track& tr) {
-  std::vector<double> d;
-  for (size_t i = 1; i < tr.samples.size(); ++i) d.push_back(tr.samples[i].t - tr.samples[i - 1].t);
-  if (d.empty()) return 0.02;
-  std::nth_element(d.begin(), d.begin() + long(d.size() / 2), d.end());
-  return std::max(d[d.size() / 2], 1e-4);
+  return noseGap(model.table, model.ball.R, c, p);
 }
 
 // a side of a corner contact measured by the joint fit of both contacts (the middle's velocity)

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "carom/core/format.h"
+#include "carom/core/units.h"
 #include "carom/physics/contact.h"
 #include "carom/physics/impact.h"
 #include "carom/physics/law.h"
@@ -13,7 +14,6 @@
 
 namespace carom {
 namespace {
-constexpr double kDeg = 180.0 / M_PI;
 
 // the figures' colours (Okabe-Ito): measured blue, model orange, Han green, fitted vermillion
 constexpr plot::Colour kFlagged = 0xcc0000;
@@ -169,26 +169,7 @@ double throwAt(const Model& model, double v, double cut, const Law* law, const d
   return std::atan2(b2.v.dot(tang), b2.v.dot(line));
 }
 
-// the model's cushion e(v_n) when its law has a closed form here, with its legend text
-bool modelRestitution(const Model& model, double vn, double& e, std::string& label) {
-  const ActiveLaw& law = model.impactLaw(LawKind::CushionImpact);
-  const std::string name = law.law ? law.law->name : "";
-  if (std::isfinite(model.params.e_rail) && name == "han2005") {
-    e = model.params.e_rail;
-    label = "model: constant e_rail = " + fmt("%.3f", e);
-    return true;
-  }
-  if (name == "rail_quadratic" && law.params.size() >= 3) {
-    e = law.params[0] + law.params[1] * vn + law.params[2] * vn * vn;
-    label = "model: rail_quadratic e = " + fmt("%.3f", law.params[0]) + fmt(" %+.3f", law.params[1]) + " v" +
-        fmt(" %+.3f", law.params[2]) + " v^2";
-    return true;
-  }
-  return false;
-}
 }  // namespace
-
-double hanEq26(double vn) { return 0.39 + 0.257 * vn - 0.044 * vn * vn; }
 
 plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model, const EmpiricalFigureTuning& tu) {
   // the contacts with both sides read: ratio, its sigma, the model's ratio; the inverted e
@@ -246,11 +227,11 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
     const double vmax = rangeOf(m.x, 0.0, 0.5).second;
     const std::vector<double> vs = span(0.05, vmax, tu.curvePoints);
     plot::Series h = curve("Han's law with Eq. 26, rolling ball head-on", kHan);
-    for (double v : vs) h.x.push_back(v), h.y.push_back(headOn(v, hanEq26(v), 0.471));
+    for (double v : vs) h.x.push_back(v), h.y.push_back(headOn(v, hanRailRestitution(v), hanRailFriction(0.0)));
     a.series.push_back(h);
     if (r.lawsFitted && std::isfinite(r.laws.e[0])) {
       const EmpiricalLaws& L = r.laws;
-      const double mu0 = L.muMeasured ? L.mu[0] : 0.471;
+      const double mu0 = L.muMeasured ? L.mu[0] : hanRailFriction(0.0);
       plot::Series fh = curve("the fitted e(v_n), rolling ball head-on", kFitted);
       for (double v : vs) fh.x.push_back(v), fh.y.push_back(headOn(v, L.e[0] + L.e[1] * v + L.e[2] * v * v, mu0));
       a.series.push_back(fh);
@@ -271,21 +252,16 @@ plot::FigureGrid reboundRatioFigure(const EmpiricalResult& r, const Model& model
   b.series.push_back(binnedMedians(me, tu.ratioBin, tu.minBinCount, fmt("%g", tu.ratioBin) + " m/s"));
   const double hi = rangeOf(me.x, 0.0, 0.5).second;  // Eq. 26 from rest to the fastest contact
   plot::Series han = curve("Han Eq. 26: e = 0.39 + 0.257 v - 0.044 v^2", kHan);
-  for (double v : span(0.0, hi, tu.curvePoints)) han.x.push_back(v), han.y.push_back(hanEq26(v));
-  double e0;
-  std::string modelLabel;
-  if (modelRestitution(model, 0.0, e0, modelLabel)) {
-    plot::Series ms = curve(modelLabel, kModel, plot::SeriesStyle::Dashed);
-    for (double v : han.x) {
-      double ev;
-      modelRestitution(model, v, ev, modelLabel);
-      ms.x.push_back(v), ms.y.push_back(ev);
-    }
+  for (double v : span(0.0, hi, tu.curvePoints)) han.x.push_back(v), han.y.push_back(hanRailRestitution(v));
+  // the model's own e(v_n) when its cushion law states one (Law::restitution)
+  const RailRestitution modelE = model.railRestitution();
+  if (modelE.form == RailRestitution::Form::Quadratic) {
+    plot::Series ms = curve("model: " + modelE.text, kModel, plot::SeriesStyle::Dashed);
+    for (double v : han.x) ms.x.push_back(v), ms.y.push_back(modelE.at(v));
     b.series.push_back(han);
     b.series.push_back(ms);
   } else {
-    const ActiveLaw& law = model.impactLaw(LawKind::CushionImpact);
-    if (law.law && std::string(law.law->name) == "han2005") han.label += " (the model's law)";
+    if (modelE.form == RailRestitution::Form::HanEq26) han.label += " (the model's law)";
     b.series.push_back(han);
   }
   if (r.lawsFitted && std::isfinite(r.laws.e[0])) {
@@ -314,10 +290,10 @@ plot::Figure reboundAngleFigure(const EmpiricalResult& r, const Model&, const Em
   for (const ShotEmpirics& s : r.shots)
     for (const MeasuredCushionContact& k : s.cushions) {
       if (!k.in.ok || !k.out.ok) continue;
-      in.push_back(k.angleIn * kDeg);
-      outA.push_back(k.angleOut * kDeg);
-      err.push_back(k.out.sigma / std::max(k.out.v.norm(), 1e-3) * kDeg);
-      outModel.push_back(k.angleOutModel * kDeg);
+      in.push_back(k.angleIn * kDegPerRad);
+      outA.push_back(k.angleOut * kDegPerRad);
+      err.push_back(k.out.sigma / std::max(k.out.v.norm(), 1e-3) * kDegPerRad);
+      outModel.push_back(k.angleOutModel * kDegPerRad);
     }
   plot::Figure f;
   f.width = 900;
@@ -351,11 +327,11 @@ plot::Figure throwFigure(const EmpiricalResult& r, const Model& model, const Emp
   for (const ShotEmpirics& s : r.shots)
     for (const BallContact& k : s.balls) {
       if (!std::isfinite(k.throwAngle)) continue;
-      cut.push_back(k.cut * kDeg);
-      thr.push_back(k.throwAngle * kDeg);
+      cut.push_back(k.cut * kDegPerRad);
+      thr.push_back(k.throwAngle * kDegPerRad);
       const double dv = (k.objectOut.v - k.objectIn.v).norm();
-      err.push_back(std::hypot(k.objectOut.sigma, k.objectIn.sigma) / std::max(dv, 1e-3) * kDeg);
-      thrModel.push_back(k.throwModel * kDeg);
+      err.push_back(std::hypot(k.objectOut.sigma, k.objectIn.sigma) / std::max(dv, 1e-3) * kDegPerRad);
+      thrModel.push_back(k.throwModel * kDegPerRad);
       speeds.push_back(k.strikerIn.v.norm());
     }
   const double v = speeds.empty()
@@ -385,7 +361,7 @@ plot::Figure throwFigure(const EmpiricalResult& r, const Model& model, const Emp
   plot::Series law = curve("model's ball-ball law, " + at, kModel);
   const ActiveLaw& active = model.impactLaw(LawKind::BallImpact);
   if (active.law) law.label = "model (" + std::string(active.law->name) + "), " + at;
-  for (double c : cuts) law.x.push_back(c), law.y.push_back(throwAt(model, v, c / kDeg, nullptr, nullptr) * kDeg);
+  for (double c : cuts) law.x.push_back(c), law.y.push_back(throwAt(model, v, c / kDegPerRad, nullptr, nullptr) * kDegPerRad);
   f.series.push_back(law);
   const Law* friction = findLaw("ball_friction_constant");
   if (r.lawsFitted && std::isfinite(r.laws.muBall) && friction) {
@@ -393,7 +369,7 @@ plot::Figure throwFigure(const EmpiricalResult& r, const Model& model, const Emp
     plot::Series fit = curve(
         "fitted mu_ball = " + fmt("%.3f", mu) + " (" + count(size_t(r.laws.muBallContacts), "contact") + "), " + at,
         kFitted);
-    for (double c : cuts) fit.x.push_back(c), fit.y.push_back(throwAt(model, v, c / kDeg, friction, &mu) * kDeg);
+    for (double c : cuts) fit.x.push_back(c), fit.y.push_back(throwAt(model, v, c / kDegPerRad, friction, &mu) * kDegPerRad);
     f.series.push_back(fit);
   }
   f.series.push_back(binnedMedians(m, tu.cutBin, tu.minBinCount, fmt("%g", tu.cutBin) + " deg"));

@@ -8,12 +8,12 @@
 
 #include "carom/core/atomic_file.h"
 #include "carom/core/format.h"
+#include "carom/core/units.h"
 #include "carom/diagnose/empirical.h"
 #include "diagnose/json_report.h"
 
 namespace carom {
 namespace {
-constexpr double kDeg = 180.0 / M_PI;
 
 // a CSV cell: six significant digits unless the column says otherwise, empty for a gap
 std::string num(double x, const char* spec = "%.6g") { return fmt(spec, x, ""); }
@@ -53,12 +53,12 @@ nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
       if (!k.in.ok || !k.out.ok) continue;
       ++ncOk;
       vn.push_back(k.vnIn), ratio.push_back(k.ratio), ratioModel.push_back(k.ratioModel);
-      ain.push_back(k.angleIn * kDeg), aout.push_back(k.angleOut * kDeg), aoutModel.push_back(k.angleOutModel * kDeg);
+      ain.push_back(k.angleIn * kDegPerRad), aout.push_back(k.angleOut * kDegPerRad), aoutModel.push_back(k.angleOutModel * kDegPerRad);
     }
     for (const BallContact& k : s.balls) {
       if (!std::isfinite(k.throwAngle)) continue;
       ++nbOk;
-      cut.push_back(k.cut * kDeg), thr.push_back(k.throwAngle * kDeg), thrModel.push_back(k.throwModel * kDeg);
+      cut.push_back(k.cut * kDegPerRad), thr.push_back(k.throwAngle * kDegPerRad), thrModel.push_back(k.throwModel * kDegPerRad);
     }
     for (const RollingWindow& w : s.windows)
       speed.push_back(w.v.norm()), decel.push_back(w.decel()), decelModel.push_back(model.rollDecel());
@@ -104,7 +104,7 @@ nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
   j["slope"] = {{"slope_x", f.slopeX},
                 {"slope_y", f.slopeY},
                 {"sigma", f.slopeSigma},
-                {"direction_deg", std::atan2(f.slopeY, f.slopeX) * kDeg},
+                {"direction_deg", std::atan2(f.slopeY, f.slopeX) * kDegPerRad},
                 {"magnitude", std::hypot(f.slopeX, f.slopeY)}};
   j["hotspots"] = nlohmann::json::array();
   for (const Hotspot& h : f.hotspots)
@@ -147,18 +147,18 @@ nlohmann::json empiricalSummary(const EmpiricalResult& r, const Model& model) {
 
 nlohmann::json empiricalPhysics(const EmpiricalResult& r) {
   const EmpiricalLaws& L = r.laws;
-  // a coefficient the data could not give keeps Han's value (the law's default)
-  auto or_ = [](double x, double d) { return std::isfinite(x) ? x : d; };
-  nlohmann::json rail = {{"name", "rail_quadratic"},
-                         {"params",
-                          {{"e0", std::clamp(or_(L.e[0], 0.39), 0.0, 1.0)},
-                           {"e1", std::clamp(or_(L.e[1], 0.257), -2.0, 2.0)},
-                           {"e2", std::clamp(or_(L.e[2], -0.044), -1.0, 1.0)},
-                           // the censored fit's mu(theta), or Han's Eq. 27 when the sliding
-                           // contacts are too few to determine it (fitEmpiricalLaws)
-                           {"mu0", std::clamp(L.muMeasured ? L.mu[0] : 0.471, 0.0, 1.0)},
-                           {"mu1", std::clamp(L.muMeasured ? L.mu[1] : -0.241, -2.0, 2.0)},
-                           {"mu2", std::clamp(L.muMeasured ? L.mu[2] : 0.0, -2.0, 2.0)}}}};
+  // rail_quadratic's coefficients e0 e1 e2 mu0 mu1 mu2 inside the law's bounds; a coefficient
+  // the data could not give keeps the law's default (Han's Eq. 26 / 27), and so does mu(theta)
+  // when the sliding contacts are too few to determine it (fitEmpiricalLaws)
+  const Law& quadratic = *findLaw("rail_quadratic");
+  nlohmann::json params = nlohmann::json::object();
+  for (size_t k = 0; k < 6; ++k) {
+    const ParamSpec& s = quadratic.params[k];
+    const double x = k < 3 ? (std::isfinite(L.e[k]) ? L.e[k] : s.defaultValue)
+                           : (L.muMeasured ? L.mu[k - 3] : s.defaultValue);
+    params[s.name] = std::clamp(x, s.lo, s.hi);
+  }
+  nlohmann::json rail = {{"name", quadratic.name}, {"params", params}};
   nlohmann::json effects = nlohmann::json::array({rail});
   if (std::isfinite(L.muBall))
     effects.push_back({{"name", "ball_friction_constant"}, {"params", {{"mu_ball", std::clamp(L.muBall, 0.0, 0.3)}}}});
@@ -189,10 +189,10 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
           else o << ",,";
           o << (k.in.ok ? num(k.in.sigma) : "") << ',' << (k.out.ok ? num(k.out.sigma) : "") << ',';
           if (ok) {
-            o << num(k.in.v.norm()) << ',' << num(k.out.v.norm()) << ',' << num(k.angleIn * kDeg) << ','
-              << num(k.angleOut * kDeg) << ',' << num(k.vnIn) << ',' << num(k.vtIn) << ',' << num(k.vnOut) << ','
+            o << num(k.in.v.norm()) << ',' << num(k.out.v.norm()) << ',' << num(k.angleIn * kDegPerRad) << ','
+              << num(k.angleOut * kDegPerRad) << ',' << num(k.vnIn) << ',' << num(k.vtIn) << ',' << num(k.vnOut) << ','
               << num(k.vtOut) << ',' << num(k.ratio) << ',' << num(k.vOutModel.x()) << ',' << num(k.vOutModel.y())
-              << ',' << num(k.ratioModel) << ',' << num(k.angleOutModel * kDeg) << ',' << num(k.e) << ',' << num(k.mu)
+              << ',' << num(k.ratioModel) << ',' << num(k.angleOutModel * kDegPerRad) << ',' << num(k.e) << ',' << num(k.mu)
               << ',' << (k.muLower ? 1 : 0) << ',' << num(k.eSigma) << ',' << num(k.muSigma);
           } else {
             o << ",,,,,,,,,,,,,,,,,";
@@ -220,7 +220,7 @@ void writeEmpirics(const EmpiricalResult& r, const Model& model, const std::stri
             << (k.strikerOut.ok ? num(k.strikerOut.v.norm()) : "") << ",,,,,,,,,,,,,,,,,";
           v2(k.objectIn);
           v2(k.objectOut);
-          o << num(k.cut * kDeg) << ',' << num(k.throwAngle * kDeg) << ',' << num(k.throwModel * kDeg) << ','
+          o << num(k.cut * kDegPerRad) << ',' << num(k.throwAngle * kDegPerRad) << ',' << num(k.throwModel * kDegPerRad) << ','
             << num(k.mu) << ',';
           // the striker's incoming spin, and where each ball's comes from (striker/object)
           const char* carried = spinSourceName(s.spinSource);

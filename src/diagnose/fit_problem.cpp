@@ -56,13 +56,13 @@ FitProblem::FitProblem(std::vector<FitCase>& cases, const std::vector<FreeParam>
   np = int(params.size());
   ns = opt.holdStrike ? 1 : kStrikeDims;
   // parameters whose default is an empirical law (NaN: e_rail, mu_rail) start from a constant
+  // (their row's fitStart in baseline_param_list.inc)
   for (FitCase& c : cases)
     for (const FreeParam& fp : params)
-      if (!std::isfinite(getParam(c.model, fp)))
-        setParam(c.model, fp,
-                 fp.name == "mu_rail"      ? T.railFrictionStart
-                     : fp.name == "e_rail" ? T.railRestitutionStart
-                                           : 0.5 * (fp.lo + fp.hi));
+      if (!std::isfinite(getParam(c.model, fp))) {
+        const BaselineParam* b = fp.law.empty() ? findBaselineParam(fp.name) : nullptr;
+        setParam(c.model, fp, b && std::isfinite(b->fitStart) ? b->fitStart : 0.5 * (fp.lo + fp.hi));
+      }
   motion = !cases.empty() && cases[0].model.hasMotionEffects();
 
   // initial states under the starting physics (shots in parallel, each into its own slot)

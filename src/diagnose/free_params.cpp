@@ -22,7 +22,9 @@ ActiveLaw* findActive(Model& model, const std::string& label) {
 }  // namespace
 
 std::vector<std::string> defaultFreeParams(const Model& model) {
-  std::vector<std::string> names = {"mu_cloth", "M_R", "M_z", "e_ball"};
+  std::vector<std::string> names;
+  for (const BaselineParam* b : baselineCandidates())
+    if (b->fitByDefault) names.push_back(b->spec.name);
   for (const ActiveLaw& a : model.laws)
     for (const ParamInfo& p : a.info) names.push_back(a.label + "." + p.name);
   return names;

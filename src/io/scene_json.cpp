@@ -16,8 +16,7 @@
 #include "carom/core/format.h"
 #include "carom/io/input_limits.h"
 #include "carom/physics/evolve.h"
-#include "carom/physics/formula.h"
-#include "carom/physics/rail_formula.h"
+#include "carom/physics/law.h"
 
 namespace carom {
 namespace {
@@ -118,29 +117,27 @@ void readSceneParams(const Reader& rd, const json& e, const std::string& path, s
 ActiveLaw readLaw(const Reader& rd, const json& e, const std::string& path) {
   if (!e.is_object() || !e.contains("name")) rd.fail(path, "expected an object with a \"name\"");
   const std::string name = rd.string(e["name"], path + ".name");
-  if (name == "formula") {
-    rd.checkKeys(e, path, {"name", "params", "bounds", "force", "torque"});
-    FormulaSpec spec;
-    auto exprs = [&](const char* key, std::vector<std::string>& out) {
-      if (!e.contains(key)) return;
-      const json& a = e[key];
-      if (!a.is_array()) rd.fail(path + "." + key, "expected an array of expressions");
-      for (size_t k = 0; k < a.size(); ++k)
-        out.push_back(rd.string(a[k], path + "." + key + "[" + std::to_string(k) + "]"));
-    };
-    exprs("force", spec.force);
-    exprs("torque", spec.torque);
-    readSceneParams(rd, e, path, spec.paramNames, spec.paramValues, spec.bounds);
-    return makeFormulaLaw(spec, rd.file + ": " + path);
-  }
-  if (name == "rail_formula") {
-    // e and mu as formulas (carom/physics/rail_formula.h); either may be left to Han's
-    rd.checkKeys(e, path, {"name", "params", "bounds", "e", "mu"});
-    RailFormulaSpec spec;
-    if (e.contains("e")) spec.e = rd.string(e["e"], path + ".e");
-    if (e.contains("mu")) spec.mu = rd.string(e["mu"], path + ".mu");
-    readSceneParams(rd, e, path, spec.paramNames, spec.paramValues, spec.bounds);
-    return makeRailFormulaLaw(spec, rd.file + ": " + path);
+  // a law defined by the scene's text (formula, rail_formula): its own keys, read as expressions
+  const Law* law = findLaw(name);
+  if (law && law->fromScene) {
+    std::vector<std::string> keys = {"name", "params", "bounds"};
+    for (const SceneKey& k : law->sceneKeys) keys.push_back(k.name);
+    rd.checkKeys(e, path, keys);
+    SceneLawText text;
+    for (const SceneKey& k : law->sceneKeys) {
+      std::vector<std::string>& out = text.exprs.emplace_back();
+      if (!e.contains(k.name)) continue;
+      const std::string kp = path + "." + k.name;
+      if (!k.list) {
+        out.push_back(rd.string(e[k.name], kp));
+        continue;
+      }
+      const json& a = e[k.name];
+      if (!a.is_array()) rd.fail(kp, "expected an array of expressions");
+      for (size_t j = 0; j < a.size(); ++j) out.push_back(rd.string(a[j], kp + "[" + std::to_string(j) + "]"));
+    }
+    readSceneParams(rd, e, path, text.paramNames, text.paramValues, text.bounds);
+    return law->fromScene(text, rd.file + ": " + path);
   }
   rd.checkKeys(e, path, {"name", "params"});
   ActiveLaw a = activate(name, rd.file + ": " + path + ".name");

@@ -43,9 +43,12 @@ json physicsJson(const Model& model, const json& original) {
     if (!(v == d)) params[s.name] = v;
   }
   if (!params.empty()) p["params"] = params;
-  // laws defined by expressions (formula, rail_formula) are taken from the scene in order: their
-  // expressions live only there
-  auto fromScene = [](const std::string& name) { return name == "formula" || name == "rail_formula"; };
+  // laws defined by the scene's text (Law::fromScene: formula, rail_formula) are taken from the
+  // scene in order: their expressions live only there
+  auto fromScene = [](const std::string& name) {
+    const Law* l = findLaw(name);
+    return l && l->fromScene;
+  };
   std::map<std::string, std::vector<json>> written;
   if (original.is_object() && original.contains("effects") && original["effects"].is_array())
     for (const json& e : original["effects"])

@@ -2,13 +2,6 @@
 
 namespace carom {
 
-Simulation simulateStruck(const Model& model, const State& afterStrike, int strikeBall, double maxTime) {
-  EvolveOptions eo;
-  eo.strikeBall = strikeBall;
-  eo.maxTime = maxTime;
-  return simulate(model, afterStrike, eo);
-}
-
 Simulation simulate(const Scene& scene) { return simulate(scene, scene.model); }
 
 Simulation simulate(const Scene& scene, const Model& model) {

@@ -20,6 +20,14 @@ Vec2 Track::positionAt(double t) const {
   return a.p + f * (b.p - a.p);
 }
 
+double medianSpacing(const Track& tr) {
+  std::vector<double> d;
+  for (size_t i = 1; i < tr.samples.size(); ++i) d.push_back(tr.samples[i].t - tr.samples[i - 1].t);
+  if (d.empty()) return 0.02;
+  std::nth_element(d.begin(), d.begin() + long(d.size() / 2), d.end());
+  return std::max(d[d.size() / 2], 1e-4);
+}
+
 const Track* Measurement::find(const std::string& ball) const {
   for (const Track& t : tracks)
     if (t.ball == ball) return &t;

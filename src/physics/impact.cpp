@@ -17,6 +17,15 @@ double hanRailFriction(double incidence) {
   return std::max(0.471 - 0.241 * incidence, 0.0);
 }
 
+double hanRailLaw(HanRailLaw law, double vn, double vt) {
+  switch (law) {
+    case HanRailLaw::Eq26: return hanRailRestitution(vn);
+    case HanRailLaw::Eq27: return hanRailFriction(std::atan2(vt, std::max(vn, 0.0)));
+    case HanRailLaw::None: break;
+  }
+  return NAN;
+}
+
 CushionImpactInfo hanCushionImpact(const BallSpec& ball, double eps, double eRail, double muRail, Vec2& v, Vec3& w,
                                    const Vec2& n2) {
   CushionImpactInfo info;

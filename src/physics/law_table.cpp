@@ -10,12 +10,12 @@
 #include <sstream>
 
 #include "carom/core/error.h"
+#include "carom/core/units.h"
 #include "carom/physics/contact.h"
 #include "carom/table/table.h"
 
 namespace carom {
 namespace {
-constexpr double kDeg = M_PI / 180.0;
 
 // shortest text that reads back as the same double
 std::string num(double x) {
@@ -120,7 +120,7 @@ std::vector<SweepRow> sweepLaws(const std::vector<ImpactLaw>& laws, const SweepG
           for (double aDeg : grid.anglesDeg) {
             SweepRow r;
             r.law = l.name, r.speed = V, r.side = side, r.top = top, r.angleDeg = aDeg;
-            const double a = aDeg * kDeg;
+            const double a = aDeg * kRadPerDeg;
             const Vec2 v0 = V * Vec2(std::cos(a), std::sin(a));
             const double R = l.ball.R;
             if (l.kind == LawKind::CushionImpact) {
@@ -129,7 +129,7 @@ std::vector<SweepRow> sweepLaws(const std::vector<ImpactLaw>& laws, const SweepG
               r.b1.v = v0;
               r.b1.w = sweepSpin(v0, side, top, R);
               l.cushion(Vec2(1.0, 0.0), r.b1);
-              r.outAngleDeg = std::atan2(r.b1.v.y(), -r.b1.v.x()) / kDeg;
+              r.outAngleDeg = std::atan2(r.b1.v.y(), -r.b1.v.x()) / kRadPerDeg;
               r.outSpeed = r.b1.v.norm();
             } else {
               r.b1.p = Vec2(1.0, 0.6);
@@ -137,10 +137,10 @@ std::vector<SweepRow> sweepLaws(const std::vector<ImpactLaw>& laws, const SweepG
               r.b1.v = v0;
               r.b1.w = sweepSpin(v0, side, top, R);
               l.ballBall(r.b1, r.b2);
-              r.outAngleDeg = std::atan2(r.b2.v.y(), r.b2.v.x()) / kDeg;
+              r.outAngleDeg = std::atan2(r.b2.v.y(), r.b2.v.x()) / kRadPerDeg;
               r.outSpeed = r.b2.v.norm();
               const Vec2& u = r.b1.v;
-              r.cueDeflectionDeg = std::atan2(v0.x() * u.y() - v0.y() * u.x(), v0.dot(u)) / kDeg;
+              r.cueDeflectionDeg = std::atan2(v0.x() * u.y() - v0.y() * u.x(), v0.dot(u)) / kRadPerDeg;
               r.cueSpeed = u.norm();
             }
             rows.push_back(r);

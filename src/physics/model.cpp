@@ -1,6 +1,8 @@
 #include "carom/physics/model.h"
 
+#include <algorithm>
 #include <array>
+#include <iterator>
 #include <limits>
 
 #include "carom/core/error.h"
@@ -9,40 +11,49 @@ namespace carom {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// order fixes the order of reports and of fitted parameter vectors
-constexpr std::array<ParamSpec, 10> kBaseline = {{
-    {"mu_cloth", 0.069, "-", 0.0, 1.0, "ball-cloth sliding friction (Han Eq. 4)"},
-    {"M_z", 3.82e-4, "N m", 0.0, 0.05, "cloth spin friction moment (Han Eq. 5)"},
-    {"M_R", 3.8e-4, "N m", 0.0, 0.05, "rolling resistance moment (Han Eq. 8)"},
-    {"e_ball", 0.98, "-", 0.0, 1.0, "ball-ball restitution (Han Eq. 10)"},
-    {"eps", 0.00925, "m", 0.0, 0.03, "cushion contact height above the ball centre (Fig. 5)"},
-    {"g", 9.81, "m/s^2", 0.1, 100.0, "gravity"},
-    {"e_rail", kNaN, "-", 0.0, 1.0, "constant rail restitution (absent: Han Eq. 26)"},
-    {"mu_rail", kNaN, "-", 0.0, 2.0, "constant rail friction (absent: Han Eq. 27)"},
-    {"cue_mass", 0.54, "kg", 0.01, 10.0, "cue mass (cue-speed strikes)"},
-    {"e_tip", 0.75, "-", 0.0, 1.0, "cue tip restitution (cue-speed strikes)"},
-}};
+// baseline_param_list.inc, the one list of the baseline parameters
+constexpr BaselineParam kBaseline[] = {
+#define CAROM_BASELINE_PARAM(id, def, unit, lo, hi, summary, ...) \
+  BaselineParam{.spec = {#id, def, unit, lo, hi, summary}, .member = &PhysicsParams::id __VA_OPT__(, ) __VA_ARGS__},
+#include "carom/physics/baseline_param_list.inc"
+#undef CAROM_BASELINE_PARAM
+};
+
+constexpr std::array<ParamSpec, std::size(kBaseline)> specsOf() {
+  std::array<ParamSpec, std::size(kBaseline)> out{};
+  for (size_t i = 0; i < out.size(); ++i) out[i] = kBaseline[i].spec;
+  return out;
+}
+constexpr std::array<ParamSpec, std::size(kBaseline)> kBaselineSpecs = specsOf();
 }  // namespace
 
-std::span<const ParamSpec> baselineParamSpecs() { return kBaseline; }
+std::span<const BaselineParam> baselineParams() { return kBaseline; }
 
-double* paramByName(PhysicsParams& p, std::string_view name) {
-  if (name == "mu_cloth") return &p.mu_cloth;
-  if (name == "M_z") return &p.M_z;
-  if (name == "M_R") return &p.M_R;
-  if (name == "e_ball") return &p.e_ball;
-  if (name == "eps") return &p.eps;
-  if (name == "g") return &p.g;
-  if (name == "e_rail") return &p.e_rail;
-  if (name == "mu_rail") return &p.mu_rail;
-  if (name == "cue_mass") return &p.cue_mass;
-  if (name == "e_tip") return &p.e_tip;
+std::span<const ParamSpec> baselineParamSpecs() { return kBaselineSpecs; }
+
+const BaselineParam* findBaselineParam(std::string_view name) {
+  for (const BaselineParam& b : kBaseline)
+    if (name == b.spec.name) return &b;
   return nullptr;
 }
 
+std::vector<const BaselineParam*> baselineCandidates() {
+  std::vector<const BaselineParam*> out;
+  for (const BaselineParam& b : kBaseline)
+    if (b.candidateOrder > 0) out.push_back(&b);
+  std::stable_sort(out.begin(), out.end(),
+                   [](const BaselineParam* a, const BaselineParam* b) { return a->candidateOrder < b->candidateOrder; });
+  return out;
+}
+
+double* paramByName(PhysicsParams& p, std::string_view name) {
+  const BaselineParam* b = findBaselineParam(name);
+  return b ? &(p.*(b->member)) : nullptr;
+}
+
 double paramByName(const PhysicsParams& p, std::string_view name) {
-  double* v = paramByName(const_cast<PhysicsParams&>(p), name);
-  return v ? *v : kNaN;
+  const BaselineParam* b = findBaselineParam(name);
+  return b ? p.*(b->member) : kNaN;
 }
 
 const std::vector<std::string>& presetNames() {

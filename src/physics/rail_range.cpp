@@ -7,7 +7,7 @@ namespace carom {
 
 RailRangeCount countRailRange(const Model& model, const Simulation& shot, const RailLawRange& range) {
   RailRangeCount c;
-  c.eq26 = model.impactLaw(LawKind::CushionImpact).law == findLaw("han2005") && std::isnan(model.params.e_rail);
+  c.eq26 = model.railRestitution().form == RailRestitution::Form::HanEq26;
   for (const Event& e : shot.events) {
     if (e.type != EventType::BallCushion) continue;
     ++c.impacts;

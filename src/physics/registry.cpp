@@ -65,7 +65,7 @@ ActiveLaw activate(const std::string& name, const std::string& where) {
 
 const ActiveLaw& defaultLaw(LawKind kind) {
   CAROM_DEMAND(kind == LawKind::CushionImpact || kind == LawKind::BallImpact);
-  static const ActiveLaw cushion = activate("han2005"), ball = activate("han2005_ball");
+  static const ActiveLaw cushion = activate(laws::han2005.name), ball = activate(laws::han2005_ball.name);
   return kind == LawKind::BallImpact ? ball : cushion;
 }
 

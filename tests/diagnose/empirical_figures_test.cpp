@@ -6,6 +6,7 @@
 #include <string>
 
 #include "carom/diagnose/empirical_figures.h"
+#include "carom/physics/impact.h"
 #include "fixtures.h"
 
 using namespace carom;
@@ -91,7 +92,7 @@ TEST_CASE("empirical figures: rebound ratio, one dot per contact and Eq. 26 in c
     REQUIRE(han->x[i] == Approx(v).margin(0.02));
     CHECK(han->y[i] == Approx(0.39 + 0.257 * han->x[i] - 0.044 * han->x[i] * han->x[i]));
   }
-  CHECK(hanEq26(1.0) == Approx(0.603));
+  CHECK(hanRailRestitution(1.0) == Approx(0.603));
   const plot::Series* fit = seriesStarting(g.panels[1], "fitted");
   REQUIRE(fit);
   CHECK(fit->y.front() == Approx(0.8));

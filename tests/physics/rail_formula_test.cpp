@@ -71,8 +71,8 @@ TEST_CASE("rail_formula: Han's formulas, and no formula at all, are Han's Eq. 26
     apply(han, a);
     apply(bare, c);
     hanCushionImpact(kBall, kBase.eps, NAN, NAN, b.v, b.w, Vec2(0, 1));
-    CHECK((a.v - b.v).norm() < 1e-12);
-    CHECK((a.w - b.w).norm() < 1e-9);
+    CHECK((a.v - b.v).norm() == 0.0);  // the same hanRailRestitution / hanRailFriction
+    CHECK((a.w - b.w).norm() == 0.0);
     CHECK((c.v - b.v).norm() == 0.0);
   });
 }

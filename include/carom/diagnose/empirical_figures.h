@@ -40,9 +40,6 @@ struct EmpiricalFigureTuning {
   int curvePoints = 101;
 };
 
-// Han's Eq. 26: the rail restitution at normal approach speed vn (m/s), -.
-double hanEq26(double vn);
-
 // rebound_ratio.png: two panels against the incoming normal speed (m/s). Left, the normal
 // rebound ratio -v_out,n / v_in,n per contact (dots with 1-sigma bars), its binned medians, the
 // model's ratio for each contact's incoming state, and the ratio Han's law gives a rolling ball

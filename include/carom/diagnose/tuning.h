@@ -71,10 +71,6 @@ struct FitTuning {
   // Finite-difference steps of the Jacobian for the uncertainty, share of each box range.
   double physicsStep = 1e-4;
   double strikeStep = 1e-5;
-  // Rail restitution and friction default to Han's Eq. 26 and 27 (no constant): a fit of the
-  // constant starts from the values of Han's Table 1 ranges that rail_constant also uses.
-  double railRestitutionStart = 0.75;
-  double railFrictionStart = 0.25;
   // A fit of the strikes alone (no free physics: `fit --params none`, the held-out shots of a
   // dataset diagnosis) refines this many distinct screened starts in the basin window and this
   // many basin results over the whole shot (InitialFitOptions::basinStarts, windowStarts; 3 and

@@ -1,16 +1,11 @@
 // A scene's shot in one call: the strike applied, a `strike` event logged for the struck ball,
-// and the evolver the model needs (physics/evolve.h: exact for the baseline, general otherwise).
+// and the evolver the model needs (physics/evolve.h simulateStruck: exact for the baseline,
+// general otherwise). A shot from a state rather than a scene is physics/evolve.h's.
 #pragma once
 #include "carom/io/scene_json.h"
 #include "carom/physics/evolve.h"
 
 namespace carom {
-
-// The shot from `afterStrike` (the state right after a cue strike, or any start state) with a
-// `strike` event logged for ball `strikeBall` (-1: none), run until every ball rests or until
-// `maxTime` (s, simulated time; the EvolveOptions default otherwise). Other caps as EvolveOptions.
-Simulation simulateStruck(const Model& model, const State& afterStrike, int strikeBall,
-                          double maxTime = EvolveOptions{}.maxTime);
 
 // The scene's shot: its strike applied (Scene::struck), the struck ball's `strike` event logged
 // (none when the scene has no strike).

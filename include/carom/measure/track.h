@@ -34,6 +34,10 @@ struct Track {
   Vec2 positionAt(double t) const;
 };
 
+// Median time between consecutive samples of a track, s, at least 1e-4 s (0.02 s, a 50 Hz
+// tracker's spacing, when the track has fewer than two samples).
+double medianSpacing(const Track& tr);
+
 struct Measurement {
   std::string source;              // file name (or "<string>") for messages
   std::string format;              // reader that produced it: "carom", "pixel", "tracker", ...

@@ -1,4 +1,7 @@
-// The exact event-driven evolver (docs/conventions.md §4) and the shot it produces.
+// The evolvers (docs/conventions.md §4) and the shot they produce: the exact event-driven one
+// (evolve_exact.cpp), the general integrating one (evolve_general.cpp), and their common front
+// (evolve.cpp): the dispatcher, the shot from a struck state, reading a shot at any time, the
+// placement check.
 #pragma once
 #include <vector>
 
@@ -74,6 +77,12 @@ Simulation evolveGeneral(const Model& model, const State& initial, const EvolveO
 // closed form (the baseline), the general one otherwise. Use this unless you need a specific one.
 // Keeps no state outside its arguments: shots may run on several threads at once.
 Simulation simulate(const Model& model, const State& initial, const EvolveOptions& opt = {});
+
+// The shot from `afterStrike` (the state right after a cue strike, or any start state) with a
+// `strike` event logged for ball `strikeBall` (-1: none), run until every ball rests or until
+// `maxTime` (s, simulated time; the EvolveOptions default otherwise). Other caps as EvolveOptions.
+Simulation simulateStruck(const Model& model, const State& afterStrike, int strikeBall,
+                          double maxTime = EvolveOptions{}.maxTime);
 
 // Checks that every ball lies on the table and no two overlap; throws InputError naming the
 // ball(s). `where` prefixes the message (the scene file).

@@ -9,6 +9,10 @@ namespace carom {
 double hanRailRestitution(double vn);
 // Han Eq. 27: rail friction from the incidence angle from the normal (rad), clamped to >= 0.
 double hanRailFriction(double incidence);
+// The law a NaN rail constant stands for (baseline_param_list.inc .nanLaw) at an impact whose
+// centre approaches with normal speed vn and tangential speed vt (m/s): Eq. 26 of vn, Eq. 27 of
+// the incidence atan2(vt, vn); NaN for HanRailLaw::None.
+double hanRailLaw(HanRailLaw law, double vn, double vt);
 
 // What a cushion impact did, for logs and tests.
 struct CushionImpactInfo {

@@ -5,6 +5,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "carom/core/params.h"
@@ -41,6 +42,39 @@ struct BallView {
   double t;  // time, s
 };
 
+// A cushion law's rail restitution as a function of the normal approach speed alone, as the law
+// states it about itself (Law::restitution): for figures, and for the check of the speeds where
+// Han's Eq. 26 was measured (rail_range.h).
+struct RailRestitution {
+  enum class Form {
+    Unknown,    // not a function of vn alone, or the law does not say
+    HanEq26,    // Han's Eq. 26 itself (impact.h hanRailRestitution)
+    Quadratic,  // e = c[0] + c[1] vn + c[2] vn^2 (a constant: c[1] = c[2] = 0)
+  };
+  Form form = Form::Unknown;
+  double c[3] = {0.0, 0.0, 0.0};  // Quadratic: coefficients, -, s/m, s^2/m^2
+  std::string text;               // Quadratic: the law in words, for a legend
+  // Quadratic: e at vn (m/s), unclamped
+  double at(double vn) const { return c[0] + c[1] * vn + c[2] * vn * vn; }
+};
+
+// One key of the scene entry of a law defined by the scene's text (Law::sceneKeys).
+struct SceneKey {
+  const char* name;  // the JSON key
+  bool list;         // an array of expressions (else one expression)
+};
+
+// The text a scene gives for such a law: per Law::sceneKeys entry its expressions (none when the
+// key is absent), and the named parameters of "params" and "bounds".
+struct SceneLawText {
+  std::vector<std::vector<std::string>> exprs;
+  std::vector<std::string> paramNames;
+  std::vector<double> paramValues;
+  std::vector<std::pair<double, double>> bounds;  // per parameter
+};
+
+struct ActiveLaw;
+
 struct Law {
   const char* name;
   const char* summary;
@@ -72,6 +106,15 @@ struct Law {
   // such as rail_quadratic from `carom empirical --fit`, whose many coefficients a global fit
   // of one shot cannot pin down)
   bool candidate = true;
+  // CushionImpact, optional: the rail restitution the law applies with these values, when it
+  // can say (nullptr: RailRestitution::Form::Unknown)
+  RailRestitution (*restitution)(const PhysicsParams& base, const double* p) = nullptr;
+  // A law defined by the scene's text (formula, rail_formula): the keys its scene entry takes
+  // beyond name, params and bounds, and the builder of the enabled law from what the scene gives
+  // (`where`: the scene location, for errors). nullptr: a law enabled by name (activate). The
+  // scene writer copies such a law's entry from the scene it came from.
+  std::span<const SceneKey> sceneKeys = {};
+  ActiveLaw (*fromScene)(const SceneLawText& text, const std::string& where) = nullptr;
 };
 
 // A parameter of an enabled law: its name, unit and bounds (from the law's ParamSpec table, or

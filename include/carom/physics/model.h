@@ -3,6 +3,7 @@
 #include <cmath>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "carom/core/params.h"
@@ -18,23 +19,42 @@ struct BallSpec {
   double inertia() const { return 0.4 * m * R * R; }  // I = 2/5 m R^2, kg m^2
 };
 
-// Baseline parameters of Han (2005), Table 1, with the names of docs/conventions.md.
-// e_rail / mu_rail: NaN selects the paper's empirical laws Eq. 26 / Eq. 27.
+// Baseline parameters of Han (2005), Table 1, with the names of docs/conventions.md: one double
+// field per row of baseline_param_list.inc (mu_cloth, M_z, M_R, e_ball, eps, g, e_rail, mu_rail,
+// cue_mass, e_tip), each defaulting to the han2005 preset's value. e_rail / mu_rail: NaN selects
+// the paper's empirical laws Eq. 26 / Eq. 27.
 struct PhysicsParams {
-  double mu_cloth = 0.069;  // ball-cloth Coulomb friction, -
-  double M_z = 3.82e-4;     // cloth spin friction moment, N m (Han Eq. 5)
-  double M_R = 3.8e-4;      // rolling resistance moment, N m (Han Eq. 8)
-  double e_ball = 0.98;     // ball-ball restitution, -
-  double eps = 0.00925;     // cushion contact height above the ball centre, m
-  double g = 9.81;          // gravity, m/s^2
-  double e_rail = NAN;      // constant rail restitution, or NaN for Han Eq. 26
-  double mu_rail = NAN;     // constant rail friction, or NaN for Han Eq. 27
-  double cue_mass = 0.54;   // cue mass for cue-speed strikes, kg
-  double e_tip = 0.75;      // cue tip restitution for cue-speed strikes, -
+#define CAROM_BASELINE_PARAM(id, def, ...) double id = def;
+#include "carom/physics/baseline_param_list.inc"
+#undef CAROM_BASELINE_PARAM
 };
 
-// Every named baseline parameter with its unit and bounds, in a fixed order.
+// The impact rule a parameter (or a law) belongs to: a law that replaces the rule leaves the
+// rule's own parameters unused, and two diagnosis candidates of one rule do not combine.
+enum class ImpactGroup { None, Cushion, Ball };
+
+// Han's empirical rail laws, which a NaN rail constant stands for (impact.h hanRailLaw).
+enum class HanRailLaw { None, Eq26, Eq27 };
+
+// One row of baseline_param_list.inc: a baseline parameter and every role it plays.
+struct BaselineParam {
+  ParamSpec spec;                  // name, han2005 default, unit, bounds, meaning (null value: the default)
+  double PhysicsParams::*member;   // where a Model keeps it
+  int candidateOrder = 0;          // > 0: a diagnosis candidate, tried and listed in this order; 0: not one
+  bool fitByDefault = false;       // freed by `carom fit` when no --params are given
+  ImpactGroup group = ImpactGroup::None;  // the impact rule it belongs to (None: every rule uses it)
+  HanRailLaw nanLaw = HanRailLaw::None;   // the empirical law its NaN default selects
+  double fitStart = NAN;           // where a fit starts when the value is NaN (an empirical law)
+};
+
+// Every baseline parameter, in the table's fixed order.
+std::span<const BaselineParam> baselineParams();
+// Their ParamSpecs, in the same order.
 std::span<const ParamSpec> baselineParamSpecs();
+// The row of the parameter called `name`, or nullptr.
+const BaselineParam* findBaselineParam(std::string_view name);
+// The diagnosis candidates among them, in candidateOrder.
+std::vector<const BaselineParam*> baselineCandidates();
 // Address of the parameter called `name` in p, or nullptr.
 double* paramByName(PhysicsParams& p, std::string_view name);
 double paramByName(const PhysicsParams& p, std::string_view name);
@@ -60,6 +80,11 @@ struct Model {
   const ActiveLaw& impactLaw(LawKind kind) const {
     const ActiveLaw* on = activeImpact(kind);
     return on ? *on : defaultLaw(kind);
+  }
+  // the rail restitution of the cushion law that applies, as the law states it (Law::restitution)
+  RailRestitution railRestitution() const {
+    const ActiveLaw& l = impactLaw(LawKind::CushionImpact);
+    return l.law && l.law->restitution ? l.law->restitution(params, l.params.data()) : RailRestitution{};
   }
   bool hasMotionEffects() const {
     for (const ActiveLaw& l : laws)

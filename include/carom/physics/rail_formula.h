@@ -33,17 +33,12 @@ class FormulaRangeError : public InputError {
 };
 
 struct RailFormulaSpec {
-  std::string e;   // rail restitution, -; empty: Han Eq. 26
-  std::string mu;  // rail friction, -; empty: Han Eq. 27
+  std::string e;   // rail restitution, -; empty: Han Eq. 26 (impact.h hanRailRestitution)
+  std::string mu;  // rail friction, -; empty: Han Eq. 27 (impact.h hanRailFriction)
   std::vector<std::string> paramNames;
   std::vector<double> paramValues;
   std::vector<std::pair<double, double>> bounds;  // per parameter
 };
-
-// Han Eq. 26 and 27 as rail_formula expressions (clamped as hanRailRestitution and
-// hanRailFriction clamp), the defaults of an empty `e` or `mu`.
-extern const char* const kHanRailRestitutionFormula;
-extern const char* const kHanRailFrictionFormula;
 
 // An active `rail_formula` law. Throws InputError (prefixed by `where`, the key appended) when an
 // expression does not parse, uses an unknown variable, or a parameter name clashes with a

@@ -108,6 +108,21 @@ ActiveLaw makeFormulaLaw(const FormulaSpec& spec, const std::string& where) {
   return a;
 }
 
+namespace {
+// the scene entry: {"name": "formula", "params", "bounds", "force": [...], "torque": [...]}
+constexpr SceneKey kSceneKeys[] = {{"force", true}, {"torque", true}};
+
+ActiveLaw fromScene(const SceneLawText& text, const std::string& where) {
+  FormulaSpec spec;
+  spec.force = text.exprs[0];
+  spec.torque = text.exprs[1];
+  spec.paramNames = text.paramNames;
+  spec.paramValues = text.paramValues;
+  spec.bounds = text.bounds;
+  return makeFormulaLaw(spec, where);
+}
+}  // namespace
+
 namespace laws {
 extern const Law formula{.name = "formula",
                          .summary = "force and torque written as formulas in the scene",
@@ -116,7 +131,9 @@ extern const Law formula{.name = "formula",
                          .source = "user-defined",
                          .motion = evalFormula,
                          .shotData = copyForShot,
-                         .dissipative = false};
+                         .dissipative = false,
+                         .sceneKeys = kSceneKeys,
+                         .fromScene = fromScene};
 }  // namespace laws
 
 }  // namespace carom

@@ -30,16 +30,13 @@ extern const Law rail_formula;
 
 namespace carom {
 
-const char* const kHanRailRestitutionFormula = "min(1, max(0, 0.39 + 0.257*vn - 0.044*vn^2))";
-const char* const kHanRailFrictionFormula = "max(0, 0.471 - 0.241*theta)";
-
 namespace {
 
 const char* const kVarNames[] = {"vn", "vt", "theta"};
 
 // what the scene gave, shared by every copy of the model (never written after construction)
 struct RailFormulaData {
-  RailFormulaSpec spec;  // with e and mu filled in
+  RailFormulaSpec spec;  // an empty e or mu: Han's Eq. 26 / 27
   std::string where;     // the scene location, for errors
   std::uint64_t serial = 0;
 };
@@ -64,8 +61,8 @@ std::unique_ptr<Evaluator> compileAll(const RailFormulaData& d) {
   auto ev = std::make_unique<Evaluator>();
   ev->serial = d.serial;
   ev->params = d.spec.paramValues;
-  compile(ev->e, d.spec.e, *ev, d.spec, d.where + ".e");
-  compile(ev->mu, d.spec.mu, *ev, d.spec, d.where + ".mu");
+  if (!d.spec.e.empty()) compile(ev->e, d.spec.e, *ev, d.spec, d.where + ".e");
+  if (!d.spec.mu.empty()) compile(ev->mu, d.spec.mu, *ev, d.spec, d.where + ".mu");
   return ev;
 }
 
@@ -116,8 +113,9 @@ void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, con
   const double vt = (b.v - b.v.dot(n) * n).norm();
   ev.vars[0] = vn, ev.vars[1] = vt, ev.vars[2] = std::atan2(vt, vn);
   for (size_t i = 0; i < ev.params.size(); ++i) ev.params[i] = p[i];
-  const double e = evaluate(ev.e, ev, d, "e", d.spec.e);
-  const double mu = evaluate(ev.mu, ev, d, "mu", d.spec.mu);
+  // an empty formula: NaN, which hanCushionImpact reads as Han's Eq. 26 / 27
+  const double e = d.spec.e.empty() ? NAN : evaluate(ev.e, ev, d, "e", d.spec.e);
+  const double mu = d.spec.mu.empty() ? NAN : evaluate(ev.mu, ev, d, "mu", d.spec.mu);
   hanCushionImpact(ball, base.eps, e, mu, b.v, b.w, n);
 }
 
@@ -130,8 +128,6 @@ ActiveLaw makeRailFormulaLaw(const RailFormulaSpec& spec, const std::string& whe
         throw InputError(where + ".params." + name, "parameter name clashes with the variable \"" + name + "\"");
   auto d = std::make_shared<RailFormulaData>();
   d->spec = spec;
-  if (d->spec.e.empty()) d->spec.e = kHanRailRestitutionFormula;
-  if (d->spec.mu.empty()) d->spec.mu = kHanRailFrictionFormula;
   d->where = where;
   d->serial = nextSerial++;
   compileAll(*d);  // errors now, at load time
@@ -145,6 +141,22 @@ ActiveLaw makeRailFormulaLaw(const RailFormulaSpec& spec, const std::string& whe
   return a;
 }
 
+namespace {
+// the scene entry: {"name": "rail_formula", "params", "bounds", "e": "...", "mu": "..."}; either
+// formula may be left to Han's
+constexpr SceneKey kSceneKeys[] = {{"e", false}, {"mu", false}};
+
+ActiveLaw fromScene(const SceneLawText& text, const std::string& where) {
+  RailFormulaSpec spec;
+  if (!text.exprs[0].empty()) spec.e = text.exprs[0].front();
+  if (!text.exprs[1].empty()) spec.mu = text.exprs[1].front();
+  spec.paramNames = text.paramNames;
+  spec.paramValues = text.paramValues;
+  spec.bounds = text.bounds;
+  return makeRailFormulaLaw(spec, where);
+}
+}  // namespace
+
 namespace laws {
 extern const Law rail_formula{
     .name = "rail_formula",
@@ -153,7 +165,9 @@ extern const Law rail_formula{
     .params = {},
     .source = "Han (2005) Eq. 12-23, with Eq. 26 / 27 user-defined",
     .cushion = apply,
-    .candidate = false};
+    .candidate = false,
+    .sceneKeys = kSceneKeys,
+    .fromScene = fromScene};
 }  // namespace laws
 
 }  // namespace carom

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "carom/core/format.h"
 #include "carom/physics/impact.h"
 #include "carom/physics/law.h"
 
@@ -28,6 +29,15 @@ void apply(const BallSpec& ball, const PhysicsParams& base, const double* p, con
   const double mu = std::max(p[3] + p[4] * theta + p[5] * theta * theta, 0.0);
   hanCushionImpact(ball, base.eps, e, mu, b.v, b.w, n);
 }
+
+// the quadratic, unclamped
+RailRestitution restitution(const PhysicsParams&, const double* p) {
+  RailRestitution r;
+  r.form = RailRestitution::Form::Quadratic;
+  r.c[0] = p[0], r.c[1] = p[1], r.c[2] = p[2];
+  r.text = "rail_quadratic e = " + fmt("%.3f", p[0]) + fmt(" %+.3f", p[1]) + " v" + fmt(" %+.3f", p[2]) + " v^2";
+  return r;
+}
 }  // namespace
 
 extern const Law rail_quadratic{
@@ -37,5 +47,6 @@ extern const Law rail_quadratic{
     .params = kParams,
     .source = "Han (2005) Eq. 12-23, with Eq. 26 / 27 as quadratics",
     .cushion = apply,
-    .candidate = false};
+    .candidate = false,
+    .restitution = restitution};
 }  // namespace carom::laws
