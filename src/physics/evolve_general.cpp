@@ -167,7 +167,10 @@ struct General {
   // constants of the shot
   const double R, m, I, g, fmax;
   const double kRoll;  // 1/m + R^2/I of the rolling constraint, 1/kg
-  // the same equations' constant factors, so that a derivative multiplies instead of dividing
+  // the same equations' constant factors, so that a derivative multiplies instead of dividing.
+  // For a sphere they are Model::slideDecel, rollDecel and spinDecel (Han Eq. 6-8) and rollA / R,
+  // 5/2 slideA / R; they stay in the general rolling-constraint form (kRoll) because taking the
+  // model's closed forms moves their last bits, and with them every general-evolver shot and fit.
   const double invM, invI;         // 1/kg, 1/(kg m^2)
   const double slideA;             // the cloth friction's deceleration mu g, m/s^2
   const double slideW;             // its angular acceleration per unit slip direction, mu m g R / I, rad/s^2
