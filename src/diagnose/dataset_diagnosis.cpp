@@ -199,7 +199,7 @@ struct Run final : ladder::Scorer {
     if (!hintsRead && !d.ladder.empty()) {
       std::vector<InitialFit> base;
       for (const CaseFit& cf : d.ladder.front().fit.cases) base.push_back(cf.initial);
-      hints = hintsFromData(cases, &base, floor);
+      hints = hintsFromData(cases, &base, ladderRules.floor);
       hintsRead = true;
     }
     return hints;
