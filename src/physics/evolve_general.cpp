@@ -165,18 +165,16 @@ struct General {
   const GeneralOptions& gopt;
   Simulation& shot;
   // constants of the shot
-  const double R, m, I, g, fmax;
+  const double R, m, I, g;
   const double kRoll;  // 1/m + R^2/I of the rolling constraint, 1/kg
-  // the same equations' constant factors, so that a derivative multiplies instead of dividing.
-  // For a sphere they are Model::slideDecel, rollDecel and spinDecel (Han Eq. 6-8) and rollA / R,
-  // 5/2 slideA / R; they stay in the general rolling-constraint form (kRoll) because taking the
-  // model's closed forms moves their last bits, and with them every general-evolver shot and fit.
+  // the cloth's constant decelerations of Han Eq. 6-8 (Model::slideDecel and its kin, the same
+  // numbers the exact evolver uses), held so that a derivative multiplies instead of dividing
   const double invM, invI;         // 1/kg, 1/(kg m^2)
   const double slideA;             // the cloth friction's deceleration mu g, m/s^2
-  const double slideW;             // its angular acceleration per unit slip direction, mu m g R / I, rad/s^2
-  const double rollA;              // the rolling resistance's deceleration (5/7) M_R / (m R) for a sphere, m/s^2
-  const double rollW;              // its angular acceleration per unit direction of motion, rad/s^2
-  const double spinW;              // the spin friction's angular deceleration M_z / I, rad/s^2
+  const double slideW;             // its angular acceleration per unit slip direction, 5 mu g / (2R), rad/s^2
+  const double rollA;              // the rolling resistance's deceleration 5/7 M_R / (m R), m/s^2
+  const double rollW;              // its angular acceleration per unit direction of motion, rollA / R, rad/s^2
+  const double spinW;              // the spin friction's angular deceleration 5/2 M_z / (m R^2), rad/s^2
   std::vector<Effect> effectList;  // the model's motion effects, in scene order
   bool uniform = true;             // every effect pushes the same for any state
   Wrench uniformPush;              // their sum then, N and N m
@@ -205,15 +203,14 @@ struct General {
         m(mo.ball.m),
         I(mo.ball.inertia()),
         g(mo.params.g),
-        fmax(mo.params.mu_cloth * mo.ball.m * mo.params.g),
         kRoll(1.0 / m + R * R / I),
         invM(1.0 / m),
         invI(1.0 / I),
-        slideA(fmax / m),
-        slideW(fmax * R / I),
-        rollA(R * mo.params.M_R / (I * kRoll * m)),
-        rollW((mo.params.M_R - R * R * mo.params.M_R / (I * kRoll)) / I),
-        spinW(mo.params.M_z / I) {
+        slideA(mo.slideDecel()),
+        slideW(mo.slideSpinDecel()),
+        rollA(mo.rollDecel()),
+        rollW(mo.rollSpinDecel()),
+        spinW(mo.spinDecel()) {
     for (const ActiveLaw& l : model.laws) {
       if (l.law->kind != LawKind::Motion) continue;
       const void* data = l.data.get();

@@ -72,8 +72,9 @@ BallState advance(const Model& model, const BallState& b, double dt) {
       out.p = b.p + b.v * dt + 0.5 * a * dt * dt;
       out.v = b.v + a * dt;
       // Han Eq. 6: the friction torque R x f turns w_xy at (5/2) mu g / R
-      out.w.x() = b.w.x() - 2.5 * k / R * uh.y() * dt;
-      out.w.y() = b.w.y() + 2.5 * k / R * uh.x() * dt;
+      const double kw = model.slideSpinDecel();
+      out.w.x() = b.w.x() - kw * uh.y() * dt;
+      out.w.y() = b.w.y() + kw * uh.x() * dt;
       break;
     }
     case Phase::Rolling: {

@@ -70,11 +70,18 @@ TEST_CASE("the general evolver agrees with the exact one on the baseline to 1e-6
     const Simulation exact = evolveExact(sc.model, sc.struck(), opt);
     const Simulation general = evolveGeneral(sc.model, sc.struck(), opt);
     INFO("shot " << k << ": " << exact.events.size() << " events, rest " << exact.restTime);
-    // the same events, in the same order, at the same times
+    // the same events, in the same order, at the same times; events at one instant (two balls
+    // of a collision changing phase together) in either order
     REQUIRE(general.events.size() == exact.events.size());
     for (size_t e = 0; e < exact.events.size(); ++e) {
-      CHECK(general.events[e].type == exact.events[e].type);
-      CHECK(general.events[e].ball == exact.events[e].ball);
+      size_t a = e, b = e + 1;  // the exact run's events at this one's instant: [a, b)
+      while (a > 0 && std::abs(exact.events[a - 1].t - exact.events[e].t) < 1e-9) --a;
+      while (b < exact.events.size() && std::abs(exact.events[b].t - exact.events[e].t) < 1e-9) ++b;
+      bool matched = false;
+      for (size_t q = a; q < b; ++q)
+        matched = matched ||
+            (general.events[e].type == exact.events[q].type && general.events[e].ball == exact.events[q].ball);
+      CHECK(matched);
       // a grazing contact's time is ill-conditioned (dt = dx / v_n): there only the path counts
       bool grazing = false;  // this event, or one within 10 ms after a grazing contact
       for (size_t q = 0; q <= e; ++q)

@@ -97,9 +97,11 @@ struct Model {
     return nullptr;
   }
 
-  // derived constants of the baseline motion (Han Eq. 6-8)
+  // derived constants of the baseline motion (Han Eq. 6-8), the one derivation both evolvers use
   double slideDecel() const { return params.mu_cloth * params.g; }                    // |dv/dt| sliding
+  double slideSpinDecel() const { return 2.5 * slideDecel() / ball.R; }               // |dw/dt| sliding, 5 mu g / (2R)
   double rollDecel() const { return 5.0 / 7.0 * params.M_R / (ball.m * ball.R); }     // Eq. 7
+  double rollSpinDecel() const { return rollDecel() / ball.R; }                       // |dw/dt| rolling (w = v / R)
   double spinDecel() const { return 2.5 * params.M_z / (ball.m * ball.R * ball.R); }  // Eq. 6
   double thetaA() const { return std::asin(params.eps / ball.R); }                    // Fig. 5
 };
