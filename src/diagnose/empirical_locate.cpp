@@ -214,28 +214,26 @@ CornerFit cornerFit(const std::vector<TrackSample>& s, const Model& model, Cushi
   f.ok = std::isfinite(f.cost);
   return f;
 }
-}  // namespace
+// the prior on the accelerations: a cloth pulls with well under 2 m/s^2 (mu_cloth g = 0.68,
+// real cloth up to 2.3 times it), as a weight in units of the noise variance
+double accelPriorWeight(double sigma, const EmpiricalTuning& tu) {
+  return std::max(sigma, 1e-4) * std::max(sigma, 1e-4) / (tu.locateAccelPrior * tu.locateAccelPrior);
+}
 
-std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector<std::string>& ids,
-                                         const std::vector<Event>& events, const Model& model, double sigma,
-                                         const EmpiricalTuning& tu, std::vector<CornerSide>* corners) {
-  std::vector<Event> out = events;
-  if (corners) corners->assign(out.size(), CornerSide{});
-  if (!(tu.locateSpan > 0.0)) return out;
+double noiseVariance(double sigma) { return std::max(sigma, 1e-4) * std::max(sigma, 1e-4); }
+
+// stage 1: each detected cushion contact's time and point from the joint fit over a wide span
+// around it, bounded by the ball's neighbouring contacts (another row of this contact, the same
+// cushion within the span, is none)
+void refineDetected(const Measurement& m, const std::vector<std::string>& ids, const std::vector<Event>& events,
+                    const Model& model, double sigma, const EmpiricalTuning& tu, std::vector<Event>& out) {
   const double R = model.ball.R;
-  // the prior on the accelerations: a cloth pulls with well under 2 m/s^2 (mu_cloth g = 0.68,
-  // real cloth up to 2.3 times it), as a weight in units of the noise variance
-  auto wA = [&](double sg) {
-    return std::max(sg, 1e-4) * std::max(sg, 1e-4) / (tu.locateAccelPrior * tu.locateAccelPrior);
-  };
   for (size_t i = 0; i < out.size(); ++i) {
     Event& ev = out[i];
     if (ev.type != EventType::BallCushion) continue;
     const Track* tr = m.find(ids[size_t(ev.ball)]);
     if (!tr || tr->samples.size() < 6) continue;
     const double spacing = medianSpacing(*tr);
-    // the ball's neighbouring contacts (another row of this contact, the same cushion within
-    // the span, is none)
     const double span = std::max(tu.locateSpan, 3.0 * spacing), reach = std::max(tu.locateWindow, 8.0 * spacing);
     double prev = -1e300, next = 1e300;
     for (size_t j = 0; j < events.size(); ++j) {
@@ -256,17 +254,22 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
     const double t0 = std::max(ev.t - span, lo + 2.0 * spacing), t1 = std::min(ev.t + span, hi - 2.0 * spacing);
     double bestT;
     JointFit f;
-    if (!bestTime(s, t0, t1, step, wA(sigma), bestT, f)) continue;
+    if (!bestTime(s, t0, t1, step, accelPriorWeight(sigma, tu), bestT, f)) continue;
     ev.t = bestT;
     ev.p = n * line + tHat * f.q;
     ev.diamond = model.table.diamond(ev.cushion, ev.p);
     ev.speed = f.vnIn;
   }
-  // contacts detection missed: a slow ball whose rebound the cloth turns within a few
-  // millimetres of the cushion (normal speeds of 0.1 m/s and under) gives no outgoing line that
-  // stands out. Every approach of a ball to within `missedMargin` of a contact line that no
-  // located contact explains is tried with the joint fit; it is a contact when the fit beats a
-  // single quadratic (no contact) by more than `missedEvidence` noise variances
+}
+
+// stage 2: contacts detection missed. A slow ball whose rebound the cloth turns within a few
+// millimetres of the cushion (normal speeds of 0.1 m/s and under) gives no outgoing line that
+// stands out. Every approach of a ball to within `missedMargin` of a contact line that no
+// located contact explains is tried with the joint fit; it is a contact when the fit beats a
+// single quadratic (no contact) by more than `missedEvidence` noise variances
+void addMissedContacts(const Measurement& m, const std::vector<std::string>& ids, const Model& model, double sigma,
+                       const EmpiricalTuning& tu, std::vector<Event>& out) {
+  const double R = model.ball.R, wA = accelPriorWeight(sigma, tu);
   for (const Track& tr : m.tracks) {
     int b = -1;
     for (size_t i = 0; i < ids.size(); ++i)
@@ -305,9 +308,8 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
         double bestT;
         JointFit f;
         const double t0 = std::max(ta, lo + 3.0 * spacing), t1 = std::min(tb, hi - 3.0 * spacing);
-        if (!(t1 > t0) || !bestTime(s, t0, t1, std::min(0.25 * spacing, 5e-4), wA(sigma), bestT, f)) continue;
-        const double s2 = std::max(sigma, 1e-4) * std::max(sigma, 1e-4);
-        if (noContactCost(s, wA(sigma)) - f.cost < tu.missedEvidence * s2) continue;
+        if (!(t1 > t0) || !bestTime(s, t0, t1, std::min(0.25 * spacing, 5e-4), wA, bestT, f)) continue;
+        if (noContactCost(s, wA) - f.cost < tu.missedEvidence * noiseVariance(sigma)) continue;
         Event e;
         e.t = bestT;
         e.type = EventType::BallCushion;
@@ -321,7 +323,10 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
       }
     }
   }
-  // rows of one contact (the same ball and cushion, now close in time) are one
+}
+
+// stage 3: rows of one contact (the same ball and cushion, now close in time) are one
+std::vector<Event> mergeRows(std::vector<Event> out, const EmpiricalTuning& tu) {
   std::sort(out.begin(), out.end(), [](const Event& x, const Event& y) { return x.t < y.t; });
   std::vector<Event> merged;
   for (const Event& e : out) {
@@ -331,13 +336,19 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
           k.cushion == e.cushion && std::abs(k.t - e.t) < tu.mergeGap;
     if (!dup) merged.push_back(e);
   }
-  // corners: consecutive contacts of one ball on two cushions within `cornerGap`, fitted as one
-  // (cornerFit) on a grid of both times, then a finer one; the middle's velocity at each end is
-  // the outgoing side of the first and the incoming side of the second, its 1-sigma the larger
-  // of the points' (over the time between) and the move of the velocity over the grid points
-  // within one noise variance of the best
-  if (corners) corners->assign(merged.size(), CornerSide{});
-  for (size_t i = 0; i < merged.size() && corners; ++i) {
+  return merged;
+}
+
+// stage 4: corners. Consecutive contacts of one ball on two cushions within `cornerGap`, fitted
+// as one (cornerFit) on a grid of both times, then a finer one; the middle's velocity at each
+// end is the outgoing side of the first and the incoming side of the second, its 1-sigma the
+// larger of the points' (over the time between) and the move of the velocity over the grid
+// points within one noise variance of the best
+void fitCorners(const Measurement& m, const std::vector<std::string>& ids, const Model& model, double sigma,
+                const EmpiricalTuning& tu, std::vector<Event>& merged, std::vector<CornerSide>& corners) {
+  corners.assign(merged.size(), CornerSide{});
+  const double wA = accelPriorWeight(sigma, tu), s2 = noiseVariance(sigma);
+  for (size_t i = 0; i < merged.size(); ++i) {
     Event& e1 = merged[i];
     if (e1.type != EventType::BallCushion) continue;
     size_t j = i + 1;
@@ -360,7 +371,6 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
       if (x.t >= std::max(e1.t - reach, prev + tu.contactGuard) &&
           x.t <= std::min(e2.t + reach, next - tu.contactGuard))
         s.push_back(x);
-    const double s2 = std::max(sigma, 1e-4) * std::max(sigma, 1e-4);
     const double span = std::max(tu.cornerSpan, 3.0 * spacing);
     double best = INFINITY, b1 = e1.t, b2 = e2.t;
     std::vector<std::pair<double, CornerFit>> tried;
@@ -368,7 +378,7 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
       for (double t1 = c1 - half; t1 <= c1 + half + 1e-12; t1 += step)
         for (double t2 = c2 - half; t2 <= c2 + half + 1e-12; t2 += step) {
           if (t2 <= t1 + 1e-4) continue;
-          const CornerFit f = cornerFit(s, model, e1.cushion, e2.cushion, t1, t2, wA(sigma), s2);
+          const CornerFit f = cornerFit(s, model, e1.cushion, e2.cushion, t1, t2, wA, s2);
           if (!f.ok) continue;
           tried.push_back({f.cost, f});
           if (f.cost < best) best = f.cost, b1 = t1, b2 = t2;
@@ -378,7 +388,7 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
     scan(e1.t, e2.t, span, coarse);
     if (!std::isfinite(best)) continue;
     scan(b1, b2, coarse, 0.2 * coarse);
-    const CornerFit f = cornerFit(s, model, e1.cushion, e2.cushion, b1, b2, wA(sigma), s2);
+    const CornerFit f = cornerFit(s, model, e1.cushion, e2.cushion, b1, b2, wA, s2);
     if (!f.ok) continue;
     double sv1 = std::hypot(f.sigmaQ, tu.contactLineSigma) * std::sqrt(2.0) / (b2 - b1), sv2 = sv1;
     for (const auto& [c, g] : tried)
@@ -389,10 +399,23 @@ std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector
     e1.t = b1, e2.t = b2;
     e1.p = f.p1, e2.p = f.p2;
     e1.diamond = model.table.diamond(e1.cushion, e1.p), e2.diamond = model.table.diamond(e2.cushion, e2.p);
-    (*corners)[i].out = SideVelocity{true, f.vMid1, sv1, 0};
-    (*corners)[j].in = SideVelocity{true, f.vMid2, sv2, 0};
-    (*corners)[i].corner = (*corners)[j].corner = true;
+    corners[i].out = SideVelocity{true, f.vMid1, sv1, 0};
+    corners[j].in = SideVelocity{true, f.vMid2, sv2, 0};
+    corners[i].corner = corners[j].corner = true;
   }
+}
+}  // namespace
+
+std::vector<Event> locateCushionContacts(const Measurement& m, const std::vector<std::string>& ids,
+                                         const std::vector<Event>& events, const Model& model, double sigma,
+                                         const EmpiricalTuning& tu, std::vector<CornerSide>* corners) {
+  std::vector<Event> out = events;
+  if (corners) corners->assign(out.size(), CornerSide{});
+  if (!(tu.locateSpan > 0.0)) return out;
+  refineDetected(m, ids, events, model, sigma, tu, out);
+  addMissedContacts(m, ids, model, sigma, tu, out);
+  std::vector<Event> merged = mergeRows(std::move(out), tu);
+  if (corners) fitCorners(m, ids, model, sigma, tu, merged, *corners);
   return merged;
 }
 

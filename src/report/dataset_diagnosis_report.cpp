@@ -11,6 +11,8 @@
 #include "carom/diagnose/dataset.h"
 #include "carom/diagnose/tuning.h"
 #include "carom/diagnose/json_report.h"
+#include "carom/report/compare_figures.h"
+#include "carom/report/figure_sink.h"
 
 namespace fs = std::filesystem;
 
@@ -252,9 +254,137 @@ plot::Figure ladderCdfFigure(const DatasetDiagnosis& d) {
   return fig;
 }
 
+namespace {
+
+// the nested validation: what each outer fold chose and how its shots scored
+void nestedMarkdown(std::ostream& o, const DatasetDiagnosis& d) {
+  const NestedValidation& nv = d.nested;
+  if (nv.folds > 0) {
+    o << "## Held out (nested validation)\n\n";
+    o << "The shots were split into " << nv.folds << " outer folds (" << nv.foldBy
+      << "). For each, the whole ladder climbed again on the other folds from the scenes' physics (screening, "
+         "evidence, gate, re-profiling and its own choice folds), and the fold's shots were scored under what it "
+         "chose: no choice saw them. Refit: the strike fitted to the whole track; prediction: the strike fitted "
+         "through the cue ball's 3rd event (or the stated window), the rest predicted.\n\n";
+    o << "| cue-ball RMSE, median (quartiles) | refit | prediction |\n|---|---|---|\n";
+    auto q = [&](const Quartiles& x) {
+      return fmt("%.1f", x.median * 100, "-") + " cm (" + fmt("%.1f", x.q1 * 100, "-") + "-" +
+          fmt("%.1f", x.q3 * 100, "-") + ")";
+    };
+    o << "| the scenes' physics (baseline) | " << q(nv.refitBaseQ) << " | " << q(nv.predictBaseQ) << " |\n";
+    o << "| the physics each fold's ladder chose | " << q(nv.refitQ) << " | " << q(nv.predictQ) << " |\n\n";
+    o << "Better than the baseline on " << nv.refitBetter << " (refit) and " << nv.predictBetter
+      << " (prediction) of " << d.shots.size() << " shots.\n\n";
+    o << "| outer fold | chosen | fitted |\n|---|---|---|\n";
+    for (size_t k = 0; k < nv.perFold.size(); ++k) {
+      std::string ps;
+      for (const auto& [n, v] : nv.perFold[k].params) ps += (ps.empty() ? "" : ", ") + n + " " + fmt("%.4g", v, "-");
+      std::string set;
+      for (const std::string& l : nv.perFold[k].set) set += (set.empty() ? "" : "+") + l;
+      o << "| " << k + 1 << " | " << (set.empty() ? "baseline" : set) << " | " << (ps.empty() ? "-" : ps) << " |\n";
+    }
+    if (!nv.spread.empty()) {
+      o << "\nSpread of the final set's parameters over the outer folds (delete-a-fold jackknife error where "
+           "every fold fitted the parameter):\n\n| parameter | mean | sd | jackknife error |\n|---|---|---|---|\n";
+      for (const NestedValidation::Spread& sp : nv.spread)
+        o << "| " << sp.name << " | " << fmt("%.4g", sp.mean, "-") << " | " << fmt("%.2g", sp.sd, "-") << " | "
+          << fmt("%.2g", sp.jackknife, "-") << " |\n";
+    }
+    o << "\n";
+  }
+}
+
+// the rungs: fitted values, scores, evidence, and what was profiled again
+void ladderMarkdown(std::ostream& o, const DatasetDiagnosis& d) {
+  const Rung& last = d.ladder.back();
+  o << "## Ladder\n\n";
+  o << "| rung | fitted (shared) | cue-ball RMSE, median (quartiles) | validation | all balls (median) | validation | "
+       "shots improved | BIC | evidence |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (size_t k = 0; k < d.ladder.size(); ++k) {
+    const Rung& r = d.ladder[k];
+    std::string params;
+    for (size_t p = 0; p < r.fit.params.size(); ++p) {
+      params += (params.empty() ? "" : ", ") + r.fit.params[p].name + " = " +
+          fmt("%.4g", r.fit.value[Eigen::Index(p)], "-");
+      const ParamStatus st = r.fit.status[p];
+      if (st == ParamStatus::Free || st == ParamStatus::OnGrid)
+        params += " ± " + fmt("%.2g", r.fit.stdErr[Eigen::Index(p)], "-");
+      if (st == ParamStatus::OnGrid) params += " (on a profile grid point: the refinement did not move it)";
+      else if (st != ParamStatus::Free) params += std::string(" (") + paramStatusName(st) + ")";
+    }
+    std::string dropped;
+    for (const std::string& x : r.dropped) dropped += ", - " + x;
+    o << "| " << (k == 0 ? "baseline" : "+ " + r.added + dropped) << " | " << (params.empty() ? "-" : params) << " | "
+      << fmt("%.1f", r.cue.median * 100, "-") << " cm (" << fmt("%.1f", r.cue.q1 * 100, "-") << " / "
+      << fmt("%.1f", r.cue.q3 * 100, "-") << ") | " << fmt("%.1f", r.cueHeldOut.median * 100, "-") << " cm | "
+      << fmt("%.1f", r.all.median * 100, "-") << " cm | " << fmt("%.1f", r.allHeldOut.median * 100, "-") << " cm | "
+      << (k == 0 ? "-" : std::to_string(r.improved)) << " | " << fmt("%.0f", r.fit.bic(), "-") << " | "
+      << (k == 0 ? "-" : fmt("%+.1f", r.evidence, "-")) << " |\n";
+  }
+  for (const Rung& r : d.ladder)
+    if (!r.reprofiled.empty()) {
+      std::string names;
+      for (const std::string& x : r.reprofiled) names += (names.empty() ? "" : ", ") + x;
+      o << "\nAt + " << r.added << ", profiled again with the set in (one member at a time, every strike refitted "
+        << "at each point): " << names << "; the joint fit's RMSE " << fmt("%.2f", r.rmseBeforeReprofile * 1e3, "-")
+        << " -> " << fmt("%.2f", r.fit.rmse * 1e3, "-") << " mm.\n";
+    }
+  o << "\n![share of shots against cue-ball RMSE](" << (FigureSink::drawsPng() ? "ladder_cdf.png" : "ladder_cdf.svg")
+    << ")\n\n";
+  if (last.fit.modelError)
+    o << "The error of the last rung is " << fmt("%.0f", d.noiseFloor > 0 ? last.fit.rmse / d.noiseFloor : NAN, "-")
+      << " noise floors: standard errors are scaled x" << fmt("%.1f", last.fit.seScale, "-")
+      << " for the model error (residual autocorrelation " << fmt("%.3f", last.fit.rho, "-") << ").\n\n";
+}
+
+// every candidate tried at each rung, screened and fitted
+void candidatesMarkdown(std::ostream& o, const DatasetDiagnosis& d) {
+  o << "## Candidates tried at each rung\n\n";
+  for (size_t k = 0; k < d.ladder.size(); ++k) {
+    const Rung& r = d.ladder[k];
+    if (r.tried.empty()) continue;
+    o << "From " << rungName(r) << " (screened on a subset of shots, the best fitted over every shot):\n\n"
+      << "| candidate | screening: RMSE (mm) | screening dBIC | every shot: RMSE (mm) | dBIC | decisive | held-out "
+         "cue "
+         "median |\n|---|---|---|---|---|---|---|\n";
+    for (const Candidate& c : r.tried)
+      o << "| " << c.name << (c.failed ? " (failed fit)" : "") << " | " << fmt("%.2f", c.screenRefRmse * 1e3, "-")
+        << " -> " << fmt("%.2f", c.screenRmse * 1e3, "-") << " | " << fmt("%+.1f", c.screenBic, "-") << " | "
+        << (c.fullFit ? fmt("%.2f", c.rmseAfter * 1e3, "-") : "-") << " | "
+        << (c.fullFit ? fmt("%+.1f", c.deltaBic, "-") : "-") << " | "
+        << (c.fullFit ? (c.decisive ? "yes" : "no") : "-") << " | "
+        << (c.heldOutChecked ? fmt("%.1f", c.heldOutCueMedian * 100, "-") + " cm" : "-") << " |\n";
+    o << "\n";
+  }
+  if (!d.notTested.empty()) {
+    o << "Not tested:\n\n";
+    for (const std::string& s : d.notTested) o << "- " << s << "\n";
+    o << "\n";
+  }
+}
+
+// the per-shot table, with links to the worst shots' reports
+void shotsMarkdown(std::ostream& o, const DatasetDiagnosis& d, const std::vector<size_t>& worst) {
+  const Rung& last = d.ladder.back();
+  o << "## Shots\n\nCue-ball RMSE (cm) per rung, in sample and in the choice folds' validation; the worst five under the final physics "
+       "have their comparison report in `worst/`.\n\n| shot | cue ball | fold |";
+  for (size_t k = 0; k < d.ladder.size(); ++k) o << " " << (k == 0 ? "baseline" : "+ " + d.ladder[k].added) << " |";
+  o << " validation (last) | report |\n|---|---|---|";
+  for (size_t k = 0; k < d.ladder.size(); ++k) o << "---|";
+  o << "---|---|\n";
+  for (size_t i = 0; i < d.shots.size(); ++i) {
+    o << "| " << d.shots[i] << " | " << d.cueBall[i] << " | " << d.fold[i] << " |";
+    for (const Rung& r : d.ladder) o << " " << fmt("%.1f", r.shots[i].cue * 100, "-") << " |";
+    const bool bad = std::find(worst.begin(), worst.end(), i) != worst.end();
+    o << " " << fmt("%.1f", last.shots[i].cueHeldOut * 100, "-") << " | "
+      << (bad ? "[worst](worst/" + d.shots[i] + "/report.md)" : "") << " |\n";
+  }
+}
+
+}  // namespace
+
 void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis& d, const std::vector<FitCase>& cases,
-                                 const DatasetReportFiles& files, const FigureWriter& figures,
-                                 const PlotPngWriter& png) {
+                                 const DatasetReportFiles& files, FigureSink& sink) {
   const fs::path D(dir);
   fs::create_directories(D);
   const Rung& last = d.ladder.back();
@@ -263,9 +393,8 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
   json rj = datasetDiagnosisJson(d);
   rj["skipped"] = files.skipped;
   writeJsonFile((D / "report.json").string(), rj);
-  const plot::Figure cdf = ladderCdfFigure(d);
-  plot::writeSvg(cdf, (D / "ladder_cdf.svg").string());
-  if (png) png(cdf, (D / "ladder_cdf.png").string());
+  sink.chart(ladderCdfFigure(d), (D / "ladder_cdf.svg").string());
+  const FigureWriter figures = comparisonFigures(sink);
   // the worst shots under the final physics
   const std::vector<size_t> order = worstFirst(d);
   std::vector<size_t> worst(order.begin(), order.begin() + long(std::min<size_t>(order.size(), size_t(files.worst))));
@@ -291,117 +420,15 @@ void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis&
       << " shots). Those scores chose the rungs: they are validation scores, not held out. The cue "
          "ball is the first ball to move. Noise floor "
       << fmt("%.2f", d.noiseFloor * 1e3, "-") << " mm.\n\n";
-    const NestedValidation& nv = d.nested;
-    if (nv.folds > 0) {
-      o << "## Held out (nested validation)\n\n";
-      o << "The shots were split into " << nv.folds << " outer folds (" << nv.foldBy
-        << "). For each, the whole ladder climbed again on the other folds from the scenes' physics (screening, "
-           "evidence, gate, re-profiling and its own choice folds), and the fold's shots were scored under what it "
-           "chose: no choice saw them. Refit: the strike fitted to the whole track; prediction: the strike fitted "
-           "through the cue ball's 3rd event (or the stated window), the rest predicted.\n\n";
-      o << "| cue-ball RMSE, median (quartiles) | refit | prediction |\n|---|---|---|\n";
-      auto q = [&](const Quartiles& x) {
-        return fmt("%.1f", x.median * 100, "-") + " cm (" + fmt("%.1f", x.q1 * 100, "-") + "-" +
-            fmt("%.1f", x.q3 * 100, "-") + ")";
-      };
-      o << "| the scenes' physics (baseline) | " << q(nv.refitBaseQ) << " | " << q(nv.predictBaseQ) << " |\n";
-      o << "| the physics each fold's ladder chose | " << q(nv.refitQ) << " | " << q(nv.predictQ) << " |\n\n";
-      o << "Better than the baseline on " << nv.refitBetter << " (refit) and " << nv.predictBetter
-        << " (prediction) of " << d.shots.size() << " shots.\n\n";
-      o << "| outer fold | chosen | fitted |\n|---|---|---|\n";
-      for (size_t k = 0; k < nv.perFold.size(); ++k) {
-        std::string ps;
-        for (const auto& [n, v] : nv.perFold[k].params) ps += (ps.empty() ? "" : ", ") + n + " " + fmt("%.4g", v, "-");
-        std::string set;
-        for (const std::string& l : nv.perFold[k].set) set += (set.empty() ? "" : "+") + l;
-        o << "| " << k + 1 << " | " << (set.empty() ? "baseline" : set) << " | " << (ps.empty() ? "-" : ps) << " |\n";
-      }
-      if (!nv.spread.empty()) {
-        o << "\nSpread of the final set's parameters over the outer folds (delete-a-fold jackknife error where "
-             "every fold fitted the parameter):\n\n| parameter | mean | sd | jackknife error |\n|---|---|---|---|\n";
-        for (const NestedValidation::Spread& sp : nv.spread)
-          o << "| " << sp.name << " | " << fmt("%.4g", sp.mean, "-") << " | " << fmt("%.2g", sp.sd, "-") << " | "
-            << fmt("%.2g", sp.jackknife, "-") << " |\n";
-      }
-      o << "\n";
-    }
+    nestedMarkdown(o, d);
     if (!files.skipped.empty()) {
       o << "Left out (`--skip-bad`):\n\n";
       for (const std::string& s : files.skipped) o << "- " << s << "\n";
       o << "\n";
     }
-    o << "## Ladder\n\n";
-    o << "| rung | fitted (shared) | cue-ball RMSE, median (quartiles) | validation | all balls (median) | validation | "
-         "shots improved | BIC | evidence |\n|---|---|---|---|---|---|---|---|---|\n";
-    for (size_t k = 0; k < d.ladder.size(); ++k) {
-      const Rung& r = d.ladder[k];
-      std::string params;
-      for (size_t p = 0; p < r.fit.params.size(); ++p) {
-        params += (params.empty() ? "" : ", ") + r.fit.params[p].name + " = " +
-            fmt("%.4g", r.fit.value[Eigen::Index(p)], "-");
-        const ParamStatus st = r.fit.status[p];
-        if (st == ParamStatus::Free || st == ParamStatus::OnGrid)
-          params += " ± " + fmt("%.2g", r.fit.stdErr[Eigen::Index(p)], "-");
-        if (st == ParamStatus::OnGrid) params += " (on a profile grid point: the refinement did not move it)";
-        else if (st != ParamStatus::Free) params += std::string(" (") + paramStatusName(st) + ")";
-      }
-      std::string dropped;
-      for (const std::string& x : r.dropped) dropped += ", - " + x;
-      o << "| " << (k == 0 ? "baseline" : "+ " + r.added + dropped) << " | " << (params.empty() ? "-" : params) << " | "
-        << fmt("%.1f", r.cue.median * 100, "-") << " cm (" << fmt("%.1f", r.cue.q1 * 100, "-") << " / "
-        << fmt("%.1f", r.cue.q3 * 100, "-") << ") | " << fmt("%.1f", r.cueHeldOut.median * 100, "-") << " cm | "
-        << fmt("%.1f", r.all.median * 100, "-") << " cm | " << fmt("%.1f", r.allHeldOut.median * 100, "-") << " cm | "
-        << (k == 0 ? "-" : std::to_string(r.improved)) << " | " << fmt("%.0f", r.fit.bic(), "-") << " | "
-        << (k == 0 ? "-" : fmt("%+.1f", r.evidence, "-")) << " |\n";
-    }
-    for (const Rung& r : d.ladder)
-      if (!r.reprofiled.empty()) {
-        std::string names;
-        for (const std::string& x : r.reprofiled) names += (names.empty() ? "" : ", ") + x;
-        o << "\nAt + " << r.added << ", profiled again with the set in (one member at a time, every strike refitted "
-          << "at each point): " << names << "; the joint fit's RMSE " << fmt("%.2f", r.rmseBeforeReprofile * 1e3, "-")
-          << " -> " << fmt("%.2f", r.fit.rmse * 1e3, "-") << " mm.\n";
-      }
-    o << "\n![share of shots against cue-ball RMSE](ladder_cdf.png)\n\n";
-    if (last.fit.modelError)
-      o << "The error of the last rung is " << fmt("%.0f", d.noiseFloor > 0 ? last.fit.rmse / d.noiseFloor : NAN, "-")
-        << " noise floors: standard errors are scaled x" << fmt("%.1f", last.fit.seScale, "-")
-        << " for the model error (residual autocorrelation " << fmt("%.3f", last.fit.rho, "-") << ").\n\n";
-    o << "## Candidates tried at each rung\n\n";
-    for (size_t k = 0; k < d.ladder.size(); ++k) {
-      const Rung& r = d.ladder[k];
-      if (r.tried.empty()) continue;
-      o << "From " << rungName(r) << " (screened on a subset of shots, the best fitted over every shot):\n\n"
-        << "| candidate | screening: RMSE (mm) | screening dBIC | every shot: RMSE (mm) | dBIC | decisive | held-out "
-           "cue "
-           "median |\n|---|---|---|---|---|---|---|\n";
-      for (const Candidate& c : r.tried)
-        o << "| " << c.name << (c.failed ? " (failed fit)" : "") << " | " << fmt("%.2f", c.screenRefRmse * 1e3, "-")
-          << " -> " << fmt("%.2f", c.screenRmse * 1e3, "-") << " | " << fmt("%+.1f", c.screenBic, "-") << " | "
-          << (c.fullFit ? fmt("%.2f", c.rmseAfter * 1e3, "-") : "-") << " | "
-          << (c.fullFit ? fmt("%+.1f", c.deltaBic, "-") : "-") << " | "
-          << (c.fullFit ? (c.decisive ? "yes" : "no") : "-") << " | "
-          << (c.heldOutChecked ? fmt("%.1f", c.heldOutCueMedian * 100, "-") + " cm" : "-") << " |\n";
-      o << "\n";
-    }
-    if (!d.notTested.empty()) {
-      o << "Not tested:\n\n";
-      for (const std::string& s : d.notTested) o << "- " << s << "\n";
-      o << "\n";
-    }
-    o << "## Shots\n\nCue-ball RMSE (cm) per rung, in sample and in the choice folds' validation; the worst five under the final physics "
-         "have their comparison report in `worst/`.\n\n| shot | cue ball | fold |";
-    for (size_t k = 0; k < d.ladder.size(); ++k) o << " " << (k == 0 ? "baseline" : "+ " + d.ladder[k].added) << " |";
-    o << " validation (last) | report |\n|---|---|---|";
-    for (size_t k = 0; k < d.ladder.size(); ++k) o << "---|";
-    o << "---|---|\n";
-    for (size_t i = 0; i < d.shots.size(); ++i) {
-      o << "| " << d.shots[i] << " | " << d.cueBall[i] << " | " << d.fold[i] << " |";
-      for (const Rung& r : d.ladder) o << " " << fmt("%.1f", r.shots[i].cue * 100, "-") << " |";
-      const bool bad = std::find(worst.begin(), worst.end(), i) != worst.end();
-      o << " " << fmt("%.1f", last.shots[i].cueHeldOut * 100, "-") << " | "
-        << (bad ? "[worst](worst/" + d.shots[i] + "/report.md)" : "") << " |\n";
-    }
+    ladderMarkdown(o, d);
+    candidatesMarkdown(o, d);
+    shotsMarkdown(o, d, worst);
     o << "\n`carom fit --dataset DIR --physics fit.json --params none` holds this physics on other shots.\n";
   });
 }
