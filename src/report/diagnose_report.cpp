@@ -11,6 +11,8 @@
 #include "carom/io/simulate_scene.h"
 #include "carom/physics/evolve.h"
 #include "carom/plot/figure.h"
+#include "carom/report/compare_figures.h"
+#include "carom/report/figure_sink.h"
 #include "carom/diagnose/json_report.h"
 
 namespace fs = std::filesystem;
@@ -44,8 +46,7 @@ void writeRungReport(const std::string& dir, const Model& model, const FitResult
   in.initial = &init.state;
   in.fit = init;
   in.usedFit = true;
-  if (figures) writeReport(dir, in, figures);
-  else writeReport(dir, in);
+  writeReport(dir, in, figures);
 }
 }  // namespace
 
@@ -239,13 +240,13 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
 }
 
 void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot, const std::string& sceneFile,
-                          const std::string& measuredFile, const FigureWriter& figures, const PlotPngWriter& png) {
+                          const std::string& measuredFile, FigureSink& sink) {
   fs::create_directories(dir);
   const fs::path D(dir);
   writeJsonFile((D / "report.json").string(), diagnosisJson(d));
-  const plot::Figure ladder = ladderFigure(d);
-  plot::writeSvg(ladder, (D / "ladder.svg").string());
-  if (png) png(ladder, (D / "ladder.png").string());
+  sink.chart(ladderFigure(d), (D / "ladder.svg").string());
+  const bool png = FigureSink::drawsPng();
+  const FigureWriter figures = comparisonFigures(sink);
   // the comparison of the first and the last rung
   if (!d.ladder.empty()) {
     writeRungReport((D / "baseline").string(), d.baselineModel, d.ladder.front().fit, shot, sceneFile, measuredFile,

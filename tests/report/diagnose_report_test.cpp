@@ -1,5 +1,5 @@
 // The diagnosis ladder figure: RMSE per rung on a log axis with the noise floor clear of zero,
-// written as ladder.svg and, through the PNG writer given, ladder.png.
+// written through the figure sink as ladder.svg and, with the renderer, ladder.png.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -45,20 +45,16 @@ TEST_CASE("the ladder figure is RMSE per rung on a log axis with the noise floor
   CHECK(L.yTicks.hi >= 250.0);
 }
 
-TEST_CASE("the diagnosis report writes ladder.svg and hands ladder.png to the PNG writer", "[plot][diagnose]") {
+TEST_CASE("the diagnosis report hands ladder.svg (and ladder.png with the renderer) to the figure sink",
+          "[plot][diagnose]") {
   const auto dir = test::tempDir("diagnose_report_ladder");
-  std::vector<std::string> pngs;
-  writeDiagnosisReport(dir.string(), ladder(), FitCase{}, "scene.json", "measured.csv", nullptr,
-                       [&](const plot::Figure& f, const std::string& path) {
-                         CHECK(f.y.scale == plot::AxisScale::Log);
-                         pngs.push_back(path);
-                       });
+  FigureSink sink;
+  writeDiagnosisReport(dir.string(), ladder(), FitCase{}, "scene.json", "measured.csv", sink);
   const std::string svg = test::slurp((dir / "ladder.svg").string());
   CHECK(svg.rfind("<svg", 0) == 0);
   CHECK(svg.find("+ table_slope") != std::string::npos);
   CHECK(svg.find("noise floor 0.40 mm") != std::string::npos);
-  REQUIRE(pngs.size() == 1);
-  CHECK(pngs[0] == (dir / "ladder.png").string());
+  CHECK(std::filesystem::exists(dir / "ladder.png") == FigureSink::drawsPng());
   const std::string md = test::slurp((dir / "report.md").string());
-  CHECK(md.find("(ladder.png)") != std::string::npos);
+  CHECK(md.find(FigureSink::drawsPng() ? "(ladder.png)" : "(ladder.svg)") != std::string::npos);
 }

@@ -68,16 +68,14 @@ TEST_CASE("the figure sink writes a chart as SVG, and as PNG beside it with the 
   CHECK(filesIn(dir) == written.size());  // no temporary left behind
 }
 
-TEST_CASE("the figure sink writes one file for PngOrSvg and for Png", "[report][plot]") {
+TEST_CASE("the figure sink writes one file for PngOrSvg", "[report][plot]") {
   const auto dir = test::tempDir("figure_sink_one");
   FigureSink sink;
   const std::vector<std::string> one = sink.chart(chart(), (dir / "throw.svg").string(), ChartFiles::PngOrSvg);
   REQUIRE(one.size() == 1);
   CHECK(one[0] == (dir / (FigureSink::drawsPng() ? "throw.png" : "throw.svg")).string());
-  const std::vector<std::string> png = sink.chart(chart(), (dir / "ladder.png").string(), ChartFiles::Png);
-  CHECK(png.size() == (FigureSink::drawsPng() ? 1u : 0u));
-  if (!png.empty()) CHECK(pngSize(test::slurp(png[0])).first == 420);
-  CHECK(filesIn(dir) == one.size() + png.size());
+  if (FigureSink::drawsPng()) CHECK(pngSize(test::slurp(one[0])).first == 420);
+  CHECK(filesIn(dir) == 1);
 }
 
 TEST_CASE("the renderer links no diagnosis and only the CLI and the Python module link the reports", "[report]") {

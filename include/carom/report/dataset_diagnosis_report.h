@@ -35,12 +35,8 @@ struct DatasetReportFiles {
   int worst = 5;                                       // comparison reports of the worst shots
 };
 
-// `cases` carry the final physics (diagnoseDataset sets it). `figures` draws the comparison
-// figures and `png` writes PNG plots (both the renderer's; either may be empty).
-void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis& d, const std::vector<FitCase>& cases,
-                                 const DatasetReportFiles& files, const FigureWriter& figures = nullptr,
-                                 const PlotPngWriter& png = nullptr);
-// The same with every figure handed to `sink` (comparisonFigures(sink), pngCharts(sink)).
+// `cases` carry the final physics (diagnoseDataset sets it); every figure (the ladder chart, the
+// worst shots' comparison figures) is handed to `sink`.
 void writeDatasetDiagnosisReport(const std::string& dir, const DatasetDiagnosis& d, const std::vector<FitCase>& cases,
                                  const DatasetReportFiles& files, FigureSink& sink);
 

@@ -21,20 +21,11 @@ nlohmann::json diagnosisJson(const Diagnosis& d);
 // and the command's output): the values of the set named, the fall of the error, the evidence.
 std::string diagnosisSentence(const Diagnosis& d);
 
-// Writes a chart as PNG to a path: pngCharts(sink), the sink's PNG half (empty without the
-// renderer), which the diagnosis reports call beside the SVG they write.
-using PlotPngWriter = std::function<void(const plot::Figure& fig, const std::string& path)>;
-PlotPngWriter pngCharts(FigureSink& sink);
-
 // The ladder figure: RMSE (mm, log scale) of each rung, the noise floor as a labelled line.
 plot::Figure ladderFigure(const Diagnosis& d);
 
-// `figures` draws the comparison figures of the two rungs and `png` writes ladder.png (both the
-// renderer's; either may be empty).
-void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot, const std::string& sceneFile,
-                          const std::string& measuredFile, const FigureWriter& figures = nullptr,
-                          const PlotPngWriter& png = nullptr);
-// The same with every figure handed to `sink` (comparisonFigures(sink), pngCharts(sink)).
+// report.json, report.md, ladder.svg (and .png) and the comparison reports of the first and the
+// last rung (baseline/, final/), every figure handed to `sink`.
 void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitCase& shot, const std::string& sceneFile,
                           const std::string& measuredFile, FigureSink& sink);
 

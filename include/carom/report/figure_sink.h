@@ -24,8 +24,6 @@ enum class ChartFiles {
   SvgAndPng,  // the SVG always, the PNG beside it when the renderer is there
   PngOrSvg,   // the PNG when the renderer is there, else the SVG (the figures of `carom
               // empirical`: thousands of dots with error bars make SVGs of megabytes)
-  Png,        // the PNG alone, nothing without the renderer (for a report that writes its SVG
-              // itself: pngCharts in report/diagnose_report.h)
 };
 
 class FigureSink {
