@@ -18,6 +18,8 @@ namespace {
 // in their range, as a dip and as a bump
 constexpr double kPlaceSigma = 0.12;
 constexpr double kPlaceDepth = 0.001;
+// a place within this of a hint already held adds nothing, m
+constexpr double kPlaceHeld = 0.02;
 // where a ball's error "leaves the data": its mean over this many samples passes this many
 // noise floors (and at least kLeaveMin, m), so that one noisy sample does not
 constexpr int kLeaveSamples = 5;
@@ -91,15 +93,18 @@ CandidateHints hintsFromData(const std::vector<FitCase>& cases, const std::vecto
     if (!departure(cases[i], cases[i].model, (*baseline)[i], floor, when, at, before)) continue;
     for (const Vec2& p : {before, at}) {
       if (places >= kMaxPlaces) break;
-      // a place already held (the error showed within a dip width of the track's start)
-      bool held = false;
-      for (const LocalHint& q : h.local) held = held || (q.c - p).norm() < 0.02;
-      if (held) continue;
-      for (double sign : {1.0, -1.0}) h.local.push_back({p, kPlaceSigma, sign * kPlaceDepth, 0.0, "localisation"});
-      ++places;
+      // (a place already held: the error showed within a dip width of the track's start)
+      if (addPlace(h, p, "localisation")) ++places;
     }
   }
   return h;
+}
+
+bool addPlace(CandidateHints& h, const Vec2& p, const std::string& from) {
+  for (const LocalHint& q : h.local)
+    if ((q.c - p).norm() < kPlaceHeld) return false;
+  for (double sign : {1.0, -1.0}) h.local.push_back({p, kPlaceSigma, sign * kPlaceDepth, 0.0, from});
+  return true;
 }
 
 bool seededCandidate(const std::string& candidate) { return localOf(candidate) != nullptr; }

@@ -183,7 +183,8 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   Diagnosis d;
   diagnosis::Context c(shot, opt, d);
   diagnosis::baseline(c);
-  diagnosis::rank(c);  // may refit the baseline from a better strike basin
+  diagnosis::localize(c);  // where the error sits: starts of the local candidates' fits in rank
+  diagnosis::rank(c);      // may refit the baseline from a better strike basin
   diagnosis::localize(c);
   diagnosis::search(c);
   diagnosis::verdict(c);

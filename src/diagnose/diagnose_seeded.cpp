@@ -2,10 +2,12 @@
 // data give as well as from its defaults, and carried into the sets the search builds at the
 // values of its own fit.
 //
-// Each start is screened by a cheap joint fit with the strike (one Nelder-Mead start of 40
-// evaluations, no profile); the best two are fitted fully from there, as the candidate's default
-// start is, and the best fit of all is kept. The evidence of the result is the ordinary one (an effective BIC counting all of the
-// candidate's parameters): the starts only decide where the fit begins.
+// The starts: the data's hints (hotspots of the rolling runs, where the refitted baseline first
+// leaves the data) and the centres of the earliest segments the localisation stage placed. Each
+// is screened by a cheap joint fit with the strike (one Nelder-Mead start of 40 evaluations, no
+// profile); the best two are fitted fully from there, as the candidate's default start is, and
+// the best fit of all is kept. The evidence of the result is the ordinary one (an effective BIC
+// counting all of the candidate's parameters): the starts only decide where the fit begins.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +20,19 @@ namespace {
 constexpr size_t kSeedFits = 2;
 // Nelder-Mead evaluations of a start's screening fit (the search's cheap fit: one start, no profile)
 constexpr int kSeedScreenEvals = 40;
+// segments whose error the localisation stage placed (diagnose_localize.cpp), earliest first,
+// that give starts (each a dip and a bump, each screened by a cheap fit)
+constexpr size_t kSegmentPlaces = 2;
+
+// the error-weighted centres of the earliest segments that leave the floor: a local force bends
+// the path where it acts, and the error it leaves is heaviest just past it
+void addSegmentPlaces(std::vector<Localized> segments, CandidateHints& hints) {
+  std::stable_sort(segments.begin(), segments.end(),
+                   [](const Localized& a, const Localized& b) { return a.t0 < b.t0; });
+  size_t added = 0;
+  for (const Localized& L : segments)
+    if (added < kSegmentPlaces && addPlace(hints, L.centroid, "segment of " + L.ball + " after " + L.from)) ++added;
+}
 }  // namespace
 
 FitResult seededFit(Context& c, const std::string& name, const Model& start, FitResult best) {
@@ -26,6 +41,7 @@ FitResult seededFit(Context& c, const std::string& name, const Model& start, Fit
     cs[0].model = c.d.baselineModel;
     const std::vector<InitialFit> base = {c.base.cases[0].initial};
     c.hints = hintsFromData(cs, &base, c.floor);
+    addSegmentPlaces(c.d.localization, c.hints);
     c.hintsRead = true;
   }
   const std::vector<Model> starts = candidateStarts(start, name, c.hints);

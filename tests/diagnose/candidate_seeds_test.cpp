@@ -123,9 +123,9 @@ TEST_CASE("diagnose: a dip hidden in single shots is named as a local effect nea
       {"han2005_one_cushion.json", 1.60, 0.78, 0.0015, 120.0, 4},
       {"han2005_two_cushion.json", 1.30, 0.31, 0.0012, 240.0, 5},
   };
-  // Not every dip is found: the two-cushion shot's fit stops in a wrong minimum (bed_dip + M_R
-  // leave 18 noise floors, and the verdict says no candidate explains the error, with that
-  // partial set). At least two of the three must be named, and any named must be right.
+  // Each dip must be named, where it is and as deep as it is. (Before the localisation's
+  // segment centres were starts, the two-cushion shot's fit stopped in a wrong minimum and the
+  // one-cushion shot's verdict was M_R.)
   int named = 0;
   for (const Shot& s : shots) {
     char spec[120];
@@ -136,12 +136,13 @@ TEST_CASE("diagnose: a dip hidden in single shots is named as a local effect nea
     o.only = kRivals;
     const Diagnosis d = diagnose(c, o);
     const bool dip = std::find(d.verdict.set.begin(), d.verdict.set.end(), "bed_dip") != d.verdict.set.end();
+    CHECK(dip);
     if (!dip) continue;
     CHECK(verdictLine(d.verdict) == "most likely missing: bed_dip");
     checkNamed(d.local, s.x0, s.y0, s.depth);
     ++named;
   }
-  CHECK(named >= 2);
+  CHECK(named == 3);
 }
 
 TEST_CASE("diagnose: a shot with nothing hidden does not name bed_dip", "[diagnose][slow]") {

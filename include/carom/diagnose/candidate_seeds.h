@@ -43,6 +43,10 @@ struct CandidateHints {
 CandidateHints hintsFromData(const std::vector<FitCase>& cases, const std::vector<InitialFit>* baseline = nullptr,
                              double floor = 0.0);
 
+// Adds a localisation place at `p` (a dip and a bump there, of the width real beds show) named
+// `from`; false, and nothing added, when a hint already sits within 2 cm of it.
+bool addPlace(CandidateHints& h, const Vec2& p, const std::string& from);
+
 // Whether `candidate` has starts of its own (a local law): the ladder then starts it from them.
 bool seededCandidate(const std::string& candidate);
 
