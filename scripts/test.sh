@@ -24,8 +24,10 @@ cmake --build build-asan -j"$jobs" --target carom carom_tests
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # the diagnosis tests run thousands of simulations (minutes under ASan); the code they use is
-# covered there by the fit and synth tests. The slow-rebound battery of the contact reading (two
-# minutes under ASan) runs the same reading as the slow and corner contacts test, which stays.
-# The install test ran in the Release build.
+# covered there by the fit and synth tests. Batteries that repeat one reading over many shots
+# (one to two minutes each under ASan) stay in the Release run; under ASan the smaller test of
+# the same code runs: the slow-rebound and cloth-scale contact batteries (the slow and corner
+# contacts test), the carried-spin throw battery (the hidden ball-ball friction test), the far
+# starts of rail_formula (its other fits). The install test ran in the Release build.
 (cd build-asan && ctest --output-on-failure -j"$jobs" \
-  -E '^(diagnose|carom synth, fit and diagnose|install_and_find_package|empirical: slow rebounds read from the point)')
+  -E '^(diagnose|carom synth, fit and diagnose|install_and_find_package|empirical: slow rebounds read from the point|empirical: contacts read on a cloth twice|empirical: the ball-ball throw is read with the striker|rail_formula: fits from a battery of far starts)')
