@@ -15,6 +15,7 @@
 #include "carom/io/scene_json.h"
 #include "cli/commands.h"
 #include "cli/lists.h"
+#include "cli/param_names.h"
 
 #include <fstream>
 #include <map>
@@ -217,7 +218,7 @@ int runDiagnose(const DiagnoseCliOptions& o) {
   for (const Rung& r : d.ladder) {
     std::string dropped;
     for (const std::string& n : r.dropped) dropped += " -" + n;
-    std::printf(" %s%s %.2f mm;", r.laws.empty() ? "baseline" : ("+" + r.added).c_str(), dropped.c_str(), r.rmse * 1e3);
+    std::printf(" %s%s %.2f mm;", r.laws.empty() ? "baseline" : ("+" + r.added).c_str(), dropped.c_str(), r.fit.rmse * 1e3);
   }
   std::printf("\n");
   for (const LocalEffect& e : d.local) std::printf("local effect: %s\n", e.sentence.c_str());
@@ -280,7 +281,8 @@ std::function<int()> setupDiagnose(CLI::App& sub) {
       ->required();
   sub.add_option("--only", o->only,
                  "candidates to try, comma separated (default: every law not on and the "
-                 "parameters mu_cloth, M_R, M_z, e_ball, eps)");
+                 "parameters " +
+                     candidateParamNames() + ")");
   sub.add_option("--rungs", o->rungs, "most candidates the ladder adds (default 3)")->check(CLI::PositiveNumber);
   sub.add_flag("-q,--quiet", o->quiet, "no progress on stderr");
   sub.footer(

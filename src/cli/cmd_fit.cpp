@@ -20,6 +20,7 @@
 #include "cli/commands.h"
 #include "carom/report/fit_report.h"
 #include "cli/lists.h"
+#include "cli/param_names.h"
 
 namespace carom::cli {
 namespace {
@@ -192,10 +193,11 @@ std::function<int()> setupFit(CLI::App& sub) {
                  "folder of shots laid out as DIR/shots/NNN/{scene.json,measured.csv}: "
                  "shared physics, per-shot initial states");
   sub.add_option("--params", o->params,
-                 "free parameters, comma separated: baseline (mu_cloth, M_R, M_z, e_ball, eps, ...), "
-                 "a law's (slope_y or table_slope.slope_y; a law not on is turned on) or a law name "
-                 "(all its parameters). Default: mu_cloth,M_R,M_z,e_ball and every parameter of the "
-                 "laws the scene turns on; \"none\": initial states only");
+                 "free parameters, comma separated: baseline (" + baselineParamNames() +
+                     "), a law's (slope_y or table_slope.slope_y; a law not on is turned on) or a law name "
+                     "(all its parameters). Default: " +
+                     defaultFitParamNames() +
+                     " and every parameter of the laws the scene turns on; \"none\": initial states only");
   sub.add_flag("--initial", o->initial,
                "fit the initial state (strike and clock offset) as well; without it a "
                "single shot keeps the scene's strike (always on with --dataset)");

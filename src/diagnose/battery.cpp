@@ -378,7 +378,7 @@ CaseScore scoreCase(const BatteryCase& c, const Diagnosis& d) {
                              d.ladder.empty() ? std::vector<std::pair<std::string, double>>{} : d.ladder.back().params);
   s.noiseFloor = d.noiseFloor;
   s.baselineRmse = d.baselineRmse;
-  s.finalRmse = d.ladder.empty() ? d.baselineRmse : d.ladder.back().rmse;
+  s.finalRmse = d.ladder.empty() ? d.baselineRmse : d.ladder.back().fit.rmse;
   s.seconds = d.seconds;
   return s;
 }

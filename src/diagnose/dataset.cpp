@@ -118,6 +118,7 @@ nlohmann::json fitJson(const FitResult& r, const std::vector<FitCase>& cases) {
     if (k < size_t(r.stdErrShots.size())) e["stderr_shots"] = jsonNumber(r.stdErrShots[Eigen::Index(k)]);
     if (k < size_t(r.stdErrResolution.size()))
       e["stderr_resolution"] = jsonNumber(r.stdErrResolution[Eigen::Index(k)]);
+    if (k < size_t(r.remainingStep.size())) e["remaining_step"] = jsonNumber(r.remainingStep[Eigen::Index(k)]);
     {
       const double h = r.halfWidth95(int(k)), v = r.value[Eigen::Index(k)];
       e["ci95"] = {jsonNumber(v - h), jsonNumber(v + h)};

@@ -34,11 +34,6 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
-// whether a member of a fitted set did nothing (inertMember, ladder.h)
-bool inert(const Context& c, const FitResult& f, const std::string& member) {
-  return inertMember(c.shot.model, f, member);
-}
-
 // keys of the largest fitted subsets of `set` (at most two), to start its fit from
 std::vector<std::string> subsetStarts(const Context& c, const std::vector<std::string>& set) {
   std::vector<std::pair<size_t, std::string>> subs;
@@ -59,7 +54,7 @@ std::vector<std::string> subsetStarts(const Context& c, const std::vector<std::s
 void sayRung(const Context& c, const Rung& r, size_t index) {
   if (c.opt.progress)
     std::fprintf(stderr, "diagnose: rung %zu: %s, RMSE %.2f mm (evidence %+.1f)\n", index,
-                 r.laws.empty() ? "" : joinedSet(r.laws).c_str(), r.rmse * 1e3, r.evidence);
+                 r.laws.empty() ? "" : joinedSet(r.laws).c_str(), r.fit.rmse * 1e3, r.evidence);
 }
 
 void addRung(Context& c, const std::vector<std::string>& set, const std::string& added,
@@ -91,8 +86,6 @@ const FitResult& thorough(Context& c, const std::vector<std::string>& set) {
   more.globalEvals = 3 * c.opt.fit.globalEvals;
   return c.fitSet(set, {Context::key(set)}, &more);
 }
-
-bool roomLeft(const Context& c, const FitResult& f) { return c.rules().roomLeft(f); }
 
 // Candidates that could join `set`, screened cheaply, best first. Which candidates: while the
 // set stays above the floor, every compatible one — an effect hidden beside another may do
@@ -184,7 +177,7 @@ class ShotScorer final : public ladder::Scorer {
  public:
   explicit ShotScorer(Context& c) : c_(c), rules_(c.rules()) {}
   const LadderRules& rules() const override { return rules_; }
-  bool worthStep(const Rung& cur) const override { return roomLeft(c_, cur.fit); }
+  bool worthStep(const Rung& cur) const override { return c_.roomLeft(cur.fit); }
   // the candidates screened with the set by a cheap fit (the order of the singles alone says
   // little about what helps once the set is in), the best few fitted fully
   std::vector<ladder::Option> forward(Rung& cur, const std::vector<std::string>& open) override {
@@ -194,7 +187,7 @@ class ShotScorer final : public ladder::Scorer {
   std::vector<ladder::Option> forwardRest(Rung& cur) override {
     return fitted(cur, size_t(kDiagnoseTuning.forwardCandidates), screened_.size());
   }
-  bool inert(const FitResult& f, const std::string& member) const override { return inertMember(c_.shot.model, f, member); }
+  bool inert(const FitResult& f, const std::string& member) const override { return c_.inert(f, member); }
   Rung rungOf(const ladder::Option& o, const Rung&) override {
     Rung r;
     r.laws = o.set;
@@ -253,7 +246,7 @@ void search(Context& c) {
   auto singleFromPair = [&](const std::vector<std::string>& pair, const FitResult& f) {
     for (size_t k = 0; k < 2; ++k) {
       const std::string& one = pair[k];
-      if (!inert(c, f, pair[1 - k]) || inert(c, f, one)) continue;
+      if (!c.inert(f, pair[1 - k]) || c.inert(f, one)) continue;
       const FitResult& g = c.keep({one}, c.fitFromModel({one}, c.modelAt({one}, f), f.cases[0].initial, c.opt.fit));
       if (c.opt.progress)
         std::fprintf(stderr, "diagnose: %s refitted from the pair with inert %s: RMSE %.2f mm\n", one.c_str(),
@@ -266,7 +259,7 @@ void search(Context& c) {
     if (r.deltaBic < 0.0 && int(top.size()) < T.pairCandidates) top.push_back(r.name);
   for (size_t a = 0; a < top.size(); ++a)
     for (size_t b = a + 1; b < top.size(); ++b) {
-      if (!compatible(top[a], top[b]) || !roomLeft(c, c.fits.at(Context::key({top[a]})))) continue;
+      if (!compatible(top[a], top[b]) || !c.roomLeft(c.fits.at(Context::key({top[a]})))) continue;
       const std::vector<std::string> pair = {top[a], top[b]};
       // from the better single (top is in the order of evidence), the other at its start: the
       // pair's fit is then never worse than that single
@@ -275,7 +268,7 @@ void search(Context& c) {
         std::fprintf(stderr, "diagnose: pair %s+%s RMSE %.2f mm, evidence %+.1f\n", top[a].c_str(), top[b].c_str(),
                      f.rmse * 1e3, c.evidence(f, c.base));
       if (c.decisive(f, c.fits.at(Context::key({top[a]}))) && c.decisive(f, c.fits.at(Context::key({top[b]}))) &&
-          !inert(c, f, top[a]) && !inert(c, f, top[b]))
+          !c.inert(f, top[a]) && !c.inert(f, top[b]))
         options.push_back({pair, c.evidence(f, c.base)});
       else singleFromPair(pair, f);
     }
@@ -296,8 +289,8 @@ void search(Context& c) {
         if (c.opt.progress)
           std::fprintf(stderr, "diagnose: pair %s+%s RMSE %.2f mm, evidence %+.1f\n", best[0].c_str(),
                        partners[q].name.c_str(), f.rmse * 1e3, c.evidence(f, c.base));
-        if (c.decisive(f, single) && (other == c.fits.end() || c.decisive(f, other->second)) && !inert(c, f, best[0]) &&
-            !inert(c, f, partners[q].name))
+        if (c.decisive(f, single) && (other == c.fits.end() || c.decisive(f, other->second)) && !c.inert(f, best[0]) &&
+            !c.inert(f, partners[q].name))
           options.push_back({pair, c.evidence(f, c.base)});
         else singleFromPair(pair, f);
       }

@@ -52,6 +52,9 @@ struct Context {
   ParamStatus statusOf(const FitResult& fit, size_t k) const;  // ladderStatus
   double evidence(const FitResult& fit, const FitResult& ref) const;
   bool decisive(const FitResult& fit, const FitResult& ref) const;
+  bool roomLeft(const FitResult& fit) const { return rules().roomLeft(fit); }
+  // whether `member` of a fitted set did nothing (inertMember, ladder.h)
+  bool inert(const FitResult& fit, const std::string& member) const { return inertMember(shot.model, fit, member); }
 };
 
 // RMSE of a fitted initial state under `model` over the whole measurement, m

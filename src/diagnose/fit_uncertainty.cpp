@@ -205,6 +205,37 @@ void statusFlags(const FitProblem& pb, FitResult& res) {
   }
 }
 
+// The Gauss-Newton step from the fitted physics to the minimum of the joint refinement's own
+// objective (fit_joint.cpp: each shot's mean square through a Cauchy loss of scale
+// jointRobustScale times the median shot RMS), every strike eliminated: -(sum_c w_c S_c)^+
+// sum_c w_c g_c, with S_c = Jp_c^T Jp_c minus the strike's reduction and g_c the shot's score.
+// Zero at a located minimum; its size says how far the refinement stopped from it.
+VecX remainingStep(const FitProblem& pb, const VecX& rAll, const std::vector<Eigen::Index>& at,
+                   const std::vector<Eigen::MatrixXd>& normal, const std::vector<Eigen::MatrixXd>& reduction,
+                   const std::vector<VecX>& score) {
+  const int np = pb.np;
+  const size_t nc = pb.cs.size();
+  std::vector<double> ms(nc), rms(nc);
+  for (size_t c = 0; c < nc; ++c) {
+    const Eigen::Index len = at[c + 1] - at[c];
+    ms[c] = len > 0 ? rAll.segment(at[c], len).squaredNorm() / double(len / 2) : 0.0;
+    rms[c] = std::sqrt(ms[c]);
+  }
+  std::vector<double> sorted = rms;
+  std::sort(sorted.begin(), sorted.end());
+  const double med = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
+  const double c2 = std::pow(kFitTuning.jointRobustScale * med, 2);
+  Eigen::MatrixXd Sw = Eigen::MatrixXd::Zero(np, np);
+  VecX gw = VecX::Zero(np);
+  for (size_t c = 0; c < nc; ++c) {
+    const double w = c2 > 0.0 ? 1.0 / (1.0 + ms[c] / c2) : 1.0;
+    Sw += w * (normal[c] - reduction[c]);
+    gw += w * score[c];
+  }
+  const VecX step = -(Sw.completeOrthogonalDecomposition().pseudoInverse() * gw);
+  return step.allFinite() ? step : VecX::Constant(np, NAN);
+}
+
 // The Gauss-Newton errors (stdErrJacobian, corr) and, over enough shots, the shot-resampling ones
 // (stdErrShots), from the Jacobian at the fit. Returns the variance scale of the residuals (their
 // mean square per degree of freedom times the correlation's inflation), which the profile's
@@ -237,6 +268,7 @@ double jacobianErrors(FitProblem& pb, FitResult& res, const VecX& rAll) {
   // each shot's score in the physics with its strike eliminated: g_c = Jr_c^T r_c with the
   // reduced Jacobian Jr_c = Jp_c - Js_c (Js_c^T Js_c)^+ (Js_c^T Jp_c) (the shot-resampling error)
   std::vector<VecX> score(static_cast<size_t>(nc), VecX::Zero(np));
+  std::vector<Eigen::MatrixXd> normal(static_cast<size_t>(nc));  // Jp_c^T Jp_c
   parallelFor(size_t(nc), pb.opt.jobs, [&](size_t c) {
     CaseData& d = pb.cs[c];
     const Eigen::Index len = Eigen::Index(2 * d.samples.t.size());
@@ -254,6 +286,7 @@ double jacobianErrors(FitProblem& pb, FitResult& res, const VecX& rAll) {
     const Eigen::MatrixXd C = Js.transpose() * Js;
     const Eigen::MatrixXd Cp = C.completeOrthogonalDecomposition().pseudoInverse();
     reduction[c] = B * Cp * B.transpose();
+    normal[c] = Jp.middleRows(at[c], len).transpose() * Jp.middleRows(at[c], len);
     const Eigen::MatrixXd Jr = Jp.middleRows(at[c], len) - Js * (Cp * B.transpose());
     score[c] = Jr.transpose() * rAll.segment(at[c], len);
   });
@@ -269,6 +302,7 @@ double jacobianErrors(FitProblem& pb, FitResult& res, const VecX& rAll) {
   res.stdErrShots = VecX::Constant(np, NAN);
   res.stdErrResolution = VecX::Constant(np, NAN);
   res.shotsDof = nc - 1;
+  res.remainingStep = remainingStep(pb, rAll, at, normal, reduction, score);
   if (nc >= T.minShotsForShotErrors) {
     const Eigen::MatrixXd Si = S.completeOrthogonalDecomposition().pseudoInverse();
     Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(np, np);
@@ -324,8 +358,11 @@ void chooseErrors(const FitProblem& pb, FitResult& res, double scale) {
     // Jacobian is measured on (its finite-difference step): long chaotic shots stop it there,
     // every smaller step rejected, a few such steps from the minimum (on 20 synthetic shots the
     // fitted values sat 1e-6 to 2e-5 from the truth while the Gauss-Newton errors said 1e-6)
+    // (the step that remains to the minimum, where the quadratic model puts it further)
     if (nc > 1 && res.status[size_t(k)] != ParamStatus::OnGrid) {
       res.stdErrResolution[k] = T.jointRelStep * (pb.pbox.hi[k] - pb.pbox.lo[k]);
+      if (k < res.remainingStep.size() && std::isfinite(res.remainingStep[k]))
+        res.stdErrResolution[k] = std::max(res.stdErrResolution[k], std::abs(res.remainingStep[k]));
       res.stdErr[k] = std::hypot(res.stdErr[k], res.stdErrResolution[k]);
     }
   }

@@ -97,8 +97,6 @@ ParamStatus ladderStatus(const Model& scene, const FitResult& fit, size_t k) {
 
 void describeRung(Rung& r, const Model& scene) {
   const FitResult& f = r.fit;
-  r.rmse = f.rmse;
-  r.bic = f.bic();
   r.params.clear(), r.stdErr.clear(), r.status.clear(), r.units.clear();
   for (size_t k = 0; k < f.params.size(); ++k) {
     r.params.push_back({f.params[k].name, f.value[Eigen::Index(k)]});

@@ -106,15 +106,9 @@ json datasetDiagnosisJson(const DatasetDiagnosis& d) {
   j["simulations"] = d.evals;
   j["ladder"] = json::array();
   for (const Rung& r : d.ladder) {
-    json e;
-    e["laws"] = r.laws;
-    e["added"] = r.added;
-    e["dropped"] = r.dropped;
+    json e = rungJson(r);
     e["reprofiled"] = r.reprofiled;
     e["rmse_before_reprofile_m"] = jsonNumber(r.rmseBeforeReprofile);
-    e["rmse_m"] = r.fit.rmse;
-    e["bic"] = r.fit.bic();
-    e["evidence"] = r.evidence;
     e["params"] = json::object();
     for (size_t k = 0; k < r.fit.params.size(); ++k)
       e["params"][r.fit.params[k].name] = {{"value", r.fit.value[Eigen::Index(k)]},

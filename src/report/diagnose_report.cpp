@@ -66,7 +66,7 @@ plot::Figure ladderFigure(const Diagnosis& d) {
   s.markerSize = 9.0;
   for (size_t k = 0; k < d.ladder.size(); ++k) {
     s.x.push_back(double(k));
-    s.y.push_back(d.ladder[k].rmse * 1e3);
+    s.y.push_back(d.ladder[k].fit.rmse * 1e3);
     fig.x.ticks.push_back({double(k),
                            k == 0 ? "baseline"
                                   : "+ " +
@@ -136,6 +136,11 @@ std::string diagnosisSentence(const Diagnosis& d) {
   return s;
 }
 
+nlohmann::json rungJson(const Rung& r) {
+  return {{"laws", r.laws},       {"added", r.added}, {"dropped", r.dropped},
+          {"rmse_m", r.fit.rmse}, {"bic", r.fit.bic()}, {"evidence", r.evidence}};
+}
+
 nlohmann::json diagnosisJson(const Diagnosis& d) {
   using nlohmann::json;
   json j;
@@ -188,13 +193,7 @@ nlohmann::json diagnosisJson(const Diagnosis& d) {
   for (const Candidate& r : d.failed) j["failed_fits"].push_back(candidate(r));
   j["ladder"] = json::array();
   for (const Rung& r : d.ladder) {
-    json e;
-    e["laws"] = r.laws;
-    e["added"] = r.added;
-    e["dropped"] = r.dropped;
-    e["rmse_m"] = r.rmse;
-    e["bic"] = r.bic;
-    e["evidence"] = r.evidence;
+    json e = rungJson(r);
     e["params"] = json::object();
     e["stderr"] = json::object();
     e["status"] = json::object();
@@ -325,7 +324,7 @@ void writeDiagnosisReport(const std::string& dir, const Diagnosis& d, const FitC
       for (const auto& [n, v] : d.ladder[k].params) p += (p.empty() ? "" : ", ") + n + " = " + fmt("%.4g", v);
       std::string model = joinLaws(d.ladder[k].laws);
       if (!d.ladder[k].dropped.empty()) model += " (dropped " + joinLaws(d.ladder[k].dropped) + ")";
-      o << "| " << k << " | " << model << " | " << fmt("%.2f", d.ladder[k].rmse * 1e3) << " | "
+      o << "| " << k << " | " << model << " | " << fmt("%.2f", d.ladder[k].fit.rmse * 1e3) << " | "
         << (k ? fmt("%+.1f", d.ladder[k].evidence) : std::string("")) << " | " << p << " |\n";
     }
     o << "\n![RMSE per rung](" << (png ? "ladder.png" : "ladder.svg") << ")\n\n";

@@ -123,8 +123,8 @@ void checkFound(const Hidden& h) {
   CHECK(d.ranking[0].name == h.name);
   CHECK(paramOf(d.ranking[0], h.param) == Approx(h.value).epsilon(0.15));
   CHECK(verdictLine(d.verdict) == std::string("most likely missing: ") + h.name);
-  CHECK(d.ladder.back().rmse < 1.5 * d.noiseFloor);
-  CHECK(d.ladder.front().rmse > 2.0 * d.noiseFloor);  // the baseline alone does not explain it
+  CHECK(d.ladder.back().fit.rmse < 1.5 * d.noiseFloor);
+  CHECK(d.ladder.front().fit.rmse > 2.0 * d.noiseFloor);  // the baseline alone does not explain it
 }
 }  // namespace
 

@@ -81,7 +81,6 @@ struct TableScorer final : ladder::Scorer {
   FitResult without(const Rung&, const std::vector<std::string>& less) override { return fitFor(less); }
   void finish(Rung& next, const Rung& cur, bool) override {
     next.evidence = r.evidence(next.fit, cur.fit);
-    next.rmse = next.fit.rmse;
   }
   void progress(const std::string&) override {}
 };

@@ -18,10 +18,10 @@ Diagnosis ladder() {
   d.verdict.kind = VerdictKind::Missing;
   d.verdict.set = {"table_slope"};
   Rung base;
-  base.rmse = 0.25;
+  base.fit.rmse = 0.25;
   Rung slope;
   slope.laws = {"table_slope"};
-  slope.rmse = 0.0005;
+  slope.fit.rmse = 0.0005;
   d.ladder = {base, slope};
   return d;
 }

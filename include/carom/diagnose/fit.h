@@ -143,10 +143,14 @@ struct FitResult {
   // others, and its 95 % interval uses Student's t with shotsDof degrees of freedom.
   Eigen::VectorXd stdErrShots;
   int shotsDof = 0;
-  // per parameter, several shots: the resolution of the joint refinement, its finite-difference
-  // step (FitTuning::jointRelStep of the validity range), added to stdErr in quadrature: the
-  // refinement stops a few such steps from the minimum on long chaotic shots (NaN: one shot)
+  // per parameter, several shots: how precisely the joint refinement located the minimum, added
+  // to stdErr in quadrature (NaN: one shot). It is the larger of the refinement's
+  // finite-difference step (FitTuning::jointRelStep of the validity range) and the step that
+  // remains to the minimum of the fit's own objective (each shot's Cauchy weight, its strike
+  // eliminated) as the local quadratic model puts it, remainingStep: on long chaotic shots the
+  // refinement stops a few finite-difference steps from the minimum, every smaller step rejected.
   Eigen::VectorXd stdErrResolution;
+  Eigen::VectorXd remainingStep;  // the Gauss-Newton step from the fitted value to that minimum
   // half-width of the stated 95 % interval of parameter k: t(0.975, shotsDof) stdErr[k] where
   // the shot-resampling error exists, 1.96 stdErr[k] otherwise
   double halfWidth95(int k) const;

@@ -83,9 +83,7 @@ struct Rung {
   // order, and the set's in-sample RMSE before that (NaN: nothing moved), m
   std::vector<std::string> reprofiled;
   double rmseBeforeReprofile = NAN;
-  FitResult fit;          // in sample, every case
-  double rmse = 0.0;      // of `fit`, m
-  double bic = 0.0;       // of `fit` (every residual counted)
+  FitResult fit;          // in sample, every case (its rmse and bic() are the rung's)
   double evidence = 0.0;  // effective delta BIC against the rung before (< 0 better)
   // every free parameter of the rung (the scene's own laws and the set), with standard errors
   // (scaled for model error, see fit.h), status (ladderStatus) and units
@@ -123,7 +121,7 @@ struct LadderRules {
   static double subsetEvidence(const FitResult& fit, double refRss, int added);
 };
 
-// A rung's fields from its fit: rmse, bic, and every parameter's value, error, status, unit.
+// A rung's parameter fields from its fit: every parameter's value, error, status, unit.
 void describeRung(Rung& r, const Model& scene);
 
 // The status of parameter k of a fit of a candidate set over cases with the scene model

@@ -21,6 +21,10 @@ nlohmann::json diagnosisJson(const Diagnosis& d);
 // and the command's output): the values of the set named, the fall of the error, the evidence.
 std::string diagnosisSentence(const Diagnosis& d);
 
+// The keys a rung has in every report.json, one shot's and a dataset's: laws, added, dropped,
+// rmse_m, bic, evidence (each report adds its own: parameters, scores).
+nlohmann::json rungJson(const Rung& r);
+
 // The ladder figure: RMSE (mm, log scale) of each rung, the noise floor as a labelled line.
 plot::Figure ladderFigure(const Diagnosis& d);
 
