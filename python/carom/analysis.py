@@ -128,9 +128,11 @@ def diagnose(scene=None, measured=None, *, dataset: str | os.PathLike | None = N
              report: str | os.PathLike | None = None, folds: int = 2, jobs: int | None = None, limit: int = 0,
              shots: Sequence[str] | None = None, outer_folds: int | None = None) -> Report:
     """Finds which physical effect the model is missing (``carom diagnose``); returns report.json:
-    verdict ("most likely missing: A[+B]", "no missing effect" or "no candidate explains the
-    error (...)"), sentence, ranking, ladder (each rung's laws and fitted parameters),
-    localization and every number.
+    verdict ("most likely missing: A[+B]", "no missing effect", "no candidate explains the
+    error (...)" or, when a set passed but leaves more than 3 noise floors, "no candidate explains
+    the error (...); best partial set A+B explains S % of it", with partial_set and
+    explained_share), sentence, ranking, ladder (each rung's laws and fitted parameters),
+    localization, local_effects and every number.
 
     One shot: scene and measured. A dataset: dataset=DIR (physics shared by the shots; `folds`
     choice folds for the held-out gate (``--choice-folds``); `outer_folds` outer folds of the

@@ -72,6 +72,7 @@ int runFit(const FitCliOptions& o) {
   fo.initial.fitElevation = o.elevation;
   fo.jobs = o.jobs > 0 ? o.jobs : hardwareJobs();
   fo.refitStrikeInSearch = true;  // a user's start may be far from the truth
+  fo.initial.spinEscape = true;   // a strike left in a wrong spin basin is what a user fits to escape
   std::vector<InitialFit> held;
   if (o.holdInitial && o.initial) throw UsageError("--hold-initial holds the initial state, --initial fits it: give one");
   const bool hold = (o.dataset.empty() && !o.initial) || o.holdInitial;

@@ -8,6 +8,15 @@
 #include "carom/diagnose/optimize.h"
 
 namespace carom {
+namespace {
+// the share of the least mean speed a run from rest requires below which the rows after it show
+// a ball slowed by an event: sliding cloth friction (mu g, about 2 m/s^2) takes under 0.3 m/s in
+// the 0.12 s the rows span, a cushion a third and more
+constexpr double kSlowedShare = 0.7;
+// ... read only on a chord of at least this many move thresholds: a short chord's noise (its
+// ends each within the noise) would make a slow ball look slowed and turn its aim
+constexpr double kSlowedChord = 4.0;
+}  // namespace
 
 StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::string>& ids, double sigma,
                               const State* before) {
@@ -72,11 +81,22 @@ StrikeEstimate estimateStrike(const Measurement& m, const std::vector<std::strin
     // rest row (within one spacing when it moves from its first row) at least, so that speed
     // is the guess (the strike fit's box spans half to twice it), and the strike time then
     // hangs on the speed: t = tMove - chord / speed
+    // The same holds where the rows show a ball slower than the run requires: it ran the chord
+    // within the time since the last rest row, so at least chord / that time on average, and
+    // the cloth takes a few percent of that within a few rows; rows at under kSlowedShare of it
+    // show a speed after an event (a cushion it met straight on, within the first frame)
     const Vec2 chord = s[k].p - p0;
-    const bool turned = chord.norm() >= threshold && v.dot(chord) < cosTurn * v.norm() * chord.norm();
+    const double runTime = awayAtFirst ? spacing : std::max(s[k].t - tRest, 1e-4);
+    // (the last row at rest: the row before the first moving one where it still sits at the
+    // rest position, else the rest time allowed for)
+    const double sinceRest =
+        k > 0 && (s[k - 1].p - p0).norm() < threshold ? std::max(s[k].t - s[k - 1].t, 1e-4) : runTime;
+    const bool slowed =
+        chord.norm() >= kSlowedChord * threshold && v.norm() < kSlowedShare * chord.norm() / sinceRest;
+    const bool turned =
+        chord.norm() >= threshold && (v.dot(chord) < cosTurn * v.norm() * chord.norm() || slowed);
     if (turned) {
-      const double dt = awayAtFirst ? spacing : std::max(s[k].t - tRest, 1e-4);
-      v = chord.normalized() * std::max(v.norm(), chord.norm() / dt);
+      v = chord.normalized() * std::max(v.norm(), chord.norm() / runTime);
       pk = s[k].p;
     }
     if (awayAtFirst) tRest = std::min(tRest, s[k].t - chord.norm() / v.norm() - spacing);

@@ -56,6 +56,13 @@ struct StrikeFitTuning {
   int firstRunMinSamples = 3;
   // tip offsets of the spin starts {-s, 0, s} per axis, R: Han's cue points lie at 0.5 R
   double spinStart = 0.45;
+  // the spin escape (stage 5): a fit left above this many noise floors over its window tries
+  // the tip offsets of this grid (per axis, R) once more over the whole window from its own
+  // speed, aim and clock, and refines the best few: side spin shows only after the first
+  // cushion, and the basin window's 3 x 3 starts can leave it in the wrong basin
+  double escapeFloors = 3.0;
+  std::array<double, 5> escapeSpins = {-0.4, -0.2, 0.0, 0.2, 0.4};
+  int escapeStarts = 2;
   // speed starts v0 (1 -+ s): the valley of speed against follow runs a few percent either way
   double speedStep = 0.1;
   // aim starts aim0 -+ this, deg: the first samples give the direction to about a degree
@@ -87,11 +94,13 @@ struct StrikeFitTuning {
   // samples, not the aim (at 50 Hz a 4 m/s ball runs 8 cm between rows). Fifteen degrees keep
   // the true aim within a quarter of the aim box of a ring point
   double ringStep = 15.0;
-  std::array<double, 3> ringSpeeds = {0.8, 1.0, 1.3};
+  // (1.6: a ball that met a cushion straight on within the first frame leaves it at about 0.6-0.7
+  // of its speed, e times the normal part and the tangential part slowed by the rail's friction)
+  std::array<double, 4> ringSpeeds = {0.8, 1.0, 1.3, 1.6};
   // ... or, where an event lies between the rest position and the first moving row, these shares
   // of the time since the last rest row for the run to that row (that time taken as at least
   // ringMinRun, s: two rows at one time give no speed)
-  std::array<double, 3> ringRunShares = {1.0, 0.5, 0.25};
+  std::array<double, 4> ringRunShares = {1.0, 0.5, 0.25, 0.125};
   double ringMinRun = 1e-3;
   // box: aim within -+ this of the guess, deg; the clock this far before the last sample at
   // rest and after the first moving one, s
@@ -363,7 +372,7 @@ Residuals residualsFor(StrikeFit& f, const SampleSet& set, double until) {
   return Residuals([&f, &set, until](const VecX& x, VecX& rr) { f.pb.residuals(x, set, until, rr); });
 }
 
-// Stage 2a0, the aim ring: aims all round the guess at three speeds (no spin), judged on the
+// Stage 2a0, the aim ring: aims all round the guess at four speeds (no spin), judged on the
 // basin window. When its best lies outside the aim box of the guess (or moves the clock where
 // speed and clock hang on each other), the guess's direction may be an outgoing one: the fit
 // then runs from the ring's best as well, in a box around it, and the better fit of the whole
@@ -559,6 +568,37 @@ void guardFirstRun(StrikeFit& f, const Guess& g, const std::vector<StrikeVector>
   br.rmseFirstRun = pb.rmse(br.x, f.firstSet, f.tFirst);
 }
 
+// Stage 5, the spin escape (kTune.escapeFloors): the chosen fit's tip offsets replaced by each
+// point of a grid, judged over the whole window (one simulation each); the best few distinct
+// points refined there by Levenberg-Marquardt. A result stands only where it lowers the window's
+// error and, with holdFirstRun, still explains the first free run as the guard asks (a wrong
+// model must not buy a smaller error later with a wrong strike).
+void escapeSpin(StrikeFit& f, const Guess& g, Branch& br) {
+  const double floor = std::max(f.noise.rms, kTune.guardMinFloor);
+  if (!f.opt.spinEscape || !(br.rmse > kTune.escapeFloors * floor)) return;
+  const Objective full = objective(f, f.fullSet, f.tEnd);
+  std::vector<std::pair<double, StrikeVector>> grid;
+  for (double side : kTune.escapeSpins)
+    for (double height : kTune.escapeSpins) {
+      StrikeVector s0 = br.x;
+      s0.side() = side, s0.height() = height;
+      s0 = g.box.clamp(s0);
+      grid.push_back({full(s0), s0});
+    }
+  const Residuals rFull = residualsFor(f, f.fullSet, f.tEnd);
+  const LevenbergMarquardtOptions lm = windowValley(f);
+  const double runLimit = br.rmseFirstRun + kTune.guardExcess * floor;
+  for (const StrikeVector& s0 : bestDistinct(grid, g.box, kTune.escapeStarts)) {
+    const StrikeVector x = levenbergMarquardt(rFull, s0, g.box, lm).x;
+    const double e = f.pb.rmse(x, f.fullSet, f.tEnd);
+    if (!(e < br.rmse)) continue;
+    const double run = f.firstSet.t.empty() ? 0.0 : f.pb.rmse(x, f.firstSet, f.tFirst);
+    if (f.opt.holdFirstRun && !f.firstSet.t.empty() && run > std::max(runLimit, kTune.guardFloors * floor)) continue;
+    br.x = x, br.rmse = e;
+    if (f.opt.holdFirstRun && !f.firstSet.t.empty()) br.rmseFirstRun = run;
+  }
+}
+
 // stages 2a to 4 from one guess in its box
 Branch fitFrom(StrikeFit& f, const Guess& g) {
   f.pb.firstWeight = f.basinWeight;
@@ -570,6 +610,7 @@ Branch fitFrom(StrikeFit& f, const Guess& g) {
   br.x = fitWindow(f, g, basinBest, xRun);
   guardFirstRun(f, g, basinBest, xRun, br);
   br.rmse = f.pb.rmse(br.x, f.fullSet, f.tEnd);
+  escapeSpin(f, g, br);
   return br;
 }
 }  // namespace

@@ -146,6 +146,7 @@ py::dict fit(const std::vector<std::tuple<SceneHandle, MeasurementHandle, std::s
   fo.initial.fitElevation = elevation;
   fo.jobs = jobs > 0 ? jobs : hardwareJobs();
   fo.refitStrikeInSearch = true;  // as carom fit
+  fo.initial.spinEscape = true;
   std::vector<InitialFit> held;
   const bool hold = dataset.empty() && shots.size() == 1 && !initial;
   if (hold) {

@@ -101,3 +101,70 @@ TEST_CASE("fitInitialState: a cushion before the first moving row does not turn 
   CHECK(f.timeOffset == Approx(0.013).margin(0.003));
   CHECK(f.rmse <= 1.3 * estimateNoise(m).rms);
 }
+
+TEST_CASE("fitInitialState: a cushion met straight on within the first frame does not halve the speed",
+          "[diagnose][fit_initial]") {
+  // white 14 cm from the bottom cushion, struck at 4.3 m/s almost straight into it and seen like
+  // a tracker (50 Hz, 1 mm grid, a row only after a 2 mm move): its first moving row is on the
+  // way in, the next already on the way out, so the rows after the first show a ball at a third
+  // of the speed the run from rest needs (the aim stays, the speed does not)
+  const double aim = GENERATE(267.7, 272.0, 262.0);
+  char json[640];
+  std::snprintf(json, sizeof json,
+                R"({"table": {"preset": "match"}, "physics": {"preset": "match"},
+  "balls": [{"id": "white", "pos": [0.465, 0.167]}, {"id": "yellow", "pos": [0.215, 0.431]},
+            {"id": "red", "pos": [1.265, 1.158]}],
+  "shot": {"ball": "white", "speed": 4.32, "aim_deg": %.1f, "side": 0.21, "height": 0.40}})",
+                aim);
+  const Scene sc = parseScene(json, "straight into a cushion");
+  EvolveOptions eo;
+  eo.strikeBall = 0;
+  const Simulation shot = simulate(sc.model, sc.struck(), eo);
+  SynthOptions so;
+  so.fps = 50.0, so.noise = 0.0005, so.round = 0.001, so.minMove = 0.002, so.seed = 21;
+  const Measurement m = synthesize(sc.model, shot, so);
+  INFO("aim " << aim);
+  const InitialFit f = fitInitialState(sc.model, sc.initial, m);
+  REQUIRE(f.ok);
+  CHECK(std::remainder(f.strike.aimDeg - aim, 360.0) == Approx(0.0).margin(1.0));
+  CHECK(f.strike.speed == Approx(4.32).epsilon(0.03));
+  CHECK(f.rmse <= 1.5e-3);  // the noise floor: 0.5 mm noise on a 1 mm grid
+}
+
+TEST_CASE("fitInitialState: the spin escape takes a strike left in a wrong spin basin to the floor",
+          "[diagnose][fit_initial]") {
+  // two shots of a synthetic dataset (`carom synth --dataset` of the match scene, seed 24, shots
+  // 012 and 013, nothing hidden, tracking-like 50 Hz) whose strike fits without the escape
+  // stopped at 67 and 25 mm with the right speed and aim but the wrong side spin
+  struct Shot {
+    double wx, wy, rx, ry, yx, yy, speed, aim, side, height;
+    std::uint64_t seed;
+  };
+  const Shot shot = GENERATE(Shot{0.1891954943501471, 1.1875974504327846, 0.49003289781471904, 0.3968875989649181,
+                                  1.8555725759086887, 0.7187465191150276, 4.478535770630373, -66.86510084529364,
+                                  0.177113452405609, -0.40940217108923965, 24 * 1000003ULL + 12},
+                             Shot{1.6915165823370093, 0.05975244952927185, 1.6518358147077263, 0.5820339506413025,
+                                  2.6186527743726873, 0.7606446546168271, 3.4330384641383977, 92.51815313767574,
+                                  0.09328543046677859, -0.20630054089037425, 24 * 1000003ULL + 13});
+  char json[900];
+  std::snprintf(json, sizeof json,
+                R"({"table": {"preset": "match"}, "physics": {"preset": "match"},
+  "balls": [{"id": "white", "pos": [%.17g, %.17g]}, {"id": "red", "pos": [%.17g, %.17g]},
+            {"id": "yellow", "pos": [%.17g, %.17g]}],
+  "shot": {"ball": "white", "speed": %.17g, "aim_deg": %.17g, "side": %.17g, "height": %.17g}})",
+                shot.wx, shot.wy, shot.rx, shot.ry, shot.yx, shot.yy, shot.speed, shot.aim, shot.side, shot.height);
+  const Scene sc = parseScene(json, "spin basin");
+  EvolveOptions eo;
+  eo.strikeBall = 0;
+  const Simulation sim = simulate(sc.model, sc.struck(), eo);
+  SynthOptions so;
+  so.fps = 50.0, so.noise = 0.0005, so.round = 0.001, so.minMove = 0.002, so.seed = shot.seed;
+  const Measurement m = synthesize(sc.model, sim, so);
+  INFO("white at (" << shot.wx << ", " << shot.wy << ")");
+  InitialFitOptions o;
+  o.spinEscape = true;
+  const InitialFit f = fitInitialState(sc.model, sc.initial, m, o);
+  REQUIRE(f.ok);
+  CHECK(f.rmse <= 1.5e-3);
+  CHECK(f.strike.side == Approx(shot.side).margin(0.03));
+}

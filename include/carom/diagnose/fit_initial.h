@@ -14,7 +14,7 @@
 //     simulation each); from the best three Nelder-Mead finds the basin and Levenberg-Marquardt
 //     walks the narrow curved valley of speed against follow. Levenberg-Marquardt on the first
 //     run alone then gives what the run demands;
-//     Before that, a ring of 24 aims at three speeds (no spin) moves the guess when its best
+//     Before that, a ring of 24 aims at four speeds (no spin) moves the guess when its best
 //     direction lies outside the aim box of the guess (aimRecentred);
 //  3. the fit window (`window`, by default the whole measurement): Levenberg-Marquardt from the
 //     best two basin results and the run's own fit, Nelder-Mead to step over the jumps an
@@ -62,10 +62,17 @@ struct InitialFitOptions {
   // the guard (stage 4): keep the strike that the struck ball's first free run demands when
   // the model explains that run and the window fit would leave it (false: the window fit stands)
   bool holdFirstRun = false;
-  // stage 2a0: a ring of aims around the guess (24 directions x 3 speeds, no spin, judged on the
+  // stage 2a0: a ring of aims around the guess (24 directions x 4 speeds, no spin, judged on the
   // basin window) moves the guess when the first samples showed an outgoing direction (a ball
   // that meets a cushion within a frame or two of the strike)
   bool aimRing = true;
+  // stage 5, the spin escape: a fit left above 3 noise floors over its window tries a 5 x 5 grid
+  // of tip offsets over the whole window once more (side spin shows only after the first
+  // cushion). `carom fit` and the Python fit turn it on (docs/measurements.md: with the first
+  // guess's reading of a ball slowed by a cushion, 320 synthetic shots with the true physics held
+  // went from 11 to 6 above the floor); the diagnosis leaves it off (its candidates' fits sit
+  // above the floor by design; it added 40 % to the README's one-shot diagnosis)
+  bool spinEscape = false;
   int maxEvals = 3000;  // simulation budget (the stages share it out; a guide, not a cap)
   // distinct screened starts refined in the basin window, and distinct basin results refined
   // over the fit window (each start costs its stage's share of the budget once more). Long real
