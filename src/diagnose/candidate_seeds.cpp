@@ -9,6 +9,7 @@
 
 #include "carom/diagnose/compare.h"
 #include "carom/diagnose/empirical.h"
+#include "carom/diagnose/json_report.h"
 #include "carom/io/simulate_scene.h"
 #include "carom/physics/law.h"
 
@@ -208,7 +209,6 @@ std::vector<LocalEffect> localEffects(const Model& model, const std::vector<std:
 
 nlohmann::json localEffectsJson(const std::vector<LocalEffect>& effects) {
   nlohmann::json out = nlohmann::json::array();
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   for (const LocalEffect& e : effects)
     out.push_back({{"law", e.law},
                    {"kind", e.dip ? "dip" : "bump"},
@@ -216,9 +216,9 @@ nlohmann::json localEffectsJson(const std::vector<LocalEffect>& effects) {
                    {"y_m", e.y},
                    {"depth_m", e.depth},
                    {"sigma_m", e.sigma},
-                   {"x_stderr_m", num(e.xErr)},
-                   {"y_stderr_m", num(e.yErr)},
-                   {"depth_stderr_m", num(e.depthErr)},
+                   {"x_stderr_m", jsonNumber(e.xErr)},
+                   {"y_stderr_m", jsonNumber(e.yErr)},
+                   {"depth_stderr_m", jsonNumber(e.depthErr)},
                    {"sentence", e.sentence}});
   return out;
 }
