@@ -15,6 +15,15 @@
 
 using namespace carom;
 
+namespace {
+// the scene's own strike simulated (the struck ball the scene names) and measured as `so` says
+Measurement measuredShot(const Scene& sc, const SynthOptions& so) {
+  EvolveOptions eo;
+  eo.strikeBall = sc.strike->ball;
+  return synthesize(sc.model, simulate(sc.model, sc.struck(), eo), so);
+}
+}  // namespace
+
 TEST_CASE("fitInitialState: random strikes with nothing hidden reach the noise floor", "[diagnose][fit_initial]") {
   using test::Sampling;
   // both presets, every sampling; the sweep over 40 shots is bench/strike_fit_bench.cpp
@@ -83,12 +92,9 @@ TEST_CASE("fitInitialState: a cushion before the first moving row does not turn 
   "shot": {"ball": "white", "speed": 3.5, "aim_deg": %.1f, "side": 0.2, "height": 0.1}})",
                 aim);
   const Scene sc = parseScene(json, "near-cushion strike");
-  EvolveOptions eo;
-  eo.strikeBall = 0;
-  const Simulation shot = simulate(sc.model, sc.struck(), eo);
   SynthOptions so;
   so.fps = 50.0, so.noise = 0.001, so.seed = 11, so.before = 0.1, so.strikeTime = 0.013;
-  Measurement m = synthesize(sc.model, shot, so);
+  Measurement m = measuredShot(sc, so);
   if (lostRows) {
     Track& w = *std::find_if(m.tracks.begin(), m.tracks.end(), [](const Track& t) { return t.ball == "white"; });
     std::erase_if(w.samples, [](const TrackSample& s) { return s.t < 0.02; });
@@ -117,12 +123,9 @@ TEST_CASE("fitInitialState: a cushion met straight on within the first frame doe
   "shot": {"ball": "white", "speed": 4.32, "aim_deg": %.1f, "side": 0.21, "height": 0.40}})",
                 aim);
   const Scene sc = parseScene(json, "straight into a cushion");
-  EvolveOptions eo;
-  eo.strikeBall = 0;
-  const Simulation shot = simulate(sc.model, sc.struck(), eo);
   SynthOptions so;
   so.fps = 50.0, so.noise = 0.0005, so.round = 0.001, so.minMove = 0.002, so.seed = 21;
-  const Measurement m = synthesize(sc.model, shot, so);
+  const Measurement m = measuredShot(sc, so);
   INFO("aim " << aim);
   const InitialFit f = fitInitialState(sc.model, sc.initial, m);
   REQUIRE(f.ok);
@@ -154,12 +157,9 @@ TEST_CASE("fitInitialState: the spin escape takes a strike left in a wrong spin 
   "shot": {"ball": "white", "speed": %.17g, "aim_deg": %.17g, "side": %.17g, "height": %.17g}})",
                 shot.wx, shot.wy, shot.rx, shot.ry, shot.yx, shot.yy, shot.speed, shot.aim, shot.side, shot.height);
   const Scene sc = parseScene(json, "spin basin");
-  EvolveOptions eo;
-  eo.strikeBall = 0;
-  const Simulation sim = simulate(sc.model, sc.struck(), eo);
   SynthOptions so;
   so.fps = 50.0, so.noise = 0.0005, so.round = 0.001, so.minMove = 0.002, so.seed = shot.seed;
-  const Measurement m = synthesize(sc.model, sim, so);
+  const Measurement m = measuredShot(sc, so);
   INFO("white at (" << shot.wx << ", " << shot.wy << ")");
   InitialFitOptions o;
   o.spinEscape = true;
