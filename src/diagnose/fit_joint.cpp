@@ -85,13 +85,10 @@ struct Joint {
   // the robust scale: jointRobustScale times the median shot RMS at the start; false when no
   // shot has a finite one
   bool robustScale() {
-    std::vector<double> rms;
-    for (const VecX& r : rs)
-      if (std::isfinite(meanSquare(r))) rms.push_back(std::sqrt(meanSquare(r)));
-    if (rms.empty()) return false;
-    std::nth_element(rms.begin(), rms.begin() + long(rms.size() / 2), rms.end());
-    c2 = std::pow(T.jointRobustScale * std::max(rms[rms.size() / 2], T.jointMinRms), 2);
-    return true;
+    std::vector<double> ms;
+    for (const VecX& r : rs) ms.push_back(meanSquare(r));
+    c2 = robustScale2(ms);
+    return std::isfinite(c2);
   }
   // robust objective: each shot's samples times c^2 ln(1 + ms / c^2); +inf when any shot fails
   double objective(const std::vector<VecX>& r) const {
@@ -152,7 +149,7 @@ struct Normal {
         U[i] = MatX::Identity(ns, ns), W[i] = MatX::Zero(np, ns), gb[i] = VecX::Zero(ns);
         continue;
       }
-      const double w = 1.0 / (1.0 + meanSquare(b.r) / J.c2);
+      const double w = robustWeight(meanSquare(b.r), J.c2);
       U[i] = w * b.B.transpose() * b.B;
       W[i] = w * b.A.transpose() * b.B;
       gb[i] = w * b.B.transpose() * b.r;
@@ -210,6 +207,15 @@ bool trialStep(Joint& J, const Normal& ne, double lambda, VecX& pn, std::vector<
 }
 
 }  // namespace
+
+double robustScale2(const std::vector<double>& meanSquares) {
+  std::vector<double> rms;
+  for (double ms : meanSquares)
+    if (std::isfinite(ms)) rms.push_back(std::sqrt(ms));
+  if (rms.empty()) return NAN;
+  std::nth_element(rms.begin(), rms.begin() + long(rms.size() / 2), rms.end());
+  return std::pow(kFitTuning.jointRobustScale * std::max(rms[rms.size() / 2], kFitTuning.jointMinRms), 2);
+}
 
 double jointRefine(FitProblem& pb, int maxIterations) {
   const FitTuning& T = kFitTuning;

@@ -105,6 +105,11 @@ void searchWindows(FitProblem& pb, bool wholeOnly, bool global = true);
 // shot's strike block eliminated (fit_joint.cpp), a Cauchy loss per shot; at most
 // `maxIterations` Jacobians. Returns the robust objective reached (+inf when it could not start).
 double jointRefine(FitProblem& pb, int maxIterations);
+// The Cauchy loss of the joint refinement: its squared scale from the shots' mean squares
+// (FitTuning::jointRobustScale times their median RMS, at least jointMinRms; the non-finite ones
+// left out; NaN when none is finite), and a shot's weight under it (IRLS).
+double robustScale2(const std::vector<double>& meanSquares);
+inline double robustWeight(double meanSquare, double scale2) { return 1.0 / (1.0 + meanSquare / scale2); }
 // One or two parameters: the profile grid with every strike refitted from scratch; moves the
 // problem to the best grid point. Returns false when it does not apply.
 bool profile(FitProblem& pb);

@@ -215,20 +215,16 @@ VecX remainingStep(const FitProblem& pb, const VecX& rAll, const std::vector<Eig
                    const std::vector<VecX>& score) {
   const int np = pb.np;
   const size_t nc = pb.cs.size();
-  std::vector<double> ms(nc), rms(nc);
+  std::vector<double> ms(nc);
   for (size_t c = 0; c < nc; ++c) {
     const Eigen::Index len = at[c + 1] - at[c];
-    ms[c] = len > 0 ? rAll.segment(at[c], len).squaredNorm() / double(len / 2) : 0.0;
-    rms[c] = std::sqrt(ms[c]);
+    ms[c] = len > 0 ? rAll.segment(at[c], len).squaredNorm() / double(len / 2) : INFINITY;
   }
-  std::vector<double> sorted = rms;
-  std::sort(sorted.begin(), sorted.end());
-  const double med = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
-  const double c2 = std::pow(kFitTuning.jointRobustScale * med, 2);
+  const double c2 = robustScale2(ms);
   Eigen::MatrixXd Sw = Eigen::MatrixXd::Zero(np, np);
   VecX gw = VecX::Zero(np);
   for (size_t c = 0; c < nc; ++c) {
-    const double w = c2 > 0.0 ? 1.0 / (1.0 + ms[c] / c2) : 1.0;
+    const double w = std::isfinite(ms[c]) && std::isfinite(c2) ? robustWeight(ms[c], c2) : 0.0;
     Sw += w * (normal[c] - reduction[c]);
     gw += w * score[c];
   }
