@@ -184,8 +184,9 @@ Diagnosis diagnose(const FitCase& shot, const DiagnoseOptions& opt) {
   diagnosis::Context c(shot, opt, d);
   diagnosis::baseline(c);
   diagnosis::localize(c);  // where the error sits: starts of the local candidates' fits in rank
-  diagnosis::rank(c);      // may refit the baseline from a better strike basin
-  diagnosis::localize(c);
+  const double baselineRss = c.base.rss;
+  diagnosis::rank(c);                                // may refit the baseline from a better strike basin
+  if (c.base.rss != baselineRss) diagnosis::localize(c);  // ... and then the error sits elsewhere
   diagnosis::search(c);
   diagnosis::verdict(c);
   d.local = localEffects(d.finalModel, d.verdict.set, d.ladder.empty() ? nullptr : &d.ladder.back().fit);
